@@ -1,0 +1,91 @@
+"""What every backend (MuJoCo simulation, the robot over CAN) offers the runner.
+
+Nothing downstream of ``Backend.read()`` knows which backend it talks to. Readings are
+in the motor's own convention (the encoder measures arm 2 relative to arm 1) and the
+IMU's own frame; the estimator turns them into the pinned state ``x``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Protocol
+
+import numpy as np
+
+from acromonk_bt.model import Support
+
+
+class FixedPoint(str, Enum):
+    """The paper's fixed points: hanging (Z), swing hook on the bar behind (B) or ahead (F)."""
+
+    Z = "Z"
+    B = "B"
+    F = "F"
+
+
+@dataclass(frozen=True)
+class InitialCondition:
+    """Where a run starts.
+
+    Either a fixed point (``fixed_point``) with the support hook on bar ``support_bar``
+    (in B the swing hook is on ``support_bar - 1``, in F on ``support_bar + 1``), or an
+    explicit pinned state ``x`` (hanging from ``support`` on ``support_bar``).
+    """
+
+    fixed_point: FixedPoint | None = FixedPoint.B
+    support_bar: int = 1
+    support: Support = Support.HOOK_1
+    x: tuple[float, float, float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if (self.fixed_point is None) == (self.x is None):
+            raise ValueError("give exactly one of fixed_point and x")
+
+
+@dataclass(frozen=True)
+class SensorFrame:
+    """One reading of every sensor the hardware has, and no more.
+
+    Attributes:
+        time_s: backend clock at the reading (simulation time, or monotonic wall time).
+        elbow_pos_rad, elbow_vel_rad_s: qdd100 encoder, arm 2 relative to arm 1.
+        elbow_torque_nm: the motor's measured torque, motor convention.
+        imu_gyro_rad_s: IMU angular rate in the IMU frame, shape (3,).
+        imu_accel_m_s2: IMU specific force in the IMU frame, shape (3,).
+        imu_attitude_wxyz: attitude estimate (IMU frame in a gravity-aligned frame of
+            arbitrary yaw, as the pi3hat reports it), unit quaternion, shape (4,).
+        motor_fault: the motor's fault code, 0 when healthy.
+        valid: False when a reading is missing (dropped reply, IMU dropout).
+    """
+
+    time_s: float
+    elbow_pos_rad: float
+    elbow_vel_rad_s: float
+    elbow_torque_nm: float
+    imu_gyro_rad_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    imu_accel_m_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    imu_attitude_wxyz: np.ndarray = field(default_factory=lambda: np.array([1.0, 0, 0, 0]))
+    motor_fault: int = 0
+    valid: bool = True
+
+
+class Backend(Protocol):
+    """A robot the runner can drive at its control rate."""
+
+    control_period_s: float
+
+    def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
+        """Put the robot at ``initial`` and return the first reading."""
+
+    def read(self) -> SensorFrame:
+        """The latest sensor reading."""
+
+    def apply(self, torque_nm: float) -> None:
+        """Command the elbow torque (motor convention) until the next ``apply``."""
+
+    def step(self) -> None:
+        """Advance to the next control tick (the simulation integrates; hardware waits)."""
+
+    def close(self) -> None:
+        """Stop the motor and release the backend; safe to call twice."""
