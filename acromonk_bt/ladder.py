@@ -31,11 +31,12 @@ class Ladder:
     def __post_init__(self) -> None:
         object.__setattr__(self, "bar_positions_m", tuple(float(y) for y in self.bar_positions_m))
         if not np.isfinite(self.radius_m) or self.radius_m <= 0.0:
-            raise UsageError(self.where, f"bar radius {self.radius_m} m is not positive",
-                             "use e.g. 0.012")
+            raise UsageError(
+                self.where, f"bar radius {self.radius_m} m is not positive", "use e.g. 0.012"
+            )
         if len(self.bar_positions_m) < 1:
             raise UsageError(self.where, "a ladder needs at least one bar")
-        for a, b in zip(self.bar_positions_m, self.bar_positions_m[1:]):
+        for a, b in zip(self.bar_positions_m, self.bar_positions_m[1:], strict=False):
             if b - a <= 2.0 * self.radius_m:
                 raise UsageError(
                     self.where,
@@ -72,7 +73,7 @@ class Ladder:
         return np.array([self.bar_positions_m[index], self.height_m])
 
     def check_span(self, reach_m: float) -> None:
-        """Refuse spacings the robot cannot span (``reach_m``: its largest hook-to-hook distance)."""
+        """Refuse spacings beyond ``reach_m``, the robot's largest hook-to-hook distance."""
         for i, gap in enumerate(self.spacings_m()):
             if gap > reach_m:
                 raise UsageError(

@@ -101,9 +101,7 @@ class PinnedModel:
         self.support = support
         self.swing_hook = support.other.value
         self.damping_nms_rad = np.asarray(damping_nms_rad, dtype=float).copy()
-        self._frame_id = {
-            name: model.getFrameId(name) for name in ("hook_1", "hook_2", IMU_FRAME)
-        }
+        self._frame_id = {name: model.getFrameId(name) for name in ("hook_1", "hook_2", IMU_FRAME)}
         q0 = np.zeros(2)
         self._elbow_yz = self.joint_position(2, q0)
         self._swing_arm_yz = self.frame_position(self.swing_hook, q0) - self._elbow_yz
@@ -292,7 +290,9 @@ def _reroot_at_hook_2(model_1: pin.Model) -> pin.Model:
     root = rerooted.addJoint(
         0, pin.JointModelRX(), model_1.jointPlacements[shoulder_id], SHOULDER_JOINT
     )
-    rerooted.appendBodyToJoint(root, j2_M_A.inverse().act(model_1.inertias[elbow_id]), pin.SE3.Identity())
+    rerooted.appendBodyToJoint(
+        root, j2_M_A.inverse().act(model_1.inertias[elbow_id]), pin.SE3.Identity()
+    )
     elbow = rerooted.addJoint(root, pin.JointModelRX(), A_M_B, ELBOW_JOINT)
     rerooted.appendBodyToJoint(
         elbow, j1_M_B.inverse().act(model_1.inertias[shoulder_id]), pin.SE3.Identity()
@@ -370,8 +370,9 @@ class RobotModel:
             com = inertia.lever
             result.append(
                 ArmParameters(
-                    name="arm 1 (hook_1, motor)" if support is Support.HOOK_1 else
-                    "arm 2 (link_2 + hook_2 + imu)",
+                    name="arm 1 (hook_1, motor)"
+                    if support is Support.HOOK_1
+                    else "arm 2 (link_2 + hook_2 + imu)",
                     mass_kg=float(inertia.mass),
                     com_from_hook_m=float(np.linalg.norm(com[_PLANE])),
                     com_from_elbow_m=float(np.linalg.norm((com - elbow)[_PLANE])),

@@ -1,0 +1,1 @@
+"""Sub-commands of ``acromonk``; each module registers one command group."""

@@ -1,0 +1,1 @@
+"""Controllers for swings: one contract, ``reset(trajectory)`` then ``torque(t, x)``."""

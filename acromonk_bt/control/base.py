@@ -1,0 +1,71 @@
+"""The controller contract that every swing controller (PD, TVLQR, RL policy) follows.
+
+A swing node owns one controller: it calls ``reset(trajectory)`` when the swing starts and
+``torque(t_s, x)`` every tick. The base class does the checks, the saturation and the
+fault bookkeeping once, so a controller only writes ``_compute``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from acromonk_bt.trajectory import InvalidTrajectoryError, Trajectory
+
+log = logging.getLogger(__name__)
+
+DEFAULT_TORQUE_LIMIT_NM = 3.0  # the paper's u_lim (Sec. III-C)
+
+
+class Controller(ABC):
+    """Torque for the pinned model's elbow, saturated at ``torque_limit_nm``.
+
+    ``x`` is the pinned state [q1, q2, dq1, dq2] of the current support; the returned
+    torque is the pinned model's u (the runner applies the motor's sign convention).
+    A non-finite state or result gives zero torque and records ``last_fault``.
+    """
+
+    def __init__(self, torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM) -> None:
+        if not math.isfinite(torque_limit_nm) or torque_limit_nm <= 0.0:
+            raise ValueError(f"torque_limit_nm = {torque_limit_nm}: must be positive")
+        self.torque_limit_nm = float(torque_limit_nm)
+        self.trajectory: Trajectory | None = None
+        self.last_fault: str | None = None
+        self.fault_count = 0
+
+    def reset(self, trajectory: Trajectory | None) -> None:
+        """Start a swing along ``trajectory`` (None for controllers that need no plan)."""
+        if trajectory is not None and not isinstance(trajectory, Trajectory):
+            raise InvalidTrajectoryError(f"expected a Trajectory, got {type(trajectory).__name__}")
+        self.trajectory = trajectory
+        self.last_fault = None
+        self._on_reset(trajectory)
+
+    def torque(self, t_s: float, x: np.ndarray) -> float:
+        """Saturated elbow torque at swing time ``t_s`` (s since reset) for state ``x``."""
+        if not (math.isfinite(t_s) and np.all(np.isfinite(x))):
+            return self._fault(f"non-finite input t={t_s}, x={np.asarray(x).tolist()}")
+        tau = float(self._compute(t_s, x))
+        if not math.isfinite(tau):
+            return self._fault(f"{type(self).__name__} computed {tau} at t={t_s:.4f} s")
+        return min(max(tau, -self.torque_limit_nm), self.torque_limit_nm)
+
+    def desired(self, t_s: float) -> np.ndarray | None:
+        """The nominal state at ``t_s``, for logging; None without a plan."""
+        return None if self.trajectory is None else self.trajectory.state(t_s)
+
+    def _fault(self, message: str) -> float:
+        self.last_fault = message
+        self.fault_count += 1
+        log.error("controller fault, torque set to 0: %s", message)
+        return 0.0
+
+    def _on_reset(self, trajectory: Trajectory | None) -> None:  # noqa: B027 - optional hook
+        """Per-trajectory set-up (gains, caches); the default needs none."""
+
+    @abstractmethod
+    def _compute(self, t_s: float, x: np.ndarray) -> float:
+        """The unsaturated torque; x is finite here."""

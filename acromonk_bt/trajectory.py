@@ -1,0 +1,206 @@
+"""A planned swing: time, state and input, interpolated the way direct collocation made them.
+
+The state is a cubic Hermite spline through the samples (positions use the velocity
+columns as slopes, velocities the accelerations), the input is piecewise linear (first-order
+hold), and both are held at their end values outside [0, T].
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from bisect import bisect_right
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.errors import UsageError
+
+CSV_COLUMNS = ("time_s", "q1", "q2", "dq1", "dq2", "u_nm")
+# The authors' files (Drake + SNOPT, resampled at ~1 kHz).
+UPSTREAM_COLUMNS = ("time", "shoulder_pos", "elbow_pos", "shoulder_vel", "elbow_vel")
+
+
+class InvalidTrajectoryError(ValueError):
+    """A trajectory that no controller may follow (non-increasing time, NaN, wrong shape)."""
+
+
+def _check(time_s: np.ndarray, x: np.ndarray, u_nm: np.ndarray, xdot: np.ndarray) -> None:
+    if time_s.ndim != 1 or time_s.size < 2:
+        raise InvalidTrajectoryError(f"time needs at least 2 samples, got shape {time_s.shape}")
+    if x.ndim != 2 or x.shape[1] != 4:
+        raise InvalidTrajectoryError(f"state must have 4 columns [q1, q2, dq1, dq2], got {x.shape}")
+    if x.shape[0] != time_s.size or u_nm.shape != time_s.shape or xdot.shape != x.shape:
+        raise InvalidTrajectoryError(
+            f"{time_s.size} times but state {x.shape}, input {u_nm.shape}, slopes {xdot.shape}"
+        )
+    for name, values in (("time", time_s), ("state", x), ("input", u_nm), ("slope", xdot)):
+        if not np.all(np.isfinite(values)):
+            raise InvalidTrajectoryError(f"{name} contains NaN or inf")
+    steps = np.diff(time_s)
+    if np.any(steps <= 0.0):
+        k = int(np.argmax(steps <= 0.0))
+        raise InvalidTrajectoryError(
+            f"time does not increase at sample {k + 1} ({time_s[k]:.6f} -> {time_s[k + 1]:.6f} s)"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """Samples of a swing. ``x`` is (N, 4) = [q1, q2, dq1, dq2], ``u_nm`` (N,) the elbow torque.
+
+    ``xdot`` (N, 4) are the spline slopes; by default dq for the positions and the
+    finite-difference derivative of dq for the velocities. ``time_s`` is shifted to start
+    at 0.
+    """
+
+    time_s: np.ndarray
+    x: np.ndarray
+    u_nm: np.ndarray
+    xdot: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        time_s = np.asarray(self.time_s, dtype=float)
+        x = np.asarray(self.x, dtype=float)
+        u = np.asarray(self.u_nm, dtype=float)
+        if time_s.ndim == 1 and time_s.size >= 2 and x.ndim == 2 and x.shape[0] == time_s.size:
+            time_s = time_s - time_s[0]
+        if self.xdot is None and x.ndim == 2 and x.shape[1] == 4 and x.shape[0] == time_s.size:
+            if np.all(np.diff(time_s) > 0.0):
+                ddq = np.gradient(x[:, 2:], time_s, axis=0)
+            else:
+                ddq = np.zeros_like(x[:, 2:])
+            xdot = np.column_stack([x[:, 2:], ddq])
+        else:
+            xdot = np.asarray(self.xdot if self.xdot is not None else np.zeros_like(x), float)
+        _check(time_s, x, u, xdot)
+        for name, value in (("time_s", time_s), ("x", x), ("u_nm", u), ("xdot", xdot)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_times", time_s.tolist())
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1])
+
+    @property
+    def x0(self) -> np.ndarray:
+        return self.x[0].copy()
+
+    @property
+    def xf(self) -> np.ndarray:
+        return self.x[-1].copy()
+
+    def _segment(self, t_s: float) -> tuple[int, float]:
+        """Index k of the segment [t_k, t_k+1] holding ``t_s`` (clamped) and its length."""
+        k = min(max(bisect_right(self._times, t_s) - 1, 0), len(self._times) - 2)
+        return k, self._times[k + 1] - self._times[k]
+
+    def state(self, t_s: float) -> np.ndarray:
+        """x*(t), shape (4,), cubic Hermite; held at x0 before 0 and at xf after T."""
+        if t_s <= 0.0:
+            return self.x[0].copy()
+        if t_s >= self._times[-1]:
+            return self.x[-1].copy()
+        k, h = self._segment(t_s)
+        s = (t_s - self._times[k]) / h
+        s2, s3 = s * s, s * s * s
+        h00, h10 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s
+        h01, h11 = -2 * s3 + 3 * s2, s3 - s2
+        return (
+            h00 * self.x[k]
+            + h10 * h * self.xdot[k]
+            + h01 * self.x[k + 1]
+            + h11 * h * self.xdot[k + 1]
+        )
+
+    def input(self, t_s: float) -> float:
+        """u*(t), N m, linear between samples; held at its end values outside [0, T]."""
+        if t_s <= 0.0:
+            return float(self.u_nm[0])
+        if t_s >= self._times[-1]:
+            return float(self.u_nm[-1])
+        k, h = self._segment(t_s)
+        s = (t_s - self._times[k]) / h
+        return float((1.0 - s) * self.u_nm[k] + s * self.u_nm[k + 1])
+
+    def mirrored(self) -> Trajectory:
+        """The same swing for the other arm the authors' way: every angle and torque negated."""
+        return Trajectory(self.time_s, -self.x, -self.u_nm, -self.xdot)
+
+    def resampled(self, rate_hz: float) -> Trajectory:
+        """Samples every 1/rate_hz s from the splines (the last sample lands on T)."""
+        n = max(round(self.duration_s * rate_hz), 1) + 1
+        times = np.linspace(0.0, self.duration_s, n)
+        states = np.array([self.state(t) for t in times])
+        inputs = np.array([self.input(t) for t in times])
+        return Trajectory(times, states, inputs)
+
+    # files --------------------------------------------------------------------------------
+    def to_csv(self, path: str | Path) -> None:
+        """Write ``time_s, q1, q2, dq1, dq2, u_nm``; atomically (temp file, then rename)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        table = np.column_stack([self.time_s, self.x, self.u_nm])
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+        try:
+            with os.fdopen(fd, "w", newline="") as stream:
+                stream.write(",".join(CSV_COLUMNS) + "\n")
+                np.savetxt(stream, table, delimiter=",", fmt="%.17g")
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> Trajectory:
+        """Read a file written by ``to_csv``."""
+        table = _read_table(Path(path), CSV_COLUMNS)
+        return _build(
+            path,
+            table["time_s"],
+            np.column_stack([table["q1"], table["q2"], table["dq1"], table["dq2"]]),
+            table["u_nm"],
+            None,
+        )
+
+    @classmethod
+    def from_upstream_csv(cls, path: str | Path) -> Trajectory:
+        """Read the authors' format (``time, shoulder_pos, shoulder_vel, shoulder_acc, ...``)."""
+        needed = (*UPSTREAM_COLUMNS, "shoulder_acc", "elbow_acc", "elbow_torque")
+        table = _read_table(Path(path), needed)
+        x = np.column_stack(
+            [table["shoulder_pos"], table["elbow_pos"], table["shoulder_vel"], table["elbow_vel"]]
+        )
+        xdot = np.column_stack([x[:, 2], x[:, 3], table["shoulder_acc"], table["elbow_acc"]])
+        return _build(path, table["time"], x, table["elbow_torque"], xdot)
+
+
+def _read_table(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """Named float columns of a CSV file, with one-line errors naming the file."""
+    if not path.is_file():
+        raise UsageError(str(path), "no such trajectory file", "run `acromonk trajopt` to make it")
+    with path.open(newline="") as stream:
+        header = next(csv.reader(stream), None)
+    if not header:
+        raise UsageError(str(path), "empty file", "expected a header " + ",".join(columns))
+    header = [h.strip() for h in header]
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise UsageError(
+            str(path), f"missing column(s) {', '.join(missing)}", "expected " + ",".join(columns)
+        )
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as exc:
+        raise UsageError(str(path), f"not numeric CSV ({exc})") from None
+    return {name: data[:, header.index(name)] for name in columns}
+
+
+def _build(path, time_s, x, u, xdot) -> Trajectory:
+    try:
+        return Trajectory(time_s, x, u, xdot)
+    except InvalidTrajectoryError as exc:
+        raise UsageError(str(path), str(exc)) from None
