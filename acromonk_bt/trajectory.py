@@ -126,10 +126,6 @@ class Trajectory:
         s = (t_s - self._times[k]) / h
         return float((1.0 - s) * self.u_nm[k] + s * self.u_nm[k + 1])
 
-    def mirrored(self) -> Trajectory:
-        """The same swing for the other arm the authors' way: every angle and torque negated."""
-        return Trajectory(self.time_s, -self.x, -self.u_nm, -self.xdot)
-
     def resampled(self, rate_hz: float) -> Trajectory:
         """Samples every 1/rate_hz s from the splines (the last sample lands on T)."""
         n = max(round(self.duration_s * rate_hz), 1) + 1
