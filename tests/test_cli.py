@@ -1,0 +1,69 @@
+"""The `acromonk` entry point: help, version, model info, and one-line usage errors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from acromonk_bt import __version__
+from acromonk_bt.cli import main
+from acromonk_bt.resources import symmetric_urdf
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "acromonk_bt.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_help_and_version():
+    assert "model" in run_cli("--help").stdout
+    version = run_cli("--version")
+    assert version.returncode == 0
+    assert __version__ in version.stdout
+
+
+def test_model_info_prints_the_measured_robot(capsys):
+    assert main(["model", "info"]) == 0
+    out = capsys.readouterr().out
+    assert "1.0419" in out  # arm 1 mass, kg
+    assert "0.631065" in out  # arm 2 (link_2 + hook_2 + imu), kg
+    assert "0.2344" in out  # arm 1 COM from its hook, m
+    assert "16" in out and "40" in out  # elbow limits
+
+
+def test_model_info_symmetric(capsys):
+    assert main(["model", "info", "--model", str(symmetric_urdf())]) == 0
+    out = capsys.readouterr().out
+    assert "0.63 " in out and "0.31000" in out and "0.1600" in out
+
+
+@pytest.mark.parametrize(
+    ("content", "expected"),
+    [
+        (None, "no such URDF file"),
+        ("<robot><link name='bar'></robot>", "not well-formed XML"),
+        ("<sdf/>", "root element is <sdf>"),
+    ],
+)
+def test_bad_urdf_gives_one_line_and_exit_2(tmp_path, content, expected):
+    path = tmp_path / "robot.urdf"
+    if content is not None:
+        path.write_text(content)
+    result = run_cli("model", "info", "--model", str(path))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert str(path) in lines[0] and expected in lines[0]
+    assert "Traceback" not in result.stderr
+
+
+def test_unknown_command_is_a_usage_error():
+    result = run_cli("fly")
+    assert result.returncode == 2
+    assert len(result.stderr.strip().splitlines()) == 1
