@@ -116,6 +116,17 @@ class Trajectory:
             + h11 * h * self.xdot[k + 1]
         )
 
+    def state_derivative(self, t_s: float) -> np.ndarray:
+        """d/dt of the cubic Hermite state spline at ``t_s``, shape (4,); zero outside [0, T]."""
+        if t_s <= 0.0 or t_s >= self._times[-1]:
+            return np.zeros(4)
+        k, h = self._segment(t_s)
+        s = (t_s - self._times[k]) / h
+        s2 = s * s
+        d00, d10 = (6 * s2 - 6 * s) / h, 3 * s2 - 4 * s + 1
+        d01, d11 = (-6 * s2 + 6 * s) / h, 3 * s2 - 2 * s
+        return d00 * self.x[k] + d10 * self.xdot[k] + d01 * self.x[k + 1] + d11 * self.xdot[k + 1]
+
     def input(self, t_s: float) -> float:
         """u*(t), N m, linear between samples; held at its end values outside [0, T]."""
         if t_s <= 0.0:

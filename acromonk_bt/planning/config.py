@@ -1,0 +1,155 @@
+"""Trajectory-optimization settings, one YAML per behaviour, checked into a frozen dataclass."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import MISSING, asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.resources import resource_path
+
+BEHAVIORS = ("ZB", "ZF", "BF", "FB")
+
+
+@dataclass(frozen=True)
+class TrajoptConfig:
+    """Paper eq. (2): min W T + ∫ x'Qx + R u² dt s.t. dynamics, limits, ends, bar clearance.
+
+    Defaults are the authors' settings (hyperparameters_*.txt, paper Table II, Sec. III-C).
+    """
+
+    behavior: str
+    x0: tuple[float, float, float, float]
+    xf: tuple[float, float, float, float]
+    time_weight: float  # W, cost per second
+    initial_guess_duration_s: float  # T of the straight-line initial guess
+    state_weight_diag: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)  # Q
+    torque_weight: float = 100.0  # R
+    state_limit: tuple[float, float, float, float] = (
+        2.0943951023931953,
+        2.8797932657906435,
+        10.0,
+        10.0,
+    )
+    torque_limit_nm: float = 3.0
+    n_knots: int = 20
+    min_time_step_s: float = 0.1
+    max_time_step_s: float = 0.8
+    zero_initial_torque: bool = True
+    ladder_spacing_m: float = 0.34
+    bar_clearance_m: float = 0.01  # the swing hook stays this far from the bar centres
+    damping: bool = False  # plan with the URDF's joint damping (the authors planned without)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain YAML-ready values (tuples as lists)."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+    def replace(self, **changes: Any) -> TrajoptConfig:
+        """A copy with some fields changed, checked like a loaded file."""
+        return config_from_dict({**self.to_dict(), **changes}, "config")
+
+
+_VECTORS = {"x0", "xf", "state_weight_diag", "state_limit"}
+_REQUIRED = tuple(f.name for f in fields(TrajoptConfig) if f.default is MISSING)
+
+
+def _number(where: str, key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise UsageError(where, f"key '{key}' = {value!r} is not a finite number")
+    return float(value)
+
+
+def config_from_dict(data: Any, where: str) -> TrajoptConfig:
+    """Check a mapping (as read from YAML) and build the config; errors name the key."""
+    if not isinstance(data, dict):
+        raise UsageError(where, "expected a mapping of settings", "see trajectories/BF.yaml")
+    names = {f.name: f for f in fields(TrajoptConfig)}
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise UsageError(
+            where, f"unknown key '{unknown[0]}'", "known keys: " + ", ".join(sorted(names))
+        )
+    missing = [k for k in _REQUIRED if k not in data]
+    if missing:
+        raise UsageError(where, f"missing key '{missing[0]}'")
+    values: dict[str, Any] = {}
+    for key, value in data.items():
+        if key == "behavior":
+            if value not in BEHAVIORS:
+                raise UsageError(
+                    where, f"key 'behavior' = {value!r}", "one of " + ", ".join(BEHAVIORS)
+                )
+            values[key] = value
+        elif key in _VECTORS:
+            if not isinstance(value, list | tuple) or len(value) != 4:
+                raise UsageError(where, f"key '{key}' = {value!r} is not a list of 4 numbers")
+            values[key] = tuple(_number(where, key, v) for v in value)
+        elif key in ("zero_initial_torque", "damping"):
+            if not isinstance(value, bool):
+                raise UsageError(where, f"key '{key}' = {value!r} is not true/false")
+            values[key] = value
+        elif key == "n_knots":
+            if isinstance(value, bool) or not isinstance(value, int) or value < 3:
+                raise UsageError(where, f"key 'n_knots' = {value!r}", "an integer >= 3")
+            values[key] = value
+        else:
+            values[key] = _number(where, key, value)
+    config = TrajoptConfig(**values)
+    _check_ranges(config, where)
+    return config
+
+
+def _check_ranges(c: TrajoptConfig, where: str) -> None:
+    positive = {
+        "torque_weight": c.torque_weight,
+        "torque_limit_nm": c.torque_limit_nm,
+        "min_time_step_s": c.min_time_step_s,
+        "ladder_spacing_m": c.ladder_spacing_m,
+        "bar_clearance_m": c.bar_clearance_m,
+        "initial_guess_duration_s": c.initial_guess_duration_s,
+    }
+    for key, value in positive.items():
+        if value <= 0.0:
+            raise UsageError(where, f"key '{key}' = {value} must be positive")
+    if c.time_weight < 0.0 or min(c.state_weight_diag) < 0.0:
+        raise UsageError(where, "weights 'time_weight' and 'state_weight_diag' must be >= 0")
+    if min(c.state_limit) <= 0.0:
+        raise UsageError(where, f"key 'state_limit' = {list(c.state_limit)} must be positive")
+    if c.max_time_step_s < c.min_time_step_s:
+        raise UsageError(
+            where,
+            f"key 'max_time_step_s' = {c.max_time_step_s} < min_time_step_s = {c.min_time_step_s}",
+        )
+    for key, x in (("x0", c.x0), ("xf", c.xf)):
+        over = [i for i in range(4) if abs(x[i]) > c.state_limit[i]]
+        if over:
+            i = over[0]
+            raise UsageError(
+                where,
+                f"key '{key}'[{i}] = {x[i]} is outside state_limit ±{c.state_limit[i]}",
+                "widen state_limit or change the boundary state",
+            )
+
+
+def load_config(path: str | Path) -> TrajoptConfig:
+    """Read one behaviour's YAML; a malformed file or key fails with a one-line message."""
+    path = Path(path)
+    if not path.is_file():
+        raise UsageError(str(path), "no such configuration file", "see trajectories/*.yaml")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f":{mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or type(exc).__name__
+        raise UsageError(f"{path}{line}", f"not valid YAML ({problem})") from None
+    return config_from_dict(data, str(path))
+
+
+def default_config_path(behavior: str) -> Path:
+    """The shipped configuration of ``behavior`` (``trajectories/<B>.yaml``)."""
+    return resource_path("trajectories", f"{behavior}.yaml")
