@@ -1,0 +1,80 @@
+"""The passive double-grooved hook (paper Sec. II-A) as a chain of capsules.
+
+Geometry lives in a *canonical hook frame* (d, f), centred on the groove: ``d`` points
+along the arm away from the hook (downwards when the arm hangs straight), ``f`` is ``d``
+turned a quarter turn anticlockwise seen from +x, i.e. forward when the arm hangs straight. The
+arm leaves the hook on the ``-f`` side (the off-centre connection); the open mouth is on the
+``+f`` side, below the tip.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class HookGeometry:
+    """Shape of one hook, identical for both arms. Lengths in metres, angles in degrees.
+
+    Every default was found with the feasibility prototype (issue 3) and checked by the
+    tests in ``tests/test_sim_contact.py``; the paper fixes only the 20 degree incline and
+    the ~35 mm overall radius.
+    """
+
+    # Wall thickness: MuJoCo has no continuous collision detection, so walls thinner than
+    # the per-step travel of an arriving hook (3 m/s * 1 ms) let a bar tunnel through.
+    capsule_radius_m: float = 0.004
+    # Gap between the bar and the groove wall: small enough that the groove is a defined
+    # pivot, large enough that a seated bar touches one or two capsules, not all of them.
+    clearance_m: float = 0.0005
+    # >= 8 capsules hug the bar; 4 are too coarse (the support hook falls off during BR).
+    n_arc_capsules: int = 10
+    # How far the tip wraps past the top of the bar with the arm hanging straight: the main
+    # design knob. The back hook in B is turned 37 deg, so 52 deg here is 15 deg past the
+    # top of its bar: BR releases in 0.11 s (the robot's log: ~0.11 s); 45 deg releases at
+    # the first possible switch (0.05 s), 58 deg does not release within 0.3 s.
+    tip_wrap_deg: float = 52.0
+    # How far the groove arc runs down the shaft side of the bar, from the top.
+    shaft_wrap_deg: float = 100.0
+    # Paper Sec. II-A: "the slope of the inclined surface is ... 20 degrees for angle of
+    # attack"; here the shaft-side wall below the groove flares out by it, a lead-in that
+    # guides a bar arriving from below into the groove.
+    incline_deg: float = 20.0
+    # Paper Sec. II-A: "overall radius of 35 mm": where the incline ends.
+    overall_radius_m: float = 0.035
+
+    def __post_init__(self) -> None:
+        if self.n_arc_capsules < 4:
+            raise ValueError(f"n_arc_capsules = {self.n_arc_capsules}; use at least 4")
+        if self.capsule_radius_m <= 0.0 or self.clearance_m < 0.0:
+            raise ValueError("capsule radius must be positive and clearance non-negative")
+
+    def arc_radius_m(self, bar_radius_m: float) -> float:
+        """Radius of the capsules' centreline around the groove centre."""
+        return bar_radius_m + self.clearance_m + self.capsule_radius_m
+
+    def centreline_df(self, bar_radius_m: float, arm_attach_df: np.ndarray) -> np.ndarray:
+        """Polyline (n, 2) in (d, f) through the capsule centres, tip first.
+
+        Tip, then the groove arc over the top of the bar and down the shaft side, then the
+        20 degree incline, then the leg to ``arm_attach_df`` (where the arm's line starts).
+        """
+        radius = self.arc_radius_m(bar_radius_m)
+        angles = np.radians(
+            np.linspace(self.tip_wrap_deg, -self.shaft_wrap_deg, self.n_arc_capsules + 1)
+        )
+        # angle 0 is the top of the bar (-d); positive towards the tip side (+f)
+        arc = np.column_stack([-radius * np.cos(angles), radius * np.sin(angles)])
+        start = arc[-1]
+        direction = np.array(
+            [math.cos(math.radians(self.incline_deg)), -math.sin(math.radians(self.incline_deg))]
+        )
+        # length along the incline until the wall reaches the overall radius
+        b = float(start @ direction)
+        c = float(start @ start) - self.overall_radius_m**2
+        length = -b + math.sqrt(max(b * b - c, 0.0))
+        incline_end = start + length * direction
+        return np.vstack([arc, incline_end, np.asarray(arm_attach_df, dtype=float)])

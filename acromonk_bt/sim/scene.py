@@ -1,0 +1,379 @@
+"""The MuJoCo scene: the robot from its URDF, floating in the vertical plane, with passive
+hooks made of capsules, a ladder of bars, a floor, and optional obstacles and added masses.
+
+Nothing about the robot's mass, inertia, lengths or damping is written here: the URDF is
+imported into an ``MjSpec`` and only hooks, bars and contact settings are added. The pinned
+shoulder joint of the URDF becomes a planar root (slides along y and z and a pitch hinge at
+hook_1's groove), so grasp and release come out of contact alone.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import (
+    ELBOW_JOINT,
+    IMU_FRAME,
+    SHOULDER_JOINT,
+    RobotModel,
+    Support,
+    switch_support,
+)
+from acromonk_bt.sim.hooks import HookGeometry
+
+HOOKS = (Support.HOOK_1, Support.HOOK_2)
+ROBOT_GROUP, WORLD_GROUP, LOOSE_GROUP = 1, 2, 3  # contype/conaffinity roles, see _collide
+_ARM_ATTACH_D_M = 0.06  # where each arm's straight capsule starts, along the arm
+
+
+@dataclass(frozen=True)
+class ContactParameters:
+    """How hooks and arms touch bars, floor and obstacles."""
+
+    # PLA on wood: published static coefficients for PLA against wood and other polymers
+    # lie around 0.3-0.5; the prototype's working window was 0.3-0.6 (0.2 loses the support
+    # hook during BR, 0.7 never releases), so 0.4 is its safe middle.
+    friction: float = 0.4
+    # Contact stiffness: MuJoCo's default (0.02 s) lets a 3 m/s arrival sink 14 mm and the
+    # catch fails; 0.005 s keeps penetration at 1-5 mm; much stiffer chatters at 1 kHz.
+    solref_timeconst_s: float = 0.005
+    solref_dampratio: float = 1.0
+    # Rotational loss of a hook seated on its bar, viscous as the authors identified it
+    # (paper Sec. IV-C). None: the URDF shoulder joint's damping (0.044 N m s/rad).
+    hook_bar_damping_nms_rad: float | None = None
+    # A hook counts as seated when its groove centre is this close to a bar's centre.
+    seat_tolerance_m: float = 0.003
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.friction < 2.0:
+            raise UsageError("scene", f"friction {self.friction} is out of range", "use 0.3..0.6")
+        if self.solref_timeconst_s <= 0.0 or self.seat_tolerance_m <= 0.0:
+            raise UsageError("scene", "contact time constant and seat tolerance must be > 0")
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A box in the plane of motion: fixed, or (``mass_kg`` given) loose on the floor.
+
+    The paper's disturbance is a 13 x 8 x 28 cm cardboard box of 160 g under the target bar:
+    ``Obstacle(centre_y_m=0.34, size_m=(0.13, 0.08, 0.28), mass_kg=0.16)``.
+    """
+
+    centre_y_m: float
+    size_m: tuple[float, float, float]  # full extents along x, y, z
+    mass_kg: float | None = None
+    bottom_z_m: float | None = None  # None: standing on the floor
+
+
+@dataclass(frozen=True)
+class AddedMass:
+    """A point-like mass fixed on one arm, ``distance_m`` from that arm's hook groove along
+    the arm (the paper's 200 g payload test)."""
+
+    arm: Support
+    mass_kg: float
+    distance_m: float
+
+
+@dataclass(frozen=True)
+class SceneConfig:
+    """Everything that makes one scene; the robot itself comes from ``urdf_path``."""
+
+    ladder: Ladder = field(default_factory=Ladder.uniform)
+    hook: HookGeometry = field(default_factory=HookGeometry)
+    contact: ContactParameters = field(default_factory=ContactParameters)
+    urdf_path: Path | None = None  # None: the measured robot
+    timestep_s: float = 0.001  # the prototype's 1 ms; implicitfast is stable there
+    floor_below_bars_m: float | None = 0.75  # the authors' MJCF puts the floor 0.75 m down
+    obstacles: tuple[Obstacle, ...] = ()
+    added_masses: tuple[AddedMass, ...] = ()
+    arm_radius_m: float = 0.006  # arms as thin capsules: they may touch bars, not each other
+    bar_length_m: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.timestep_s <= 0.002:
+            raise UsageError(
+                "scene", f"timestep {self.timestep_s} s", "use at most 0.002 s (1 ms default)"
+            )
+        for mass in self.added_masses:
+            if mass.mass_kg <= 0.0:
+                raise UsageError("scene", f"added mass {mass.mass_kg} kg is not positive")
+
+
+def _canonical_to_body(hook: Support) -> np.ndarray:
+    """Map (d, f) in the canonical hook frame to the hook body's local (y, z).
+
+    hook_1's body frame is canonical; hook_2's (the frame of link_2) points its arm the
+    other way, i.e. it is the canonical frame turned by pi about x.
+    """
+    return np.eye(2) if hook is Support.HOOK_1 else -np.eye(2)
+
+
+def _collide(geom: mujoco.MjsGeom, group: int, friction: float, solref: list[float]) -> None:
+    """Robot geoms touch only the world (bars, floor) and loose obstacles, never each other."""
+    contype, conaffinity = {ROBOT_GROUP: (1, 0), WORLD_GROUP: (0, 1), LOOSE_GROUP: (1, 1)}[group]
+    geom.contype, geom.conaffinity = contype, conaffinity
+    geom.condim = 3
+    geom.margin = 0.0  # margins add up and make hooks hover
+    geom.friction = [friction, 0.005, 0.0001]
+    geom.solref = solref
+
+
+class Scene:
+    """The compiled MuJoCo model of one scene, with names resolved to indices.
+
+    ``model`` is fixed after construction; pass an ``mujoco.MjData`` from ``new_data()`` to
+    every method that reads or writes a state. ``actuator_time_constant_s`` > 0 gives the
+    elbow torque a first-order lag (MuJoCo's exact filter dynamics).
+    """
+
+    def __init__(
+        self, config: SceneConfig | None = None, actuator_time_constant_s: float = 0.0
+    ) -> None:
+        self.config = config if config is not None else SceneConfig()
+        if actuator_time_constant_s < 0.0:
+            raise UsageError("scene", f"actuator lag {actuator_time_constant_s} s is negative")
+        self.actuator_time_constant_s = actuator_time_constant_s
+        self.robot = RobotModel(self.config.urdf_path)
+        self.ladder = self.config.ladder
+        self.ladder.check_span(self.robot.reach_m)
+        self.spec, urdf_hook_damping = self._build_spec()
+        damping = self.config.contact.hook_bar_damping_nms_rad
+        self.hook_bar_damping_nms_rad = urdf_hook_damping if damping is None else damping
+        self.model = self.spec.compile()
+        m = self.model
+        self.qpos_adr = {
+            name: int(m.jnt_qposadr[m.joint(name).id]) for name in ("y", "z", "pitch", ELBOW_JOINT)
+        }
+        self.dof_adr = {
+            name: int(m.jnt_dofadr[m.joint(name).id]) for name in ("y", "z", "pitch", ELBOW_JOINT)
+        }
+        self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
+        self.imu_site = m.site(IMU_FRAME).id
+        self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
+        self.bar_geoms = tuple(m.geom(f"bar_{i}").id for i in range(self.ladder.n_bars))
+        self.hook_geoms = {
+            hook: frozenset(
+                g for g in range(m.ngeom) if m.geom(g).name.startswith(f"{hook.value}_")
+            )
+            for hook in HOOKS
+        }
+        self.actuator = m.actuator(ELBOW_JOINT).id
+        self.elbow_effort_limit_nm = self.robot.elbow_effort_limit_nm
+
+    # building -----------------------------------------------------------------------------
+    def _build_spec(self) -> tuple[mujoco.MjSpec, float]:
+        cfg = self.config
+        urdf = self.robot.urdf_path
+        spec = mujoco.MjSpec.from_file(str(urdf))
+        spec.compiler.fusestatic = False  # keep hook_2 and imu as frames of their own
+        spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+        spec.option.timestep = cfg.timestep_s
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        spec.modelname = "acromonk_scene"
+
+        shoulder = spec.joint(SHOULDER_JOINT)
+        if shoulder is None or spec.joint(ELBOW_JOINT) is None:
+            raise UsageError(str(urdf), "MuJoCo did not import joints 'shoulder' and 'elbow'")
+        hook_bar_damping = float(shoulder.damping[0])
+        hook_1 = spec.body(Support.HOOK_1.value)
+        spec.delete(shoulder)
+        # hook_1's body frame: local y points down the arm, local z forward (URDF rpy -pi/2)
+        hook_1.add_joint(name="y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 0, 1])
+        hook_1.add_joint(name="z", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, -1, 0])
+        hook_1.add_joint(name="pitch", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
+
+        solref = [cfg.contact.solref_timeconst_s, cfg.contact.solref_dampratio]
+        friction = cfg.contact.friction
+        elbow_df = self._elbow_df(spec)
+        for hook in HOOKS:
+            body = spec.body(hook.value)
+            to_body = _canonical_to_body(hook)
+            line = cfg.hook.centreline_df(self.ladder.radius_m, [_ARM_ATTACH_D_M, elbow_df[1]])
+            for i, (a, b) in enumerate(itertools.pairwise(line)):
+                ya, za = to_body @ a
+                yb, zb = to_body @ b
+                geom = body.add_geom(
+                    name=f"{hook.value}_hook_{i}",
+                    type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                    fromto=[0, ya, za, 0, yb, zb],
+                    size=[cfg.hook.capsule_radius_m, 0, 0],
+                    rgba=[0.9, 0.9, 0.9, 1],
+                )
+                _collide(geom, ROBOT_GROUP, friction, solref)
+            ya, za = to_body @ np.array([_ARM_ATTACH_D_M, elbow_df[1]])
+            yb, zb = to_body @ elbow_df
+            arm = body.add_geom(
+                name=f"{hook.value}_arm",
+                type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                fromto=[0, ya, za, 0, yb, zb],
+                size=[cfg.arm_radius_m, 0, 0],
+                rgba=[0.2, 0.6, 0.9, 1] if hook is Support.HOOK_1 else [0.2, 0.8, 0.3, 1],
+            )
+            _collide(arm, ROBOT_GROUP, friction, solref)
+            body.add_site(name=f"{hook.value}_groove", pos=[0, 0, 0], size=[0.003, 0, 0])
+        spec.body(IMU_FRAME).add_site(name=IMU_FRAME, pos=[0, 0, 0], size=[0.005, 0, 0])
+        for mass in cfg.added_masses:
+            self._add_mass(spec, mass, elbow_df)
+
+        actuator = spec.add_actuator(name=ELBOW_JOINT, target=ELBOW_JOINT)
+        actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        limit = self.robot.elbow_effort_limit_nm
+        actuator.ctrlrange = [-limit, limit]
+        actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        if self.actuator_time_constant_s > 0.0:
+            actuator.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            actuator.dynprm = [self.actuator_time_constant_s] + [0.0] * 9
+
+        for kind, name in (
+            (mujoco.mjtSensor.mjSENS_GYRO, "imu_gyro"),
+            (mujoco.mjtSensor.mjSENS_ACCELEROMETER, "imu_accel"),
+            (mujoco.mjtSensor.mjSENS_FRAMEQUAT, "imu_quat"),
+        ):
+            spec.add_sensor(
+                name=name, type=kind, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=IMU_FRAME
+            )
+
+        self._add_world(spec, friction, solref)
+        return spec, hook_bar_damping
+
+    @staticmethod
+    def _elbow_df(spec: mujoco.MjSpec) -> np.ndarray:
+        """The elbow in hook_1's canonical frame, from the URDF's link_2 placement."""
+        pos = np.asarray(spec.body("link_2").pos, dtype=float)
+        return np.array([pos[1], pos[2]])
+
+    @staticmethod
+    def _add_mass(spec: mujoco.MjSpec, mass: AddedMass, elbow_df: np.ndarray) -> None:
+        """A welded child body on the arm's line, as a 2 cm solid sphere."""
+        to_body = _canonical_to_body(mass.arm)
+        direction = elbow_df / np.linalg.norm(elbow_df)
+        y, z = to_body @ (direction * mass.distance_m)
+        radius = 0.02
+        inertia = 0.4 * mass.mass_kg * radius**2
+        name = f"added_mass_{mass.arm.value}_{mass.distance_m:.3f}"
+        child = spec.body(mass.arm.value).add_body(name=name, pos=[0, y, z])
+        child.mass = mass.mass_kg
+        child.inertia = [inertia] * 3
+        child.explicitinertial = True
+        geom = child.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0])
+        geom.contype = geom.conaffinity = 0
+        geom.rgba = [0.8, 0.2, 0.2, 1]
+
+    def _add_world(self, spec: mujoco.MjSpec, friction: float, solref: list[float]) -> None:
+        cfg = self.config
+        world = spec.worldbody
+        half = cfg.bar_length_m / 2.0
+        for i, y in enumerate(self.ladder.bar_positions_m):
+            bar = world.add_geom(
+                name=f"bar_{i}",
+                type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                fromto=[-half, y, self.ladder.height_m, half, y, self.ladder.height_m],
+                size=[self.ladder.radius_m, 0, 0],
+                rgba=[0.58, 0.43, 0.2, 1],
+            )
+            _collide(bar, WORLD_GROUP, friction, solref)
+        floor_z = None
+        if cfg.floor_below_bars_m is not None:
+            floor_z = self.ladder.height_m - cfg.floor_below_bars_m
+            floor = world.add_geom(
+                name="floor",
+                type=mujoco.mjtGeom.mjGEOM_PLANE,
+                pos=[0, 0, floor_z],
+                size=[5, 5, 0.1],
+                rgba=[0.87, 0.54, 0.24, 1],
+            )
+            _collide(floor, WORLD_GROUP, friction, solref)
+        for i, box in enumerate(cfg.obstacles):
+            bottom = box.bottom_z_m if box.bottom_z_m is not None else floor_z
+            if bottom is None:
+                raise UsageError(
+                    "scene", f"obstacle {i} has no floor to stand on", "give bottom_z_m or a floor"
+                )
+            centre = [0.0, box.centre_y_m, bottom + box.size_m[2] / 2.0]
+            half_size = [s / 2.0 for s in box.size_m]
+            if box.mass_kg is None:
+                geom = world.add_geom(
+                    name=f"obstacle_{i}", type=mujoco.mjtGeom.mjGEOM_BOX, pos=centre, size=half_size
+                )
+                _collide(geom, WORLD_GROUP, friction, solref)
+            else:
+                body = world.add_body(name=f"obstacle_{i}", pos=centre)
+                body.add_freejoint()
+                body.mass = box.mass_kg
+                sx, sy, sz = box.size_m
+                body.inertia = [
+                    box.mass_kg * (sy**2 + sz**2) / 12.0,
+                    box.mass_kg * (sx**2 + sz**2) / 12.0,
+                    box.mass_kg * (sx**2 + sy**2) / 12.0,
+                ]
+                body.explicitinertial = True
+                geom = body.add_geom(
+                    name=f"obstacle_{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=half_size
+                )
+                _collide(geom, LOOSE_GROUP, friction, solref)
+            geom.rgba = [0.7, 0.55, 0.35, 1]
+
+    # states -------------------------------------------------------------------------------
+    def new_data(self) -> mujoco.MjData:
+        """A fresh workspace for this scene's model."""
+        return mujoco.MjData(self.model)
+
+    def pinned_state(self, data: mujoco.MjData, support: Support) -> np.ndarray:
+        """x = [q1, q2, dq1, dq2] of the pinned model hanging from ``support``.
+
+        hook_1's pitch and the elbow are exactly the hook_1-rooted pinned coordinates.
+        """
+        a, v = self.qpos_adr, self.dof_adr
+        x = np.array(
+            [
+                data.qpos[a["pitch"]],
+                data.qpos[a[ELBOW_JOINT]],
+                data.qvel[v["pitch"]],
+                data.qvel[v[ELBOW_JOINT]],
+            ]
+        )
+        x[0] = math.remainder(x[0], 2.0 * math.pi)
+        if support is Support.HOOK_2:
+            x, _ = switch_support(x, Support.HOOK_1)
+        return x
+
+    def set_pinned_state(
+        self, data: mujoco.MjData, x: np.ndarray, support: Support, groove_yz: np.ndarray
+    ) -> None:
+        """Put ``support``'s groove at ``groove_yz`` (m), moving as ``x`` says, and forward."""
+        x = np.asarray(x, dtype=float)
+        if support is Support.HOOK_1:
+            x1, offset_yz, offset_vel = x, np.zeros(2), np.zeros(2)
+        else:
+            pinned = self.robot.pinned(Support.HOOK_2)
+            offset_yz = pinned.frame_position(Support.HOOK_1.value, x[:2])
+            offset_vel = pinned.frame_velocity(Support.HOOK_1.value, x[:2], x[2:])
+            x1, _ = switch_support(x, Support.HOOK_2)
+        a, v = self.qpos_adr, self.dof_adr
+        data.qpos[a["y"]], data.qpos[a["z"]] = np.asarray(groove_yz) + offset_yz
+        data.qpos[a["pitch"]], data.qpos[a[ELBOW_JOINT]] = x1[0], x1[1]
+        data.qvel[v["y"]], data.qvel[v["z"]] = offset_vel
+        data.qvel[v["pitch"]], data.qvel[v[ELBOW_JOINT]] = x1[2], x1[3]
+        mujoco.mj_forward(self.model, data)
+
+    def groove_yz(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
+        """World (y, z) of a hook's groove centre, m (valid after a step or forward)."""
+        return data.site_xpos[self.groove_site[hook]][1:3].copy()
+
+    def seated_bar(self, data: mujoco.MjData, hook: Support) -> int | None:
+        """The bar whose centre is within the seat tolerance of ``hook``'s groove, if any."""
+        groove = self.groove_yz(data, hook)
+        tolerance = self.config.contact.seat_tolerance_m
+        for i in range(self.ladder.n_bars):
+            if np.linalg.norm(groove - self.ladder.bar_yz(i)) < tolerance:
+                return i
+        return None
