@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import math
 from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
 
@@ -28,6 +29,8 @@ class Controller(ABC):
     A non-finite state or result gives zero torque and records ``last_fault``.
     """
 
+    requires_trajectory: ClassVar[bool] = True  # False for policies that need no plan
+
     def __init__(self, torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM) -> None:
         if not math.isfinite(torque_limit_nm) or torque_limit_nm <= 0.0:
             raise ValueError(f"torque_limit_nm = {torque_limit_nm}: must be positive")
@@ -35,19 +38,36 @@ class Controller(ABC):
         self.trajectory: Trajectory | None = None
         self.last_fault: str | None = None
         self.fault_count = 0
+        self._ready = False
 
     def reset(self, trajectory: Trajectory | None) -> None:
-        """Start a swing along ``trajectory`` (None for controllers that need no plan)."""
+        """Start a swing along ``trajectory`` (None for controllers that need no plan).
+
+        Raises ``InvalidTrajectoryError`` (one line) for anything but a valid Trajectory;
+        ``Trajectory`` itself refuses NaN, non-increasing time and a state dimension != 4.
+        """
+        name = type(self).__name__
+        if trajectory is None and self.requires_trajectory:
+            raise InvalidTrajectoryError(f"{name}.reset: needs a trajectory to track, got None")
         if trajectory is not None and not isinstance(trajectory, Trajectory):
-            raise InvalidTrajectoryError(f"expected a Trajectory, got {type(trajectory).__name__}")
+            raise InvalidTrajectoryError(
+                f"{name}.reset: expected a Trajectory, got {type(trajectory).__name__}"
+            )
+        self._ready = False
         self.trajectory = trajectory
         self.last_fault = None
         self._on_reset(trajectory)
+        self._ready = True
 
     def torque(self, t_s: float, x: np.ndarray) -> float:
-        """Saturated elbow torque at swing time ``t_s`` (s since reset) for state ``x``."""
-        if not (math.isfinite(t_s) and np.all(np.isfinite(x))):
-            return self._fault(f"non-finite input t={t_s}, x={np.asarray(x).tolist()}")
+        """Saturated elbow torque at swing time ``t_s`` (s since reset) for state ``x`` (4,)."""
+        if not self._ready:
+            raise RuntimeError(f"{type(self).__name__}.torque called before reset()")
+        x = np.asarray(x, dtype=float)
+        if x.shape != (4,):
+            raise ValueError(f"state must be [q1, q2, dq1, dq2], got shape {x.shape}")
+        if not (math.isfinite(t_s) and np.isfinite(x).all()):
+            return self._fault(f"non-finite input t={t_s}, x={x.tolist()}")
         tau = float(self._compute(t_s, x))
         if not math.isfinite(tau):
             return self._fault(f"{type(self).__name__} computed {tau} at t={t_s:.4f} s")

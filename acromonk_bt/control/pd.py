@@ -1,0 +1,61 @@
+"""PD tracking of the elbow along a planned swing, with the plan's torque as feedforward.
+
+``tau = Kp (q2* - q2) + Kd (dq2* - dq2) + u*`` (paper Sec. IV-A). The paper's eq. (3) prints
+the error as ``q - q*``, which with positive gains pushes the elbow away from the plan; this
+is the stabilizing form.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
+from acromonk_bt.control.schedule import (
+    DEFAULT_SCHEDULE_PERIOD_S,
+    Schedule,
+    grid_times,
+    sample_plan,
+)
+from acromonk_bt.trajectory import Trajectory
+
+
+@dataclass(frozen=True)
+class PDGains:
+    """Elbow gains; the paper's values were tuned at 300 Hz on the robot."""
+
+    kp_nm_rad: float = 100.0
+    kd_nms_rad: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name in ("kp_nm_rad", "kd_nms_rad"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"PD gain {name} = {value}: must be finite and >= 0")
+
+
+class PDController(Controller):
+    """Elbow PD along the plan; the shoulder is left to the swing's passive dynamics."""
+
+    def __init__(
+        self,
+        gains: PDGains | None = None,
+        torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM,
+        schedule_period_s: float = DEFAULT_SCHEDULE_PERIOD_S,
+    ) -> None:
+        super().__init__(torque_limit_nm)
+        self.gains = gains if gains is not None else PDGains()
+        self.schedule_period_s = schedule_period_s
+        self._schedule: Schedule | None = None
+
+    def _on_reset(self, trajectory: Trajectory | None) -> None:
+        times = grid_times(trajectory.duration_s, self.schedule_period_s)
+        states, inputs = sample_plan(trajectory, times)
+        self._schedule = Schedule(times, np.column_stack([states[:, 1], states[:, 3], inputs]))
+
+    def _compute(self, t_s: float, x: np.ndarray) -> float:
+        q2_ref, dq2_ref, u_ref = self._schedule.at(t_s)
+        g = self.gains
+        return g.kp_nm_rad * (q2_ref - x[1]) + g.kd_nms_rad * (dq2_ref - x[3]) + u_ref

@@ -1,0 +1,51 @@
+"""PD tracking: the stabilizing sign (the paper's eq. (3) has it flipped) and the law itself."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from control_support import X_BR0, feasible_plan
+
+from acromonk_bt.control.feedforward import FeedforwardController
+from acromonk_bt.control.pd import PDController, PDGains
+from acromonk_bt.control.rollout import rollout
+from acromonk_bt.model import RobotModel, Support
+
+
+@pytest.fixture(scope="module")
+def model():
+    return RobotModel().pinned(Support.HOOK_1)
+
+
+@pytest.fixture(scope="module")
+def plan(model):
+    return feasible_plan(model, X_BR0, duration_s=1.0)
+
+
+def test_the_law_is_kp_kd_on_the_elbow_error_plus_feedforward(plan):
+    controller = PDController(PDGains(kp_nm_rad=100.0, kd_nms_rad=2.0), torque_limit_nm=50.0)
+    controller.reset(plan)
+    t = 0.421  # a schedule grid point (1 ms), where no interpolation error enters
+    x_ref = plan.state(t)
+    offset = np.array([0.3, 0.01, -2.0, 0.05])  # the shoulder error must not matter
+    expected = 100.0 * -0.01 + 2.0 * -0.05 + plan.input(t)
+    assert controller.torque(t, x_ref + offset) == pytest.approx(expected, abs=1e-9)
+    # an elbow ahead of the plan is pushed back: negative torque for a positive q2 error
+    assert controller.torque(t, x_ref + np.array([0, 0.01, 0, 0])) < plan.input(t)
+
+
+@pytest.mark.parametrize("q2_offset_rad", [0.1, -0.1])
+def test_a_perturbed_elbow_is_pulled_back_onto_the_plan(model, plan, q2_offset_rad):
+    x0 = plan.x0 + np.array([0.0, q2_offset_rad, 0.0, 0.0])
+    runs = {
+        "pd": rollout(PDController(), model, plan, x0),
+        "open loop": rollout(FeedforwardController(), model, plan, x0),
+    }
+    ref = np.array([plan.state(t) for t in runs["pd"].time_s])
+    late = runs["pd"].time_s >= 0.2
+    elbow_error = {k: np.abs(r.x[:, 1] - ref[:, 1]) for k, r in runs.items()}
+    # with Kp = 100 the elbow closes a 0.1 rad gap within ~0.1 s and stays on the plan
+    assert elbow_error["pd"][late].max() < 0.01
+    assert elbow_error["open loop"][late].max() > 0.05
+    shoulder_error = np.abs(runs["pd"].x[:, 0] - ref[:, 0])
+    assert shoulder_error[-1] < 0.05

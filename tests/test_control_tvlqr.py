@@ -1,0 +1,130 @@
+"""TVLQR: the Riccati solution checked against the algebraic one and its own ODE, the gain
+cache, closed-loop decay versus open loop, and the closest-point lookup."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg
+from control_support import X_BR0, feasible_plan
+
+from acromonk_bt.control import tvlqr
+from acromonk_bt.control.feedforward import FeedforwardController
+from acromonk_bt.control.rollout import rollout
+from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights, compute_gains
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.trajectory import Trajectory
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return RobotModel()
+
+
+@pytest.fixture(scope="module", params=list(Support), ids=lambda s: s.value)
+def model(robot, request):
+    return robot.pinned(request.param)
+
+
+@pytest.fixture(scope="module")
+def plan(model):
+    return feasible_plan(model, X_BR0, duration_s=1.0)
+
+
+@pytest.fixture(scope="module")
+def gains(model, plan):
+    return compute_gains(model, plan)
+
+
+def test_long_horizon_at_the_hanging_rest_converges_to_the_algebraic_riccati(robot):
+    # hook_1 only: hanging from hook_2 the slowest closed-loop mode decays at 0.045/s, which
+    # would need a ~200 s horizon; the same code serves both supports.
+    model = robot.pinned(Support.HOOK_1)
+    weights = TVLQRWeights(q_diag=(1.0, 1.0, 1.0, 1.0), qf_diag=(0.0, 0.0, 0.0, 0.0), r=1.0)
+    rest = Trajectory([0.0, 30.0], np.zeros((2, 4)), np.zeros(2))
+    g = compute_gains(model, rest, weights, period_s=1.0)
+    a, b = model.linearize(np.zeros(4), 0.0)
+    p = scipy.linalg.solve_continuous_are(a, b, np.eye(4), np.eye(1))
+    # the slowest closed-loop mode decays at ~0.14/s, so 30 s leave ~1e-4 of the transient
+    np.testing.assert_allclose(g.s[0], p, atol=1e-3 * np.abs(p).max())
+    np.testing.assert_allclose(g.k[0], (b.T @ p)[0], atol=1e-3 * np.abs(b.T @ p).max())
+
+
+def test_gains_end_at_qf_and_stay_symmetric_positive_definite(model, plan, gains):
+    w = TVLQRWeights()
+    np.testing.assert_allclose(gains.s[-1], np.diag(w.qf_diag), atol=1e-9)
+    _, b_end = model.linearize(plan.xf, plan.u_nm[-1])
+    np.testing.assert_allclose(gains.k[-1], (b_end.T @ np.diag(w.qf_diag))[0] / w.r, atol=1e-9)
+    np.testing.assert_allclose(gains.s, np.transpose(gains.s, (0, 2, 1)), atol=1e-9)
+    assert np.linalg.eigvalsh(gains.s[:-1]).min() > 0.0
+
+
+def test_cost_to_go_satisfies_the_riccati_equation_along_the_plan(model, plan, gains):
+    w = TVLQRWeights()
+    q, r = np.diag(w.q_diag), w.r
+    h = gains.times_s[1] - gains.times_s[0]
+    for i in (100, 400, 750):
+        a, b = model.linearize(gains.x_ref[i], gains.u_ref[i])
+        s = gains.s[i]
+        rhs = -(q - s @ b @ b.T @ s / r + s @ a + a.T @ s)
+        central = (gains.s[i + 1] - gains.s[i - 1]) / (2.0 * h)
+        np.testing.assert_allclose(central, rhs, atol=2e-3 * np.abs(rhs).max())
+
+
+def test_gains_are_cached_per_model_plan_content_and_weights(model, plan, monkeypatch, tmp_path):
+    calls = []
+    real = tvlqr.compute_gains
+    monkeypatch.setattr(tvlqr, "compute_gains", lambda *a: calls.append(1) or real(*a))
+    monkeypatch.setattr(tvlqr, "_GAIN_CACHE", type(tvlqr._GAIN_CACHE)())
+    first = TVLQRController(model)
+    first.reset(plan)
+    first.reset(plan)
+    TVLQRController(model).reset(plan)
+    plan.to_csv(tmp_path / "plan.csv")
+    reloaded = Trajectory(plan.time_s, plan.x, plan.u_nm, plan.xdot)
+    TVLQRController(model).reset(reloaded)
+    assert len(calls) == 1
+    TVLQRController(model, TVLQRWeights(r=1.0)).reset(plan)
+    assert len(calls) == 2
+
+
+@pytest.mark.parametrize("offset", [[0.1, 0, 0, 0], [0, 0.1, 0, 0]], ids=["q1", "q2"])
+def test_error_from_an_initial_offset_decays_faster_than_open_loop(model, plan, offset):
+    x0 = plan.x0 + np.array(offset)
+    runs = {
+        "tvlqr": rollout(TVLQRController(model), model, plan, x0),
+        "open loop": rollout(FeedforwardController(), model, plan, x0),
+    }
+    ref = np.array([plan.state(t) for t in runs["tvlqr"].time_s])
+    error = {k: np.linalg.norm((r.x - ref)[:, :2], axis=1) for k, r in runs.items()}
+    second_half = runs["tvlqr"].time_s >= 0.5
+    assert error["tvlqr"][-1] < 0.1
+    # the paper's Q barely weights q1 (0.01), so a shoulder offset is corrected slowly
+    # but still far better than not at all; an elbow offset is gone within 0.3 s
+    assert error["tvlqr"][second_half].mean() < 0.7 * error["open loop"][second_half].mean()
+    if offset[1]:
+        assert error["tvlqr"][runs["tvlqr"].time_s >= 0.3].max() < 0.02
+
+
+def test_closest_point_lookup_follows_a_swing_that_started_late(model, plan):
+    late_s = 0.15
+    x0 = plan.state(late_s)
+    rms = {}
+    for window in (None, 0.1):
+        controller = TVLQRController(model, closest_point_window_s=window)
+        run = rollout(controller, model, plan, x0, duration_s=plan.duration_s - late_s)
+        ref = np.array([plan.state(t + late_s) for t in run.time_s])
+        rms[window] = np.sqrt(np.mean((run.x - ref)[:, :2] ** 2))
+        if window is not None:
+            assert controller.time_shift_s == pytest.approx(late_s, abs=0.01)
+    # clock-indexed, it chases a plan 0.15 s ahead of it; matched, it rides the plan
+    assert rms[0.1] < 0.1 * rms[None]
+
+
+def test_bad_weights_are_refused():
+    with pytest.raises(ValueError, match="q_diag"):
+        TVLQRWeights(q_diag=(1.0, 1.0, 1.0))
+    with pytest.raises(ValueError, match="r = 0"):
+        TVLQRWeights(r=0.0)
+    with pytest.raises(ValueError, match="closest_point_window_s"):
+        TVLQRController(RobotModel().pinned(), closest_point_window_s=-0.1)
