@@ -2,23 +2,24 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import pytest
 
-from acromonk_bt.control.rollout import rk4_step
-from acromonk_bt.model import PinnedModel, Support
-from acromonk_bt.resources import resource_path
+from acromonk_bt.control.rollout import Rollout, rk4_step
+from acromonk_bt.ladder import DEFAULT_BAR_RADIUS_M
+from acromonk_bt.model import PinnedModel
+from acromonk_bt.sim.hooks import HookGeometry
 from acromonk_bt.trajectory import Trajectory
 
 # Paper Sec. III-B: the mean state at the BR -> BF hand-over and its trial spread.
 X_BR0 = np.array([-0.63, -1.87, -0.63, 1.45])
 SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
-FRONT_BAR_YZ = np.array([0.34, 0.0])  # the paper's 0.34 m ladder, support bar at the origin
-# The hook's overall radius (paper Sec. II-A): a bar closer than this to the groove is
-# inside the hook's mouth region, which its passive dynamics funnels into the groove.
-HOOK_REACH_M = 0.035
+BACK_BAR_YZ = np.array([-0.34, 0.0])  # the paper's 0.34 m ladder, support bar at the origin
+FRONT_BAR_YZ = np.array([0.34, 0.0])
+# xf's neighbourhood, physically: the bar (radius 12 mm) touches the hook's outline (overall
+# radius 35 mm, paper Sec. II-A) when the groove comes within 47 mm of the bar centre; the
+# plans end with the groove 21 mm from it, moving down onto it.
+CATCH_DISTANCE_M = DEFAULT_BAR_RADIUS_M + HookGeometry().overall_radius_m
+CATCH_WINDOW_S = 0.1  # closest approach sought within T +- this
 
 
 def feasible_plan(model: PinnedModel, x0, duration_s: float = 1.0) -> Trajectory:
@@ -40,22 +41,17 @@ def feasible_plan(model: PinnedModel, x0, duration_s: float = 1.0) -> Trajectory
     return Trajectory(times, states, inputs, slopes)
 
 
-def own_plan_path(behavior: str, support: Support) -> Path:
-    return resource_path("trajectories", f"{behavior}.{support.value}.csv")
-
-
-def bf_plan(support: Support, request: pytest.FixtureRequest) -> Trajectory:
-    """Our shipped BF plan for ``support``; before it exists, the authors' (hook_1 only,
-    through the ``upstream_dir`` fixture, which skips when the reference data is absent)."""
-    path = own_plan_path("BF", support)
-    if path.is_file():
-        return Trajectory.from_csv(path)
-    if support is not Support.HOOK_1:
-        pytest.skip(f"{path.name} not generated yet (issue 4)")
-    upstream = request.getfixturevalue("upstream_dir")
-    return Trajectory.from_upstream_csv(upstream / "trajectories" / "BF_traj.csv")
-
-
 def swing_hook_distance_m(model: PinnedModel, x: np.ndarray, bar_yz: np.ndarray) -> float:
     """Distance from the swing hook's groove to a bar centre at state ``x``."""
     return float(np.linalg.norm(model.frame_position(model.swing_hook, x[:2]) - bar_yz))
+
+
+def closest_approach_m(model: PinnedModel, run: Rollout, plan: Trajectory) -> float:
+    """The swing hook's smallest distance to the front bar within T +- CATCH_WINDOW_S."""
+    near_end = np.abs(run.time_s - plan.duration_s) <= CATCH_WINDOW_S
+    return min(swing_hook_distance_m(model, x, FRONT_BAR_YZ) for x in run.x[near_end])
+
+
+def br_initial_states(n_trials: int, seed: int = 0) -> np.ndarray:
+    """``n_trials`` seeded draws of x_BR0 + N(0, diag(sigma_BR0^2)), shape (n, 4)."""
+    return X_BR0 + np.random.default_rng(seed).normal(size=(n_trials, 4)) * SIGMA_BR0
