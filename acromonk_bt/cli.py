@@ -16,7 +16,12 @@ from acromonk_bt import __version__
 from acromonk_bt.errors import UsageError
 
 # One module per command group; each is imported only to register its parser.
-COMMAND_MODULES = ("acromonk_bt.commands.model_cmd", "acromonk_bt.commands.trajopt_cmd")
+COMMAND_MODULES = (
+    "acromonk_bt.commands.model_cmd",
+    "acromonk_bt.commands.trajopt_cmd",
+    "acromonk_bt.commands.tree_cmd",
+    "acromonk_bt.commands.run_cmd",
+)
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 

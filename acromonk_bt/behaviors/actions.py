@@ -1,0 +1,279 @@
+"""Nodes that move the elbow: releases BR/FR, swings ZB/ZF/BF/FB, catches FC/BC, idling.
+
+Torques are the pinned model's ``u`` of the current support, anticlockwise positive; the
+pinned coordinates mean the same world geometry for either support, so the signs below
+hold for both arms (the runner applies the motor's sign).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+from py_trees.common import Access, Status
+
+from acromonk_bt.behaviors import keys
+from acromonk_bt.behaviors.base import AcromonkBehaviour
+from acromonk_bt.behaviors.controllers import make_controller
+from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
+from acromonk_bt.control.plans import load_plan, plan_support
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support, switch_support
+from acromonk_bt.trajectory import Trajectory
+
+log = logging.getLogger(__name__)
+
+SWINGS = ("ZB", "ZF", "BF", "FB")
+
+
+@dataclass(frozen=True)
+class ReleaseProfile:
+    """A release: ``kick_torque_nm`` for ``kick_s``, then ``torque_nm`` until the elbow
+    velocity passes ``velocity_threshold_rad_s`` (no earlier than ``min_duration_s``)."""
+
+    torque_nm: float
+    min_duration_s: float
+    velocity_threshold_rad_s: float
+    timeout_s: float
+    kick_torque_nm: float = 0.0
+    kick_s: float = 0.0
+
+
+# BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
+# kick, then a lower sustained positive torque); these values clear the front bar in the
+# MuJoCo scene, and FR's threshold is below the paper's FR start velocity (4.68 rad/s).
+RELEASE_PROFILES = {
+    "BR": ReleaseProfile(
+        torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
+    ),
+    "FR": ReleaseProfile(
+        torque_nm=1.5,
+        min_duration_s=0.05,
+        velocity_threshold_rad_s=1.0,
+        timeout_s=1.0,
+        kick_torque_nm=-3.0,
+        kick_s=0.08,
+    ),
+}
+
+
+class Release(AcromonkBehaviour):
+    """Lift the swing hook off its bar (BR: the bar behind, FR: the bar ahead).
+
+    SUCCESS once the elbow velocity dq2 exceeds the threshold after the minimum time,
+    FAILURE after ``timeout_s``.
+    """
+
+    commands_elbow = True
+
+    def __init__(self, name: str, kind: str, **overrides: float | None) -> None:
+        super().__init__(name)
+        base = RELEASE_PROFILES[kind]
+        values = {k: v for k, v in overrides.items() if v is not None}
+        self.kind = kind
+        self.profile = ReleaseProfile(**{**base.__dict__, **values})
+        self._t0_s = 0.0
+
+    def initialise(self) -> None:
+        self._t0_s = self._time_s()
+
+    def update(self) -> Status:
+        p = self.profile
+        elapsed_s = self._time_s() - self._t0_s
+        if elapsed_s >= p.timeout_s:
+            self.feedback_message = f"hook still on the bar after {p.timeout_s} s"
+            return Status.FAILURE
+        if elapsed_s >= p.min_duration_s and self._x()[3] > p.velocity_threshold_rad_s:
+            self.feedback_message = f"released at dq2 = {self._x()[3]:.2f} rad/s"
+            return Status.SUCCESS
+        self._command(p.kick_torque_nm if elapsed_s < p.kick_s else p.torque_nm)
+        return Status.RUNNING
+
+
+class Swing(AcromonkBehaviour):
+    """Track the plan of one swing (ZB, ZF, BF, FB) with a controller; SUCCESS at its end.
+
+    Each support has its own plan and controller instance: by default the shipped
+    ``trajectories/<behavior>.<support>.csv`` (``plan: hook_1`` flies hook_1's plan for
+    both, the authors' approach), or ``trajectory``, in which ``{support}`` is replaced.
+    """
+
+    commands_elbow = True
+
+    def __init__(
+        self,
+        name: str,
+        behavior: str,
+        controller: str = "pd",
+        trajectory: str | None = None,
+        plan: str = "own",
+        torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM,
+        recovery: bool = False,
+    ) -> None:
+        super().__init__(name)
+        self.behavior = behavior
+        self.controller_name = controller
+        self.trajectory_template = trajectory
+        self.hook_1_plan_for_both = plan == "hook_1"
+        self.torque_limit_nm = torque_limit_nm
+        self.recovery = recovery
+        for key in (keys.SWINGS, keys.ACTIVE_SWING, keys.RECOVERIES):
+            self.bb.register_key(key=key, access=Access.WRITE)
+        self._plans: dict[Support, Trajectory] = {}
+        self._controllers: dict[Support, Controller] = {}
+        self._active: Controller | None = None
+        self._plan: Trajectory | None = None
+        self._t0_s = 0.0
+        self._record: keys.SwingRecord | None = None
+
+    def _load_plan(self, support: Support) -> Trajectory:
+        if self.trajectory_template is None:
+            return load_plan(self.behavior, support, self.hook_1_plan_for_both)
+        planned_for = plan_support(support, self.hook_1_plan_for_both)
+        return Trajectory.from_csv(Path(self.trajectory_template.format(support=planned_for.value)))
+
+    def setup(self, **kwargs: object) -> None:
+        """Load both supports' plans and build their controllers (file I/O, gain solves)."""
+        model = kwargs["model"]
+        assert isinstance(model, RobotModel)
+        for support in Support:
+            plan = self._load_plan(support)
+            controller = make_controller(
+                self.controller_name,
+                model,
+                support,
+                self.hook_1_plan_for_both,
+                self.torque_limit_nm,
+            )
+            controller.reset(plan)  # any per-plan solve (TVLQR gains) happens here, once
+            self._plans[support] = plan
+            self._controllers[support] = controller
+
+    def initialise(self) -> None:
+        support = self._support()
+        self._plan = self._plans[support]
+        self._active = self._controllers[support]
+        self._active.reset(self._plan)
+        self._t0_s = self._time_s()
+        records: list[keys.SwingRecord] = self.bb.get(keys.SWINGS)
+        self._record = keys.SwingRecord(
+            behavior=self.behavior,
+            controller=self.controller_name,
+            support=support.value,
+            recovery=self.recovery,
+            start_time_s=self._t0_s,
+        )
+        records.append(self._record)
+        self.bb.set(keys.ACTIVE_SWING, len(records) - 1)
+        if self.recovery:
+            self.bb.set(keys.RECOVERIES, self.bb.get(keys.RECOVERIES) + 1)
+
+    def update(self) -> Status:
+        assert self._active is not None and self._plan is not None
+        t_s = self._time_s() - self._t0_s
+        if t_s >= self._plan.duration_s:
+            return Status.SUCCESS
+        u_nm = self._active.torque(t_s, self._x())
+        self._command(u_nm, self._plan.state(t_s), self._plan.input(t_s))
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        super().terminate(new_status)
+        if self._record is not None:
+            self._record.completed = new_status == Status.SUCCESS
+            self._record.end_time_s = self._time_s()
+            self._record = None
+            self.bb.set(keys.ACTIVE_SWING, -1)
+
+
+CATCH_SIGNS = {"FC": -1.0, "BC": 1.0}
+
+
+class Catch(AcromonkBehaviour):
+    """Idle ``idle_s`` for the hook to reach the bar, then push it into the groove.
+
+    FC (front bar) pushes with ``-torque_nm``, BC (back bar, the mirror image) with
+    ``+torque_nm``, for ``duration_s`` (paper: 0.1 s idle, 0.8 N m for 0.1 s).
+    """
+
+    commands_elbow = True
+
+    def __init__(
+        self,
+        name: str,
+        kind: str,
+        idle_s: float = 0.1,
+        torque_nm: float = 0.8,
+        duration_s: float = 0.1,
+    ) -> None:
+        super().__init__(name)
+        self.kind = kind
+        self.idle_s = idle_s
+        self.torque_nm = CATCH_SIGNS[kind] * abs(torque_nm)
+        self.duration_s = duration_s
+        self._t0_s = 0.0
+
+    def initialise(self) -> None:
+        self._t0_s = self._time_s()
+
+    def update(self) -> Status:
+        elapsed_s = self._time_s() - self._t0_s
+        if elapsed_s >= self.idle_s + self.duration_s:
+            return Status.SUCCESS
+        self._command(0.0 if elapsed_s < self.idle_s else self.torque_nm)
+        return Status.RUNNING
+
+
+class Idle(AcromonkBehaviour):
+    """Zero torque for ``duration_s``, e.g. the pause between swings; then SUCCESS."""
+
+    commands_elbow = True
+
+    def __init__(self, name: str, duration_s: float) -> None:
+        super().__init__(name)
+        self.duration_s = duration_s
+        self._t0_s = 0.0
+
+    def initialise(self) -> None:
+        self._t0_s = self._time_s()
+
+    def update(self) -> Status:
+        if self._time_s() - self._t0_s >= self.duration_s:
+            return Status.SUCCESS
+        self._command(0.0)
+        return Status.RUNNING
+
+
+class SwitchSupport(AcromonkBehaviour):
+    """The swing hook holds the bar ahead (``to: F``) or behind (``to: B``): it becomes the
+    support. Re-expresses ``/state/x``, updates ``/state/support`` and ``/mission/bar``."""
+
+    def __init__(self, name: str, to: str) -> None:
+        super().__init__(name)
+        self.to = to
+        self.step = 1 if to == "F" else -1
+        for key in (keys.X, keys.SUPPORT, keys.BAR, keys.SWINGS):
+            self.bb.register_key(key=key, access=Access.WRITE)
+        self._n_bars = 0
+
+    def setup(self, **kwargs: object) -> None:
+        ladder = kwargs["ladder"]
+        assert isinstance(ladder, Ladder)
+        self._n_bars = ladder.n_bars
+
+    def update(self) -> Status:
+        bar = self.bb.get(keys.BAR) + self.step
+        if not 0 <= bar < self._n_bars:
+            self.feedback_message = f"no bar {bar} on a ladder of {self._n_bars}"
+            return Status.FAILURE
+        x, support = switch_support(self._x(), self._support())
+        self.bb.set(keys.X, x)
+        self.bb.set(keys.SUPPORT, support)
+        self.bb.set(keys.BAR, bar)
+        records: list[keys.SwingRecord] = self.bb.get(keys.SWINGS)
+        if records:
+            records[-1].caught = True
+        self.feedback_message = f"{support.value} on bar {bar}"
+        log.info("support switch: %s now holds bar %d", support.value, bar)
+        return Status.SUCCESS

@@ -1,0 +1,60 @@
+"""Blackboard keys shared by the runner and the behaviour nodes, one name per quantity.
+
+``/state/*`` is written by the runner from the estimator (and by ``SwitchSupport``), read by
+the nodes; ``/cmd/*`` is written by the node that owns the elbow this tick; ``/mission/*`` is
+the bookkeeping of where the robot is on the ladder; ``/swing/*`` feeds the metrics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+TIME_S = "/state/time_s"  # backend clock of the current reading, s
+X = "/state/x"  # estimated pinned state [q1, q2, dq1, dq2] of the current support
+SUPPORT = "/state/support"  # Support holding the support bar
+VALID = "/state/valid"  # False when the sensor frame was incomplete
+TORQUE_NM = "/cmd/torque_nm"  # requested elbow torque, pinned model's u of the current support
+DESIRED_X = "/cmd/desired_x"  # nominal state of the active swing (NaN outside swings)
+DESIRED_U_NM = "/cmd/desired_u_nm"  # nominal input of the active swing (NaN outside swings)
+PHASE = "/cmd/phase"  # label of the node commanding the elbow, for logs
+BAR = "/mission/bar"  # index of the bar the support hook is on
+START_BAR = "/mission/start_bar"  # index of the support bar when the mission started
+RECOVERIES = "/mission/recoveries"  # number of recovery swings started
+SWINGS = "/swing/records"  # list of SwingRecord, one per swing started (bounded by swings)
+ACTIVE_SWING = "/swing/active"  # index into SWINGS of the running swing, -1 when none
+
+# Keys the runner itself initialises before the first tick.
+RUNNER_KEYS = (
+    TIME_S,
+    X,
+    SUPPORT,
+    VALID,
+    TORQUE_NM,
+    DESIRED_X,
+    DESIRED_U_NM,
+    PHASE,
+    BAR,
+    START_BAR,
+    RECOVERIES,
+    SWINGS,
+    ACTIVE_SWING,
+)
+
+
+@dataclass
+class SwingRecord:
+    """One swing as the mission saw it; ``caught`` is set by the support switch that follows."""
+
+    behavior: str
+    controller: str
+    support: str
+    recovery: bool
+    start_time_s: float
+    end_time_s: float = float("nan")
+    completed: bool = False
+    caught: bool = False
+
+    @property
+    def success(self) -> bool:
+        """The swing ran to the end of its plan and its hook then held the target bar."""
+        return self.completed and self.caught

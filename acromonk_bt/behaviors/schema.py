@@ -1,0 +1,132 @@
+"""JSON Schema of a tree file, and the translation of its errors into one-line messages."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Sequence
+from typing import Any
+
+import jsonschema
+
+_NAMESPACED = {"type": "string", "pattern": "^/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)+$"}
+_SCALAR = {"type": ["number", "integer", "boolean", "string", "null"]}
+
+DOCUMENT_SCHEMA: dict[str, Any] = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "title": "acromonk_bt tree file",
+    "type": "object",
+    "properties": {
+        "version": {"const": 1},
+        "name": {"type": "string", "minLength": 1},
+        "description": {"type": "string"},
+        "include": {"type": "array", "items": {"type": "string", "minLength": 1}},
+        "params": {"type": "object", "additionalProperties": _SCALAR},
+        "ladder": {
+            "type": "object",
+            "properties": {
+                "n_bars": {"type": "integer", "minimum": 2},
+                "spacing_m": {"type": "number", "exclusiveMinimum": 0},
+                "bars_m": {"type": "array", "items": {"type": "number"}, "minItems": 2},
+                "radius_m": {"type": "number", "exclusiveMinimum": 0},
+            },
+            "additionalProperties": False,
+        },
+        "start": {
+            "type": "object",
+            "properties": {
+                "fixed_point": {"enum": ["Z", "B", "F"]},
+                "support_bar": {"type": "integer", "minimum": 0},
+                "support": {"enum": ["hook_1", "hook_2"]},
+            },
+            "additionalProperties": False,
+        },
+        "max_time_s": {"type": "number", "exclusiveMinimum": 0},
+        "blackboard": {
+            "type": "object",
+            "propertyNames": _NAMESPACED,
+            "additionalProperties": _SCALAR,
+        },
+        "subtrees": {
+            "type": "object",
+            "propertyNames": {"pattern": "^[a-z][a-z0-9_]*$"},
+            "additionalProperties": {
+                "type": "object",
+                "properties": {
+                    "doc": {"type": "string"},
+                    "params": {"type": "object", "additionalProperties": _SCALAR},
+                    "root": {"type": "object"},
+                },
+                "required": ["root"],
+                "additionalProperties": False,
+            },
+        },
+        "root": {"type": "object"},
+    },
+    "additionalProperties": False,
+}
+
+_DOCUMENT_VALIDATOR = jsonschema.Draft202012Validator(DOCUMENT_SCHEMA)
+
+
+def closest(word: str, candidates: Sequence[str]) -> str:
+    """A hint naming the candidates closest to ``word`` (or all of them when none is close)."""
+    near = difflib.get_close_matches(word, list(candidates), n=3, cutoff=0.5)
+    if near:
+        return "did you mean " + " or ".join(f"'{n}'" for n in near) + "?"
+    return "known: " + ", ".join(sorted(candidates))
+
+
+def first_error(
+    validator: jsonschema.protocols.Validator, instance: Any
+) -> tuple[list[str | int], str, str | None] | None:
+    """The first schema violation as (path to the offending key, problem, hint)."""
+    errors = sorted(validator.iter_errors(instance), key=lambda e: (len(e.path), list(e.path)))
+    if not errors:
+        return None
+    error = errors[0]
+    path = list(error.path)
+    schema = error.schema if isinstance(error.schema, dict) else {}
+    if error.validator == "additionalProperties":
+        allowed = list(schema.get("properties", {}))
+        extra = sorted(set(error.instance) - set(allowed))[0]
+        hint = closest(extra, allowed) if allowed else None
+        return [*path, extra], f"unknown key '{extra}'", hint
+    if error.validator == "required":
+        missing = sorted(set(error.validator_value) - set(error.instance))[0]
+        return path, f"missing required key '{missing}'", None
+    if error.validator == "propertyNames":
+        bad = str(error.instance)
+        return path, f"key '{bad}' is not allowed here", _name_hint(error.validator_value)
+    where = ".".join(str(p) for p in path) or "document"
+    if error.validator in ("enum", "const"):
+        allowed = error.validator_value if error.validator == "enum" else [error.validator_value]
+        hint = (
+            closest(str(error.instance), [str(a) for a in allowed])
+            if isinstance(error.instance, str)
+            else f"use one of {', '.join(str(a) for a in allowed)}"
+        )
+        return path, f"'{where}' = {error.instance!r} is not allowed", hint
+    if error.validator in ("type", "anyOf"):
+        expected = _expected_type(schema)
+        return path, f"'{where}' = {error.instance!r} is not {expected}", None
+    return path, f"'{where}' = {error.instance!r}: {error.message}", None
+
+
+def _expected_type(schema: dict[str, Any]) -> str:
+    if "anyOf" in schema:
+        return " or ".join(_expected_type(s) for s in schema["anyOf"])
+    kind = schema.get("type", "valid")
+    if isinstance(kind, list):
+        return "a " + " / ".join(kind)
+    return {"object": "a mapping", "array": "a list", "null": "null"}.get(kind, f"a {kind}")
+
+
+def _name_hint(rule: dict[str, Any]) -> str:
+    if rule is _NAMESPACED:
+        return "blackboard keys are namespaced, e.g. /mission/goal_bar"
+    return "subtree names are lower_case_with_underscores"
+
+
+def validate_document(instance: Any) -> tuple[list[str | int], str, str | None] | None:
+    """Check a whole file against ``DOCUMENT_SCHEMA``."""
+    return first_error(_DOCUMENT_VALIDATOR, instance)

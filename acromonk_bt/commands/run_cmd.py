@@ -1,0 +1,163 @@
+"""``acromonk run``: fly a mission tree on a backend and report the paper's Table IV metrics."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.commands.common import add_model_argument, print_table
+from acromonk_bt.errors import UsageError
+from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.eval.metrics import Metrics
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel
+from acromonk_bt.resources import resource_path
+from acromonk_bt.runner import Runner, RunResult
+
+BACKENDS = ("sim",)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "run",
+        help="run a mission tree (default: five forward brachiations in simulation)",
+        description="Run a behaviour-tree mission and print success, bars advanced, recoveries "
+        "and Table IV metrics per swing and in total. Exit 0 on success, 1 on mission failure.",
+    )
+    parser.add_argument(
+        "--tree",
+        type=Path,
+        default=resource_path("trees", "forward_5x.yaml"),
+        metavar="FILE",
+        help="mission YAML (default: trees/forward_5x.yaml)",
+    )
+    parser.add_argument("--backend", choices=BACKENDS, default="sim", help="default: sim")
+    parser.add_argument(
+        "--controller",
+        metavar="NAME",
+        help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...; "
+        "default: the mission's, pd for the shipped missions)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="backend random seed (default 0)")
+    parser.add_argument(
+        "--ladder",
+        metavar="Y0,Y1,...",
+        help="bar positions in m, comma-separated, replacing the mission's ladder",
+    )
+    parser.add_argument("--json", type=Path, metavar="PATH", help="write the report as JSON")
+    parser.add_argument(
+        "--max-time", type=float, metavar="S", help="mission timeout in s (default: mission's)"
+    )
+    add_model_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def parse_ladder(text: str) -> Ladder:
+    """``--ladder 0,0.34,0.68``: bar positions in metres."""
+    try:
+        positions = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise UsageError(
+            f"--ladder {text}", "not a list of numbers", "e.g. --ladder 0,0.34,0.68,1.02"
+        ) from None
+    if len(positions) < 2 or not all(math.isfinite(y) for y in positions):
+        raise UsageError(f"--ladder {text}", "needs at least two finite bar positions")
+    return Ladder(positions, where="--ladder")
+
+
+def _make_backend(name: str, ladder: Ladder, model_path: Path, seed: int):
+    from acromonk_bt.sim.backend import SimBackend, SimConfig
+    from acromonk_bt.sim.scene import SceneConfig
+
+    return SimBackend(SimConfig(scene=SceneConfig(ladder=ladder, urdf_path=model_path), seed=seed))
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.max_time is not None and not (math.isfinite(args.max_time) and args.max_time > 0):
+        raise UsageError(f"--max-time {args.max_time}", "must be a positive number of seconds")
+    ladder = parse_ladder(args.ladder) if args.ladder else None
+    params = {"controller": args.controller} if args.controller is not None else None
+    mission = load_mission(args.tree, params=params, ladder=ladder)
+    model = RobotModel(args.model)
+    mission.ladder.check_span(model.reach_m)
+    if args.json is not None and not args.json.parent.is_dir():
+        raise UsageError(f"--json {args.json}", "the folder does not exist", "create it first")
+    backend = _make_backend(args.backend, mission.ladder, args.model, args.seed)
+    runner = Runner(mission, backend, ImuPassThrough(model), model, max_time_s=args.max_time)
+    result = runner.run(seed=args.seed)
+    print_summary(mission.name, result)
+    if args.json is not None:
+        write_json(args.json, result.report())
+    return 0 if result.success else 1
+
+
+def _fmt(value: float, digits: int = 3) -> str:
+    return "-" if math.isnan(value) else f"{value:.{digits}f}"
+
+
+def _metric_cells(m: Metrics) -> list[str]:
+    return [
+        _fmt(m.max_torque_nm),
+        _fmt(m.rms_pos_rad),
+        _fmt(m.rms_vel_rad_s),
+        _fmt(m.rms_torque_nm),
+        _fmt(m.energy_j),
+        _fmt(m.duration_s),
+    ]
+
+
+def print_summary(name: str, result: RunResult) -> None:
+    """The run as a table: one row per swing, then the totals."""
+    print(
+        f"mission {name}: {result.outcome.value} ({result.message}); bars advanced "
+        f"{result.bars_advanced} (bar {result.start_bar} -> {result.final_bar}); "
+        f"recoveries {result.recoveries}"
+    )
+    rows = [
+        [
+            str(i + 1),
+            s.behavior + (" (recovery)" if s.recovery else ""),
+            s.controller,
+            s.support,
+            "yes" if s.success else "no",
+            *_metric_cells(m),
+        ]
+        for i, (s, m) in enumerate(zip(result.swings, result.swing_metrics, strict=True))
+    ]
+    assert result.totals is not None
+    rows.append(["", "total", "", "", "yes" if result.success else "no"])
+    rows[-1] += _metric_cells(result.totals)
+    print_table(
+        [
+            "#",
+            "swing",
+            "controller",
+            "support",
+            "success",
+            "max|tau| Nm",
+            "rms pos rad",
+            "rms vel rad/s",
+            "rms tau Nm",
+            "energy J",
+            "duration s",
+        ],
+        rows,
+    )
+
+
+def write_json(path: Path, report: dict) -> None:
+    """Write atomically: a temporary file beside ``path``, then a rename."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            json.dump(report, handle, indent=2)
+            handle.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise

@@ -1,0 +1,1 @@
+"""Evaluation of runs: the paper's Table IV metrics, campaigns over seeds."""

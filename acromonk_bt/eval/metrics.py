@@ -1,0 +1,80 @@
+"""The paper's Table IV metrics of a run or of one swing, from per-tick arrays.
+
+Energy is the signed mechanical work of the elbow motor, ``sum tau_k dq2_k (t_k+1 - t_k)``,
+as the authors computed it from their logs (8.939 J for BF_pd_5x.csv), not the integral
+of |tau dq2|. Tracking errors are those of the elbow (q2, dq2, tau) against the plan, over
+the ticks that have a plan.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+METRIC_KEYS = (
+    "max_torque_nm",
+    "rms_pos_rad",
+    "rms_vel_rad_s",
+    "rms_torque_nm",
+    "energy_j",
+    "duration_s",
+)
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Max |tau| (N m), RMS elbow tracking errors, signed elbow work (J), duration (s).
+
+    RMS values are NaN when no tick had a plan to track (``as_dict`` gives None then).
+    """
+
+    max_torque_nm: float
+    rms_pos_rad: float
+    rms_vel_rad_s: float
+    rms_torque_nm: float
+    energy_j: float
+    duration_s: float
+
+    def as_dict(self) -> dict[str, float | None]:
+        return {k: (None if math.isnan(v) else float(v)) for k, v in asdict(self).items()}
+
+
+def _rms(error: np.ndarray) -> float:
+    error = error[np.isfinite(error)]
+    return float(np.sqrt(np.mean(error * error))) if error.size else math.nan
+
+
+def compute_metrics(
+    time_s: np.ndarray,
+    q2_rad: np.ndarray,
+    dq2_rad_s: np.ndarray,
+    torque_nm: np.ndarray,
+    q2_des_rad: np.ndarray,
+    dq2_des_rad_s: np.ndarray,
+    u_des_nm: np.ndarray,
+    mask: np.ndarray | None = None,
+) -> Metrics:
+    """Metrics over the ticks selected by ``mask`` (boolean, same length; all by default).
+
+    ``torque_nm`` and ``dq2_rad_s`` must share one sign convention (the work does not
+    depend on which); the step of tick k is ``t_k+1 - t_k`` (0 for the last tick).
+    """
+    time_s = np.asarray(time_s, dtype=float)
+    n = time_s.size
+    selected = np.ones(n, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+    if n == 0 or not selected.any():
+        return Metrics(0.0, math.nan, math.nan, math.nan, 0.0, 0.0)
+    step_s = np.append(np.diff(time_s), 0.0)
+    tau = np.asarray(torque_nm, dtype=float)
+    dq2 = np.asarray(dq2_rad_s, dtype=float)
+    chosen = np.flatnonzero(selected)
+    return Metrics(
+        max_torque_nm=float(np.max(np.abs(tau[chosen]))),
+        rms_pos_rad=_rms(np.asarray(q2_rad)[chosen] - np.asarray(q2_des_rad)[chosen]),
+        rms_vel_rad_s=_rms(dq2[chosen] - np.asarray(dq2_des_rad_s)[chosen]),
+        rms_torque_nm=_rms(tau[chosen] - np.asarray(u_des_nm)[chosen]),
+        energy_j=float(np.sum(tau[chosen] * dq2[chosen] * step_s[chosen])),
+        duration_s=float(time_s[chosen[-1]] - time_s[chosen[0]] + step_s[chosen[-1]]),
+    )

@@ -1,0 +1,301 @@
+"""The tick loop, identical for every backend: read -> estimate -> blackboard -> tree.tick ->
+safety clamp -> apply -> step, at the backend's control rate.
+
+A run ends on the tree's SUCCESS or FAILURE, the mission timeout, a motor fault or Ctrl-C,
+and always leaves the torque at zero and the backend closed. Every tick is kept in
+preallocated arrays (``TickLog``) for metrics and recording.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from acromonk_bt.backend import Backend, SensorFrame
+from acromonk_bt.behaviors import keys
+from acromonk_bt.behaviors.loader import Mission
+from acromonk_bt.estimation import Estimator
+from acromonk_bt.eval.metrics import Metrics, compute_metrics
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support, motor_sign
+
+log = logging.getLogger(__name__)
+
+DEFAULT_SAFETY_LIMIT_NM = 5.0  # above every node's request (FR kick 3 N m, swings 3 N m)
+_NAN4 = np.full(4, math.nan)
+
+
+class Outcome(str, Enum):
+    """How a run ended."""
+
+    SUCCESS = "success"
+    FAILURE = "failure"
+    TIMEOUT = "timeout"
+    FAULT = "fault"
+    INTERRUPTED = "interrupted"
+
+
+class TickLog:
+    """Per-tick data of one run in arrays sized once for the mission's longest duration.
+
+    Torques and elbow readings are in the pinned model's convention of the tick's support
+    (``u_cmd_nm`` as sent after the clamp, ``elbow_torque_nm`` measured).
+    """
+
+    def __init__(self, capacity: int) -> None:
+        self.capacity = capacity
+        self.n = 0
+        self.time_s = np.zeros(capacity)
+        self.x = np.zeros((capacity, 4))
+        self.x_des = np.full((capacity, 4), math.nan)
+        self.u_des_nm = np.full(capacity, math.nan)
+        self.u_cmd_nm = np.zeros(capacity)
+        self.elbow_torque_nm = np.zeros(capacity)
+        self.elbow_vel_rad_s = np.zeros(capacity)
+        self.support = np.zeros(capacity, dtype=np.int8)  # 1: hook_1, 2: hook_2
+        self.bar = np.zeros(capacity, dtype=np.int16)
+        self.swing = np.full(capacity, -1, dtype=np.int32)  # index into the swing records
+
+    def append(
+        self,
+        frame: SensorFrame,
+        x: np.ndarray,
+        support: Support,
+        bb: py_trees.blackboard.Client,
+        u_cmd_nm: float,
+    ) -> None:
+        k = self.n
+        if k >= self.capacity:
+            return
+        sign = motor_sign(support)
+        self.time_s[k] = frame.time_s
+        self.x[k] = x
+        self.x_des[k] = bb.get(keys.DESIRED_X)
+        self.u_des_nm[k] = bb.get(keys.DESIRED_U_NM)
+        self.u_cmd_nm[k] = u_cmd_nm
+        self.elbow_torque_nm[k] = sign * frame.elbow_torque_nm
+        self.elbow_vel_rad_s[k] = sign * frame.elbow_vel_rad_s
+        self.support[k] = 1 if support is Support.HOOK_1 else 2
+        self.bar[k] = bb.get(keys.BAR)
+        self.swing[k] = bb.get(keys.ACTIVE_SWING)
+        self.n = k + 1
+
+    def metrics(self, mask: np.ndarray | None = None) -> Metrics:
+        """Table IV metrics over the ticks in ``mask`` (all ticks by default)."""
+        n = self.n
+        return compute_metrics(
+            self.time_s[:n],
+            self.x[:n, 1],
+            self.elbow_vel_rad_s[:n],
+            self.elbow_torque_nm[:n],
+            self.x_des[:n, 1],
+            self.x_des[:n, 3],
+            self.u_des_nm[:n],
+            None if mask is None else mask[:n],
+        )
+
+
+@dataclass
+class RunResult:
+    """What a run did: outcome, bookkeeping, per-swing records and the tick log."""
+
+    outcome: Outcome
+    message: str
+    start_bar: int
+    final_bar: int
+    recoveries: int
+    swings: list[keys.SwingRecord]
+    log: TickLog
+    duration_s: float
+    ticks: int
+    swing_metrics: list[Metrics] = field(default_factory=list)
+    totals: Metrics | None = None
+
+    @property
+    def success(self) -> bool:
+        return self.outcome is Outcome.SUCCESS
+
+    @property
+    def bars_advanced(self) -> int:
+        return self.final_bar - self.start_bar
+
+    def report(self) -> dict:
+        """The ``acromonk run --json`` document (README: "Run reports")."""
+        return {
+            "success": self.success,
+            "bars_advanced": self.bars_advanced,
+            "recoveries": self.recoveries,
+            "totals": self.totals.as_dict() if self.totals else None,
+            "swings": [
+                {
+                    "behavior": record.behavior,
+                    "controller": record.controller,
+                    "success": record.success,
+                    **metrics.as_dict(),
+                }
+                for record, metrics in zip(self.swings, self.swing_metrics, strict=True)
+            ],
+        }
+
+
+class Runner:
+    """Drives ``mission`` on ``backend`` through ``estimator``; one ``run()`` per instance.
+
+    Args:
+        mission: the checked tree file.
+        backend: sim or hardware, already configured for ``ladder``.
+        estimator: turns each SensorFrame into the pinned state.
+        model: the robot (kinematics for conditions, dynamics for controllers).
+        ladder: the bars (the mission's unless overridden).
+        max_time_s: mission timeout; the mission's ``max_time_s`` by default.
+        safety_limit_nm: clamp on the pinned torque before it reaches the backend.
+    """
+
+    def __init__(
+        self,
+        mission: Mission,
+        backend: Backend,
+        estimator: Estimator,
+        model: RobotModel,
+        ladder: Ladder | None = None,
+        max_time_s: float | None = None,
+        safety_limit_nm: float = DEFAULT_SAFETY_LIMIT_NM,
+    ) -> None:
+        self.mission = mission
+        self.backend = backend
+        self.estimator = estimator
+        self.model = model
+        self.ladder = ladder if ladder is not None else mission.ladder
+        self.max_time_s = float(max_time_s if max_time_s is not None else mission.max_time_s)
+        self.safety_limit_nm = safety_limit_nm
+        self.period_s = float(backend.control_period_s)
+        self.max_ticks = math.ceil(self.max_time_s / self.period_s) + 1
+        py_trees.blackboard.Blackboard.clear()
+        self.tree = mission.build()
+        self.bb = py_trees.blackboard.Client(name="runner")
+        for key in (*keys.RUNNER_KEYS, *mission.blackboard):
+            self.bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+        self._setup_done = False
+
+    def setup(self) -> None:
+        """Load plans and build controllers (file I/O and gain solves), before the clock runs."""
+        for node in self.tree.iterate():
+            node.setup(model=self.model, ladder=self.ladder)
+        self._setup_done = True
+
+    def _initialise_blackboard(self, x: np.ndarray, frame: SensorFrame) -> None:
+        start = self.mission.start
+        for key, value in self.mission.blackboard.items():
+            self.bb.set(key, value)
+        self.bb.set(keys.TIME_S, frame.time_s)
+        self.bb.set(keys.X, x)
+        self.bb.set(keys.SUPPORT, Support(start.support))
+        self.bb.set(keys.VALID, frame.valid)
+        self.bb.set(keys.BAR, start.support_bar)
+        self.bb.set(keys.START_BAR, start.support_bar)
+        self.bb.set(keys.RECOVERIES, 0)
+        self.bb.set(keys.SWINGS, [])
+        self.bb.set(keys.ACTIVE_SWING, -1)
+        self._clear_command()
+
+    def _clear_command(self) -> None:
+        """No node commanding the elbow this tick means zero torque, never a stale one."""
+        self.bb.set(keys.TORQUE_NM, 0.0)
+        self.bb.set(keys.DESIRED_X, _NAN4)
+        self.bb.set(keys.DESIRED_U_NM, math.nan)
+        self.bb.set(keys.PHASE, "")
+
+    def _safe(self, torque_nm: float, frame: SensorFrame) -> float:
+        if not frame.valid or not math.isfinite(torque_nm):
+            return 0.0
+        return min(max(torque_nm, -self.safety_limit_nm), self.safety_limit_nm)
+
+    def tick(self, frame: SensorFrame, u_prev_nm: float) -> tuple[Status, float, Support]:
+        """One control tick on ``frame``: the tree's status, the clamped pinned torque, and
+        the support it is meant for (after any support switch in this tick)."""
+        bb = self.bb
+        support = bb.get(keys.SUPPORT)
+        x = self.estimator.update(frame, support, u_prev_nm)
+        bb.set(keys.TIME_S, frame.time_s)
+        bb.set(keys.X, x)
+        bb.set(keys.VALID, frame.valid)
+        self._clear_command()
+        self.tree.tick_once()
+        return self.tree.status, self._safe(bb.get(keys.TORQUE_NM), frame), bb.get(keys.SUPPORT)
+
+    def run(self, seed: int | None = None) -> RunResult:
+        """Reset the backend to the mission's start and tick until the mission ends."""
+        if not self._setup_done:
+            self.setup()
+        log_ = TickLog(self.max_ticks)
+        outcome, message = Outcome.TIMEOUT, f"mission timeout after {self.max_time_s:g} s"
+        backend = self.backend
+        start = self.mission.start
+        try:
+            frame = backend.reset(start, seed)
+            t0_s = frame.time_s
+            x = self.estimator.reset(frame, Support(start.support))
+            self._initialise_blackboard(x, frame)
+            u_nm = 0.0
+            for _ in range(self.max_ticks):
+                if frame.motor_fault:
+                    outcome, message = Outcome.FAULT, f"motor fault {frame.motor_fault}"
+                    break
+                status, u_nm, support = self.tick(frame, u_nm)
+                backend.apply(motor_sign(support) * u_nm)
+                log_.append(frame, self.bb.get(keys.X), support, self.bb, u_nm)
+                if status == Status.SUCCESS:
+                    outcome, message = Outcome.SUCCESS, "mission complete"
+                    break
+                if status == Status.FAILURE:
+                    outcome, message = Outcome.FAILURE, self._failure_reason()
+                    break
+                if frame.time_s - t0_s >= self.max_time_s:
+                    break
+                backend.step()
+                frame = backend.read()
+        except KeyboardInterrupt:
+            outcome, message = Outcome.INTERRUPTED, "interrupted (Ctrl-C)"
+        finally:
+            try:
+                backend.apply(0.0)
+                self.tree.stop(Status.INVALID)
+            finally:
+                backend.close()
+        return self._result(outcome, message, log_)
+
+    def _failure_reason(self) -> str:
+        tip = self.tree.tip()
+        node = tip if tip is not None else self.tree
+        failed = [n for n in self.tree.iterate() if n.status == Status.FAILURE]
+        if failed:
+            node = failed[0]
+            for candidate in failed:
+                if not candidate.children:
+                    node = candidate
+        detail = f": {node.feedback_message}" if node.feedback_message else ""
+        return f"tree failed at '{node.name}'{detail}"
+
+    def _result(self, outcome: Outcome, message: str, log_: TickLog) -> RunResult:
+        swings: list[keys.SwingRecord] = list(self.bb.get(keys.SWINGS) or [])
+        n = log_.n
+        result = RunResult(
+            outcome=outcome,
+            message=message,
+            start_bar=self.mission.start.support_bar,
+            final_bar=int(self.bb.get(keys.BAR)),
+            recoveries=int(self.bb.get(keys.RECOVERIES)),
+            swings=swings,
+            log=log_,
+            duration_s=float(log_.time_s[n - 1] - log_.time_s[0]) if n else 0.0,
+            ticks=n,
+        )
+        result.swing_metrics = [log_.metrics(log_.swing == i) for i in range(len(swings))]
+        result.totals = log_.metrics()
+        return result

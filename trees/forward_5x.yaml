@@ -1,0 +1,22 @@
+# The paper's five consecutive forward brachiations (Sec. V, Table IV), bars 0.34 m apart,
+# each recovering via Z -> ZF -> FC when a catch misses.
+# The robot starts in B: hook_2 on bar 0, the motor arm (hook_1) supporting on bar 1. Each
+# BF moves the support one bar on, so five BFs carry it over six support bars (1..6); the
+# ladder needs bar 0 for the first back hook, seven bars in all.
+version: 1
+name: forward_5x
+description: Five forward brachiations, support bar 1 -> 6, with recovery.
+include: [lib/brachiation.yaml]
+params: {controller: pd, pause_s: 0.0}
+ladder: {n_bars: 7, spacing_m: 0.34}
+start: {fixed_point: B, support_bar: 1, support: hook_1}
+max_time_s: 120
+root:
+  sequence:
+    name: forward 5x
+    memory: true
+    children:
+      - repeat:
+          num_success: 5
+          child: {forward_brachiation: {controller: $controller, pause_s: $pause_s}}
+      - check: {key: /mission/bar, op: "==", value: 6}

@@ -1,0 +1,100 @@
+# Building blocks of brachiation (paper Sec. III-A), included by the shipped missions.
+# Fixed points: Z (hanging), B (swing hook on the bar behind), F (on the bar ahead).
+version: 1
+description: One forward or backward brachiation, each with recovery from Z.
+
+subtrees:
+  wait_settled:
+    doc: Wait (no torque) until both joint rates are below rate_rad_s; FAILURE after timeout_s.
+    params: {rate_rad_s: 0.3, timeout_s: 40.0}
+    root:
+      timeout:
+        name: wait until settled
+        duration_s: $timeout_s
+        child: {failure_is_running: {child: {settled: {rate_rad_s: $rate_rad_s}}}}
+
+  recover_forward:
+    doc: From rest in Z, swing ZF onto the bar ahead and catch it (ends at F).
+    params: {controller: pd}
+    root:
+      sequence:
+        name: recover forward (Z -> ZF -> FC)
+        memory: true
+        children:
+          - wait_settled: {}
+          - at_fixed_point: {point: Z}
+          - swing: {behavior: ZF, controller: $controller, recovery: true}
+          - catch: {kind: FC}
+          - at_fixed_point: {point: F}
+
+  recover_backward:
+    doc: From rest in Z, swing ZB onto the bar behind and catch it (ends at B).
+    params: {controller: pd}
+    root:
+      sequence:
+        name: recover backward (Z -> ZB -> BC)
+        memory: true
+        children:
+          - wait_settled: {}
+          - at_fixed_point: {point: Z}
+          - swing: {behavior: ZB, controller: $controller, recovery: true}
+          - catch: {kind: BC}
+          - at_fixed_point: {point: B}
+
+  forward_brachiation:
+    doc: >
+      One bar forward: B -> BR -> BF -> FC -> F, then the front hook becomes the support
+      (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC.
+    params: {controller: pd, pause_s: 0.0}
+    root:
+      sequence:
+        name: forward brachiation
+        memory: true
+        children:
+          - selector:
+              name: reach the bar ahead
+              memory: true
+              children:
+                - sequence:
+                    name: BR -> BF -> FC
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: B}
+                      - idle: {duration_s: $pause_s}
+                      - release: {kind: BR}
+                      - swing: {behavior: BF, controller: $controller}
+                      - catch: {kind: FC}
+                      - at_fixed_point: {point: F}
+                - retry:
+                    num_failures: 2
+                    child: {recover_forward: {controller: $controller}}
+          - switch_support: {to: F}
+
+  backward_brachiation:
+    doc: >
+      One bar backward: F -> FR -> FB -> BC -> B, then the back hook becomes the support
+      (F again, one bar back). A missed catch recovers via Z -> ZB -> BC.
+    params: {controller: pd, pause_s: 0.0}
+    root:
+      sequence:
+        name: backward brachiation
+        memory: true
+        children:
+          - selector:
+              name: reach the bar behind
+              memory: true
+              children:
+                - sequence:
+                    name: FR -> FB -> BC
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: F}
+                      - idle: {duration_s: $pause_s}
+                      - release: {kind: FR}
+                      - swing: {behavior: FB, controller: $controller}
+                      - catch: {kind: BC}
+                      - at_fixed_point: {point: B}
+                - retry:
+                    num_failures: 2
+                    child: {recover_backward: {controller: $controller}}
+          - switch_support: {to: B}

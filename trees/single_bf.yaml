@@ -1,0 +1,16 @@
+# One forward brachiation (BR -> BF -> FC) from B on bar 1: the paper's single-swing benchmark.
+version: 1
+name: single_bf
+description: One BF brachiation from bar 1 to bar 2 of the paper's 0.34 m ladder.
+include: [lib/brachiation.yaml]
+params: {controller: pd}
+ladder: {n_bars: 6, spacing_m: 0.34}
+start: {fixed_point: B, support_bar: 1, support: hook_1}
+max_time_s: 30
+root:
+  sequence:
+    name: single BF
+    memory: true
+    children:
+      - forward_brachiation: {controller: $controller}
+      - check: {key: /mission/bar, op: "==", value: 2}
