@@ -1,0 +1,422 @@
+"""The robot over CAN: the ``Backend`` the runner drives, with the safety layer inside.
+
+moteus is asyncio; this class owns one event loop and runs each CAN cycle to completion
+inside ``step()``, so the runner sees the same synchronous interface as the simulation.
+Every tick sends one torque command (position mode, kp = kd = 0, watchdog armed) and reads
+the reply and the IMU in the same cycle. Any failed check sends a stop command at once,
+writes the reason to the tick log and raises ``SafetyStop``; the backend stays stopped.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import math
+import signal
+import threading
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, Protocol
+
+import moteus
+import numpy as np
+import pinocchio as pin
+from moteus.protocol import Mode, Register
+
+from acromonk_bt.backend import InitialCondition, SensorFrame
+from acromonk_bt.hw.config import HwConfig
+from acromonk_bt.hw.imu import (
+    ImuReading,
+    NoImu,
+    Pi3HatImu,
+    imu_is_finite,
+    mounting_rotation,
+    to_imu_frame,
+)
+from acromonk_bt.hw.motor import MotorConvention, make_torque_command
+from acromonk_bt.hw.plant import initial_state
+from acromonk_bt.hw.runlog import TickLog
+from acromonk_bt.hw.safety import (
+    EXIT_SIGNAL,
+    SafetyStop,
+    check_at_rest,
+    check_motor_reply,
+    check_torque_request,
+    gravity_angle_rad,
+)
+from acromonk_bt.model import IMU_FRAME, RobotModel, motor_sign, wrap_angle
+
+log = logging.getLogger(__name__)
+
+_PRESTART_TIMEOUT_S = 0.1  # the first query may take a while (routing, bus warm-up)
+_STOP_TIMEOUT_S = 0.05
+
+
+class ImuSource(Protocol):
+    """Where IMU samples come from: the pi3hat reply, the virtual plant, or nowhere."""
+
+    request_attitude: bool
+
+    def read(self, cycle_results: list) -> ImuReading | None:
+        """The sample that came with this cycle's results, None when it is missing."""
+
+
+def make_transport(config: HwConfig) -> Any:
+    """The moteus transport the config names; ``moteus_pi3hat`` is imported only for it."""
+    bus = config.bus
+    if bus.transport == "pi3hat":
+        import moteus_pi3hat  # only on the robot (platform-marked dependency)
+
+        return moteus_pi3hat.Pi3HatRouter(servo_bus_map={bus.pi3hat_bus: [config.motor.id]})
+    device = moteus.PythonCanDevice(interface=bus.interface, channel=bus.channel)
+    return moteus.Transport([device])
+
+
+def make_imu(config: HwConfig) -> ImuSource:
+    """The IMU source for a robot config (the virtual one comes with its device)."""
+    if config.imu.source == "pi3hat":
+        return Pi3HatImu()
+    if config.imu.source == "none":
+        return NoImu()
+    raise ValueError("imu.source = virtual: pass the VirtualImu of the device")
+
+
+class HwBackend:
+    """The qdd100 through ``moteus.Controller`` plus the IMU, at ``config.control.rate_hz``.
+
+    Args:
+        config: validated hardware config.
+        transport: a moteus transport (default: built from ``config.bus``).
+        imu: the IMU source (default: built from ``config.imu``).
+        model: the robot, for the pre-start pose check.
+        log_path: the tick log (CSV), None for none.
+        placer: on the virtual bus, puts the simulated robot at the initial condition.
+        on_close: called once after the motor is stopped and the transport closed.
+    """
+
+    def __init__(
+        self,
+        config: HwConfig,
+        *,
+        transport: Any = None,
+        imu: ImuSource | None = None,
+        model: RobotModel | None = None,
+        log_path: str | Path | None = None,
+        placer: Callable[[InitialCondition, int | None], object] | None = None,
+        on_close: Callable[[], None] | None = None,
+    ) -> None:
+        self.config = config
+        self.control_period_s = config.control.period_s
+        self.convention = MotorConvention(config.motor.direction)
+        self.robot = model if model is not None else RobotModel()
+        self._loop = asyncio.new_event_loop()
+        self._transport = transport if transport is not None else make_transport(config)
+        self._imu = imu if imu is not None else make_imu(config)
+        self._r_imu_board = mounting_rotation(config.imu.mounting_rpy_deg)
+        self._controller = moteus.Controller(id=config.motor.id, transport=self._transport)
+        self._log = TickLog(log_path)
+        self._placer = placer
+        self._on_close = on_close
+        self._frame: SensorFrame | None = None
+        self._failure: SafetyStop | None = None
+        self._signal: int | None = None
+        self._old_handlers: dict[int, Any] = {}
+        self._closed = False
+        self._tick = 0
+        self._start_s = 0.0
+        self._next_tick_s = 0.0
+        self._missing_imu = 0
+        self._torque_request_nm = 0.0
+        self._torque_sent_nm = 0.0
+
+    # Backend --------------------------------------------------------------------------------
+    def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
+        """Stop the motor, check the robot hangs still where the first node expects it."""
+        self._install_signal_handlers()
+        if self._placer is not None:
+            self._placer(initial, seed)
+        self._failure = None
+        self._tick, self._missing_imu = 0, 0
+        self._torque_request_nm = self._torque_sent_nm = 0.0
+        self._start_s = time.monotonic()
+        try:
+            results = self._run(
+                self._cycle(self._controller.make_stop(query=True)), _PRESTART_TIMEOUT_S
+            )
+        except TimeoutError:
+            self._fail(
+                f"pre-start check: no reply from motor {self.config.motor.id} on {self._bus_name()}"
+            )
+        values = self._reply_values(results)
+        if values is None:
+            self._fail(
+                f"pre-start check: no reply from motor {self.config.motor.id} on {self._bus_name()}"
+            )
+        imu = self._imu_reading(results)
+        if imu is None:
+            self._fail(f"pre-start check: no IMU reading (imu.source = {self.config.imu.source})")
+        frame = self._make_frame(values, imu)
+        self._guard(
+            lambda: check_motor_reply(
+                self.config.motor.id,
+                int(values.get(Register.MODE, -1)),
+                int(values.get(Register.FAULT, 0)),
+                Mode.STOPPED,
+                frame.elbow_vel_rad_s,
+                math.inf,
+            )
+        )
+        self._guard(
+            lambda: check_at_rest(
+                frame.imu_gyro_rad_s, frame.elbow_vel_rad_s, self.config.imu.rest_rate_limit_rad_s
+            )
+        )
+        self._guard(lambda: self._check_pose(initial, frame))
+        self._frame = frame
+        self._log_tick(frame, values, 0.0, event="reset")
+        self._next_tick_s = time.monotonic() + self.control_period_s
+        return frame
+
+    def read(self) -> SensorFrame:
+        if self._frame is None:
+            raise RuntimeError("read() before reset()")
+        return self._frame
+
+    def apply(self, torque_nm: float) -> None:
+        self._raise_if_stopped()
+        self._check_signal()
+        motor = self.config.motor
+        self._torque_request_nm = float(torque_nm)
+        self._torque_sent_nm = self._guard(
+            lambda: check_torque_request(
+                float(torque_nm), motor.torque_limit_nm, motor.abort_torque_nm
+            )
+        )
+
+    def step(self) -> None:
+        """Wait for the next tick, send the torque, read motor and IMU, check everything."""
+        self._raise_if_stopped()
+        self._check_signal()
+        margin_s = self.config.control.deadline_margin_s
+        late_s = time.monotonic() - self._next_tick_s
+        if late_s > margin_s:
+            self._fail(
+                f"deadline: tick {self._tick + 1} started {late_s * 1e3:.2f} ms late "
+                f"(margin {margin_s * 1e3:.2f} ms)"
+            )
+        if late_s < 0.0:
+            time.sleep(-late_s)
+        self._check_signal()
+        self._tick += 1
+        motor = self.config.motor
+        command = make_torque_command(
+            self._controller,
+            self.convention,
+            self._torque_sent_nm,
+            motor.torque_limit_nm,
+            motor.watchdog_timeout_s,
+        )
+        sent_s = time.monotonic()
+        try:
+            results = self._run(self._cycle(command), margin_s)
+        except TimeoutError:
+            self._fail(
+                f"deadline: no reply from motor {motor.id} within {margin_s * 1e3:.2f} ms "
+                f"(tick {self._tick})"
+            )
+        cycle_s = time.monotonic() - sent_s
+        values = self._reply_values(results)
+        if values is None:
+            self._fail(f"no reply from motor {motor.id} in tick {self._tick}")
+        imu = self._imu_reading(results)
+        self._missing_imu = 0 if imu is not None else self._missing_imu + 1
+        frame = self._make_frame(values, imu)
+        self._frame = frame
+        self._log_tick(frame, values, cycle_s)
+        if self._missing_imu > self.config.imu.max_missing_readings:
+            self._fail(f"IMU: no reading for {self._missing_imu} consecutive ticks")
+        self._guard(
+            lambda: check_motor_reply(
+                motor.id,
+                int(values.get(Register.MODE, -1)),
+                int(values.get(Register.FAULT, 0)),
+                Mode.POSITION,
+                frame.elbow_vel_rad_s,
+                motor.velocity_limit_rad_s,
+            )
+        )
+        self._next_tick_s += self.control_period_s
+
+    def close(self) -> None:
+        """Stop the motor (again), release the bus and the signal handlers; idempotent."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._send_stop()
+        finally:
+            if self._failure is None:
+                self._log.row(tick=self._tick, time_s=self._now_s(), event="closed")
+            self._log.close()
+            self._restore_signal_handlers()
+            self._transport.close()
+            self._loop.close()
+            if self._on_close is not None:
+                self._on_close()
+
+    @property
+    def failure(self) -> SafetyStop | None:
+        """The stop that ended the run, if any."""
+        return self._failure
+
+    # CAN and IMU ----------------------------------------------------------------------------
+    async def _cycle(self, command: moteus.Command) -> list:
+        return await self._transport.cycle([command], request_attitude=self._imu.request_attitude)
+
+    def _run(self, coroutine: Any, timeout_s: float) -> Any:
+        return self._loop.run_until_complete(asyncio.wait_for(coroutine, timeout_s))
+
+    def query(self) -> tuple[dict[int, Any], ImuReading | None]:
+        """One query (no command): motor registers and the IMU sample, for ``hw check``."""
+        try:
+            results = self._run(self._cycle(self._controller.make_query()), _PRESTART_TIMEOUT_S)
+        except TimeoutError:
+            results = []
+        return self._reply_values(results) or {}, self._imu_reading(results)
+
+    def set_zero(self) -> float:
+        """Make the present elbow angle read zero (moteus "set output exact"); return the old."""
+        values, _ = self.query()
+        if Register.POSITION not in values:
+            self._fail(f"zero: no reply from motor {self.config.motor.id} on {self._bus_name()}")
+        old_rad = self.convention.elbow_rad(float(values[Register.POSITION]))
+        self._run(
+            self._transport.cycle([self._controller.make_set_output_exact(position=0.0)]),
+            _PRESTART_TIMEOUT_S,
+        )
+        return old_rad
+
+    def _reply_values(self, results: list) -> dict[int, Any] | None:
+        for result in results:
+            if getattr(result, "id", None) == self.config.motor.id and hasattr(result, "values"):
+                return dict(result.values)
+        return None
+
+    def _imu_reading(self, results: list) -> ImuReading | None:
+        reading = self._imu.read(results)
+        if reading is None or not imu_is_finite(reading):
+            return None
+        return to_imu_frame(reading, self._r_imu_board)
+
+    def _make_frame(self, values: dict[int, Any], imu: ImuReading | None) -> SensorFrame:
+        conv = self.convention
+        pos = conv.elbow_rad(float(values.get(Register.POSITION, math.nan)))
+        vel = conv.elbow_rad_s(float(values.get(Register.VELOCITY, math.nan)))
+        torque = conv.elbow_nm(float(values.get(Register.TORQUE, math.nan)))
+        fault = int(values.get(Register.FAULT, 0))
+        extra: dict[str, Any] = {}
+        if imu is not None:
+            extra = {
+                "imu_gyro_rad_s": imu.gyro_rad_s,
+                "imu_accel_m_s2": imu.accel_m_s2,
+                "imu_attitude_wxyz": imu.attitude_wxyz,
+            }
+        valid = imu is not None and all(math.isfinite(v) for v in (pos, vel, torque))
+        return SensorFrame(self._now_s(), pos, vel, torque, motor_fault=fault, valid=valid, **extra)
+
+    # safety ---------------------------------------------------------------------------------
+    def _check_pose(self, initial: InitialCondition, frame: SensorFrame) -> None:
+        pinned = self.robot.pinned(initial.support)
+        x0 = initial_state(pinned, initial, self.config.start.ladder_spacing_m)
+        tolerance = self.config.start.pose_tolerance_rad
+        q2 = motor_sign(initial.support) * frame.elbow_pos_rad
+        elbow_error = abs(wrap_angle(q2 - x0[1]))
+        if not elbow_error <= tolerance:
+            raise SafetyStop(
+                f"pre-start check: elbow at {q2:+.3f} rad, the first node expects "
+                f"{x0[1]:+.3f} rad (tolerance {tolerance} rad)"
+            )
+        fid = pinned.model.getFrameId(IMU_FRAME)
+        pin.framesForwardKinematics(pinned.model, pinned.data, x0[:2])
+        tilt_error = gravity_angle_rad(pinned.data.oMf[fid].rotation, frame.imu_attitude_wxyz)
+        if not tilt_error <= tolerance:
+            raise SafetyStop(
+                f"pre-start check: IMU tilt is {tilt_error:.3f} rad off the first node's pose "
+                f"(tolerance {tolerance} rad)"
+            )
+
+    def _guard(self, check: Callable[[], Any]) -> Any:
+        """Run a check; a SafetyStop from it stops the motor first."""
+        try:
+            return check()
+        except SafetyStop as stop:
+            self._fail(stop.reason, stop.exit_code)
+
+    def _fail(self, reason: str, exit_code: int = 1) -> None:
+        """Stop the motor, log the reason, remember it and raise it."""
+        self._send_stop()
+        self._failure = SafetyStop(reason, exit_code)
+        log.error("safety stop: %s", reason)
+        self._log.row(tick=self._tick, time_s=self._now_s(), event=reason)
+        raise self._failure
+
+    def _send_stop(self) -> None:
+        try:
+            self._run(self._transport.cycle([self._controller.make_stop()]), _STOP_TIMEOUT_S)
+        except Exception as exc:  # the watchdog still stops the motor
+            log.error("could not send the stop command: %s", exc)
+
+    def _raise_if_stopped(self) -> None:
+        if self._failure is not None:
+            raise self._failure
+        if self._closed:
+            raise RuntimeError("the hardware backend is closed")
+
+    def _check_signal(self) -> None:
+        if self._signal is not None:
+            signum, self._signal = self._signal, None
+            self._fail(f"interrupted by {signal.Signals(signum).name}", EXIT_SIGNAL[signum])
+
+    def _install_signal_handlers(self) -> None:
+        if self._old_handlers or threading.current_thread() is not threading.main_thread():
+            return
+        for signum in EXIT_SIGNAL:
+            self._old_handlers[signum] = signal.signal(signum, self._on_signal)
+
+    def _on_signal(self, signum: int, _frame: object) -> None:
+        self._signal = signum  # the next apply()/step() stops the motor, within one period
+
+    def _restore_signal_handlers(self) -> None:
+        for signum, handler in self._old_handlers.items():
+            signal.signal(signum, handler)
+        self._old_handlers.clear()
+
+    # bookkeeping ----------------------------------------------------------------------------
+    def _now_s(self) -> float:
+        return time.monotonic() - self._start_s
+
+    def _bus_name(self) -> str:
+        bus = self.config.bus
+        if bus.transport == "pi3hat":
+            return f"pi3hat JC{bus.pi3hat_bus}"
+        return f"{bus.interface} {bus.channel}"
+
+    def _log_tick(
+        self, frame: SensorFrame, values: dict[int, Any], cycle_s: float, event: str = ""
+    ) -> None:
+        self._log.row(
+            tick=self._tick,
+            time_s=frame.time_s,
+            torque_request_nm=self._torque_request_nm,
+            torque_sent_nm=self._torque_sent_nm,
+            elbow_pos_rad=frame.elbow_pos_rad,
+            elbow_vel_rad_s=frame.elbow_vel_rad_s,
+            elbow_torque_nm=frame.elbow_torque_nm,
+            mode=int(values.get(Register.MODE, -1)),
+            fault=frame.motor_fault,
+            imu_gyro_z_rad_s=float(np.asarray(frame.imu_gyro_rad_s)[2]),
+            valid=int(frame.valid),
+            cycle_s=cycle_s,
+            event=event,
+        )

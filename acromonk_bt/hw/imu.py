@@ -1,0 +1,78 @@
+"""IMU readings at the hardware edge: the pi3hat's attitude reply, rotated into the URDF frame.
+
+The board may sit on link_2 turned against the URDF ``imu`` frame; ``mounting_rpy_deg``
+(the board frame in the ``imu`` frame) undoes that once, here, for every reading.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+
+@dataclass(frozen=True)
+class ImuReading:
+    """One IMU sample in the URDF ``imu`` frame (attitude: that frame in the world frame)."""
+
+    gyro_rad_s: np.ndarray
+    accel_m_s2: np.ndarray
+    attitude_wxyz: np.ndarray
+
+
+def mounting_rotation(mounting_rpy_deg: tuple[float, float, float]) -> np.ndarray:
+    """R_imu_board: the board's axes in the URDF ``imu`` frame."""
+    return pin.rpy.rpyToMatrix(*np.radians(mounting_rpy_deg))
+
+
+def to_imu_frame(reading: ImuReading, r_imu_board: np.ndarray) -> ImuReading:
+    """Express a board-frame reading in the URDF ``imu`` frame."""
+    w, x, y, z = (float(v) for v in reading.attitude_wxyz)
+    r_world_board = pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
+    q = pin.Quaternion(r_world_board @ r_imu_board.T)
+    return ImuReading(
+        gyro_rad_s=r_imu_board @ np.asarray(reading.gyro_rad_s, dtype=float),
+        accel_m_s2=r_imu_board @ np.asarray(reading.accel_m_s2, dtype=float),
+        attitude_wxyz=np.array([q.w, q.x, q.y, q.z]),
+    )
+
+
+class Pi3HatImu:
+    """The pi3hat's attitude reference system, read in the same SPI cycle as the CAN frames.
+
+    ``moteus_pi3hat.Pi3HatRouter.cycle(..., request_attitude=True)`` adds a result with
+    ``id == -1`` carrying ``attitude`` (quaternion), ``rate_dps`` and ``accel_mps2``.
+    """
+
+    request_attitude = True
+
+    def read(self, cycle_results: list) -> ImuReading | None:
+        for result in cycle_results:
+            if getattr(result, "id", None) != -1 or not hasattr(result, "attitude"):
+                continue
+            att, rate, acc = result.attitude, result.rate_dps, result.accel_mps2
+            return ImuReading(
+                gyro_rad_s=np.radians([rate.x, rate.y, rate.z]),
+                accel_m_s2=np.array([acc.x, acc.y, acc.z], dtype=float),
+                attitude_wxyz=np.array([att.w, att.x, att.y, att.z], dtype=float),
+            )
+        return None
+
+
+class NoImu:
+    """No IMU configured (a bench with only the motor): every reading is missing."""
+
+    request_attitude = False
+
+    def read(self, cycle_results: list) -> ImuReading | None:
+        return None
+
+
+def imu_is_finite(reading: ImuReading) -> bool:
+    """False for a reading with NaN or infinite values (a glitching sensor)."""
+    values = np.concatenate([reading.gyro_rad_s, reading.accel_m_s2, reading.attitude_wxyz])
+    return bool(np.all(np.isfinite(values))) and not math.isclose(
+        float(np.linalg.norm(reading.attitude_wxyz)), 0.0
+    )

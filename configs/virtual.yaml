@@ -1,0 +1,27 @@
+# The robot's hardware config, pointed at a simulated moteus on a python-can virtual bus.
+# `acromonk run --backend hw --hw-config configs/virtual.yaml` drives the real moteus
+# protocol path end to end; the virtual device's plant stands in for the robot.
+bus:
+  transport: python-can
+  interface: virtual
+  channel: acromonk_virtual
+motor:
+  id: 1
+  direction: 1
+  torque_limit_nm: 3.5
+  abort_torque_nm: 8.0
+  velocity_limit_rad_s: 20.0
+  watchdog_timeout_s: 0.02
+imu:
+  source: virtual
+  mounting_rpy_deg: [0.0, 0.0, 0.0]
+  rest_rate_limit_rad_s: 0.05
+  max_missing_readings: 1
+control:
+  rate_hz: 300.0
+  deadline_margin_s: 0.002
+start:
+  pose_tolerance_rad: 0.35
+  ladder_spacing_m: 0.34
+virtual:
+  plant: pinned

@@ -1,0 +1,317 @@
+"""Every safety path of the hardware backend, hardware-in-the-loop on a virtual CAN bus.
+
+Each fault ends with a stop command on the bus within two control periods of the fault,
+a one-line reason, a non-zero exit code and a tick log that is complete up to the fault.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+
+import can
+import pytest
+from moteus.protocol import Mode, Register, parse_registers
+
+from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.hw import FaultPlan, SafetyStop, open_backend
+from acromonk_bt.hw.config import parse_hw_config
+
+RATE_HZ = 50.0
+PERIOD_S = 1.0 / RATE_HZ
+MARGIN_S = 0.012
+FAULT_AT = 15  # command count at which a fault is injected: mid-swing (the robot falls from B)
+
+
+def _config(channel: str, **motor: float) -> object:
+    return parse_hw_config(
+        {
+            "bus": {"transport": "python-can", "interface": "virtual", "channel": channel},
+            "motor": {"watchdog_timeout_s": 0.1, **motor},
+            "imu": {"source": "virtual"},
+            # a wide margin: on a loaded 2-core machine replies take up to ~6 ms
+            # (benchmarks/bench_can.py); the tests must not trip the deadline by themselves
+            "control": {"rate_hz": RATE_HZ, "deadline_margin_s": MARGIN_S},
+            "virtual": {"plant": "pinned"},
+        },
+        where="test config",
+    )
+
+
+@dataclass
+class BusFrame:
+    time_s: float
+    to_motor: bool
+    command: dict
+    response: dict
+
+
+class BusMonitor:
+    """A passive listener on the virtual channel: every frame, decoded, with its time."""
+
+    def __init__(self, channel: str) -> None:
+        self._bus = can.Bus(interface="virtual", channel=channel)
+        self.frames: list[BusFrame] = []
+        self._running = True
+        self._thread = threading.Thread(target=self._listen, daemon=True)
+        self._thread.start()
+
+    def _listen(self) -> None:
+        while self._running:
+            msg = self._bus.recv(timeout=0.01)
+            if msg is not None:
+                parsed = parse_registers(bytes(msg.data))
+                to_motor = (msg.arbitration_id >> 8) & 0x7F == 0
+                self.frames.append(
+                    BusFrame(msg.timestamp, to_motor, parsed.command, parsed.response)
+                )
+
+    def close(self) -> None:
+        time.sleep(0.05)
+        self._running = False
+        self._thread.join()
+        self._bus.shutdown()
+
+    def commands(self) -> list[BusFrame]:
+        return [f for f in self.frames if f.to_motor and Register.MODE in f.command]
+
+    def first_stop_after(self, t_s: float) -> BusFrame:
+        stops = [
+            f
+            for f in self.commands()
+            if f.command[Register.MODE] == Mode.STOPPED and f.time_s >= t_s
+        ]
+        assert stops, "no stop command on the bus"
+        return stops[0]
+
+    def position_commands(self) -> list[BusFrame]:
+        return [f for f in self.commands() if f.command[Register.MODE] == Mode.POSITION]
+
+
+def _run(backend, torque_nm=lambda k: 1.0, ticks: int = 200, on_tick=None) -> SafetyStop | None:
+    """A runner's loop: read, command, step; returns the stop that ended it."""
+    try:
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+        for k in range(ticks):
+            backend.read()
+            if on_tick is not None:
+                on_tick(k)
+            backend.apply(torque_nm(k))
+            backend.step()
+    except SafetyStop as stop:
+        return stop
+    finally:
+        backend.close()
+    return None
+
+
+def _log_rows(path: Path) -> list[dict]:
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _assert_complete_log(path: Path, reason: str) -> list[dict]:
+    rows = _log_rows(path)
+    assert rows[0]["event"] == "reset"
+    ticks = [int(r["tick"]) for r in rows[:-1]]
+    assert ticks == list(range(len(ticks))), "a tick is missing from the log"
+    assert rows[-1]["event"] == reason
+    return rows
+
+
+@pytest.fixture
+def hil(tmp_path):
+    """(make_backend(faults, **motor), monitor, log path) on a fresh virtual channel."""
+    channel = f"acromonk-test-{uuid.uuid4().hex[:8]}"
+    monitor = BusMonitor(channel)
+    log_path = tmp_path / "hw_log.csv"
+
+    def make(faults: FaultPlan | None = None, **motor: float):
+        return open_backend(_config(channel, **motor), log_path=log_path, faults=faults)
+
+    yield make, monitor, log_path
+    monitor.close()
+
+
+def _nth_command(monitor: BusMonitor, n: int) -> BusFrame:
+    return monitor.position_commands()[n - 2]  # command 1 is the pre-start stop
+
+
+def test_clean_run_ends_with_stop_and_a_closed_log(hil):
+    make, monitor, log_path = hil
+    assert _run(make(), ticks=25) is None
+    monitor.close()
+    commands = monitor.position_commands()
+    assert len(commands) == 25
+    for frame in commands:  # torque mode exactly as the issue asks
+        assert frame.command[Register.COMMAND_KP_SCALE] == 0.0
+        assert frame.command[Register.COMMAND_KD_SCALE] == 0.0
+        assert frame.command[Register.COMMAND_FEEDFORWARD_TORQUE] == pytest.approx(1.0)
+        assert frame.command[Register.COMMAND_TIMEOUT] == pytest.approx(0.1)
+    assert monitor.commands()[-1].command[Register.MODE] == Mode.STOPPED
+    rows = _log_rows(log_path)
+    assert [r["event"] for r in rows[:1] + rows[-1:]] == ["reset", "closed"]
+    # the robot falls from B and swings: the elbow moves under 1 N m
+    assert abs(float(rows[-2]["elbow_vel_rad_s"])) > 0.5
+
+
+def test_dropped_replies_stop_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(drop_replies_from=FAULT_AT)))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert "no reply from motor 1" in stop.reason and "\n" not in stop.reason
+    t_fault = _nth_command(monitor, FAULT_AT).time_s
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_late_replies_past_the_deadline_stop_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(delay_replies_from=FAULT_AT, reply_delay_s=0.03)))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert stop.reason.startswith("deadline:")
+    t_fault = _nth_command(monitor, FAULT_AT).time_s
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_motor_fault_mid_swing_stops_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(fault_from=FAULT_AT, fault_code=33)))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert stop.reason == "motor 1 reports fault 33 (motor driver fault)"
+    replies = [f for f in monitor.frames if not f.to_motor and f.response.get(Register.FAULT)]
+    t_fault = replies[0].time_s
+    assert replies[0].response[Register.MODE] == Mode.FAULT
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    rows = _assert_complete_log(log_path, stop.reason)
+    assert abs(float(rows[-2]["elbow_vel_rad_s"])) > 0.5, "not mid-swing"
+    assert int(rows[-2]["fault"]) == 33
+
+
+def test_imu_dropout_stops_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(imu_dropout_from=FAULT_AT)))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert stop.reason == "IMU: no reading for 2 consecutive ticks"
+    t_fault = _nth_command(monitor, FAULT_AT).time_s
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    rows = _assert_complete_log(log_path, stop.reason)
+    assert rows[-2]["valid"] == "0"  # the tolerated dropout is flagged, not hidden
+
+
+def test_torque_request_of_50_nm_stops_the_motor_and_never_reaches_the_bus(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(), torque_nm=lambda k: 50.0 if k == FAULT_AT else 1.0)
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert stop.reason == "torque request +50.00 N m exceeds the abort threshold 8.00 N m"
+    commands = monitor.position_commands()
+    assert len(commands) == FAULT_AT
+    assert max(abs(f.command[Register.COMMAND_FEEDFORWARD_TORQUE]) for f in commands) <= 3.5
+    t_last = commands[-1].time_s
+    assert monitor.first_stop_after(t_last).time_s - t_last <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_torque_beyond_the_limit_is_clamped(hil):
+    make, monitor, _ = hil
+    assert _run(make(), torque_nm=lambda k: -5.0, ticks=5) is None
+    monitor.close()
+    sent = [f.command[Register.COMMAND_FEEDFORWARD_TORQUE] for f in monitor.position_commands()]
+    assert sent == pytest.approx([-3.5] * 5)
+    limits = [f.command[Register.COMMAND_POSITION_MAX_TORQUE] for f in monitor.position_commands()]
+    assert limits == pytest.approx([3.5] * 5)
+
+
+def test_elbow_rate_beyond_the_limit_stops_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(velocity_limit_rad_s=5.0), torque_nm=lambda k: 3.5)
+    monitor.close()
+    assert stop is not None and stop.reason.startswith("elbow rate ")
+    assert stop.reason.endswith("exceeds the limit 5.00 rad/s")
+    rows = _assert_complete_log(log_path, stop.reason)
+    assert abs(float(rows[-2]["elbow_vel_rad_s"])) > 5.0
+
+
+def test_runner_overrun_misses_the_deadline(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(), on_tick=lambda k: time.sleep(0.04) if k == FAULT_AT else None)
+    monitor.close()
+    assert stop is not None and stop.reason.startswith(f"deadline: tick {FAULT_AT + 1} started")
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_sigint_mid_swing_stops_the_motor(hil):
+    make, monitor, log_path = hil
+    sent_at: list[float] = []
+
+    def interrupt(k: int) -> None:
+        if k == FAULT_AT:
+            sent_at.append(time.time())
+            os.kill(os.getpid(), signal.SIGINT)
+
+    previous = signal.getsignal(signal.SIGINT)
+    stop = _run(make(), on_tick=interrupt)
+    monitor.close()
+    assert signal.getsignal(signal.SIGINT) is previous, "handler not restored"
+    assert stop is not None and stop.reason == "interrupted by SIGINT" and stop.exit_code == 130
+    assert monitor.first_stop_after(sent_at[0]).time_s - sent_at[0] <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_sigterm_ends_the_process_with_the_motor_stopped(tmp_path):
+    """A separate process: exit code, one-line reason on stderr, and a stop on the bus."""
+    channel = f"acromonk-test-{uuid.uuid4().hex[:8]}"
+    log_path = tmp_path / "hw_log.csv"
+    script = textwrap.dedent(
+        f"""
+        import sys
+        from acromonk_bt.backend import FixedPoint, InitialCondition
+        from acromonk_bt.hw import SafetyStop, open_backend
+        from acromonk_bt.hw.config import parse_hw_config
+        config = parse_hw_config({{
+            "bus": {{"transport": "python-can", "interface": "virtual", "channel": "{channel}"}},
+            "imu": {{"source": "virtual"}}, "virtual": {{"plant": "pinned"}},
+            "motor": {{"watchdog_timeout_s": 0.1}},
+            "control": {{"rate_hz": {RATE_HZ}, "deadline_margin_s": {MARGIN_S}}}}})
+        backend = open_backend(config, log_path=r"{log_path}")
+        try:
+            backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+            print("running", flush=True)
+            while True:
+                backend.apply(1.0)
+                backend.step()
+        except SafetyStop as stop:
+            print(f"acromonk: stopped: {{stop.reason}}", file=sys.stderr)
+            sys.exit(stop.exit_code)
+        finally:
+            backend.close()
+        """
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert proc.stdout.readline().strip() == "running"
+    time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=10)
+    assert proc.returncode == 143
+    assert err.strip().splitlines()[-1] == "acromonk: stopped: interrupted by SIGTERM"
+    rows = _assert_complete_log(log_path, "interrupted by SIGTERM")
+    assert len(rows) > 5
+    assert not math.isnan(float(rows[-2]["elbow_pos_rad"]))
