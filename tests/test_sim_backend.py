@@ -1,0 +1,147 @@
+"""SimBackend: the Backend protocol, the actuator, the sensors and determinism."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from acromonk_bt.backend import Backend, FixedPoint, InitialCondition, SensorFrame
+from acromonk_bt.errors import UsageError
+from acromonk_bt.model import Support
+from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
+from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
+
+HANG = InitialCondition(fixed_point=FixedPoint.Z, support_bar=2)
+
+
+def _hang_from_elbow_bent(backend: SimBackend) -> None:
+    backend.reset(InitialCondition(fixed_point=None, support_bar=2, x=(0.0, 0.5, 0.0, 0.0)))
+
+
+def test_is_a_backend_with_the_paper_rates() -> None:
+    backend: Backend = SimBackend()
+    assert backend.control_period_s == pytest.approx(1.0 / 300.0)
+    assert isinstance(backend, SimBackend)
+    assert backend.substeps == 4
+    assert backend.model.opt.timestep == pytest.approx(1.0 / 1200.0)  # >= 1 kHz physics
+    frame = backend.reset(HANG)
+    assert isinstance(frame, SensorFrame) and frame.time_s == 0.0
+    backend.step()
+    assert backend.read().time_s == pytest.approx(1.0 / 300.0)
+    backend.close()
+    backend.close()
+
+
+def test_sensors_read_the_motor_convention_and_the_imu() -> None:
+    backend = SimBackend()
+    _hang_from_elbow_bent(backend)
+    for _ in range(300):
+        backend.step()
+    frame = backend.read()
+    gt = backend.ground_truth()
+    assert frame.elbow_pos_rad == pytest.approx(gt.qpos[3])
+    assert frame.elbow_vel_rad_s == pytest.approx(gt.qvel[3])
+    # hanging from hook_2 the pinned q2 is minus the encoder angle
+    assert backend.pinned_state(Support.HOOK_2)[1] == pytest.approx(-frame.elbow_pos_rad)
+    # the gyro's magnitude is link_2's absolute rate (planar: all about x)
+    assert np.linalg.norm(frame.imu_gyro_rad_s) == pytest.approx(
+        abs(gt.qvel[2] + gt.qvel[3]), abs=1e-9
+    )
+    # at (near) rest the accelerometer reads 1 g
+    assert np.linalg.norm(frame.imu_accel_m_s2) == pytest.approx(9.81, abs=0.3)
+    assert np.linalg.norm(frame.imu_attitude_wxyz) == pytest.approx(1.0)
+
+
+def test_torque_is_saturated_lagged_and_delayed() -> None:
+    backend = SimBackend(SimConfig(actuator=ActuatorConfig(time_constant_s=0.01)))
+    backend.reset(HANG)
+    backend.apply(30.0)  # beyond the qdd100's 16 N m peak
+    for _ in range(3):  # 10 ms = one time constant
+        backend.step()
+    assert backend.read().elbow_torque_nm == pytest.approx(16.0 * (1 - math.exp(-1)), rel=0.02)
+    for _ in range(30):
+        backend.step()
+    assert backend.read().elbow_torque_nm == pytest.approx(16.0, rel=1e-3)
+
+    delayed = SimBackend(SimConfig(actuator=ActuatorConfig(latency_s=0.005)))
+    delayed.reset(HANG)
+    delayed.apply(1.0)
+    delayed.step()
+    assert delayed.read().elbow_torque_nm == 0.0  # 3.3 ms < 5 ms latency
+    delayed.step()
+    assert delayed.read().elbow_torque_nm == pytest.approx(1.0)
+
+
+def test_sensor_noise_bias_and_rate() -> None:
+    sensors = SensorConfig(
+        elbow_pos_rad=ChannelNoise(std=0.01, bias=0.05),
+        imu_gyro_rad_s=ChannelNoise(rate_hz=100.0),
+    )
+    backend = SimBackend(SimConfig(sensors=sensors))
+    backend.reset(HANG, seed=4)
+    errors, gyro_changes, last_gyro = [], 0, None
+    backend.apply(1.0)
+    for _ in range(300):
+        backend.step()
+        frame = backend.read()
+        errors.append(frame.elbow_pos_rad - backend.ground_truth().qpos[3])
+        if last_gyro is not None and not np.array_equal(frame.imu_gyro_rad_s, last_gyro):
+            gyro_changes += 1
+        last_gyro = frame.imu_gyro_rad_s
+    assert np.mean(errors) == pytest.approx(0.05, abs=0.003)
+    assert np.std(errors) == pytest.approx(0.01, rel=0.15)
+    assert 98 <= gyro_changes <= 101  # 100 Hz for 1 s, held between samples
+
+
+def test_deterministic_per_seed() -> None:
+    noisy = SimConfig(
+        actuator=ActuatorConfig(torque_noise_std_nm=0.2),
+        sensors=SensorConfig(elbow_vel_rad_s=ChannelNoise(std=0.05)),
+    )
+
+    def run(seed: int) -> np.ndarray:
+        backend = SimBackend(noisy)
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2), seed=seed)
+        readings = []
+        for i in range(150):
+            backend.apply(2.5 if i < 30 else 0.0)
+            backend.step()
+            readings.append(backend.read().elbow_vel_rad_s)
+        return np.concatenate([readings, backend.ground_truth().qpos])
+
+    np.testing.assert_array_equal(run(1), run(1))
+    assert not np.array_equal(run(1), run(2))
+
+
+def test_ground_truth_reports_hooks_on_bars() -> None:
+    backend = SimBackend()
+    backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=1))
+    for _ in range(60):
+        backend.step()
+    gt = backend.ground_truth()
+    assert gt.seated_bar == {Support.HOOK_1: 1, Support.HOOK_2: 2}
+    assert gt.touching_bars == {Support.HOOK_1: (1,), Support.HOOK_2: (2,)}
+    weight_n = backend.scene.robot.total_mass_kg * 9.81
+    total = gt.bar_force_n[Support.HOOK_1] + gt.bar_force_n[Support.HOOK_2]
+    assert weight_n <= total < 1.5 * weight_n  # the V-shape adds horizontal pull
+    assert gt.support is Support.HOOK_1
+
+
+@pytest.mark.parametrize(
+    "initial",
+    [
+        InitialCondition(fixed_point=FixedPoint.B, support_bar=0),
+        InitialCondition(fixed_point=FixedPoint.F, support_bar=5),
+        InitialCondition(fixed_point=FixedPoint.Z, support_bar=6),
+    ],
+)
+def test_initial_conditions_off_the_ladder_are_refused(initial: InitialCondition) -> None:
+    with pytest.raises(UsageError, match="bar"):
+        SimBackend().reset(initial)
+
+
+def test_control_rate_above_physics_rate_is_refused() -> None:
+    with pytest.raises(UsageError, match="control rate 5000"):
+        SimConfig(control_rate_hz=5000.0)

@@ -1,0 +1,124 @@
+"""The MuJoCo scene: built from the URDF, hooks where the paper puts them, bad ladders refused."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import Support
+from acromonk_bt.sim.hooks import HookGeometry
+from acromonk_bt.sim.scene import AddedMass, Obstacle, Scene, SceneConfig
+
+
+@pytest.fixture(scope="module")
+def scene() -> Scene:
+    return Scene()
+
+
+def test_masses_and_inertias_come_from_the_urdf(scene: Scene) -> None:
+    m = scene.model
+    robot_mass = sum(m.body_mass[m.body(name).id] for name in ("hook_1", "link_2", "hook_2", "imu"))
+    assert robot_mass == pytest.approx(scene.robot.total_mass_kg, rel=1e-12)
+    assert m.body_mass[m.body("hook_1").id] == pytest.approx(1.0419)
+    assert m.dof_damping[scene.dof_adr["elbow"]] == pytest.approx(0.06)
+    assert scene.hook_bar_damping_nms_rad == pytest.approx(0.044)
+    assert m.actuator_ctrlrange[scene.actuator].tolist() == [-16.0, 16.0]
+
+
+@pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
+def test_pinned_state_round_trips_and_matches_kinematics(scene: Scene, support: Support) -> None:
+    rng = np.random.default_rng(1)
+    d = scene.new_data()
+    pinned = scene.robot.pinned(support)
+    bar = scene.ladder.bar_yz(2)
+    for _ in range(20):
+        x = np.concatenate([rng.uniform(-2.0, 2.0, 2), rng.uniform(-3.0, 3.0, 2)])
+        scene.set_pinned_state(d, x, support, bar)
+        np.testing.assert_allclose(scene.pinned_state(d, support), x, atol=1e-12)
+        np.testing.assert_allclose(scene.groove_yz(d, support), bar, atol=1e-12)
+        swing = scene.groove_yz(d, support.other)
+        np.testing.assert_allclose(
+            swing, bar + pinned.frame_position(support.other.value, x[:2]), atol=1e-9
+        )
+        imu = d.site_xpos[scene.imu_site][1:3]
+        np.testing.assert_allclose(imu, bar + pinned.frame_position("imu", x[:2]), atol=1e-9)
+
+
+def test_hook_matches_the_paper_shape() -> None:
+    hook = HookGeometry()
+    line = hook.centreline_df(0.012, np.array([0.06, -0.02]))
+    arc = line[: hook.n_arc_capsules + 1]
+    # the arc hugs the bar: capsule centres 12 + 0.5 + 4 mm from the groove centre
+    np.testing.assert_allclose(np.linalg.norm(arc, axis=1), 0.0165, atol=1e-12)
+    incline = line[hook.n_arc_capsules + 1] - arc[-1]
+    angle = math.degrees(math.atan2(-incline[1], incline[0]))
+    assert angle == pytest.approx(20.0)
+    assert np.linalg.norm(line[hook.n_arc_capsules + 1]) == pytest.approx(0.035)
+    # the tip wraps over the top (-d) to the mouth side (+f); the leg is off-centre (-f)
+    assert arc[0][1] > 0.0 and arc[0][0] < 0.0
+    assert line[-1][1] == pytest.approx(-0.02)
+
+
+def test_only_robot_against_world_collides(scene: Scene) -> None:
+    m = scene.model
+    robot = [g for hook in scene.hook_geoms.values() for g in hook]
+    for a in robot:
+        for b in robot:
+            assert not (m.geom_contype[a] & m.geom_conaffinity[b])
+        for bar in scene.bar_geoms:
+            assert m.geom_contype[a] & m.geom_conaffinity[bar]
+    for a in scene.bar_geoms:
+        for b in scene.bar_geoms:
+            assert not (m.geom_contype[a] & m.geom_conaffinity[b])
+    assert m.geom_margin[robot].max() == 0.0
+    assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+
+
+@pytest.mark.parametrize(
+    "positions",
+    [(0.0, 0.22, 0.80), (0.0, 0.58), (0.0, 0.3, 0.75, 1.0, 1.45)],
+)
+def test_irregular_ladders_in_the_paper_range_build(positions: tuple[float, ...]) -> None:
+    scene = Scene(SceneConfig(ladder=Ladder(positions)))
+    assert len(scene.bar_geoms) == len(positions)
+    ys = [scene.model.geom_pos[g][1] for g in scene.bar_geoms]
+    np.testing.assert_allclose(ys, positions)
+
+
+@pytest.mark.parametrize(
+    ("make", "names"),
+    [
+        (lambda: Ladder((0.0, 0.02)), "0.020 m"),  # overlapping bars
+        (lambda: Ladder((0.0, 0.34, 0.30)), "0.300 m"),  # out of order
+        (lambda: Ladder((0.0, 0.34), radius_m=0.0), "radius 0.0 m"),
+        (lambda: Ladder((0.0, 0.34), radius_m=-0.01), "radius -0.01 m"),
+        (lambda: Scene(SceneConfig(ladder=Ladder((0.0, 0.70)))), "0.700 m apart"),
+    ],
+)
+def test_bad_ladders_are_refused_in_one_line(make, names: str) -> None:
+    with pytest.raises(UsageError) as error:
+        make()
+    message = str(error.value)
+    assert names in message
+    assert "\n" not in message
+    assert "hint" in message
+
+
+def test_obstacle_and_added_mass() -> None:
+    box = Obstacle(centre_y_m=0.34, size_m=(0.13, 0.08, 0.28), mass_kg=0.16)
+    payload = AddedMass(arm=Support.HOOK_2, mass_kg=0.2, distance_m=0.15)
+    scene = Scene(SceneConfig(obstacles=(box,), added_masses=(payload,)))
+    m = scene.model
+    assert m.body_mass[m.body("obstacle_0").id] == pytest.approx(0.16)
+    robot = [m.body(n).id for n in ("hook_1", "link_2", "hook_2", "imu")]
+    subtree = m.body_subtreemass[m.body("hook_1").id]
+    assert subtree == pytest.approx(sum(m.body_mass[robot]) + 0.2)
+    d = scene.new_data()
+    mujoco.mj_forward(m, d)
+    bottom = d.xpos[m.body("obstacle_0").id][2] - 0.14
+    assert bottom == pytest.approx(-0.75)
