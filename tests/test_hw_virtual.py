@@ -1,0 +1,209 @@
+"""The virtual moteus against the real moteus client, and the backend's pre-start checks."""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import time
+import uuid
+
+import moteus
+import numpy as np
+import pytest
+from moteus.protocol import Mode, Register
+
+from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.hw import HwBackend, SafetyStop, open_backend
+from acromonk_bt.hw.config import parse_hw_config
+from acromonk_bt.hw.imu import NoImu
+from acromonk_bt.hw.motor import MotorConvention, make_torque_command
+from acromonk_bt.hw.plant import PinnedPlant, fixed_point_q
+from acromonk_bt.hw.virtual_moteus import VirtualImu, VirtualMoteus
+
+PERIOD_S = 1.0 / 50.0
+
+
+def _channel() -> str:
+    return f"acromonk-test-{uuid.uuid4().hex[:8]}"
+
+
+class Client:
+    """The moteus library's own client on a virtual channel, run synchronously."""
+
+    def __init__(self, channel: str) -> None:
+        device = moteus.PythonCanDevice(interface="virtual", channel=channel)
+        self.transport = moteus.Transport([device])
+        self.controller = moteus.Controller(id=1, transport=self.transport)
+        self.loop = asyncio.new_event_loop()
+
+    def cycle(self, command) -> dict:
+        results = self.loop.run_until_complete(
+            asyncio.wait_for(self.transport.cycle([command]), 0.5)
+        )
+        return results[0].values if results else {}
+
+    def close(self) -> None:
+        self.transport.close()
+        self.loop.close()
+
+
+@pytest.fixture
+def rig():
+    """(device factory, client) on a fresh channel; everything closed afterwards."""
+    channel = _channel()
+    devices: list[VirtualMoteus] = []
+
+    def make(direction: int = 1, initial: InitialCondition | None = None):
+        initial = initial if initial is not None else InitialCondition(fixed_point=FixedPoint.B)
+        plant = PinnedPlant(control_period_s=PERIOD_S)
+        device = VirtualMoteus(channel, plant, convention=MotorConvention(direction))
+        device.reset(initial)
+        devices.append(device.start())
+        return device
+
+    client = Client(channel)
+    yield make, client
+    client.close()
+    for device in devices:
+        device.close()
+
+
+def test_query_reports_the_plant_in_revolutions(rig):
+    make, client = rig
+    for direction in (1, -1):
+        device = make(direction)
+        values = client.cycle(client.controller.make_query())
+        q2 = device.latest().elbow_pos_rad
+        assert values[Register.MODE] == Mode.STOPPED
+        assert values[Register.FAULT] == 0
+        assert values[Register.POSITION] == pytest.approx(direction * q2 / (2 * math.pi), abs=1e-6)
+        assert values[Register.VOLTAGE] == pytest.approx(24.0)
+        device.close()
+
+
+@pytest.mark.parametrize("direction", [1, -1])
+def test_torque_commands_drive_the_plant_in_lockstep(rig, direction):
+    """The device's plant ends exactly where an offline integration with the same torques does."""
+    make, client = rig
+    device = make(direction)
+    convention = MotorConvention(direction)
+    torques = [1.0 * math.sin(0.3 * k) for k in range(20)]
+    for torque in torques:
+        command = make_torque_command(client.controller, convention, torque, 3.5, 0.1)
+        values = client.cycle(command)
+        assert values[Register.MODE] == Mode.POSITION
+        assert convention.elbow_nm(values[Register.TORQUE]) == pytest.approx(torque, abs=1e-3)
+    offline = PinnedPlant(control_period_s=PERIOD_S)
+    offline.reset(InitialCondition(fixed_point=FixedPoint.B))
+    for torque in torques:
+        offline.apply(torque)
+        offline.step()
+    np.testing.assert_allclose(device.plant.x, offline.x, atol=1e-5)  # float32 torque on the wire
+    values = client.cycle(client.controller.make_query())
+    elbow = convention.elbow_rad(values[Register.POSITION])
+    assert elbow == pytest.approx(offline.x[1], abs=1e-5)
+
+
+def test_watchdog_drops_to_timeout_until_a_stop(rig):
+    make, client = rig
+    make()
+    command = make_torque_command(client.controller, MotorConvention(), 1.0, 3.5, 0.02)
+    assert client.cycle(command)[Register.MODE] == Mode.POSITION
+    time.sleep(0.06)
+    values = client.cycle(client.controller.make_query())
+    assert values[Register.MODE] == Mode.TIMEOUT and values[Register.TORQUE] == 0.0
+    assert client.cycle(command)[Register.MODE] == Mode.TIMEOUT  # latched
+    assert client.cycle(client.controller.make_stop(query=True))[Register.MODE] == Mode.STOPPED
+
+
+def test_set_output_exact_zeroes_the_position(rig):
+    make, client = rig
+    make()
+    assert abs(client.cycle(client.controller.make_query())[Register.POSITION]) > 0.1
+    client.cycle(client.controller.make_set_output_exact(position=0.0, query=True))
+    assert client.cycle(client.controller.make_query())[Register.POSITION] == pytest.approx(0.0)
+
+
+def _backend(channel: str, **kwargs) -> HwBackend:
+    config = parse_hw_config(
+        {
+            "bus": {"interface": "virtual", "channel": channel},
+            "imu": {"source": "virtual"},
+            "motor": {"watchdog_timeout_s": 0.1},
+            "control": {"rate_hz": 50.0, "deadline_margin_s": 0.012},
+            "virtual": {"plant": "pinned"},
+        }
+    )
+    return HwBackend(config, **kwargs)
+
+
+def test_prestart_refuses_a_swinging_robot(rig):
+    make, _ = rig
+    swinging = InitialCondition(fixed_point=None, x=(0.1, 0.0, 0.3, 0.0))
+    device = make(initial=swinging)
+    backend = _backend(device.channel, imu=VirtualImu(device))
+    with pytest.raises(SafetyStop, match=r"pre-start check: IMU rate 0\.3\d* rad/s is not below"):
+        backend.reset(swinging)
+    backend.close()
+
+
+def test_prestart_refuses_a_pose_far_from_the_first_node(rig):
+    make, _ = rig
+    device = make(initial=InitialCondition(fixed_point=FixedPoint.F))
+    backend = _backend(device.channel, imu=VirtualImu(device))
+    with pytest.raises(SafetyStop, match=r"pre-start check: elbow at .* the first node expects"):
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+    backend.close()
+
+
+def test_prestart_refuses_a_wrong_tilt(rig):
+    """Elbow right, but the arm hangs turned: caught by the IMU's gravity direction."""
+    make, _ = rig
+    q_b = fixed_point_q(PinnedPlant().robot.pinned(), FixedPoint.B)
+    turned = InitialCondition(fixed_point=None, x=(q_b[0] + 0.6, q_b[1], 0.0, 0.0))
+    device = make(initial=turned)
+    backend = _backend(device.channel, imu=VirtualImu(device))
+    with pytest.raises(SafetyStop, match=r"pre-start check: IMU tilt is 0\.6\d* rad off"):
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+    backend.close()
+
+
+def test_prestart_without_imu_or_motor():
+    channel = _channel()
+    backend = _backend(channel, imu=NoImu())
+    with pytest.raises(SafetyStop, match=f"no reply from motor 1 on virtual {channel}"):
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+    backend.close()
+    backend.close()  # twice is safe
+
+
+def test_prestart_without_imu(rig):
+    make, _ = rig
+    device = make()
+    backend = _backend(device.channel, imu=NoImu())
+    with pytest.raises(SafetyStop, match="pre-start check: no IMU reading"):
+        backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+    backend.close()
+
+
+def test_open_backend_with_the_mujoco_plant_holds_b():
+    """The MuJoCo scene as the plant: hanging at B with no torque, the robot stays there."""
+    config = parse_hw_config(
+        {
+            "bus": {"interface": "virtual", "channel": _channel()},
+            "imu": {"source": "virtual"},
+            "motor": {"watchdog_timeout_s": 0.1},
+            "control": {"rate_hz": 50.0, "deadline_margin_s": 0.012},
+            "virtual": {"plant": "mujoco"},
+        }
+    )
+    backend = open_backend(config)
+    try:
+        first = backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+        for _ in range(10):
+            backend.apply(0.0)
+            backend.step()
+        last = backend.read()
+    finally:
+        backend.close()
+    assert last.valid and last.elbow_pos_rad == pytest.approx(first.elbow_pos_rad, abs=0.02)
