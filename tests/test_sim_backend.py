@@ -45,10 +45,10 @@ def test_sensors_read_the_motor_convention_and_the_imu() -> None:
     assert frame.elbow_vel_rad_s == pytest.approx(gt.qvel[3])
     # hanging from hook_2 the pinned q2 is minus the encoder angle
     assert backend.pinned_state(Support.HOOK_2)[1] == pytest.approx(-frame.elbow_pos_rad)
-    # the gyro's magnitude is link_2's absolute rate (planar: all about x)
-    assert np.linalg.norm(frame.imu_gyro_rad_s) == pytest.approx(
-        abs(gt.qvel[2] + gt.qvel[3]), abs=1e-9
-    )
+    # the gyro's magnitude is link_2's absolute rate (planar: all about x), sampled one
+    # physics step (0.83 ms) before the encoder
+    rate = abs(gt.qvel[2] + gt.qvel[3])
+    assert np.linalg.norm(frame.imu_gyro_rad_s) == pytest.approx(rate, abs=0.02)
     # at (near) rest the accelerometer reads 1 g
     assert np.linalg.norm(frame.imu_accel_m_s2) == pytest.approx(9.81, abs=0.3)
     assert np.linalg.norm(frame.imu_attitude_wxyz) == pytest.approx(1.0)
@@ -60,7 +60,10 @@ def test_torque_is_saturated_lagged_and_delayed() -> None:
     backend.apply(30.0)  # beyond the qdd100's 16 N m peak
     for _ in range(3):  # 10 ms = one time constant
         backend.step()
-    assert backend.read().elbow_torque_nm == pytest.approx(16.0 * (1 - math.exp(-1)), rel=0.02)
+    # the torque estimate is sampled at the start of the last physics step
+    sampled_s = 3 * backend.control_period_s - backend.model.opt.timestep
+    expected = 16.0 * (1 - math.exp(-sampled_s / 0.01))
+    assert backend.read().elbow_torque_nm == pytest.approx(expected, rel=0.01)
     for _ in range(30):
         backend.step()
     assert backend.read().elbow_torque_nm == pytest.approx(16.0, rel=1e-3)

@@ -104,6 +104,7 @@ class SimBackend:
         self.scene = Scene(replace(cfg.scene, timestep_s=physics_dt), cfg.actuator.time_constant_s)
         self.model = self.scene.model
         self.data = self.scene.new_data()
+        self._scratch = self.scene.new_data()
         self._latency_steps = round(cfg.actuator.latency_s / physics_dt)
         self._commands: deque[float] = deque()
         self._sensors = SensorSuite(
@@ -174,7 +175,6 @@ class SimBackend:
                 self._commands.append(command)
                 d.ctrl[self.scene.actuator] = self._commands.popleft()
                 mujoco.mj_step(m, d)
-        mujoco.mj_forward(m, d)  # sensors and contacts of the state the reading describes
         self._update_contacts()
         self._frame = self._sensors.read(d, self._rng)
 
@@ -190,8 +190,16 @@ class SimBackend:
         return float(self.data.time)
 
     def ground_truth(self) -> GroundTruth:
-        """The full simulated state; for tests and evaluation only."""
-        m, d, scene = self.model, self.data, self.scene
+        """The full simulated state; for tests and evaluation only.
+
+        Contacts and forces are evaluated on a scratch copy of the current state, so that
+        looking does not change the simulation (MuJoCo's solver warm-starts from ``data``).
+        """
+        m, d, scene = self.model, self._scratch, self.scene
+        for name in ("qpos", "qvel", "act", "ctrl", "qfrc_applied"):
+            getattr(d, name)[:] = getattr(self.data, name)
+        d.time = self.data.time
+        mujoco.mj_forward(m, d)
         touching: dict[Support, set[int]] = {hook: set() for hook in HOOKS}
         force = {hook: np.zeros(3) for hook in HOOKS}
         bar_of_geom = {g: i for i, g in enumerate(scene.bar_geoms)}
@@ -214,7 +222,7 @@ class SimBackend:
             qvel=qvel,
             support=self._support,
             x=scene.pinned_state(d, self._support),
-            seated_bar=dict(self._seated),
+            seated_bar={hook: scene.seated_bar(d, hook) for hook in HOOKS},
             touching_bars={hook: tuple(sorted(bars)) for hook, bars in touching.items()},
             bar_force_n={hook: float(np.linalg.norm(f)) for hook, f in force.items()},
             groove_yz_m={hook: scene.groove_yz(d, hook) for hook in HOOKS},

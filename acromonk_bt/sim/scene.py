@@ -159,6 +159,7 @@ class Scene:
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
+        self._bars_yz = np.array([self.ladder.bar_yz(i) for i in range(self.ladder.n_bars)])
         self.bar_geoms = tuple(m.geom(f"bar_{i}").id for i in range(self.ladder.n_bars))
         self.hook_geoms = {
             hook: frozenset(
@@ -371,9 +372,7 @@ class Scene:
 
     def seated_bar(self, data: mujoco.MjData, hook: Support) -> int | None:
         """The bar whose centre is within the seat tolerance of ``hook``'s groove, if any."""
-        groove = self.groove_yz(data, hook)
-        tolerance = self.config.contact.seat_tolerance_m
-        for i in range(self.ladder.n_bars):
-            if np.linalg.norm(groove - self.ladder.bar_yz(i)) < tolerance:
-                return i
-        return None
+        groove = data.site_xpos[self.groove_site[hook]][1:3]
+        distances = np.hypot(*(self._bars_yz - groove).T)
+        nearest = int(np.argmin(distances))
+        return nearest if distances[nearest] < self.config.contact.seat_tolerance_m else None

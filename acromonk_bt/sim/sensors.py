@@ -63,6 +63,7 @@ class _Channel:
     def __init__(self, noise: ChannelNoise, size: int) -> None:
         self.noise = noise
         self.size = size
+        self.ideal = noise.std == 0.0 and noise.bias == 0.0 and noise.rate_hz is None
         self.value = np.zeros(size)
         self.next_sample_s = 0.0
 
@@ -70,7 +71,15 @@ class _Channel:
         self.value = np.zeros(self.size)
         self.next_sample_s = 0.0
 
-    def error(self, rng: np.random.Generator, size: int) -> np.ndarray:
+    def _due(self, time_s: float) -> bool:
+        if self.noise.rate_hz is None:
+            return True
+        if time_s < self.next_sample_s - 1e-9:
+            return False
+        self.next_sample_s = time_s + 1.0 / self.noise.rate_hz
+        return True
+
+    def _error(self, rng: np.random.Generator, size: int) -> np.ndarray:
         """bias + white noise, shape (size,)."""
         if self.noise.std == 0.0:
             return np.full(size, self.noise.bias)
@@ -78,21 +87,30 @@ class _Channel:
 
     def sample(self, time_s: float, truth: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """The reading at ``time_s``: a fresh ``truth + error`` when due, else the held one."""
-        if self.noise.rate_hz is None or time_s >= self.next_sample_s - 1e-9:
-            self.value = np.asarray(truth, dtype=float) + self.error(rng, self.size)
-            if self.noise.rate_hz is not None:
-                self.next_sample_s = time_s + 1.0 / self.noise.rate_hz
-        return self.value
+        if self.ideal:
+            return np.array(truth, dtype=float)
+        if self._due(time_s):
+            self.value = np.asarray(truth, dtype=float) + self._error(rng, self.size)
+        return self.value.copy()
+
+    def sample_scalar(self, time_s: float, truth: float, rng: np.random.Generator) -> float:
+        """``sample`` for a one-value channel, as a float."""
+        if self.ideal:
+            return float(truth)
+        if self._due(time_s):
+            self.value = np.array([truth]) + self._error(rng, 1)
+        return float(self.value[0])
 
     def sample_attitude(
         self, time_s: float, quat_wxyz: np.ndarray, rng: np.random.Generator
     ) -> np.ndarray:
         """Like ``sample`` for a quaternion, the error being a turn about x."""
-        if self.noise.rate_hz is None or time_s >= self.next_sample_s - 1e-9:
-            self.value = _rotate_about_x(np.asarray(quat_wxyz, float), float(self.error(rng, 1)[0]))
-            if self.noise.rate_hz is not None:
-                self.next_sample_s = time_s + 1.0 / self.noise.rate_hz
-        return self.value
+        if self.ideal:
+            return np.array(quat_wxyz, dtype=float)
+        if self._due(time_s):
+            error = float(self._error(rng, 1)[0])
+            self.value = _rotate_about_x(np.array(quat_wxyz, dtype=float), error)
+        return self.value.copy()
 
 
 class SensorSuite:
@@ -126,19 +144,24 @@ class SensorSuite:
             channel.reset()
 
     def read(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
-        """Sample every channel that is due at ``data.time`` (sensors must be current)."""
+        """Sample every channel that is due at ``data.time``.
+
+        Encoder readings are of the current state; the IMU's and the torque estimate are
+        those MuJoCo computed at the start of the last physics step (one step of latency,
+        0.83 ms at 300 Hz control), which spares a second forward pass per tick.
+        """
         t = float(data.time)
         ch = self._channels
         sd = data.sensordata
         gyro, accel, quat = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
         return SensorFrame(
             time_s=t,
-            elbow_pos_rad=float(ch["elbow_pos"].sample(t, data.qpos[self._elbow_qpos], rng)[0]),
-            elbow_vel_rad_s=float(ch["elbow_vel"].sample(t, data.qvel[self._elbow_dof], rng)[0]),
-            elbow_torque_nm=float(
-                ch["elbow_torque"].sample(t, data.actuator_force[self._actuator], rng)[0]
+            elbow_pos_rad=ch["elbow_pos"].sample_scalar(t, data.qpos[self._elbow_qpos], rng),
+            elbow_vel_rad_s=ch["elbow_vel"].sample_scalar(t, data.qvel[self._elbow_dof], rng),
+            elbow_torque_nm=ch["elbow_torque"].sample_scalar(
+                t, data.actuator_force[self._actuator], rng
             ),
-            imu_gyro_rad_s=ch["gyro"].sample(t, sd[gyro : gyro + 3], rng).copy(),
-            imu_accel_m_s2=ch["accel"].sample(t, sd[accel : accel + 3], rng).copy(),
-            imu_attitude_wxyz=ch["attitude"].sample_attitude(t, sd[quat : quat + 4], rng).copy(),
+            imu_gyro_rad_s=ch["gyro"].sample(t, sd[gyro : gyro + 3], rng),
+            imu_accel_m_s2=ch["accel"].sample(t, sd[accel : accel + 3], rng),
+            imu_attitude_wxyz=ch["attitude"].sample_attitude(t, sd[quat : quat + 4], rng),
         )
