@@ -114,7 +114,7 @@ def read_yaml(path: Path) -> YMap:
     if not isinstance(document, YMap):
         raise UsageError(
             f"{path}:1",
-            f"the file is a {type(document).__name__}, not a mapping",
+            "the file is a list or a scalar, not a mapping",
             "start with root:",
         )
     return document
@@ -408,17 +408,22 @@ def _ladder(document: YMap) -> Ladder:
 def _start(document: YMap, ladder: Ladder) -> InitialCondition:
     section = document.get("start", {})
     where = document.where("start") if "start" in document else str(document.file)
+    if "x" in section and "fixed_point" in section:
+        raise UsageError(where, "give start.fixed_point or start.x, not both")
+    x = tuple(float(v) for v in section["x"]) if "x" in section else None
     start = InitialCondition(
-        fixed_point=FixedPoint(section.get("fixed_point", "B")),
+        fixed_point=None if x is not None else FixedPoint(section.get("fixed_point", "B")),
         support_bar=section.get("support_bar", 1),
         support=Support(section.get("support", "hook_1")),
+        x=x,
     )
-    needed = {"B": -1, "F": 1, "Z": 0}[start.fixed_point.value]
+    label = start.fixed_point.value if start.fixed_point is not None else "x"
+    needed = {"B": -1, "F": 1, "Z": 0, "x": 0}[label]
     for bar in (start.support_bar, start.support_bar + needed):
         if not 0 <= bar < ladder.n_bars:
             raise UsageError(
                 where,
-                f"start at {start.fixed_point.value} on bar {start.support_bar} needs bar {bar}, "
+                f"start at {label} on bar {start.support_bar} needs bar {bar}, "
                 f"the ladder has bars 0..{ladder.n_bars - 1}",
                 "change start.support_bar or the ladder",
             )

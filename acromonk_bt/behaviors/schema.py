@@ -37,6 +37,7 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
                 "fixed_point": {"enum": ["Z", "B", "F"]},
                 "support_bar": {"type": "integer", "minimum": 0},
                 "support": {"enum": ["hook_1", "hook_2"]},
+                "x": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
             },
             "additionalProperties": False,
         },
@@ -94,9 +95,9 @@ def first_error(
     if error.validator == "required":
         missing = sorted(set(error.validator_value) - set(error.instance))[0]
         return path, f"missing required key '{missing}'", None
-    if error.validator == "propertyNames":
+    if "propertyNames" in error.schema_path:
         bad = str(error.instance)
-        return path, f"key '{bad}' is not allowed here", _name_hint(error.validator_value)
+        return [*path, bad], f"key '{bad}' is not allowed here", _name_hint(error.schema)
     where = ".".join(str(p) for p in path) or "document"
     if error.validator in ("enum", "const"):
         allowed = error.validator_value if error.validator == "enum" else [error.validator_value]
@@ -118,11 +119,12 @@ def _expected_type(schema: dict[str, Any]) -> str:
     kind = schema.get("type", "valid")
     if isinstance(kind, list):
         return "a " + " / ".join(kind)
-    return {"object": "a mapping", "array": "a list", "null": "null"}.get(kind, f"a {kind}")
+    names = {"object": "a mapping", "array": "a list", "null": "null", "integer": "an integer"}
+    return names.get(kind, f"a {kind}")
 
 
 def _name_hint(rule: dict[str, Any]) -> str:
-    if rule is _NAMESPACED:
+    if rule.get("pattern") == _NAMESPACED["pattern"]:
         return "blackboard keys are namespaced, e.g. /mission/goal_bar"
     return "subtree names are lower_case_with_underscores"
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import py_trees
 
-from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.behaviors.loader import Mission, load_mission
 from acromonk_bt.behaviors.registry import NODE_TYPES
 from acromonk_bt.commands.common import print_table
 
@@ -37,10 +37,15 @@ def run_validate(args: argparse.Namespace) -> int:
     swings = sorted({n.params["behavior"] for n in mission.root.walk() if n.type == "swing"})
     print(
         f"{args.file}: ok ({n_nodes} nodes; swings {', '.join(swings) or 'none'}; "
-        f"{mission.ladder.n_bars} bars; start {mission.start.fixed_point.value} on bar "
+        f"{mission.ladder.n_bars} bars; start {_start_label(mission)} on bar "
         f"{mission.start.support_bar} with {mission.start.support.value})"
     )
     return 0
+
+
+def _start_label(mission: Mission) -> str:
+    start = mission.start
+    return start.fixed_point.value if start.fixed_point is not None else f"x = {list(start.x)}"
 
 
 def run_show(args: argparse.Namespace) -> int:

@@ -1,0 +1,3 @@
+# expect: 3: 'behavior' = 'BX' is not allowed | did you mean
+root:
+  swing: {behavior: BX}

@@ -1,0 +1,5 @@
+# expect: 3: key 'goal' is not allowed here | namespaced
+blackboard:
+  goal: 5
+root:
+  idle: {duration_s: 1}

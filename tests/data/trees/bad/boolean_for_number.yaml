@@ -1,0 +1,3 @@
+# expect: 3: 'num_success' = True is not an integer
+root:
+  repeat: {num_success: yes, child: {success: {}}}

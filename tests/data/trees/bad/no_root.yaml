@@ -1,0 +1,4 @@
+# expect: 2: no 'root:' node
+subtrees:
+  pause:
+    root: {idle: {duration_s: 1}}

@@ -1,0 +1,7 @@
+# expect: 6: a node is a mapping with exactly one key
+root:
+  sequence:
+    memory: true
+    children:
+      - idle: {duration_s: 1}
+        catch: {kind: FC}
