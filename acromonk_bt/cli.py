@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "acromonk_bt.commands.trajopt_cmd",
     "acromonk_bt.commands.tree_cmd",
     "acromonk_bt.commands.run_cmd",
+    "acromonk_bt.commands.hw_cmd",
 )
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130

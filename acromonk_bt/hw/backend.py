@@ -19,12 +19,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
+import can
 import moteus
 import numpy as np
 import pinocchio as pin
 from moteus.protocol import Mode, Register
 
 from acromonk_bt.backend import InitialCondition, SensorFrame
+from acromonk_bt.errors import UsageError
 from acromonk_bt.hw.config import HwConfig
 from acromonk_bt.hw.imu import (
     ImuReading,
@@ -63,13 +65,29 @@ class ImuSource(Protocol):
 
 
 def make_transport(config: HwConfig) -> Any:
-    """The moteus transport the config names; ``moteus_pi3hat`` is imported only for it."""
+    """The moteus transport the config names; ``moteus_pi3hat`` is imported only for it.
+
+    A bus that cannot be opened is a ``UsageError`` naming the config and the bus.
+    """
     bus = config.bus
     if bus.transport == "pi3hat":
-        import moteus_pi3hat  # only on the robot (platform-marked dependency)
-
+        try:
+            import moteus_pi3hat  # only on the robot (platform-marked dependency)
+        except ImportError:
+            raise UsageError(
+                config.where,
+                "bus.transport = pi3hat, but moteus_pi3hat is not installed",
+                "it installs on the robot's Raspberry Pi; elsewhere use python-can",
+            ) from None
         return moteus_pi3hat.Pi3HatRouter(servo_bus_map={bus.pi3hat_bus: [config.motor.id]})
-    device = moteus.PythonCanDevice(interface=bus.interface, channel=bus.channel)
+    try:
+        device = moteus.PythonCanDevice(interface=bus.interface, channel=bus.channel)
+    except (OSError, ImportError, ValueError, can.CanError) as exc:
+        raise UsageError(
+            config.where,
+            f"cannot open python-can {bus.interface} {bus.channel} ({exc})",
+            "is the adapter plugged in and the interface up (ip link set can0 up)?",
+        ) from None
     return moteus.Transport([device])
 
 

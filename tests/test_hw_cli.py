@@ -1,0 +1,48 @@
+"""``acromonk hw check`` / ``hw zero`` over the virtual moteus, and their one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from acromonk_bt.cli import main
+
+VIRTUAL = Path(__file__).resolve().parents[1] / "configs" / "virtual.yaml"
+
+
+def test_check_prints_motor_and_imu_and_moves_nothing(capsys):
+    assert main(["hw", "check", "--hw-config", str(VIRTUAL)]) == 0
+    out = capsys.readouterr().out
+    assert "motor 1 on virtual acromonk_virtual" in out
+    assert "STOPPED" in out and "none" in out
+    # hanging at B on the measured robot: link_2 at q1 + q2 = -2.507 rad
+    assert "-2.5072" in out
+
+
+def test_zero_makes_the_elbow_read_zero(capsys):
+    assert main(["hw", "zero", "--hw-config", str(VIRTUAL)]) == 0
+    out = capsys.readouterr().out.strip()
+    assert out == "elbow zeroed: read -2.0000 rad, now +0.0000 rad"
+
+
+def test_an_absent_bus_is_a_one_line_usage_error(tmp_path, capsys):
+    config = yaml.safe_load(VIRTUAL.read_text())
+    config["bus"] = {"transport": "python-can", "interface": "socketcan", "channel": "nocan9"}
+    config["imu"] = {"source": "none"}
+    del config["virtual"]
+    path = tmp_path / "bench.yaml"
+    path.write_text(yaml.safe_dump(config))
+    assert main(["hw", "check", "--hw-config", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"acromonk: error: {path}: cannot open python-can socketcan nocan9")
+    assert "\n" not in err
+
+
+def test_a_bad_config_is_a_one_line_usage_error(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("motor:\n  id: 300\n")
+    assert main(["hw", "zero", "--hw-config", str(path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"acromonk: error: {path}: motor.id = 300 is out of range (hint: use [1, 126])"
+    )
