@@ -11,6 +11,7 @@ import time
 import numpy as np
 
 from acromonk_bt.commands.common import print_table
+from acromonk_bt.control import schedule
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights, compute_gains
@@ -70,9 +71,10 @@ def main() -> int:
     for support in Support:
         plan = load_plan("BF", support)
         model = robot.pinned(support)
-        setups = [
-            compute_gains(model, plan, TVLQRWeights()).setup_time_s for _ in range(args.setups)
-        ]
+        setups = []
+        for _ in range(args.setups):
+            schedule._SAMPLED.clear()  # cold: include sampling the plan on the gain grid
+            setups.append(compute_gains(model, plan, TVLQRWeights()).setup_time_s)
         cached = TVLQRController(model)
         cached.reset(plan)
         start = time.perf_counter()
@@ -88,7 +90,7 @@ def main() -> int:
         )
     print()
     print(f"TVLQR set-up per BF plan (median of {args.setups}; 1 ms gain grid)")
-    print_table(["support", "plan s", "gains ms (uncached)", "reset ms (cached)"], rows)
+    print_table(["support", "plan s", "gains ms (cold)", "reset ms (warm)"], rows)
     return 0
 
 

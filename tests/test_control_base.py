@@ -11,7 +11,7 @@ import pytest
 from acromonk_bt.control.base import Controller
 from acromonk_bt.control.feedforward import FeedforwardController
 from acromonk_bt.control.pd import PDController, PDGains
-from acromonk_bt.control.schedule import Schedule, grid_times, sample_plan
+from acromonk_bt.control.schedule import Schedule, grid_times, sample_plan, sampled_plan
 from acromonk_bt.trajectory import InvalidTrajectoryError, Trajectory
 
 
@@ -122,3 +122,12 @@ def test_feedforward_replays_the_plan_input():
     for t in (0.0, 0.123, 0.77):
         assert controller.torque(t, np.full(4, 9.0)) == pytest.approx(plan.input(t), abs=1e-5)
     np.testing.assert_allclose(controller.desired(0.5), plan.state(0.5))
+
+
+def test_sampled_plans_are_shared_by_content_and_read_only():
+    plan = swing_like_plan()
+    again = Trajectory(plan.time_s.copy(), plan.x.copy(), plan.u_nm.copy(), plan.xdot.copy())
+    first, second = sampled_plan(plan, 1e-3), sampled_plan(again, 1e-3)
+    assert all(a is b for a, b in zip(first, second, strict=True))
+    assert not first[1].flags.writeable
+    assert sampled_plan(plan, 2e-3)[0].size == 501

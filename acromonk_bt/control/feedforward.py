@@ -5,12 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
-from acromonk_bt.control.schedule import (
-    DEFAULT_SCHEDULE_PERIOD_S,
-    Schedule,
-    grid_times,
-    sample_plan,
-)
+from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, Schedule, sampled_plan
 from acromonk_bt.trajectory import Trajectory
 
 
@@ -27,8 +22,7 @@ class FeedforwardController(Controller):
         self._schedule: Schedule | None = None
 
     def _on_reset(self, trajectory: Trajectory | None) -> None:
-        times = grid_times(trajectory.duration_s, self.schedule_period_s)
-        _, inputs = sample_plan(trajectory, times)
+        times, _, inputs = sampled_plan(trajectory, self.schedule_period_s)
         self._schedule = Schedule(times, inputs[:, None])
 
     def _compute(self, t_s: float, x: np.ndarray) -> float:

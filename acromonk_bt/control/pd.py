@@ -13,12 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
-from acromonk_bt.control.schedule import (
-    DEFAULT_SCHEDULE_PERIOD_S,
-    Schedule,
-    grid_times,
-    sample_plan,
-)
+from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, Schedule, sampled_plan
 from acromonk_bt.trajectory import Trajectory
 
 
@@ -51,8 +46,7 @@ class PDController(Controller):
         self._schedule: Schedule | None = None
 
     def _on_reset(self, trajectory: Trajectory | None) -> None:
-        times = grid_times(trajectory.duration_s, self.schedule_period_s)
-        states, inputs = sample_plan(trajectory, times)
+        times, states, inputs = sampled_plan(trajectory, self.schedule_period_s)
         self._schedule = Schedule(times, np.column_stack([states[:, 1], states[:, 3], inputs]))
 
     def _compute(self, t_s: float, x: np.ndarray) -> float:

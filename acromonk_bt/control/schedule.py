@@ -6,13 +6,16 @@ it back every tick without bisection or numpy temporaries (a tick must take micr
 
 from __future__ import annotations
 
+import hashlib
 import math
+from collections import OrderedDict
 
 import numpy as np
 
 from acromonk_bt.trajectory import Trajectory
 
 DEFAULT_SCHEDULE_PERIOD_S = 1e-3  # linear interpolation error ~ period^2/8 * |x''|: negligible
+_SAMPLED_CACHE_SIZE = 32  # plans x periods; a mission flies a handful of plans
 
 
 def grid_times(duration_s: float, period_s: float) -> np.ndarray:
@@ -28,6 +31,37 @@ def sample_plan(trajectory: Trajectory, times_s: np.ndarray) -> tuple[np.ndarray
     states = np.array([trajectory.state(float(t)) for t in times_s])
     inputs = np.array([trajectory.input(float(t)) for t in times_s])
     return states, inputs
+
+
+def plan_digest(trajectory: Trajectory) -> str:
+    """Content hash of a plan, so a plan loaded again from its file finds its caches."""
+    h = hashlib.sha1()
+    for values in (trajectory.time_s, trajectory.x, trajectory.u_nm, trajectory.xdot):
+        h.update(np.ascontiguousarray(values).tobytes())
+    return h.hexdigest()
+
+
+_SAMPLED: OrderedDict[tuple[str, float], tuple[np.ndarray, np.ndarray, np.ndarray]] = OrderedDict()
+
+
+def sampled_plan(
+    trajectory: Trajectory, period_s: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(times (M,), x* (M, 4), u* (M,)) on the uniform grid; memoized on the plan's content
+    (read-only arrays), so a controller's ``reset`` costs ~1 ms after the first."""
+    key = (plan_digest(trajectory), float(period_s))
+    entry = _SAMPLED.get(key)
+    if entry is None:
+        times = grid_times(trajectory.duration_s, period_s)
+        states, inputs = sample_plan(trajectory, times)
+        for values in (times, states, inputs):
+            values.setflags(write=False)
+        entry = _SAMPLED[key] = (times, states, inputs)
+        while len(_SAMPLED) > _SAMPLED_CACHE_SIZE:
+            _SAMPLED.popitem(last=False)
+    else:
+        _SAMPLED.move_to_end(key)
+    return entry
 
 
 class Schedule:

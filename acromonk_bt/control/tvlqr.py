@@ -8,7 +8,6 @@ so a tick only interpolates.
 
 from __future__ import annotations
 
-import hashlib
 import logging
 import math
 import time
@@ -23,8 +22,8 @@ from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import (
     DEFAULT_SCHEDULE_PERIOD_S,
     Schedule,
-    grid_times,
-    sample_plan,
+    plan_digest,
+    sampled_plan,
 )
 from acromonk_bt.model import PinnedModel
 from acromonk_bt.trajectory import Trajectory
@@ -95,22 +94,13 @@ def compute_gains(
     )
     if not solution.success:
         raise RuntimeError(f"Riccati integration failed: {solution.message}")
-    times = grid_times(duration, period_s)
-    x_ref, u_ref = sample_plan(trajectory, times)
+    times, x_ref, u_ref = sampled_plan(trajectory, period_s)
     s_grid = solution.sol(times).T.reshape(-1, 4, 4)
     k = np.empty((times.size, 4))
     for i, (x_i, u_i) in enumerate(zip(x_ref, u_ref, strict=True)):
         _, b = model.linearize(x_i, u_i)
         k[i] = r_inv * (b.T @ s_grid[i])[0]
     return TVLQRGains(times, k, s_grid, x_ref, u_ref, time.perf_counter() - start)
-
-
-def _digest(trajectory: Trajectory) -> str:
-    """Content hash of a plan, so a re-loaded file finds its cached gains."""
-    h = hashlib.sha1()
-    for values in (trajectory.time_s, trajectory.x, trajectory.u_nm, trajectory.xdot):
-        h.update(np.ascontiguousarray(values).tobytes())
-    return h.hexdigest()
 
 
 _GAIN_CACHE: weakref.WeakKeyDictionary[PinnedModel, OrderedDict[tuple, TVLQRGains]] = (
@@ -123,7 +113,7 @@ def cached_gains(
 ) -> TVLQRGains:
     """``compute_gains`` memoized per model on (plan content, weights, period), LRU-bounded."""
     per_model = _GAIN_CACHE.setdefault(model, OrderedDict())
-    key = (_digest(trajectory), weights, period_s)
+    key = (plan_digest(trajectory), weights, period_s)
     gains = per_model.get(key)
     if gains is None:
         gains = compute_gains(model, trajectory, weights, period_s)
