@@ -1,0 +1,190 @@
+"""Each node against a hand-written blackboard: timing, torque signs, status, safe exit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.common import Access, Status
+
+from acromonk_bt.behaviors import keys
+from acromonk_bt.behaviors.actions import Catch, Idle, Release, SwitchSupport
+from acromonk_bt.behaviors.conditions import AtFixedPoint, Settled
+from acromonk_bt.behaviors.decorators import MissionTimeout
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support, switch_support
+
+PERIOD_S = 1.0 / 300.0
+
+
+@pytest.fixture(scope="module")
+def model() -> RobotModel:
+    return RobotModel()
+
+
+@pytest.fixture
+def world():
+    """The runner's side of the blackboard, with a clock."""
+    py_trees.blackboard.Blackboard.clear()
+    bb = py_trees.blackboard.Client(name="test world")
+    for key in keys.RUNNER_KEYS:
+        bb.register_key(key=key, access=Access.WRITE)
+    bb.set(keys.TIME_S, 0.0)
+    bb.set(keys.X, np.zeros(4))
+    bb.set(keys.SUPPORT, Support.HOOK_1)
+    bb.set(keys.BAR, 1)
+    bb.set(keys.SWINGS, [])
+    bb.set(keys.ACTIVE_SWING, -1)
+    bb.set(keys.RECOVERIES, 0)
+    bb.set(keys.TORQUE_NM, 0.0)
+    return bb
+
+
+def tick(node: py_trees.behaviour.Behaviour, bb, dq2: float | None = None) -> Status:
+    if dq2 is not None:
+        x = bb.get(keys.X).copy()
+        x[3] = dq2
+        bb.set(keys.X, x)
+    node.tick_once()
+    bb.set(keys.TIME_S, bb.get(keys.TIME_S) + PERIOD_S)
+    return node.status
+
+
+def run_until_done(node, bb, max_ticks: int = 3000) -> tuple[Status, list[float], list[float]]:
+    torques, times = [], []
+    for _ in range(max_ticks):
+        times.append(bb.get(keys.TIME_S))
+        status = tick(node, bb)
+        torques.append(bb.get(keys.TORQUE_NM))
+        if status != Status.RUNNING:
+            return status, torques, times
+    raise AssertionError("node never finished")
+
+
+def test_release_br_pushes_2_5_nm_for_at_least_0_05_s_then_succeeds_on_velocity(world):
+    node = Release("BR", "BR")
+    statuses = []
+    for k in range(30):
+        dq2 = 3.0 if k >= 3 else 0.0  # fast from the 4th tick: too early to count
+        statuses.append(tick(node, world, dq2))
+        if statuses[-1] == Status.RUNNING:
+            assert world.get(keys.TORQUE_NM) == 2.5
+        else:
+            break
+    assert statuses[-1] == Status.SUCCESS
+    assert (len(statuses) - 1) * PERIOD_S >= 0.05 > (len(statuses) - 2) * PERIOD_S
+    assert world.get(keys.TORQUE_NM) == 0.0  # terminate() leaves no torque behind
+
+
+def test_release_fails_after_its_timeout(world):
+    node = Release("BR", "BR", timeout_s=0.2)
+    status, _torques, times = run_until_done(node, world)
+    assert status == Status.FAILURE
+    assert times[-1] == pytest.approx(0.2, abs=1.5 * PERIOD_S)
+    assert world.get(keys.TORQUE_NM) == 0.0
+
+
+def test_release_fr_kicks_negative_then_sustains_positive(world):
+    node = Release("FR", "FR", velocity_threshold_rad_s=100.0, timeout_s=0.3)
+    _status, torques, times = run_until_done(node, world)
+    profile = node.profile
+    kick = [u for u, t in zip(torques, times, strict=True) if t < profile.kick_s]
+    sustain = [u for u, t in zip(torques[:-1], times[:-1], strict=True) if t >= profile.kick_s]
+    assert profile.kick_torque_nm < 0.0 < profile.torque_nm < abs(profile.kick_torque_nm)
+    assert kick and all(u == profile.kick_torque_nm for u in kick)
+    assert sustain and all(u == profile.torque_nm for u in sustain)
+
+
+@pytest.mark.parametrize(("kind", "sign"), [("FC", -1.0), ("BC", 1.0)])
+def test_catch_idles_0_1_s_then_pushes_0_8_nm_for_0_1_s(world, kind, sign):
+    status, torques, times = run_until_done(Catch(kind, kind), world)
+    assert status == Status.SUCCESS
+    pushing = [t for u, t in zip(torques, times, strict=True) if u != 0.0]
+    assert all(u in (0.0, sign * 0.8) for u in torques)
+    assert pushing[0] == pytest.approx(0.1, abs=1.5 * PERIOD_S)
+    assert pushing[-1] - pushing[0] == pytest.approx(0.1, abs=1.5 * PERIOD_S)
+    assert times[-1] == pytest.approx(0.2, abs=1.5 * PERIOD_S)
+
+
+def test_preempted_node_leaves_zero_torque(world):
+    node = Release("BR", "BR")
+    tick(node, world)
+    assert world.get(keys.TORQUE_NM) == 2.5
+    node.stop(Status.INVALID)
+    assert world.get(keys.TORQUE_NM) == 0.0
+
+
+def test_idle_lasts_its_duration_with_zero_torque(world):
+    status, torques, times = run_until_done(Idle("pause", 0.25), world)
+    assert status == Status.SUCCESS and set(torques) == {0.0}
+    assert times[-1] == pytest.approx(0.25, abs=1.5 * PERIOD_S)
+
+
+def test_switch_support_re_expresses_the_state_and_moves_the_bar(world):
+    ladder = Ladder.uniform(4)
+    x = np.array([0.6, 1.9, -0.4, 0.2])
+    world.set(keys.X, x)
+    world.set(keys.SWINGS, [keys.SwingRecord("BF", "pd", "hook_1", False, 0.0, completed=True)])
+    node = SwitchSupport("switch", "F")
+    node.setup(ladder=ladder)
+    assert tick(node, world) == Status.SUCCESS
+    expected, support = switch_support(x, Support.HOOK_1)
+    assert np.allclose(world.get(keys.X), expected) and world.get(keys.SUPPORT) is support
+    assert world.get(keys.BAR) == 2
+    assert world.get(keys.SWINGS)[-1].success
+    world.set(keys.BAR, 3)
+    assert tick(node, world) == Status.FAILURE  # no bar 4 on a four-bar ladder
+    assert world.get(keys.BAR) == 3
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_at_fixed_point_uses_the_hook_position_of_the_estimated_state(world, model, support):
+    ladder = Ladder((0.0, 0.30, 0.72))  # irregular: 0.30 m behind, 0.42 m ahead of bar 1
+    nodes = {p: AtFixedPoint(f"at {p}?", p) for p in "ZBF"}
+    for node in nodes.values():
+        node.setup(model=model, ladder=ladder)
+    world.set(keys.SUPPORT, support)
+    pinned = model.pinned(support)
+    cases = {
+        "F": pinned.inverse_kinematics(np.array([0.42, 0.01])),
+        "B": pinned.inverse_kinematics(np.array([-0.30, -0.01])),
+        "Z": np.zeros(2),
+    }
+    for point, q in cases.items():
+        world.set(keys.X, np.concatenate([q, [0.5, -0.5]]))
+        results = {p: tick(n, world) for p, n in nodes.items()}
+        assert results == {p: Status.SUCCESS if p == point else Status.FAILURE for p in "ZBF"}
+    world.set(keys.X, np.full(4, math.nan))
+    assert tick(nodes["Z"], world) == Status.FAILURE
+
+
+def test_at_fixed_point_f_fails_when_the_hook_is_beyond_the_tolerance(world, model):
+    node = AtFixedPoint("at F?", "F", tolerance_m=0.04)
+    node.setup(model=model, ladder=Ladder.uniform(3))
+    pinned = model.pinned(Support.HOOK_1)
+    world.set(keys.X, np.concatenate([pinned.inverse_kinematics(np.array([0.34, 0.035])), [0, 0]]))
+    assert tick(node, world) == Status.SUCCESS
+    world.set(keys.X, np.concatenate([pinned.inverse_kinematics(np.array([0.34, 0.05])), [0, 0]]))
+    assert tick(node, world) == Status.FAILURE
+
+
+def test_settled_compares_both_joint_rates(world):
+    node = Settled("settled?", 0.2)
+    for dq, expected in (
+        ([0.1, -0.19], Status.SUCCESS),
+        ([0.25, 0.0], Status.FAILURE),
+        ([0.0, -0.3], Status.FAILURE),
+    ):
+        world.set(keys.X, np.array([0.0, 0.0, *dq]))
+        assert tick(node, world) == expected
+
+
+def test_timeout_runs_on_mission_time_not_wall_time(world):
+    child = py_trees.decorators.FailureIsRunning("wait", Settled("settled?", 0.2))
+    node = MissionTimeout("timeout", child, duration_s=0.5)
+    world.set(keys.X, np.array([0.0, 0.0, 1.0, 0.0]))
+    status, _, times = run_until_done(node, world)
+    assert status == Status.FAILURE
+    assert times[-1] == pytest.approx(0.5, abs=1.5 * PERIOD_S)

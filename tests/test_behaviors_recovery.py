@@ -1,0 +1,149 @@
+"""The shipped brachiation subtrees in a scripted world: the normal path, a missed catch
+recovered through Z -> ZF -> FC, repeated failures, and five brachiations in a row."""
+
+from __future__ import annotations
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.common import Access, Status
+
+from acromonk_bt.behaviors import actions, keys
+from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import resource_path
+from acromonk_bt.trajectory import Trajectory
+
+PERIOD_S = 1.0 / 300.0
+PLAN_S = 0.2
+
+
+@pytest.fixture(scope="module")
+def model() -> RobotModel:
+    return RobotModel()
+
+
+@pytest.fixture(autouse=True)
+def short_plans(monkeypatch):
+    """Every swing flies a 0.2 s plan; the world script decides where it ends."""
+    plan = Trajectory(np.array([0.0, PLAN_S]), np.zeros((2, 4)), np.zeros(2))
+    monkeypatch.setattr(actions, "load_plan", lambda behavior, support, both=False: plan)
+
+
+class ScriptedWorld:
+    """Plays the robot: sets /state/x from which leaf is running and how the catches go.
+
+    ``catches`` lists, per catch in order, whether the hook lands on the target bar.
+    """
+
+    def __init__(self, model: RobotModel, mission_text: str, tmp_path, catches: list[bool]):
+        path = tmp_path / "mission.yaml"
+        path.write_text(mission_text, encoding="utf-8")
+        self.mission = load_mission(path)
+        self.model = model
+        py_trees.blackboard.Blackboard.clear()
+        self.tree = self.mission.build()
+        for node in self.tree.iterate():
+            node.setup(model=model, ladder=self.mission.ladder)
+        self.bb = py_trees.blackboard.Client(name="world")
+        for key in keys.RUNNER_KEYS:
+            self.bb.register_key(key=key, access=Access.WRITE)
+        start = self.mission.start
+        for key, value in (
+            (keys.TIME_S, 0.0),
+            (keys.SUPPORT, start.support),
+            (keys.BAR, start.support_bar),
+            (keys.START_BAR, start.support_bar),
+            (keys.SWINGS, []),
+            (keys.ACTIVE_SWING, -1),
+            (keys.RECOVERIES, 0),
+        ):
+            self.bb.set(key, value)
+        self.catches = list(catches)
+        self.phases: list[str] = []
+        self.x = self._pose("B")
+
+    def _pose(self, point: str) -> np.ndarray:
+        if point == "Z":
+            return np.zeros(4)
+        ladder, bar = self.mission.ladder, self.bb.get(keys.BAR)
+        other = bar + (1 if point == "F" else -1)
+        target = ladder.bar_yz(other) - ladder.bar_yz(bar)
+        q = self.model.pinned(self.bb.get(keys.SUPPORT)).inverse_kinematics(target)
+        return np.concatenate([q, np.zeros(2)])
+
+    def _react(self, leaf: str) -> None:
+        if not self.phases or self.phases[-1] != leaf:
+            self.phases.append(leaf)
+            if leaf == "BR":
+                self.x = self.x.copy()
+                self.x[3] = 2.0  # the hook leaves the bar and the elbow speeds up
+            elif leaf in ("FC", "BC"):
+                landed = self.catches.pop(0)
+                self.x = self._pose("F" if leaf == "FC" else "B") if landed else np.zeros(4)
+
+    def run(self, max_s: float = 20.0) -> Status:
+        for _ in range(int(max_s / PERIOD_S)):
+            self.bb.set(keys.X, self.x)
+            self.bb.set(keys.TORQUE_NM, 0.0)
+            self.tree.tick_once()
+            if self.tree.status != Status.RUNNING:
+                return self.tree.status
+            self.x = self.bb.get(keys.X)  # a support switch re-expresses the state
+            tip = self.tree.tip()
+            self._react(tip.name if tip is not None else "")
+            self.bb.set(keys.TIME_S, self.bb.get(keys.TIME_S) + PERIOD_S)
+        raise AssertionError(f"still running; phases {self.phases}")
+
+
+ONE = """
+include: [lib/brachiation.yaml]
+ladder: {n_bars: 4, spacing_m: 0.34}
+start: {fixed_point: B, support_bar: 1}
+root: {forward_brachiation: {controller: feedforward}}
+"""
+
+
+def test_shipped_library_is_found_from_any_folder(tmp_path):
+    assert resource_path("trees", "lib", "brachiation.yaml").is_file()
+
+
+def test_a_caught_bf_advances_one_bar_without_recovery(model, tmp_path):
+    world = ScriptedWorld(model, ONE, tmp_path, catches=[True])
+    assert world.run() == Status.SUCCESS
+    assert world.bb.get(keys.BAR) == 2 and world.bb.get(keys.SUPPORT) is Support.HOOK_2
+    assert world.bb.get(keys.RECOVERIES) == 0
+    (bf,) = world.bb.get(keys.SWINGS)
+    assert (bf.behavior, bf.success, bf.recovery) == ("BF", True, False)
+    assert [p for p in world.phases if p in ("BR", "BF (feedforward)", "FC")] == [
+        "BR",
+        "BF (feedforward)",
+        "FC",
+    ]
+
+
+def test_a_missed_catch_recovers_through_z_zf_fc_and_still_advances(model, tmp_path):
+    world = ScriptedWorld(model, ONE, tmp_path, catches=[False, True])
+    assert world.run() == Status.SUCCESS
+    assert world.bb.get(keys.BAR) == 2
+    assert world.bb.get(keys.RECOVERIES) == 1
+    bf, zf = world.bb.get(keys.SWINGS)
+    assert (bf.behavior, bf.completed, bf.success) == ("BF", True, False)
+    assert (zf.behavior, zf.recovery, zf.success) == ("ZF", True, True)
+
+
+def test_recovery_gives_up_after_two_more_misses(model, tmp_path):
+    world = ScriptedWorld(model, ONE, tmp_path, catches=[False, False, False])
+    assert world.run() == Status.FAILURE
+    assert world.bb.get(keys.BAR) == 1 and world.bb.get(keys.RECOVERIES) == 2
+
+
+def test_forward_5x_ends_on_the_last_bar_even_with_a_recovery(model, tmp_path):
+    text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")
+    text = text.replace("controller: pd", "controller: feedforward")
+    world = ScriptedWorld(model, text, tmp_path, catches=[True, True, False, True, True, True])
+    assert world.run(max_s=60.0) == Status.SUCCESS
+    assert world.bb.get(keys.BAR) == 6
+    swings = world.bb.get(keys.SWINGS)
+    assert [s.behavior for s in swings] == ["BF", "BF", "BF", "ZF", "BF", "BF"]
+    assert sum(s.success for s in swings) == 5 and world.bb.get(keys.RECOVERIES) == 1
