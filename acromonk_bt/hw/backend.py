@@ -202,6 +202,9 @@ class HwBackend:
         return self._frame
 
     def apply(self, torque_nm: float) -> None:
+        """Clamp and store the torque for the next ``step``; zero is accepted even stopped."""
+        if torque_nm == 0.0 and (self._failure is not None or self._closed):
+            return
         self._raise_if_stopped()
         self._check_signal()
         motor = self.config.motor
