@@ -1,0 +1,20 @@
+# Start hanging in Z from bar 1 (as after a missed catch or a disturbance): the first
+# forward brachiation finds the robot not at B, so it recovers with Z -> ZF -> FC onto
+# bar 2; the mission then continues with ordinary BR -> BF -> FC brachiations to bar 4.
+version: 1
+name: recovery_demo
+description: From Z on bar 1, recover onto bar 2, then brachiate forward to bar 4.
+include: [lib/brachiation.yaml]
+params: {controller: pd}
+ladder: {n_bars: 6, spacing_m: 0.34}
+start: {fixed_point: Z, support_bar: 1, support: hook_1}
+max_time_s: 90
+root:
+  sequence:
+    name: recovery demo
+    memory: true
+    children:
+      - repeat:
+          num_success: 3
+          child: {forward_brachiation: {controller: $controller}}
+      - check: {key: /mission/bar, op: "==", value: 4}
