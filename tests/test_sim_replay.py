@@ -71,7 +71,7 @@ def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     )
     # the plan itself is sound on the undamped model it was made for
     assert np.linalg.norm(miss_ideal) < 0.05
-    # the simulated flight is the damped pinned model's, within 0.1 rad
-    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.1), (x_sim, x_model)
+    # the simulated flight is the damped pinned model's (measured: within 5 mrad)
+    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.03), (x_sim, x_model)
     # and, like it, short of the catch region
     assert closest_m > 0.3

@@ -42,6 +42,14 @@ class ContactParameters:
     # lie around 0.3-0.5; the prototype's working window was 0.3-0.6 (0.2 loses the support
     # hook during BR, 0.7 never releases), so 0.4 is its safe middle.
     friction: float = 0.4
+    # The groove is the hook's bearing. The authors identified its whole rotational loss on
+    # the robot as viscous 0.044 N m s/rad (applied separately, see hook_bar_damping); a
+    # PLA-wood 0.4 there would add ~0.08 N m of Coulomb torque on top (0.4 * 17 N * 12 mm),
+    # counting the loss twice and making the seated groove stick-slip in its clearance, so
+    # the arc between tip and shaft wall is nearly frictionless. The tip and the shaft-side
+    # wall and incline, which decide release and catch, keep ``friction``. (0 exactly makes
+    # MuJoCo's condim-3 contact unstable.)
+    groove_friction: float = 0.02
     # Contact stiffness: MuJoCo's default (0.02 s) lets a 3 m/s arrival sink 14 mm and the
     # catch fails; 0.005 s keeps penetration at 1-5 mm; much stiffer chatters at 1 kHz.
     solref_timeconst_s: float = 0.005
@@ -55,6 +63,12 @@ class ContactParameters:
     def __post_init__(self) -> None:
         if not 0.0 < self.friction < 2.0:
             raise UsageError("scene", f"friction {self.friction} is out of range", "use 0.3..0.6")
+        if not 0.0 < self.groove_friction <= self.friction:
+            raise UsageError(
+                "scene",
+                f"groove friction {self.groove_friction} is out of range",
+                "use a small positive value, at most the friction",
+            )
         if self.solref_timeconst_s <= 0.0 or self.seat_tolerance_m <= 0.0:
             raise UsageError("scene", "contact time constant and seat tolerance must be > 0")
 
@@ -125,6 +139,9 @@ def _collide(geom: mujoco.MjsGeom, group: int, friction: float, solref: list[flo
     geom.margin = 0.0  # margins add up and make hooks hover
     geom.friction = [friction, 0.005, 0.0001]
     geom.solref = solref
+    # the robot's surfaces decide each contact's parameters (MuJoCo would take the larger
+    # friction of the pair otherwise)
+    geom.priority = 1 if group == ROBOT_GROUP else 0
 
 
 class Scene:
@@ -199,7 +216,9 @@ class Scene:
             body = spec.body(hook.value)
             to_body = _canonical_to_body(hook)
             line = cfg.hook.centreline_df(self.ladder.radius_m, [_ARM_ATTACH_D_M, elbow_df[1]])
+            n_arc = cfg.hook.n_arc_capsules
             for i, (a, b) in enumerate(itertools.pairwise(line)):
+                in_groove = 0 < i < n_arc - 1  # between the tip and the shaft-side wall
                 ya, za = to_body @ a
                 yb, zb = to_body @ b
                 geom = body.add_geom(
@@ -209,7 +228,8 @@ class Scene:
                     size=[cfg.hook.capsule_radius_m, 0, 0],
                     rgba=[0.9, 0.9, 0.9, 1],
                 )
-                _collide(geom, ROBOT_GROUP, friction, solref)
+                surface = cfg.contact.groove_friction if in_groove else friction
+                _collide(geom, ROBOT_GROUP, surface, solref)
             ya, za = to_body @ np.array([_ARM_ATTACH_D_M, elbow_df[1]])
             yb, zb = to_body @ elbow_df
             arm = body.add_geom(
