@@ -55,11 +55,11 @@ def run_check(args: argparse.Namespace) -> int:
         backend.close()
     motor_id = backend.config.motor.id
     if not values:
-        return _fail("check", f"no reply from motor {motor_id} on {backend._bus_name()}")
+        return _fail("check", f"no reply from motor {motor_id} on {backend.bus_name}")
     conv = backend.convention
     mode = int(values.get(Register.MODE, -1))
     fault = int(values.get(Register.FAULT, 0))
-    print(f"motor {motor_id} on {backend._bus_name()}")
+    print(f"motor {motor_id} on {backend.bus_name}")
     print_table(
         [
             "mode",

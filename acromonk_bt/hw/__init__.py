@@ -55,13 +55,18 @@ def open_backend(
     model: RobotModel | None = None,
     log_path: str | Path | None = None,
     faults: FaultPlan | None = None,
+    plant: Backend | None = None,
 ) -> HwBackend:
-    """The hardware backend for ``config``; a virtual bus gets its simulated moteus."""
+    """The hardware backend for ``config``; a virtual bus gets its simulated moteus.
+
+    ``plant`` replaces the one ``config.virtual.plant`` names, e.g. a MuJoCo scene built
+    for a mission's own ladder.
+    """
     if not config.is_virtual:
         return HwBackend(config, model=model, log_path=log_path)
     device = VirtualMoteus(
         config.bus.channel,
-        make_plant(config, model),
+        plant if plant is not None else make_plant(config, model),
         motor_id=config.motor.id,
         convention=MotorConvention(config.motor.direction),
         faults=faults,

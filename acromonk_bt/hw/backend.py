@@ -164,12 +164,12 @@ class HwBackend:
             )
         except TimeoutError:
             self._fail(
-                f"pre-start check: no reply from motor {self.config.motor.id} on {self._bus_name()}"
+                f"pre-start check: no reply from motor {self.config.motor.id} on {self.bus_name}"
             )
         values = self._reply_values(results)
         if values is None:
             self._fail(
-                f"pre-start check: no reply from motor {self.config.motor.id} on {self._bus_name()}"
+                f"pre-start check: no reply from motor {self.config.motor.id} on {self.bus_name}"
             )
         imu = self._imu_reading(results)
         if imu is None:
@@ -310,7 +310,7 @@ class HwBackend:
         """Make the present elbow angle read zero (moteus "set output exact"); return the old."""
         values, _ = self.query()
         if Register.POSITION not in values:
-            self._fail(f"zero: no reply from motor {self.config.motor.id} on {self._bus_name()}")
+            self._fail(f"zero: no reply from motor {self.config.motor.id} on {self.bus_name}")
         old_rad = self.convention.elbow_rad(float(values[Register.POSITION]))
         self._run(
             self._transport.cycle([self._controller.make_set_output_exact(position=0.0)]),
@@ -417,7 +417,9 @@ class HwBackend:
     def _now_s(self) -> float:
         return time.monotonic() - self._start_s
 
-    def _bus_name(self) -> str:
+    @property
+    def bus_name(self) -> str:
+        """Where the motor is, for messages: ``virtual acromonk_virtual``, ``pi3hat JC1``."""
         bus = self.config.bus
         if bus.transport == "pi3hat":
             return f"pi3hat JC{bus.pi3hat_bus}"

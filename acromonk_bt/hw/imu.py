@@ -39,11 +39,18 @@ def to_imu_frame(reading: ImuReading, r_imu_board: np.ndarray) -> ImuReading:
     )
 
 
+# The pi3hat's attitude reference frame has +x forward, +y right, +z down (mjbots pi3hat
+# reference, "orientation"); the project's world has z up. Turning by pi about x maps one
+# to the other (yaw stays arbitrary, which every consumer here tolerates).
+_R_WORLD_ARS = pin.utils.rotate("x", math.pi)
+
+
 class Pi3HatImu:
     """The pi3hat's attitude reference system, read in the same SPI cycle as the CAN frames.
 
     ``moteus_pi3hat.Pi3HatRouter.cycle(..., request_attitude=True)`` adds a result with
-    ``id == -1`` carrying ``attitude`` (quaternion), ``rate_dps`` and ``accel_mps2``.
+    ``id == -1`` carrying ``attitude`` (the board in the z-down reference frame),
+    ``rate_dps`` and ``accel_mps2`` (board frame). The attitude is returned in the z-up world.
     """
 
     request_attitude = True
@@ -53,10 +60,12 @@ class Pi3HatImu:
             if getattr(result, "id", None) != -1 or not hasattr(result, "attitude"):
                 continue
             att, rate, acc = result.attitude, result.rate_dps, result.accel_mps2
+            r_ars_board = pin.Quaternion(att.w, att.x, att.y, att.z).normalized()
+            q = pin.Quaternion(_R_WORLD_ARS @ r_ars_board.toRotationMatrix())
             return ImuReading(
                 gyro_rad_s=np.radians([rate.x, rate.y, rate.z]),
                 accel_m_s2=np.array([acc.x, acc.y, acc.z], dtype=float),
-                attitude_wxyz=np.array([att.w, att.x, att.y, att.z], dtype=float),
+                attitude_wxyz=np.array([q.w, q.x, q.y, q.z]),
             )
         return None
 
