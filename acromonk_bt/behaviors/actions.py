@@ -41,8 +41,10 @@ class ReleaseProfile:
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
-# kick, then a lower sustained positive torque); these values clear the front bar in the
-# MuJoCo scene, and FR's threshold is below the paper's FR start velocity (4.68 rad/s).
+# kick, then a lower sustained positive torque) and the start state of FB (dq2 = 4.68 rad/s).
+# These values have NOT been found to free the front hook in the current MuJoCo scene: in a
+# grid over kick -3..-5 N m for 0.06..0.15 s and +1..3 N m after it, the kick unseats the
+# support hook instead (docs/trees.md, "Known limits"); override them from YAML.
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
