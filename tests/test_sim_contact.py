@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support, motor_sign
-from acromonk_bt.sim.backend import SimBackend
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
 
 # Paper Sec. III-B: mean state at the BR -> BF switch over 20 trials, and its spread.
 X_BR0 = np.array([-0.63, -1.87, -0.63, 1.45])
@@ -71,6 +73,16 @@ def test_double_support_holds_for_10_s(backend: SimBackend, fixed_point: FixedPo
     assert np.all(drift[:2] < 0.002), drift  # rad: the reset places both grooves on bars
     assert np.all(drift[2:] < 0.001), drift
     assert _groove_offset_m(backend, Support.HOOK_2, other_bar) < SEATED_M
+
+
+@pytest.mark.parametrize("spacing_m", [0.22, 0.58])
+def test_double_support_holds_across_the_papers_spacings(spacing_m: float) -> None:
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=Ladder.uniform(6, spacing_m))))
+    backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2))
+    x_start = backend.pinned_state(Support.HOOK_1)
+    _run(backend, 5.0)
+    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 2, Support.HOOK_2: 1}
+    assert np.all(np.abs(backend.pinned_state(Support.HOOK_1) - x_start) < 0.006)
 
 
 def _back_release(backend: SimBackend, support: Support) -> tuple[float, np.ndarray]:

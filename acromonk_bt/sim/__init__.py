@@ -1,0 +1,1 @@
+"""MuJoCo simulation: the robot from its URDF with passive hooks on a ladder of bars."""

@@ -31,7 +31,9 @@ from acromonk_bt.sim.hooks import HookGeometry
 
 HOOKS = (Support.HOOK_1, Support.HOOK_2)
 ROBOT_GROUP, WORLD_GROUP, LOOSE_GROUP = 1, 2, 3  # contype/conaffinity roles, see _collide
-_ARM_ATTACH_D_M = 0.06  # where each arm's straight capsule starts, along the arm
+# Where the hook's leg meets the arm's line, along the arm: just past the hook's 35 mm
+# overall radius, so the leg is short and the arm capsule never reaches the groove.
+_ARM_ATTACH_D_M = 0.06
 
 
 @dataclass(frozen=True)
