@@ -7,8 +7,10 @@ import pytest
 from control_support import X_BR0, feasible_plan
 
 from acromonk_bt.control.feedforward import FeedforwardController
-from acromonk_bt.control.pd import PDController, PDGains
-from acromonk_bt.control.rollout import rollout
+from acromonk_bt.control.pd import PDController, PDGains, kd_limit_nms_rad, max_elbow_mobility
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.control.registry import pd_gains_for
+from acromonk_bt.control.rollout import rollout, tracking_errors
 from acromonk_bt.model import RobotModel, Support
 
 
@@ -49,3 +51,33 @@ def test_a_perturbed_elbow_is_pulled_back_onto_the_plan(model, plan, q2_offset_r
     assert elbow_error["open loop"][late].max() > 0.05
     shoulder_error = np.abs(runs["pd"].x[:, 0] - ref[:, 0])
     assert shoulder_error[-1] < 0.05
+
+
+def test_elbow_mobility_bound_holds_along_any_state():
+    robot = RobotModel()
+    rng = np.random.default_rng(4)
+    for support in Support:
+        model = robot.pinned(support)
+        b_max = max_elbow_mobility(model)
+        for x in rng.uniform(-3.0, 3.0, size=(50, 4)):
+            _, b = model.linearize(x, 0.0)
+            assert b[3, 0] <= b_max * (1.0 + 1e-9)
+        _, b = model.linearize(np.array([0.4, -0.07, 0.0, 0.0]), 0.0)
+        assert b[3, 0] == pytest.approx(b_max, rel=1e-3)  # the arms nearly aligned
+
+
+@pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
+def test_paper_gains_are_kept_where_stable_and_kd_is_lowered_where_not(support):
+    robot = RobotModel()
+    model, plan = robot.pinned(support), load_plan("BF", support)
+    period_s = 1.0 / 300.0
+    paper_unstable = PDGains().kd_nms_rad > 2.0 / (period_s * max_elbow_mobility(model))
+    gains = pd_gains_for(robot, support, control_rate_hz=300.0)
+    assert gains.kp_nm_rad == 100.0
+    assert gains.kd_nms_rad == pytest.approx(min(2.0, kd_limit_nms_rad(model, period_s)))
+    assert paper_unstable == (support is Support.HOOK_2)
+    chosen = tracking_errors(rollout(PDController(gains), model, plan, plan.x0), plan)
+    assert chosen.rms_torque_nm < 0.1  # smooth: the plan's torque plus small corrections
+    if paper_unstable:  # the bound is real: past it the elbow chatters at the limit
+        paper = tracking_errors(rollout(PDController(), model, plan, plan.x0), plan)
+        assert paper.rms_torque_nm > 1.0 and paper.max_abs_torque_nm == 3.0

@@ -3,6 +3,10 @@
 ``tau = Kp (q2* - q2) + Kd (dq2* - dq2) + u*`` (paper Sec. IV-A). The paper's eq. (3) prints
 the error as ``q - q*``, which with positive gains pushes the elbow away from the plan; this
 is the stabilizing form.
+
+Sampled at period T with the torque held, PD on an elbow of mobility b = (M^-1)_22 is stable
+only for Kp T / 2 < Kd < 2 / (T b) (Jury test of the sampled double integrator); beyond it
+the elbow chatters at the torque limit. ``kd_limit_nms_rad`` gives the bound for a model.
 """
 
 from __future__ import annotations
@@ -14,7 +18,10 @@ import numpy as np
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, Schedule, sampled_plan
+from acromonk_bt.model import PinnedModel
 from acromonk_bt.trajectory import Trajectory
+
+KD_MARGIN = 0.75  # keep Kd T b_max <= 2 * 0.75: a 4/3 gain margin on the derivative loop
 
 
 @dataclass(frozen=True)
@@ -29,6 +36,19 @@ class PDGains:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"PD gain {name} = {value}: must be finite and >= 0")
+
+
+def max_elbow_mobility(model: PinnedModel, n_samples: int = 361) -> float:
+    """max over q2 of (M^-1)_22, 1/(kg m^2): M of a planar two-link chain depends on q2 only."""
+    return max(
+        float(np.linalg.inv(model.mass_matrix(np.array([0.0, q2])))[1, 1])
+        for q2 in np.linspace(-math.pi, math.pi, n_samples)
+    )
+
+
+def kd_limit_nms_rad(model: PinnedModel, period_s: float, margin: float = KD_MARGIN) -> float:
+    """The largest Kd with Kd T b_max <= 2 margin at control period ``period_s``."""
+    return 2.0 * margin / (period_s * max_elbow_mobility(model))
 
 
 class PDController(Controller):

@@ -2,15 +2,44 @@
 
 from __future__ import annotations
 
+import logging
+from dataclasses import replace
+
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.feedforward import FeedforwardController
-from acromonk_bt.control.pd import PDController, PDGains
+from acromonk_bt.control.pd import PDController, PDGains, kd_limit_nms_rad
 from acromonk_bt.control.plans import plan_support
+from acromonk_bt.control.rollout import DEFAULT_CONTROL_RATE_HZ
 from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
 
+log = logging.getLogger(__name__)
+
 CONTROLLER_KINDS = ("pd", "tvlqr", "feedforward")
+
+
+def pd_gains_for(
+    robot: RobotModel, support: Support, control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ
+) -> PDGains:
+    """The paper's gains, with Kd lowered where the support's elbow needs it to stay stable.
+
+    Hanging from hook_2 the swing arm is the motor arm, whose mass sits at the elbow: its
+    mobility peaks at 473 /(kg m^2) (hook_1: 171), so the paper's Kd = 2 at 300 Hz gives
+    Kd T b = 3.2 > 2 and the elbow chatters at the torque limit.
+    """
+    gains = PDGains()
+    limit = kd_limit_nms_rad(robot.pinned(support), 1.0 / control_rate_hz)
+    if gains.kd_nms_rad <= limit:
+        return gains
+    log.warning(
+        "PD on %s at %.0f Hz: Kd %.2f -> %.2f N m s/rad (sampled-data stability bound)",
+        Support(support).value,
+        control_rate_hz,
+        gains.kd_nms_rad,
+        limit,
+    )
+    return replace(gains, kd_nms_rad=limit)
 
 
 def make_controller(
@@ -22,14 +51,17 @@ def make_controller(
     pd_gains: PDGains | None = None,
     tvlqr_weights: TVLQRWeights | None = None,
     closest_point_window_s: float | None = None,
+    control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ,
 ) -> Controller:
-    """A controller for swings hanging from ``support``.
+    """A controller for swings hanging from ``support``, ticked at ``control_rate_hz``.
 
-    TVLQR linearizes the model of the support whose plan it tracks: ``support``'s own, or
-    hook_1's under the authors' approach (one plan and one gain schedule for both arms).
+    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support. TVLQR linearizes the
+    model of the support whose plan it tracks: ``support``'s own, or hook_1's under the
+    authors' approach (one plan and one gain schedule for both arms).
     """
     if kind == "pd":
-        return PDController(pd_gains, torque_limit_nm)
+        gains = pd_gains if pd_gains is not None else pd_gains_for(robot, support, control_rate_hz)
+        return PDController(gains, torque_limit_nm)
     if kind == "tvlqr":
         model = robot.pinned(plan_support(support, use_hook_1_plan_for_both))
         return TVLQRController(model, tvlqr_weights, closest_point_window_s, torque_limit_nm)
