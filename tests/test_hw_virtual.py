@@ -19,6 +19,7 @@ from acromonk_bt.hw.imu import NoImu
 from acromonk_bt.hw.motor import MotorConvention, make_torque_command
 from acromonk_bt.hw.plant import PinnedPlant, fixed_point_q
 from acromonk_bt.hw.virtual_moteus import VirtualImu, VirtualMoteus
+from acromonk_bt.ladder import Ladder
 
 PERIOD_S = 1.0 / 50.0
 
@@ -159,7 +160,7 @@ def test_prestart_refuses_a_pose_far_from_the_first_node(rig):
 def test_prestart_refuses_a_wrong_tilt(rig):
     """Elbow right, but the arm hangs turned: caught by the IMU's gravity direction."""
     make, _ = rig
-    q_b = fixed_point_q(PinnedPlant().robot.pinned(), FixedPoint.B)
+    q_b = fixed_point_q(PinnedPlant().robot.pinned(), FixedPoint.B, Ladder.uniform(), 1)
     turned = InitialCondition(fixed_point=None, x=(q_b[0] + 0.6, q_b[1], 0.0, 0.0))
     device = make(initial=turned)
     backend = _backend(device.channel, imu=VirtualImu(device))
@@ -207,3 +208,26 @@ def test_open_backend_with_the_mujoco_plant_holds_b():
     finally:
         backend.close()
     assert last.valid and last.elbow_pos_rad == pytest.approx(first.elbow_pos_rad, abs=0.02)
+
+
+def test_the_mission_ladder_places_the_plant_and_the_prestart_pose():
+    """B on a 0.30 m ladder: the plant hangs there and the pre-start check expects it."""
+    ladder = Ladder((0.0, 0.30, 0.60))
+    config = parse_hw_config(
+        {
+            "bus": {"interface": "virtual", "channel": _channel()},
+            "imu": {"source": "virtual"},
+            "motor": {"watchdog_timeout_s": 0.1},
+            "control": {"rate_hz": 50.0, "deadline_margin_s": 0.012},
+            "virtual": {"plant": "pinned"},
+        }
+    )
+    backend = open_backend(config, ladder=ladder)
+    try:
+        frame = backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=1))
+    finally:
+        backend.close()
+    q_b = fixed_point_q(backend.robot.pinned(), FixedPoint.B, ladder, 1)
+    assert frame.elbow_pos_rad == pytest.approx(q_b[1], abs=1e-6)
+    q_paper = fixed_point_q(backend.robot.pinned(), FixedPoint.B, Ladder.uniform(), 1)
+    assert abs(q_b[1] - q_paper[1]) > 0.1  # a different pose than on the paper's ladder

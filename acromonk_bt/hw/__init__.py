@@ -10,7 +10,7 @@ from pathlib import Path
 
 from acromonk_bt.backend import Backend
 from acromonk_bt.hw.backend import HwBackend
-from acromonk_bt.hw.config import HwConfig, load_hw_config
+from acromonk_bt.hw.config import HwConfig, default_ladder, load_hw_config
 from acromonk_bt.hw.motor import MotorConvention
 from acromonk_bt.hw.plant import PinnedPlant
 from acromonk_bt.hw.safety import SafetyStop
@@ -29,23 +29,23 @@ __all__ = [
 ]
 
 
-def make_plant(config: HwConfig, model: RobotModel | None = None) -> Backend:
-    """The virtual device's plant named in ``config.virtual.plant``."""
+def make_plant(
+    config: HwConfig, model: RobotModel | None = None, ladder: Ladder | None = None
+) -> Backend:
+    """The virtual device's plant named in ``config.virtual.plant``, on ``ladder``."""
     assert config.virtual is not None
-    period_s = config.control.period_s
+    ladder = ladder if ladder is not None else default_ladder(config)
+    urdf_path = model.urdf_path if model is not None else None
     if config.virtual.plant == "pinned":
         return PinnedPlant(
-            RobotModel(model.urdf_path if model else None, damping=True),
-            control_period_s=period_s,
-            spacing_m=config.start.ladder_spacing_m,
+            RobotModel(urdf_path, damping=True),
+            control_period_s=config.control.period_s,
+            ladder=ladder,
         )
     from acromonk_bt.sim.backend import SimBackend, SimConfig  # MuJoCo: only when asked
     from acromonk_bt.sim.scene import SceneConfig
 
-    scene = SceneConfig(
-        ladder=Ladder.uniform(spacing_m=config.start.ladder_spacing_m),
-        urdf_path=model.urdf_path if model else None,
-    )
+    scene = SceneConfig(ladder=ladder, urdf_path=urdf_path)
     return SimBackend(SimConfig(scene=scene, control_rate_hz=config.control.rate_hz))
 
 
@@ -53,20 +53,21 @@ def open_backend(
     config: HwConfig,
     *,
     model: RobotModel | None = None,
+    ladder: Ladder | None = None,
     log_path: str | Path | None = None,
     faults: FaultPlan | None = None,
     plant: Backend | None = None,
 ) -> HwBackend:
-    """The hardware backend for ``config``; a virtual bus gets its simulated moteus.
+    """The hardware backend for ``config`` and ``ladder`` (default: the config's spacing).
 
-    ``plant`` replaces the one ``config.virtual.plant`` names, e.g. a MuJoCo scene built
-    for a mission's own ladder.
+    A virtual bus gets its simulated moteus; ``plant`` replaces the one
+    ``config.virtual.plant`` names.
     """
     if not config.is_virtual:
-        return HwBackend(config, model=model, log_path=log_path)
+        return HwBackend(config, model=model, ladder=ladder, log_path=log_path)
     device = VirtualMoteus(
         config.bus.channel,
-        plant if plant is not None else make_plant(config, model),
+        plant if plant is not None else make_plant(config, model, ladder),
         motor_id=config.motor.id,
         convention=MotorConvention(config.motor.direction),
         faults=faults,
@@ -76,6 +77,7 @@ def open_backend(
             config,
             imu=VirtualImu(device),
             model=model,
+            ladder=ladder,
             log_path=log_path,
             placer=device.reset,
             on_close=device.close,

@@ -27,7 +27,7 @@ from moteus.protocol import Mode, Register
 
 from acromonk_bt.backend import InitialCondition, SensorFrame
 from acromonk_bt.errors import UsageError
-from acromonk_bt.hw.config import HwConfig
+from acromonk_bt.hw.config import HwConfig, default_ladder
 from acromonk_bt.hw.imu import (
     ImuReading,
     NoImu,
@@ -47,6 +47,7 @@ from acromonk_bt.hw.safety import (
     check_torque_request,
     gravity_angle_rad,
 )
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import IMU_FRAME, RobotModel, motor_sign, wrap_angle
 
 log = logging.getLogger(__name__)
@@ -108,6 +109,7 @@ class HwBackend:
         transport: a moteus transport (default: built from ``config.bus``).
         imu: the IMU source (default: built from ``config.imu``).
         model: the robot, for the pre-start pose check.
+        ladder: the bars, for the pre-start pose check (default: ``start.ladder_spacing_m``).
         log_path: the tick log (CSV), None for none.
         placer: on the virtual bus, puts the simulated robot at the initial condition.
         on_close: called once after the motor is stopped and the transport closed.
@@ -120,6 +122,7 @@ class HwBackend:
         transport: Any = None,
         imu: ImuSource | None = None,
         model: RobotModel | None = None,
+        ladder: Ladder | None = None,
         log_path: str | Path | None = None,
         placer: Callable[[InitialCondition, int | None], object] | None = None,
         on_close: Callable[[], None] | None = None,
@@ -128,6 +131,7 @@ class HwBackend:
         self.control_period_s = config.control.period_s
         self.convention = MotorConvention(config.motor.direction)
         self.robot = model if model is not None else RobotModel()
+        self.ladder = ladder if ladder is not None else default_ladder(config)
         self._loop = asyncio.new_event_loop()
         self._transport = transport if transport is not None else make_transport(config)
         self._imu = imu if imu is not None else make_imu(config)
@@ -349,7 +353,7 @@ class HwBackend:
     # safety ---------------------------------------------------------------------------------
     def _check_pose(self, initial: InitialCondition, frame: SensorFrame) -> None:
         pinned = self.robot.pinned(initial.support)
-        x0 = initial_state(pinned, initial, self.config.start.ladder_spacing_m)
+        x0 = initial_state(pinned, initial, self.ladder)
         tolerance = self.config.start.pose_tolerance_rad
         q2 = motor_sign(initial.support) * frame.elbow_pos_rad
         elbow_error = abs(wrap_angle(q2 - x0[1]))

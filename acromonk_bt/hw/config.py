@@ -14,6 +14,7 @@ from typing import Any
 import yaml
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
 
 TRANSPORTS = ("python-can", "pi3hat")
 IMU_SOURCES = ("pi3hat", "virtual", "none")
@@ -66,7 +67,8 @@ class ControlConfig:
 
 @dataclass(frozen=True)
 class StartConfig:
-    """The pre-start check: how far the measured pose may be from the first node's."""
+    """The pre-start check: how far the measured pose may be from the first node's, and the
+    ladder spacing that places B and F when no mission gives a ladder."""
 
     pose_tolerance_rad: float = 0.35
     ladder_spacing_m: float = 0.34
@@ -224,6 +226,11 @@ def _check_consistency(config: HwConfig) -> None:
         raise UsageError(where, "bus.interface = virtual needs a virtual section", "plant: pinned")
     if config.virtual is not None and not config.is_virtual:
         raise UsageError(where, "a virtual section needs bus.interface = virtual")
+
+
+def default_ladder(config: HwConfig) -> Ladder:
+    """The paper's six bars at ``start.ladder_spacing_m``, when no mission gives a ladder."""
+    return Ladder.uniform(spacing_m=config.start.ladder_spacing_m)
 
 
 def load_hw_config(path: str | Path) -> HwConfig:

@@ -12,7 +12,8 @@ import numpy as np
 import pinocchio as pin
 
 from acromonk_bt.backend import FixedPoint, InitialCondition, SensorFrame
-from acromonk_bt.ladder import DEFAULT_SPACING_M
+from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import IMU_FRAME, PinnedModel, RobotModel, Support, motor_sign
 
 GRAVITY_M_S2 = np.array([0.0, 0.0, -9.81])
@@ -34,25 +35,28 @@ def hanging_q(pinned: PinnedModel) -> np.ndarray:
 
 
 def fixed_point_q(
-    pinned: PinnedModel, fixed_point: FixedPoint, spacing_m: float = DEFAULT_SPACING_M
+    pinned: PinnedModel, fixed_point: FixedPoint, ladder: Ladder, support_bar: int
 ) -> np.ndarray:
     """q = [q1, q2] of a fixed point: hanging (Z), swing hook on the bar behind (B) or ahead (F)."""
     if fixed_point is FixedPoint.Z:
         return hanging_q(pinned)
-    target_y = -spacing_m if fixed_point is FixedPoint.B else spacing_m
-    return pinned.inverse_kinematics(np.array([target_y, 0.0]))
+    other = support_bar + (-1 if fixed_point is FixedPoint.B else 1)
+    if not (0 <= support_bar < ladder.n_bars and 0 <= other < ladder.n_bars):
+        raise UsageError(
+            "initial condition",
+            f"{fixed_point.value} on bar {support_bar} needs bars {support_bar} and {other}",
+            f"the ladder has bars 0..{ladder.n_bars - 1}",
+        )
+    return pinned.inverse_kinematics(ladder.bar_yz(other) - ladder.bar_yz(support_bar))
 
 
-def initial_state(
-    pinned: PinnedModel, initial: InitialCondition, spacing_m: float = DEFAULT_SPACING_M
-) -> np.ndarray:
+def initial_state(pinned: PinnedModel, initial: InitialCondition, ladder: Ladder) -> np.ndarray:
     """The pinned state x a run starts from (at rest for a fixed point)."""
     if initial.x is not None:
         return np.asarray(initial.x, dtype=float)
     assert initial.fixed_point is not None
-    return np.concatenate(
-        [fixed_point_q(pinned, FixedPoint(initial.fixed_point), spacing_m), [0, 0]]
-    )
+    q = fixed_point_q(pinned, FixedPoint(initial.fixed_point), ladder, initial.support_bar)
+    return np.concatenate([q, [0.0, 0.0]])
 
 
 def imu_reading(pinned: PinnedModel, x: np.ndarray, ddq: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -84,7 +88,7 @@ class PinnedPlant:
         model: the robot (its URDF damping applies).
         control_period_s: how far one ``step()`` advances.
         substeps: RK4 steps per period.
-        spacing_m: ladder spacing used to place the fixed points B and F.
+        ladder: the bars that place the fixed points B and F (default: the paper's).
     """
 
     def __init__(
@@ -92,12 +96,12 @@ class PinnedPlant:
         model: RobotModel | None = None,
         control_period_s: float = 1.0 / 300.0,
         substeps: int = 4,
-        spacing_m: float = DEFAULT_SPACING_M,
+        ladder: Ladder | None = None,
     ) -> None:
         self.robot = model if model is not None else RobotModel(damping=True)
         self.control_period_s = float(control_period_s)
         self._substeps = int(substeps)
-        self._spacing_m = float(spacing_m)
+        self.ladder = ladder if ladder is not None else Ladder.uniform()
         self.support = Support.HOOK_1
         self._pinned = self.robot.pinned(self.support)
         self.x = np.zeros(4)
@@ -107,7 +111,7 @@ class PinnedPlant:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         self.support = Support(initial.support)
         self._pinned = self.robot.pinned(self.support)
-        self.x = initial_state(self._pinned, initial, self._spacing_m)
+        self.x = initial_state(self._pinned, initial, self.ladder)
         self.time_s = 0.0
         self._torque_nm = 0.0
         return self.read()
