@@ -2,7 +2,9 @@
 
 A swing node owns one controller: it calls ``reset(trajectory)`` when the swing starts and
 ``torque(t_s, x)`` every tick. The base class does the checks, the saturation and the
-fault bookkeeping once, so a controller only writes ``_compute``.
+fault bookkeeping once, so a controller only writes ``_compute``. Per-plan work (sampling,
+TVLQR gains) is cached on the plan's content: call ``reset`` once in the node's ``setup()``
+and the one in ``initialise()`` costs about a millisecond.
 """
 
 from __future__ import annotations
