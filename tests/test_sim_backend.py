@@ -32,6 +32,10 @@ def test_is_a_backend_with_the_paper_rates() -> None:
     assert backend.read().time_s == pytest.approx(1.0 / 300.0)
     backend.close()
     backend.close()
+    with pytest.raises(RuntimeError):
+        backend.step()
+    backend.reset(HANG)
+    backend.step()
 
 
 def test_sensors_read_the_motor_convention_and_the_imu() -> None:

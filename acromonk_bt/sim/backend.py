@@ -160,7 +160,7 @@ class SimBackend:
 
     def step(self) -> None:
         """Integrate one control period, then sample the sensors."""
-        if self._frame is None:
+        if self._frame is None or self._closed:
             raise RuntimeError("call reset() before step()")
         m, d = self.model, self.data
         command = self._torque_nm
@@ -179,7 +179,8 @@ class SimBackend:
         self._frame = self._sensors.read(d, self._rng)
 
     def close(self) -> None:
-        """Zero the torque command; the scene stays inspectable. Safe to call twice."""
+        """Zero the torque command and stop stepping until the next ``reset``; ground truth
+        stays inspectable. Safe to call twice."""
         self._torque_nm = 0.0
         self.data.ctrl[:] = 0.0
         self._closed = True
