@@ -65,6 +65,40 @@ def backend():
     return SimBackend()
 
 
+def deepest_penetration_m(backend, support) -> float:
+    """How far the swing arm's geoms (hook and arm) sink into any bar now (0 if clear)."""
+    scene, data = backend.scene, backend.data
+    swing, bars = set(scene.hook_geoms[support.other]), set(scene.bar_geoms)
+    depth = 0.0
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        pair = {int(contact.geom1), int(contact.geom2)}
+        if pair & swing and pair & bars:
+            depth = max(depth, -float(contact.dist))
+    return depth
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: the swing arm sinks 16-17 mm into the front bar ~0.12 s before T",
+)
+@pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
+def test_plan_replayed_kinematically_clears_the_bars_until_arrival(backend, support):
+    """A precondition of landing: following the plan exactly, no part of the swing arm
+    passes through a bar before the last 50 ms (the arrival onto the bar ahead)."""
+    plan = load_plan("BF", support)
+    worst = []
+    for t in np.arange(0.0, plan.duration_s - 0.05, 0.005):
+        x = tuple(plan.state(float(t)))
+        backend.reset(
+            InitialCondition(fixed_point=None, support_bar=SUPPORT_BAR, support=support, x=x)
+        )
+        worst.append((deepest_penetration_m(backend, support), float(t)))
+    depth, when = max(worst)
+    assert depth <= 0.5e-3, f"{depth * 1e3:.1f} mm into a bar at t = {when:.3f} s"
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
