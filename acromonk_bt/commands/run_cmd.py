@@ -10,6 +10,7 @@ import tempfile
 from pathlib import Path
 
 from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
 from acromonk_bt.commands.common import add_model_argument, print_table
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import ImuPassThrough
@@ -17,7 +18,7 @@ from acromonk_bt.eval.metrics import Metrics
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel
 from acromonk_bt.resources import resource_path
-from acromonk_bt.runner import Runner, RunResult
+from acromonk_bt.runner import Outcome, Runner, RunResult
 
 BACKENDS = ("sim",)
 
@@ -93,7 +94,9 @@ def run(args: argparse.Namespace) -> int:
     print_summary(mission.name, result)
     if args.json is not None:
         write_json(args.json, result.report())
-    return 0 if result.success else 1
+    if result.outcome is Outcome.INTERRUPTED:
+        return EXIT_INTERRUPTED
+    return EXIT_OK if result.success else EXIT_FAILURE
 
 
 def _fmt(value: float, digits: int = 3) -> str:

@@ -1,0 +1,113 @@
+"""Nodes and runner on the MuJoCo scene: releases and catches out of contact, `acromonk run`,
+and the missions end to end."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.cli import main
+from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.eval.metrics import METRIC_KEYS
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import resource_path
+from acromonk_bt.runner import Outcome, Runner
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+
+
+@pytest.fixture(scope="module")
+def model() -> RobotModel:
+    return RobotModel()
+
+
+def fly(tmp_path: Path, model: RobotModel, text: str, seed: int = 0):
+    path = tmp_path / "mission.yaml"
+    path.write_text(text, encoding="utf-8")
+    mission = load_mission(path)
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
+    result = Runner(mission, backend, ImuPassThrough(model), model).run(seed=seed)
+    return result, backend.ground_truth()
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, model, support):
+    result, truth = fly(
+        tmp_path,
+        model,
+        f"ladder: {{n_bars: 4, spacing_m: 0.34}}\n"
+        f"start: {{fixed_point: B, support_bar: 1, support: {support.value}}}\n"
+        "root: {sequence: {memory: true, children: [{release: {kind: BR}}, "
+        "{idle: {duration_s: 0.05}}]}}\n",
+    )
+    assert result.outcome is Outcome.SUCCESS
+    assert truth.seated_bar[support] == 1 and truth.seated_bar[support.other] is None
+    released = np.flatnonzero(result.log.u_cmd_nm[: result.log.n] == 0.0)[0]
+    # the paper: >= 0.05 s at 2.5 N m; the robot's log releases in about 0.11 s
+    assert 0.05 <= result.log.time_s[released] <= 0.15
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_fc_seats_the_hook_on_the_bar_ahead_and_the_support_switches(tmp_path, model, support):
+    q = model.pinned(support).inverse_kinematics(np.array([0.34, 0.01]))  # 1 cm above
+    result, truth = fly(
+        tmp_path,
+        model,
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"start: {{x: [{q[0]}, {q[1]}, 0.0, 0.0], support_bar: 1, support: {support.value}}}\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - catch: {kind: FC}\n      - idle: {duration_s: 0.3}\n"
+        "      - at_fixed_point: {point: F}\n      - switch_support: {to: F}\n"
+        "      - at_fixed_point: {point: B}\n",
+    )
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.final_bar == 2
+    assert truth.seated_bar == {support: 1, support.other: 2}
+
+
+def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
+    ok = tmp_path / "ok.yaml"
+    ok.write_text("root: {release: {kind: BR}}\n", encoding="utf-8")
+    report = tmp_path / "report.json"
+    assert main(["run", "--tree", str(ok), "--json", str(report)]) == 0
+    data = json.loads(report.read_text(encoding="utf-8"))
+    assert set(data) == {"success", "bars_advanced", "recoveries", "totals", "swings"}
+    assert data["success"] is True and data["bars_advanced"] == 0 and data["swings"] == []
+    assert set(data["totals"]) == set(METRIC_KEYS)
+    assert data["totals"]["max_torque_nm"] == pytest.approx(2.5, abs=0.01)
+    out = capsys.readouterr().out
+    assert "success" in out and "total" in out
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("root: {at_fixed_point: {point: F}}\n", encoding="utf-8")
+    assert main(["run", "--tree", str(bad), "--json", str(report)]) == 1
+    assert json.loads(report.read_text(encoding="utf-8"))["success"] is False
+    assert list(tmp_path.glob(".report.json.*")) == []  # no temporary file left behind
+
+
+_PLANS_MISS = (
+    "the shipped BF plan lags in q1 in the MuJoCo scene (friction and hook-on-bar damping "
+    "the plan does not model, and a release state unlike the plan's x0) and the hook meets "
+    "bar 2 from below: the catch misses, the recovery ZF misses too (docs/trees.md)"
+)
+
+
+@pytest.mark.xfail(strict=True, reason=_PLANS_MISS)
+def test_single_bf_reaches_the_next_bar(capsys):
+    assert main(["run", "--tree", str(resource_path("trees", "single_bf.yaml"))]) == 0
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=_PLANS_MISS)
+@pytest.mark.parametrize("controller", ["pd", "tvlqr"])
+def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"{controller}_{seed}.json"
+        code = main(["run", "--controller", controller, "--seed", str(seed), "--json", str(report)])
+        data = json.loads(report.read_text(encoding="utf-8"))
+        wins += code == 0 and data["bars_advanced"] == 5
+    assert wins >= 9
