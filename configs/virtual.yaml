@@ -11,7 +11,7 @@ motor:
   torque_limit_nm: 3.5
   abort_torque_nm: 8.0
   velocity_limit_rad_s: 20.0
-  watchdog_timeout_s: 0.02
+  watchdog_timeout_s: 0.05     # above one period plus the deadline margin
 imu:
   source: virtual
   mounting_rpy_deg: [0.0, 0.0, 0.0]
@@ -19,7 +19,10 @@ imu:
   max_missing_readings: 1
 control:
   rate_hz: 300.0
-  deadline_margin_s: 0.002
+  # The robot's config uses 2 ms. A desktop that shares its cores with other work wakes
+  # the virtual device's thread up to a few ms late (benchmarks/bench_can.py), so the
+  # virtual bus tolerates 20 ms; the fault tests check the monitor itself.
+  deadline_margin_s: 0.02
 start:
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34

@@ -58,7 +58,9 @@ class ControlConfig:
     """Control rate and the deadline monitor's margin."""
 
     rate_hz: float = 300.0
-    deadline_margin_s: float = 0.002  # a tick or a reply later than this: stop
+    # A tick that starts, or a reply that comes, later than this: stop. On the robot well
+    # under a period; a loaded desktop running the virtual bus needs more (bench_can.py).
+    deadline_margin_s: float = 0.002
 
     @property
     def period_s(self) -> float:
@@ -203,19 +205,13 @@ def _check_consistency(config: HwConfig) -> None:
             f"motor.torque_limit_nm = {motor.torque_limit_nm}",
             "the abort threshold must be at least the clamp",
         )
-    period_s = config.control.period_s
-    if config.control.deadline_margin_s >= period_s:
+    period_s, margin_s = config.control.period_s, config.control.deadline_margin_s
+    if motor.watchdog_timeout_s < max(2.0 * period_s, period_s + margin_s):
         raise UsageError(
             where,
-            f"control.deadline_margin_s = {config.control.deadline_margin_s} is not shorter "
-            f"than the control period {period_s:.4f} s",
-            "use a margin below one period",
-        )
-    if motor.watchdog_timeout_s < 2.0 * period_s:
-        raise UsageError(
-            where,
-            f"motor.watchdog_timeout_s = {motor.watchdog_timeout_s} is under two control "
-            f"periods ({2.0 * period_s:.4f} s)",
+            f"motor.watchdog_timeout_s = {motor.watchdog_timeout_s} is under "
+            f"{max(2.0 * period_s, period_s + margin_s):.4f} s (two control periods, and one "
+            "period plus the deadline margin)",
             "the motor would time out between regular commands",
         )
     if imu.source == "pi3hat" and bus.transport != "pi3hat":

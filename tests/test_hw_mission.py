@@ -1,0 +1,75 @@
+"""A mission over the real protocol path: runner -> HwBackend -> CAN -> virtual moteus -> MuJoCo.
+
+Slow (real time): the first swing of ``forward_5x`` with the EKF in the loop.
+"""
+
+from __future__ import annotations
+
+import csv
+import uuid
+
+import numpy as np
+import pytest
+
+from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.hw import open_backend
+from acromonk_bt.hw.config import parse_hw_config
+from acromonk_bt.model import RobotModel, wrap_angle
+from acromonk_bt.resources import resource_path
+from acromonk_bt.runner import Outcome, Runner
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+
+
+class TruthRecorder(SimBackend):
+    """The MuJoCo plant, remembering its ground-truth pinned state after every step."""
+
+    truth: list[np.ndarray]
+
+    def reset(self, initial, seed=None):
+        frame = super().reset(initial, seed)
+        self.truth = [self.ground_truth().x]
+        return frame
+
+    def step(self) -> None:
+        super().step()
+        self.truth.append(self.ground_truth().x)
+
+
+@pytest.mark.slow
+def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
+    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+    model = RobotModel()
+    config = parse_hw_config(
+        {
+            "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
+            "imu": {"source": "virtual"},
+            "motor": {"watchdog_timeout_s": 0.05},
+            # the stack, not the host's real-time behaviour, is under test here
+            "control": {"rate_hz": 300.0, "deadline_margin_s": 0.02},
+            "virtual": {"plant": "mujoco"},
+        }
+    )
+    plant = TruthRecorder(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
+    log_path = tmp_path / "hw_log.csv"
+    backend = open_backend(
+        config, model=model, ladder=mission.ladder, log_path=log_path, plant=plant
+    )
+    runner = Runner(
+        mission, backend, ImuEncoderEkf(RobotModel(damping=True)), model, max_time_s=2.5
+    )
+    result = runner.run(seed=0)
+    assert result.outcome is not Outcome.INTERRUPTED
+    with log_path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[-1]["event"] == "closed"
+    ticks = [int(r["tick"]) for r in rows[:-1]]
+    assert ticks == list(range(len(ticks))) and len(ticks) >= result.ticks - 1
+    # the runner's estimate at tick k describes the plant after k steps
+    n = min(result.ticks, len(plant.truth))
+    truth = np.array(plant.truth[:n])
+    estimate = result.log.x[:n]
+    assert np.ptp(truth[:, 0]) > 0.5, "the robot did not swing"
+    rms_q1 = float(np.sqrt(np.mean([wrap_angle(v) ** 2 for v in estimate[:, 0] - truth[:, 0]])))
+    assert rms_q1 <= 0.02
