@@ -27,4 +27,4 @@ start:
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
 virtual:
-  plant: pinned
+  plant: mujoco   # the MuJoCo scene with hooks and ladder; "pinned" for a rigid pendulum
