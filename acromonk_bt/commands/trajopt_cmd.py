@@ -85,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
         meta = sidecar(sol, result.check, robot.urdf_path, result.guess)
         csv_path, _ = write_plan(sol, meta, args.out)
         print(f"{summary} -> {csv_path}")
+    sys.stdout.flush()
     for failure in failures:
         print(f"acromonk: error: trajopt {failure}", file=sys.stderr)
     return 2 if failures else 0

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as cs
 import numpy as np
@@ -28,18 +28,23 @@ _IPOPT_OPTIONS = {
     "ipopt.sb": "yes",
     "ipopt.tol": 1e-8,
     "ipopt.constr_viol_tol": 1e-9,
-    "ipopt.max_iter": 500,
+    "ipopt.max_iter": 300,  # a start that needs more is a poor start: let the next one try
     "print_time": False,
+}
+# Starting from a solution: keep its multipliers and stay close to its active set.
+_WARM_OPTIONS = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-6,
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
 }
 
 
-# Fractions of each segment where limits and clearance are imposed besides the knots: the
-# cubic state can bulge between knots, and the plan must hold them at every 1 kHz sample.
-# Between check points h/16 apart a cubic overshoots by ~3e-4 of a limit at most (measured),
-# so the limits there are backed off by _BACKOFF of their value (and the clearance by 0.1 mm).
-_CHECK_POINTS = tuple(k / 16 for k in range(1, 16))
-_BACKOFF = 1e-3
-_CLEARANCE_BACKOFF_M = 1e-4
+# Fractions of each segment where the bar clearance is imposed besides the knots. The hook
+# moves up to ~4 m/s, so between two checks it can cut a bar's circle on a chord; the
+# planner then raises the clearance at the checks (``set_clearance_margin``) and re-solves.
+_CLEARANCE_POINTS = tuple(k / 16 for k in range(1, 16))
 
 
 def _hermite(s: float, xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> cs.SX:
@@ -50,6 +55,22 @@ def _hermite(s: float, xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> 
         + (s3 - 2 * s2 + s) * h * fa
         + (-2 * s3 + 3 * s2) * xb
         + (s3 - s2) * h * fb
+    )
+
+
+def _hull_points(xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> cs.SX:
+    """Inner Bezier control points of each cubic segment, split once at its middle.
+
+    A cubic lies in the convex hull of its control points, so bounding these five (and the
+    knots) bounds the state at every instant of the segment, not only at samples.
+    """
+    p0, p1, p2, p3 = xa, xa + h * fa / 3, xb - h * fb / 3, xb
+    return cs.horzcat(
+        (p0 + p1) / 2,
+        (p0 + 2 * p1 + p2) / 4,
+        (p0 + 3 * p1 + 3 * p2 + p3) / 8,
+        (p1 + 2 * p2 + p3) / 4,
+        (p2 + p3) / 2,
     )
 
 
@@ -78,6 +99,7 @@ class CollocationSolution:
     solve_time_s: float  # wall time of the IPOPT call
     cost: float  # W T + trapezoid of x'Qx + R u^2 over the knots
     max_defect: float  # max |xdot_c - f(x_c, u_c)| at the midpoints, Drake's form
+    warm_start: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def duration_s(self) -> float:
@@ -102,14 +124,12 @@ def bar_positions_yz(config: TrajoptConfig) -> np.ndarray:
     return np.array([ladder.bar_yz(0), ladder.bar_yz(2)])
 
 
-def straight_line_guess(config: TrajoptConfig) -> InitialGuess:
-    """The authors' guess: states on the straight line x0 -> xf over the guessed T, u = 0."""
+def straight_line_guess(config: TrajoptConfig, duration_s: float) -> InitialGuess:
+    """The authors' guess: states on the straight line x0 -> xf over ``duration_s``, u = 0."""
     n = config.n_knots
     s = np.linspace(0.0, 1.0, n)[:, None]
     x = (1.0 - s) * np.asarray(config.x0) + s * np.asarray(config.xf)
-    h = np.clip(
-        config.initial_guess_duration_s / (n - 1), config.min_time_step_s, config.max_time_step_s
-    )
+    h = np.clip(duration_s / (n - 1), config.min_time_step_s, config.max_time_step_s)
     return InitialGuess(float(h), x, np.zeros(n))
 
 
@@ -144,23 +164,49 @@ class SwingProblem:
         uc = (U[:, :-1] + U[:, 1:]) / 2
         fc = f.map(n - 1)(xc, uc)
         defect = xb - xa - h / 6 * (fa + 4 * fc + fb)  # = 2h/3 (xdot_c - f_c), Drake's defect
-        inner = cs.horzcat(*(_hermite(s, xa, fa, xb, fb, h) for s in _CHECK_POINTS))
-        p = hook.map(n + len(_CHECK_POINTS) * (n - 1))(cs.horzcat(X[:2, :], inner[:2, :]))
-        clear = [cs.sum1((p - cs.DM(bar).reshape((2, 1))) ** 2) for bar in self.bars_yz]
+        hull = _hull_points(xa, fa, xb, fb, h)
+        inner = cs.horzcat(*(_hermite(s, xa, fa, xb, fb, h)[:2, :] for s in _CLEARANCE_POINTS))
+        points = hook.map(n + inner.shape[1])(cs.horzcat(X[:2, :], inner))
+        bars = [cs.sum1((points - cs.DM(bar).reshape((2, 1))) ** 2) for bar in self.bars_yz]
         g_cost = cs.mtimes(cs.DM(c.state_weight_diag).T, X**2) + c.torque_weight * U**2
         cost = c.time_weight * (n - 1) * h + cs.sum2(h / 2 * (g_cost[:, :-1] + g_cost[:, 1:]))
         w = cs.vertcat(h, cs.vec(X), cs.vec(U))
-        g = cs.vertcat(cs.vec(defect), cs.vec(inner), *(cs.vec(d) for d in clear))
-        self._n_defect = 4 * (n - 1)
-        self._solver = cs.nlpsol("swing", "ipopt", {"x": w, "f": cost, "g": g}, _IPOPT_OPTIONS)
+        g = cs.vertcat(
+            cs.vec(defect),
+            cs.vec(hull),
+            *(cs.vec(d[:, :n]) for d in bars),  # clearance at the knots
+            *(cs.vec(d[:, n:]) for d in bars),  # ... and between them
+        )
+        nlp = {"x": w, "f": cost, "g": g}
+        self._cold = cs.nlpsol("swing", "ipopt", nlp, _IPOPT_OPTIONS)
+        self._warm = cs.nlpsol("swing_warm", "ipopt", nlp, {**_IPOPT_OPTIONS, **_WARM_OPTIONS})
+
         x_lim = np.asarray(c.state_limit)
-        inner_lim = x_lim * (1.0 - _BACKOFF)
-        r2 = (c.bar_clearance_m + _CLEARANCE_BACKOFF_M) ** 2
-        n_inner = len(_CHECK_POINTS) * (n - 1)
-        n_clear = 2 * (n + n_inner)
-        zeros = np.zeros(self._n_defect)
-        self._lbg = np.concatenate([zeros, np.tile(-inner_lim, n_inner), np.full(n_clear, r2)])
-        self._ubg = np.concatenate([zeros, np.tile(inner_lim, n_inner), np.full(n_clear, np.inf)])
+        n_defect, n_hull = defect.numel(), hull.numel()
+        n_knot_clear, n_inner_clear = 2 * n, 2 * inner.shape[1]
+        self._n_defect = n_defect
+        self._clearance = slice(n_defect + n_hull, g.numel())
+        self._lbg = np.concatenate(
+            [
+                np.zeros(n_defect),
+                np.tile(-x_lim, hull.shape[1]),
+                np.zeros(g.numel() - n_defect - n_hull),
+            ]
+        )
+        self._ubg = np.concatenate(
+            [
+                np.zeros(n_defect),
+                np.tile(x_lim, hull.shape[1]),
+                np.full(n_knot_clear + n_inner_clear, np.inf),
+            ]
+        )
+        self.set_clearance_margin(0.0)
+        # The relaxed problem: limits at the knots only, no clearance (converges in a
+        # fraction of the iterations from a straight line, which may pass through a bar).
+        self._relaxed_lbg = self._lbg.copy()
+        self._relaxed_ubg = self._ubg.copy()
+        self._relaxed_lbg[n_defect:] = -np.inf
+        self._relaxed_ubg[n_defect:] = np.inf
         lbX, ubX = np.tile(-x_lim, (n, 1)), np.tile(x_lim, (n, 1))
         lbX[0] = ubX[0] = c.x0
         lbX[-1] = ubX[-1] = c.xf
@@ -170,23 +216,61 @@ class SwingProblem:
         self._lbw = np.concatenate([[c.min_time_step_s], lbX.ravel(), lbU])
         self._ubw = np.concatenate([[c.max_time_step_s], ubX.ravel(), ubU])
 
-    def solve(self, guess: InitialGuess | None = None) -> CollocationSolution:
-        """Run IPOPT from ``guess`` (default: the straight line) and collect the result."""
+    def set_clearance_margin(self, margin_m: float) -> None:
+        """Impose ``bar_clearance_m + margin_m`` at the check points from the next solve on."""
+        self.clearance_margin_m = float(margin_m)
+        self._lbg[self._clearance] = (self.config.bar_clearance_m + margin_m) ** 2
+
+    def min_bar_distance_m(self, solution: CollocationSolution, rate_hz: float) -> float:
+        """Smallest swing-hook-to-bar-centre distance over the plan sampled at ``rate_hz``."""
+        q = solution.trajectory().resampled(rate_hz).x[:, :2]
+        hook = np.asarray(self.dynamics.swing_hook_yz.map(len(q))(q.T)).T
+        return float(min(np.min(np.linalg.norm(hook - bar, axis=1)) for bar in self.bars_yz))
+
+    def _slopes(self, x: np.ndarray, u_nm: np.ndarray) -> np.ndarray:
+        return np.asarray(self.dynamics.f.map(len(u_nm))(np.asarray(x).T, u_nm[None, :])).T
+
+    def solve(
+        self, guess: InitialGuess, fix_time_step: bool = False, relaxed: bool = False
+    ) -> CollocationSolution:
+        """Run IPOPT from ``guess`` and collect the result.
+
+        ``fix_time_step`` holds h at the guess's value (a fixed-duration sub-problem);
+        ``relaxed`` imposes the state limits at the knots only and no bar clearance, an
+        easier first stage for ``polish``.
+        """
+        x, u = np.asarray(guess.x, dtype=float), np.asarray(guess.u_nm, dtype=float)
+        w0 = np.concatenate([[guess.time_step_s], x.ravel(), u])
+        lbw, ubw = self._lbw.copy(), self._ubw.copy()
+        if fix_time_step:
+            lbw[0] = ubw[0] = np.clip(guess.time_step_s, lbw[0], ubw[0])
+        args = {"x0": w0, "lbx": lbw, "ubx": ubw}
+        if relaxed:
+            return self._run(self._cold, args, self._relaxed_lbg, self._relaxed_ubg)
+        return self._run(self._cold, args, self._lbg, self._ubg)
+
+    def polish(self, start: CollocationSolution) -> CollocationSolution:
+        """Re-solve with free duration from ``start``'s primal-dual point (IPOPT warm start)."""
+        if start.warm_start is None:
+            raise ValueError("polish() needs a solution of this problem")
+        w0, lam_x, lam_g = start.warm_start
+        args = {"x0": w0, "lam_x0": lam_x, "lam_g0": lam_g, "lbx": self._lbw, "ubx": self._ubw}
+        return self._run(self._warm, args, self._lbg, self._ubg)
+
+    def _run(
+        self, solver: cs.Function, args: dict, lbg: np.ndarray, ubg: np.ndarray
+    ) -> CollocationSolution:
         c, n = self.config, self.config.n_knots
-        guess = guess if guess is not None else straight_line_guess(c)
-        w0 = np.concatenate([[guess.time_step_s], np.asarray(guess.x).ravel(), guess.u_nm])
-        start = time.perf_counter()
-        out = self._solver(x0=w0, lbx=self._lbw, ubx=self._ubw, lbg=self._lbg, ubg=self._ubg)
-        elapsed = time.perf_counter() - start
-        stats = self._solver.stats()
+        begin = time.perf_counter()
+        out = solver(lbg=lbg, ubg=ubg, **args)
+        elapsed = time.perf_counter() - begin
+        stats = solver.stats()
         w = np.asarray(out["x"]).ravel()
         h = float(w[0])
         x = w[1 : 1 + 4 * n].reshape(n, 4)
-        u = w[1 + 4 * n :]
+        u = w[1 + 4 * n : 1 + 5 * n]
         time_s = h * np.arange(n)
-        xdot = np.asarray(self.dynamics.f.map(n)(x.T, u[None, :])).T
-        integrated = np.asarray(out["g"]).ravel()[: self._n_defect].reshape(n - 1, 4)
-        max_defect = float(np.max(np.abs(integrated)) * 3.0 / (2.0 * h))
+        integrated = np.asarray(out["g"]).ravel()[: self._n_defect]
         log.info(
             "%s %s: %s after %d iterations",
             c.behavior,
@@ -200,11 +284,12 @@ class SwingProblem:
             time_s=time_s,
             x=x,
             u_nm=u,
-            xdot=xdot,
+            xdot=self._slopes(x, u),
             status=str(stats["return_status"]),
             success=bool(stats["success"]),
             iterations=int(stats["iter_count"]),
             solve_time_s=elapsed,
             cost=drake_cost(c, time_s, x, u),
-            max_defect=max_defect,
+            max_defect=float(np.max(np.abs(integrated)) * 3.0 / (2.0 * h)),
+            warm_start=(w, np.asarray(out["lam_x"]).ravel(), np.asarray(out["lam_g"]).ravel()),
         )

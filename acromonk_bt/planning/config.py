@@ -26,7 +26,8 @@ class TrajoptConfig:
     x0: tuple[float, float, float, float]
     xf: tuple[float, float, float, float]
     time_weight: float  # W, cost per second
-    initial_guess_duration_s: float  # T of the straight-line initial guess
+    # Durations of the straight-line initial guesses, each one start (the authors used one).
+    initial_guess_durations_s: tuple[float, ...]
     state_weight_diag: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)  # Q
     torque_weight: float = 100.0  # R
     state_limit: tuple[float, float, float, float] = (
@@ -40,6 +41,9 @@ class TrajoptConfig:
     min_time_step_s: float = 0.1
     max_time_step_s: float = 0.8
     zero_initial_torque: bool = True
+    # Hold T at each guess's duration in the first stage: with W = 0 a free T runs to its
+    # lower bound from any straight line, held durations reach other (cheaper) swings.
+    hold_initial_guess_duration: bool = False
     ladder_spacing_m: float = 0.34
     bar_clearance_m: float = 0.01  # the swing hook stays this far from the bar centres
     damping: bool = False  # plan with the URDF's joint damping (the authors planned without)
@@ -84,11 +88,15 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
                     where, f"key 'behavior' = {value!r}", "one of " + ", ".join(BEHAVIORS)
                 )
             values[key] = value
+        elif key == "initial_guess_durations_s":
+            if not isinstance(value, list | tuple) or not value:
+                raise UsageError(where, f"key '{key}' = {value!r} is not a list of durations")
+            values[key] = tuple(_number(where, key, v) for v in value)
         elif key in _VECTORS:
             if not isinstance(value, list | tuple) or len(value) != 4:
                 raise UsageError(where, f"key '{key}' = {value!r} is not a list of 4 numbers")
             values[key] = tuple(_number(where, key, v) for v in value)
-        elif key in ("zero_initial_torque", "damping"):
+        elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
             if not isinstance(value, bool):
                 raise UsageError(where, f"key '{key}' = {value!r} is not true/false")
             values[key] = value
@@ -110,7 +118,7 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
         "min_time_step_s": c.min_time_step_s,
         "ladder_spacing_m": c.ladder_spacing_m,
         "bar_clearance_m": c.bar_clearance_m,
-        "initial_guess_duration_s": c.initial_guess_duration_s,
+        "initial_guess_durations_s": min(c.initial_guess_durations_s),
     }
     for key, value in positive.items():
         if value <= 0.0:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from acromonk_bt.model import RobotModel, Support
@@ -11,7 +12,12 @@ from acromonk_bt.planning.collocation import (
     straight_line_guess,
 )
 from acromonk_bt.planning.config import TrajoptConfig
-from acromonk_bt.planning.verify import PlanCheck, check_plan
+from acromonk_bt.planning.verify import SAMPLE_RATE_HZ, PlanCheck, check_plan
+
+# The hook can cut a bar's circle between two clearance checks: raise the clearance at the
+# checks by the shortfall seen on the 1 kHz samples (plus a step) and re-solve, a few times.
+_CLEARANCE_ROUNDS = 4
+_CLEARANCE_STEP_M = 2e-4
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,12 +46,54 @@ class PlanResult:
         return found
 
 
+def optimize(problem: SwingProblem) -> tuple[CollocationSolution, str]:
+    """Two stages per configured straight-line guess, and the cheapest result.
+
+    Stage 1 solves the relaxed problem (limits at the knots, no clearance) from the
+    straight line, optionally with T held; stage 2 warm-starts the full problem (limits on
+    the whole spline, clearance at and between the knots) from it with T free.
+    The returned time and iterations are the totals over all IPOPT calls.
+    """
+    c = problem.config
+    runs: list[CollocationSolution] = []
+    finals = []
+    for duration_s in c.initial_guess_durations_s:
+        guess = straight_line_guess(c, duration_s)
+        start = problem.solve(guess, fix_time_step=c.hold_initial_guess_duration, relaxed=True)
+        runs += [start, problem.polish(start)]
+        finals.append(runs[-1])
+    solved = [i for i, s in enumerate(finals) if s.success]
+    best = min(solved, key=lambda i: finals[i].cost) if solved else 0
+    final = finals[best]
+    for _ in range(_CLEARANCE_ROUNDS):
+        gap_m = c.bar_clearance_m - problem.min_bar_distance_m(final, SAMPLE_RATE_HZ)
+        if not final.success or gap_m < 0.0:
+            break
+        problem.set_clearance_margin(problem.clearance_margin_m + gap_m + _CLEARANCE_STEP_M)
+        runs.append(problem.polish(final))
+        if not runs[-1].success:
+            break
+        final = runs[-1]
+    final = dataclasses.replace(
+        final,
+        solve_time_s=sum(r.solve_time_s for r in runs),
+        iterations=sum(r.iterations for r in runs),
+    )
+    held = "held" if c.hold_initial_guess_duration else "free"
+    guess = (
+        f"straight line x0 -> xf, u = 0, over {c.initial_guess_durations_s[best]} s "
+        f"(best of {list(c.initial_guess_durations_s)} s); relaxed solve with T {held}, "
+        "then the full problem warm-started with T free"
+    )
+    return final, guess
+
+
 def plan_swing(
     config: TrajoptConfig, support: Support, robot: RobotModel | None = None
 ) -> PlanResult:
-    """Solve ``config`` hanging from ``support`` from the default initial guess and check it."""
+    """Solve ``config`` hanging from ``support`` from the default initial guesses and check it."""
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
-    solution = problem.solve(straight_line_guess(config))
+    solution, guess = optimize(problem)
     check = check_plan(solution.trajectory(), config, robot.pinned(support), problem.bars_yz)
-    return PlanResult(solution, check, "straight line x0 -> xf, u = 0")
+    return PlanResult(solution, check, guess)
