@@ -26,7 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     hw = sub.add_parser("hw", help="talk to the robot's motor and IMU (nothing moves)")
     hw_sub = hw.add_subparsers(dest="hw_command", metavar="SUBCOMMAND", required=True)
     check = hw_sub.add_parser("check", help="connect, print motor and IMU status, move nothing")
-    zero = hw_sub.add_parser("zero", help="make the present elbow angle read zero (at rest)")
+    zero = hw_sub.add_parser(
+        "zero", help="make the present elbow angle read zero (at rest; until the moteus powers off)"
+    )
     for parser in (check, zero):
         parser.add_argument(
             "--hw-config", type=Path, required=True, metavar="PATH", help="hardware YAML"
