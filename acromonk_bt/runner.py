@@ -189,14 +189,15 @@ class Runner:
             node.setup(model=self.model, ladder=self.ladder)
         self._setup_done = True
 
-    def _initialise_blackboard(self, x: np.ndarray, frame: SensorFrame) -> None:
+    def _initialise_blackboard(self) -> None:
+        """The mission's start: its own keys, the support bar, no swings, no torque."""
         start = self.mission.start
         for key, value in self.mission.blackboard.items():
             self.bb.set(key, value)
-        self.bb.set(keys.TIME_S, frame.time_s)
-        self.bb.set(keys.X, x)
+        self.bb.set(keys.TIME_S, 0.0)
+        self.bb.set(keys.X, _NAN4)
+        self.bb.set(keys.VALID, False)
         self.bb.set(keys.SUPPORT, Support(start.support))
-        self.bb.set(keys.VALID, frame.valid)
         self.bb.set(keys.BAR, start.support_bar)
         self.bb.set(keys.START_BAR, start.support_bar)
         self.bb.set(keys.RECOVERIES, 0)
@@ -237,11 +238,11 @@ class Runner:
         outcome, message = Outcome.TIMEOUT, f"mission timeout after {self.max_time_s:g} s"
         backend = self.backend
         start = self.mission.start
+        self._initialise_blackboard()
         try:
             frame = backend.reset(start, seed)
             t0_s = frame.time_s
-            x = self.estimator.reset(frame, Support(start.support))
-            self._initialise_blackboard(x, frame)
+            self.estimator.reset(frame, Support(start.support))
             u_nm = 0.0
             for _ in range(self.max_ticks):
                 if frame.motor_fault:
