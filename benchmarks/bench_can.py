@@ -30,13 +30,13 @@ ROBOT_MARGIN_S = 0.002  # configs/robot.yaml's deadline margin
 
 
 def _backend(rate_hz: float, log_path: Path):
-    period_s = 1.0 / rate_hz
     config = parse_hw_config(
         {
             "bus": {"interface": "virtual", "channel": f"bench-{uuid.uuid4().hex[:8]}"},
             "imu": {"source": "virtual"},
-            "motor": {"watchdog_timeout_s": max(0.05, 3 * period_s)},
-            "control": {"rate_hz": rate_hz, "deadline_margin_s": 0.95 * period_s},
+            # a lenient monitor: measure every reply instead of stopping at the first late one
+            "motor": {"watchdog_timeout_s": 0.2},
+            "control": {"rate_hz": rate_hz, "deadline_margin_s": 0.05},
             "virtual": {"plant": "pinned"},
         },
         where="bench",
@@ -106,7 +106,7 @@ def main() -> None:
         [[*(f"{v:.3f}" for v in ms), f"{1e3 / ms[0]:.0f}", f"{1e3 / ms[2]:.0f}"]],
     )
     print()
-    print(f"The hardware backend at a fixed rate for {args.duration_s} s (margin 95 % of a period)")
+    print(f"The hardware backend at a fixed rate for {args.duration_s} s")
     rows = []
     for rate_hz in (100.0, 200.0, 300.0, 500.0, 1000.0):
         cycles, ticks, outcome = at_rate(rate_hz, args.duration_s)
@@ -117,6 +117,7 @@ def main() -> None:
                 f"{1e3 / rate_hz:.2f}",
                 *(f"{v:.3f}" for v in ms),
                 str(int(np.sum(cycles > ROBOT_MARGIN_S))),
+                str(int(np.sum(cycles > 1.0 / rate_hz))),
                 str(ticks),
                 outcome,
             ]
@@ -129,6 +130,7 @@ def main() -> None:
             "reply p99 (ms)",
             "reply max (ms)",
             f"replies > {ROBOT_MARGIN_S * 1e3:.0f} ms",
+            "replies > period",
             "ticks",
             "outcome",
         ],
