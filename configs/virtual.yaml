@@ -26,5 +26,12 @@ control:
 start:
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
+estop:
+  # a normally-closed button from moteus aux2 pin 0 to ground, pin configured as a digital
+  # input with pull-up: pressed, or a cut wire, reads 1 and stops the motor
+  source: moteus_aux
+  aux_port: 2
+  pin: 0
+  pressed_level: 1
 virtual:
   plant: mujoco   # the MuJoCo scene with hooks and ladder; "pinned" for a rigid pendulum

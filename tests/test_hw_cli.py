@@ -18,6 +18,7 @@ def test_check_prints_motor_and_imu_and_moves_nothing(capsys):
     assert "STOPPED" in out and "none" in out
     # hanging at B on the measured robot: link_2 at q1 + q2 = -2.507 rad
     assert "-2.5072" in out
+    assert "e-stop (moteus aux2 pin 0): released" in out
 
 
 def test_zero_makes_the_elbow_read_zero(capsys):

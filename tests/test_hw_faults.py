@@ -42,6 +42,7 @@ def _config(channel: str, **motor: float) -> object:
             # a wide margin: on a loaded 2-core machine replies take up to ~6 ms
             # (benchmarks/bench_can.py); the tests must not trip the deadline by themselves
             "control": {"rate_hz": RATE_HZ, "deadline_margin_s": MARGIN_S},
+            "estop": {"source": "moteus_aux", "aux_port": 2, "pin": 0, "pressed_level": 1},
             "virtual": {"plant": "pinned"},
         },
         where="test config",
@@ -246,6 +247,43 @@ def test_elbow_rate_beyond_the_limit_stops_the_motor(hil):
     assert stop.reason.endswith("exceeds the limit 5.00 rad/s")
     rows = _assert_complete_log(log_path, stop.reason)
     assert abs(float(rows[-2]["elbow_vel_rad_s"])) > 5.0
+
+
+def test_estop_button_mid_swing_stops_the_motor(hil):
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(estop_from=FAULT_AT, estop_gpio=(0, 0b1))))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert stop.reason == "e-stop pressed (moteus aux2 pin 0)"
+    pressed = [f for f in monitor.frames if not f.to_motor and f.response.get(0x05F)]
+    t_fault = pressed[0].time_s
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+def test_estop_pressed_before_the_start_refuses_to_start(hil):
+    make, monitor, _ = hil
+    stop = _run(make(FaultPlan(estop_from=0, estop_gpio=(0, 0b1))))
+    monitor.close()
+    assert stop is not None and stop.reason == "e-stop pressed (moteus aux2 pin 0)"
+    assert monitor.position_commands() == []  # no torque was ever commanded
+
+
+def test_software_estop_from_another_thread(hil):
+    make, monitor, log_path = hil
+    backend = make()
+    pressed_at: list[float] = []
+
+    def press(k: int) -> None:
+        if k == FAULT_AT:
+            pressed_at.append(time.time())
+            threading.Thread(target=backend.estop, args=("operator e-stop",)).start()
+
+    stop = _run(backend, on_tick=press)
+    monitor.close()
+    assert stop is not None and stop.reason == "operator e-stop" and stop.exit_code != 0
+    assert monitor.first_stop_after(pressed_at[0]).time_s - pressed_at[0] <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
 
 
 def test_runner_overrun_misses_the_deadline(hil):

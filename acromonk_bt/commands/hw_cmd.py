@@ -16,7 +16,7 @@ from acromonk_bt.estimation.imu import ImuPassThrough
 from acromonk_bt.hw import SafetyStop, load_hw_config, open_backend
 from acromonk_bt.hw.backend import HwBackend
 from acromonk_bt.hw.motor import fault_name
-from acromonk_bt.hw.safety import check_at_rest
+from acromonk_bt.hw.safety import check_at_rest, check_estop
 from acromonk_bt.model import RobotModel
 
 EXIT_OK, EXIT_FAILURE = 0, 1
@@ -101,8 +101,21 @@ def run_check(args: argparse.Namespace) -> int:
                 ]
             ],
         )
+    estop = backend.config.estop
+    estop_problem = None
+    if estop.source == "moteus_aux":
+        try:
+            check_estop(values, estop.aux_port, estop.pin, estop.pressed_level)
+            print(f"e-stop (moteus aux{estop.aux_port} pin {estop.pin}): released")
+        except SafetyStop as stop:
+            estop_problem = stop.reason
+            print(f"e-stop (moteus aux{estop.aux_port} pin {estop.pin}): {stop.reason}")
+    else:
+        print("e-stop: none configured")
     if fault:
         return _fail("check", f"motor {motor_id} reports fault {fault_name(fault)}")
+    if estop_problem is not None:
+        return _fail("check", estop_problem)
     if imu is None and backend.config.imu.source != "none":
         return _fail("check", f"no IMU reading (imu.source = {backend.config.imu.source})")
     return EXIT_OK

@@ -23,6 +23,7 @@ import can
 import moteus
 import numpy as np
 import pinocchio as pin
+from moteus import multiplex as mp
 from moteus.protocol import Mode, Register
 
 from acromonk_bt.backend import InitialCondition, SensorFrame
@@ -43,6 +44,7 @@ from acromonk_bt.hw.safety import (
     EXIT_SIGNAL,
     SafetyStop,
     check_at_rest,
+    check_estop,
     check_motor_reply,
     check_torque_request,
     gravity_angle_rad,
@@ -92,6 +94,17 @@ def make_transport(config: HwConfig) -> Any:
     return moteus.Transport([device])
 
 
+def _query_resolution(config: HwConfig) -> moteus.QueryResolution:
+    """moteus' default query, plus the aux GPIO port that carries the e-stop."""
+    resolution = moteus.QueryResolution()
+    if config.estop.source == "moteus_aux":
+        if config.estop.aux_port == 1:
+            resolution.aux1_gpio = mp.INT8
+        else:
+            resolution.aux2_gpio = mp.INT8
+    return resolution
+
+
 def make_imu(config: HwConfig) -> ImuSource:
     """The IMU source for a robot config (the virtual one comes with its device)."""
     if config.imu.source == "pi3hat":
@@ -136,13 +149,18 @@ class HwBackend:
         self._transport = transport if transport is not None else make_transport(config)
         self._imu = imu if imu is not None else make_imu(config)
         self._r_imu_board = mounting_rotation(config.imu.mounting_rpy_deg)
-        self._controller = moteus.Controller(id=config.motor.id, transport=self._transport)
+        self._controller = moteus.Controller(
+            id=config.motor.id,
+            query_resolution=_query_resolution(config),
+            transport=self._transport,
+        )
         self._log = TickLog(log_path)
         self._placer = placer
         self._on_close = on_close
         self._frame: SensorFrame | None = None
         self._failure: SafetyStop | None = None
         self._signal: int | None = None
+        self._estop_reason: str | None = None
         self._old_handlers: dict[int, Any] = {}
         self._closed = False
         self._tick = 0
@@ -189,6 +207,7 @@ class HwBackend:
                 math.inf,
             )
         )
+        self._check_estop_input(values)
         self._guard(
             lambda: check_at_rest(
                 frame.imu_gyro_rad_s, frame.elbow_vel_rad_s, self.config.imu.rest_rate_limit_rad_s
@@ -261,6 +280,7 @@ class HwBackend:
         self._log_tick(frame, values, cycle_s)
         if self._missing_imu > self.config.imu.max_missing_readings:
             self._fail(f"IMU: no reading for {self._missing_imu} consecutive ticks")
+        self._check_estop_input(values)
         self._guard(
             lambda: check_motor_reply(
                 motor.id,
@@ -398,7 +418,19 @@ class HwBackend:
         if self._closed:
             raise RuntimeError("the hardware backend is closed")
 
+    def estop(self, reason: str = "software e-stop") -> None:
+        """Stop at the next ``apply()``/``step()``, from any thread (a UI, a watchdog)."""
+        self._estop_reason = reason
+
+    def _check_estop_input(self, values: dict[int, Any]) -> None:
+        estop = self.config.estop
+        if estop.source == "moteus_aux":
+            self._guard(lambda: check_estop(values, estop.aux_port, estop.pin, estop.pressed_level))
+
     def _check_signal(self) -> None:
+        if self._estop_reason is not None:
+            reason, self._estop_reason = self._estop_reason, None
+            self._fail(reason)
         if self._signal is not None:
             signum, self._signal = self._signal, None
             self._fail(f"interrupted by {signal.Signals(signum).name}", EXIT_SIGNAL[signum])

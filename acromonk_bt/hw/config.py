@@ -19,6 +19,7 @@ from acromonk_bt.ladder import Ladder
 TRANSPORTS = ("python-can", "pi3hat")
 IMU_SOURCES = ("pi3hat", "virtual", "none")
 PLANTS = ("pinned", "mujoco")
+ESTOP_SOURCES = ("none", "moteus_aux")
 
 
 @dataclass(frozen=True)
@@ -77,6 +78,20 @@ class StartConfig:
 
 
 @dataclass(frozen=True)
+class EStopConfig:
+    """The e-stop button, read through a moteus aux GPIO pin in every reply.
+
+    Wire a normally-closed button from the pin to ground with the pin's pull-up on: pressed
+    (or a cut wire) reads ``pressed_level`` = 1, so a broken button also stops the motor.
+    """
+
+    source: str = "none"
+    aux_port: int = 2
+    pin: int = 0
+    pressed_level: int = 1
+
+
+@dataclass(frozen=True)
 class VirtualConfig:
     """The simulated moteus on a python-can virtual bus (tests, ``configs/virtual.yaml``)."""
 
@@ -92,6 +107,7 @@ class HwConfig:
     imu: ImuConfig = field(default_factory=ImuConfig)
     control: ControlConfig = field(default_factory=ControlConfig)
     start: StartConfig = field(default_factory=StartConfig)
+    estop: EStopConfig = field(default_factory=EStopConfig)
     virtual: VirtualConfig | None = None
     where: str = "hw config"
 
@@ -133,11 +149,15 @@ _LIMITS: dict[str, tuple[float, float, bool]] = {
     "control.deadline_margin_s": (0.0001, 0.1, False),
     "start.pose_tolerance_rad": (0.0, math.pi, False),
     "start.ladder_spacing_m": (0.1, 1.0, False),
+    "estop.aux_port": (1, 2, True),
+    "estop.pin": (0, 4, True),
+    "estop.pressed_level": (0, 1, True),
 }
 _CHOICES = {
     "bus.transport": TRANSPORTS,
     "imu.source": IMU_SOURCES,
     "virtual.plant": PLANTS,
+    "estop.source": ESTOP_SOURCES,
 }
 
 
@@ -183,6 +203,7 @@ def parse_hw_config(raw: Any, where: str = "hw config") -> HwConfig:
         "imu": ImuConfig,
         "control": ControlConfig,
         "start": StartConfig,
+        "estop": EStopConfig,
         "virtual": VirtualConfig,
     }
     for key in raw:

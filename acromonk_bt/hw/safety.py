@@ -11,7 +11,7 @@ import signal
 
 import numpy as np
 import pinocchio as pin
-from moteus.protocol import Mode
+from moteus.protocol import Mode, Register
 
 from acromonk_bt.hw.motor import fault_name
 
@@ -52,6 +52,15 @@ def check_motor_reply(
         raise SafetyStop(
             f"elbow rate {elbow_vel_rad_s:+.2f} rad/s exceeds the limit {vel_limit:.2f} rad/s"
         )
+
+
+def check_estop(values: dict, port: int, pin: int, pressed_level: int) -> None:
+    """The e-stop pin of the reply (moteus aux ``port`` GPIO status): pressed or absent: stop."""
+    register = Register.AUX1_GPIO_STATUS if port == 1 else Register.AUX2_GPIO_STATUS
+    if register not in values:
+        raise SafetyStop(f"e-stop input (moteus aux{port} pin {pin}) missing from the reply")
+    if (int(values[register]) >> pin) & 1 == pressed_level:
+        raise SafetyStop(f"e-stop pressed (moteus aux{port} pin {pin})")
 
 
 def check_at_rest(gyro_rad_s: np.ndarray, elbow_vel_rad_s: float, limit_rad_s: float) -> None:

@@ -42,6 +42,8 @@ _ENCODERS: dict[int, Callable[[Writer, float, int], None]] = {
     Register.VOLTAGE: Writer.write_voltage,
     Register.TEMPERATURE: Writer.write_temperature,
     Register.FAULT: Writer.write_int,
+    Register.AUX1_GPIO_STATUS: Writer.write_int,
+    Register.AUX2_GPIO_STATUS: Writer.write_int,
 }
 _READ_ERROR_UNKNOWN_REGISTER = 1
 _SUPPLY_V = 24.0
@@ -58,6 +60,7 @@ class FaultPlan:
         delay_replies_from, reply_delay_s: answer that much late.
         fault_from, fault_code: report mode FAULT with this moteus fault code.
         imu_dropout_from: the IMU stops delivering readings.
+        estop_from, estop_gpio: the aux GPIO inputs read ``estop_gpio`` (bit i = pin i).
     """
 
     drop_replies_from: int | None = None
@@ -66,6 +69,8 @@ class FaultPlan:
     fault_from: int | None = None
     fault_code: int = 33
     imu_dropout_from: int | None = None
+    estop_from: int | None = None
+    estop_gpio: tuple[int, int] = (0, 0)
 
 
 def _reached(count: int, start: int | None) -> bool:
@@ -238,6 +243,7 @@ class VirtualMoteus:
         assert self._frame is not None
         frame, conv = self._frame, self.convention
         torque = self._torque_motor_nm
+        gpio = self.faults.estop_gpio if _reached(self.commands, self.faults.estop_from) else (0, 0)
         return {
             Register.MODE: int(self.mode),
             Register.POSITION: self._raw_position_rev() + self._offset_rev,
@@ -253,6 +259,8 @@ class VirtualMoteus:
             Register.VOLTAGE: _SUPPLY_V,
             Register.TEMPERATURE: _BOARD_TEMPERATURE_C,
             Register.FAULT: self.fault,
+            Register.AUX1_GPIO_STATUS: gpio[0],
+            Register.AUX2_GPIO_STATUS: gpio[1],
         }
 
     def _encode_reply(self, query: list[tuple[int, int]]) -> bytes:
