@@ -13,7 +13,7 @@ import pytest
 
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
-from acromonk_bt.hw import open_backend
+from acromonk_bt.hw import FaultPlan, SafetyStop, open_backend
 from acromonk_bt.hw.config import parse_hw_config
 from acromonk_bt.model import RobotModel, wrap_angle
 from acromonk_bt.resources import resource_path
@@ -73,3 +73,34 @@ def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
     assert np.ptp(truth[:, 0]) > 0.5, "the robot did not swing"
     rms_q1 = float(np.sqrt(np.mean([wrap_angle(v) ** 2 for v in estimate[:, 0] - truth[:, 0]])))
     assert rms_q1 <= 0.02
+
+
+@pytest.mark.slow
+def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_path):
+    """The runner's own clean-up (apply(0), close) runs; the one-line reason comes out."""
+    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+    model = RobotModel()
+    config = parse_hw_config(
+        {
+            "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
+            "imu": {"source": "virtual"},
+            "motor": {"watchdog_timeout_s": 0.05},
+            "control": {"rate_hz": 300.0, "deadline_margin_s": 0.02},
+            "virtual": {"plant": "mujoco"},
+        }
+    )
+    log_path = tmp_path / "hw_log.csv"
+    backend = open_backend(
+        config,
+        model=model,
+        ladder=mission.ladder,
+        log_path=log_path,
+        faults=FaultPlan(fault_from=150, fault_code=39),
+    )
+    runner = Runner(mission, backend, ImuEncoderEkf(RobotModel(damping=True)), model)
+    with pytest.raises(SafetyStop) as info:
+        runner.run(seed=0)
+    assert info.value.reason == "motor 1 reports fault 39 (outside position limit)"
+    with log_path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[-1]["event"] == info.value.reason and len(rows) == 151
