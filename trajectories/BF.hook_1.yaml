@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 2.0782568735858624
 time_step_s: 0.1093819407150454
 iterations: 17
-solve_time_s: 0.11496871999997893
+solve_time_s: 0.0937914930000261
 max_collocation_defect: 5.4048571157924027e-14
 initial_guess: straight line x0 -> xf, u = 0, over 2.0 s (best of [2.0] s); relaxed solve with T free,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.7862452879640426
   min_bar_distance_m: 0.02013751389850309
   max_dynamics_residual: [0.054639879723124896, 0.1889301184467067, 1.0382476421259632, 3.3781788405076796]
+  residual_to_bound_ratio: [0.9999683520257489, 0.999968354220346, 0.922235731686815, 0.9745871862711593]
   rk4_final_error: [-0.0006088786985806172, 0.04264792471289991, -0.0645790972069622, 0.1653997988852911]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

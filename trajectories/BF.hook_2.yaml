@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 2.0607571446612947
 time_step_s: 0.10846090235059445
 iterations: 20
-solve_time_s: 0.17353725899988603
+solve_time_s: 0.10539634199994907
 max_collocation_defect: 1.888571306379314e-13
 initial_guess: straight line x0 -> xf, u = 0, over 2.0 s (best of [2.0] s); relaxed solve with T free,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.8130401688565984
   min_bar_distance_m: 0.02015879990550475
   max_dynamics_residual: [0.05581734807842009, 0.2157533677755774, 3.605074548297692, 17.080294551630104]
+  residual_to_bound_ratio: [0.9999683540172465, 0.9999683550023949, 0.9431003622864323, 0.975835817645827]
   rk4_final_error: [-0.00911513625049154, -0.057180217095303076, 0.034508044165786345, -0.24008230705036748]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

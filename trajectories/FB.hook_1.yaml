@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 2.817085491551309
 time_step_s: 0.1482676574500689
 iterations: 26
-solve_time_s: 0.1372076290001587
+solve_time_s: 0.12451404200010074
 max_collocation_defect: 5.6159737247435715e-14
 initial_guess: straight line x0 -> xf, u = 0, over 2.8 s (best of [2.8] s); relaxed solve with T held,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.9997759130536328
   min_bar_distance_m: 0.014505531416306493
   max_dynamics_residual: [0.08505436737747418, 0.2639842300750521, 1.5904938402562303, 4.390788050133622]
+  residual_to_bound_ratio: [0.999968352211605, 0.9999683516204264, 0.9608297593219216, 0.9604598735390026]
   rk4_final_error: [0.6374928792496017, 6.318581875492126, 5.5426782852419505, -26.19197843155271]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 2.8253471003729738
 time_step_s: 0.14870247896699862
 iterations: 46
-solve_time_s: 0.3217492950000178
+solve_time_s: 0.25115660699975706
 max_collocation_defect: 3.0929125656395364e-12
 initial_guess: straight line x0 -> xf, u = 0, over 2.8 s (best of [2.8] s); relaxed solve with T held,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.9996139490817194
   min_bar_distance_m: 0.014505541529297759
   max_dynamics_residual: [0.2791365923782996, 1.12512698317245, 10.931640577943366, 50.96412174173956]
+  residual_to_bound_ratio: [0.9999683539062877, 0.9999683545395394, 0.8252619416118812, 0.8324893577410696]
   rk4_final_error: [0.5909509488580853, 58.83434281799238, 10.285696222479562, -42.52669771202168]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

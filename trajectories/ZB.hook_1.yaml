@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 3.6638076070542973
 time_step_s: 0.19283197931864723
 iterations: 103
-solve_time_s: 0.9426460600000155
+solve_time_s: 0.5588426599997547
 max_collocation_defect: 1.0536157655192238e-13
 initial_guess: straight line x0 -> xf, u = 0, over 3.5 s (best of [2.5, 3.5] s); relaxed solve with T
   held, then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.926251607277966
   min_bar_distance_m: 0.014493693349221489
   max_dynamics_residual: [0.2692114987623917, 0.6695007218982383, 4.2680129576614485, 13.878090886381955]
+  residual_to_bound_ratio: [0.9999683550307455, 0.9999683542331558, 0.9310914266286756, 0.9376929889327829]
   rk4_final_error: [0.047310461403819115, -0.20616315137100139, -0.04049342104012976, -1.0854227711110713]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 2.384811969855694
 time_step_s: 0.12551641946608916
 iterations: 444
-solve_time_s: 4.129656816000079
+solve_time_s: 2.7874201699996775
 max_collocation_defect: 7.975577228081061e-11
 initial_guess: straight line x0 -> xf, u = 0, over 2.5 s (best of [2.5, 3.5] s); relaxed solve with T
   held, then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.9890829846140547
   min_bar_distance_m: 0.0144855159216817
   max_dynamics_residual: [0.14109105833472002, 0.6616100145399892, 6.547223243860459, 29.59537848864325]
+  residual_to_bound_ratio: [0.9999683558403056, 0.9999683558058409, 0.7978350023786698, 0.8388098742988346]
   rk4_final_error: [0.09037839817363003, -0.16850248385033084, 0.08116244670552553, -0.6147437074062645]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 1.9419394715790321
 time_step_s: 0.10220734060942274
 iterations: 81
-solve_time_s: 0.41921632300000056
+solve_time_s: 0.4122362210000574
 max_collocation_defect: 4.778352168527929e-10
 initial_guess: straight line x0 -> xf, u = 0, over 0.5 s (best of [0.5] s); relaxed solve with T free,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.9999999020514677
   min_bar_distance_m: 0.02005791446907003
   max_dynamics_residual: [0.047592514006884024, 0.16814167229504484, 1.5519439206174184, 5.269622880340819]
+  residual_to_bound_ratio: [0.9999683533620908, 0.9999683512409512, 0.9463447492064294, 0.86186713645805]
   rk4_final_error: [0.23159007309332125, 3.4162601516658095, -2.973254093272108, 24.221426299990167]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

@@ -6,7 +6,7 @@ cost_rule: W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it
 duration_s: 3.0031192698834777
 time_step_s: 0.15805890894123567
 iterations: 92
-solve_time_s: 0.5251389629997902
+solve_time_s: 0.38531460199965295
 max_collocation_defect: 3.034415142118835e-13
 initial_guess: straight line x0 -> xf, u = 0, over 0.5 s (best of [0.5] s); relaxed solve with T free,
   then the full problem warm-started with T free
@@ -16,6 +16,7 @@ checks:
   max_state_limit_ratio: 0.9999857678196564
   min_bar_distance_m: 0.019999315880504416
   max_dynamics_residual: [0.51965651390972, 1.345676729751153, 18.803472295369993, 88.64568988517824]
+  residual_to_bound_ratio: [0.9999683562097127, 0.9999683557683575, 0.7522811005266549, 0.6235810206502052]
   rk4_final_error: [-0.17530708318048593, 45.68073747114275, 19.69974261591892, 91.10065102270133]
 urdf: acromonk.urdf
 urdf_sha256: d7708a80f4a696cd484c72028dd5e633aaee3c21207d8cca6dd0e2d262a6e269

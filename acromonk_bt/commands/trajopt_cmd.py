@@ -9,6 +9,7 @@ from pathlib import Path
 from acromonk_bt.commands.common import add_model_argument
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.collocation import bar_positions_yz
 from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
 from acromonk_bt.planning.planner import plan_swing
 from acromonk_bt.planning.store import sidecar, write_plan
@@ -63,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
     robots = {
         damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
     }
+    for config in configs:
+        bar_positions_yz(config, robots[config.damping].reach_m)
     jobs = [(c, s) for c in configs for s in supports]
     failures = []
     for i, (config, support) in enumerate(jobs, start=1):

@@ -117,10 +117,15 @@ def drake_cost(config: TrajoptConfig, time_s: np.ndarray, x: np.ndarray, u_nm: n
     return float(config.time_weight * time_s[-1] + np.sum(h * (g[:-1] + g[1:]) / 2.0))
 
 
-def bar_positions_yz(config: TrajoptConfig) -> np.ndarray:
-    """Centres of the bar behind and the bar ahead of the support bar (at the origin), (2, 2)."""
+def bar_positions_yz(config: TrajoptConfig, reach_m: float | None = None) -> np.ndarray:
+    """Centres of the bar behind and the bar ahead of the support bar (at the origin), (2, 2).
+
+    With ``reach_m`` (the robot's), a spacing it cannot span is refused.
+    """
     spacing = config.ladder_spacing_m
     ladder = Ladder((-spacing, 0.0, spacing), where="ladder_spacing_m")
+    if reach_m is not None:
+        ladder.check_span(reach_m)
     return np.array([ladder.bar_yz(0), ladder.bar_yz(2)])
 
 
@@ -147,9 +152,7 @@ class SwingProblem:
         self.support = Support(support)
         robot = robot if robot is not None else RobotModel(damping=config.damping)
         self.dynamics = dynamics if dynamics is not None else symbolic_dynamics(robot, support)
-        self.bars_yz = bar_positions_yz(config)
-        robot_reach = robot.reach_m
-        Ladder((-config.ladder_spacing_m, 0.0, config.ladder_spacing_m)).check_span(robot_reach)
+        self.bars_yz = bar_positions_yz(config, robot.reach_m)
         self._build()
 
     def _build(self) -> None:

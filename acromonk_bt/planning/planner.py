@@ -31,9 +31,12 @@ class PlanResult:
     def problems(self) -> list[str]:
         """Why this plan must not be used (empty when it is good)."""
         c, chk = self.solution.config, self.check
-        found = []
         if not self.solution.success:
-            found.append(f"IPOPT status {self.solution.status}")
+            return [
+                f"IPOPT status {self.solution.status} (hint: check that xf is reachable within "
+                "torque_limit_nm, state_limit and the time-step bounds)"
+            ]
+        found = []
         if chk.max_state_limit_ratio > 1.0:
             found.append(f"state at {chk.max_state_limit_ratio:.4f} of its limit between knots")
         if chk.peak_torque_nm > c.torque_limit_nm * (1.0 + 1e-9):

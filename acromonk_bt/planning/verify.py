@@ -24,6 +24,8 @@ class PlanCheck:
     max_state_limit_ratio: float  # max over samples and components of |x_i| / x_lim_i
     min_bar_distance_m: float  # swing hook groove to the nearer of the two bar centres
     max_dynamics_residual: tuple[float, float, float, float]  # |d/dt x_spline - f(x, u)|
+    # max over segments of that residual over its interpolation bound (residual_bound): <= 1
+    residual_to_bound_ratio: tuple[float, float, float, float]
     rk4_final_error: tuple[float, float, float, float]  # open-loop x(T) - xf, rad and rad/s
 
     def to_dict(self) -> dict[str, float | list[float]]:
@@ -50,6 +52,31 @@ def rk4_open_loop(
     return np.array(states)
 
 
+def residual_bound(
+    splines: Trajectory, pinned: PinnedModel, points_per_segment: int = 200
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment and component: max |r|, r = d/dt x_spline - f(x_spline, u), and its bound.
+
+    Within a segment u is linear and the state a cubic, so d/dt x_spline is a quadratic
+    equal to g(t) = f(x_spline(t), u(t)) at both knots (their slopes) and at the midpoint
+    (the collocation condition). The interpolation remainder then bounds
+    |r(t)| <= max|g'''| |(t - t_k)(t - t_c)(t - t_k+1)| / 6 <= max|g'''| h^3 sqrt(3) / 216,
+    with g''' from third differences. Returns two (N-1, 4) arrays.
+    """
+    times = splines.time_s
+    residual = np.zeros((len(times) - 1, 4))
+    bound = np.zeros_like(residual)
+    for k in range(len(times) - 1):
+        t = np.linspace(times[k], times[k + 1], points_per_segment + 1)[1:-1]
+        g = np.array([pinned.f(splines.state(ti), splines.input(ti)) for ti in t])
+        dx = np.array([splines.state_derivative(ti) for ti in t])
+        residual[k] = np.max(np.abs(dx - g), axis=0)
+        g3 = np.diff(g, n=3, axis=0) / (t[1] - t[0]) ** 3
+        h = times[k + 1] - times[k]
+        bound[k] = np.max(np.abs(g3), axis=0) * h**3 * np.sqrt(3.0) / 216.0
+    return residual, bound
+
+
 def check_plan(
     splines: Trajectory,
     config: TrajoptConfig,
@@ -72,11 +99,13 @@ def check_plan(
             for t in samples.time_s[1:-1]
         ]
     )
+    per_segment, bound = residual_bound(splines, pinned)
     rollout = rk4_open_loop(pinned, splines, rate_hz)
     return PlanCheck(
         peak_torque_nm=float(np.max(np.abs(samples.u_nm))),
         max_state_limit_ratio=float(np.max(np.abs(samples.x) / x_lim)),
         min_bar_distance_m=float(np.min(distance)),
         max_dynamics_residual=tuple(float(v) for v in np.max(np.abs(residual), axis=0)),
+        residual_to_bound_ratio=tuple(float(v) for v in np.max(per_segment / bound, axis=0)),
         rk4_final_error=tuple(float(v) for v in rollout[-1] - splines.xf),
     )

@@ -1,0 +1,89 @@
+"""`acromonk trajopt`: bad input fails in one line with exit code 2 and touches no file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from acromonk_bt.cli import main
+from acromonk_bt.planning.config import default_config_path
+
+INFEASIBLE = """\
+behavior: BF
+x0: [-0.631562, -1.872709, -0.633643, 1.456502]
+xf: [0.6806784082777885, 1.9198621771937625, -3.0, -2.5]
+time_weight: 50.0
+initial_guess_durations_s: [2.0]
+torque_limit_nm: 0.1
+"""
+
+
+def _existing_plan(out: Path) -> dict[Path, bytes]:
+    out.mkdir()
+    files = {out / "BF.hook_1.csv": b"a good plan\n", out / "BF.hook_1.yaml": b"meta: 1\n"}
+    for path, content in files.items():
+        path.write_bytes(content)
+    return files
+
+
+def _untouched(out: Path, files: dict[Path, bytes]) -> bool:
+    return sorted(out.iterdir()) == sorted(files) and all(
+        p.read_bytes() == c for p, c in files.items()
+    )
+
+
+def test_infeasible_torque_limit_keeps_the_good_files(tmp_path: Path, capsys):
+    config = tmp_path / "bf.yaml"
+    config.write_text(INFEASIBLE)
+    out = tmp_path / "out"
+    files = _existing_plan(out)
+    code = main(
+        ["trajopt", "BF", "--support", "hook_1", "--config", str(config), "--out", str(out)]
+    )
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and "BF hook_1: IPOPT status Infeasible" in err
+    assert "files left untouched" in err
+    assert _untouched(out, files)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("behavior: BF\nx0: [0, 0\n", "not valid YAML"),
+        (INFEASIBLE + "u_lim: 3\n", "unknown key 'u_lim'"),
+        (INFEASIBLE.replace("torque_limit_nm: 0.1", "torque_limit_nm: -3"), "torque_limit_nm"),
+        (INFEASIBLE.replace("behavior: BF", "behavior: FB"), "configures FB, not BF"),
+    ],
+)
+def test_malformed_config_names_the_key(tmp_path: Path, capsys, text: str, expected: str):
+    config = tmp_path / "bad.yaml"
+    config.write_text(text)
+    out = tmp_path / "out"
+    files = _existing_plan(out)
+    assert main(["trajopt", "BF", "--config", str(config), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and expected in err and str(config) in err
+    assert _untouched(out, files)
+
+
+def test_usage_errors(tmp_path: Path, capsys):
+    bf = str(default_config_path("BF"))
+    assert main(["trajopt", "all", "--config", bf, "--out", str(tmp_path)]) == 2
+    assert "one configuration cannot plan all" in capsys.readouterr().err
+    assert main(["trajopt", "BF", "--ladder-spacing", "0.9", "--out", str(tmp_path)]) == 2
+    assert "spans at most" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["trajopt", "XY"])
+    assert info.value.code == 2
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_trajopt_all_writes_eight_plans(tmp_path: Path, capsys):
+    assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "[8/8]" in out
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert len(names) == 16 and "BF.hook_2.csv" in names and "ZF.hook_1.yaml" in names

@@ -1,0 +1,63 @@
+"""One quick solve (BF, hook_1) reproducing the committed plan; the rest is in slow tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.collocation import SwingProblem, straight_line_guess
+from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
+from acromonk_bt.planning.planner import plan_swing
+from acromonk_bt.planning.store import read_sidecar
+from acromonk_bt.planning.verify import residual_bound
+from acromonk_bt.resources import resource_path
+
+
+def test_bf_solve_reproduces_the_committed_plan():
+    config = load_config(default_config_path("BF"))
+    result = plan_swing(config, Support.HOOK_1)
+    sol = result.solution
+    assert sol.status == "Solve_Succeeded" and not result.problems()
+    assert sol.max_defect <= 1e-6
+    meta = read_sidecar(resource_path("trajectories", "BF.hook_1.yaml"))
+    assert sol.cost == pytest.approx(meta["cost"], rel=1e-6)
+    assert sol.duration_s == pytest.approx(meta["duration_s"], rel=1e-6)
+    # the defect really is Drake's: xdot_c - f(x_c, u_c) at each midpoint
+    f = RobotModel().pinned(Support.HOOK_1).f
+    h = sol.time_s[1]
+    xa, xb, fa, fb = sol.x[:-1], sol.x[1:], sol.xdot[:-1], sol.xdot[1:]
+    xc = (xa + xb) / 2 + h / 8 * (fa - fb)
+    uc = (sol.u_nm[:-1] + sol.u_nm[1:]) / 2
+    xdot_c = 1.5 / h * (xb - xa) - (fa + fb) / 4
+    defects = xdot_c - np.array([f(x, u) for x, u in zip(xc, uc, strict=True)])
+    assert np.max(np.abs(defects)) <= 1e-6
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("behavior", BEHAVIORS)
+@pytest.mark.parametrize("support", list(Support))
+def test_every_swing_solves_from_the_default_guess(behavior: str, support: Support):
+    config = load_config(default_config_path(behavior))
+    result = plan_swing(config, support)
+    assert result.solution.status == "Solve_Succeeded" and not result.problems()
+    assert result.solution.max_defect <= 1e-6
+    meta = read_sidecar(resource_path("trajectories", f"{behavior}.{support.value}.yaml"))
+    assert result.solution.cost == pytest.approx(meta["cost"], rel=1e-4)
+
+
+@pytest.mark.slow
+def test_residual_shrinks_like_h_cubed():
+    """Halving h (39 knots) cuts the spline's dynamics residual by about 2^3."""
+    config = load_config(default_config_path("BF"))
+    pinned = RobotModel().pinned(Support.HOOK_1)
+    worst = []
+    for n_knots in (20, 39):
+        c = config.replace(n_knots=n_knots, min_time_step_s=0.1 * 19 / (n_knots - 1))
+        problem = SwingProblem(c, Support.HOOK_1)
+        start = problem.solve(straight_line_guess(c, 2.0), relaxed=True)
+        sol = problem.polish(start)
+        assert sol.success
+        residual, _ = residual_bound(sol.trajectory(), pinned)
+        worst.append(np.max(residual, axis=0))
+    assert np.all(worst[1] < worst[0] / 4.0)

@@ -1,0 +1,75 @@
+"""Trajectory-optimization configuration: the shipped files and one-line errors for bad ones."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
+
+GOOD = """\
+behavior: BF
+x0: [-0.631562, -1.872709, -0.633643, 1.456502]
+xf: [0.6806784082777885, 1.9198621771937625, -3.0, -2.5]
+time_weight: 50.0
+initial_guess_durations_s: [2.0]
+"""
+
+
+@pytest.mark.parametrize("behavior", BEHAVIORS)
+def test_shipped_configs_have_the_authors_settings(behavior: str):
+    c = load_config(default_config_path(behavior))
+    assert c.behavior == behavior
+    assert c.state_weight_diag == (0.0, 0.0, 1.0, 1.0) and c.torque_weight == 100.0
+    assert c.state_limit == pytest.approx((2.0944, 2.8798, 10.0, 10.0), abs=1e-4)
+    assert c.torque_limit_nm == 3.0 and c.n_knots == 20 and c.zero_initial_torque
+    assert (c.min_time_step_s, c.max_time_step_s) == (0.1, 0.8)
+    assert c.time_weight == (50.0 if behavior in ("ZF", "BF") else 0.0)
+    assert c.ladder_spacing_m == 0.34 and c.bar_clearance_m == 0.01
+    xf_back = (-0.5585, -1.9722, -0.5, -3.0)
+    xf_front = (0.6807, 1.9199, -3.0, -2.5)
+    assert c.xf == pytest.approx(xf_back if behavior.endswith("B") else xf_front, abs=1e-4)
+
+
+def test_defaults_fill_in_and_replace_checks(tmp_path: Path):
+    path = tmp_path / "bf.yaml"
+    path.write_text(GOOD)
+    c = load_config(path)
+    assert c.torque_limit_nm == 3.0 and c.n_knots == 20
+    assert c.replace(ladder_spacing_m=0.4).ladder_spacing_m == 0.4
+    with pytest.raises(UsageError, match="ladder_spacing_m"):
+        c.replace(ladder_spacing_m=-1.0)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("behavior: [BF\n", r"bad\.yaml:\d+: not valid YAML"),
+        ("- 1\n- 2\n", "expected a mapping"),
+        (GOOD + "torque_limit: 3\n", "unknown key 'torque_limit'"),
+        (GOOD.replace("time_weight: 50.0\n", ""), "missing key 'time_weight'"),
+        (GOOD.replace("[2.0]", "2.0"), "key 'initial_guess_durations_s'"),
+        (GOOD + "torque_limit_nm: fast\n", "key 'torque_limit_nm' = 'fast' is not a finite"),
+        (GOOD + "torque_limit_nm: 0\n", "key 'torque_limit_nm' = 0.0 must be positive"),
+        (GOOD + "n_knots: 2\n", "key 'n_knots'"),
+        (GOOD + "damping: 1\n", "key 'damping' = 1 is not true/false"),
+        (GOOD.replace("behavior: BF", "behavior: XY"), "key 'behavior' = 'XY'"),
+        (GOOD.replace("1.456502]", "1.456502, 0]"), "key 'x0'.*not a list of 4"),
+        (GOOD + "state_limit: [0.5, 2.9, 10, 10]\n", r"key 'x0'\[0\] = -0.631562 is outside"),
+        (GOOD + "max_time_step_s: 0.05\n", "max_time_step_s"),
+    ],
+)
+def test_bad_files_name_the_key(tmp_path: Path, text: str, expected: str):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(UsageError, match=expected) as info:
+        load_config(path)
+    message = str(info.value)
+    assert "\n" not in message and str(path) in message
+
+
+def test_missing_file(tmp_path: Path):
+    with pytest.raises(UsageError, match="no such configuration file"):
+        load_config(tmp_path / "nope.yaml")

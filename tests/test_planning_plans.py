@@ -1,0 +1,118 @@
+"""The committed plans (trajectories/<B>.<support>.csv + .yaml), checked without solving.
+
+Limits and clearance at every 1 kHz sample, the collocation defects, the spline's dynamics
+residual against its interpolation bound, and the cost against the Drake + SNOPT anchor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.collocation import bar_positions_yz, drake_cost
+from acromonk_bt.planning.config import (
+    BEHAVIORS,
+    config_from_dict,
+    default_config_path,
+    load_config,
+)
+from acromonk_bt.planning.store import knot_splines, read_sidecar
+from acromonk_bt.planning.verify import residual_bound
+from acromonk_bt.resources import resource_path
+from acromonk_bt.trajectory import Trajectory
+
+PLANS = [(b, s) for b in BEHAVIORS for s in Support]
+# Drake DirectCollocation + SNOPT from the authors' guesses, measured model, hook_1 (issue 4).
+SNOPT_COST = {"ZB": 124.7, "ZF": 279.0, "BF": 186.1, "FB": 77.9}
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotModel:
+    return RobotModel()
+
+
+def _load(behavior: str, support: Support) -> tuple[Trajectory, dict]:
+    stem = f"{behavior}.{support.value}"
+    samples = Trajectory.from_csv(resource_path("trajectories", f"{stem}.csv"))
+    return samples, read_sidecar(resource_path("trajectories", f"{stem}.yaml"))
+
+
+@pytest.mark.parametrize(("behavior", "support"), PLANS)
+def test_plan_solved_its_shipped_configuration(behavior: str, support: Support):
+    samples, meta = _load(behavior, support)
+    config = config_from_dict(meta["config"], "sidecar")
+    assert meta["ipopt_status"] == "Solve_Succeeded"
+    assert config == load_config(default_config_path(behavior))
+    assert meta["max_collocation_defect"] <= 1e-6
+    np.testing.assert_allclose(samples.x0, config.x0, atol=1e-12)
+    np.testing.assert_allclose(samples.xf, config.xf, atol=1e-12)
+    assert samples.u_nm[0] == 0.0  # the authors' u(0) = 0
+    step = np.diff(samples.time_s)
+    assert np.all(np.abs(step - 1e-3) < 2e-6)  # 1 kHz (the last sample lands on T)
+    splines = knot_splines(meta)
+    assert samples.duration_s == pytest.approx(splines.duration_s, abs=1e-12)
+    h = np.diff(splines.time_s)
+    assert np.allclose(h, h[0]) and config.min_time_step_s <= h[0] <= config.max_time_step_s
+    assert meta["cost"] == pytest.approx(
+        drake_cost(config, splines.time_s, splines.x, splines.u_nm), rel=1e-12
+    )
+
+
+@pytest.mark.parametrize(("behavior", "support"), PLANS)
+def test_samples_are_the_collocation_splines(behavior: str, support: Support, robot):
+    samples, meta = _load(behavior, support)
+    splines = knot_splines(meta)
+    # the knot slopes are f(x_k, u_k): the spline Drake's DirectCollocation reconstructs
+    pinned = robot.pinned(support)
+    for x, u, xdot in zip(splines.x, splines.u_nm, splines.xdot, strict=True):
+        np.testing.assert_allclose(xdot, pinned.f(x, u), atol=1e-8)
+    for t, x, u in zip(samples.time_s[::97], samples.x[::97], samples.u_nm[::97], strict=True):
+        np.testing.assert_allclose(x, splines.state(t), atol=1e-12)
+        assert u == pytest.approx(splines.input(t), abs=1e-12)
+
+
+@pytest.mark.parametrize(("behavior", "support"), PLANS)
+def test_limits_and_clearance_at_every_sample(behavior: str, support: Support, robot):
+    samples, meta = _load(behavior, support)
+    config = config_from_dict(meta["config"], "sidecar")
+    assert np.all(np.abs(samples.x) <= np.asarray(config.state_limit))
+    assert np.all(np.abs(samples.u_nm) <= config.torque_limit_nm)
+    pinned = robot.pinned(support)
+    hook = np.array([pinned.frame_position(pinned.swing_hook, x[:2]) for x in samples.x])
+    for bar in bar_positions_yz(config):
+        assert np.min(np.linalg.norm(hook - bar, axis=1)) > config.bar_clearance_m
+    # and the end state puts the swing hook near its target bar (the swing's purpose)
+    target = bar_positions_yz(config)[0 if behavior.endswith("B") else 1]
+    assert np.linalg.norm(hook[-1] - target) < 0.1
+
+
+@pytest.mark.parametrize(("behavior", "support"), PLANS)
+def test_dynamics_residual_is_the_collocation_interpolation_error(
+    behavior: str, support: Support, robot
+):
+    """|d/dt x_spline - f| stays under the Lagrange remainder bound of a 3-point fit."""
+    _, meta = _load(behavior, support)
+    residual, bound = residual_bound(knot_splines(meta), robot.pinned(support))
+    # positions: the bound is exact (g''' is constant); 1e-3 covers the third differences
+    assert np.all(residual <= bound * (1.0 + 1e-3) + 1e-9)
+    reported = meta["checks"]["max_dynamics_residual"]
+    np.testing.assert_allclose(np.max(residual, axis=0), reported, rtol=0.05)
+
+
+@pytest.mark.parametrize("behavior", BEHAVIORS)
+def test_costs_match_or_beat_drake_snopt(behavior: str):
+    """The acceptance anchor: hook_1, cost as Drake evaluates it, <= SNOPT's."""
+    _, meta = _load(behavior, Support.HOOK_1)
+    assert meta["cost"] <= SNOPT_COST[behavior]
+
+
+def test_rk4_rollout_is_reported():
+    """An open-loop rollout of f under the plan's input: how far the plan is from physics."""
+    for behavior, support in PLANS:
+        _, meta = _load(behavior, support)
+        error = np.asarray(meta["checks"]["rk4_final_error"])
+        assert error.shape == (4,) and np.all(np.isfinite(error))
+    # BF (h ~ 0.11 s) ends within 0.1 rad and 0.3 rad/s of xf without any feedback
+    _, meta = _load("BF", Support.HOOK_1)
+    assert np.all(np.abs(meta["checks"]["rk4_final_error"]) < [0.1, 0.1, 0.3, 0.3])
