@@ -188,3 +188,17 @@ def test_timeout_runs_on_mission_time_not_wall_time(world):
     status, _, times = run_until_done(node, world)
     assert status == Status.FAILURE
     assert times[-1] == pytest.approx(0.5, abs=1.5 * PERIOD_S)
+
+
+def test_settled_with_a_hold_ignores_the_turning_point_of_a_swing(world):
+    """A pendulum's rates pass zero at each turning point; rest means staying calm."""
+    node = py_trees.decorators.FailureIsRunning("wait", Settled("settled?", 0.2, hold_s=0.3))
+    t = 0.0
+    for _ in range(int(1.0 / PERIOD_S)):  # swinging at 1 Hz, 1 rad/s amplitude
+        world.set(keys.X, np.array([0.0, 0.0, math.cos(2 * math.pi * t), 0.0]))
+        assert tick(node, world) == Status.RUNNING
+        t += PERIOD_S
+    world.set(keys.X, np.zeros(4))
+    status, _, times = run_until_done(node, world)
+    assert status == Status.SUCCESS
+    assert times[-1] - 1.0 == pytest.approx(0.3, abs=2 * PERIOD_S)

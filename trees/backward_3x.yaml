@@ -10,7 +10,7 @@ include: [lib/brachiation.yaml]
 params: {controller: pd, pause_s: 0.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: F, support_bar: 4, support: hook_1}
-max_time_s: 90
+max_time_s: 180
 root:
   sequence:
     name: backward 3x

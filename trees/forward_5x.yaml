@@ -10,7 +10,7 @@ include: [lib/brachiation.yaml]
 params: {controller: pd, pause_s: 0.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
-max_time_s: 120
+max_time_s: 240
 root:
   sequence:
     name: forward 5x

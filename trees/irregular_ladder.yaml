@@ -12,7 +12,7 @@ include: [lib/brachiation.yaml]
 params: {controller: pd}
 ladder: {bars_m: [0.0, 0.33, 0.68, 1.02, 1.37, 1.71]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
-max_time_s: 100
+max_time_s: 240
 root:
   sequence:
     name: irregular ladder

@@ -8,7 +8,7 @@ include: [lib/brachiation.yaml]
 params: {controller: pd}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: Z, support_bar: 1, support: hook_1}
-max_time_s: 90
+max_time_s: 180
 root:
   sequence:
     name: recovery demo

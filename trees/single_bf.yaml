@@ -6,7 +6,7 @@ include: [lib/brachiation.yaml]
 params: {controller: pd}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
-max_time_s: 30
+max_time_s: 90
 root:
   sequence:
     name: single BF

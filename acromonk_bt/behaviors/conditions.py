@@ -13,6 +13,7 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 FIXED_POINTS = ("Z", "B", "F")
+_MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
 
 
 class AtFixedPoint(AcromonkBehaviour):
@@ -68,14 +69,29 @@ class AtFixedPoint(AcromonkBehaviour):
 
 
 class Settled(AcromonkBehaviour):
-    """SUCCESS when both joint rates are below ``rate_rad_s`` (the robot has come to rest)."""
+    """SUCCESS when both joint rates have stayed below ``rate_rad_s`` for ``hold_s``.
 
-    def __init__(self, name: str, rate_rad_s: float = 0.2) -> None:
+    The hold tells rest from the turning point of a swing, where both rates also pass
+    through small values. Calm ticks count while the node is ticked every control period
+    (inside a ``failure_is_running`` wait it is re-initialised each tick).
+    """
+
+    def __init__(self, name: str, rate_rad_s: float = 0.2, hold_s: float = 0.0) -> None:
         super().__init__(name)
         self.rate_rad_s = rate_rad_s
+        self.hold_s = hold_s
+        self._calm_since_s: float | None = None
+        self._last_tick_s = -math.inf
 
     def update(self) -> Status:
-        x = self._x()
+        x, now_s = self._x(), self._time_s()
         rate = max(abs(x[2]), abs(x[3]))
-        self.feedback_message = f"max joint rate {rate:.2f} rad/s"
-        return Status.SUCCESS if rate < self.rate_rad_s else Status.FAILURE
+        calm = bool(rate < self.rate_rad_s)
+        if not calm:
+            self._calm_since_s = None
+        elif self._calm_since_s is None or now_s - self._last_tick_s > _MAX_TICK_GAP_S:
+            self._calm_since_s = now_s
+        self._last_tick_s = now_s
+        calm_s = 0.0 if self._calm_since_s is None else now_s - self._calm_since_s
+        self.feedback_message = f"max joint rate {rate:.2f} rad/s, calm for {calm_s:.2f} s"
+        return Status.SUCCESS if calm and calm_s >= self.hold_s else Status.FAILURE

@@ -355,8 +355,11 @@ def _node_types() -> dict[str, NodeType]:
         NodeType(
             "settled",
             "leaf",
-            "Condition: both joint rates below rate_rad_s.",
-            (Param("rate_rad_s", "number", "rest threshold, rad/s", 0.2, exclusive_minimum=0.0),),
+            "Condition: both joint rates below rate_rad_s for hold_s.",
+            (
+                Param("rate_rad_s", "number", "rest threshold, rad/s", 0.2, exclusive_minimum=0.0),
+                Param("hold_s", "number", "how long they must stay below, s", 0.0, minimum=0.0),
+            ),
             lambda name, p, ch: Settled(name, **p),
             lambda p: "settled?",
         ),

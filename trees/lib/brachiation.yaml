@@ -5,13 +5,17 @@ description: One forward or backward brachiation, each with recovery from Z.
 
 subtrees:
   wait_settled:
-    doc: Wait (no torque) until both joint rates are below rate_rad_s; FAILURE after timeout_s.
-    params: {rate_rad_s: 0.3, timeout_s: 40.0}
+    doc: >
+      Wait (no torque) until both joint rates have stayed below rate_rad_s for hold_s;
+      FAILURE after timeout_s.
+    params: {rate_rad_s: 0.3, hold_s: 0.5, timeout_s: 40.0}
     root:
       timeout:
         name: wait until settled
         duration_s: $timeout_s
-        child: {failure_is_running: {child: {settled: {rate_rad_s: $rate_rad_s}}}}
+        child:
+          failure_is_running:
+            child: {settled: {rate_rad_s: $rate_rad_s, hold_s: $hold_s}}
 
   recover_forward:
     doc: From rest in Z, swing ZF onto the bar ahead and catch it (ends at F).
