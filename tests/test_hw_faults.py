@@ -312,6 +312,25 @@ def test_sigint_mid_swing_stops_the_motor(hil):
     _assert_complete_log(log_path, stop.reason)
 
 
+def test_a_second_signal_while_nobody_ticks_exits_and_the_watchdog_stops_the_motor(hil):
+    make, _, _ = hil
+    backend = make()
+    previous = signal.getsignal(signal.SIGINT)
+    backend.reset(InitialCondition(fixed_point=FixedPoint.B))
+    backend.apply(1.0)
+    backend.step()
+    os.kill(os.getpid(), signal.SIGINT)  # pending: the caller is busy elsewhere
+    with pytest.raises(SystemExit) as info:
+        os.kill(os.getpid(), signal.SIGINT)
+    assert info.value.code == 130
+    assert signal.getsignal(signal.SIGINT) is previous
+    time.sleep(0.15)  # past the 0.1 s watchdog
+    values, _ = backend.query()
+    backend.close()
+    assert values[Register.MODE] == Mode.TIMEOUT  # the motor stopped by itself
+    assert values[Register.TORQUE] == 0.0
+
+
 def test_sigterm_ends_the_process_with_the_motor_stopped(tmp_path):
     """A separate process: exit code, one-line reason on stderr, and a stop on the bus."""
     channel = f"acromonk-test-{uuid.uuid4().hex[:8]}"

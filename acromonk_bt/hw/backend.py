@@ -442,7 +442,13 @@ class HwBackend:
             self._old_handlers[signum] = signal.signal(signum, self._on_signal)
 
     def _on_signal(self, signum: int, _frame: object) -> None:
-        self._signal = signum  # the next apply()/step() stops the motor, within one period
+        """The next apply()/step() stops the motor, within one period. A second signal
+        while the first is still pending means nobody is ticking: leave now (the moteus
+        watchdog stops the motor)."""
+        if self._signal is not None:
+            self._restore_signal_handlers()
+            raise SystemExit(EXIT_SIGNAL[signal.Signals(signum)])
+        self._signal = signum
 
     def _restore_signal_handlers(self) -> None:
         for signum, handler in self._old_handlers.items():
