@@ -89,9 +89,10 @@ def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
 
 
 _PLANS_MISS = (
-    "the shipped BF plan lags in q1 in the MuJoCo scene (friction and hook-on-bar damping "
-    "the plan does not model, and a release state unlike the plan's x0) and the hook meets "
-    "bar 2 from below: the catch misses, the recovery ZF misses too (docs/trees.md)"
+    "in the MuJoCo scene the BF swing ends ~0.35 rad short of the plan in q1 (the support hook "
+    "stick-slips in its groove: dq1 jumps by ~2 rad/s at the swing's turning points, losses "
+    "the contact-free plan does not have), so the hook misses bar 2; the ZF recovery misses "
+    "too (docs/trees.md, Known limits)"
 )
 
 
