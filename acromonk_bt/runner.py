@@ -155,6 +155,9 @@ class Runner:
         ladder: the bars (the mission's unless overridden).
         max_time_s: mission timeout; the mission's ``max_time_s`` by default.
         safety_limit_nm: clamp on the pinned torque before it reaches the backend.
+
+    py_trees keeps one blackboard per process: a new Runner clears it, so run missions one
+    after another, not interleaved.
     """
 
     def __init__(
