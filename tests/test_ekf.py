@@ -9,12 +9,16 @@ import pinocchio as pin
 import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition, SensorFrame
+from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.estimation.ekf import EkfNoise, ImuEncoderEkf
 from acromonk_bt.estimation.imu import ImuPassThrough
 from acromonk_bt.model import IMU_FRAME, RobotModel, Support, motor_sign, switch_support, wrap_angle
+from acromonk_bt.resources import resource_path
+from acromonk_bt.runner import Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
 from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
 
 
@@ -157,3 +161,38 @@ def test_ekf_on_the_authors_robot_log(upstream_dir, robot, capsys):
     # where the IMU is there the filter follows it within its assumed attitude noise
     assert rms_imu <= EkfNoise().imu_angle_rad
     assert rms_imu > 1e-4, "the filter should smooth, not copy, the IMU"
+
+
+class _Recording:
+    """An estimator wrapper that keeps (estimate, ground truth) for every tick."""
+
+    def __init__(self, inner, sim: SimBackend) -> None:
+        self.inner, self.sim = inner, sim
+        self.estimates: list[np.ndarray] = []
+        self.truth: list[np.ndarray] = []
+        self.supports: list[Support] = []
+
+    def _keep(self, x: np.ndarray, support: Support) -> np.ndarray:
+        self.estimates.append(x)
+        self.truth.append(self.sim.pinned_state(support))
+        self.supports.append(Support(support))
+        return x
+
+    def reset(self, frame, support):
+        return self._keep(self.inner.reset(frame, support), support)
+
+    def update(self, frame, support, torque_nm):
+        return self._keep(self.inner.update(frame, support, torque_nm), support)
+
+
+def test_ekf_in_the_loop_of_a_forward_5x_run(robot):
+    """The runner with the EKF on forward_5x in MuJoCo with noisy sensors: every tick of
+    the run (swings, releases, catches, recoveries, support switches) against truth."""
+    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+    sim = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), sensors=NOISY, seed=0))
+    recording = _Recording(ImuEncoderEkf(robot), sim)
+    Runner(mission, sim, recording, RobotModel()).run(seed=0)
+    est, truth = np.array(recording.estimates), np.array(recording.truth)
+    assert len(est) > 1000
+    assert _wrapped_rms(est[:, 0], truth[:, 0]) <= 0.02
+    assert float(np.sqrt(np.mean((est[:, 2] - truth[:, 2]) ** 2))) <= 0.15
