@@ -9,6 +9,7 @@ built. Any problem is a ``UsageError`` naming ``file:line``, the key and a hint.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -146,7 +147,7 @@ class NodeSpec:
     children: tuple[NodeSpec, ...] = ()
     where: str = ""
 
-    def walk(self):
+    def walk(self) -> Iterator[NodeSpec]:
         """This node and every descendant, depth first."""
         yield self
         for child in self.children:
@@ -155,6 +156,8 @@ class NodeSpec:
 
 @dataclass(frozen=True)
 class Subtree:
+    """A named subtree as written: declared parameters (null = required) and its root node."""
+
     name: str
     params: dict[str, Any]
     root: Any
