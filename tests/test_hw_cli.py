@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import csv
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import yaml
@@ -47,3 +52,37 @@ def test_a_bad_config_is_a_one_line_usage_error(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == (
         f"acromonk: error: {path}: motor.id = 300 is out of range (hint: use [1, 126])"
     )
+
+
+def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
+    """``acromonk hw run`` over the virtual moteus, interrupted mid-mission."""
+    log_path = tmp_path / "ticks.csv"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "acromonk_bt.cli",
+            "hw",
+            "run",
+            "--hw-config",
+            str(VIRTUAL),
+            "--log",
+            str(log_path),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60.0
+    while time.monotonic() < deadline:  # wait until the mission is ticking
+        if log_path.exists() and len(log_path.read_text().splitlines()) > 100:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130
+    assert err.strip().splitlines()[-1] == "acromonk: hw run: motor stopped: interrupted by SIGINT"
+    with log_path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[-1]["event"] == "interrupted by SIGINT"
+    assert [int(r["tick"]) for r in rows[:-1]] == list(range(len(rows) - 1))

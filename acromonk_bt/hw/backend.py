@@ -402,7 +402,7 @@ class HwBackend:
         """Stop the motor, log the reason, remember it and raise it."""
         self._send_stop()
         self._failure = SafetyStop(reason, exit_code)
-        log.error("safety stop: %s", reason)
+        log.info("safety stop: %s", reason)
         self._log.row(tick=self._tick, time_s=self._now_s(), event=reason)
         raise self._failure
 
