@@ -47,7 +47,7 @@ _WARM_OPTIONS = {
 _CLEARANCE_POINTS = tuple(k / 16 for k in range(1, 16))
 
 
-def _hermite(s: float, xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> cs.SX:
+def _hermite(s: float, xa: cs.MX, fa: cs.MX, xb: cs.MX, fb: cs.MX, h: cs.MX) -> cs.MX:
     """The cubic Hermite state at fraction ``s`` of the segments (columns) [xa, xb]."""
     s2, s3 = s * s, s * s * s
     return (
@@ -58,7 +58,7 @@ def _hermite(s: float, xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> 
     )
 
 
-def _hull_points(xa: cs.SX, fa: cs.SX, xb: cs.SX, fb: cs.SX, h: cs.SX) -> cs.SX:
+def _hull_points(xa: cs.MX, fa: cs.MX, xb: cs.MX, fb: cs.MX, h: cs.MX) -> cs.MX:
     """Inner Bezier control points of each cubic segment, split once at its middle.
 
     A cubic lies in the convex hull of its control points, so bounding these five (and the
@@ -158,9 +158,12 @@ class SwingProblem:
     def _build(self) -> None:
         c, n = self.config, self.config.n_knots
         f, hook = self.dynamics.f, self.dynamics.swing_hook_yz
-        h = cs.SX.sym("h")
-        X = cs.SX.sym("X", 4, n)
-        U = cs.SX.sym("U", 1, n)
+        # An MX graph of mapped SX functions: IPOPT's derivatives are then generated per
+        # function, not per expression, which builds the solvers ~10x faster than an
+        # all-SX graph (0.1 s vs 1.2 s) for ~1.5x slower evaluations.
+        h = cs.MX.sym("h")
+        X = cs.MX.sym("X", 4, n)
+        U = cs.MX.sym("U", 1, n)
         F = f.map(n)(X, U)
         xa, xb, fa, fb = X[:, :-1], X[:, 1:], F[:, :-1], F[:, 1:]
         xc = (xa + xb) / 2 + h / 8 * (fa - fb)

@@ -58,6 +58,7 @@ def optimize(problem: SwingProblem) -> tuple[CollocationSolution, str]:
     The returned time and iterations are the totals over all IPOPT calls.
     """
     c = problem.config
+    problem.set_clearance_margin(0.0)
     runs: list[CollocationSolution] = []
     finals = []
     for duration_s in c.initial_guess_durations_s:
