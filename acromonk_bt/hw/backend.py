@@ -305,7 +305,9 @@ class HwBackend:
                 self._log.row(tick=self._tick, time_s=self._now_s(), event="closed")
             self._log.close()
             self._restore_signal_handlers()
-            self._transport.close()
+            close_transport = getattr(self._transport, "close", None)
+            if close_transport is not None:  # older Pi3HatRouter versions have none
+                close_transport()
             self._loop.close()
             if self._on_close is not None:
                 self._on_close()
