@@ -68,7 +68,7 @@ class Trajectory:
         if time_s.ndim == 1 and time_s.size >= 2 and x.ndim == 2 and x.shape[0] == time_s.size:
             time_s = time_s - time_s[0]
         if self.xdot is None and x.ndim == 2 and x.shape[1] == 4 and x.shape[0] == time_s.size:
-            if np.all(np.diff(time_s) > 0.0):
+            if time_s.size >= 2 and np.all(np.diff(time_s) > 0.0):
                 ddq = np.gradient(x[:, 2:], time_s, axis=0)
             else:
                 ddq = np.zeros_like(x[:, 2:])
