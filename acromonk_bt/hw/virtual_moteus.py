@@ -85,7 +85,6 @@ class VirtualMoteus:
     whatever the host's timing (a stopped virtual robot holds still). Like the firmware it
     obeys the watchdog: a position command not followed by another within its
     ``watchdog_timeout`` drops to TIMEOUT mode (zero torque) until a stop command.
-    ``received`` keeps (time, registers) of every command, for tests.
     """
 
     def __init__(
@@ -104,7 +103,6 @@ class VirtualMoteus:
         self.mode = Mode.STOPPED
         self.fault = 0
         self.commands = 0
-        self.received: list[tuple[float, dict[int, float]]] = []
         self._offset_rev = 0.0
         self._torque_motor_nm = 0.0  # raw moteus direction
         self._watchdog_s = math.inf
@@ -178,7 +176,6 @@ class VirtualMoteus:
             wrote_mode = Register.MODE in parsed.command
             if wrote_mode:
                 self.commands += 1
-                self.received.append((time.monotonic(), dict(parsed.command)))
                 self._last_command_s = time.monotonic()
             self._apply_writes(parsed.command)
             reply = self._encode_reply(parsed.query) if parsed.query else None
