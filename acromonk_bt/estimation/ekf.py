@@ -30,11 +30,12 @@ _SWITCH_JACOBIAN = np.array(
 class EkfNoise:
     """Noise the filter assumes: standard deviations in SI units.
 
-    Measurement noise is the sensors' own (the pi3hat attitude ~0.5 deg in the plane, its
-    gyro ~0.02 rad/s, the qdd100 encoder's ~1e-3 rad and its velocity estimate ~0.05 rad/s).
-    Process noise is white joint acceleration standing for what the pinned model leaves out:
-    torque tracking error and friction on the elbow, hook-on-bar friction on the shoulder.
-    Tuned on the MuJoCo mission (``tests/test_ekf.py``) and the authors' robot log.
+    Measurement noise, assumed (no datasheet numbers): IMU attitude 0.01 rad in the plane,
+    gyro 0.03 rad/s, encoder 0.002 rad, its velocity estimate 0.05 rad/s. Process noise is
+    white joint acceleration standing for what the pinned model leaves out: torque error and
+    friction on the elbow, the hook rocking in its groove on the shoulder. A sweep of the two
+    process values over 1..10 and 5..20 rad/s^2 on the MuJoCo BF swing (``tests/test_ekf.py``)
+    changed the q1 RMS by < 0.001 rad and dq1 by < 0.015 rad/s; these are the middle.
     """
 
     imu_angle_rad: float = 0.01
