@@ -9,9 +9,9 @@ from pathlib import Path
 from acromonk_bt.commands.common import add_model_argument
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.planning.collocation import bar_positions_yz
 from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
 from acromonk_bt.planning.planner import plan_swing
+from acromonk_bt.planning.retarget import for_ladder_spacing
 from acromonk_bt.planning.store import sidecar, write_plan
 from acromonk_bt.resources import resource_path
 
@@ -30,7 +30,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="plan for this support arm only (default: both)",
     )
     parser.add_argument(
-        "--ladder-spacing", type=float, metavar="M", help="bar spacing in m (default: config's)"
+        "--ladder-spacing",
+        type=float,
+        metavar="M",
+        help="bar spacing in m (default: the config's); x0/xf at a bar move with it by IK",
     )
     parser.add_argument(
         "--config", type=Path, metavar="PATH", help="configuration YAML (one behaviour only)"
@@ -58,15 +61,19 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(
                 str(args.config), f"configures {config.behavior}, not {behavior}", "match them"
             )
-        if args.ladder_spacing is not None:
-            config = config.replace(ladder_spacing_m=args.ladder_spacing)
         configs.append(config)
     robots = {
         damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
     }
+    jobs = []
     for config in configs:
-        bar_positions_yz(config, robots[config.damping].reach_m)
-    jobs = [(c, s) for c in configs for s in supports]
+        robot = robots[config.damping]
+        for support in supports:
+            if args.ladder_spacing is None:
+                jobs.append((config, support))
+                continue
+            moved = for_ladder_spacing(config, args.ladder_spacing, robot.pinned(support))
+            jobs.append((moved, support))
     failures = []
     for i, (config, support) in enumerate(jobs, start=1):
         label = f"[{i}/{len(jobs)}] {config.behavior} {support.value}"
