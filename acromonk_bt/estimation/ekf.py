@@ -33,9 +33,12 @@ class EkfNoise:
     Measurement noise, assumed (no datasheet numbers): IMU attitude 0.01 rad in the plane,
     gyro 0.03 rad/s, encoder 0.002 rad, its velocity estimate 0.05 rad/s. Process noise is
     white joint acceleration standing for what the pinned model leaves out: torque error and
-    friction on the elbow, the hook rocking in its groove on the shoulder. A sweep of the two
-    process values over 1..10 and 5..20 rad/s^2 on the MuJoCo BF swing (``tests/test_ekf.py``)
-    changed the q1 RMS by < 0.001 rad and dq1 by < 0.015 rad/s; these are the middle.
+    friction on the elbow, the hook rocking in its groove and the second bar's contact
+    (double support) on the shoulder. Chosen by sweeping it (tests/test_ekf.py scenarios,
+    noisy MuJoCo): the shoulder value matters, the elbow's hardly. Over a forward_5x run,
+    shoulder 1 / 2 / 5 rad/s^2 gives dq1 RMS 0.21 / 0.089 / 0.10 rad/s (too little trusts
+    the pinned model through catches, where it is wrong); on one free BF swing 0.046 / - /
+    0.060; on the authors' log the q1 distance to the raw IMU is 0.010 / 0.009 / 0.007 rad.
     """
 
     imu_angle_rad: float = 0.01
