@@ -1,7 +1,7 @@
 """Plan files: ``<behaviour>.<support>.csv`` (1 kHz samples) and its sidecar ``.yaml``.
 
-Both files of a plan are written to temporary names and renamed together, so a failed
-solve or an interrupted run never leaves a half-written or mismatched pair.
+Only successful solves are written. Both files are written to temporary names first and
+then renamed one after the other, so an error while writing leaves the old pair in place.
 """
 
 from __future__ import annotations
@@ -68,7 +68,7 @@ def sidecar(
 def write_plan(
     solution: CollocationSolution, meta: dict[str, Any], out_dir: str | Path
 ) -> tuple[Path, Path]:
-    """Write the 1 kHz CSV and the sidecar of a successful solve; both or neither."""
+    """Write the 1 kHz CSV and the sidecar of a successful solve (temp files, then renames)."""
     if not solution.success:
         raise ValueError(f"refusing to write a failed solve ({solution.status})")
     csv_path, yaml_path = plan_paths(out_dir, solution.config.behavior, solution.support)
