@@ -80,6 +80,14 @@ def test_usage_errors(tmp_path: Path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_unwritable_output_is_a_usage_error(tmp_path: Path, capsys):
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("")
+    assert main(["trajopt", "BF", "--support", "hook_1", "--out", str(blocker)]) == 2
+    assert "cannot write the plan" in capsys.readouterr().err
+    assert blocker.read_text() == "" and [p.name for p in tmp_path.iterdir()] == [blocker.name]
+
+
 @pytest.mark.slow
 def test_trajopt_all_writes_eight_plans(tmp_path: Path, capsys):
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0

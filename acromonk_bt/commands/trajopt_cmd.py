@@ -93,7 +93,13 @@ def run(args: argparse.Namespace) -> int:
             )
             continue
         meta = sidecar(sol, result.check, robot.urdf_path, result.guess)
-        csv_path, _ = write_plan(sol, meta, args.out)
+        try:
+            csv_path, _ = write_plan(sol, meta, args.out)
+        except OSError as exc:
+            print("NOT WRITTEN")
+            raise UsageError(
+                str(args.out), f"cannot write the plan ({exc.strerror})", "pass --out DIR"
+            ) from None
         print(f"{summary} -> {csv_path}")
     sys.stdout.flush()
     for failure in failures:
