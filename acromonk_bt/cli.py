@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "acromonk_bt.commands.tree_cmd",
     "acromonk_bt.commands.run_cmd",
     "acromonk_bt.commands.hw_cmd",
+    "acromonk_bt.commands.metrics_cmd",
 )
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130

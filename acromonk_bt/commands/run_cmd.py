@@ -14,6 +14,7 @@ from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
 from acromonk_bt.commands.common import add_model_argument, print_table
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.eval.logs import write_tick_log
 from acromonk_bt.eval.metrics import Metrics
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel
@@ -52,6 +53,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--json", type=Path, metavar="PATH", help="write the report as JSON")
     parser.add_argument(
+        "--log", type=Path, metavar="PATH", help="write every tick as CSV (for acromonk metrics)"
+    )
+    parser.add_argument(
         "--max-time", type=float, metavar="S", help="mission timeout in s (default: mission's)"
     )
     add_model_argument(parser)
@@ -86,14 +90,17 @@ def run(args: argparse.Namespace) -> int:
     mission = load_mission(args.tree, params=params, ladder=ladder)
     model = RobotModel(args.model)
     mission.ladder.check_span(model.reach_m)
-    if args.json is not None and not args.json.parent.is_dir():
-        raise UsageError(f"--json {args.json}", "the folder does not exist", "create it first")
+    for flag, path in (("--json", args.json), ("--log", args.log)):
+        if path is not None and not path.parent.is_dir():
+            raise UsageError(f"{flag} {path}", "the folder does not exist", "create it first")
     backend = _make_backend(args.backend, mission.ladder, args.model, args.seed)
     runner = Runner(mission, backend, ImuPassThrough(model), model, max_time_s=args.max_time)
     result = runner.run(seed=args.seed)
     print_summary(mission.name, result)
     if args.json is not None:
         write_json(args.json, result.report())
+    if args.log is not None:
+        write_tick_log(args.log, result.log)
     if result.outcome is Outcome.INTERRUPTED:
         return EXIT_INTERRUPTED
     return EXIT_OK if result.success else EXIT_FAILURE

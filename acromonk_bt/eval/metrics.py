@@ -78,3 +78,50 @@ def compute_metrics(
         energy_j=float(np.sum(tau[chosen] * dq2[chosen] * step_s[chosen])),
         duration_s=float(time_s[chosen[-1]] - time_s[chosen[0]] + step_s[chosen[-1]]),
     )
+
+
+@dataclass(frozen=True)
+class JointErrors:
+    """The paper's Table IV "Average RMS Error": position and velocity RMS of each joint
+    against the plan, averaged over shoulder and elbow; torque RMS of the measured against
+    the commanded torque. Reproduces 0.119 rad, 0.682 rad/s, 0.709 N m on BF_pd_5x.csv."""
+
+    rms_pos_rad: float
+    rms_vel_rad_s: float
+    rms_torque_nm: float
+    rms_pos_by_joint_rad: tuple[float, float]
+    rms_vel_by_joint_rad_s: tuple[float, float]
+
+    def as_dict(self) -> dict:
+        def clean(v: float) -> float | None:
+            return None if math.isnan(v) else float(v)
+
+        return {
+            "rms_pos_rad": clean(self.rms_pos_rad),
+            "rms_vel_rad_s": clean(self.rms_vel_rad_s),
+            "rms_torque_nm": clean(self.rms_torque_nm),
+            "rms_pos_by_joint_rad": {
+                "shoulder": clean(self.rms_pos_by_joint_rad[0]),
+                "elbow": clean(self.rms_pos_by_joint_rad[1]),
+            },
+            "rms_vel_by_joint_rad_s": {
+                "shoulder": clean(self.rms_vel_by_joint_rad_s[0]),
+                "elbow": clean(self.rms_vel_by_joint_rad_s[1]),
+            },
+        }
+
+
+def joint_errors(
+    x: np.ndarray, x_des: np.ndarray, torque_nm: np.ndarray, torque_cmd_nm: np.ndarray
+) -> JointErrors:
+    """Table IV's tracking errors from (n, 4) states and (n,) torques (NaN entries skipped)."""
+    error = np.asarray(x, dtype=float) - np.asarray(x_des, dtype=float)
+    pos = (_rms(error[:, 0]), _rms(error[:, 1]))
+    vel = (_rms(error[:, 2]), _rms(error[:, 3]))
+    return JointErrors(
+        rms_pos_rad=float(np.mean(pos)),
+        rms_vel_rad_s=float(np.mean(vel)),
+        rms_torque_nm=_rms(np.asarray(torque_nm, dtype=float) - np.asarray(torque_cmd_nm)),
+        rms_pos_by_joint_rad=pos,
+        rms_vel_by_joint_rad_s=vel,
+    )
