@@ -23,6 +23,8 @@ COMMAND_MODULES = (
     "acromonk_bt.commands.run_cmd",
     "acromonk_bt.commands.hw_cmd",
     "acromonk_bt.commands.metrics_cmd",
+    "acromonk_bt.commands.sysid_cmd",
+    "acromonk_bt.commands.rl_cmd",
 )
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
