@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "acromonk_bt.commands.tree_cmd",
     "acromonk_bt.commands.run_cmd",
     "acromonk_bt.commands.hw_cmd",
+    "acromonk_bt.commands.view_cmd",
     "acromonk_bt.commands.metrics_cmd",
     "acromonk_bt.commands.sysid_cmd",
     "acromonk_bt.commands.rl_cmd",

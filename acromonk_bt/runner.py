@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import logging
 import math
+import operator
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import Protocol
 
 import numpy as np
 import py_trees
@@ -29,6 +32,10 @@ log = logging.getLogger(__name__)
 
 DEFAULT_SAFETY_LIMIT_NM = 5.0  # above every node's request (FR kick 3 N m, swings 3 N m)
 _NAN4 = np.full(4, math.nan)
+# TickLog.node_status codes, one int8 per node and tick
+STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
+_status_code = STATUS_CODE.__getitem__
+_node_status = operator.attrgetter("status")
 
 
 class Outcome(str, Enum):
@@ -45,22 +52,28 @@ class TickLog:
     """Per-tick data of one run in arrays sized once for the mission's longest duration.
 
     Torques and elbow readings are in the pinned model's convention of the tick's support
-    (``u_cmd_nm`` as sent after the clamp, ``elbow_torque_nm`` measured).
+    (``u_req_nm`` as the tree requested, ``u_cmd_nm`` as sent after the clamp,
+    ``elbow_torque_nm`` measured). ``node_status[k, i]`` is ``STATUS_CODE`` of ``nodes[i]``
+    after tick ``k``.
     """
 
-    def __init__(self, capacity: int) -> None:
+    def __init__(self, capacity: int, nodes: Sequence[py_trees.behaviour.Behaviour] = ()) -> None:
         self.capacity = capacity
         self.n = 0
+        self.nodes = tuple(nodes)
+        self.node_status = np.zeros((capacity, len(self.nodes)), dtype=np.int8)
         self.time_s = np.zeros(capacity)
         self.x = np.zeros((capacity, 4))
         self.x_des = np.full((capacity, 4), math.nan)
         self.u_des_nm = np.full(capacity, math.nan)
+        self.u_req_nm = np.zeros(capacity)
         self.u_cmd_nm = np.zeros(capacity)
         self.elbow_torque_nm = np.zeros(capacity)
         self.elbow_vel_rad_s = np.zeros(capacity)
         self.support = np.zeros(capacity, dtype=np.int8)  # 1: hook_1, 2: hook_2
         self.bar = np.zeros(capacity, dtype=np.int16)
         self.swing = np.full(capacity, -1, dtype=np.int32)  # index into the swing records
+        self.recoveries = np.zeros(capacity, dtype=np.int16)
 
     def append(
         self,
@@ -78,12 +91,15 @@ class TickLog:
         self.x[k] = x
         self.x_des[k] = bb.get(keys.DESIRED_X)
         self.u_des_nm[k] = bb.get(keys.DESIRED_U_NM)
+        self.u_req_nm[k] = bb.get(keys.TORQUE_NM)
         self.u_cmd_nm[k] = u_cmd_nm
         self.elbow_torque_nm[k] = sign * frame.elbow_torque_nm
         self.elbow_vel_rad_s[k] = sign * frame.elbow_vel_rad_s
         self.support[k] = 1 if support is Support.HOOK_1 else 2
         self.bar[k] = bb.get(keys.BAR)
         self.swing[k] = bb.get(keys.ACTIVE_SWING)
+        self.recoveries[k] = bb.get(keys.RECOVERIES)
+        self.node_status[k] = list(map(_status_code, map(_node_status, self.nodes)))
         self.n = k + 1
 
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:
@@ -144,6 +160,17 @@ class RunResult:
         }
 
 
+class TickRecorder(Protocol):
+    """Watches a run (``acromonk_bt.viz.recorder.Recorder``): ``on_tick`` follows each
+    ``TickLog.append`` and must stay cheap; heavy work belongs in ``finish`` or a thread."""
+
+    def start(self, runner: Runner, log: TickLog) -> None: ...
+
+    def on_tick(self, log: TickLog) -> None: ...
+
+    def finish(self, result: RunResult) -> None: ...
+
+
 class Runner:
     """Drives ``mission`` on ``backend`` through ``estimator``; one ``run()`` per instance.
 
@@ -155,6 +182,7 @@ class Runner:
         ladder: the bars (the mission's unless overridden).
         max_time_s: mission timeout; the mission's ``max_time_s`` by default.
         safety_limit_nm: clamp on the pinned torque before it reaches the backend.
+        recorder: observes every tick (None: nothing beyond the TickLog).
 
     py_trees keeps one blackboard per process: a new Runner clears it, so run missions one
     after another, not interleaved.
@@ -169,6 +197,7 @@ class Runner:
         ladder: Ladder | None = None,
         max_time_s: float | None = None,
         safety_limit_nm: float = DEFAULT_SAFETY_LIMIT_NM,
+        recorder: TickRecorder | None = None,
     ) -> None:
         self.mission = mission
         self.backend = backend
@@ -177,6 +206,7 @@ class Runner:
         self.ladder = ladder if ladder is not None else mission.ladder
         self.max_time_s = float(max_time_s if max_time_s is not None else mission.max_time_s)
         self.safety_limit_nm = safety_limit_nm
+        self.recorder = recorder
         self.period_s = float(backend.control_period_s)
         self.max_ticks = math.ceil(self.max_time_s / self.period_s) + 1
         py_trees.blackboard.Blackboard.clear()
@@ -237,11 +267,14 @@ class Runner:
         """Reset the backend to the mission's start and tick until the mission ends."""
         if not self._setup_done:
             self.setup()
-        log_ = TickLog(self.max_ticks)
+        log_ = TickLog(self.max_ticks, tuple(self.tree.iterate()))
+        recorder = self.recorder
         outcome, message = Outcome.TIMEOUT, f"mission timeout after {self.max_time_s:g} s"
         backend = self.backend
         start = self.mission.start
         self._initialise_blackboard()
+        if recorder is not None:
+            recorder.start(self, log_)
         try:
             frame = backend.reset(start, seed)
             t0_s = frame.time_s
@@ -254,6 +287,8 @@ class Runner:
                 status, u_nm, support = self.tick(frame, u_nm)
                 backend.apply(motor_sign(support) * u_nm)
                 log_.append(frame, self.bb.get(keys.X), support, self.bb, u_nm)
+                if recorder is not None:
+                    recorder.on_tick(log_)
                 if status == Status.SUCCESS:
                     outcome, message = Outcome.SUCCESS, "mission complete"
                     break
@@ -272,7 +307,10 @@ class Runner:
                 self.tree.stop(Status.INVALID)
             finally:
                 backend.close()
-        return self._result(outcome, message, log_)
+        result = self._result(outcome, message, log_)
+        if recorder is not None:
+            recorder.finish(result)
+        return result
 
     def _failure_reason(self) -> str:
         tip = self.tree.tip()

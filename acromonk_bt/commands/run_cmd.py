@@ -20,6 +20,7 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner, RunResult
+from acromonk_bt.viz.outputs import SUMMARY_NAME, RunOutputs, add_output_arguments
 
 BACKENDS = ("sim",)
 
@@ -29,7 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "run",
         help="run a mission tree (default: five forward brachiations in simulation)",
         description="Run a behaviour-tree mission and print success, bars advanced, recoveries "
-        "and Table IV metrics per swing and in total. Exit 0 on success, 1 on mission failure.",
+        "and Table IV metrics per swing and in total; write <runs-dir>/<timestamp>/ with "
+        "recording.rrd (rerun), joints.png and summary.json. Exit 0 on success, 1 on mission "
+        "failure.",
     )
     parser.add_argument(
         "--tree",
@@ -59,6 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--max-time", type=float, metavar="S", help="mission timeout in s (default: mission's)"
     )
     add_model_argument(parser)
+    add_output_arguments(parser)
     parser.set_defaults(func=run)
 
 
@@ -93,10 +97,20 @@ def run(args: argparse.Namespace) -> int:
     for flag, path in (("--json", args.json), ("--log", args.log)):
         if path is not None and not path.parent.is_dir():
             raise UsageError(f"{flag} {path}", "the folder does not exist", "create it first")
+    outputs = RunOutputs.create(args.runs_dir, record=not args.no_record, spawn=args.spawn)
     backend = _make_backend(args.backend, mission.ladder, args.model, args.seed)
-    runner = Runner(mission, backend, ImuPassThrough(model), model, max_time_s=args.max_time)
+    runner = Runner(
+        mission,
+        backend,
+        ImuPassThrough(model),
+        model,
+        max_time_s=args.max_time,
+        recorder=outputs.recorder(backend),
+    )
     result = runner.run(seed=args.seed)
     print_summary(mission.name, result)
+    write_json(outputs.folder / SUMMARY_NAME, result.report())
+    outputs.finish(result, mission.name)
     if args.json is not None:
         write_json(args.json, result.report())
     if args.log is not None:

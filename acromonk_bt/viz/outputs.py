@@ -1,0 +1,104 @@
+"""What ``acromonk run`` leaves behind: ``<runs-dir>/<timestamp>/`` with ``recording.rrd``
+(unless ``--no-record``), ``joints.png`` and ``summary.json``; ``--spawn`` streams live too."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+
+import rerun as rr
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.runner import RunResult
+from acromonk_bt.sim.backend import SimBackend
+from acromonk_bt.viz.blueprint import run_blueprint
+from acromonk_bt.viz.figures import write_joints_png
+from acromonk_bt.viz.recorder import Recorder
+from acromonk_bt.viz.truth import SimTruth
+
+RUNS_DIR_ENV = "ACROMONK_RUNS_DIR"  # default of --runs-dir when set (e.g. by a test harness)
+RECORDING_NAME, JOINTS_NAME, SUMMARY_NAME = "recording.rrd", "joints.png", "summary.json"
+APPLICATION_ID = "acromonk_bt"
+
+
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--runs-dir``, ``--spawn`` and ``--no-record``."""
+    parser.add_argument(
+        "--runs-dir",
+        type=Path,
+        default=Path(os.environ.get(RUNS_DIR_ENV, "runs")),
+        metavar="DIR",
+        help=f"where each run gets its <timestamp>/ folder (default: ./runs, or ${RUNS_DIR_ENV})",
+    )
+    parser.add_argument(
+        "--spawn", action="store_true", help="open the rerun viewer and stream the run live"
+    )
+    parser.add_argument(
+        "--no-record", action="store_true", help="write no recording.rrd (figures and summary only)"
+    )
+
+
+def new_run_folder(runs_dir: Path, now: datetime | None = None) -> Path:
+    """Create ``runs_dir/<YYYYmmdd-HHMMSS>[-N]`` (a new folder, never one already there)."""
+    if runs_dir.exists() and not runs_dir.is_dir():
+        raise UsageError(f"--runs-dir {runs_dir}", "is not a folder", "pass a folder path")
+    try:
+        runs_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--runs-dir {runs_dir}", f"cannot create it ({exc.strerror})") from None
+    stamp = (now or datetime.now()).strftime("%Y%m%d-%H%M%S")
+    for n in range(1000):
+        folder = runs_dir / (stamp if n == 0 else f"{stamp}-{n}")
+        try:
+            folder.mkdir()
+            return folder
+        except FileExistsError:
+            continue
+    raise UsageError(f"--runs-dir {runs_dir}", f"1000 runs named {stamp} already")
+
+
+@dataclass
+class RunOutputs:
+    """One run's folder and, when recording or spawning, its rerun stream."""
+
+    folder: Path
+    stream: rr.RecordingStream | None
+    recording: Path | None
+
+    @classmethod
+    def create(cls, runs_dir: Path, record: bool = True, spawn: bool = False) -> RunOutputs:
+        """Make the folder and open the stream's sinks (file and/or live viewer)."""
+        folder = new_run_folder(runs_dir)
+        if not (record or spawn):
+            return cls(folder, None, None)
+        stream = rr.RecordingStream(APPLICATION_ID, recording_id=folder.name)
+        recording = folder / RECORDING_NAME if record else None
+        blueprint = run_blueprint()
+        if spawn:
+            stream.spawn(connect=False)
+            sinks: list = [rr.GrpcSink()]
+            if recording is not None:
+                sinks.append(rr.FileSink(recording))
+            stream.set_sinks(*sinks, default_blueprint=blueprint)
+        else:
+            stream.save(recording, default_blueprint=blueprint)
+        return cls(folder, stream, recording)
+
+    def recorder(self, backend: object) -> Recorder | None:
+        """The runner's recorder; with simulation truth when ``backend`` is the sim."""
+        if self.stream is None:
+            return None
+        truth = SimTruth(backend) if isinstance(backend, SimBackend) else None
+        return Recorder(self.stream, truth=truth)
+
+    def finish(self, result: RunResult, title: str) -> None:
+        """Close the stream, write ``joints.png`` and say where everything is."""
+        if self.stream is not None:
+            self.stream.disconnect()
+        write_joints_png(result, self.folder / JOINTS_NAME, title)
+        if self.recording is not None:
+            print(f"recording: {self.recording} (open with: acromonk view {self.recording})")
+        print(f"figures and summary: {self.folder / JOINTS_NAME}, {self.folder / SUMMARY_NAME}")
