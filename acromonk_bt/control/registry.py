@@ -9,6 +9,7 @@ from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.feedforward import FeedforwardController
 from acromonk_bt.control.pd import PDController, PDGains, kd_limit_nms_rad
 from acromonk_bt.control.plans import plan_support
+from acromonk_bt.control.rl_policy import make_rl_policy
 from acromonk_bt.control.rollout import DEFAULT_CONTROL_RATE_HZ
 from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights
 from acromonk_bt.errors import UsageError
@@ -16,7 +17,7 @@ from acromonk_bt.model import RobotModel, Support
 
 log = logging.getLogger(__name__)
 
-CONTROLLER_KINDS = ("pd", "tvlqr", "feedforward")
+CONTROLLER_KINDS = ("pd", "tvlqr", "feedforward", "rl")
 
 
 def pd_gains_for(
@@ -67,6 +68,8 @@ def make_controller(
         return TVLQRController(model, tvlqr_weights, closest_point_window_s, torque_limit_nm)
     if kind == "feedforward":
         return FeedforwardController(torque_limit_nm)
+    if kind == "rl":
+        return make_rl_policy(support, torque_limit_nm)
     raise UsageError(
         "controller", f"unknown kind {kind!r}", "one of " + ", ".join(CONTROLLER_KINDS)
     )

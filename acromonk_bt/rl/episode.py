@@ -1,0 +1,157 @@
+"""One BF swing in the contact sim, shared by training and evaluation (numpy only).
+
+The swing starts where the robot's BF starts: after the paper's back release, reproduced
+in the MuJoCo scene (+2.5 N m for >= 0.05 s until the measured elbow rate exceeds
+1.45 rad/s), not at the paper's x_BR0: our hook lets go of the bar differently from the
+robot's (tests/test_sim_contact.py measures x_BR0 + 3..4 sigma), and the policy must work
+from the state our BR really leaves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.model import Support, motor_sign
+from acromonk_bt.rl.reward import BFGeometry
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+
+# Paper Sec. III-B: spread of the state at the BR -> BF switch over 20 trials.
+SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
+SUPPORT_LOST_M = 0.01  # support groove this far from its bar centre: the robot fell off
+LANDED_BELOW_M = 0.005  # a target-bar contact with the groove lower than this is from below
+
+
+@dataclass(frozen=True)
+class SwingConfig:
+    """The scene and the start of the swing."""
+
+    scene: SceneConfig = field(default_factory=SceneConfig)
+    support: Support = Support.HOOK_1
+    support_bar: int = 2
+    control_rate_hz: float = 250.0  # paper Sec. III-C2
+    settle_s: float = 0.2  # at B before the release, so contacts are at rest
+    release_torque_nm: float = 2.5
+    release_min_s: float = 0.05
+    release_elbow_vel_rad_s: float = 1.45
+    release_timeout_s: float = 0.3
+    start_noise_scale: float = 1.0  # times SIGMA_BR0 added to the released state
+
+
+class BFSwing:
+    """The contact sim set up for BF swings from ``config.support_bar``.
+
+    ``start(rng)`` releases the back hook and returns the pinned state; ``step(u)``
+    applies the pinned-model torque for one control period; ``contacts()`` says whether
+    something other than the support hook on its bar and the swing hook seating on the
+    target bar from above touches.
+    """
+
+    def __init__(self, config: SwingConfig | None = None) -> None:
+        self.config = config if config is not None else SwingConfig()
+        cfg = self.config
+        self.backend = SimBackend(SimConfig(scene=cfg.scene, control_rate_hz=cfg.control_rate_hz))
+        scene = self.backend.scene
+        self.support, self.swing = cfg.support, cfg.support.other
+        self.pinned = scene.robot.pinned(cfg.support)
+        self.geometry = BFGeometry.from_ladder(self.pinned, scene.ladder, cfg.support_bar)
+        self._sign = motor_sign(cfg.support)
+        m = scene.model
+        arm = {hook: m.geom(f"{hook.value}_arm").id for hook in (self.support, self.swing)}
+        self._support_hook = scene.hook_geoms[self.support] - {arm[self.support]}
+        self._swing_hook = scene.hook_geoms[self.swing] - {arm[self.swing]}
+        self._robot = scene.hook_geoms[self.support] | scene.hook_geoms[self.swing]
+        self._support_bar_geom = scene.bar_geoms[cfg.support_bar]
+        self._target_bar_geom = scene.bar_geoms[cfg.support_bar + 1]
+        self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
+        self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
+
+    @property
+    def time_s(self) -> float:
+        return self.backend.time_s
+
+    def start(self, rng: np.random.Generator) -> np.ndarray:
+        """Reset at B, settle, back-release, add ``start_noise_scale`` * sigma_BR0 noise.
+
+        Noise that would push a hook into a bar is drawn again (up to 20 times, then none).
+        Returns the pinned state at the switch to BF.
+        """
+        cfg, backend = self.config, self.backend
+        initial = InitialCondition(
+            fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
+        )
+        backend.reset(initial, seed=int(rng.integers(2**31)))
+        for _ in range(round(cfg.settle_s / backend.control_period_s)):
+            backend.step()
+        self._release()
+        if cfg.start_noise_scale > 0.0:
+            self._perturb(rng)
+        return self.state()
+
+    def _release(self) -> None:
+        cfg, backend = self.config, self.backend
+        start = backend.time_s
+        while backend.time_s - start < cfg.release_timeout_s:
+            elapsed = backend.time_s - start
+            rate = self._sign * backend.read().elbow_vel_rad_s
+            if elapsed >= cfg.release_min_s - 1e-9 and rate > cfg.release_elbow_vel_rad_s:
+                return
+            backend.apply(self._sign * cfg.release_torque_nm)
+            backend.step()
+        raise RuntimeError(f"back release did not pass the elbow rate in {cfg.release_timeout_s} s")
+
+    def _perturb(self, rng: np.random.Generator) -> None:
+        scene, data = self.backend.scene, self.backend.data
+        x0 = self.state()
+        groove = scene.groove_yz(data, self.support)
+        for _ in range(20):
+            noise = rng.normal(0.0, self.config.start_noise_scale * SIGMA_BR0)
+            scene.set_pinned_state(data, x0 + noise, self.support, groove)
+            if not any(data.contact[i].dist < -1e-3 for i in range(data.ncon)):
+                return
+        scene.set_pinned_state(data, x0, self.support, groove)
+
+    def state(self) -> np.ndarray:
+        """Ground-truth pinned x = [q1, q2, dq1, dq2] of the support."""
+        return self.backend.pinned_state(self.support)
+
+    def swing_groove(self, q: np.ndarray) -> np.ndarray:
+        """p: the swing hook's groove (y, z) relative to the support bar, m."""
+        return self.pinned.frame_position(self.swing.value, q)
+
+    def step(self, u_nm: float) -> None:
+        """Apply the pinned-model elbow torque ``u_nm`` for one control period."""
+        self.backend.apply(self._sign * u_nm)
+        self.backend.step()
+
+    def collided(self) -> bool:
+        """A robot geom touches anything but: the support hook its bar, or the swing hook
+        (not its arm) the target bar with its groove above the bar's centre (a landing)."""
+        data = self.backend.data
+        groove_z = self.backend.scene.groove_yz(data, self.swing)[1]
+        landing_allowed = groove_z > self._target_bar_yz[1] - LANDED_BELOW_M
+        for i in range(data.ncon):
+            contact = data.contact[i]
+            if contact.dist > 0.0:
+                continue
+            g1, g2 = int(contact.geom1), int(contact.geom2)
+            mine, other = (g1, g2) if g1 in self._robot else (g2, g1)
+            if mine in self._support_hook and other == self._support_bar_geom:
+                continue
+            if landing_allowed and mine in self._swing_hook and other == self._target_bar_geom:
+                continue
+            return True
+        return False
+
+    def support_lost(self) -> bool:
+        """The support groove has left its bar."""
+        groove = self.backend.scene.groove_yz(self.backend.data, self.support)
+        return bool(np.hypot(*(groove - self._support_bar_yz)) > SUPPORT_LOST_M)
+
+    def landed(self) -> bool:
+        """The swing hook is seated on the target bar (the scene's seat test)."""
+        scene = self.backend.scene
+        return scene.seated_bar(self.backend.data, self.swing) == self.config.support_bar + 1

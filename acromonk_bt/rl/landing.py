@@ -1,0 +1,61 @@
+"""Does a BF controller land? Seeded single-BF trials in the contact sim (numpy only):
+back release, the controller until it reaches q_F or 2 s pass, then the paper's front
+catch; a landing is the swing hook seated on the target bar (ground truth, evaluation only).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from acromonk_bt.control.base import Controller
+from acromonk_bt.rl.episode import BFSwing
+from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
+
+CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
+
+
+@dataclass(frozen=True)
+class LandingResult:
+    """One trial: the outcome and the swing's signed elbow work (Table IV's energy)."""
+
+    landed: bool
+    collided: bool
+    swing_s: float
+    energy_j: float
+    x_start: np.ndarray
+
+
+def landing_trial(
+    controller: Controller, swing: BFSwing, seed: int, obs_noise_std: float = 0.025
+) -> LandingResult:
+    """One seeded BF: the controller sees the true state plus N(0, ``obs_noise_std``)."""
+    rng = np.random.default_rng(seed)
+    x = swing.start(rng)
+    x_start = x.copy()
+    controller.reset(None)
+    period_s = swing.backend.control_period_s
+    t_s, energy_j, collided = 0.0, 0.0, False
+    target = swing.geometry.q_target_rad
+    while t_s < 2.0 and np.linalg.norm(x[:2] - target) >= TARGET_TOLERANCE_RAD:
+        u = controller.torque(t_s, x + rng.normal(0.0, obs_noise_std, 4))
+        swing.step(u)
+        x_next = swing.state()
+        energy_j += u * (x_next[1] - x[1])
+        x, t_s = x_next, t_s + period_s
+        if swing.support_lost() or swing.collided():
+            collided = True
+            break
+    swing_s = t_s
+    for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM), (REST_S, 0.0)):
+        for _ in range(round(duration_s / period_s)):
+            swing.step(torque_nm)
+    return LandingResult(swing.landed(), collided, swing_s, float(energy_j), x_start)
+
+
+def landing_trials(
+    controller: Controller, swing: BFSwing, seeds: range, obs_noise_std: float = 0.025
+) -> list[LandingResult]:
+    """``landing_trial`` for each seed."""
+    return [landing_trial(controller, swing, s, obs_noise_std) for s in seeds]

@@ -1,0 +1,66 @@
+"""``AcroMonkBF-v0``: Gymnasium's checks, seeding, and how episodes end (needs the [rl] extra)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from acromonk_bt.rl.env import ENV_ID, AcroMonkBFEnv, register  # noqa: E402
+from acromonk_bt.rl.reward import reward_terms  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def env() -> AcroMonkBFEnv:
+    return AcroMonkBFEnv()
+
+
+def test_passes_gymnasiums_env_checker() -> None:
+    register()
+    check_env(gymnasium.make(ENV_ID).unwrapped, skip_render_check=True)
+
+
+def test_reset_is_deterministic_per_seed_and_starts_after_the_release(env) -> None:
+    obs_a, info_a = env.reset(seed=3)
+    obs_b, info_b = env.reset(seed=3)
+    _, info_c = env.reset(seed=4)
+    np.testing.assert_array_equal(obs_a, obs_b)
+    np.testing.assert_array_equal(info_a["x"], info_b["x"])
+    assert not np.array_equal(info_a["x"], info_c["x"])
+    # the simulated BR leaves x = (-0.524, -1.964, -0.333, 1.453), then sigma_BR0 noise:
+    # support arm turned back, elbow folded and opening (paper Sec. III-B)
+    x = info_a["x"]
+    assert -0.7 < x[0] < -0.4 and -2.15 < x[1] < -1.75
+    assert x[2] < 0.2 and x[3] > 0.8
+    assert not env.swing.collided() and not env.swing.support_lost()
+    assert obs_a.dtype == np.float32 and np.all(np.abs(obs_a - x) < 0.15)  # sigma 0.025 noise
+
+
+def test_pushing_the_swing_hook_back_onto_its_bar_is_a_collision(env) -> None:
+    env.reset(seed=0)
+    for _step in range(1, 30):
+        _, reward, terminated, truncated, info = env.step(np.array([-1.0], np.float32))
+        if terminated:
+            break
+    assert terminated and not truncated and info["collision"] and not info["is_success"]
+    assert info["terms"]["r_c"] == -20.0
+    assert reward == pytest.approx(sum(info["terms"].values()))
+
+
+def test_a_passive_swing_is_truncated_after_2_s_with_the_rewards_of_its_states(env) -> None:
+    env.reset(seed=1)
+    steps = 0
+    while True:
+        _, _, terminated, truncated, info = env.step(np.zeros(1, np.float32))
+        steps += 1
+        x = info["x"]
+        p = env.swing.swing_groove(x[:2])
+        terms = reward_terms(p, x[:2], x[3], 0.0, 0.0, info["collision"], env.swing.geometry)
+        assert info["terms"] == pytest.approx(terms)
+        if terminated or truncated:
+            break
+    assert truncated and not terminated and steps == 500  # 2 s at 250 Hz
+    assert not info["is_success"]
