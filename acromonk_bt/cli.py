@@ -25,6 +25,7 @@ COMMAND_MODULES = (
     "acromonk_bt.commands.view_cmd",
     "acromonk_bt.commands.metrics_cmd",
     "acromonk_bt.commands.sysid_cmd",
+    "acromonk_bt.commands.bench_cmd",
     "acromonk_bt.commands.rl_cmd",
 )
 

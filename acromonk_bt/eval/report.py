@@ -1,0 +1,176 @@
+"""A campaign's report: per scenario and controller, success rate and Table IV metrics next
+to the paper's numbers (``report.md``), and success rate against perturbation size (PNGs)."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.eval.scenarios import PAPER_SUCCESS, PAPER_TABLE_IV, Scenario
+
+NOMINAL = "nominal_bf"
+NOMINAL_LEVEL = {"spacing": 0.34}  # where the nominal swing sits on a sweep (0 elsewhere)
+_METRICS = (
+    ("energy_j", "energy J"),
+    ("duration_s", "duration s"),
+    ("max_torque_nm", "max abs tau N m"),
+    ("rms_pos_rad", "RMS pos rad"),
+    ("rms_vel_rad_s", "RMS vel rad/s"),
+    ("rms_torque_nm", "RMS tau N m"),
+)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One scenario x controller: trial count, successes, metric means over all trials."""
+
+    scenario: str
+    controller: str
+    trials: int
+    successes: int
+    means: dict[str, float]
+    outcomes: dict[str, int]
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.trials if self.trials else math.nan
+
+
+def _mean(values: list[float]) -> float:
+    finite = [v for v in values if v is not None and math.isfinite(v)]
+    return float(np.mean(finite)) if finite else math.nan
+
+
+def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: Sequence[str]):
+    """Cells in scenario order, for the scenarios and controllers that have rows."""
+    cells = []
+    for s in scenarios:
+        for c in controllers:
+            mine = [r for r in rows if r["scenario"] == s.name and r["controller"] == c]
+            if not mine:
+                continue
+            outcomes: dict[str, int] = {}
+            for r in mine:
+                outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
+            cells.append(
+                Cell(
+                    scenario=s.name,
+                    controller=c,
+                    trials=len(mine),
+                    successes=sum(bool(r["success"]) for r in mine),
+                    means={k: _mean([r[k] for r in mine]) for k, _ in _METRICS},
+                    outcomes=outcomes,
+                )
+            )
+    return cells
+
+
+def _fmt(value: float, digits: int = 3) -> str:
+    return "-" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
+
+
+def _paper(scenario: str, controller: str, key: str) -> str:
+    value = PAPER_TABLE_IV.get(scenario, {}).get(controller, {}).get(key)
+    return "" if value is None else f" ({value:g})"
+
+
+def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Sequence[str]) -> str:
+    """The report text: ``header`` lines, the main table, then the scenario descriptions."""
+    by_name = {s.name: s for s in scenarios}
+    lines = [*header, ""]
+    lines.append(
+        "Success: the tree succeeded and, 0.5 s later at zero torque, a hook is seated on the "
+        "target bar (simulation ground truth). Metrics are means over all trials of a cell "
+        "(failed ones included). Paper values in parentheses (robot, 5 trials; Table IV and "
+        "Sec. V)."
+    )
+    lines.append("")
+    columns = ["scenario", "level", "controller", "trials", "success", "paper success"]
+    columns += [label for _, label in _METRICS] + ["outcomes"]
+    lines.append("| " + " | ".join(columns) + " |")
+    lines.append("|" + "---|" * len(columns))
+    for cell in cells:
+        s = by_name[cell.scenario]
+        level = f"{s.level:g} {s.unit}".strip() if s.family not in ("nominal", "box") else ""
+        outcomes = ", ".join(f"{k} {v}" for k, v in sorted(cell.outcomes.items()))
+        row = [
+            cell.scenario,
+            level,
+            cell.controller,
+            str(cell.trials),
+            f"{cell.successes}/{cell.trials} ({100 * cell.success_rate:.0f} %)",
+            PAPER_SUCCESS.get(cell.scenario, {}).get(cell.controller, ""),
+        ]
+        row += [
+            _fmt(cell.means[k]) + _paper(cell.scenario, cell.controller, k) for k, _ in _METRICS
+        ]
+        row.append(outcomes)
+        lines.append("| " + " | ".join(row) + " |")
+    lines += ["", "## Scenarios", ""]
+    for s in scenarios:
+        if any(c.scenario == s.name for c in cells):
+            kind = "seeded" if s.stochastic else "deterministic: one trial"
+            lines.append(f"- `{s.name}` ({s.family}, {kind}): {s.description or s.family}")
+    return "\n".join(lines) + "\n"
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write atomically: a temporary file beside ``path``, then a rename."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def plot_success(cells: Sequence[Cell], scenarios: Sequence[Scenario], out_dir: Path) -> list[Path]:
+    """One PNG per swept family: success rate against the perturbation size, per controller."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    by_name = {s.name: s for s in scenarios}
+    families: dict[str, list[Cell]] = {}
+    for cell in cells:
+        families.setdefault(by_name[cell.scenario].family, []).append(cell)
+    nominal = {c.controller: c for c in cells if c.scenario == NOMINAL}
+    written = []
+    for family, members in families.items():
+        levels = {by_name[c.scenario].level for c in members}
+        if len(levels) < 2:
+            continue
+        fig, ax = plt.subplots(figsize=(5, 3.2))
+        for controller in sorted({c.controller for c in members}):
+            points = [
+                (by_name[c.scenario].level, c.success_rate)
+                for c in members
+                if c.controller == controller
+            ]
+            if controller in nominal:  # the unperturbed swing is the sweep's zero
+                points.append((NOMINAL_LEVEL.get(family, 0.0), nominal[controller].success_rate))
+            points.sort()
+            ax.plot(
+                [p[0] for p in points], [100 * p[1] for p in points], marker="o", label=controller
+            )
+        unit = by_name[members[0].scenario].unit
+        ax.set_xlabel(f"{family} ({unit})" if unit else family)
+        ax.set_ylabel("success rate (%)")
+        ax.set_ylim(-5, 105)
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        path = out_dir / f"success_{family}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
+    return written

@@ -1,0 +1,203 @@
+"""The Monte Carlo campaign's scenarios: the paper's hardware tests (Sec. V) and sweeps in the
+style of the double-pendulum robustness benchmark, each a frozen description of one trial's
+world. ``acromonk bench --list`` prints them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from acromonk_bt.errors import UsageError
+
+# Paper Sec. III-B: trial spread of the state at the release transitions.
+SIGMA_BR0 = (0.03, 0.03, 0.08, 0.11)
+SIGMA_FR0 = (0.03, 0.002, 0.42, 0.72)
+SENSOR_NOISE_STD = 0.025  # paper Sec. III-D (RL training), on every state observation
+BOX_SIZE_M = (0.13, 0.08, 0.28)
+BOX_MASS_KG = 0.16
+ADDED_MASS_KG = 0.2
+ADDED_MASS_DISTANCE_M = 0.157  # mid swing arm: the paper does not say where the weight sat
+MODEL_PARAMETERS = ("arm_1_mass", "arm_2_mass", "damping")
+MISSIONS = ("single_bf", "forward_5x", "bf_from_br0", "fb_from_fr0")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One trial's world, apart from the seed.
+
+    ``level`` is the perturbation size in ``unit`` for the plots of its ``family``.
+    ``model_error`` = (parameter, e): the controller's value is the plant's times (1 + e).
+    ``stochastic`` False: every seed gives the same trial, so a campaign runs it once.
+    """
+
+    name: str
+    family: str
+    mission: str = "single_bf"
+    level: float = 0.0
+    unit: str = ""
+    stochastic: bool = False
+    max_time_s: float = 8.0
+    initial_sigma: tuple[float, float, float, float] | None = None
+    sensor_std: float = 0.0
+    added_mass_kg: float = 0.0
+    box: bool = False
+    model_error: tuple[str, float] | None = None
+    torque_noise_std_nm: float = 0.0
+    torque_lag_s: float = 0.0
+    delay_s: float = 0.0
+    impulse_ns: float = 0.0
+    spacing_m: float = 0.34
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if self.mission not in MISSIONS:
+            raise ValueError(f"scenario {self.name}: unknown mission {self.mission!r}")
+        if self.model_error is not None and self.model_error[0] not in MODEL_PARAMETERS:
+            raise ValueError(f"scenario {self.name}: unknown model parameter")
+
+
+# The paper's numbers for comparison, per scenario and controller (success counts, Sec. V).
+PAPER_SUCCESS = {
+    "nominal_bf": {"pd": "5/5", "tvlqr": "5/5", "rl": "5/5"},
+    "nominal_5x": {"pd": "100 %", "tvlqr": "100 %", "rl": "10 %"},
+    "box": {"pd": "5/5", "tvlqr": "4/5", "rl": "1/5"},
+    "added_mass_200g": {"pd": "5/5", "tvlqr": "0/5", "rl": "0/5"},
+}
+# Table IV (robot, 5x and single swing): energy J, duration s, max |tau| N m, avg RMS errors.
+PAPER_TABLE_IV = {
+    "nominal_5x": {
+        "pd": {"energy_j": 8.939, "duration_s": 11.322, "max_torque_nm": 3.506},
+        "tvlqr": {"energy_j": 8.640, "duration_s": 12.592, "max_torque_nm": 3.231},
+        "rl": {"energy_j": 6.995, "duration_s": 15.310, "max_torque_nm": 3.55},
+    },
+    "nominal_bf": {
+        "pd": {"energy_j": 1.645, "duration_s": 1.944},
+        "tvlqr": {"energy_j": 1.556, "duration_s": 1.944},
+        "rl": {"energy_j": 1.167, "duration_s": 1.894},
+    },
+}
+
+
+def _sweep(
+    family: str, unit: str, levels: tuple[float, ...], what: str, **fields
+) -> list[Scenario]:
+    """One scenario per level; ``fields`` maps a Scenario field to a function of the level,
+    ``what`` is the description with ``{level}`` in it."""
+    out = []
+    for level in levels:
+        values = {k: f(level) for k, f in fields.items()}
+        name = f"{family}_{level:g}".replace("-", "m").replace(".", "p")
+        text = what.format(level=f"{level:+g}" if unit == "%" else f"{level:g}")
+        out.append(
+            Scenario(name=name, family=family, level=level, unit=unit, description=text, **values)
+        )
+    return out
+
+
+def default_scenarios() -> list[Scenario]:
+    """Every scenario of ``acromonk bench``, in report order."""
+    scenarios = [
+        Scenario("nominal_bf", "nominal", description="one BR -> BF -> FC from B"),
+        Scenario(
+            "nominal_5x",
+            "nominal",
+            mission="forward_5x",
+            max_time_s=30.0,
+            description="five forward brachiations (Table IV)",
+        ),
+        Scenario(
+            "initial_noise_br0",
+            "initial_noise",
+            mission="bf_from_br0",
+            stochastic=True,
+            initial_sigma=SIGMA_BR0,
+            description="BF from the plan's start + N(0, sigma_BR0)",
+        ),
+        Scenario(
+            "initial_noise_fr0",
+            "initial_noise",
+            mission="fb_from_fr0",
+            stochastic=True,
+            initial_sigma=SIGMA_FR0,
+            description="FB from the plan's start + N(0, sigma_FR0)",
+        ),
+        Scenario(
+            "sensor_noise",
+            "sensor_noise",
+            level=SENSOR_NOISE_STD,
+            stochastic=True,
+            sensor_std=SENSOR_NOISE_STD,
+            description="sigma 0.025 on encoder, gyro and attitude",
+        ),
+        Scenario(
+            "added_mass_200g",
+            "added_mass",
+            level=ADDED_MASS_KG,
+            unit="kg",
+            added_mass_kg=ADDED_MASS_KG,
+            description="200 g mid swing arm",
+        ),
+        Scenario(
+            "box", "box", box=True, description="13 x 8 x 28 cm, 160 g box under the target bar"
+        ),
+    ]
+    for parameter in MODEL_PARAMETERS:
+        scenarios += _sweep(
+            f"model_{parameter}",
+            "%",
+            (-25.0, -10.0, 10.0, 25.0),
+            f"the controller's {parameter.replace('_', ' ')} is {{level}} % off the plant's",
+            model_error=lambda e, p=parameter: (p, e / 100.0),
+        )
+    scenarios += _sweep(
+        "torque_noise",
+        "N m",
+        (0.05, 0.1, 0.2, 0.5),
+        "white noise of std {level} N m on the applied torque, per tick",
+        torque_noise_std_nm=lambda s: s,
+        stochastic=lambda s: True,
+    )
+    scenarios += _sweep(
+        "torque_lag",
+        "ms",
+        (5.0, 10.0, 20.0, 40.0),
+        "first-order torque response, time constant {level} ms",
+        torque_lag_s=lambda s: s / 1e3,
+    )
+    scenarios += _sweep(
+        "delay",
+        "ms",
+        (10.0, 20.0, 30.0, 40.0),
+        "every reading arrives {level} ms late",
+        delay_s=lambda s: s / 1e3,
+    )
+    scenarios += _sweep(
+        "impulse",
+        "N s",
+        (0.05, 0.1, 0.2, 0.4),
+        "one {level} N s push (10 ms, random direction, random time 0.3-2 s) on the swing arm",
+        impulse_ns=lambda j: j,
+        stochastic=lambda j: True,
+    )
+    scenarios += _sweep(
+        "spacing",
+        "m",
+        (0.22, 0.28, 0.40, 0.46, 0.52, 0.58),
+        "bars {level} m apart, flying the 0.34 m plans (the authors' approach)",
+        spacing_m=lambda s: s,
+    )
+    return scenarios
+
+
+def select(scenarios: list[Scenario], names: list[str] | None) -> list[Scenario]:
+    """The scenarios whose name or family is in ``names`` (all for None), in order."""
+    if not names:
+        return scenarios
+    known = {s.name for s in scenarios} | {s.family for s in scenarios}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise UsageError(
+            f"--scenarios {','.join(names)}",
+            f"unknown scenario(s) {', '.join(unknown)}",
+            "see acromonk bench --list",
+        )
+    return [s for s in scenarios if s.name in names or s.family in names]
