@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 import subprocess
-import sys
 from pathlib import Path
 
 from acromonk_bt.commands.common import print_table
 from acromonk_bt.errors import UsageError
-from acromonk_bt.viz.outputs import RECORDING_NAME
+from acromonk_bt.viz.outputs import RECORDING_NAME, viewer_executable
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -63,4 +62,4 @@ def view(args: argparse.Namespace) -> int:
             [[name, str(n), ", ".join(t)] for name, (n, t) in sorted(rows.items())],
         )
         return 0
-    return subprocess.call([sys.executable, "-m", "rerun_cli", str(path)])
+    return subprocess.call([str(viewer_executable()), str(path)])

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
@@ -22,6 +23,17 @@ from acromonk_bt.viz.truth import SimTruth
 RUNS_DIR_ENV = "ACROMONK_RUNS_DIR"  # default of --runs-dir when set (e.g. by a test harness)
 RECORDING_NAME, JOINTS_NAME, SUMMARY_NAME = "recording.rrd", "joints.png", "summary.json"
 APPLICATION_ID = "acromonk_bt"
+
+
+def viewer_executable() -> Path:
+    """The rerun viewer shipped with rerun-sdk (``rerun_cli``), found without ``$PATH``."""
+    import rerun_cli
+
+    suffix = ".exe" if sys.platform.startswith("win") else ""
+    path = Path(rerun_cli.__file__).with_name("rerun" + suffix)
+    if not path.is_file():
+        raise UsageError("rerun viewer", f"not found at {path}", "pip install rerun-sdk")
+    return path
 
 
 def add_output_arguments(parser: argparse.ArgumentParser) -> None:
@@ -78,7 +90,7 @@ class RunOutputs:
         recording = folder / RECORDING_NAME if record else None
         blueprint = run_blueprint()
         if spawn:
-            stream.spawn(connect=False)
+            rr.spawn(connect=False, executable_path=str(viewer_executable()), recording=stream)
             sinks: list = [rr.GrpcSink()]
             if recording is not None:
                 sinks.append(rr.FileSink(recording))

@@ -156,7 +156,10 @@ class Recorder:
             [last],
             rr.TextLog.columns(text=[f"{result.outcome.value}: {result.message}"], level=[level]),
         )
-        self.stream.flush()
+        try:
+            self.stream.flush()
+        except RuntimeError as exc:  # a live viewer gone away; file sinks have their data
+            log.warning("recording stream: %s", exc)
 
     # sending ------------------------------------------------------------------------------
     def _available(self) -> int:

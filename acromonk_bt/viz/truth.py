@@ -11,7 +11,7 @@ from acromonk_bt.model import ELBOW_JOINT, Support
 from acromonk_bt.sim.backend import SimBackend
 from acromonk_bt.sim.scene import HOOKS
 
-MAX_CONTACTS = 8  # per tick; a seated hook touches its bar at one or two capsules
+MAX_CONTACTS = 16  # per tick; a hook pressed into its groove touches up to ~8 capsules
 
 
 class SimTruth:
