@@ -78,6 +78,7 @@ def test_spawn_streams_to_the_viewer_and_still_saves(tmp_path, tree, monkeypatch
     """The viewer is replaced by a second file: what it receives is the whole run."""
     spawned: list[dict] = []
     live = tmp_path / "live.rrd"
+    monkeypatch.setenv("DISPLAY", ":0")
     monkeypatch.setattr(outputs.rr, "spawn", lambda **kwargs: spawned.append(kwargs))
     monkeypatch.setattr(outputs.rr, "GrpcSink", lambda: outputs.rr.FileSink(live))
     runs = tmp_path / "runs"
@@ -86,6 +87,16 @@ def test_spawn_streams_to_the_viewer_and_still_saves(tmp_path, tree, monkeypatch
     assert spawned[0]["connect"] is False
     saved = view_cmd.entity_rows(only_run(runs) / "recording.rrd")
     assert view_cmd.entity_rows(live) == saved
+
+
+def test_spawn_without_a_display_is_a_usage_error(tmp_path, tree, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(outputs.sys, "platform", "linux")
+    runs = tmp_path / "runs"
+    assert main(["run", "--tree", str(tree), "--runs-dir", str(runs), "--spawn"]) == 2
+    assert "no display for the rerun viewer" in capsys.readouterr().err
+    assert not runs.exists()  # nothing half-made
 
 
 def test_view_opens_the_viewer_on_the_recording(tmp_path, tree, monkeypatch):

@@ -18,6 +18,7 @@ from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Outcome, Runner, RunResult
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.viz.figures import joints_figure, save_figure
 from acromonk_bt.viz.geometry import RobotDrawing
 from acromonk_bt.viz.recorder import STATUS_RGB, Recorder
 from acromonk_bt.viz.truth import SimTruth
@@ -199,3 +200,25 @@ def test_sim_truth_robot_contacts_and_estimator_error(sim_run):
     assert np.abs(est - true).max() < 0.005
     error_q2 = scalars(batches["/joints/estimator_error/q2"])
     assert len(error_q2) == n and np.abs(error_q2).max() < 0.02  # encoder: near exact
+
+
+def test_joints_figure_marks_the_swing(pinned_run, tmp_path):
+    result, _ = pinned_run
+    fig = joints_figure(result, "release then swing")
+    axes = fig.get_axes()
+    assert len(axes) == 3
+    record = result.swings[0]
+    t0 = result.log.time_s[0]
+    for ax in axes:
+        (span,) = ax.patches  # the one swing, shaded
+        y0, y1 = span.get_x(), span.get_x() + span.get_width()
+        assert (y0, y1) == pytest.approx((record.start_time_s - t0, record.end_time_s - t0))
+    assert [t.get_text() for t in axes[0].texts] == ["BF"]
+    # measured and desired for q1 and q2 (then the swing's start line)
+    labels = [line.get_label() for line in axes[0].lines]
+    assert labels[:4] == ["q1", "q1 desired", "q2", "q2 desired"]
+    desired_q2 = axes[0].lines[3].get_ydata()
+    np.testing.assert_array_equal(desired_q2, result.log.x_des[: result.ticks, 1])
+    path = tmp_path / "joints.png"
+    save_figure(fig, path)
+    assert path.stat().st_size > 20_000 and list(tmp_path.glob(".*")) == []

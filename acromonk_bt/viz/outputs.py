@@ -36,6 +36,17 @@ def viewer_executable() -> Path:
     return path
 
 
+def check_display() -> None:
+    """On Linux the viewer needs X11 or Wayland; without one it dies and the stream waits."""
+    has_display = any(os.environ.get(v) for v in ("DISPLAY", "WAYLAND_DISPLAY"))
+    if sys.platform.startswith("linux") and not has_display:
+        raise UsageError(
+            "--spawn",
+            "no display for the rerun viewer (DISPLAY and WAYLAND_DISPLAY are unset)",
+            "run without --spawn and open the recording later with acromonk view",
+        )
+
+
 def add_output_arguments(parser: argparse.ArgumentParser) -> None:
     """``--runs-dir``, ``--spawn`` and ``--no-record``."""
     parser.add_argument(
@@ -83,6 +94,8 @@ class RunOutputs:
     @classmethod
     def create(cls, runs_dir: Path, record: bool = True, spawn: bool = False) -> RunOutputs:
         """Make the folder and open the stream's sinks (file and/or live viewer)."""
+        if spawn:
+            check_display()
         folder = new_run_folder(runs_dir)
         if not (record or spawn):
             return cls(folder, None, None)
