@@ -9,7 +9,7 @@ gymnasium = pytest.importorskip("gymnasium")
 
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-from acromonk_bt.rl.env import ENV_ID, AcroMonkBFEnv, register  # noqa: E402
+from acromonk_bt.rl.env import ENV_ID, AcroMonkBFEnv, BFEnvConfig, register  # noqa: E402
 from acromonk_bt.rl.reward import reward_terms  # noqa: E402
 
 
@@ -64,3 +64,21 @@ def test_a_passive_swing_is_truncated_after_2_s_with_the_rewards_of_its_states(e
             break
     assert truncated and not terminated and steps == 500  # 2 s at 250 Hz
     assert not info["is_success"]
+
+
+@pytest.mark.parametrize("end_at_target", [True, False])
+def test_at_the_front_bar_r_tar_pays_and_the_paper_ends_the_episode(end_at_target: bool) -> None:
+    from acromonk_bt.backend import FixedPoint, InitialCondition
+
+    env = AcroMonkBFEnv(BFEnvConfig(end_at_target=end_at_target))
+    env.reset(seed=0)
+    # put the robot at F: both hooks seated, support on bar 2, swing hook on bar 3
+    env.swing.backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=2))
+    for _ in range(5):
+        _, reward, terminated, truncated, info = env.step(np.zeros(1, np.float32))
+        assert info["reached"] and info["terms"]["r_tar"] == 30.0 and not info["collision"]
+        assert reward > 30.0  # plus r_tb+ (the groove is on the bar) and r_tc
+        assert terminated is end_at_target and not truncated
+        if terminated:
+            assert info["is_success"]
+            break

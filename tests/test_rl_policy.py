@@ -132,3 +132,13 @@ def test_numpy_equals_the_torch_policys_deterministic_action() -> None:
     numpy_action = np.array([policy.action(o) for o in obs])
     assert np.abs(torch_action[:, 0]).max() > 0.5  # the comparison covers large actions
     np.testing.assert_allclose(numpy_action, torch_action[:, 0], atol=1e-5, rtol=0)
+
+
+def test_a_policy_trained_to_hold_the_target_keeps_acting_there() -> None:
+    base = _policy()
+    hold = NumpyPolicy(base.weights, base.biases, "tanh", {**base.meta, "end_at_target": False})
+    controller = RLPolicy(hold, rate_hz=250.0)
+    controller.reset(None)
+    at_target = np.array([Q_F[0] + 0.03, Q_F[1] - 0.03, -2.0, -1.0])
+    assert controller.torque(0.0, at_target) == pytest.approx(3.0 * hold.action(at_target))
+    assert controller.reached

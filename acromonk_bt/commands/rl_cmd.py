@@ -9,7 +9,12 @@ import logging
 from pathlib import Path
 from types import ModuleType
 
+import numpy as np
+
+from acromonk_bt.commands.common import print_table
+from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
 from acromonk_bt.errors import UsageError
+from acromonk_bt.model import Support
 
 
 def _rl_module(name: str) -> ModuleType:
@@ -24,6 +29,18 @@ def _rl_module(name: str) -> ModuleType:
         ) from None
 
 
+def _add_hold_target(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--hold-target",
+        action="store_true",
+        help="episodes go on at q_F and r_tar pays each step (default: end there, as the paper)",
+    )
+
+
+def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the extra)
+    return _rl_module("env").BFEnvConfig(end_at_target=not args.hold_target)
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     rl = sub.add_parser("rl", help="train and export the reinforcement-learning BF policy")
     rl_sub = rl.add_subparsers(dest="rl_command", metavar="SUBCOMMAND", required=True)
@@ -35,12 +52,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     train.add_argument("--eval-episodes", type=int, default=20)
     train.add_argument("--checkpoint-every", type=int, default=50_000, metavar="STEPS")
     train.add_argument("--resume", type=Path, metavar="ZIP", help="continue from a checkpoint")
+    _add_hold_target(train)
     train.set_defaults(func=run_train)
     export = rl_sub.add_parser("export", help="write an SB3 PPO policy as a numpy .npz")
     export.add_argument("checkpoint", type=Path, metavar="ZIP", help="SB3 PPO .zip")
     export.add_argument("--out", type=Path, required=True, metavar="NPZ")
     export.add_argument("--note", default="", help="provenance kept in the file")
+    _add_hold_target(export)
     export.set_defaults(func=run_export)
+    evaluate = rl_sub.add_parser(
+        "evaluate", help="landing rate of a policy over seeded single-BF trials in the contact sim"
+    )
+    evaluate.add_argument("policy", type=Path, nargs="?", metavar="NPZ", help="default: shipped")
+    evaluate.add_argument("--trials", type=int, default=100)
+    evaluate.add_argument("--first-seed", type=int, default=0)
+    evaluate.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
+    evaluate.add_argument("--rate", type=float, default=DEFAULT_POLICY_RATE_HZ, help="policy Hz")
+    evaluate.add_argument("--sim-rate", type=float, default=250.0, help="control tick Hz")
+    evaluate.add_argument("--torque-scale", type=float, help="default: the support's own")
+    evaluate.add_argument("--start-noise", type=float, default=0.0, help="times sigma_BR0")
+    evaluate.set_defaults(func=run_evaluate)
 
 
 def run_train(args: argparse.Namespace) -> int:
@@ -53,13 +84,49 @@ def run_train(args: argparse.Namespace) -> int:
         eval_episodes=args.eval_episodes,
         checkpoint_every_steps=args.checkpoint_every,
     )
-    train.train(config, args.out, resume=args.resume)
+    train.train(config, args.out, _env_config(args), resume=args.resume)
     print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
     return 0
 
 
 def run_export(args: argparse.Namespace) -> int:
     export = _rl_module("export")
-    policy = export.export_checkpoint(args.checkpoint, args.out, note=args.note)
+    policy = export.export_checkpoint(args.checkpoint, args.out, args.note, _env_config(args))
     print(f"exported {args.checkpoint} -> {args.out} (layers {policy.layer_sizes})")
+    return 0
+
+
+def run_evaluate(args: argparse.Namespace) -> int:
+    """Numpy only: works without the extra."""
+    from acromonk_bt.rl.episode import BFSwing, SwingConfig
+    from acromonk_bt.rl.landing import landing_trials
+
+    if args.trials < 1:
+        raise UsageError("rl evaluate", f"--trials {args.trials}", "use >= 1")
+    support = Support(args.support)
+    controller = make_rl_policy(
+        support, path=args.policy, rate_hz=args.rate, torque_scale=args.torque_scale
+    )
+    swing = BFSwing(
+        SwingConfig(
+            support=support, control_rate_hz=args.sim_rate, start_noise_scale=args.start_noise
+        )
+    )
+    seeds = range(args.first_seed, args.first_seed + args.trials)
+    results = landing_trials(controller, swing, seeds)
+    landed = [r for r in results if r.landed]
+    print_table(
+        ["support", "policy Hz", "scale", "trials", "landed", "collided", "energy J (landed)"],
+        [
+            [
+                support.value,
+                f"{args.rate:g}",
+                f"{controller.torque_scale:g}",
+                str(len(results)),
+                str(len(landed)),
+                str(sum(r.collided for r in results)),
+                f"{np.mean([r.energy_j for r in landed]):.3f}" if landed else "-",
+            ]
+        ],
+    )
     return 0

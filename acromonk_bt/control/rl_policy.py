@@ -102,8 +102,9 @@ class RLPolicy(Controller):
     """The policy's torque, updated at ``rate_hz`` and held between updates.
 
     ``torque_scale`` multiplies the policy's torque (the paper used 0.92 for the robot's
-    other arm). Once ||q - q_F|| < Δq (where training episodes ended) the torque is zero
-    until the next ``reset``: the policy never saw what follows and the catch takes over.
+    other arm). If the training episodes ended at ||q - q_F|| < Δq (the paper's setting),
+    the torque is zero from there until the next ``reset``: the policy never saw what
+    follows and the catch takes over.
     """
 
     requires_trajectory = False
@@ -125,6 +126,7 @@ class RLPolicy(Controller):
         self.torque_scale = torque_scale
         self.q_target_rad = np.asarray(policy.meta["q_target_rad"], dtype=float)
         self.target_tolerance_rad = float(policy.meta["target_tolerance_rad"])
+        self.stops_at_target = bool(policy.meta.get("end_at_target", True))
         self._next_update_s = 0.0
         self._held_nm = 0.0
         self.reached = False
@@ -135,8 +137,9 @@ class RLPolicy(Controller):
         self.reached = False
 
     def _compute(self, t_s: float, x: np.ndarray) -> float:
-        if self.reached or np.linalg.norm(x[:2] - self.q_target_rad) < self.target_tolerance_rad:
+        if np.linalg.norm(x[:2] - self.q_target_rad) < self.target_tolerance_rad:
             self.reached = True
+        if self.reached and self.stops_at_target:
             return 0.0
         if t_s >= self._next_update_s - 1e-9:
             action = self.policy.action(x)
@@ -153,10 +156,16 @@ HOOK_2_TORQUE_SCALE = 1.0
 
 
 def make_rl_policy(
-    support: Support, torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM, path: Path | None = None
+    support: Support,
+    torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM,
+    path: Path | None = None,
+    rate_hz: float = DEFAULT_POLICY_RATE_HZ,
+    torque_scale: float | None = None,
 ) -> RLPolicy:
-    """The shipped (or ``path``'s) policy for swings hanging from ``support``."""
+    """The shipped (or ``path``'s) policy for swings hanging from ``support``; the torque
+    scale defaults to 1 on the support it was trained for, ``HOOK_2_TORQUE_SCALE`` else."""
     policy = NumpyPolicy.load(path if path is not None else shipped_policy())
-    trained_for = Support(policy.meta.get("support", Support.HOOK_1.value))
-    scale = 1.0 if support is trained_for else HOOK_2_TORQUE_SCALE
-    return RLPolicy(policy, torque_scale=scale, torque_limit_nm=torque_limit_nm)
+    if torque_scale is None:
+        trained_for = Support(policy.meta.get("support", Support.HOOK_1.value))
+        torque_scale = 1.0 if support is trained_for else HOOK_2_TORQUE_SCALE
+    return RLPolicy(policy, rate_hz, torque_scale, torque_limit_nm)

@@ -25,6 +25,13 @@ class BFEnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     episode_s: float = 2.0
     obs_noise_std: float = 0.025
+    # Paper: the episode ends once ||q - q_F|| < Δq. False: it goes on and r_tar pays at
+    # every step there. Ending there makes the paper's reward an invitation to hover: each
+    # step near the target bar from above pays up to 3 (r_tb+), so 30 once is worth less
+    # than resting the hook against the bar's back side (measured: policies park the groove
+    # 3 cm behind the bar at 1.9 per step). Paying r_tar per step makes a seated hook,
+    # which stays seated in the contact scene, the best place to be.
+    end_at_target: bool = True
 
 
 class AcroMonkBFEnv(gym.Env):
@@ -46,7 +53,8 @@ class AcroMonkBFEnv(gym.Env):
     charges them.
 
     Episodes end (terminated) on a collision, when the support hook leaves its bar, or
-    when ||q - q_F|| < Δq; they are truncated after ``episode_s``. ``info`` carries the
+    (``end_at_target``, the paper's setting) when ||q - q_F|| < Δq; they are truncated
+    after ``episode_s``. ``info`` carries the
     reward terms, ``collision``, ``reached`` and ``is_success`` (= reached).
     """
 
@@ -96,7 +104,7 @@ class AcroMonkBFEnv(gym.Env):
         )
         self._u_prev_nm = u_requested
         reached = terms["r_tar"] > 0.0
-        terminated = collided or reached
+        terminated = collided or (reached and self.config.end_at_target)
         truncated = not terminated and self._steps >= self._steps_per_episode
         info = {"terms": terms, "collision": collided, "reached": reached, "x": x}
         if terminated or truncated:

@@ -36,6 +36,7 @@ def policy_from_model(
         "support": swing.support.value,
         "q_target_rad": geometry.q_target_rad.tolist(),
         "target_tolerance_rad": env_config.reward.target_tolerance_rad,
+        "end_at_target": env_config.end_at_target,
         "num_timesteps": int(model.num_timesteps),
         "seed": model.seed,
         "note": note,
@@ -48,7 +49,9 @@ def policy_from_model(
     )
 
 
-def export_checkpoint(checkpoint: Path, out: Path, note: str = "") -> NumpyPolicy:
+def export_checkpoint(
+    checkpoint: Path, out: Path, note: str = "", env_config: BFEnvConfig | None = None
+) -> NumpyPolicy:
     """Load an SB3 PPO ``.zip`` and write its actor to ``out`` (.npz)."""
     if not checkpoint.is_file():
         raise UsageError(str(checkpoint), "no such checkpoint", "give a .zip saved by rl train")
@@ -56,6 +59,6 @@ def export_checkpoint(checkpoint: Path, out: Path, note: str = "") -> NumpyPolic
         model = PPO.load(checkpoint, device="cpu")
     except (ValueError, KeyError, OSError) as error:
         raise UsageError(str(checkpoint), f"not an SB3 PPO checkpoint ({error})") from None
-    policy = policy_from_model(model, note=note)
+    policy = policy_from_model(model, env_config, note)
     policy.save(out)
     return policy

@@ -101,7 +101,11 @@ def train(
         model = PPO.load(resume, env=env, device="cpu")
     else:
         model = PPO("MlpPolicy", env, seed=config.seed, device="cpu")
-    run = {"train": asdict(config), "resumed_from": str(resume) if resume else None}
+    run = {
+        "train": asdict(config),
+        "end_at_target": env_config.end_at_target,
+        "resumed_from": str(resume) if resume else None,
+    }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
     callbacks = CallbackList(
         [
