@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import rerun as rr
 from matplotlib import image
 
 from acromonk_bt.cli import main
@@ -79,8 +80,8 @@ def test_spawn_streams_to_the_viewer_and_still_saves(tmp_path, tree, monkeypatch
     spawned: list[dict] = []
     live = tmp_path / "live.rrd"
     monkeypatch.setenv("DISPLAY", ":0")
-    monkeypatch.setattr(outputs.rr, "spawn", lambda **kwargs: spawned.append(kwargs))
-    monkeypatch.setattr(outputs.rr, "GrpcSink", lambda: outputs.rr.FileSink(live))
+    monkeypatch.setattr(rr, "spawn", lambda **kwargs: spawned.append(kwargs))
+    monkeypatch.setattr(rr, "GrpcSink", lambda: rr.FileSink(live))
     runs = tmp_path / "runs"
     assert main(["run", "--tree", str(tree), "--runs-dir", str(runs), "--spawn"]) == 0
     assert len(spawned) == 1 and Path(spawned[0]["executable_path"]).is_file()

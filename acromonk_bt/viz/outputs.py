@@ -1,5 +1,9 @@
 """What ``acromonk run`` leaves behind: ``<runs-dir>/<timestamp>/`` with ``recording.rrd``
-(unless ``--no-record``), ``joints.png`` and ``summary.json``; ``--spawn`` streams live too."""
+(unless ``--no-record``), ``joints.png`` and ``summary.json``; ``--spawn`` streams live too.
+
+rerun, matplotlib and the recorder are imported when a run needs them, so that building
+the CLI's parser stays fast.
+"""
 
 from __future__ import annotations
 
@@ -9,16 +13,15 @@ import sys
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-
-import rerun as rr
+from typing import TYPE_CHECKING
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.runner import RunResult
-from acromonk_bt.sim.backend import SimBackend
-from acromonk_bt.viz.blueprint import run_blueprint
-from acromonk_bt.viz.figures import write_joints_png
-from acromonk_bt.viz.recorder import Recorder
-from acromonk_bt.viz.truth import SimTruth
+
+if TYPE_CHECKING:
+    import rerun as rr
+
+    from acromonk_bt.runner import RunResult
+    from acromonk_bt.viz.recorder import Recorder
 
 RUNS_DIR_ENV = "ACROMONK_RUNS_DIR"  # default of --runs-dir when set (e.g. by a test harness)
 RECORDING_NAME, JOINTS_NAME, SUMMARY_NAME = "recording.rrd", "joints.png", "summary.json"
@@ -94,6 +97,10 @@ class RunOutputs:
     @classmethod
     def create(cls, runs_dir: Path, record: bool = True, spawn: bool = False) -> RunOutputs:
         """Make the folder and open the stream's sinks (file and/or live viewer)."""
+        import rerun as rr
+
+        from acromonk_bt.viz.blueprint import run_blueprint
+
         if spawn:
             check_display()
         folder = new_run_folder(runs_dir)
@@ -116,11 +123,17 @@ class RunOutputs:
         """The runner's recorder; with simulation truth when ``backend`` is the sim."""
         if self.stream is None:
             return None
+        from acromonk_bt.sim.backend import SimBackend
+        from acromonk_bt.viz.recorder import Recorder
+        from acromonk_bt.viz.truth import SimTruth
+
         truth = SimTruth(backend) if isinstance(backend, SimBackend) else None
         return Recorder(self.stream, truth=truth)
 
     def finish(self, result: RunResult, title: str) -> None:
         """Close the stream, write ``joints.png`` and say where everything is."""
+        from acromonk_bt.viz.figures import write_joints_png
+
         if self.stream is not None:
             self.stream.disconnect()
         write_joints_png(result, self.folder / JOINTS_NAME, title)
