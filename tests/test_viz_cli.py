@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import rerun as rr
 from matplotlib import image
+from rerun.chunk import RrdReader
 
 from acromonk_bt.cli import main
 from acromonk_bt.commands import view_cmd
@@ -62,6 +63,7 @@ def test_run_writes_recording_figure_and_summary(tmp_path, tree, capsys, monkeyp
     assert ticks > 0.15 * 300  # BR (>= 0.05 s) and the 0.1 s idle at 300 Hz
     for entity in ("/world/robot/arm_1", "/world/truth/hook_1", "/joints/q1/measured"):
         assert rows[entity] == (ticks, ("sim_time", "tick"))
+    assert RrdReader(folder / "recording.rrd").blueprints()  # the viewer's layout comes along
     assert main(["view", str(folder), "--stats"]) == 0
     assert "/joints/q1/measured" in capsys.readouterr().out
     assert list(home.iterdir()) == []  # rerun and matplotlib kept out of $HOME

@@ -222,3 +222,19 @@ def test_joints_figure_marks_the_swing(pinned_run, tmp_path):
     path = tmp_path / "joints.png"
     save_figure(fig, path)
     assert path.stat().st_size > 20_000 and list(tmp_path.glob(".*")) == []
+
+
+def test_an_interrupted_run_is_recorded_to_its_last_tick(model, tmp_path):
+    tree = tmp_path / "mission.yaml"
+    tree.write_text(RELEASE_AND_SWING, encoding="utf-8")
+    mission = load_mission(tree)
+
+    def factory():
+        backend = PinnedBackend(model, mission.ladder, interrupt_at_tick=100)
+        return Runner(mission, backend, ImuPassThrough(model), model), None
+
+    result, batches = record(tmp_path / "run.rrd", factory)
+    assert result.outcome is Outcome.INTERRUPTED and result.ticks == 100
+    assert column(batches["/joints/q1/measured"], "tick") == list(range(100))
+    (outcome,) = column(batches["/tree/outcome"], "TextLog:text")
+    assert outcome == ["interrupted: interrupted (Ctrl-C)"]
