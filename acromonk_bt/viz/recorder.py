@@ -275,7 +275,7 @@ class Recorder:
                 np.full(b - a, n_nodes, dtype=np.int64)
             ),
         )
-        previous = status[:1] * 0 - 1 if self._prev_status is None else self._prev_status
+        previous = np.full_like(status[:1], -1) if self._prev_status is None else self._prev_status
         changed = np.flatnonzero(np.any(status != np.vstack([previous, status[:-1]]), axis=1))
         rows, texts = [], []
         for r in changed:
