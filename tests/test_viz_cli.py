@@ -128,3 +128,11 @@ def test_runs_get_distinct_folders(tmp_path):
     first = outputs.new_run_folder(tmp_path, now)
     second = outputs.new_run_folder(tmp_path, now)
     assert (first.name, second.name) == ("20260102-030405", "20260102-030405-1")
+
+
+def test_runs_dir_defaults_to_the_environment(tmp_path, tree, monkeypatch):
+    monkeypatch.setenv(outputs.RUNS_DIR_ENV, str(tmp_path / "elsewhere"))
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--tree", str(tree), "--no-record"]) == 0
+    assert (only_run(tmp_path / "elsewhere") / "summary.json").is_file()
+    assert not (tmp_path / "runs").exists()
