@@ -136,3 +136,23 @@ def test_runs_dir_defaults_to_the_environment(tmp_path, tree, monkeypatch):
     assert main(["run", "--tree", str(tree), "--no-record"]) == 0
     assert (only_run(tmp_path / "elsewhere") / "summary.json").is_file()
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_real_robot_run_is_on_the_time_timeline_without_truth(tmp_path, tree):
+    from runner_support import PinnedBackend
+
+    from acromonk_bt.behaviors.loader import load_mission
+    from acromonk_bt.estimation import ImuPassThrough
+    from acromonk_bt.model import RobotModel
+    from acromonk_bt.runner import Runner
+
+    model, mission = RobotModel(), load_mission(tree)
+    backend = PinnedBackend(model, mission.ladder)  # not the sim: no ground truth
+    run = outputs.RunOutputs.create(tmp_path / "runs", simulated=False)
+    recorder = run.recorder(backend)
+    assert recorder is not None and recorder.truth is None
+    result = Runner(mission, backend, ImuPassThrough(model), model, recorder=recorder).run()
+    run.finish(result, "pinned")
+    rows = view_cmd.entity_rows(run.recording)
+    assert rows["/joints/q1/measured"] == (result.ticks, ("tick", "time"))
+    assert not any(entity.startswith("/world/truth") for entity in rows)

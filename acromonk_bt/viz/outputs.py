@@ -93,10 +93,14 @@ class RunOutputs:
     folder: Path
     stream: rr.RecordingStream | None
     recording: Path | None
+    timeline: str = "sim_time"
 
     @classmethod
-    def create(cls, runs_dir: Path, record: bool = True, spawn: bool = False) -> RunOutputs:
-        """Make the folder and open the stream's sinks (file and/or live viewer)."""
+    def create(
+        cls, runs_dir: Path, record: bool = True, spawn: bool = False, simulated: bool = True
+    ) -> RunOutputs:
+        """Make the folder and open the stream's sinks (file and/or live viewer). The clock's
+        timeline is ``sim_time`` in simulation, ``time`` (the backend's wall clock) otherwise."""
         import rerun as rr
 
         from acromonk_bt.viz.blueprint import run_blueprint
@@ -104,11 +108,12 @@ class RunOutputs:
         if spawn:
             check_display()
         folder = new_run_folder(runs_dir)
+        timeline = "sim_time" if simulated else "time"
         if not (record or spawn):
-            return cls(folder, None, None)
+            return cls(folder, None, None, timeline)
         stream = rr.RecordingStream(APPLICATION_ID, recording_id=folder.name)
         recording = folder / RECORDING_NAME if record else None
-        blueprint = run_blueprint()
+        blueprint = run_blueprint(timeline, with_truth=simulated)
         if spawn:
             rr.spawn(connect=False, executable_path=str(viewer_executable()), recording=stream)
             sinks: list = [rr.GrpcSink()]
@@ -117,7 +122,7 @@ class RunOutputs:
             stream.set_sinks(*sinks, default_blueprint=blueprint)
         else:
             stream.save(recording, default_blueprint=blueprint)
-        return cls(folder, stream, recording)
+        return cls(folder, stream, recording, timeline)
 
     def recorder(self, backend: object) -> Recorder | None:
         """The runner's recorder; with simulation truth when ``backend`` is the sim."""
@@ -128,7 +133,7 @@ class RunOutputs:
         from acromonk_bt.viz.truth import SimTruth
 
         truth = SimTruth(backend) if isinstance(backend, SimBackend) else None
-        return Recorder(self.stream, truth=truth)
+        return Recorder(self.stream, timeline=self.timeline, truth=truth)
 
     def finish(self, result: RunResult, title: str) -> None:
         """Close the stream, write ``joints.png`` and say where everything is."""
