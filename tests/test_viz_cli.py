@@ -12,9 +12,14 @@ import pytest
 import rerun as rr
 from matplotlib import image
 from rerun.chunk import RrdReader
+from runner_support import PinnedBackend
 
+from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.commands import view_cmd
+from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.model import RobotModel
+from acromonk_bt.runner import Runner
 from acromonk_bt.viz import outputs
 
 BR = (
@@ -139,13 +144,6 @@ def test_runs_dir_defaults_to_the_environment(tmp_path, tree, monkeypatch):
 
 
 def test_a_real_robot_run_is_on_the_time_timeline_without_truth(tmp_path, tree):
-    from runner_support import PinnedBackend
-
-    from acromonk_bt.behaviors.loader import load_mission
-    from acromonk_bt.estimation import ImuPassThrough
-    from acromonk_bt.model import RobotModel
-    from acromonk_bt.runner import Runner
-
     model, mission = RobotModel(), load_mission(tree)
     backend = PinnedBackend(model, mission.ladder)  # not the sim: no ground truth
     run = outputs.RunOutputs.create(tmp_path / "runs", simulated=False)
