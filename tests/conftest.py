@@ -32,10 +32,11 @@ def upstream_dir(reference_dir: Path) -> Path:
 
 @pytest.fixture(autouse=True)
 def _no_home_writes(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch):
-    """Keep every tool (rerun, matplotlib) from writing into the user's home folder."""
+    """Keep every tool (rerun, matplotlib, run outputs) out of the home folder and the checkout."""
     base = tmp_path_factory.getbasetemp()
     monkeypatch.setenv("XDG_CONFIG_HOME", str(base / "xdg_config"))
     monkeypatch.setenv("XDG_DATA_HOME", str(base / "xdg_data"))
     monkeypatch.setenv("XDG_CACHE_HOME", str(base / "xdg_cache"))
     monkeypatch.setenv("MPLCONFIGDIR", str(base / "mpl"))
     monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.setenv("ACROMONK_RUNS_DIR", str(base / "runs"))  # `acromonk run` outputs
