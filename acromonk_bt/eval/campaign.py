@@ -5,6 +5,7 @@ to ``results.csv`` as trials finish so an interrupted campaign keeps what it ran
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
 import csv
 import functools
@@ -117,6 +118,7 @@ def _scaled_urdf(parameter: str, scale: float) -> Path:
         for key, value in inertia.attrib.items():
             inertia.set(key, repr(float(value) * scale))
     fd, name = tempfile.mkstemp(prefix=f"acromonk_{parameter}_{scale:.3f}_", suffix=".urdf")
+    atexit.register(os.unlink, name)
     with os.fdopen(fd, "wb") as handle:
         tree.write(handle, encoding="utf-8", xml_declaration=True)
     return Path(name)
@@ -133,6 +135,7 @@ def _state_mission_file(kind: str, controller: str) -> Path:
         f"      - catch: {{kind: {catch}}}\n      - at_fixed_point: {{point: {point}}}\n"
     )
     fd, name = tempfile.mkstemp(prefix=f"acromonk_{kind}_", suffix=".yaml")
+    atexit.register(os.unlink, name)
     with os.fdopen(fd, "w", encoding="utf-8") as handle:
         handle.write(text)
     return Path(name)
@@ -231,6 +234,8 @@ class PerturbedBackend:
 
     def read(self) -> SensorFrame:
         """The reading of ``delay_ticks`` ago, stamped with the current time."""
+        if self.delay_ticks == 0:
+            return self._frames[0]
         return replace(self._frames[0], time_s=self._frames[-1].time_s)
 
     def apply(self, torque_nm: float) -> None:

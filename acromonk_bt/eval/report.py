@@ -15,6 +15,7 @@ import numpy as np
 from acromonk_bt.eval.scenarios import PAPER_SUCCESS, PAPER_TABLE_IV, Scenario
 
 NOMINAL = "nominal_bf"
+_NO_LEVEL = ("nominal", "box", "initial_noise")  # families without a size to print
 NOMINAL_LEVEL = {"spacing": 0.34}  # where the nominal swing sits on a sweep (0 elsewhere)
 _METRICS = (
     ("energy_j", "energy J"),
@@ -97,7 +98,7 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
     lines.append("|" + "---|" * len(columns))
     for cell in cells:
         s = by_name[cell.scenario]
-        level = f"{s.level:g} {s.unit}".strip() if s.family not in ("nominal", "box") else ""
+        level = f"{s.level:g} {s.unit}".strip() if s.family not in _NO_LEVEL else ""
         outcomes = ", ".join(f"{k} {v}" for k, v in sorted(cell.outcomes.items()))
         row = [
             cell.scenario,
