@@ -20,6 +20,7 @@ from acromonk_bt.eval.campaign import (
     PerturbedBackend,
     Trial,
     _scaled_urdf,
+    plant_damping,
     read_results,
     run_campaign,
     run_trial,
@@ -27,6 +28,7 @@ from acromonk_bt.eval.campaign import (
 )
 from acromonk_bt.eval.report import markdown, plot_success, summarize
 from acromonk_bt.eval.scenarios import Scenario, default_scenarios
+from acromonk_bt.eval.sysid import Damping
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 
@@ -212,3 +214,14 @@ def test_every_scenario_runs_without_errors_for_pd_and_tvlqr(tmp_path):
     assert len(outcome.rows) == len(trials)
     errors = [(r["scenario"], r["message"]) for r in outcome.rows if r["outcome"] == "error"]
     assert not errors
+
+
+def test_identified_damping_reaches_the_plant_and_model_errors_scale_it():
+    fitted = Damping(0.08, 0.07)
+    assert plant_damping(SCENARIOS["model_damping_25"], fitted) == Damping(
+        pytest.approx(0.064), pytest.approx(0.056)
+    )
+    assert plant_damping(SCENARIOS["nominal_bf"], None) == Damping(0.044, 0.06)
+    trial = Trial(short("nominal_bf", 1.0), "pd", 0)
+    urdf, identified = run_trial(trial), run_trial(replace(trial, identified_damping=fitted))
+    assert urdf["energy_j"] != pytest.approx(identified["energy_j"], rel=1e-6)

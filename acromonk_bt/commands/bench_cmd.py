@@ -18,6 +18,7 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.campaign import progress_bar, run_campaign, trials_of
 from acromonk_bt.eval.report import markdown, plot_success, summarize, write_text
 from acromonk_bt.eval.scenarios import default_scenarios, select
+from acromonk_bt.eval.sysid import read_parameters
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")
@@ -48,6 +49,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--address", help="Ray cluster address for --executor ray (e.g. auto)")
     parser.add_argument(
         "--out", type=Path, default=Path("bench"), metavar="DIR", help="default: ./bench"
+    )
+    parser.add_argument(
+        "--scene-params",
+        type=Path,
+        metavar="YAML",
+        help="plant damping identified by 'acromonk sysid --write' (default: the URDF's)",
     )
     parser.add_argument("--list", action="store_true", help="list the scenarios and exit")
     parser.set_defaults(func=run)
@@ -89,7 +96,8 @@ def run(args: argparse.Namespace) -> int:
     if args.address is not None and args.executor != "ray":
         raise UsageError("--address", "only applies to --executor ray")
     controllers = _controllers(args.controllers)
-    trials = trials_of(scenarios, controllers, args.trials, args.seed)
+    identified = read_parameters(args.scene_params) if args.scene_params else None
+    trials = trials_of(scenarios, controllers, args.trials, args.seed, identified)
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = args.out / stamp
     try:
@@ -120,7 +128,9 @@ def run(args: argparse.Namespace) -> int:
         f"acromonk {__version__}, {platform.node()} ({os.cpu_count()} cores), "
         f"executor {args.executor}; {len(outcome.rows)} of {outcome.total} trials ran"
         + (" (interrupted)" if outcome.interrupted else "")
-        + f"; seeds {args.seed}..{args.seed + args.trials - 1}.",
+        + f"; seeds {args.seed}..{args.seed + args.trials - 1}; plant damping "
+        + (f"from {args.scene_params}" if identified else "the URDF's")
+        + ".",
         "",
         "Command: `acromonk " + " ".join(sys.argv[1:]) + "`",
     ]

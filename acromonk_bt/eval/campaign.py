@@ -37,7 +37,7 @@ from acromonk_bt.eval.scenarios import (
     BOX_SIZE_M,
     Scenario,
 )
-from acromonk_bt.eval.sysid import apply_elbow_damping
+from acromonk_bt.eval.sysid import Damping, apply_elbow_damping, scene_damping
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import default_urdf, resource_path
@@ -76,21 +76,27 @@ _STATE_MISSIONS = {
 
 @dataclass(frozen=True)
 class Trial:
-    """One campaign entry: everything its result depends on."""
+    """One campaign entry: everything its result depends on. ``identified_damping``
+    (from ``acromonk sysid --write``) replaces the URDF's damping in the plant."""
 
     scenario: Scenario
     controller: str
     seed: int
+    identified_damping: Damping | None = None
 
 
 def trials_of(
-    scenarios: Iterable[Scenario], controllers: Iterable[str], n_trials: int, seed: int = 0
+    scenarios: Iterable[Scenario],
+    controllers: Iterable[str],
+    n_trials: int,
+    seed: int = 0,
+    identified_damping: Damping | None = None,
 ) -> list[Trial]:
     """Scenario x controller x seed; deterministic scenarios once. Seeds are shared across
     controllers (common random numbers: each controller meets the same perturbations)."""
     controllers = list(controllers)
     return [
-        Trial(s, c, seed + k)
+        Trial(s, c, seed + k, identified_damping)
         for s in scenarios
         for c in controllers
         for k in range(n_trials if s.stochastic else 1)
@@ -161,10 +167,25 @@ def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mi
     return mission, mission.start.support_bar + (5 if s.mission == "forward_5x" else 1)
 
 
-def _sim_config(s: Scenario, ladder: Ladder, urdf: Path | None, seed: int) -> SimConfig:
-    contact = ContactParameters()
-    if s.model_error is not None and s.model_error[0] == "damping":
-        contact = replace(contact, hook_bar_damping_nms_rad=0.044 / (1.0 + s.model_error[1]))
+@functools.lru_cache(maxsize=1)
+def _urdf_damping() -> Damping:
+    return scene_damping()
+
+
+def plant_damping(s: Scenario, identified: Damping | None) -> Damping:
+    """The damping the plant simulates: identified (or the URDF's), over (1 + e) when the
+    controller's damping is off by e."""
+    base = identified if identified is not None else _urdf_damping()
+    if s.model_error is None or s.model_error[0] != "damping":
+        return base
+    scale = 1.0 / (1.0 + s.model_error[1])
+    return Damping(base.hook_bar_nms_rad * scale, base.elbow_nms_rad * scale)
+
+
+def _sim_config(
+    s: Scenario, ladder: Ladder, urdf: Path | None, damping: Damping, seed: int
+) -> SimConfig:
+    contact = ContactParameters(hook_bar_damping_nms_rad=damping.hook_bar_nms_rad)
     obstacles = ()
     if s.box:
         target_y = ladder.bar_yz(2)[0]
@@ -300,9 +321,9 @@ def fly_trial(trial: Trial) -> dict:
     plant_urdf = None
     if s.model_error is not None and s.model_error[0] != "damping":
         plant_urdf = _scaled_urdf(s.model_error[0], 1.0 / (1.0 + s.model_error[1]))
-    sim = SimBackend(_sim_config(s, mission.ladder, plant_urdf, sim_seed))
-    if s.model_error is not None and s.model_error[0] == "damping":
-        apply_elbow_damping(sim, 0.06 / (1.0 + s.model_error[1]))
+    damping = plant_damping(s, trial.identified_damping)
+    sim = SimBackend(_sim_config(s, mission.ladder, plant_urdf, damping, sim_seed))
+    apply_elbow_damping(sim, damping.elbow_nms_rad)
     impulse_at, force = None, (0.0, 0.0)
     if s.impulse_ns > 0.0:
         impulse_at = float(rng.uniform(*IMPULSE_WINDOW_S))
