@@ -57,6 +57,13 @@ def test_a_bad_config_is_a_one_line_usage_error(tmp_path, capsys):
 def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
     """``acromonk hw run`` over the virtual moteus, interrupted mid-mission."""
     log_path = tmp_path / "ticks.csv"
+    config = yaml.safe_load(VIRTUAL.read_text())
+    # Ctrl-C is under test, not the host's timing: lenient monitors and the light plant
+    config["motor"].update(watchdog_timeout_s=0.5, velocity_limit_rad_s=40.0)
+    config["control"].update(rate_hz=50.0, deadline_margin_s=0.1)
+    config["virtual"]["plant"] = "pinned"
+    lenient = tmp_path / "virtual.yaml"
+    lenient.write_text(yaml.safe_dump(config))
     proc = subprocess.Popen(
         [
             sys.executable,
@@ -65,7 +72,7 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
             "hw",
             "run",
             "--hw-config",
-            str(VIRTUAL),
+            str(lenient),
             "--log",
             str(log_path),
         ],
@@ -75,12 +82,12 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
     )
     deadline = time.monotonic() + 60.0
     while time.monotonic() < deadline:  # wait until the mission is ticking
-        if log_path.exists() and len(log_path.read_text().splitlines()) > 100:
+        if log_path.exists() and len(log_path.read_text().splitlines()) > 20:
             break
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1] == "acromonk: hw run: motor stopped: interrupted by SIGINT"
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))

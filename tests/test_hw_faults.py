@@ -27,9 +27,12 @@ from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.hw import FaultPlan, SafetyStop, open_backend
 from acromonk_bt.hw.config import parse_hw_config
 
-RATE_HZ = 50.0
+# Slow and lenient on purpose: on a loaded 2-core machine a thread can wait tens of ms for
+# a core (benchmarks/bench_can.py); the tests must not trip the monitors by themselves.
+RATE_HZ = 25.0
 PERIOD_S = 1.0 / RATE_HZ
-MARGIN_S = 0.012
+MARGIN_S = 0.03
+WATCHDOG_S = 0.2
 FAULT_AT = 15  # command count at which a fault is injected: mid-swing (the robot falls from B)
 
 
@@ -37,10 +40,8 @@ def _config(channel: str, **motor: float) -> object:
     return parse_hw_config(
         {
             "bus": {"transport": "python-can", "interface": "virtual", "channel": channel},
-            "motor": {"watchdog_timeout_s": 0.1, **motor},
+            "motor": {"watchdog_timeout_s": WATCHDOG_S, **motor},
             "imu": {"source": "virtual"},
-            # a wide margin: on a loaded 2-core machine replies take up to ~6 ms
-            # (benchmarks/bench_can.py); the tests must not trip the deadline by themselves
             "control": {"rate_hz": RATE_HZ, "deadline_margin_s": MARGIN_S},
             "estop": {"source": "moteus_aux", "aux_port": 2, "pin": 0, "pressed_level": 1},
             "virtual": {"plant": "pinned"},
@@ -150,15 +151,15 @@ def _nth_command(monitor: BusMonitor, n: int) -> BusFrame:
 
 def test_clean_run_ends_with_stop_and_a_closed_log(hil):
     make, monitor, log_path = hil
-    assert _run(make(), ticks=25) is None
+    assert _run(make(), ticks=12) is None
     monitor.close()
     commands = monitor.position_commands()
-    assert len(commands) == 25
+    assert len(commands) == 12
     for frame in commands:  # torque mode exactly as the issue asks
         assert frame.command[Register.COMMAND_KP_SCALE] == 0.0
         assert frame.command[Register.COMMAND_KD_SCALE] == 0.0
         assert frame.command[Register.COMMAND_FEEDFORWARD_TORQUE] == pytest.approx(1.0)
-        assert frame.command[Register.COMMAND_TIMEOUT] == pytest.approx(0.1)
+        assert frame.command[Register.COMMAND_TIMEOUT] == pytest.approx(WATCHDOG_S)
     assert monitor.commands()[-1].command[Register.MODE] == Mode.STOPPED
     rows = _log_rows(log_path)
     assert [r["event"] for r in rows[:1] + rows[-1:]] == ["reset", "closed"]
@@ -179,7 +180,7 @@ def test_dropped_replies_stop_the_motor(hil):
 
 def test_late_replies_past_the_deadline_stop_the_motor(hil):
     make, monitor, log_path = hil
-    stop = _run(make(FaultPlan(delay_replies_from=FAULT_AT, reply_delay_s=0.03)))
+    stop = _run(make(FaultPlan(delay_replies_from=FAULT_AT, reply_delay_s=2 * MARGIN_S)))
     monitor.close()
     assert stop is not None and stop.exit_code != 0
     assert stop.reason.startswith("deadline:")
@@ -231,12 +232,12 @@ def test_torque_request_of_50_nm_stops_the_motor_and_never_reaches_the_bus(hil):
 
 def test_torque_beyond_the_limit_is_clamped(hil):
     make, monitor, _ = hil
-    assert _run(make(), torque_nm=lambda k: -5.0, ticks=5) is None
+    assert _run(make(), torque_nm=lambda k: -5.0, ticks=3) is None
     monitor.close()
     sent = [f.command[Register.COMMAND_FEEDFORWARD_TORQUE] for f in monitor.position_commands()]
-    assert sent == pytest.approx([-3.5] * 5)
+    assert sent == pytest.approx([-3.5] * 3)
     limits = [f.command[Register.COMMAND_POSITION_MAX_TORQUE] for f in monitor.position_commands()]
-    assert limits == pytest.approx([3.5] * 5)
+    assert limits == pytest.approx([3.5] * 3)
 
 
 def test_elbow_rate_beyond_the_limit_stops_the_motor(hil):
@@ -288,7 +289,7 @@ def test_software_estop_from_another_thread(hil):
 
 def test_runner_overrun_misses_the_deadline(hil):
     make, monitor, log_path = hil
-    stop = _run(make(), on_tick=lambda k: time.sleep(0.04) if k == FAULT_AT else None)
+    stop = _run(make(), on_tick=lambda k: time.sleep(2 * PERIOD_S) if k == FAULT_AT else None)
     monitor.close()
     assert stop is not None and stop.reason.startswith(f"deadline: tick {FAULT_AT + 1} started")
     _assert_complete_log(log_path, stop.reason)
@@ -324,7 +325,7 @@ def test_a_second_signal_while_nobody_ticks_exits_and_the_watchdog_stops_the_mot
         os.kill(os.getpid(), signal.SIGINT)
     assert info.value.code == 130
     assert signal.getsignal(signal.SIGINT) is previous
-    time.sleep(0.15)  # past the 0.1 s watchdog
+    time.sleep(1.5 * WATCHDOG_S)
     values, _ = backend.query()
     backend.close()
     assert values[Register.MODE] == Mode.TIMEOUT  # the motor stopped by itself
@@ -344,7 +345,7 @@ def test_sigterm_ends_the_process_with_the_motor_stopped(tmp_path):
         config = parse_hw_config({{
             "bus": {{"transport": "python-can", "interface": "virtual", "channel": "{channel}"}},
             "imu": {{"source": "virtual"}}, "virtual": {{"plant": "pinned"}},
-            "motor": {{"watchdog_timeout_s": 0.1}},
+            "motor": {{"watchdog_timeout_s": {WATCHDOG_S}}},
             "control": {{"rate_hz": {RATE_HZ}, "deadline_margin_s": {MARGIN_S}}}}})
         backend = open_backend(config, log_path=r"{log_path}")
         try:
@@ -364,7 +365,7 @@ def test_sigterm_ends_the_process_with_the_motor_stopped(tmp_path):
         [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
     assert proc.stdout.readline().strip() == "running"
-    time.sleep(0.1)
+    time.sleep(0.4)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=10)
     assert proc.returncode == 143

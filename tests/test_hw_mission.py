@@ -22,19 +22,27 @@ from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
 
-class TruthRecorder(SimBackend):
-    """The MuJoCo plant, remembering its ground-truth pinned state after every step."""
+class TruthAtEachFrame:
+    """The EKF, keeping the plant's ground truth beside each estimate.
 
-    truth: list[np.ndarray]
+    The runner updates the estimator right after a reply; the virtual moteus moves its plant
+    only when the next frame arrives, so the plant then is where the reply described it.
+    """
 
-    def reset(self, initial, seed=None):
-        frame = super().reset(initial, seed)
-        self.truth = [self.ground_truth().x]
-        return frame
+    def __init__(self, plant: SimBackend) -> None:
+        self.ekf = ImuEncoderEkf(RobotModel(damping=True))
+        self.plant = plant
+        self.pairs: list[tuple[np.ndarray, np.ndarray]] = []
 
-    def step(self) -> None:
-        super().step()
-        self.truth.append(self.ground_truth().x)
+    def _keep(self, x: np.ndarray, support) -> np.ndarray:
+        self.pairs.append((x, self.plant.pinned_state(support)))
+        return x
+
+    def reset(self, frame, support):
+        return self._keep(self.ekf.reset(frame, support), support)
+
+    def update(self, frame, support, torque_nm):
+        return self._keep(self.ekf.update(frame, support, torque_nm), support)
 
 
 @pytest.mark.slow
@@ -45,31 +53,28 @@ def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
         {
             "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
             "imu": {"source": "virtual"},
-            "motor": {"watchdog_timeout_s": 0.05},
-            # the stack, not the host's real-time behaviour, is under test here
-            "control": {"rate_hz": 300.0, "deadline_margin_s": 0.02},
+            # the stack, not the host's real-time behaviour, is under test here: monitors
+            # as lenient as the config allows
+            "motor": {"watchdog_timeout_s": 2.0},
+            "control": {"rate_hz": 300.0, "deadline_margin_s": 1.0},
             "virtual": {"plant": "mujoco"},
         }
     )
-    plant = TruthRecorder(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
+    plant = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
     log_path = tmp_path / "hw_log.csv"
     backend = open_backend(
         config, model=model, ladder=mission.ladder, log_path=log_path, plant=plant
     )
-    runner = Runner(
-        mission, backend, ImuEncoderEkf(RobotModel(damping=True)), model, max_time_s=2.5
-    )
-    result = runner.run(seed=0)
+    estimator = TruthAtEachFrame(plant)
+    result = Runner(mission, backend, estimator, model, max_time_s=2.5).run(seed=0)
     assert result.outcome is not Outcome.INTERRUPTED
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows[-1]["event"] == "closed"
     ticks = [int(r["tick"]) for r in rows[:-1]]
     assert ticks == list(range(len(ticks))) and len(ticks) >= result.ticks - 1
-    # the runner's estimate at tick k describes the plant after k steps
-    n = min(result.ticks, len(plant.truth))
-    truth = np.array(plant.truth[:n])
-    estimate = result.log.x[:n]
+    estimate = np.array([x for x, _ in estimator.pairs])
+    truth = np.array([t for _, t in estimator.pairs])
     assert np.ptp(truth[:, 0]) > 0.5, "the robot did not swing"
     rms_q1 = float(np.sqrt(np.mean([wrap_angle(v) ** 2 for v in estimate[:, 0] - truth[:, 0]])))
     assert rms_q1 <= 0.02
@@ -84,8 +89,8 @@ def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_p
         {
             "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
             "imu": {"source": "virtual"},
-            "motor": {"watchdog_timeout_s": 0.05},
-            "control": {"rate_hz": 300.0, "deadline_margin_s": 0.02},
+            "motor": {"watchdog_timeout_s": 2.0, "velocity_limit_rad_s": 40.0},
+            "control": {"rate_hz": 300.0, "deadline_margin_s": 1.0},
             "virtual": {"plant": "mujoco"},
         }
     )
@@ -95,7 +100,7 @@ def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_p
         model=model,
         ladder=mission.ladder,
         log_path=log_path,
-        faults=FaultPlan(fault_from=150, fault_code=39),
+        faults=FaultPlan(fault_from=100, fault_code=39),
     )
     runner = Runner(mission, backend, ImuEncoderEkf(RobotModel(damping=True)), model)
     with pytest.raises(SafetyStop) as info:
@@ -103,4 +108,4 @@ def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_p
     assert info.value.reason == "motor 1 reports fault 39 (outside position limit)"
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
-    assert rows[-1]["event"] == info.value.reason and len(rows) == 151
+    assert rows[-1]["event"] == info.value.reason and len(rows) == 101

@@ -54,10 +54,12 @@ def rig():
     channel = _channel()
     devices: list[VirtualMoteus] = []
 
-    def make(direction: int = 1, initial: InitialCondition | None = None):
+    def make(direction: int = 1, initial: InitialCondition | None = None, realtime: bool = True):
         initial = initial if initial is not None else InitialCondition(fixed_point=FixedPoint.B)
         plant = PinnedPlant(control_period_s=PERIOD_S)
-        device = VirtualMoteus(channel, plant, convention=MotorConvention(direction))
+        device = VirtualMoteus(
+            channel, plant, convention=MotorConvention(direction), realtime=realtime
+        )
         device.reset(initial)
         devices.append(device.start())
         return device
@@ -86,7 +88,7 @@ def test_query_reports_the_plant_in_revolutions(rig):
 def test_torque_commands_drive_the_plant_in_lockstep(rig, direction):
     """The device's plant ends exactly where an offline integration with the same torques does."""
     make, client = rig
-    device = make(direction)
+    device = make(direction, realtime=False)
     convention = MotorConvention(direction)
     torques = [1.0 * math.sin(0.3 * k) for k in range(20)]
     for torque in torques:
@@ -99,8 +101,8 @@ def test_torque_commands_drive_the_plant_in_lockstep(rig, direction):
     for torque in torques:
         offline.apply(torque)
         offline.step()
+    values = client.cycle(client.controller.make_query())  # brings the plant to this time
     np.testing.assert_allclose(device.plant.x, offline.x, atol=1e-5)  # float32 torque on the wire
-    values = client.cycle(client.controller.make_query())
     elbow = convention.elbow_rad(values[Register.POSITION])
     assert elbow == pytest.approx(offline.x[1], abs=1e-5)
 

@@ -10,6 +10,7 @@ writes the reason to the tick log and raises ``SafetyStop``; the backend stays s
 from __future__ import annotations
 
 import asyncio
+import gc
 import logging
 import math
 import signal
@@ -174,6 +175,9 @@ class HwBackend:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         """Stop the motor, check the robot hangs still where the first node expects it."""
         self._install_signal_handlers()
+        # Everything allocated so far leaves the garbage collector's view: a full collection
+        # over a large heap stalls a tick by tens of ms; the run's own garbage stays collected.
+        gc.freeze()
         if self._placer is not None:
             self._placer(initial, seed)
         self._failure = None
@@ -305,6 +309,7 @@ class HwBackend:
                 self._log.row(tick=self._tick, time_s=self._now_s(), event="closed")
             self._log.close()
             self._restore_signal_handlers()
+            gc.unfreeze()
             close_transport = getattr(self._transport, "close", None)
             if close_transport is not None:  # older Pi3HatRouter versions have none
                 close_transport()

@@ -2,7 +2,7 @@
 
 It answers moteus register frames, decoded and encoded with the moteus library's own
 multiplex code, drives a plant (anything with the ``Backend`` interface: ``PinnedPlant``
-or the MuJoCo scene) in lockstep, one control period per command, and serves the plant's
+or the MuJoCo scene) in real time or in lockstep with the commands, and serves the plant's
 IMU through ``VirtualImu``. ``FaultPlan`` injects the failures the safety layer must catch.
 """
 
@@ -46,6 +46,7 @@ _ENCODERS: dict[int, Callable[[Writer, float, int], None]] = {
     Register.AUX2_GPIO_STATUS: Writer.write_int,
 }
 _READ_ERROR_UNKNOWN_REGISTER = 1
+_MAX_CATCH_UP_STEPS = 1000  # how far a plant catches up after a stalled host, at most
 _SUPPLY_V = 24.0
 _BOARD_TEMPERATURE_C = 35.0
 _QDD100_TORQUE_CONSTANT_NM_A = 0.106 * 6.0  # at the output of its 6:1 planetary stage
@@ -80,11 +81,14 @@ def _reached(count: int, start: int | None) -> bool:
 class VirtualMoteus:
     """One moteus (id ``motor_id``) on python-can virtual ``channel``, driving ``plant``.
 
-    Every frame that writes a mode counts as one command; a torque (position mode) command
-    advances the plant one control period after the reply went out, so runs are deterministic
-    whatever the host's timing (a stopped virtual robot holds still). Like the firmware it
-    obeys the watchdog: a position command not followed by another within its
-    ``watchdog_timeout`` drops to TIMEOUT mode (zero torque) until a stop command.
+    Before answering a frame the plant is brought to the frame's time under the torque
+    applied so far: with ``realtime`` the wall time since the first torque command (as a
+    robot lives: a stalled host finds it further on; before that command it hangs at rest
+    where ``reset`` put it), else one control period per torque command received before
+    (deterministic, for tests that compare with an offline integration). Every frame
+    that writes a mode counts as one command. Like the firmware it obeys the watchdog: a
+    position command not followed by another within its ``watchdog_timeout`` drops to
+    TIMEOUT mode (zero torque) until a stop command.
     """
 
     def __init__(
@@ -94,8 +98,10 @@ class VirtualMoteus:
         motor_id: int = 1,
         convention: MotorConvention | None = None,
         faults: FaultPlan | None = None,
+        realtime: bool = True,
     ) -> None:
         self.channel = channel
+        self.realtime = realtime
         self.plant = plant
         self.motor_id = int(motor_id)
         self.convention = convention if convention is not None else MotorConvention()
@@ -103,6 +109,9 @@ class VirtualMoteus:
         self.mode = Mode.STOPPED
         self.fault = 0
         self.commands = 0
+        self._torque_commands = 0
+        self._steps = 0  # plant steps since reset
+        self._clock_start_s: float | None = None  # wall time of the first torque command
         self._offset_rev = 0.0
         self._torque_motor_nm = 0.0  # raw moteus direction
         self._watchdog_s = math.inf
@@ -120,6 +129,8 @@ class VirtualMoteus:
         with self._lock:
             self._frame = self._sample = self.plant.reset(initial, seed)
             self.mode, self.fault, self.commands = Mode.STOPPED, 0, 0
+            self._torque_commands = self._steps = 0
+            self._clock_start_s = None
             self._torque_motor_nm = 0.0
             return self._frame
 
@@ -167,21 +178,26 @@ class VirtualMoteus:
         with self._lock:
             overdue = time.monotonic() - self._last_command_s > self._watchdog_s
             if self.mode == Mode.POSITION and overdue:
+                self._advance(time.monotonic())
                 self.mode, self._torque_motor_nm = Mode.TIMEOUT, 0.0
-                self.plant.apply(0.0)
+                self.plant.apply(0.0)  # from here on, the plant swings freely
 
     def _handle(self, message: can.Message) -> None:
         parsed = parse_registers(bytes(message.data))
         with self._lock:
-            wrote_mode = Register.MODE in parsed.command
-            if wrote_mode:
+            self._advance(time.monotonic())
+            if Register.MODE in parsed.command:
                 self.commands += 1
                 self._last_command_s = time.monotonic()
             self._apply_writes(parsed.command)
+            if Register.MODE in parsed.command and self.mode == Mode.POSITION:
+                self._torque_commands += 1
+                if self._clock_start_s is None:
+                    self._clock_start_s = time.monotonic()
+            self.plant.apply(self.convention.elbow_nm(self._torque_motor_nm))
             reply = self._encode_reply(parsed.query) if parsed.query else None
             self._sample = self._frame  # what the IMU reports for this cycle
             count = self.commands
-            advance = wrote_mode and self.mode == Mode.POSITION
         wants_reply = bool(message.arbitration_id & 0x8000) and reply is not None
         if wants_reply and not _reached(count, self.faults.drop_replies_from):
             if _reached(count, self.faults.delay_replies_from):
@@ -196,11 +212,21 @@ class VirtualMoteus:
                     bitrate_switch=True,
                 )
             )
-        if advance:
-            with self._lock:
-                self.plant.apply(self.convention.elbow_nm(self._torque_motor_nm))
-                self.plant.step()
-                self._frame = self.plant.read()
+
+    def _advance(self, now_s: float) -> None:
+        """Step the plant, under the torque applied so far, to the time of a frame at ``now_s``."""
+        if self.realtime:
+            if self._clock_start_s is None:
+                return
+            elapsed_s = now_s - self._clock_start_s
+            target = math.floor(elapsed_s / self.plant.control_period_s + 0.5)
+        else:
+            target = self._torque_commands
+        for _ in range(min(target - self._steps, _MAX_CATCH_UP_STEPS)):
+            self.plant.step()
+        if target > self._steps:
+            self._frame = self.plant.read()
+            self._steps = target  # after a very long stall the plant skips the rest
 
     def _apply_writes(self, command: dict[int, float]) -> None:
         if _reached(self.commands, self.faults.fault_from):
