@@ -49,7 +49,8 @@ def _backend(rate_hz: float, log_path: Path):
 def round_trips(cycles: int) -> np.ndarray:
     """Back-to-back cycles, no waiting: seconds per torque command and its reply."""
     channel = f"bench-{uuid.uuid4().hex[:8]}"
-    device = VirtualMoteus(channel, PinnedPlant()).start()
+    # lockstep: every command steps the plant once, as every tick of a real-time run does
+    device = VirtualMoteus(channel, PinnedPlant(), realtime=False).start()
     transport = moteus.Transport([moteus.PythonCanDevice(interface="virtual", channel=channel)])
     controller = moteus.Controller(id=1, transport=transport)
     convention = MotorConvention()
