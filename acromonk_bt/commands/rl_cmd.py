@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+from dataclasses import replace
 from pathlib import Path
 from types import ModuleType
 
@@ -52,6 +53,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     train.add_argument("--eval-episodes", type=int, default=20)
     train.add_argument("--checkpoint-every", type=int, default=50_000, metavar="STEPS")
     train.add_argument("--resume", type=Path, metavar="ZIP", help="continue from a checkpoint")
+    train.add_argument(
+        "--plan-starts",
+        type=float,
+        default=0.0,
+        metavar="P",
+        help="probability of starting an episode on the BF plan instead of after BR",
+    )
     _add_hold_target(train)
     train.set_defaults(func=run_train)
     export = rl_sub.add_parser("export", help="write an SB3 PPO policy as a numpy .npz")
@@ -84,7 +92,9 @@ def run_train(args: argparse.Namespace) -> int:
         eval_episodes=args.eval_episodes,
         checkpoint_every_steps=args.checkpoint_every,
     )
-    train.train(config, args.out, _env_config(args), resume=args.resume)
+    env_config = _env_config(args)
+    swing = replace(env_config.swing, plan_start_probability=args.plan_starts)
+    train.train(config, args.out, replace(env_config, swing=swing), resume=args.resume)
     print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
     return 0
 

@@ -116,3 +116,6 @@ def register() -> None:
     """Register ``AcroMonkBF-v0`` with Gymnasium (idempotent)."""
     if ENV_ID not in gym.registry:
         gym.register(id=ENV_ID, entry_point=AcroMonkBFEnv)
+
+
+register()

@@ -9,11 +9,12 @@ from the state our BR really leaves.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.control.plans import load_plan
 from acromonk_bt.model import Support, motor_sign
 from acromonk_bt.rl.reward import BFGeometry
 from acromonk_bt.sim.backend import SimBackend, SimConfig
@@ -39,6 +40,10 @@ class SwingConfig:
     release_elbow_vel_rad_s: float = 1.45
     release_timeout_s: float = 0.3
     start_noise_scale: float = 1.0  # times SIGMA_BR0 added to the released state
+    # Probability that a start is a state of the shipped BF plan at a uniformly drawn time
+    # instead of a release (reference state initialisation): a policy that starts near the
+    # front bar learns what seats the hook long before one from BR finds it by chance.
+    plan_start_probability: float = 0.0
 
 
 class BFSwing:
@@ -68,6 +73,7 @@ class BFSwing:
         self._target_bar_geom = scene.bar_geoms[cfg.support_bar + 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
+        self._plan = load_plan("BF", cfg.support) if cfg.plan_start_probability > 0.0 else None
 
     @property
     def time_s(self) -> float:
@@ -77,13 +83,23 @@ class BFSwing:
         """Reset at B, settle, back-release, add ``start_noise_scale`` * sigma_BR0 noise.
 
         Noise that would push a hook into a bar is drawn again (up to 20 times, then none).
-        Returns the pinned state at the switch to BF.
+        With ``plan_start_probability``, start on the plan instead (a collision-free state of
+        it, else the release). Returns the pinned state the swing starts from.
         """
         cfg, backend = self.config, self.backend
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
         )
-        backend.reset(initial, seed=int(rng.integers(2**31)))
+        seed = int(rng.integers(2**31))
+        if cfg.plan_start_probability > 0.0 and rng.random() < cfg.plan_start_probability:
+            for _ in range(20):
+                x = self._plan.state(rng.uniform(0.0, self._plan.duration_s))
+                backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
+                if not self.collided() and not any(
+                    backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
+                ):
+                    return self.state()
+        backend.reset(initial, seed=seed)
         for _ in range(round(cfg.settle_s / backend.control_period_s)):
             backend.step()
         self._release()

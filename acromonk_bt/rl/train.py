@@ -55,9 +55,14 @@ class _Progress(BaseCallback):
         super().__init__()
         self.every_steps = every_steps
         self._t0 = time.perf_counter()
+        self._start_steps = 0
         self._returns: list[float] = []
         self._lengths: list[int] = []
         self._successes: list[bool] = []
+
+    def _on_training_start(self) -> None:
+        self._t0 = time.perf_counter()
+        self._start_steps = self.num_timesteps  # > 0 when resuming
 
     def _on_step(self) -> bool:
         for info, done in zip(self.locals["infos"], self.locals["dones"], strict=True):
@@ -66,7 +71,7 @@ class _Progress(BaseCallback):
                 self._lengths.append(int(info["episode"]["l"]))
                 self._successes.append(bool(info.get("is_success", False)))
         if self.num_timesteps % self.every_steps == 0 and self._returns:
-            rate = self.num_timesteps / (time.perf_counter() - self._t0)
+            rate = (self.num_timesteps - self._start_steps) / (time.perf_counter() - self._t0)
             log.info(
                 "steps %d (%.0f/s): %d episodes, return %.1f, length %.0f, success %.2f",
                 self.num_timesteps,
@@ -104,6 +109,7 @@ def train(
     run = {
         "train": asdict(config),
         "end_at_target": env_config.end_at_target,
+        "plan_start_probability": env_config.swing.plan_start_probability,
         "resumed_from": str(resume) if resume else None,
     }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))

@@ -1,0 +1,45 @@
+"""The BF swing set-up shared by the env and the landing trials (numpy only)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.model import Support
+from acromonk_bt.rl.episode import BFSwing, SwingConfig
+
+
+@pytest.fixture(scope="module")
+def swing() -> BFSwing:
+    return BFSwing(SwingConfig(start_noise_scale=0.0))
+
+
+def test_the_simulated_release_frees_the_back_hook_and_keeps_the_support(swing) -> None:
+    x = swing.start(np.random.default_rng(0))
+    gt = swing.backend.ground_truth()
+    assert gt.seated_bar[Support.HOOK_1] == 2 and gt.seated_bar[Support.HOOK_2] is None
+    assert x[3] > 1.45  # the switch condition, measured on the (noisy) encoder
+    assert not swing.collided() and not swing.support_lost() and not swing.landed()
+    # the swing hook sits just in front of and above the back bar (m, support bar frame)
+    p = swing.swing_groove(x[:2])
+    assert np.hypot(*(p - swing.geometry.p_back_m)) < 0.03
+
+
+def test_pushing_the_swing_hook_down_onto_the_back_bar_collides(swing) -> None:
+    swing.start(np.random.default_rng(0))
+    hits = 0
+    for _ in range(10):
+        swing.step(-3.0)
+        hits += swing.collided()
+    assert hits > 0 and not swing.support_lost()
+
+
+def test_plan_starts_lie_on_the_plan_and_touch_nothing_but_the_support() -> None:
+    swing = BFSwing(SwingConfig(plan_start_probability=1.0))
+    plan = load_plan("BF", Support.HOOK_1)
+    states = plan.resampled(20_000.0).x
+    for seed in range(5):
+        x = swing.start(np.random.default_rng(seed))
+        assert np.min(np.linalg.norm(states - x, axis=1)) < 5e-3  # 50 us of the plan
+        assert not swing.collided()
