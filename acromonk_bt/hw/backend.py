@@ -244,6 +244,8 @@ class HwBackend:
 
     def step(self) -> None:
         """Wait for the next tick, send the torque, read motor and IMU, check everything."""
+        if self._frame is None:
+            raise RuntimeError("step() before reset()")
         self._raise_if_stopped()
         self._check_signal()
         margin_s = self.config.control.deadline_margin_s
