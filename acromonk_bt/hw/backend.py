@@ -305,7 +305,8 @@ class HwBackend:
             return
         self._closed = True
         try:
-            self._send_stop()
+            self._shorten_receive_polls()
+            self._send_stop(query=True)  # its reply wakes the receive thread for the new poll
         finally:
             if self._failure is None:
                 self._log.row(tick=self._tick, time_s=self._now_s(), event="closed")
@@ -415,11 +416,23 @@ class HwBackend:
         self._log.row(tick=self._tick, time_s=self._now_s(), event=reason)
         raise self._failure
 
-    def _send_stop(self) -> None:
+    def _send_stop(self, query: bool = False) -> None:
         try:
-            self._run(self._transport.cycle([self._controller.make_stop()]), _STOP_TIMEOUT_S)
+            command = self._controller.make_stop(query=query)
+            self._run(self._transport.cycle([command]), _STOP_TIMEOUT_S)
+        except TimeoutError:
+            pass  # the stop went out; only its reply is missing
         except Exception as exc:  # the watchdog still stops the motor
             log.error("could not send the stop command: %s", exc)
+
+    def _shorten_receive_polls(self) -> None:
+        """python-can's receive thread polls the bus with a 1 s timeout, so closing it waits
+        up to a second; a short poll makes ``close()`` quick (a speed-up only)."""
+        devices = getattr(self._transport, "devices", None)
+        for device in devices() if callable(devices) else ():
+            notifier = getattr(device, "_notifier", None)
+            if notifier is not None:
+                notifier.timeout = 0.01
 
     def _raise_if_stopped(self) -> None:
         if self._failure is not None:
