@@ -185,14 +185,19 @@ class _Recording:
         return self._keep(self.inner.update(frame, support, torque_nm), support)
 
 
-def test_ekf_in_the_loop_of_a_forward_5x_run(robot):
-    """The runner with the EKF on forward_5x in MuJoCo with noisy sensors: every tick of
-    the run (swings, releases, catches, recoveries, support switches) against truth."""
-    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+def test_ekf_in_the_loop_of_forward_5x(robot):
+    """The runner with the EKF on forward_5x (TVLQR) in MuJoCo with noisy sensors: the
+    mission succeeds, and every tick (swings, releases, catches, support switches) is
+    within the issue's RMS bounds of the truth."""
+    mission = load_mission(
+        resource_path("trees", "forward_5x.yaml"), params={"controller": "tvlqr"}
+    )
     sim = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), sensors=NOISY, seed=0))
     recording = _Recording(ImuEncoderEkf(robot), sim)
-    Runner(mission, sim, recording, RobotModel()).run(seed=0)
+    result = Runner(mission, sim, recording, RobotModel()).run(seed=0)
+    assert result.success and result.bars_advanced == 5, result.message
     est, truth = np.array(recording.estimates), np.array(recording.truth)
+    assert {Support.HOOK_1, Support.HOOK_2} <= set(recording.supports)
     assert len(est) > 1000
     assert _wrapped_rms(est[:, 0], truth[:, 0]) <= 0.02
     assert float(np.sqrt(np.mean((est[:, 2] - truth[:, 2]) ** 2))) <= 0.15

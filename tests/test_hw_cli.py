@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 
 from acromonk_bt.cli import main
@@ -93,3 +94,21 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
         rows = list(csv.DictReader(f))
     assert rows[-1]["event"] == "interrupted by SIGINT"
     assert [int(r["tick"]) for r in rows[:-1]] == list(range(len(rows) - 1))
+
+
+@pytest.mark.slow
+def test_hw_run_completes_forward_5x_over_the_virtual_moteus(tmp_path, capsys):
+    """The whole mission over the real protocol path, the EKF in the loop, MuJoCo as plant."""
+    config = yaml.safe_load(VIRTUAL.read_text())
+    config["motor"]["watchdog_timeout_s"] = 2.0  # the stack is under test, not the host
+    config["control"]["deadline_margin_s"] = 1.0
+    lenient = tmp_path / "virtual.yaml"
+    lenient.write_text(yaml.safe_dump(config))
+    log_path = tmp_path / "ticks.csv"
+    argv = ["hw", "run", "--hw-config", str(lenient), "--controller", "tvlqr"]
+    assert main([*argv, "--log", str(log_path)]) == 0
+    out = capsys.readouterr().out
+    assert "mission forward_5x: success (mission complete); bars advanced 5" in out
+    with log_path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert rows[-1]["event"] == "closed" and len(rows) > 5000

@@ -54,6 +54,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="mission YAML (default: trees/forward_5x.yaml)",
     )
+    run.add_argument(
+        "--controller",
+        metavar="NAME",
+        help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...)",
+    )
     run.add_argument("--log", type=Path, metavar="PATH", help="write the backend's tick log (CSV)")
     run.add_argument("--max-time", type=float, metavar="S", help="mission timeout in s")
     add_model_argument(run)
@@ -171,7 +176,8 @@ def run_mission(args: argparse.Namespace) -> int:
     if args.log is not None and not args.log.parent.is_dir():
         raise UsageError(f"--log {args.log}", "the folder does not exist", "create it first")
     config = load_hw_config(args.hw_config)
-    mission = load_mission(args.tree)
+    params = {"controller": args.controller} if args.controller is not None else None
+    mission = load_mission(args.tree, params=params)
     model = RobotModel(args.model)
     mission.ladder.check_span(model.reach_m)
     backend = open_backend(config, model=model, ladder=mission.ladder, log_path=args.log)
