@@ -1,6 +1,7 @@
 # The robot's hardware config, pointed at a simulated moteus on a python-can virtual bus.
-# `acromonk run --backend hw --hw-config configs/virtual.yaml` drives the real moteus
-# protocol path end to end; the virtual device's plant stands in for the robot.
+# `acromonk hw run --hw-config configs/virtual.yaml --controller tvlqr` flies forward_5x
+# over the real moteus protocol path end to end; the virtual device's plant (the MuJoCo
+# scene) stands in for the robot.
 bus:
   transport: python-can
   interface: virtual
