@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acromonk_bt.control.plans import load_plan
 from acromonk_bt.model import Support
 from acromonk_bt.rl.episode import BFSwing, SwingConfig
 
@@ -35,11 +34,13 @@ def test_pushing_the_swing_hook_down_onto_the_back_bar_collides(swing) -> None:
     assert hits > 0 and not swing.support_lost()
 
 
-def test_plan_starts_lie_on_the_plan_and_touch_nothing_but_the_support() -> None:
-    swing = BFSwing(SwingConfig(plan_start_probability=1.0))
-    plan = load_plan("BF", Support.HOOK_1)
-    states = plan.resampled(20_000.0).x
+def test_arrival_starts_put_the_swing_groove_above_the_target_bar() -> None:
+    swing = BFSwing(SwingConfig(arrival_start_probability=1.0))
+    (y_lo, y_hi), (z_lo, z_hi) = swing.config.arrival_offset_m
     for seed in range(5):
         x = swing.start(np.random.default_rng(seed))
-        assert np.min(np.linalg.norm(states - x, axis=1)) < 5e-3  # 50 us of the plan
+        dy, dz = swing.swing_groove(x[:2]) - swing.geometry.p_front_m
+        assert y_lo - 1e-6 <= dy <= y_hi + 1e-6 and z_lo - 1e-6 <= dz <= z_hi + 1e-6
+        vy, vz = swing.pinned.frame_velocity(Support.HOOK_2.value, x[:2], x[2:])
+        assert vy >= -1e-6 and vz <= 1e-6  # forward and down
         assert not swing.collided()

@@ -54,11 +54,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     train.add_argument("--checkpoint-every", type=int, default=50_000, metavar="STEPS")
     train.add_argument("--resume", type=Path, metavar="ZIP", help="continue from a checkpoint")
     train.add_argument(
-        "--plan-starts",
+        "--arrival-starts",
         type=float,
         default=0.0,
         metavar="P",
-        help="probability of starting an episode on the BF plan instead of after BR",
+        help="probability of starting an episode above the target bar instead of after BR",
     )
     _add_hold_target(train)
     train.set_defaults(func=run_train)
@@ -93,7 +93,7 @@ def run_train(args: argparse.Namespace) -> int:
         checkpoint_every_steps=args.checkpoint_every,
     )
     env_config = _env_config(args)
-    swing = replace(env_config.swing, plan_start_probability=args.plan_starts)
+    swing = replace(env_config.swing, arrival_start_probability=args.arrival_starts)
     train.train(config, args.out, replace(env_config, swing=swing), resume=args.resume)
     print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
     return 0

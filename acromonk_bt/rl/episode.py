@@ -14,7 +14,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
-from acromonk_bt.control.plans import load_plan
 from acromonk_bt.model import Support, motor_sign
 from acromonk_bt.rl.reward import BFGeometry
 from acromonk_bt.sim.backend import SimBackend, SimConfig
@@ -40,10 +39,19 @@ class SwingConfig:
     release_elbow_vel_rad_s: float = 1.45
     release_timeout_s: float = 0.3
     start_noise_scale: float = 1.0  # times SIGMA_BR0 added to the released state
-    # Probability that a start is a state of the shipped BF plan at a uniformly drawn time
-    # instead of a release (reference state initialisation): a policy that starts near the
-    # front bar learns what seats the hook long before one from BR finds it by chance.
-    plan_start_probability: float = 0.0
+    # Probability that a start is an arrival instead of a release: the swing groove a few
+    # cm behind and above the target bar, moving forward and down (a start-state
+    # curriculum). A policy from BR parks the hook's tip on the back of the bar; one that
+    # also starts above it learns what seats the hook, which BR starts rarely find.
+    arrival_start_probability: float = 0.0
+    arrival_offset_m: tuple[tuple[float, float], tuple[float, float]] = (
+        (-0.04, 0.01),
+        (0.01, 0.06),
+    )
+    arrival_velocity_m_s: tuple[tuple[float, float], tuple[float, float]] = (
+        (0.0, 0.6),
+        (-0.8, 0.0),
+    )
 
 
 class BFSwing:
@@ -73,7 +81,6 @@ class BFSwing:
         self._target_bar_geom = scene.bar_geoms[cfg.support_bar + 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
-        self._plan = load_plan("BF", cfg.support) if cfg.plan_start_probability > 0.0 else None
 
     @property
     def time_s(self) -> float:
@@ -83,17 +90,17 @@ class BFSwing:
         """Reset at B, settle, back-release, add ``start_noise_scale`` * sigma_BR0 noise.
 
         Noise that would push a hook into a bar is drawn again (up to 20 times, then none).
-        With ``plan_start_probability``, start on the plan instead (a collision-free state of
-        it, else the release). Returns the pinned state the swing starts from.
+        With ``arrival_start_probability``, start above the target bar instead (a
+        collision-free draw, else the release). Returns the pinned state the swing starts from.
         """
         cfg, backend = self.config, self.backend
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
         )
         seed = int(rng.integers(2**31))
-        if cfg.plan_start_probability > 0.0 and rng.random() < cfg.plan_start_probability:
+        if cfg.arrival_start_probability > 0.0 and rng.random() < cfg.arrival_start_probability:
             for _ in range(20):
-                x = self._plan.state(rng.uniform(0.0, self._plan.duration_s))
+                x = self._arrival(rng)
                 backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
                 if not self.collided() and not any(
                     backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
@@ -106,6 +113,14 @@ class BFSwing:
         if cfg.start_noise_scale > 0.0:
             self._perturb(rng)
         return self.state()
+
+    def _arrival(self, rng: np.random.Generator) -> np.ndarray:
+        """A pinned state with the swing groove near the target bar, moving as drawn."""
+        cfg = self.config
+        offset = np.array([rng.uniform(*r) for r in cfg.arrival_offset_m])
+        velocity = np.array([rng.uniform(*r) for r in cfg.arrival_velocity_m_s])
+        q = self.pinned.inverse_kinematics(self.geometry.p_front_m + offset, elbow_up=True)
+        return np.concatenate([q, self.pinned.inverse_kinematics_velocity(q, velocity)])
 
     def _release(self) -> None:
         cfg, backend = self.config, self.backend

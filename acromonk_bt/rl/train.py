@@ -109,7 +109,7 @@ def train(
     run = {
         "train": asdict(config),
         "end_at_target": env_config.end_at_target,
-        "plan_start_probability": env_config.swing.plan_start_probability,
+        "arrival_start_probability": env_config.swing.arrival_start_probability,
         "resumed_from": str(resume) if resume else None,
     }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
