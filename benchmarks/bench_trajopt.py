@@ -21,7 +21,7 @@ import numpy as np
 from acromonk_bt.commands.common import print_table
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.collocation import SwingProblem, drake_cost
-from acromonk_bt.planning.config import BEHAVIORS, TrajoptConfig, default_config_path, load_config
+from acromonk_bt.planning.config import BEHAVIORS, TrajoptConfig, authors_config_path, load_config
 from acromonk_bt.planning.planner import optimize
 from acromonk_bt.trajectory import Trajectory
 
@@ -55,7 +55,7 @@ def main() -> int:
     robot = RobotModel()
     rows = []
     for behavior in behaviors:
-        config = load_config(default_config_path(behavior))
+        config = load_config(authors_config_path(behavior))  # the anchor: the authors' N = 20
         authors = authors_plan(behavior, config)
         for support in supports:
             start = time.perf_counter()

@@ -17,7 +17,7 @@ BACK_BAR_YZ = np.array([-0.34, 0.0])  # the paper's 0.34 m ladder, support bar a
 FRONT_BAR_YZ = np.array([0.34, 0.0])
 # xf's neighbourhood, physically: the bar (radius 12 mm) touches the hook's outline (overall
 # radius 35 mm, paper Sec. II-A) when the groove comes within 47 mm of the bar centre; the
-# plans end with the groove 21 mm from it, moving down onto it.
+# plans end with the groove 29 mm above it, moving down onto it.
 CATCH_DISTANCE_M = DEFAULT_BAR_RADIUS_M + HookGeometry().overall_radius_m
 CATCH_WINDOW_S = 0.1  # closest approach sought within T +- this
 
@@ -52,6 +52,10 @@ def closest_approach_m(model: PinnedModel, run: Rollout, plan: Trajectory) -> fl
     return min(swing_hook_distance_m(model, x, FRONT_BAR_YZ) for x in run.x[near_end])
 
 
-def br_initial_states(n_trials: int, seed: int = 0) -> np.ndarray:
-    """``n_trials`` seeded draws of x_BR0 + N(0, diag(sigma_BR0^2)), shape (n, 4)."""
-    return X_BR0 + np.random.default_rng(seed).normal(size=(n_trials, 4)) * SIGMA_BR0
+def br_initial_states(n_trials: int, seed: int = 0, mean: np.ndarray = X_BR0) -> np.ndarray:
+    """``n_trials`` seeded draws of ``mean`` + N(0, diag(sigma_BR0^2)), shape (n, 4).
+
+    ``mean``: the paper's x_BR0, or a plan's x0 (our plans start at the release state the
+    simulation measures for their support).
+    """
+    return mean + np.random.default_rng(seed).normal(size=(n_trials, 4)) * SIGMA_BR0

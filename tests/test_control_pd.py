@@ -68,7 +68,7 @@ def test_elbow_mobility_bound_holds_along_any_state():
 
 @pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
 def test_paper_gains_are_kept_where_stable_and_kd_is_lowered_where_not(support):
-    robot = RobotModel()
+    robot = RobotModel(damping=True)  # as the plans were made
     model, plan = robot.pinned(support), load_plan("BF", support)
     period_s = 1.0 / 300.0
     paper_unstable = PDGains().kd_nms_rad > 2.0 / (period_s * max_elbow_mobility(model))

@@ -14,19 +14,25 @@ from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.tvlqr import TVLQRController
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.config import default_config_path, load_config
 from acromonk_bt.resources import resource_path
 
 
 @pytest.fixture(scope="module")
 def robot():
-    return RobotModel()
+    return RobotModel(damping=True)  # as the BF plans were made (trajectories/BF.yaml)
 
 
 @pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
 def test_each_support_has_its_own_bf_plan_from_back_to_front_bar(robot, support):
     plan = load_plan("BF", support)
     model = robot.pinned(support)
-    np.testing.assert_allclose(plan.x0, X_BR0, atol=0.01)
+    # the release state the scene measures for this support, within ~3 sigma_BR0 of x_BR0
+    # in the angles (the rates differ more: trajectories/BF.yaml)
+    x0_by_support = load_config(default_config_path("BF")).x0_by_support
+    assert x0_by_support is not None
+    np.testing.assert_allclose(plan.x0, x0_by_support[support.value], atol=1e-9)
+    np.testing.assert_allclose(plan.x0[:2], X_BR0[:2], atol=0.11)
     # pinned coordinates are the same geometry for either support: back bar to front bar
     assert swing_hook_distance_m(model, plan.x0, BACK_BAR_YZ) < 0.04
     assert swing_hook_distance_m(model, plan.xf, FRONT_BAR_YZ) < 0.04

@@ -46,6 +46,8 @@ def test_features_file_expands_subtrees_parameters_and_sections():
         "plan": "own",
         "torque_limit_nm": 3.0,
         "recovery": False,
+        "hold_s": 0.0,
+        "touch_m": 0.002,
     }
 
 

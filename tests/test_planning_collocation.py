@@ -1,4 +1,5 @@
-"""One quick solve (BF, hook_1) reproducing the committed plan; the rest is in slow tests."""
+"""One quick solve (BF, hook_2: 6 s, hook_1 takes 20 s) reproducing the committed plan; the
+rest is in slow tests."""
 
 from __future__ import annotations
 
@@ -16,15 +17,15 @@ from acromonk_bt.resources import resource_path
 
 def test_bf_solve_reproduces_the_committed_plan():
     config = load_config(default_config_path("BF"))
-    result = plan_swing(config, Support.HOOK_1)
+    result = plan_swing(config, Support.HOOK_2)
     sol = result.solution
     assert sol.status == "Solve_Succeeded" and not result.problems()
     assert sol.max_defect <= 1e-6
-    meta = read_sidecar(resource_path("trajectories", "BF.hook_1.yaml"))
+    meta = read_sidecar(resource_path("trajectories", "BF.hook_2.yaml"))
     assert sol.cost == pytest.approx(meta["cost"], rel=1e-6)
     assert sol.duration_s == pytest.approx(meta["duration_s"], rel=1e-6)
     # the defect really is Drake's: xdot_c - f(x_c, u_c) at each midpoint
-    f = RobotModel().pinned(Support.HOOK_1).f
+    f = RobotModel(damping=config.damping).pinned(Support.HOOK_2).f
     h = sol.time_s[1]
     xa, xb, fa, fb = sol.x[:-1], sol.x[1:], sol.xdot[:-1], sol.xdot[1:]
     xc = (xa + xb) / 2 + h / 8 * (fa - fb)

@@ -7,7 +7,12 @@ from pathlib import Path
 import pytest
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
+from acromonk_bt.planning.config import (
+    BEHAVIORS,
+    authors_config_path,
+    default_config_path,
+    load_config,
+)
 
 GOOD = """\
 behavior: BF
@@ -19,8 +24,8 @@ initial_guess_durations_s: [2.0]
 
 
 @pytest.mark.parametrize("behavior", BEHAVIORS)
-def test_shipped_configs_have_the_authors_settings(behavior: str):
-    c = load_config(default_config_path(behavior))
+def test_authors_configs_have_the_authors_settings(behavior: str):
+    c = load_config(authors_config_path(behavior))
     assert c.behavior == behavior
     assert c.state_weight_diag == (0.0, 0.0, 1.0, 1.0) and c.torque_weight == 100.0
     assert c.state_limit == pytest.approx((2.0944, 2.8798, 10.0, 10.0), abs=1e-4)
@@ -73,3 +78,13 @@ def test_bad_files_name_the_key(tmp_path: Path, text: str, expected: str):
 def test_missing_file(tmp_path: Path):
     with pytest.raises(UsageError, match="no such configuration file"):
         load_config(tmp_path / "nope.yaml")
+
+
+def test_shipped_bf_differs_from_the_authors_only_where_the_scene_needs_it():
+    """Damped, 40 knots, per-support release states, shell clearance and an xf on the arc
+    (trajectories/BF.yaml says why for each); every other setting is the authors'."""
+    ours = load_config(default_config_path("BF")).to_dict()
+    authors = load_config(authors_config_path("BF")).to_dict()
+    changed = {k for k in ours if ours[k] != authors[k]}
+    assert changed == {"x0_by_support", "xf", "n_knots", "damping", "hook_clearance_m"}
+    assert ours["damping"] and ours["n_knots"] == 40

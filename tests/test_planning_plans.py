@@ -13,10 +13,12 @@ from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.collocation import bar_positions_yz, drake_cost
 from acromonk_bt.planning.config import (
     BEHAVIORS,
+    authors_config_path,
     config_from_dict,
     default_config_path,
     load_config,
 )
+from acromonk_bt.planning.planner import plan_swing
 from acromonk_bt.planning.store import knot_splines, read_sidecar
 from acromonk_bt.planning.verify import residual_bound
 from acromonk_bt.resources import resource_path
@@ -28,8 +30,13 @@ SNOPT_COST = {"ZB": 124.7, "ZF": 279.0, "BF": 186.1, "FB": 77.9}
 
 
 @pytest.fixture(scope="module")
-def robot() -> RobotModel:
-    return RobotModel()
+def robots() -> dict[bool, RobotModel]:
+    """The model each plan was made with, by its config's ``damping``."""
+    return {damping: RobotModel(damping=damping) for damping in (False, True)}
+
+
+def _robot(robots: dict[bool, RobotModel], meta: dict) -> RobotModel:
+    return robots[bool(meta["config"].get("damping", False))]
 
 
 def _load(behavior: str, support: Support) -> tuple[Trajectory, dict]:
@@ -43,7 +50,7 @@ def test_plan_solved_its_shipped_configuration(behavior: str, support: Support):
     samples, meta = _load(behavior, support)
     config = config_from_dict(meta["config"], "sidecar")
     assert meta["ipopt_status"] == "Solve_Succeeded"
-    assert config == load_config(default_config_path(behavior))
+    assert config == load_config(default_config_path(behavior)).for_support(support)
     assert meta["max_collocation_defect"] <= 1e-6
     np.testing.assert_allclose(samples.x0, config.x0, atol=1e-12)
     np.testing.assert_allclose(samples.xf, config.xf, atol=1e-12)
@@ -60,11 +67,11 @@ def test_plan_solved_its_shipped_configuration(behavior: str, support: Support):
 
 
 @pytest.mark.parametrize(("behavior", "support"), PLANS)
-def test_samples_are_the_collocation_splines(behavior: str, support: Support, robot):
+def test_samples_are_the_collocation_splines(behavior: str, support: Support, robots):
     samples, meta = _load(behavior, support)
     splines = knot_splines(meta)
     # the knot slopes are f(x_k, u_k): the spline Drake's DirectCollocation reconstructs
-    pinned = robot.pinned(support)
+    pinned = _robot(robots, meta).pinned(support)
     for x, u, xdot in zip(splines.x, splines.u_nm, splines.xdot, strict=True):
         np.testing.assert_allclose(xdot, pinned.f(x, u), atol=1e-8)
     for t, x, u in zip(samples.time_s[::97], samples.x[::97], samples.u_nm[::97], strict=True):
@@ -73,12 +80,12 @@ def test_samples_are_the_collocation_splines(behavior: str, support: Support, ro
 
 
 @pytest.mark.parametrize(("behavior", "support"), PLANS)
-def test_limits_and_clearance_at_every_sample(behavior: str, support: Support, robot):
+def test_limits_and_clearance_at_every_sample(behavior: str, support: Support, robots):
     samples, meta = _load(behavior, support)
     config = config_from_dict(meta["config"], "sidecar")
     assert np.all(np.abs(samples.x) <= np.asarray(config.state_limit))
     assert np.all(np.abs(samples.u_nm) <= config.torque_limit_nm)
-    pinned = robot.pinned(support)
+    pinned = _robot(robots, meta).pinned(support)
     hook = np.array([pinned.frame_position(pinned.swing_hook, x[:2]) for x in samples.x])
     for bar in bar_positions_yz(config):
         assert np.min(np.linalg.norm(hook - bar, axis=1)) > config.bar_clearance_m
@@ -89,11 +96,11 @@ def test_limits_and_clearance_at_every_sample(behavior: str, support: Support, r
 
 @pytest.mark.parametrize(("behavior", "support"), PLANS)
 def test_dynamics_residual_is_the_collocation_interpolation_error(
-    behavior: str, support: Support, robot
+    behavior: str, support: Support, robots
 ):
     """|d/dt x_spline - f| stays under the Lagrange remainder bound of a 3-point fit."""
     _, meta = _load(behavior, support)
-    residual, bound = residual_bound(knot_splines(meta), robot.pinned(support))
+    residual, bound = residual_bound(knot_splines(meta), _robot(robots, meta).pinned(support))
     # positions: the bound is exact (g''' is constant); 1e-3 covers the third differences
     assert np.all(residual <= bound * (1.0 + 1e-3) + 1e-9)
     reported = meta["checks"]["max_dynamics_residual"]
@@ -102,9 +109,16 @@ def test_dynamics_residual_is_the_collocation_interpolation_error(
 
 @pytest.mark.parametrize("behavior", BEHAVIORS)
 def test_costs_match_or_beat_drake_snopt(behavior: str):
-    """The acceptance anchor: hook_1, cost as Drake evaluates it, <= SNOPT's."""
-    _, meta = _load(behavior, Support.HOOK_1)
-    assert meta["cost"] <= SNOPT_COST[behavior]
+    """The acceptance anchor: hook_1, the authors' settings, cost as Drake evaluates it, <=
+    SNOPT's. Where the shipped plan has other settings (BF), the authors' config is solved."""
+    path = authors_config_path(behavior)
+    if path == default_config_path(behavior):
+        cost = _load(behavior, Support.HOOK_1)[1]["cost"]
+    else:
+        result = plan_swing(load_config(path), Support.HOOK_1)
+        assert result.solution.success and not result.problems()
+        cost = result.solution.cost
+    assert cost <= SNOPT_COST[behavior]
 
 
 def test_rk4_rollout_is_reported():
@@ -113,6 +127,6 @@ def test_rk4_rollout_is_reported():
         _, meta = _load(behavior, support)
         error = np.asarray(meta["checks"]["rk4_final_error"])
         assert error.shape == (4,) and np.all(np.isfinite(error))
-    # BF (h ~ 0.11 s) ends within 0.1 rad and 0.3 rad/s of xf without any feedback
+    # BF (40 knots, h ~ 0.11 s) ends within 0.1 rad and 0.3 rad/s of xf without feedback
     _, meta = _load("BF", Support.HOOK_1)
     assert np.all(np.abs(meta["checks"]["rk4_final_error"]) < [0.1, 0.1, 0.3, 0.3])

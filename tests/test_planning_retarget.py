@@ -8,7 +8,7 @@ import pytest
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
-from acromonk_bt.planning.retarget import for_ladder_spacing
+from acromonk_bt.planning.retarget import arc_approach_state, for_ladder_spacing
 
 
 @pytest.fixture(scope="module")
@@ -56,3 +56,16 @@ def test_unreachable_spacing_names_the_option(robot):
         for_ladder_spacing(config, 0.9, robot.pinned(Support.HOOK_1))
     with pytest.raises(UsageError, match=r"--ladder-spacing -0\.1"):
         for_ladder_spacing(config, -0.1, robot.pinned(Support.HOOK_1))
+
+
+def test_shipped_bf_ends_on_the_arc_through_the_bar_ahead():
+    """BF's xf is the IK state of trajectories/BF.yaml's comment: holding its elbow angle, the
+    support arm's swing brings the groove to 4 mm behind the bar centre (the +0.015 rad)."""
+    pinned = RobotModel().pinned(Support.HOOK_1)
+    config = load_config(default_config_path("BF"))
+    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.08, -1.5)
+    np.testing.assert_allclose(config.xf, expected, atol=1e-12)
+    q1 = np.linspace(config.xf[0] - 0.2, config.xf[0], 401)
+    hook = [pinned.frame_position(pinned.swing_hook, np.array([a, config.xf[1]])) for a in q1]
+    assert min(np.linalg.norm(np.asarray(hook) - [0.34, 0.0], axis=1)) < 0.0045
+    assert pinned.frame_position(pinned.swing_hook, np.asarray(config.xf[:2]))[1] > 0.025

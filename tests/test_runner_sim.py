@@ -88,21 +88,19 @@ def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
     assert list(tmp_path.glob(".report.json.*")) == []  # no temporary file left behind
 
 
-_PLANS_MISS = (
-    "in the MuJoCo scene the BF swing ends ~0.35 rad short of the plan in q1 (the support hook "
-    "stick-slips in its groove: dq1 jumps by ~2 rad/s at the swing's turning points, losses "
-    "the contact-free plan does not have), so the hook misses bar 2; the ZF recovery misses "
-    "too (docs/trees.md, Known limits)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=_PLANS_MISS)
-def test_single_bf_reaches_the_next_bar(capsys):
-    assert main(["run", "--tree", str(resource_path("trees", "single_bf.yaml"))]) == 0
+@pytest.mark.parametrize("controller", ["pd", "tvlqr"])
+def test_single_bf_reaches_the_next_bar(tmp_path, controller, capsys):
+    """The quick mission test: one BR -> BF -> FC -> switch from B on bar 1, hook_1 support."""
+    report = tmp_path / "report.json"
+    tree = str(resource_path("trees", "single_bf.yaml"))
+    args = ["run", "--tree", tree, "--controller", controller, "--json", str(report)]
+    assert main(args) == 0
+    data = json.loads(report.read_text(encoding="utf-8"))
+    assert data["bars_advanced"] == 1 and data["recoveries"] == 0
+    assert [s["success"] for s in data["swings"]] == [True]
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=_PLANS_MISS)
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
 def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
     wins = 0

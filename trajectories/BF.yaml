@@ -1,19 +1,43 @@
 # BF: release from B (swing hook on the bar behind), swing to F (above the bar ahead).
-# The authors' settings (hyperparameters_BF.txt; paper Table II, Sec. III-C).
+# The authors' settings (hyperparameters_BF.txt; paper Table II, Sec. III-C), except where a
+# comment says why the MuJoCo contact scene (acromonk_bt/sim) needs otherwise.
 behavior: BF
-x0: [-0.631562, -1.872709, -0.633643, 1.456502]  # x_BR0, the release state
-xf: [0.6806784082777885, 1.9198621771937625, -3.0, -2.5]  # (39 deg, 110 deg, -3, -2.5)
+x0: [-0.631562, -1.872709, -0.633643, 1.456502]  # the paper's x_BR0 (kept for reference)
+# The release states our scene measures (BR, +2.5 N m until dq2 > 1.45 rad/s, as the tree
+# flies it; issue 4 allows this): the arms differ (asymmetric robot), and both differ from
+# x_BR0 by up to 0.1 rad and 1 rad/s.
+x0_by_support:
+  hook_1: [-0.526, -1.96, -0.47, 1.99]
+  hook_2: [-0.524, -1.958, -0.283, 2.487]
+# xf by IK on the support arm's arc through the bar ahead (planning.retarget.
+# arc_approach_state(pinned, [0.34, 0], 0.015, 0.08, -1.5)): q2 is the elbow angle that puts
+# the groove on the bar centre (IK: q = (0.6344, 2.0000)) plus 0.015 rad, q1 is 0.08 rad past
+# it (groove 29 mm above the bar), moving down at dq1 = -1.5 rad/s with the elbow still. The swing node then holds q2 until
+# the hook touches the bar (trees/lib/brachiation.yaml, hold_s). Measured in the scene,
+# holding q2 from there: the hook seats with the paper's catch for every q1 offset 0.02-0.14
+# rad above the bar and dq1 0..-3 rad/s, while q2 is within -0.01..+0.03 rad of the IK
+# value (hook_2: -0.02..+0.03), hence the +0.015. The paper's xf (1.66 m/s onto the bar,
+# groove 2 cm past it) knocks the support hook off or drives the hook shell into the bar.
+xf: [0.7143871273149908, 2.0150310416252073, -1.5, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
 initial_guess_durations_s: [2.0]  # the authors' guess; T free from the start
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q
 torque_weight: 100.0  # R
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0
-n_knots: 20
+# 40 knots, not the authors' 20: with 20 the hook_2 plan's dynamics residual reached
+# 30-89 rad/s^2 and its open-loop rollout diverged; 40 keeps the RK4 end error < 0.2 rad/s.
+n_knots: 40
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true
 hold_initial_guess_duration: false
 ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
-damping: false
+# The scene has the URDF's damping (0.044 hook on bar, 0.06 elbow): planned without it, q1
+# lagged the plan by ~0.3 rad near T.
+damping: true
+# The whole hook shell (not only its groove) 5 mm off the bars, capped at what x0 (just off
+# the bar behind) and xf (at the mouth of the bar ahead) allow: with the groove alone the
+# plans drove the hook 16-17 mm through the bar ahead.
+hook_clearance_m: 0.005

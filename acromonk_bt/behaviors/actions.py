@@ -11,6 +11,7 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from py_trees.common import Access, Status
 
 from acromonk_bt.behaviors import keys
@@ -19,7 +20,8 @@ from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import load_plan, plan_support
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.model import RobotModel, Support, switch_support
+from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
+from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.trajectory import Trajectory
 
 log = logging.getLogger(__name__)
@@ -99,6 +101,13 @@ class Swing(AcromonkBehaviour):
     Each support has its own plan and controller instance: by default the shipped
     ``trajectories/<behavior>.<support>.csv`` (``plan: hook_1`` flies hook_1's plan for
     both, the authors' approach), or ``trajectory``, in which ``{support}`` is replaced.
+
+    With ``hold_s`` > 0 the swing then holds the plan's final elbow angle (PD, the
+    support's gains) for up to ``hold_s``: the plans end with the hook above the target bar
+    moving down on the support arm's arc, so the hook reaches the bar whether the support
+    arm's swing (unactuated) runs early or late. The swing ends as soon as the swing hook's
+    shell touches the target bar (estimated state and kinematics, never ground truth),
+    within ``touch_m`` of it, during the plan or the hold.
     """
 
     commands_elbow = True
@@ -112,6 +121,8 @@ class Swing(AcromonkBehaviour):
         plan: str = "own",
         torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM,
         recovery: bool = False,
+        hold_s: float = 0.0,
+        touch_m: float = 0.002,
     ) -> None:
         super().__init__(name)
         self.behavior = behavior
@@ -120,14 +131,25 @@ class Swing(AcromonkBehaviour):
         self.hook_1_plan_for_both = plan == "hook_1"
         self.torque_limit_nm = torque_limit_nm
         self.recovery = recovery
+        self.hold_s = hold_s
+        self.touch_m = touch_m
+        self.target_step = 1 if behavior.endswith("F") else -1
         for key in (keys.SWINGS, keys.ACTIVE_SWING, keys.RECOVERIES):
             self.bb.register_key(key=key, access=Access.WRITE)
+        self.bb.register_key(key=keys.BAR, access=Access.READ)
         self._plans: dict[Support, Trajectory] = {}
         self._controllers: dict[Support, Controller] = {}
+        self._holds: dict[Support, Controller] = {}
+        self._pinned: dict[Support, PinnedModel] = {}
         self._active: Controller | None = None
+        self._hold: Controller | None = None
         self._plan: Trajectory | None = None
         self._t0_s = 0.0
         self._record: keys.SwingRecord | None = None
+        self._bars_y_m = np.zeros(0)
+        self._bar_radius_m = 0.0
+        self._shell_rest_yz = np.zeros((0, 2))
+        self._target_yz: np.ndarray | None = None
 
     def _load_plan(self, support: Support) -> Trajectory:
         if self.trajectory_template is None:
@@ -137,8 +159,11 @@ class Swing(AcromonkBehaviour):
 
     def setup(self, **kwargs: object) -> None:
         """Load both supports' plans and build their controllers (file I/O, gain solves)."""
-        model = kwargs["model"]
-        assert isinstance(model, RobotModel)
+        model, ladder = kwargs["model"], kwargs["ladder"]
+        assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
+        self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
+        self._bar_radius_m = ladder.radius_m
+        self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
         for support in Support:
             plan = self._load_plan(support)
             controller = make_controller(
@@ -151,13 +176,28 @@ class Swing(AcromonkBehaviour):
             controller.reset(plan)  # any per-plan solve (TVLQR gains) happens here, once
             self._plans[support] = plan
             self._controllers[support] = controller
+            self._pinned[support] = model.pinned(support)
+            if self.hold_s > 0.0:
+                hold = make_controller(
+                    "pd", model, support, self.hook_1_plan_for_both, self.torque_limit_nm
+                )
+                hold.reset(plan)
+                self._holds[support] = hold
 
     def initialise(self) -> None:
         support = self._support()
         self._plan = self._plans[support]
         self._active = self._controllers[support]
         self._active.reset(self._plan)
+        self._hold = self._holds.get(support)
+        if self._hold is not None:
+            self._hold.reset(self._plan)
         self._t0_s = self._time_s()
+        bar = self.bb.get(keys.BAR)
+        target = bar + self.target_step
+        self._target_yz = None
+        if 0 <= target < self._bars_y_m.size and 0 <= bar < self._bars_y_m.size:
+            self._target_yz = np.array([self._bars_y_m[target] - self._bars_y_m[bar], 0.0])
         records: list[keys.SwingRecord] = self.bb.get(keys.SWINGS)
         self._record = keys.SwingRecord(
             behavior=self.behavior,
@@ -171,12 +211,27 @@ class Swing(AcromonkBehaviour):
         if self.recovery:
             self.bb.set(keys.RECOVERIES, self.bb.get(keys.RECOVERIES) + 1)
 
+    def _touching(self, x: np.ndarray) -> bool:
+        """The swing hook's shell within ``touch_m`` of the target bar (estimated state)."""
+        if self._target_yz is None or self.hold_s <= 0.0 or not np.all(np.isfinite(x)):
+            return False
+        pinned = self._pinned[self._support()]
+        gap = shell_gap_m(pinned, x, self._shell_rest_yz, self._target_yz, self._bar_radius_m)
+        return gap <= self.touch_m
+
     def update(self) -> Status:
         assert self._active is not None and self._plan is not None
         t_s = self._time_s() - self._t0_s
-        if t_s >= self._plan.duration_s:
+        x = self._x()
+        duration_s = self._plan.duration_s
+        if t_s >= duration_s + self.hold_s or self._touching(x):
             return Status.SUCCESS
-        u_nm = self._active.torque(t_s, self._x())
+        if t_s < duration_s:
+            u_nm = self._active.torque(t_s, x)
+        else:
+            assert self._hold is not None
+            u_nm = self._hold.torque(duration_s, x)
+            t_s = duration_s
         self._command(u_nm, self._plan.state(t_s), self._plan.input(t_s))
         return Status.RUNNING
 

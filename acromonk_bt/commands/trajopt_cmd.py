@@ -69,10 +69,11 @@ def run(args: argparse.Namespace) -> int:
     for config in configs:
         robot = robots[config.damping]
         for support in supports:
+            own = config.for_support(support)
             if args.ladder_spacing is None:
-                jobs.append((config, support))
+                jobs.append((own, support))
                 continue
-            moved = for_ladder_spacing(config, args.ladder_spacing, robot.pinned(support))
+            moved = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
             jobs.append((moved, support))
     failures = []
     for i, (config, support) in enumerate(jobs, start=1):

@@ -19,6 +19,8 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import TrajoptConfig
 from acromonk_bt.planning.dynamics import SymbolicDynamics, symbolic_dynamics
+from acromonk_bt.planning.shell import shell_rest_yz
+from acromonk_bt.sim.hooks import HookGeometry
 from acromonk_bt.trajectory import Trajectory
 
 log = logging.getLogger(__name__)
@@ -45,6 +47,18 @@ _WARM_OPTIONS = {
 # moves up to ~4 m/s, so between two checks it can cut a bar's circle on a chord; the
 # planner then raises the clearance at the checks (``set_clearance_margin``) and re-solves.
 _CLEARANCE_POINTS = tuple(k / 16 for k in range(1, 16))
+# The hook shell (``hook_clearance_m``) is checked at fewer fractions: ~40 points per pose
+# make it the bulk of the constraints; the 1 kHz check in the tests covers the rest.
+_OUTLINE_POINTS = (0.25, 0.5, 0.75)
+
+
+def hook_outline_function(hook_yz: cs.Function, rest_yz: np.ndarray) -> cs.Function:
+    """q -> (2, m) world points of the swing hook's shell (hook_yz: q -> groove (y, z))."""
+    q = cs.SX.sym("q", 2)
+    c, s = cs.cos(q[0] + q[1]), cs.sin(q[0] + q[1])
+    rot = cs.vertcat(cs.horzcat(c, -s), cs.horzcat(s, c))
+    points = cs.repmat(hook_yz(q), 1, rest_yz.shape[0]) + rot @ cs.DM(rest_yz.T)
+    return cs.Function("swing_hook_outline", [q], [points], ["q"], ["yz"])
 
 
 def _hermite(s: float, xa: cs.MX, fa: cs.MX, xb: cs.MX, fb: cs.MX, h: cs.MX) -> cs.MX:
@@ -148,11 +162,13 @@ class SwingProblem:
         robot: RobotModel | None = None,
         dynamics: SymbolicDynamics | None = None,
     ) -> None:
-        self.config = config
         self.support = Support(support)
+        self.config = config = config.for_support(self.support)
         robot = robot if robot is not None else RobotModel(damping=config.damping)
         self.dynamics = dynamics if dynamics is not None else symbolic_dynamics(robot, support)
         self.bars_yz = bar_positions_yz(config, robot.reach_m)
+        self.bar_radius_m = Ladder((0.0, config.ladder_spacing_m)).radius_m
+        self.outline_rest_yz = shell_rest_yz(robot, self.bar_radius_m)
         self._build()
 
     def _build(self) -> None:
@@ -177,11 +193,20 @@ class SwingProblem:
         g_cost = cs.mtimes(cs.DM(c.state_weight_diag).T, X**2) + c.torque_weight * U**2
         cost = c.time_weight * (n - 1) * h + cs.sum2(h / 2 * (g_cost[:, :-1] + g_cost[:, 1:]))
         w = cs.vertcat(h, cs.vec(X), cs.vec(U))
+        outline: list[cs.MX] = []
+        if c.hook_clearance_m is not None:
+            shell = hook_outline_function(hook, self.outline_rest_yz)
+            poses = cs.horzcat(
+                X[:2, :], *(_hermite(s, xa, fa, xb, fb, h)[:2, :] for s in _OUTLINE_POINTS)
+            )
+            pts = shell.map(poses.shape[1])(poses)
+            outline = [cs.sum1((pts - cs.DM(bar).reshape((2, 1))) ** 2).T for bar in self.bars_yz]
         g = cs.vertcat(
             cs.vec(defect),
             cs.vec(hull),
             *(cs.vec(d[:, :n]) for d in bars),  # clearance at the knots
             *(cs.vec(d[:, n:]) for d in bars),  # ... and between them
+            *outline,  # the hook's shell off both bars
         )
         nlp = {"x": w, "f": cost, "g": g}
         self._cold = cs.nlpsol("swing", "ipopt", nlp, _IPOPT_OPTIONS)
@@ -190,20 +215,24 @@ class SwingProblem:
         x_lim = np.asarray(c.state_limit)
         n_defect, n_hull = defect.numel(), hull.numel()
         n_knot_clear, n_inner_clear = 2 * n, 2 * inner.shape[1]
+        n_outline = sum(o.numel() for o in outline)
         self._n_defect = n_defect
-        self._clearance = slice(n_defect + n_hull, g.numel())
+        self._clearance = slice(n_defect + n_hull, n_defect + n_hull + n_knot_clear + n_inner_clear)
+        radii = self._shell_radii_m() if outline else []
+        shell_lb = [np.full(o.numel(), r**2) for o, r in zip(outline, radii, strict=True)]
         self._lbg = np.concatenate(
             [
                 np.zeros(n_defect),
                 np.tile(-x_lim, hull.shape[1]),
-                np.zeros(g.numel() - n_defect - n_hull),
+                np.zeros(n_knot_clear + n_inner_clear),
+                *shell_lb,
             ]
         )
         self._ubg = np.concatenate(
             [
                 np.zeros(n_defect),
                 np.tile(x_lim, hull.shape[1]),
-                np.full(n_knot_clear + n_inner_clear, np.inf),
+                np.full(n_knot_clear + n_inner_clear + n_outline, np.inf),
             ]
         )
         self.set_clearance_margin(0.0)
@@ -221,6 +250,24 @@ class SwingProblem:
             lbU[0] = ubU[0] = 0.0
         self._lbw = np.concatenate([[c.min_time_step_s], lbX.ravel(), lbU])
         self._ubw = np.concatenate([[c.max_time_step_s], ubX.ravel(), ubU])
+
+    def shell_clearance_m(self, q: np.ndarray) -> np.ndarray:
+        """Gap (m) between the swing hook's shell and each bar's surface at ``q``, per bar."""
+        shell = hook_outline_function(self.dynamics.swing_hook_yz, self.outline_rest_yz)
+        points = np.asarray(shell(np.asarray(q, dtype=float)[:2])).T
+        gaps = [np.min(np.linalg.norm(points - bar, axis=1)) for bar in self.bars_yz]
+        return np.asarray(gaps) - self.bar_radius_m - HookGeometry().capsule_radius_m
+
+    def _shell_radii_m(self) -> list[float]:
+        """Per bar, the least distance from a shell point (a capsule centre) to its centre.
+
+        ``hook_clearance_m`` from the bar's surface, but never more than x0 and xf have:
+        a swing starts at the bar it was released from and ends at the mouth of the next.
+        """
+        c = self.config
+        ends = np.minimum(self.shell_clearance_m(c.x0), self.shell_clearance_m(c.xf))
+        gaps = np.minimum(c.hook_clearance_m or 0.0, np.maximum(ends, 0.0))
+        return [self.bar_radius_m + HookGeometry().capsule_radius_m + g for g in gaps]
 
     def set_clearance_margin(self, margin_m: float) -> None:
         """Impose ``bar_clearance_m + margin_m`` at the check points from the next solve on."""

@@ -47,10 +47,27 @@ class TrajoptConfig:
     ladder_spacing_m: float = 0.34
     bar_clearance_m: float = 0.01  # the swing hook stays this far from the bar centres
     damping: bool = False  # plan with the URDF's joint damping (the authors planned without)
+    # Per support arm, a start state replacing x0 (e.g. the release state the simulation
+    # measures for that arm: the robot is asymmetric, so BR ends differently on each).
+    x0_by_support: dict[str, tuple[float, float, float, float]] | None = None
+    # When set, every point of the swing hook's shell (sim.hooks.HookGeometry's capsules,
+    # not only its groove) stays this far from the surface of both bars.
+    hook_clearance_m: float | None = None
+
+    def for_support(self, support: str) -> TrajoptConfig:
+        """This config with x0 for hanging from ``support`` (its x0_by_support entry)."""
+        if self.x0_by_support is None:
+            return self
+        key = str(getattr(support, "value", support))
+        x0 = self.x0_by_support.get(key, self.x0)
+        return self.replace(x0=list(x0), x0_by_support=None)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain YAML-ready values (tuples as lists)."""
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+        out = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+        if self.x0_by_support is not None:
+            out["x0_by_support"] = {k: list(v) for k, v in self.x0_by_support.items()}
+        return out
 
     def replace(self, **changes: Any) -> TrajoptConfig:
         """A copy with some fields changed, checked like a loaded file."""
@@ -65,6 +82,23 @@ def _number(where: str, key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise UsageError(where, f"key '{key}' = {value!r} is not a finite number")
     return float(value)
+
+
+def _per_support(where: str, value: Any) -> dict[str, tuple[float, float, float, float]] | None:
+    """``x0_by_support``: a mapping hook_1/hook_2 -> 4 numbers (or null)."""
+    if value is None:
+        return None
+    supports = ("hook_1", "hook_2")
+    if not isinstance(value, dict) or not set(value) <= set(supports):
+        raise UsageError(
+            where, f"key 'x0_by_support' = {value!r}", "a mapping of hook_1/hook_2 to 4 numbers"
+        )
+    out = {}
+    for support, x in value.items():
+        if not isinstance(x, list | tuple) or len(x) != 4:
+            raise UsageError(where, f"key 'x0_by_support.{support}' = {x!r} is not 4 numbers")
+        out[support] = tuple(_number(where, f"x0_by_support.{support}", v) for v in x)
+    return out
 
 
 def config_from_dict(data: Any, where: str) -> TrajoptConfig:
@@ -96,6 +130,10 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             if not isinstance(value, list | tuple) or len(value) != 4:
                 raise UsageError(where, f"key '{key}' = {value!r} is not a list of 4 numbers")
             values[key] = tuple(_number(where, key, v) for v in value)
+        elif key == "x0_by_support":
+            values[key] = _per_support(where, value)
+        elif key == "hook_clearance_m":
+            values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
             if not isinstance(value, bool):
                 raise UsageError(where, f"key '{key}' = {value!r} is not true/false")
@@ -132,7 +170,10 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
             where,
             f"key 'max_time_step_s' = {c.max_time_step_s} < min_time_step_s = {c.min_time_step_s}",
         )
-    for key, x in (("x0", c.x0), ("xf", c.xf)):
+    if c.hook_clearance_m is not None and c.hook_clearance_m < 0.0:
+        raise UsageError(where, f"key 'hook_clearance_m' = {c.hook_clearance_m} is negative")
+    starts = [(f"x0_by_support.{k}", v) for k, v in (c.x0_by_support or {}).items()]
+    for key, x in (("x0", c.x0), ("xf", c.xf), *starts):
         over = [i for i in range(4) if abs(x[i]) > c.state_limit[i]]
         if over:
             i = over[0]
@@ -161,3 +202,10 @@ def load_config(path: str | Path) -> TrajoptConfig:
 def default_config_path(behavior: str) -> Path:
     """The shipped configuration of ``behavior`` (``trajectories/<B>.yaml``)."""
     return resource_path("trajectories", f"{behavior}.yaml")
+
+
+def authors_config_path(behavior: str) -> Path:
+    """The authors' own settings of ``behavior`` (the benchmark anchor): the shipped file,
+    unless the shipped plans needed changes (then ``trajectories/authors/<B>.yaml``)."""
+    path = resource_path("trajectories", "authors", f"{behavior}.yaml")
+    return path if path.is_file() else default_config_path(behavior)

@@ -99,5 +99,7 @@ def plan_swing(
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
     solution, guess = optimize(problem)
-    check = check_plan(solution.trajectory(), config, robot.pinned(support), problem.bars_yz)
+    check = check_plan(
+        solution.trajectory(), problem.config, robot.pinned(support), problem.bars_yz
+    )
     return PlanResult(solution, check, guess)

@@ -54,3 +54,21 @@ def for_ladder_spacing(
         raise UsageError(where, str(exc), "choose a spacing the arm can reach") from None
     except UsageError as exc:
         raise UsageError(where, exc.problem, exc.hint) from None
+
+
+def arc_approach_state(
+    pinned: PinnedModel,
+    bar_yz: np.ndarray,
+    elbow_offset_rad: float,
+    shoulder_offset_rad: float,
+    shoulder_rate_rad_s: float,
+) -> np.ndarray:
+    """A swing's end state on the support arm's arc through a bar (trajectories/BF.yaml).
+
+    q is the IK solution with the swing hook's groove on the bar centre, plus the offsets;
+    the elbow is still and the shoulder turns at ``shoulder_rate_rad_s``, so holding q2
+    from there brings the hook onto the bar along the arc, early or late.
+    """
+    q = pinned.inverse_kinematics(np.asarray(bar_yz, dtype=float))
+    offsets = np.array([shoulder_offset_rad, elbow_offset_rad])
+    return np.concatenate([q + offsets, [shoulder_rate_rad_s, 0.0]])

@@ -9,10 +9,15 @@ arm leaves the hook on the ``-f`` side (the off-centre connection); the open mou
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
+
+# Where the hook's leg meets the arm's line, along the arm: just past the hook's 35 mm
+# overall radius, so the leg is short and the arm capsule never reaches the groove.
+ARM_ATTACH_D_M = 0.06
 
 
 @dataclass(frozen=True)
@@ -78,3 +83,17 @@ class HookGeometry:
         length = -b + math.sqrt(max(b * b - c, 0.0))
         incline_end = start + length * direction
         return np.vstack([arc, incline_end, np.asarray(arm_attach_df, dtype=float)])
+
+    def outline_df(
+        self, bar_radius_m: float, elbow_f_m: float, points_per_segment: int = 3
+    ) -> np.ndarray:
+        """Points (n, 2) in (d, f) along the capsule centreline, every capsule sampled
+        ``points_per_segment`` times: the hook shell is within ``capsule_radius_m`` of them.
+
+        ``elbow_f_m`` is the arm line's offset along f (the off-centre connection), as the
+        scene builds the leg; the planner keeps these points off the bars.
+        """
+        line = self.centreline_df(bar_radius_m, [ARM_ATTACH_D_M, elbow_f_m])
+        s = np.linspace(0.0, 1.0, points_per_segment, endpoint=False)[:, None]
+        inner = [a + s * (b - a) for a, b in itertools.pairwise(line)]
+        return np.vstack([*inner, line[-1:]])

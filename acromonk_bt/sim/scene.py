@@ -27,13 +27,10 @@ from acromonk_bt.model import (
     Support,
     switch_support,
 )
-from acromonk_bt.sim.hooks import HookGeometry
+from acromonk_bt.sim.hooks import ARM_ATTACH_D_M, HookGeometry
 
 HOOKS = (Support.HOOK_1, Support.HOOK_2)
 ROBOT_GROUP, WORLD_GROUP, LOOSE_GROUP = 1, 2, 3  # contype/conaffinity roles, see _collide
-# Where the hook's leg meets the arm's line, along the arm: just past the hook's 35 mm
-# overall radius, so the leg is short and the arm capsule never reaches the groove.
-_ARM_ATTACH_D_M = 0.06
 
 
 @dataclass(frozen=True)
@@ -217,7 +214,7 @@ class Scene:
         for hook in HOOKS:
             body = spec.body(hook.value)
             to_body = _canonical_to_body(hook)
-            line = cfg.hook.centreline_df(self.ladder.radius_m, [_ARM_ATTACH_D_M, elbow_df[1]])
+            line = cfg.hook.centreline_df(self.ladder.radius_m, [ARM_ATTACH_D_M, elbow_df[1]])
             n_arc = cfg.hook.n_arc_capsules
             for i, (a, b) in enumerate(itertools.pairwise(line)):
                 in_groove = 0 < i < n_arc - 1  # between the tip and the shaft-side wall
@@ -232,7 +229,7 @@ class Scene:
                 )
                 surface = cfg.contact.groove_friction if in_groove else friction
                 _collide(geom, ROBOT_GROUP, surface, solref)
-            ya, za = to_body @ np.array([_ARM_ATTACH_D_M, elbow_df[1]])
+            ya, za = to_body @ np.array([ARM_ATTACH_D_M, elbow_df[1]])
             yb, zb = to_body @ elbow_df
             arm = body.add_geom(
                 name=f"{hook.value}_arm",

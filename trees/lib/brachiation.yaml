@@ -66,7 +66,11 @@ subtrees:
                       - at_fixed_point: {point: B}
                       - idle: {duration_s: $pause_s}
                       - release: {kind: BR}
-                      - swing: {behavior: BF, controller: $controller}
+                      # hold_s: the BF plans end with the hook above the bar ahead, coming
+                      # down on the support arm's arc; holding the final elbow angle until
+                      # the hook touches the bar lands it whether the (unactuated) support
+                      # arm runs early or late (measured: sigma_BR0 leaves +-0.04 rad in q1)
+                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
                       - catch: {kind: FC}
                       - at_fixed_point: {point: F}
                 - retry:
