@@ -50,7 +50,7 @@ def test_support_switch_maps_state_and_covariance(robot):
 
 def test_pass_through_and_ekf_agree_on_a_still_robot(robot):
     """Hanging at B without noise: the EKF's first estimate is the sensors' own."""
-    sim = SimBackend()
+    sim = SimBackend(SimConfig(sensors=SensorConfig()))
     frame = sim.reset(InitialCondition(fixed_point=FixedPoint.B))
     truth = sim.pinned_state(Support.HOOK_1)
     x = ImuEncoderEkf(robot).reset(frame, Support.HOOK_1)

@@ -78,7 +78,8 @@ def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
     assert set(data) == {"success", "bars_advanced", "recoveries", "totals", "swings"}
     assert data["success"] is True and data["bars_advanced"] == 0 and data["swings"] == []
     assert set(data["totals"]) == set(METRIC_KEYS)
-    assert data["totals"]["max_torque_nm"] == pytest.approx(2.5, abs=0.01)
+    # the measured torque, with the default sensors' 0.05 N m noise
+    assert data["totals"]["max_torque_nm"] == pytest.approx(2.5, abs=0.25)
     out = capsys.readouterr().out
     assert "success" in out and "total" in out
     bad = tmp_path / "bad.yaml"

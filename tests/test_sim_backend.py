@@ -39,7 +39,7 @@ def test_is_a_backend_with_the_paper_rates() -> None:
 
 
 def test_sensors_read_the_motor_convention_and_the_imu() -> None:
-    backend = SimBackend()
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))  # ideal sensors
     _hang_from_elbow_bent(backend)
     for _ in range(300):
         backend.step()
@@ -59,7 +59,8 @@ def test_sensors_read_the_motor_convention_and_the_imu() -> None:
 
 
 def test_torque_is_saturated_lagged_and_delayed() -> None:
-    backend = SimBackend(SimConfig(actuator=ActuatorConfig(time_constant_s=0.01)))
+    ideal = SensorConfig()
+    backend = SimBackend(SimConfig(actuator=ActuatorConfig(time_constant_s=0.01), sensors=ideal))
     backend.reset(HANG)
     backend.apply(30.0)  # beyond the qdd100's 16 N m peak
     for _ in range(3):  # 10 ms = one time constant
@@ -72,7 +73,7 @@ def test_torque_is_saturated_lagged_and_delayed() -> None:
         backend.step()
     assert backend.read().elbow_torque_nm == pytest.approx(16.0, rel=1e-3)
 
-    delayed = SimBackend(SimConfig(actuator=ActuatorConfig(latency_s=0.005)))
+    delayed = SimBackend(SimConfig(actuator=ActuatorConfig(latency_s=0.005), sensors=ideal))
     delayed.reset(HANG)
     delayed.apply(1.0)
     delayed.step()
@@ -152,3 +153,16 @@ def test_initial_conditions_off_the_ladder_are_refused(initial: InitialCondition
 def test_control_rate_above_physics_rate_is_refused() -> None:
     with pytest.raises(UsageError, match="control rate 5000"):
         SimConfig(control_rate_hz=5000.0)
+
+
+def test_default_sensors_are_noisy_so_seeds_differ() -> None:
+    """A plain SimConfig reads like the robot (realistic_sensors); SensorConfig() is ideal."""
+    readings = []
+    for seed in (0, 0, 1):
+        backend = SimBackend(SimConfig(seed=seed))
+        backend.reset(HANG)
+        backend.step()
+        readings.append(backend.read().elbow_pos_rad)
+    assert readings[0] == readings[1] != readings[2]
+    truth = backend.pinned_state(Support.HOOK_1)[1]
+    assert 0.0 < abs(readings[2] - truth) < 5 * 0.002

@@ -9,7 +9,8 @@ from scipy.integrate import solve_ivp
 
 from acromonk_bt.backend import InitialCondition
 from acromonk_bt.model import RobotModel, Support, motor_sign
-from acromonk_bt.sim.backend import SimBackend
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.sensors import SensorConfig
 
 WINDOW_TICKS = 30  # 100 ms at 300 Hz: longer than the groove's slosh period (~45 ms)
 
@@ -26,7 +27,7 @@ def _windowed_errors(support: Support, n: int, seed: int) -> np.ndarray:
     """
     rng = np.random.default_rng(seed)
     model = RobotModel(damping=True)  # the scene applies the URDF's damping too
-    backend = SimBackend()
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     x0 = (0.4, 0.0, 0.0, 0.0)
     backend.reset(InitialCondition(fixed_point=None, support_bar=2, support=support, x=x0))
     phase = rng.uniform(0, 2 * np.pi, 2)
@@ -60,7 +61,7 @@ def test_mujoco_rigid_body_dynamics_equal_pinocchio() -> None:
     """With the groove held on the bar, MuJoCo's scene is the pinned model: M(q), bias
     and damping agree to rounding at 50 random states, so do the accelerations."""
     rng = np.random.default_rng(7)
-    backend = SimBackend()
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     scene, m, d = backend.scene, backend.model, backend.data
     model = RobotModel(damping=True)
     dofs = [scene.dof_adr["pitch"], scene.dof_adr["elbow"]]
@@ -92,7 +93,7 @@ def test_seated_swing_follows_the_pinned_model_for_2_s(support: Support) -> None
     Measured: 10-17 mrad at worst (hook_1 and hook_2).
     """
     model = RobotModel(damping=True)
-    backend = SimBackend()
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     x0 = (0.4, 0.3, 0.0, 0.0)
     backend.reset(InitialCondition(fixed_point=None, support_bar=2, support=support, x=x0))
     for _ in range(60):  # let the contact settle

@@ -17,7 +17,7 @@ from acromonk_bt.backend import FixedPoint, InitialCondition, SensorFrame
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import ELBOW_JOINT, Support
 from acromonk_bt.sim.scene import HOOKS, Scene, SceneConfig
-from acromonk_bt.sim.sensors import SensorConfig, SensorSuite
+from acromonk_bt.sim.sensors import SensorConfig, SensorSuite, realistic_sensors
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,8 @@ class SimConfig:
     scene: SceneConfig = field(default_factory=SceneConfig)
     control_rate_hz: float = 300.0  # the paper's PD loop
     actuator: ActuatorConfig = field(default_factory=ActuatorConfig)
-    sensors: SensorConfig = field(default_factory=SensorConfig)
+    # noisy by default (realistic_sensors), so that seeds matter; SensorConfig() is ideal
+    sensors: SensorConfig = field(default_factory=realistic_sensors)
     seed: int = 0
 
     def __post_init__(self) -> None:

@@ -46,6 +46,25 @@ class SensorConfig:
     imu_attitude_rad: ChannelNoise = field(default_factory=ChannelNoise)
 
 
+def realistic_sensors() -> SensorConfig:
+    """The default noise of a simulated run, so that seeds differ as runs on the robot do.
+
+    One set of assumptions for the whole project: the values the EKF assumes
+    (estimation/ekf.py; no datasheet gives them): encoder 0.002 rad (a few counts of the
+    qdd100's 14-bit encoder plus backlash) and its velocity estimate 0.05 rad/s, gyro
+    0.03 rad/s, the pi3hat's attitude estimate 0.01 rad in the plane; and torque estimate
+    0.05 N m (the qdd100 estimates it from phase current), accelerometer 0.1 m/s^2.
+    """
+    return SensorConfig(
+        elbow_pos_rad=ChannelNoise(std=0.002),
+        elbow_vel_rad_s=ChannelNoise(std=0.05),
+        elbow_torque_nm=ChannelNoise(std=0.05),
+        imu_gyro_rad_s=ChannelNoise(std=0.03),
+        imu_accel_m_s2=ChannelNoise(std=0.1),
+        imu_attitude_rad=ChannelNoise(std=0.01),
+    )
+
+
 def _rotate_about_x(quat_wxyz: np.ndarray, angle_rad: float) -> np.ndarray:
     """World-frame rotation by ``angle_rad`` about x applied to ``quat_wxyz``."""
     if angle_rad == 0.0:
