@@ -70,6 +70,18 @@ class SensorFrame:
     valid: bool = True
 
 
+class BackendStop(RuntimeError):  # noqa: N818 (a stop, not an error of the code)
+    """The backend stopped the motor by itself (a safety check, a signal): the run ends.
+
+    ``reason`` is one line for the user; ``exit_code`` is what the CLI returns (non-zero).
+    """
+
+    def __init__(self, reason: str, exit_code: int = 1) -> None:
+        super().__init__(reason)
+        self.reason = reason
+        self.exit_code = exit_code
+
+
 class Backend(Protocol):
     """A robot the runner can drive at its control rate."""
 
@@ -85,7 +97,10 @@ class Backend(Protocol):
         """Command the elbow torque (motor convention) until the next ``apply``."""
 
     def step(self) -> None:
-        """Advance to the next control tick (the simulation integrates; hardware waits)."""
+        """Advance to the next control tick (the simulation integrates; hardware waits).
+
+        Any call may raise ``BackendStop`` once the backend has stopped the motor itself.
+        """
 
     def close(self) -> None:
         """Stop the motor and release the backend; safe to call twice."""

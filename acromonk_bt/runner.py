@@ -20,7 +20,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from acromonk_bt.backend import Backend, SensorFrame
+from acromonk_bt.backend import Backend, BackendStop, SensorFrame
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.estimation import Estimator
@@ -132,6 +132,7 @@ class RunResult:
     ticks: int
     swing_metrics: list[Metrics] = field(default_factory=list)
     totals: Metrics | None = None
+    stop: BackendStop | None = None  # set when the backend stopped the motor by itself
 
     @property
     def success(self) -> bool:
@@ -270,6 +271,7 @@ class Runner:
         log_ = TickLog(self.max_ticks, tuple(self.tree.iterate()))
         recorder = self.recorder
         outcome, message = Outcome.TIMEOUT, f"mission timeout after {self.max_time_s:g} s"
+        stop: BackendStop | None = None
         backend = self.backend
         start = self.mission.start
         self._initialise_blackboard()
@@ -301,13 +303,15 @@ class Runner:
                 frame = backend.read()
         except KeyboardInterrupt:
             outcome, message = Outcome.INTERRUPTED, "interrupted (Ctrl-C)"
+        except BackendStop as stop_:
+            outcome, message, stop = Outcome.FAULT, f"motor stopped: {stop_.reason}", stop_
         finally:
             try:
                 backend.apply(0.0)
                 self.tree.stop(Status.INVALID)
             finally:
                 backend.close()
-        result = self._result(outcome, message, log_)
+        result = self._result(outcome, message, log_, stop)
         if recorder is not None:
             recorder.finish(result)
         return result
@@ -324,7 +328,9 @@ class Runner:
         detail = f": {node.feedback_message}" if node.feedback_message else ""
         return f"tree failed at '{node.name}'{detail}"
 
-    def _result(self, outcome: Outcome, message: str, log_: TickLog) -> RunResult:
+    def _result(
+        self, outcome: Outcome, message: str, log_: TickLog, stop: BackendStop | None
+    ) -> RunResult:
         swings: list[keys.SwingRecord] = list(self.bb.get(keys.SWINGS) or [])
         n = log_.n
         result = RunResult(
@@ -337,6 +343,7 @@ class Runner:
             log=log_,
             duration_s=float(log_.time_s[n - 1] - log_.time_s[0]) if n else 0.0,
             ticks=n,
+            stop=stop,
         )
         result.swing_metrics = [log_.metrics(log_.swing == i) for i in range(len(swings))]
         result.totals = log_.metrics()

@@ -1,5 +1,5 @@
 # The robot's hardware config, pointed at a simulated moteus on a python-can virtual bus.
-# `acromonk hw run --hw-config configs/virtual.yaml --controller tvlqr` flies forward_5x
+# `acromonk run --backend hw --hw-config configs/virtual.yaml --controller tvlqr` flies forward_5x
 # over the real moteus protocol path end to end; the virtual device's plant (the MuJoCo
 # scene) stands in for the robot.
 bus:

@@ -56,7 +56,7 @@ def test_a_bad_config_is_a_one_line_usage_error(tmp_path, capsys):
 
 
 def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
-    """``acromonk hw run`` over the virtual moteus, interrupted mid-mission."""
+    """``acromonk run --backend hw`` over the virtual moteus, interrupted mid-mission."""
     log_path = tmp_path / "ticks.csv"
     config = yaml.safe_load(VIRTUAL.read_text())
     # Ctrl-C is under test, not the host's timing: lenient monitors and the light plant
@@ -70,11 +70,12 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
             sys.executable,
             "-m",
             "acromonk_bt.cli",
-            "hw",
             "run",
+            "--backend",
+            "hw",
             "--hw-config",
             str(lenient),
-            "--log",
+            "--hw-log",
             str(log_path),
         ],
         stdout=subprocess.PIPE,
@@ -89,7 +90,7 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
-    assert err.strip().splitlines()[-1] == "acromonk: hw run: motor stopped: interrupted by SIGINT"
+    assert err.strip().splitlines()[-1] == "acromonk: run: motor stopped: interrupted by SIGINT"
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows[-1]["event"] == "interrupted by SIGINT"
@@ -105,8 +106,8 @@ def test_hw_run_completes_forward_5x_over_the_virtual_moteus(tmp_path, capsys):
     lenient = tmp_path / "virtual.yaml"
     lenient.write_text(yaml.safe_dump(config))
     log_path = tmp_path / "ticks.csv"
-    argv = ["hw", "run", "--hw-config", str(lenient), "--controller", "tvlqr"]
-    assert main([*argv, "--log", str(log_path)]) == 0
+    argv = ["run", "--backend", "hw", "--hw-config", str(lenient), "--controller", "tvlqr"]
+    assert main([*argv, "--estimator", "ekf", "--hw-log", str(log_path)]) == 0
     out = capsys.readouterr().out
     assert "mission forward_5x: success (mission complete); bars advanced 5" in out
     with log_path.open(newline="") as f:

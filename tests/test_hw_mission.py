@@ -103,9 +103,11 @@ def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_p
         faults=FaultPlan(fault_from=100, fault_code=39),
     )
     runner = Runner(mission, backend, ImuEncoderEkf(RobotModel(damping=True)), model)
-    with pytest.raises(SafetyStop) as info:
-        runner.run(seed=0)
-    assert info.value.reason == "motor 1 reports fault 39 (outside position limit)"
+    result = runner.run(seed=0)
+    assert result.outcome is Outcome.FAULT
+    assert isinstance(result.stop, SafetyStop)
+    assert result.stop.reason == "motor 1 reports fault 39 (outside position limit)"
+    assert result.message == "motor stopped: " + result.stop.reason
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
-    assert rows[-1]["event"] == info.value.reason and len(rows) == 101
+    assert rows[-1]["event"] == result.stop.reason and len(rows) == 101

@@ -1,8 +1,7 @@
-"""``acromonk hw check|zero|run``: the motor and the IMU, and a mission over the CAN path.
+"""``acromonk hw check|zero``: the motor and the IMU, moving nothing.
 
-``hw run`` flies a mission through the hardware backend with the EKF in the loop (on
-``configs/virtual.yaml`` over the simulated moteus); a safety stop ends it with its one-line
-reason and exit code (130 for Ctrl-C, 143 for SIGTERM, 1 otherwise).
+Missions fly with ``acromonk run --backend hw --hw-config PATH`` (``configs/virtual.yaml``
+runs the real protocol against a simulated moteus).
 """
 
 from __future__ import annotations
@@ -16,19 +15,13 @@ import numpy as np
 from moteus.protocol import Mode, Register
 
 from acromonk_bt.backend import SensorFrame
-from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.commands.common import add_model_argument, print_table
-from acromonk_bt.commands.run_cmd import print_summary
-from acromonk_bt.errors import UsageError
-from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.estimation.imu import ImuPassThrough
 from acromonk_bt.hw import SafetyStop, load_hw_config, open_backend
 from acromonk_bt.hw.backend import HwBackend
 from acromonk_bt.hw.motor import fault_name
 from acromonk_bt.hw.safety import check_at_rest, check_estop
 from acromonk_bt.model import RobotModel
-from acromonk_bt.resources import resource_path
-from acromonk_bt.runner import Runner
 
 EXIT_OK, EXIT_FAILURE = 0, 1
 
@@ -45,26 +38,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             "--hw-config", type=Path, required=True, metavar="PATH", help="hardware YAML"
         )
         add_model_argument(parser)
-    run = hw_sub.add_parser("run", help="fly a mission tree over the hardware backend (EKF)")
-    run.add_argument("--hw-config", type=Path, required=True, metavar="PATH", help="hardware YAML")
-    run.add_argument(
-        "--tree",
-        type=Path,
-        default=resource_path("trees", "forward_5x.yaml"),
-        metavar="FILE",
-        help="mission YAML (default: trees/forward_5x.yaml)",
-    )
-    run.add_argument(
-        "--controller",
-        metavar="NAME",
-        help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...)",
-    )
-    run.add_argument("--log", type=Path, metavar="PATH", help="write the backend's tick log (CSV)")
-    run.add_argument("--max-time", type=float, metavar="S", help="mission timeout in s")
-    add_model_argument(run)
     check.set_defaults(func=run_check)
     zero.set_defaults(func=run_zero)
-    run.set_defaults(func=run_mission)
 
 
 def _open(args: argparse.Namespace) -> tuple[HwBackend, RobotModel]:
@@ -168,25 +143,3 @@ def run_zero(args: argparse.Namespace) -> int:
     new_rad = backend.convention.elbow_rad(new_values.get(Register.POSITION, math.nan))
     print(f"elbow zeroed: read {old_rad:+.4f} rad, now {new_rad:+.4f} rad")
     return EXIT_OK
-
-
-def run_mission(args: argparse.Namespace) -> int:
-    if args.max_time is not None and not (math.isfinite(args.max_time) and args.max_time > 0):
-        raise UsageError(f"--max-time {args.max_time}", "must be a positive number of seconds")
-    if args.log is not None and not args.log.parent.is_dir():
-        raise UsageError(f"--log {args.log}", "the folder does not exist", "create it first")
-    config = load_hw_config(args.hw_config)
-    params = {"controller": args.controller} if args.controller is not None else None
-    mission = load_mission(args.tree, params=params)
-    model = RobotModel(args.model)
-    mission.ladder.check_span(model.reach_m)
-    backend = open_backend(config, model=model, ladder=mission.ladder, log_path=args.log)
-    estimator = ImuEncoderEkf(RobotModel(args.model, damping=True))
-    runner = Runner(mission, backend, estimator, model, max_time_s=args.max_time)
-    try:
-        result = runner.run()
-    except SafetyStop as stop:
-        print(f"acromonk: hw run: motor stopped: {stop.reason}", file=sys.stderr)
-        return stop.exit_code
-    print_summary(mission.name, result)
-    return EXIT_OK if result.success else EXIT_FAILURE

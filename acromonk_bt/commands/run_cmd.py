@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -13,7 +14,7 @@ from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
 from acromonk_bt.commands.common import add_model_argument, print_table
 from acromonk_bt.errors import UsageError
-from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
 from acromonk_bt.eval.metrics import Metrics
 from acromonk_bt.ladder import Ladder
@@ -22,7 +23,8 @@ from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner, RunResult
 from acromonk_bt.viz.outputs import SUMMARY_NAME, RunOutputs, add_output_arguments
 
-BACKENDS = ("sim",)
+BACKENDS = ("sim", "hw")
+ESTIMATORS = ("ekf", "imu")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -41,7 +43,32 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="mission YAML (default: trees/forward_5x.yaml)",
     )
-    parser.add_argument("--backend", choices=BACKENDS, default="sim", help="default: sim")
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="sim",
+        help="sim (MuJoCo, default) or hw (the qdd100 over CAN; needs --hw-config)",
+    )
+    parser.add_argument(
+        "--hw-config",
+        type=Path,
+        metavar="PATH",
+        help="hardware YAML for --backend hw (configs/robot.yaml; configs/virtual.yaml runs "
+        "the real protocol against a simulated moteus)",
+    )
+    parser.add_argument(
+        "--hw-log",
+        type=Path,
+        metavar="PATH",
+        help="with --backend hw: the backend's own CSV of every command, reply and stop reason",
+    )
+    parser.add_argument(
+        "--estimator",
+        choices=ESTIMATORS,
+        default="imu",
+        help="state estimator: the EKF over IMU and encoder, or the IMU pass-through the "
+        "authors used (default: imu)",
+    )
     parser.add_argument(
         "--controller",
         metavar="NAME",
@@ -79,30 +106,58 @@ def parse_ladder(text: str) -> Ladder:
     return Ladder(positions, where="--ladder")
 
 
-def _make_backend(name: str, ladder: Ladder, model_path: Path, seed: int):
+def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):
+    """The backend named by ``--backend``, configured for the mission's ladder."""
+    if args.backend == "hw":
+        from acromonk_bt.hw import load_hw_config, open_backend
+
+        config = load_hw_config(args.hw_config)
+        return open_backend(config, model=model, ladder=ladder, log_path=args.hw_log)
     from acromonk_bt.sim.backend import SimBackend, SimConfig
     from acromonk_bt.sim.scene import SceneConfig
 
-    return SimBackend(SimConfig(scene=SceneConfig(ladder=ladder, urdf_path=model_path), seed=seed))
+    scene = SceneConfig(ladder=ladder, urdf_path=args.model)
+    return SimBackend(SimConfig(scene=scene, seed=args.seed))
+
+
+def _make_estimator(name: str, model_path: Path) -> Estimator:
+    """The EKF predicts with the damped model (the robot has the losses); or the pass-through."""
+    if name == "ekf":
+        from acromonk_bt.estimation.ekf import ImuEncoderEkf
+
+        return ImuEncoderEkf(RobotModel(model_path, damping=True))
+    return ImuPassThrough(RobotModel(model_path))
+
+
+def _check_backend_arguments(args: argparse.Namespace) -> None:
+    if args.backend == "hw" and args.hw_config is None:
+        raise UsageError("--backend hw", "needs --hw-config PATH", "e.g. configs/virtual.yaml")
+    if args.backend != "hw":
+        for flag, value in (("--hw-config", args.hw_config), ("--hw-log", args.hw_log)):
+            if value is not None:
+                raise UsageError(flag, "only applies to --backend hw")
 
 
 def run(args: argparse.Namespace) -> int:
     if args.max_time is not None and not (math.isfinite(args.max_time) and args.max_time > 0):
         raise UsageError(f"--max-time {args.max_time}", "must be a positive number of seconds")
+    _check_backend_arguments(args)
     ladder = parse_ladder(args.ladder) if args.ladder else None
     params = {"controller": args.controller} if args.controller is not None else None
     mission = load_mission(args.tree, params=params, ladder=ladder)
     model = RobotModel(args.model)
     mission.ladder.check_span(model.reach_m)
-    for flag, path in (("--json", args.json), ("--log", args.log)):
+    for flag, path in (("--json", args.json), ("--log", args.log), ("--hw-log", args.hw_log)):
         if path is not None and not path.parent.is_dir():
             raise UsageError(f"{flag} {path}", "the folder does not exist", "create it first")
-    outputs = RunOutputs.create(args.runs_dir, record=not args.no_record, spawn=args.spawn)
-    backend = _make_backend(args.backend, mission.ladder, args.model, args.seed)
+    outputs = RunOutputs.create(
+        args.runs_dir, record=not args.no_record, spawn=args.spawn, simulated=args.backend == "sim"
+    )
+    backend = _make_backend(args, mission.ladder, model)
     runner = Runner(
         mission,
         backend,
-        ImuPassThrough(model),
+        _make_estimator(args.estimator, args.model),
         model,
         max_time_s=args.max_time,
         recorder=outputs.recorder(backend),
@@ -115,6 +170,9 @@ def run(args: argparse.Namespace) -> int:
         write_json(args.json, result.report())
     if args.log is not None:
         write_tick_log(args.log, result.log)
+    if result.stop is not None:
+        print(f"acromonk: run: {result.message}", file=sys.stderr)
+        return result.stop.exit_code
     if result.outcome is Outcome.INTERRUPTED:
         return EXIT_INTERRUPTED
     return EXIT_OK if result.success else EXIT_FAILURE

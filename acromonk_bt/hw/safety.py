@@ -13,19 +13,18 @@ import numpy as np
 import pinocchio as pin
 from moteus.protocol import Mode, Register
 
+from acromonk_bt.backend import BackendStop
 from acromonk_bt.hw.motor import fault_name
 
 EXIT_FAULT = 1
 EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 
-class SafetyStop(RuntimeError):  # noqa: N818 (a stop, not an error of the code)
-    """The backend stopped the motor; ``reason`` is one line, ``exit_code`` non-zero."""
+class SafetyStop(BackendStop):
+    """The hardware backend stopped the motor; ``reason`` is one line, ``exit_code`` non-zero."""
 
     def __init__(self, reason: str, exit_code: int = EXIT_FAULT) -> None:
-        super().__init__(reason)
-        self.reason = reason
-        self.exit_code = exit_code
+        super().__init__(reason, exit_code)
 
 
 def check_torque_request(torque_nm: float, limit_nm: float, abort_nm: float) -> float:
