@@ -40,7 +40,7 @@ def test_wheel_carries_the_robot_plans_and_trees(wheel):
     names = zipfile.ZipFile(wheel).namelist()
     assert "acromonk_bt/_data/models/urdf/acromonk.urdf" in names
     assert "acromonk_bt/_data/models/urdf/acromonk_symmetric.urdf" in names
-    for folder in ("trajectories", "trees"):
+    for folder in ("trajectories", "trees", "policies", "configs"):
         shipped = {n for n in names if n.startswith(f"acromonk_bt/_data/{folder}/")}
         in_repo = {p for p in (REPO / folder).rglob("*") if p.is_file()}
         assert len(shipped) == len(in_repo), folder
