@@ -39,14 +39,15 @@ class SwingConfig:
     release_elbow_vel_rad_s: float = 1.45
     release_timeout_s: float = 0.3
     start_noise_scale: float = 1.0  # times SIGMA_BR0 added to the released state
-    # Probability that a start is an arrival instead of a release: the swing groove a few
-    # cm behind and above the target bar, moving forward and down (a start-state
-    # curriculum). A policy from BR parks the hook's tip on the back of the bar; one that
-    # also starts above it learns what seats the hook, which BR starts rarely find.
+    # Probability that a start is an arrival instead of a release: the swing groove up to
+    # 4.5 cm behind and 6 cm above the target bar, moving forward and down (a start-state
+    # curriculum). A policy from BR parks the hook's tip on the back of the bar (groove
+    # 3 cm behind, at bar height); starts there and above teach what seats the hook,
+    # which BR starts rarely find.
     arrival_start_probability: float = 0.0
     arrival_offset_m: tuple[tuple[float, float], tuple[float, float]] = (
-        (-0.04, 0.01),
-        (0.01, 0.06),
+        (-0.045, 0.01),
+        (-0.01, 0.06),
     )
     arrival_velocity_m_s: tuple[tuple[float, float], tuple[float, float]] = (
         (0.0, 0.6),

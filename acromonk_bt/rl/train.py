@@ -108,8 +108,7 @@ def train(
         model = PPO("MlpPolicy", env, seed=config.seed, device="cpu")
     run = {
         "train": asdict(config),
-        "end_at_target": env_config.end_at_target,
-        "arrival_start_probability": env_config.swing.arrival_start_probability,
+        "env": asdict(env_config),
         "resumed_from": str(resume) if resume else None,
     }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
