@@ -7,7 +7,14 @@ import pytest
 from control_support import X_BR0, feasible_plan
 
 from acromonk_bt.control.feedforward import FeedforwardController
-from acromonk_bt.control.pd import PDController, PDGains, kd_limit_nms_rad, max_elbow_mobility
+from acromonk_bt.control.pd import (
+    KD_MARGIN,
+    PDController,
+    PDGains,
+    floating_elbow_mobility,
+    kd_limit_nms_rad,
+    max_elbow_mobility,
+)
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import pd_gains_for
 from acromonk_bt.control.rollout import rollout, tracking_errors
@@ -74,7 +81,12 @@ def test_paper_gains_are_kept_where_stable_and_kd_is_lowered_where_not(support):
     paper_unstable = PDGains().kd_nms_rad > 2.0 / (period_s * max_elbow_mobility(model))
     gains = pd_gains_for(robot, support, control_rate_hz=300.0)
     assert gains.kp_nm_rad == 100.0
-    assert gains.kd_nms_rad == pytest.approx(min(2.0, kd_limit_nms_rad(model, period_s)))
+    # the bound of the hook free to slide in its groove (800 /(kg m^2), either support) is
+    # below both pinned ones: Kd = 2 * 0.75 / (T * 800) = 0.56
+    floating = 2.0 * KD_MARGIN / (period_s * floating_elbow_mobility(robot.urdf_path))
+    assert floating == pytest.approx(0.5626, abs=1e-3)
+    assert floating < kd_limit_nms_rad(model, period_s)
+    assert gains.kd_nms_rad == pytest.approx(min(2.0, floating))
     assert paper_unstable == (support is Support.HOOK_2)
     chosen = tracking_errors(rollout(PDController(gains), model, plan, plan.x0), plan)
     assert chosen.rms_torque_nm < 0.1  # smooth: the plan's torque plus small corrections

@@ -63,7 +63,7 @@ def test_shipped_bf_ends_on_the_arc_through_the_bar_ahead():
     support arm's swing brings the groove to 4 mm behind the bar centre (the +0.015 rad)."""
     pinned = RobotModel().pinned(Support.HOOK_1)
     config = load_config(default_config_path("BF"))
-    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.08, -1.5)
+    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.08, -1.0)
     np.testing.assert_allclose(config.xf, expected, atol=1e-12)
     q1 = np.linspace(config.xf[0] - 0.2, config.xf[0], 401)
     hook = [pinned.frame_position(pinned.swing_hook, np.array([a, config.xf[1]])) for a in q1]

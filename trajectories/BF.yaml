@@ -10,15 +10,17 @@ x0_by_support:
   hook_1: [-0.526, -1.96, -0.47, 1.99]
   hook_2: [-0.524, -1.958, -0.283, 2.487]
 # xf by IK on the support arm's arc through the bar ahead (planning.retarget.
-# arc_approach_state(pinned, [0.34, 0], 0.015, 0.08, -1.5)): q2 is the elbow angle that puts
+# arc_approach_state(pinned, [0.34, 0], 0.015, 0.08, -1.0)): q2 is the elbow angle that puts
 # the groove on the bar centre (IK: q = (0.6344, 2.0000)) plus 0.015 rad, q1 is 0.08 rad past
-# it (groove 29 mm above the bar), moving down at dq1 = -1.5 rad/s with the elbow still. The swing node then holds q2 until
+# it (groove 29 mm above the bar), moving down at dq1 = -1.0 rad/s with the elbow still
+# (-1.5 landed hook_1 in 34/40 sigma_BR0 trials, -1.0 in 39/40: the hold then gathers less
+# speed, and a harder impact knocks the old support hook off its bar). The swing node then holds q2 until
 # the hook touches the bar (trees/lib/brachiation.yaml, hold_s). Measured in the scene,
 # holding q2 from there: the hook seats with the paper's catch for every q1 offset 0.02-0.14
 # rad above the bar and dq1 0..-3 rad/s, while q2 is within -0.01..+0.03 rad of the IK
 # value (hook_2: -0.02..+0.03), hence the +0.015. The paper's xf (1.66 m/s onto the bar,
 # groove 2 cm past it) knocks the support hook off or drives the hook shell into the bar.
-xf: [0.7143871273149908, 2.0150310416252073, -1.5, 0.0]
+xf: [0.7143871273149908, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
 initial_guess_durations_s: [2.0]  # the authors' guess; T free from the start
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q

@@ -107,7 +107,8 @@ class Swing(AcromonkBehaviour):
     moving down on the support arm's arc, so the hook reaches the bar whether the support
     arm's swing (unactuated) runs early or late. The swing ends as soon as the swing hook's
     shell touches the target bar (estimated state and kinematics, never ground truth),
-    within ``touch_m`` of it, during the plan or the hold.
+    within ``touch_m`` of it, once the elbow is within ``hold_tolerance_rad`` of the final
+    angle (touching earlier, it is held there meanwhile).
     """
 
     commands_elbow = True
@@ -123,6 +124,7 @@ class Swing(AcromonkBehaviour):
         recovery: bool = False,
         hold_s: float = 0.0,
         touch_m: float = 0.002,
+        hold_tolerance_rad: float = 0.02,
     ) -> None:
         super().__init__(name)
         self.behavior = behavior
@@ -133,6 +135,7 @@ class Swing(AcromonkBehaviour):
         self.recovery = recovery
         self.hold_s = hold_s
         self.touch_m = touch_m
+        self.hold_tolerance_rad = hold_tolerance_rad
         self.target_step = 1 if behavior.endswith("F") else -1
         for key in (keys.SWINGS, keys.ACTIVE_SWING, keys.RECOVERIES):
             self.bb.register_key(key=key, access=Access.WRITE)
@@ -150,6 +153,7 @@ class Swing(AcromonkBehaviour):
         self._bar_radius_m = 0.0
         self._shell_rest_yz = np.zeros((0, 2))
         self._target_yz: np.ndarray | None = None
+        self._touched = False
 
     def _load_plan(self, support: Support) -> Trajectory:
         if self.trajectory_template is None:
@@ -193,6 +197,7 @@ class Swing(AcromonkBehaviour):
         if self._hold is not None:
             self._hold.reset(self._plan)
         self._t0_s = self._time_s()
+        self._touched = False
         bar = self.bb.get(keys.BAR)
         target = bar + self.target_step
         self._target_yz = None
@@ -212,10 +217,13 @@ class Swing(AcromonkBehaviour):
             self.bb.set(keys.RECOVERIES, self.bb.get(keys.RECOVERIES) + 1)
 
     def _touching(self, x: np.ndarray) -> bool:
-        """The swing hook's shell within ``touch_m`` of the target bar (estimated state)."""
+        """The swing hook's shell within ``touch_m`` of the target bar, its groove above the
+        bar's centre (estimated state): arriving, not passing the bar on the way up."""
         if self._target_yz is None or self.hold_s <= 0.0 or not np.all(np.isfinite(x)):
             return False
         pinned = self._pinned[self._support()]
+        if pinned.frame_position(pinned.swing_hook, x[:2])[1] <= self._target_yz[1]:
+            return False
         gap = shell_gap_m(pinned, x, self._shell_rest_yz, self._target_yz, self._bar_radius_m)
         return gap <= self.touch_m
 
@@ -224,14 +232,18 @@ class Swing(AcromonkBehaviour):
         t_s = self._time_s() - self._t0_s
         x = self._x()
         duration_s = self._plan.duration_s
-        if t_s >= duration_s + self.hold_s or self._touching(x):
+        touching = self._touched = self._touched or self._touching(x)
+        # the landing needs the final elbow angle (an early arrival: the support arm ahead
+        # of the plan; a late elbow): hold it, and hand over once the elbow is there
+        settled = abs(x[1] - self._plan.xf[1]) <= self.hold_tolerance_rad
+        if t_s >= duration_s + self.hold_s or (touching and settled):
             return Status.SUCCESS
-        if t_s < duration_s:
-            u_nm = self._active.torque(t_s, x)
-        else:
+        if touching or t_s >= duration_s:
             assert self._hold is not None
             u_nm = self._hold.torque(duration_s, x)
             t_s = duration_s
+        else:
+            u_nm = self._active.torque(t_s, x)
         self._command(u_nm, self._plan.state(t_s), self._plan.input(t_s))
         return Status.RUNNING
 

@@ -319,6 +319,13 @@ def _node_types() -> dict[str, NodeType]:
                     "with hold_s > 0: end when the hook shell is this close to the target bar",
                     0.002,
                 ),
+                Param(
+                    "hold_tolerance_rad",
+                    "number",
+                    "touching before the plan's end: hold until q2 is this close to its end",
+                    0.02,
+                    minimum=0.0,
+                ),
             ),
             lambda name, p, ch: Swing(name, **p),
             lambda p: f"{p['behavior']} ({p['controller']})",

@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, Schedule, sampled_plan
@@ -44,6 +46,27 @@ def max_elbow_mobility(model: PinnedModel, n_samples: int = 361) -> float:
         float(np.linalg.inv(model.mass_matrix(np.array([0.0, q2])))[1, 1])
         for q2 in np.linspace(-math.pi, math.pi, n_samples)
     )
+
+
+def floating_elbow_mobility(urdf_path: Path, n_samples: int = 361) -> float:
+    """max over q2 of (M^-1) at the elbow with the support hook free to slide in the plane.
+
+    A hook in its groove is a contact with clearance and compliance, not a pin: at the
+    rates a sampled elbow loop chatters at, the hook slides on the bar, and the elbow sees
+    this (higher) mobility. 800 /(kg m^2) for the measured robot, either support (pinned:
+    171 from hook_1, 473 from hook_2); the scene's MuJoCo mass matrix gives the same.
+    """
+    root = pin.JointModelComposite(2)
+    root.addJoint(pin.JointModelPY())
+    root.addJoint(pin.JointModelPZ())
+    model = pin.buildModelFromUrdf(str(urdf_path), root)
+    data = model.createData()
+    worst = 0.0
+    for q2 in np.linspace(-math.pi, math.pi, n_samples):
+        mass = pin.crba(model, data, np.array([0.0, 0.0, 0.0, q2]))
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        worst = max(worst, float(np.linalg.inv(mass)[-1, -1]))
+    return worst
 
 
 def kd_limit_nms_rad(model: PinnedModel, period_s: float, margin: float = KD_MARGIN) -> float:

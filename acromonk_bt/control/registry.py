@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import replace
+from pathlib import Path
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.feedforward import FeedforwardController
-from acromonk_bt.control.pd import PDController, PDGains, kd_limit_nms_rad
+from acromonk_bt.control.pd import (
+    KD_MARGIN,
+    PDController,
+    PDGains,
+    floating_elbow_mobility,
+    kd_limit_nms_rad,
+)
 from acromonk_bt.control.plans import plan_support
 from acromonk_bt.control.rl_policy import make_rl_policy
 from acromonk_bt.control.rollout import DEFAULT_CONTROL_RATE_HZ
@@ -23,17 +31,22 @@ CONTROLLER_KINDS = ("pd", "tvlqr", "feedforward", "rl")
 def pd_gains_for(
     robot: RobotModel, support: Support, control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ
 ) -> PDGains:
-    """The paper's gains, with Kd lowered where the support's elbow needs it to stay stable.
+    """The paper's gains, with Kd lowered where the elbow needs it to stay stable.
 
-    Hanging from hook_2 the swing arm is the motor arm, whose mass sits at the elbow: its
-    mobility peaks at 473 /(kg m^2) (hook_1: 171), so the paper's Kd = 2 at 300 Hz gives
-    Kd T b = 3.2 > 2 and the elbow chatters at the torque limit.
+    The bound is Kd T b <= 2 * KD_MARGIN for the elbow's mobility b. Pinned, hanging from
+    hook_2 (the motor arm swings, its mass at the elbow) b peaks at 473 /(kg m^2), hook_1
+    171; but the hook is a contact, not a pin: with the hook free to slide b = 800 on either
+    support (floating_elbow_mobility), which bounds Kd to 0.56 at 300 Hz. Measured in the
+    scene, hanging from hook_1 over the BF plan (RMS torque error): Kd 2.0 -> 2.05 N m
+    (chatter at the 3 N m limit), 1.5 -> 1.27, 1.0 -> 0.40, 0.75 -> 0.30, 0.5 -> 0.29.
     """
     gains = PDGains()
-    limit = kd_limit_nms_rad(robot.pinned(support), 1.0 / control_rate_hz)
+    period_s = 1.0 / control_rate_hz
+    floating = 2.0 * KD_MARGIN / (period_s * _floating_mobility(robot.urdf_path))
+    limit = min(kd_limit_nms_rad(robot.pinned(support), period_s), floating)
     if gains.kd_nms_rad <= limit:
         return gains
-    log.warning(
+    log.info(
         "PD on %s at %.0f Hz: Kd %.2f -> %.2f N m s/rad (sampled-data stability bound)",
         Support(support).value,
         control_rate_hz,
@@ -41,6 +54,11 @@ def pd_gains_for(
         limit,
     )
     return replace(gains, kd_nms_rad=limit)
+
+
+@functools.lru_cache(maxsize=4)
+def _floating_mobility(urdf_path: Path) -> float:
+    return floating_elbow_mobility(urdf_path)
 
 
 def make_controller(
