@@ -126,7 +126,16 @@ def run_evaluate(args: argparse.Namespace) -> int:
     results = landing_trials(controller, swing, seeds)
     landed = [r for r in results if r.landed]
     print_table(
-        ["support", "policy Hz", "scale", "trials", "landed", "collided", "energy J (landed)"],
+        [
+            "support",
+            "policy Hz",
+            "scale",
+            "trials",
+            "landed",
+            "collided",
+            "closest |q-q_F| rad",
+            "energy J",
+        ],
         [
             [
                 support.value,
@@ -135,7 +144,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
                 str(len(results)),
                 str(len(landed)),
                 str(sum(r.collided for r in results)),
-                f"{np.mean([r.energy_j for r in landed]):.3f}" if landed else "-",
+                f"{np.median([r.closest_rad for r in results]):.3f} (median)",
+                f"{np.mean([r.energy_j for r in results]):.3f} (mean)",
             ]
         ],
     )

@@ -24,6 +24,7 @@ class LandingResult:
     collided: bool
     swing_s: float
     energy_j: float
+    closest_rad: float  # min over the swing of ||q - q_F||
     x_start: np.ndarray
 
 
@@ -38,12 +39,14 @@ def landing_trial(
     period_s = swing.backend.control_period_s
     t_s, energy_j, collided = 0.0, 0.0, False
     target = swing.geometry.q_target_rad
-    while t_s < 2.0 and np.linalg.norm(x[:2] - target) >= TARGET_TOLERANCE_RAD:
+    closest = float(np.linalg.norm(x[:2] - target))
+    while t_s < 2.0 and closest >= TARGET_TOLERANCE_RAD:
         u = controller.torque(t_s, x + rng.normal(0.0, obs_noise_std, 4))
         swing.step(u)
         x_next = swing.state()
         energy_j += u * (x_next[1] - x[1])
         x, t_s = x_next, t_s + period_s
+        closest = min(closest, float(np.linalg.norm(x[:2] - target)))
         if swing.support_lost() or swing.collided():
             collided = True
             break
@@ -51,7 +54,7 @@ def landing_trial(
     for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM), (REST_S, 0.0)):
         for _ in range(round(duration_s / period_s)):
             swing.step(torque_nm)
-    return LandingResult(swing.landed(), collided, swing_s, float(energy_j), x_start)
+    return LandingResult(swing.landed(), collided, swing_s, float(energy_j), closest, x_start)
 
 
 def landing_trials(
