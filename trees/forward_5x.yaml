@@ -7,7 +7,11 @@ version: 1
 name: forward_5x
 description: Five forward brachiations, support bar 1 -> 6, with recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd, pause_s: 0.0}
+# pause_s: 1 s at rest in B before each BR. The BF plans start at the release state the
+# scene measures from rest; straight after a catch and support switch the robot still rocks,
+# the release comes out different and the next swing may miss (measured: without the pause
+# 8/10 seeds with pd and 7/10 with tvlqr complete the mission, with it 10/10 and 10/10).
+params: {controller: pd, pause_s: 1.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240

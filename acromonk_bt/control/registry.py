@@ -61,6 +61,17 @@ def _floating_mobility(urdf_path: Path) -> float:
     return floating_elbow_mobility(urdf_path)
 
 
+# TVLQR weights for the contact scene. The paper's (TVLQRWeights(): q1 weighted 0.01) leave the
+# shoulder to the passive swing; in the scene a sigma_BR0 start then ends the BF plan up to
+# ~0.1 rad off in q1, and a late arrival falls onto the bar fast enough to knock the old
+# support hook off. Weighting q1 and dq1 100x and 10x (end: 100x, 10x) halves that spread.
+# Measured over 100 sigma_BR0 trials (tests/test_control_contact.py's procedure): hook_1
+# 94 -> 98 landings, hook_2 100 -> 99.
+SCENE_TVLQR_WEIGHTS = TVLQRWeights(
+    q_diag=(1.0, 5.0, 0.1, 0.1), qf_diag=(4.0, 20.0, 0.4, 0.4), r=5.0
+)
+
+
 def make_controller(
     kind: str,
     robot: RobotModel,
@@ -74,7 +85,8 @@ def make_controller(
 ) -> Controller:
     """A controller for swings hanging from ``support``, ticked at ``control_rate_hz``.
 
-    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support. TVLQR linearizes the
+    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support. TVLQR uses
+    ``tvlqr_weights`` as given, else ``SCENE_TVLQR_WEIGHTS``, and linearizes the
     model of the support whose plan it tracks: ``support``'s own, or hook_1's under the
     authors' approach (one plan and one gain schedule for both arms).
     """
@@ -83,7 +95,8 @@ def make_controller(
         return PDController(gains, torque_limit_nm)
     if kind == "tvlqr":
         model = robot.pinned(plan_support(support, use_hook_1_plan_for_both))
-        return TVLQRController(model, tvlqr_weights, closest_point_window_s, torque_limit_nm)
+        weights = tvlqr_weights if tvlqr_weights is not None else SCENE_TVLQR_WEIGHTS
+        return TVLQRController(model, weights, closest_point_window_s, torque_limit_nm)
     if kind == "feedforward":
         return FeedforwardController(torque_limit_nm)
     if kind == "rl":
