@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import re
 import signal
 import subprocess
 import sys
@@ -22,15 +23,21 @@ def test_check_prints_motor_and_imu_and_moves_nothing(capsys):
     out = capsys.readouterr().out
     assert "motor 1 on virtual acromonk_virtual" in out
     assert "STOPPED" in out and "none" in out
-    # hanging at B on the measured robot: link_2 at q1 + q2 = -2.507 rad
-    assert "-2.5072" in out
+    # hanging at B on the measured robot: link_2 at q1 + q2 = -2.507 rad; the virtual IMU's
+    # attitude has the sim's 0.01 rad noise, so within 4 sigma
+    imu_row = out.splitlines()[out.splitlines().index("IMU (virtual)") + 3]
+    assert float(imu_row.split()[0]) == pytest.approx(-2.5072, abs=0.04)
     assert "e-stop (moteus aux2 pin 0): released" in out
 
 
 def test_zero_makes_the_elbow_read_zero(capsys):
     assert main(["hw", "zero", "--hw-config", str(VIRTUAL)]) == 0
     out = capsys.readouterr().out.strip()
-    assert out == "elbow zeroed: read -2.0000 rad, now +0.0000 rad"
+    match = re.fullmatch(r"elbow zeroed: read (\S+) rad, now (\S+) rad", out)
+    assert match is not None, out
+    # the encoder's noise is 0.002 rad: B's elbow angle, then zero, within 4 sigma
+    assert float(match[1]) == pytest.approx(-2.0, abs=0.008)
+    assert float(match[2]) == pytest.approx(0.0, abs=0.008)
 
 
 def test_an_absent_bus_is_a_one_line_usage_error(tmp_path, capsys):
