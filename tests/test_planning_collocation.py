@@ -8,7 +8,12 @@ import pytest
 
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.collocation import SwingProblem, straight_line_guess
-from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
+from acromonk_bt.planning.config import (
+    BEHAVIORS,
+    authors_config_path,
+    default_config_path,
+    load_config,
+)
 from acromonk_bt.planning.planner import plan_swing
 from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.planning.verify import residual_bound
@@ -49,8 +54,9 @@ def test_every_swing_solves_from_the_default_guess(behavior: str, support: Suppo
 
 @pytest.mark.slow
 def test_residual_shrinks_like_h_cubed():
-    """Halving h (39 knots) cuts the spline's dynamics residual by about 2^3."""
-    config = load_config(default_config_path("BF"))
+    """Halving h (39 knots) cuts the spline's dynamics residual by about 2^3 (the authors'
+    undamped BF settings)."""
+    config = load_config(authors_config_path("BF"))
     pinned = RobotModel().pinned(Support.HOOK_1)
     worst = []
     for n_knots in (20, 39):
