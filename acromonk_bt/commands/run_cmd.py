@@ -65,9 +65,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--estimator",
         choices=ESTIMATORS,
-        default="imu",
-        help="state estimator: the EKF over IMU and encoder, or the IMU pass-through the "
-        "authors used (default: imu)",
+        default="ekf",
+        help="state estimator: the EKF over IMU and encoder (default), or the IMU "
+        "pass-through the authors used",
     )
     parser.add_argument(
         "--controller",
