@@ -152,8 +152,10 @@ def test_active_path_and_planned_hook_path(pinned_run):
     k = swing_ticks[-1]
     hook_2 = drawing.joints(np.array([1]), L.x_des[k][None], bar)["hook_2"][0]
     np.testing.assert_allclose(path[-1], [hook_2[0], -hook_2[1]], atol=1e-6)
-    # at its end the plan puts the hook at the bar ahead (F on bar 2, y = 0.68 m)
-    assert np.hypot(hook_2[0] - 0.68, hook_2[1]) < 0.03
+    # at its end the plan puts the groove just above the bar ahead (F on bar 2, y = 0.68 m):
+    # BF's xf leaves it 29 mm above the bar centre for the catch (trajectories/BF.yaml)
+    assert np.hypot(hook_2[0] - 0.68, hook_2[1]) < 0.04
+    assert hook_2[1] > 0.0
 
 
 @pytest.fixture(scope="module")
