@@ -122,3 +122,30 @@ def test_obstacle_and_added_mass() -> None:
     mujoco.mj_forward(m, d)
     bottom = d.xpos[m.body("obstacle_0").id][2] - 0.14
     assert bottom == pytest.approx(-0.75)
+
+
+@pytest.mark.parametrize("arm", [Support.HOOK_1, Support.HOOK_2])
+def test_added_mass_sits_where_it_is_asked(arm) -> None:
+    """Its centre of mass is ``distance_m`` from the arm's groove (MjSpec's unset ipos would
+    put it at twice the body position)."""
+    scene = Scene(SceneConfig(added_masses=(AddedMass(arm=arm, mass_kg=0.2, distance_m=0.15),)))
+    m = scene.model
+    d = scene.new_data()
+    mujoco.mj_forward(m, d)
+    com = d.xipos[m.body(f"added_mass_{arm.value}_0.150").id][1:3]
+    assert np.linalg.norm(com - scene.groove_yz(d, arm)) == pytest.approx(0.15, abs=1e-6)
+
+
+def test_the_loose_box_stands_still_on_the_floor() -> None:
+    """The paper's 160 g cardboard box, left alone for 1 s, stays where it was put."""
+    box = Obstacle(centre_y_m=0.34, size_m=(0.13, 0.08, 0.28), mass_kg=0.16)
+    scene = Scene(SceneConfig(obstacles=(box,)))
+    m = scene.model
+    d = scene.new_data()
+    mujoco.mj_forward(m, d)
+    body = m.body("obstacle_0").id
+    start = d.xpos[body].copy()
+    for _ in range(int(1.0 / m.opt.timestep)):
+        mujoco.mj_step(m, d)
+    assert np.linalg.norm(d.xpos[body] - start) < 0.002  # m
+    assert np.linalg.norm(d.cvel[body]) < 0.01

@@ -283,6 +283,7 @@ class Scene:
         child = spec.body(mass.arm.value).add_body(name=name, pos=[0, y, z])
         child.mass = mass.mass_kg
         child.inertia = [inertia] * 3
+        child.ipos = [0.0, 0.0, 0.0]  # MjSpec's unset ipos compiles to ``pos``: COM at 2x pos
         child.explicitinertial = True
         geom = child.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0])
         geom.contype = geom.conaffinity = 0
@@ -335,6 +336,7 @@ class Scene:
                     box.mass_kg * (sx**2 + sz**2) / 12.0,
                     box.mass_kg * (sx**2 + sy**2) / 12.0,
                 ]
+                body.ipos = [0.0, 0.0, 0.0]  # unset, MjSpec puts the COM at 2x the centre
                 body.explicitinertial = True
                 geom = body.add_geom(
                     name=f"obstacle_{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=half_size
