@@ -12,6 +12,7 @@ import pytest
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.eval.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
@@ -111,3 +112,22 @@ def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
         data = json.loads(report.read_text(encoding="utf-8"))
         wins += code == 0 and data["bars_advanced"] == 5
     assert wins >= 9
+
+
+def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
+    """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
+    as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""
+    mission = load_mission(resource_path("trees", "recovery_demo.yaml"))
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.final_bar == 4
+    assert [(s.behavior, s.support, s.recovery) for s in result.swings] == [
+        ("ZF", "hook_1", True),
+        ("BF", "hook_2", False),
+        ("BF", "hook_1", False),
+    ]
+    assert all(s.completed and s.caught for s in result.swings)
+    truth = backend.ground_truth()
+    assert truth.seated_bar == {Support.HOOK_2: 4, Support.HOOK_1: 3}

@@ -1,19 +1,32 @@
-# ZF: from hanging at rest (Z) to F, the swing hook above the bar ahead.
-# The authors' settings (hyperparameters_ZF.txt; paper Table II, Sec. III-C).
+# ZF: from hanging at rest (Z) to F, the swing hook above the bar ahead (the recovery swing).
+# The authors' settings (hyperparameters_ZF.txt; paper Table II, Sec. III-C), except where a
+# comment says why the MuJoCo contact scene (acromonk_bt/sim) needs otherwise (as for BF).
 behavior: ZF
-x0: [0.0, 0.0, 0.0, 0.0]  # hanging at rest
-xf: [0.6806784082777885, 1.9198621771937625, -3.0, -2.5]  # (39 deg, 110 deg, -3, -2.5)
+x0: [0.0, 0.0, 0.0, 0.0]  # hanging at rest: the scene starts Z there, for either arm
+# xf as BF's (trajectories/BF.yaml): on the support arm's arc through the bar ahead
+# (planning.retarget.arc_approach_state(pinned, [0.34, 0], 0.015, 0.08, -1.0)), groove 29 mm
+# above the bar, elbow still, coming down at 1 rad/s; the swing node holds q2 from there until
+# the hook touches the bar (trees/lib/brachiation.yaml, hold_s). The authors' xf (39 deg,
+# 110 deg, -3, -2.5 rad/s) sends the hook into the bar. A shoulder offset of 0.14 rad (more
+# margin for a short swing) landed the ZF itself, but the drop onto the bar then unseated the
+# old support hook and the next BR failed in 2 of 6 seeds.
+xf: [0.7143871273149908, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
-initial_guess_durations_s: [0.5]  # the authors' guess; T free from the start
+# the authors' 0.5 s guess, and 2 s (the cheaper solve is kept): T comes out ~4.1 s (the
+# swing-up pumps from rest; peak torque 1.6 N m hook_1, 2.0 N m hook_2)
+initial_guess_durations_s: [0.5, 2.0]
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q
 torque_weight: 100.0  # R
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0
-n_knots: 20
+# 40 knots, not the authors' 20: their 20-knot plan's RK4 rollout ends 24 rad/s off in dq2;
+# with 40 the end error is < 0.01 (hook_1) and < 0.1 (hook_2) in every component
+n_knots: 40
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true
 hold_initial_guess_duration: false
 ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
-damping: false
+damping: true  # the scene has the URDF's joint damping (as BF)
+hook_clearance_m: 0.005  # the whole hook shell 5 mm off the bars (as BF)

@@ -27,7 +27,9 @@ subtrees:
         children:
           - wait_settled: {}
           - at_fixed_point: {point: Z}
-          - swing: {behavior: ZF, controller: $controller, recovery: true}
+          # hold_s: like BF, the ZF plans end with the hook above the bar ahead, coming
+          # down on the support arm's arc; the elbow angle is held until it touches
+          - swing: {behavior: ZF, controller: $controller, recovery: true, hold_s: 0.4}
           - catch: {kind: FC}
           - at_fixed_point: {point: F}
 
