@@ -150,8 +150,9 @@ class RLPolicy(Controller):
         return self._held_nm
 
 
-# Hanging from hook_2 the policy trained on hook_1 drives the other arm; measured in
-# tests/test_rl_landing.py (see docs there).
+# Hanging from hook_2 the hook_1 policy drives the other arm. Measured on the shipped
+# policy, 100 trials each (acromonk rl evaluate --support hook_2 --torque-scale S): the
+# paper's 0.92 collides in 100, 1.0 in 18 (closest approach to q_F 0.136 vs 0.113 rad).
 HOOK_2_TORQUE_SCALE = 1.0
 
 
