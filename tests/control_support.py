@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from acromonk_bt.control.rollout import Rollout, rk4_step
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import DEFAULT_BAR_RADIUS_M
 from acromonk_bt.model import PinnedModel
-from acromonk_bt.sim.hooks import HookGeometry
 from acromonk_bt.trajectory import Trajectory
 
 # Paper Sec. III-B: the mean state at the BR -> BF hand-over and its trial spread.

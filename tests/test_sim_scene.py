@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
-from acromonk_bt.sim.hooks import HookGeometry
 from acromonk_bt.sim.scene import AddedMass, Obstacle, Scene, SceneConfig
 
 

@@ -50,7 +50,7 @@ class TrajoptConfig:
     # Per support arm, a start state replacing x0 (e.g. the release state the simulation
     # measures for that arm: the robot is asymmetric, so BR ends differently on each).
     x0_by_support: dict[str, tuple[float, float, float, float]] | None = None
-    # When set, every point of the swing hook's shell (sim.hooks.HookGeometry's capsules,
+    # When set, every point of the swing hook's shell (hooks.HookGeometry's capsules,
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
 

@@ -1,4 +1,4 @@
-"""The swing hook's shell (the capsules of ``sim.hooks.HookGeometry``) in the pinned frame.
+"""The swing hook's shell (the capsules of ``hooks.HookGeometry``) in the pinned frame.
 
 Shared by the planner (keeps the shell off the bars) and the swing node (ends a swing when
 the shell touches the target bar, from the estimated state): one description of the hook.
@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.model import PinnedModel, RobotModel, Support
-from acromonk_bt.sim.hooks import HookGeometry
 
 
 def shell_rest_yz(robot: RobotModel, bar_radius_m: float) -> np.ndarray:

@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.hooks import ARM_ATTACH_D_M, HookGeometry
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import (
     ELBOW_JOINT,
@@ -27,7 +28,6 @@ from acromonk_bt.model import (
     Support,
     switch_support,
 )
-from acromonk_bt.sim.hooks import ARM_ATTACH_D_M, HookGeometry
 
 HOOKS = (Support.HOOK_1, Support.HOOK_2)
 ROBOT_GROUP, WORLD_GROUP, LOOSE_GROUP = 1, 2, 3  # contype/conaffinity roles, see _collide

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.sim.hooks import HookGeometry
 
 _ARM_ATTACH_D_M = 0.06  # where the hook's leg meets the arm's line, as in sim/scene.py
 

@@ -1,5 +1,8 @@
 """The passive double-grooved hook (paper Sec. II-A) as a chain of capsules.
 
+Part of the robot's geometry, shared by the MuJoCo scene (its collision shapes), the
+planner (the shell kept off the bars) and the drawings.
+
 Geometry lives in a *canonical hook frame* (d, f), centred on the groove: ``d`` points
 along the arm away from the hook (downwards when the arm hangs straight), ``f`` is ``d``
 turned a quarter turn anticlockwise seen from +x, i.e. forward when the arm hangs straight. The
