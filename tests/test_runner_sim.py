@@ -13,6 +13,7 @@ from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.estimation import ImuPassThrough
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.eval.campaign import IMPULSE_DURATION_S, PerturbedBackend
 from acromonk_bt.eval.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
@@ -131,3 +132,25 @@ def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_
     assert all(s.completed and s.caught for s in result.swings)
     truth = backend.ground_truth()
     assert truth.seated_bar == {Support.HOOK_2: 4, Support.HOOK_1: 3}
+
+
+def test_a_push_that_makes_the_first_catch_miss_is_recovered_and_the_mission_ends_on_bar_3():
+    """Issue 6: 0.6 N s backwards on the swing arm (link_2) 0.7 s into the first BF swing
+    (it runs 1.09-5.5 s) makes FC miss; the robot hangs in Z from bar 1, settles, recovers
+    ZF -> FC onto bar 2 and brachiates on to bar 3. Measured: seeds 0-3 all recover (the ZF
+    starts at 18.7-19.9 s); 0.3 N s also misses and recovers (seeds 0-2). A push at 2.2 s
+    instead fell off the ladder (seed 0): recovery cannot help a robot that is off the bar."""
+    mission = load_mission(Path(__file__).parent / "data" / "trees" / "impulse_2x.yaml")
+    sim = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=1))
+    force_y_n = -0.6 / IMPULSE_DURATION_S
+    backend = PerturbedBackend(sim, impulse_at_s=1.8, impulse_force_yz_n=(force_y_n, 0.0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=1)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.recoveries >= 1 and result.final_bar == 3
+    assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [
+        ("BF", False, False),
+        ("ZF", True, True),
+        ("BF", False, True),
+    ]
+    assert sim.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 2}
