@@ -45,21 +45,25 @@ class TruthAtEachFrame:
         return self._keep(self.ekf.update(frame, support, torque_nm), support)
 
 
-@pytest.mark.slow
-def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
-    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
-    model = RobotModel()
-    config = parse_hw_config(
+def _lenient_virtual_config(**motor: float):
+    """The virtual moteus with the MuJoCo plant on a fresh channel; the stack, not the host's
+    real-time behaviour, is under test here: monitors as lenient as the config allows."""
+    return parse_hw_config(
         {
             "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
             "imu": {"source": "virtual"},
-            # the stack, not the host's real-time behaviour, is under test here: monitors
-            # as lenient as the config allows
-            "motor": {"watchdog_timeout_s": 2.0},
+            "motor": {"watchdog_timeout_s": 2.0, **motor},
             "control": {"rate_hz": 300.0, "deadline_margin_s": 1.0},
             "virtual": {"plant": "mujoco"},
         }
     )
+
+
+@pytest.mark.slow
+def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
+    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+    model = RobotModel()
+    config = _lenient_virtual_config()
     plant = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
     log_path = tmp_path / "hw_log.csv"
     backend = open_backend(
@@ -81,19 +85,11 @@ def test_first_swing_of_forward_5x_over_the_virtual_moteus(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_motor_fault_in_a_mission_stops_the_motor_and_reaches_the_caller(tmp_path):
-    """The runner's own clean-up (apply(0), close) runs; the one-line reason comes out."""
+def test_a_motor_fault_in_a_mission_stops_the_motor_and_ends_the_run(tmp_path):
+    """The runner's own clean-up (apply(0), close) runs; the run ends on the one-line reason."""
     mission = load_mission(resource_path("trees", "forward_5x.yaml"))
     model = RobotModel()
-    config = parse_hw_config(
-        {
-            "bus": {"interface": "virtual", "channel": f"mission-{uuid.uuid4().hex[:8]}"},
-            "imu": {"source": "virtual"},
-            "motor": {"watchdog_timeout_s": 2.0, "velocity_limit_rad_s": 40.0},
-            "control": {"rate_hz": 300.0, "deadline_margin_s": 1.0},
-            "virtual": {"plant": "mujoco"},
-        }
-    )
+    config = _lenient_virtual_config(velocity_limit_rad_s=40.0)
     log_path = tmp_path / "hw_log.csv"
     backend = open_backend(
         config,
