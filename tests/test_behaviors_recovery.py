@@ -132,6 +132,20 @@ def test_a_missed_catch_recovers_through_z_zf_fc_and_still_advances(model, tmp_p
     assert (zf.behavior, zf.recovery, zf.success) == ("ZF", True, True)
 
 
+def test_recovery_swings_fly_the_recovery_controller_tvlqr_unless_told(model, tmp_path):
+    """The brachiation's controller flies BF; the ZF from rest flies recovery_controller."""
+    world = ScriptedWorld(model, ONE, tmp_path, catches=[False, True])
+    assert world.run() == Status.SUCCESS
+    assert [(s.behavior, s.controller) for s in world.bb.get(keys.SWINGS)] == [
+        ("BF", "feedforward"),
+        ("ZF", "tvlqr"),
+    ]
+    told = ONE.replace("{controller: feedforward}", "{controller: pd, recovery_controller: pd}")
+    world = ScriptedWorld(model, told, tmp_path, catches=[False, True])
+    assert world.run() == Status.SUCCESS
+    assert [s.controller for s in world.bb.get(keys.SWINGS)] == ["pd", "pd"]
+
+
 def test_recovery_gives_up_after_two_more_misses(model, tmp_path):
     world = ScriptedWorld(model, ONE, tmp_path, catches=[False, False, False])
     assert world.run() == Status.FAILURE

@@ -64,6 +64,15 @@ def test_run_rejects_a_parameter_the_mission_does_not_declare(tmp_path, capsys):
     assert "has no parameter 'controller'" in err and len(err.splitlines()) == 1
 
 
+def test_run_rejects_a_recovery_controller_for_a_mission_without_recoveries(tmp_path, capsys):
+    tree = tmp_path / "idle.yaml"
+    tree.write_text("params: {controller: pd}\nroot:\n  idle: {duration_s: 0.1}\n")
+    assert main(["run", "--tree", str(tree), "--recovery-controller", "pd"]) == 2
+    err = capsys.readouterr().err
+    assert "has no parameter 'recovery_controller'" in err and "controller" in err
+    assert len(err.splitlines()) == 1
+
+
 @pytest.mark.parametrize("ladder", ["0,abc", "0", "0,0.34,0.30"])
 def test_run_rejects_a_bad_ladder_option(ladder, capsys):
     assert main(["run", "--ladder", ladder]) == 2

@@ -7,7 +7,7 @@ version: 1
 name: backward_3x
 description: Three backward brachiations, support bar 4 -> 1, with recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd, pause_s: 0.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: F, support_bar: 4, support: hook_1}
 max_time_s: 180
@@ -18,5 +18,9 @@ root:
     children:
       - repeat:
           num_success: 3
-          child: {backward_brachiation: {controller: $controller, pause_s: $pause_s}}
+          child:
+            backward_brachiation:
+              controller: $controller
+              recovery_controller: $recovery_controller
+              pause_s: $pause_s
       - check: {key: /mission/bar, op: "==", value: 1}

@@ -11,7 +11,7 @@ include: [lib/brachiation.yaml]
 # scene measures from rest; straight after a catch and support switch the robot still rocks,
 # the release comes out different and the next swing may miss (measured: without the pause
 # 8/10 seeds with pd and 7/10 with tvlqr complete the mission, with it 10/10 and 10/10).
-params: {controller: pd, pause_s: 1.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -22,5 +22,9 @@ root:
     children:
       - repeat:
           num_success: 5
-          child: {forward_brachiation: {controller: $controller, pause_s: $pause_s}}
+          child:
+            forward_brachiation:
+              controller: $controller
+              recovery_controller: $recovery_controller
+              pause_s: $pause_s
       - check: {key: /mission/bar, op: "==", value: 6}

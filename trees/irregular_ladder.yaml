@@ -9,7 +9,7 @@ version: 1
 name: irregular_ladder
 description: Four forward brachiations on a ladder with uneven gaps, with recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd}
+params: {controller: pd, recovery_controller: tvlqr}
 ladder: {bars_m: [0.0, 0.33, 0.68, 1.02, 1.37, 1.71]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -20,5 +20,8 @@ root:
     children:
       - repeat:
           num_success: 4
-          child: {forward_brachiation: {controller: $controller}}
+          child:
+            forward_brachiation:
+              controller: $controller
+              recovery_controller: $recovery_controller
       - check: {key: /mission/bar, op: "==", value: 5}

@@ -5,11 +5,11 @@ version: 1
 name: recovery_demo
 description: From Z on bar 1, recover onto bar 2, then brachiate forward to bar 4.
 include: [lib/brachiation.yaml]
-# controller: tvlqr. The ZF swing-up pumps from rest for ~4 s, and only full-state feedback
-# corrects the unactuated shoulder's drift on the way: with tvlqr the first ZF landed in 10/10
-# seeds and the mission in 10/10; with pd the mission in 7/10 (ZF 0.1 rad short, under the bar).
+# The ZF swing-up flies recovery_controller (tvlqr): it pumps from rest for ~4 s, and only
+# full-state feedback corrects the unactuated shoulder's drift on the way (with tvlqr the
+# first ZF landed in 10/10 seeds; with pd the mission completed 7/10, ZF 0.1 rad short).
 # pause_s: 1 s at rest in B before each BR, as forward_5x (a release from a swinging B misses).
-params: {controller: tvlqr, pause_s: 1.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: Z, support_bar: 1, support: hook_1}
 max_time_s: 180
@@ -20,5 +20,9 @@ root:
     children:
       - repeat:
           num_success: 3
-          child: {forward_brachiation: {controller: $controller, pause_s: $pause_s}}
+          child:
+            forward_brachiation:
+              controller: $controller
+              recovery_controller: $recovery_controller
+              pause_s: $pause_s
       - check: {key: /mission/bar, op: "==", value: 4}

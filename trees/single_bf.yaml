@@ -3,7 +3,7 @@ version: 1
 name: single_bf
 description: One BF brachiation from bar 1 to bar 2 of the paper's 0.34 m ladder.
 include: [lib/brachiation.yaml]
-params: {controller: pd}
+params: {controller: pd, recovery_controller: tvlqr}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 90
@@ -12,5 +12,5 @@ root:
     name: single BF
     memory: true
     children:
-      - forward_brachiation: {controller: $controller}
+      - forward_brachiation: {controller: $controller, recovery_controller: $recovery_controller}
       - check: {key: /mission/bar, op: "==", value: 2}

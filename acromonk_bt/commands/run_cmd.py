@@ -75,6 +75,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...; "
         "default: the mission's, pd for the shipped missions)",
     )
+    parser.add_argument(
+        "--recovery-controller",
+        metavar="NAME",
+        help="controller of the recovery swings (ZF, ZB from Z), the mission's "
+        "'recovery_controller' parameter (default: the mission's, tvlqr for the shipped ones)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="backend random seed (default 0)")
     parser.add_argument(
         "--ladder",
@@ -143,7 +149,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--max-time {args.max_time}", "must be a positive number of seconds")
     _check_backend_arguments(args)
     ladder = parse_ladder(args.ladder) if args.ladder else None
-    params = {"controller": args.controller} if args.controller is not None else None
+    overrides = {"controller": args.controller, "recovery_controller": args.recovery_controller}
+    params = {k: v for k, v in overrides.items() if v is not None}
     mission = load_mission(args.tree, params=params, ladder=ladder)
     model = RobotModel(args.model)
     mission.ladder.check_span(model.reach_m)

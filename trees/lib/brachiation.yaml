@@ -1,5 +1,9 @@
 # Building blocks of brachiation (paper Sec. III-A), included by the shipped missions.
 # Fixed points: Z (hanging), B (swing hook on the bar behind), F (on the bar ahead).
+# Recoveries fly their own controller, tvlqr unless a mission says otherwise: a ZF or ZB
+# from rest pumps for ~4 s, and only full-state feedback corrects the unactuated shoulder's
+# drift on the way (measured, recovery_demo: ZF with tvlqr lands 10/10 seeds, with pd the
+# mission completes 7/10, its ZF 0.1 rad short, under the bar). The RL policy is BF-only.
 version: 1
 description: One forward or backward brachiation, each with recovery from Z.
 
@@ -50,8 +54,9 @@ subtrees:
   forward_brachiation:
     doc: >
       One bar forward: B -> BR -> BF -> FC -> F, then the front hook becomes the support
-      (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC.
-    params: {controller: pd, pause_s: 0.0}
+      (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC,
+      flown by recovery_controller.
+    params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
     root:
       sequence:
         name: forward brachiation
@@ -77,14 +82,15 @@ subtrees:
                       - at_fixed_point: {point: F}
                 - retry:
                     num_failures: 2
-                    child: {recover_forward: {controller: $controller}}
+                    child: {recover_forward: {controller: $recovery_controller}}
           - switch_support: {to: F}
 
   backward_brachiation:
     doc: >
       One bar backward: F -> FR -> FB -> BC -> B, then the back hook becomes the support
-      (F again, one bar back). A missed catch recovers via Z -> ZB -> BC.
-    params: {controller: pd, pause_s: 0.0}
+      (F again, one bar back). A missed catch recovers via Z -> ZB -> BC, flown by
+      recovery_controller.
+    params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
     root:
       sequence:
         name: backward brachiation
@@ -106,5 +112,5 @@ subtrees:
                       - at_fixed_point: {point: B}
                 - retry:
                     num_failures: 2
-                    child: {recover_backward: {controller: $controller}}
+                    child: {recover_backward: {controller: $recovery_controller}}
           - switch_support: {to: B}
