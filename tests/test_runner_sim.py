@@ -115,6 +115,21 @@ def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
     assert wins >= 9
 
 
+@pytest.mark.slow
+def test_recovery_demo_succeeds_in_nine_of_ten_seeds(tmp_path, capsys):
+    """As shipped (PD brachiations, TVLQR recovery): measured 10/10 seeds; with
+    --recovery-controller pd 7/10 (the ZF arrives short and jams under the bar)."""
+    tree = str(resource_path("trees", "recovery_demo.yaml"))
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"recovery_{seed}.json"
+        args = ["run", "--tree", tree, "--seed", str(seed), "--no-record", "--json", str(report)]
+        code = main(args)
+        data = json.loads(report.read_text(encoding="utf-8"))
+        wins += code == 0 and data["bars_advanced"] == 3 and data["recoveries"] == 1
+    assert wins >= 9
+
+
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
     """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
     as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""
