@@ -97,6 +97,39 @@ def test_release_fr_kicks_negative_then_sustains_positive(world):
     assert sustain and all(u == profile.torque_nm for u in sustain)
 
 
+def test_release_fr_kick_ends_on_elbow_travel_and_the_release_on_the_turn_back(world):
+    """FR: -5 N m until the elbow has opened 0.06 rad, then +4 N m; SUCCESS only once the
+    elbow has closed 0.1 rad past its start angle, moving (dq2 > 1 rad/s)."""
+    q2_start = 2.0
+    world.set(keys.X, np.array([0.63, q2_start, 0.0, 0.0]))
+    node = Release("FR", "FR")
+    # (q2, dq2) seen on each tick, and the torque the node must command after it
+    script = [
+        (q2_start, 0.0, -5.0),
+        (q2_start - 0.03, -2.0, -5.0),
+        (q2_start - 0.06, -3.0, 4.0),  # opened 0.06 rad: the kick ends
+        (q2_start - 0.02, 5.0, 4.0),  # moving fast, but not yet past the start
+        (q2_start + 0.09, 6.0, 4.0),  # 0.09 rad past the start: not yet
+    ]
+    for k, (q2, dq2, torque_nm) in enumerate(script):
+        world.set(keys.X, np.array([0.63, q2, 0.0, dq2]))
+        assert tick(node, world) == Status.RUNNING, k
+        assert world.get(keys.TORQUE_NM) == torque_nm, k
+    for _ in range(30):  # the last state held until past min_duration_s: still running
+        assert tick(node, world) == Status.RUNNING
+    world.set(keys.X, np.array([0.63, q2_start + 0.11, 0.0, 6.0]))
+    assert tick(node, world) == Status.SUCCESS
+    assert "released at q2 = 2.11" in node.feedback_message
+
+
+def test_release_fr_kick_lasts_at_most_kick_s(world):
+    node = Release("FR", "FR", timeout_s=1.0)
+    _status, torques, times = run_until_done(node, world)  # the elbow never moves
+    kick = [t for u, t in zip(torques, times, strict=True) if u == node.profile.kick_torque_nm]
+    assert kick[-1] == pytest.approx(node.profile.kick_s, abs=1.5 * PERIOD_S)
+    assert _status == Status.FAILURE  # never turned back: the hook is still on the bar
+
+
 @pytest.mark.parametrize(("kind", "sign"), [("FC", -1.0), ("BC", 1.0)])
 def test_catch_idles_0_1_s_then_pushes_0_8_nm_for_0_1_s(world, kind, sign):
     status, torques, times = run_until_done(Catch(kind, kind), world)

@@ -54,6 +54,41 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
 
 
 @pytest.mark.parametrize("support", list(Support))
+def test_fr_frees_the_front_hook_and_the_support_hook_reseats(tmp_path, support):
+    """FR from F after 0-1 s at rest (as after a catch), as `acromonk run` flies it (EKF,
+    the scene's sensor noise), retried as trees/lib/brachiation.yaml does: every start
+    frees the front hook, the support hook ends seated on its bar, and the release hands
+    over with the elbow 0.1-0.2 rad past F's angle, opening fast (paper: x_FR0 has q2 2.21
+    from F's 2.04 on the robot, dq2 4.68 rad/s)."""
+    model = RobotModel()
+    q2_f = model.pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
+    for seed, rest_s in enumerate((0.0, 0.05, 0.2, 0.5, 1.0)):
+        path = tmp_path / f"fr_{seed}.yaml"
+        path.write_text(
+            "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+            f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
+            "root: {sequence: {memory: true, children: ["
+            f"{{idle: {{duration_s: {rest_s}}}}}, "
+            "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
+            "{idle: {duration_s: 0.2}}]}}\n",
+            encoding="utf-8",
+        )
+        mission = load_mission(path)
+        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=seed))
+        estimator = ImuEncoderEkf(RobotModel(damping=True))
+        result = Runner(mission, backend, estimator, model).run(seed=seed)
+        truth = backend.ground_truth()
+        assert result.outcome is Outcome.SUCCESS, (seed, result.message)
+        assert truth.seated_bar[support] == 1, seed
+        assert truth.touching_bars[support.other] == (), seed
+        u = result.log.u_cmd_nm[: result.log.n]
+        handover = np.flatnonzero(u != 0.0)[-1] + 1
+        x = result.log.x[handover]
+        assert 0.1 <= x[1] - q2_f <= 0.2, (seed, x)
+        assert x[3] > 4.0, (seed, x)
+
+
+@pytest.mark.parametrize("support", list(Support))
 def test_fc_seats_the_hook_on_the_bar_ahead_and_the_support_switches(tmp_path, model, support):
     q = model.pinned(support).inverse_kinematics(np.array([0.34, 0.01]))  # 1 cm above
     result, truth = fly(

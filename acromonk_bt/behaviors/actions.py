@@ -8,6 +8,7 @@ hold for both arms (the runner applies the motor's sign).
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,8 +32,11 @@ SWINGS = ("ZB", "ZF", "BF", "FB")
 
 @dataclass(frozen=True)
 class ReleaseProfile:
-    """A release: ``kick_torque_nm`` for ``kick_s``, then ``torque_nm`` until the elbow
-    velocity passes ``velocity_threshold_rad_s`` (no earlier than ``min_duration_s``)."""
+    """A release: ``kick_torque_nm`` for ``kick_s`` (shorter if ``kick_travel_rad`` is set:
+    until the elbow has turned that far from its start angle in the kick's direction), then
+    ``torque_nm`` until the elbow velocity passes ``velocity_threshold_rad_s`` (no earlier
+    than ``min_duration_s``) and, if ``elbow_travel_rad`` is set, the elbow has also turned
+    that far past its start angle in the direction of ``torque_nm``."""
 
     torque_nm: float
     min_duration_s: float
@@ -40,24 +44,37 @@ class ReleaseProfile:
     timeout_s: float
     kick_torque_nm: float = 0.0
     kick_s: float = 0.0
+    kick_travel_rad: float | None = None
+    elbow_travel_rad: float | None = None
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
-# kick, then a lower sustained positive torque) and the start state of FB (dq2 = 4.68 rad/s).
-# These values have NOT been found to free the front hook in the current MuJoCo scene: in a
-# grid over kick -3..-5 N m for 0.06..0.15 s and +1..3 N m after it, the kick unseats the
-# support hook instead (docs/trees.md, "Known limits"); override them from YAML.
+# kick, then a lower sustained positive torque); the values are the MuJoCo scene's
+# (tests/test_runner_sim.py, docs/trees.md "FR"). With both hooks seated the robot is a
+# rigid triangle whose elbow torque cannot lift the front hook: it only squeezes the hooks
+# (a sustained +1..5 N m from rest jams the front hook on its tip). The kick pushes the
+# support hook back off its bar (as the authors' log suggests: -3.5 N m for ~0.05 s), the
+# robot hangs for ~0.05 s from the front hook, and the sustained torque swings the support
+# hook back into its groove while it throws the front hook up and off. A fixed-length kick
+# was knife-edge (it lands or loses the support depending on the rest state), so the kick
+# ends once the elbow has opened 0.06 rad (the support hook is off), and the release once
+# the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
+# their release ended on the elbow angle too). +3 N m (the authors') lost the support in
+# 2 of 12 starts, +4 N m in none; a jammed release times out after 0.3 s and the tree
+# retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
     ),
     "FR": ReleaseProfile(
-        torque_nm=1.5,
+        torque_nm=4.0,
         min_duration_s=0.05,
         velocity_threshold_rad_s=1.0,
-        timeout_s=1.0,
-        kick_torque_nm=-3.0,
-        kick_s=0.08,
+        timeout_s=0.3,
+        kick_torque_nm=-5.0,
+        kick_s=0.12,
+        kick_travel_rad=0.06,
+        elbow_travel_rad=0.1,
     ),
 }
 
@@ -78,9 +95,23 @@ class Release(AcromonkBehaviour):
         self.kind = kind
         self.profile = ReleaseProfile(**{**base.__dict__, **values})
         self._t0_s = 0.0
+        self._q2_start_rad = 0.0
+        self._kicking = False
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
+        self._q2_start_rad = float(self._x()[1])
+        self._kicking = self.profile.kick_s > 0.0
+
+    def _travel_rad(self, x: np.ndarray, torque_nm: float) -> float:
+        """How far the elbow has turned from its start angle in the direction of a torque."""
+        return math.copysign(1.0, torque_nm) * (x[1] - self._q2_start_rad)
+
+    def _released(self, x: np.ndarray) -> bool:
+        p = self.profile
+        if x[3] <= p.velocity_threshold_rad_s:
+            return False
+        return p.elbow_travel_rad is None or self._travel_rad(x, p.torque_nm) >= p.elbow_travel_rad
 
     def update(self) -> Status:
         p = self.profile
@@ -88,10 +119,19 @@ class Release(AcromonkBehaviour):
         if elapsed_s >= p.timeout_s:
             self.feedback_message = f"hook still on the bar after {p.timeout_s} s"
             return Status.FAILURE
-        if elapsed_s >= p.min_duration_s and self._x()[3] > p.velocity_threshold_rad_s:
-            self.feedback_message = f"released at dq2 = {self._x()[3]:.2f} rad/s"
+        x = self._x()
+        if self._kicking and (
+            elapsed_s >= p.kick_s
+            or (
+                p.kick_travel_rad is not None
+                and self._travel_rad(x, p.kick_torque_nm) >= p.kick_travel_rad
+            )
+        ):
+            self._kicking = False
+        if not self._kicking and elapsed_s >= p.min_duration_s and self._released(x):
+            self.feedback_message = f"released at q2 = {x[1]:.2f} rad, dq2 = {x[3]:.2f} rad/s"
             return Status.SUCCESS
-        self._command(p.kick_torque_nm if elapsed_s < p.kick_s else p.torque_nm)
+        self._command(p.kick_torque_nm if self._kicking else p.torque_nm)
         return Status.RUNNING
 
 

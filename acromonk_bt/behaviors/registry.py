@@ -263,7 +263,8 @@ def _node_types() -> dict[str, NodeType]:
             "leaf",
             "Lift the swing hook off its bar: BR (bar behind, before BF) or FR (bar ahead, "
             "before FB). Kick torque for kick_s, then torque_nm; SUCCESS once dq2 exceeds "
-            "the threshold after min_duration_s; FAILURE after timeout_s.",
+            "the threshold (and the elbow has turned elbow_travel_rad, if set) after "
+            "min_duration_s and the kick; FAILURE after timeout_s.",
             (
                 Param("kind", "string", "BR or FR", choices=("BR", "FR")),
                 _release_param("torque_nm", "sustained elbow torque, N m"),
@@ -271,7 +272,13 @@ def _node_types() -> dict[str, NodeType]:
                 _release_param("velocity_threshold_rad_s", "dq2 that means released, rad/s"),
                 _release_param("timeout_s", "give up after, s"),
                 _release_param("kick_torque_nm", "initial torque, N m"),
-                _release_param("kick_s", "initial torque's duration, s"),
+                _release_param("kick_s", "initial torque's longest duration, s"),
+                _release_param(
+                    "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad"
+                ),
+                _release_param(
+                    "elbow_travel_rad", "elbow turn past its start angle that means released, rad"
+                ),
             ),
             lambda name, p, ch: Release(name, **p),
             lambda p: p["kind"],

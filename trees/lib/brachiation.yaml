@@ -100,7 +100,13 @@ subtrees:
                     children:
                       - at_fixed_point: {point: F}
                       - idle: {duration_s: $pause_s}
-                      - release: {kind: FR}
+                      # FR throws the support hook off its bar for ~0.05 s and swings it
+                      # back (acromonk_bt/behaviors/actions.py, RELEASE_PROFILES); when the
+                      # hop is too small the front hook jams on its tip, the release times
+                      # out after 0.3 s with both hooks seated, and it is tried again
+                      - retry:
+                          num_failures: 4
+                          child: {release: {kind: FR}}
                       - swing: {behavior: FB, controller: $controller}
                       - catch: {kind: BC}
                       - at_fixed_point: {point: B}
