@@ -60,8 +60,8 @@ class ReleaseProfile:
 # ends once the elbow has opened 0.06 rad (the support hook is off), and the release once
 # the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
 # their release ended on the elbow angle too). +3 N m (the authors') lost the support in
-# 2 of 12 starts, +4 N m in none; a jammed release times out after 0.3 s and the tree
-# retries it (trees/lib/brachiation.yaml).
+# 2 of 12 exploration starts, +4 N m in none; a jammed release times out after 0.3 s and
+# the tree retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
