@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from acromonk_bt.errors import UsageError
@@ -88,3 +89,43 @@ def test_shipped_bf_differs_from_the_authors_only_where_the_scene_needs_it():
     changed = {k for k in ours if ours[k] != authors[k]}
     assert changed == {"x0_by_support", "xf", "n_knots", "damping", "hook_clearance_m"}
     assert ours["damping"] and ours["n_knots"] == 40
+
+
+def test_shipped_fb_differs_from_the_authors_only_where_the_scene_needs_it():
+    """Damped, 40 knots, per-support FR release states, shell clearance, a time weight and
+    an xf that BC seats, aimed higher for hook_2 (trajectories/FB.yaml says why for each)."""
+    ours = load_config(default_config_path("FB")).to_dict()
+    authors = load_config(authors_config_path("FB")).to_dict()
+    changed = {k for k in ours if ours[k] != authors[k]}
+    assert changed == {
+        "x0_by_support",
+        "xf",
+        "xf_by_support",
+        "time_weight",
+        "initial_guess_durations_s",
+        "hold_initial_guess_duration",
+        "n_knots",
+        "damping",
+        "hook_clearance_m",
+    }
+
+
+def test_xf_by_support_replaces_xf_for_that_arm_only():
+    config = load_config(default_config_path("FB"))
+    assert config.xf_by_support is not None
+    hook_2 = config.for_support("hook_2")
+    np.testing.assert_allclose(hook_2.xf, config.xf_by_support["hook_2"])
+    assert hook_2.xf_by_support is None and hook_2.x0_by_support is None
+    np.testing.assert_allclose(config.for_support("hook_1").xf, config.xf)
+
+
+def test_xf_by_support_names_a_bad_entry(tmp_path: Path):
+    text = (
+        default_config_path("FB")
+        .read_text()
+        .replace("  hook_2: [-0.616436148246299,", "  hook_3: [-0.616436148246299,")
+    )
+    path = tmp_path / "FB.yaml"
+    path.write_text(text)
+    with pytest.raises(UsageError, match="key 'xf_by_support'"):
+        load_config(path)

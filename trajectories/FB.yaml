@@ -1,21 +1,40 @@
 # FB: release from F (swing hook on the bar ahead), swing back to B.
-# The authors' settings (hyperparameters_FB.txt; paper Table II, Sec. III-C).
+# The authors' settings (hyperparameters_FB.txt; paper Table II, Sec. III-C; kept in
+# authors/FB.yaml), except where a comment says why the MuJoCo contact scene needs otherwise.
 behavior: FB
-x0: [0.506588, 2.215851, -0.634777, 4.677687]  # x_FR0, the release state
-xf: [-0.5585053606381855, -1.9722220547535925, -0.5, -3.0]  # (-32 deg, -113 deg, -0.5, -3)
-time_weight: 0.0
-# Held durations: a free T runs to its 1.9 s bound (cost 142); 2.8 s reaches a cheaper
-# swing (scan of held durations 2..8 s).
-initial_guess_durations_s: [2.8]
+x0: [0.506588, 2.215851, -0.634777, 4.677687]  # the paper's x_FR0 (kept for reference)
+# The release states our scene measures (FR as RELEASE_PROFILES flies it, after 0-2 s at
+# rest in F, EKF; mean of 10 starts per arm): the kick hops the support hook, so dq2 comes
+# out at ~9 rad/s (std 0.6 hook_1, 2.2 hook_2), not the robot's 4.68.
+x0_by_support:
+  hook_1: [0.657, 2.119, 0.475, 9.038]
+  hook_2: [0.66, 2.124, 0.102, 8.834]
+# xf: the back hook's mouth faces forward in B, so BC lands a hook that comes onto the bar
+# behind from behind, moving forward (the authors' xf too: groove 7 mm behind and 13 mm
+# above the bar, moving forward-up at 1 m/s). Measured in the scene (start there, BC's
+# 0.1 s idle then +0.8 N m for 0.1 s): the hook seats from grooves 15-25 mm behind and 0-10
+# mm above the bar centre moving forward at 1.5 m/s, vertical -0.3..+0.3 m/s, on both arms.
+# xf: IK with the groove 20 mm behind and 5 mm above, moving forward at 1.5 m/s
+# (q = (-0.5594, -1.9234), dq = J^-1 (1.5, 0)); hook_1 ends there (3-10 mm above, tvlqr).
+xf: [-0.5593775227198989, -1.9234009573465352, 2.8481381077636776, -5.811994634042308]
+# hook_2: planned to that xf, its path went over the bar behind (the arm then hit the bar);
+# ending at 1.5 m/s forward and 0.3 m/s up it comes from below, but its shoulder then ended
+# 0.06 rad behind the plan in every seed (groove 15 mm below the bar centre instead of 5 mm
+# above). So hook_2 aims 25 mm above: IK (-0.36, 0.025), dq = J^-1 (1.5, 0.3).
+xf_by_support:
+  hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
+time_weight: 50.0  # as BF: reach the bar behind in as few swings as the torque allows
+initial_guess_durations_s: [2.0]
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q
 torque_weight: 100.0  # R
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0
-n_knots: 20
+n_knots: 40  # as BF: 20 knots leave large dynamics residuals
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true
-hold_initial_guess_duration: true
+hold_initial_guess_duration: false
 ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
-damping: false
+damping: true  # the scene has the URDF's damping
+hook_clearance_m: 0.005  # the whole hook shell 5 mm off the bars, as BF

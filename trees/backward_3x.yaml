@@ -7,7 +7,7 @@ version: 1
 name: backward_3x
 description: Three backward brachiations, support bar 4 -> 1, with recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd, pause_s: 0.0}
+params: {controller: pd, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: F, support_bar: 4, support: hook_1}
 max_time_s: 180

@@ -50,23 +50,29 @@ class TrajoptConfig:
     # Per support arm, a start state replacing x0 (e.g. the release state the simulation
     # measures for that arm: the robot is asymmetric, so BR ends differently on each).
     x0_by_support: dict[str, tuple[float, float, float, float]] | None = None
+    # Per support arm, an end state replacing xf (e.g. aimed higher where the scene
+    # measures that arm's unactuated shoulder ending the swing behind the plan).
+    xf_by_support: dict[str, tuple[float, float, float, float]] | None = None
     # When set, every point of the swing hook's shell (hooks.HookGeometry's capsules,
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
 
     def for_support(self, support: str) -> TrajoptConfig:
-        """This config with x0 for hanging from ``support`` (its x0_by_support entry)."""
-        if self.x0_by_support is None:
+        """This config with x0 and xf for hanging from ``support`` (its x0_by_support and
+        xf_by_support entries)."""
+        if self.x0_by_support is None and self.xf_by_support is None:
             return self
         key = str(getattr(support, "value", support))
-        x0 = self.x0_by_support.get(key, self.x0)
-        return self.replace(x0=list(x0), x0_by_support=None)
+        x0 = (self.x0_by_support or {}).get(key, self.x0)
+        xf = (self.xf_by_support or {}).get(key, self.xf)
+        return self.replace(x0=list(x0), xf=list(xf), x0_by_support=None, xf_by_support=None)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain YAML-ready values (tuples as lists)."""
         out = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
-        if self.x0_by_support is not None:
-            out["x0_by_support"] = {k: list(v) for k, v in self.x0_by_support.items()}
+        for key in _PER_SUPPORT:
+            if getattr(self, key) is not None:
+                out[key] = {k: list(v) for k, v in getattr(self, key).items()}
         return out
 
     def replace(self, **changes: Any) -> TrajoptConfig:
@@ -75,6 +81,7 @@ class TrajoptConfig:
 
 
 _VECTORS = {"x0", "xf", "state_weight_diag", "state_limit"}
+_PER_SUPPORT = ("x0_by_support", "xf_by_support")
 _REQUIRED = tuple(f.name for f in fields(TrajoptConfig) if f.default is MISSING)
 
 
@@ -84,20 +91,22 @@ def _number(where: str, key: str, value: Any) -> float:
     return float(value)
 
 
-def _per_support(where: str, value: Any) -> dict[str, tuple[float, float, float, float]] | None:
-    """``x0_by_support``: a mapping hook_1/hook_2 -> 4 numbers (or null)."""
+def _per_support(
+    where: str, key: str, value: Any
+) -> dict[str, tuple[float, float, float, float]] | None:
+    """``x0_by_support`` or ``xf_by_support``: a mapping hook_1/hook_2 -> 4 numbers (or null)."""
     if value is None:
         return None
     supports = ("hook_1", "hook_2")
     if not isinstance(value, dict) or not set(value) <= set(supports):
         raise UsageError(
-            where, f"key 'x0_by_support' = {value!r}", "a mapping of hook_1/hook_2 to 4 numbers"
+            where, f"key '{key}' = {value!r}", "a mapping of hook_1/hook_2 to 4 numbers"
         )
     out = {}
     for support, x in value.items():
         if not isinstance(x, list | tuple) or len(x) != 4:
-            raise UsageError(where, f"key 'x0_by_support.{support}' = {x!r} is not 4 numbers")
-        out[support] = tuple(_number(where, f"x0_by_support.{support}", v) for v in x)
+            raise UsageError(where, f"key '{key}.{support}' = {x!r} is not 4 numbers")
+        out[support] = tuple(_number(where, f"{key}.{support}", v) for v in x)
     return out
 
 
@@ -130,8 +139,8 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             if not isinstance(value, list | tuple) or len(value) != 4:
                 raise UsageError(where, f"key '{key}' = {value!r} is not a list of 4 numbers")
             values[key] = tuple(_number(where, key, v) for v in value)
-        elif key == "x0_by_support":
-            values[key] = _per_support(where, value)
+        elif key in _PER_SUPPORT:
+            values[key] = _per_support(where, key, value)
         elif key == "hook_clearance_m":
             values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
@@ -172,8 +181,10 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
         )
     if c.hook_clearance_m is not None and c.hook_clearance_m < 0.0:
         raise UsageError(where, f"key 'hook_clearance_m' = {c.hook_clearance_m} is negative")
-    starts = [(f"x0_by_support.{k}", v) for k, v in (c.x0_by_support or {}).items()]
-    for key, x in (("x0", c.x0), ("xf", c.xf), *starts):
+    per_support = [
+        (f"{name}.{k}", v) for name in _PER_SUPPORT for k, v in (getattr(c, name) or {}).items()
+    ]
+    for key, x in (("x0", c.x0), ("xf", c.xf), *per_support):
         over = [i for i in range(4) if abs(x[i]) > c.state_limit[i]]
         if over:
             i = over[0]
