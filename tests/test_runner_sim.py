@@ -150,6 +150,51 @@ def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
     assert wins >= 9
 
 
+@pytest.mark.parametrize("support", list(Support))
+def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
+    """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, either arm, as backward_brachiation
+    flies it (1 s pause, FR retried), EKF and the scene's sensor noise: the back hook seats
+    on bar 1 and the front hook (the old support) is off bar 2's neighbour, ground truth."""
+    path = tmp_path / "backward_1x.yaml"
+    path.write_text(
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - at_fixed_point: {point: F}\n      - idle: {duration_s: 1.0}\n"
+        "      - retry: {num_failures: 4, child: {release: {kind: FR}}}\n"
+        "      - swing: {behavior: FB, controller: tvlqr}\n"
+        "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
+        "      - at_fixed_point: {point: B}\n      - switch_support: {to: B}\n"
+        "      - at_fixed_point: {point: F}\n",
+        encoding="utf-8",
+    )
+    mission = load_mission(path)
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.final_bar == 1
+    assert backend.ground_truth().seated_bar == {support: 2, support.other: 1}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("controller", "least_wins"), [("tvlqr", 10), ("pd", 7)])
+def test_backward_3x_campaign(tmp_path, controller, least_wins):
+    """Issue 6: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9 (the paper could not make
+    backward brachiation reliable on the robot). Measured: tvlqr 10/10 with no recovery;
+    pd 7/10 (its FB misses in 5 of 10 seeds, a Z -> ZB -> BC recovery on hook_1 then lands;
+    hook_2's ZB does not)."""
+    tree = str(resource_path("trees", "backward_3x.yaml"))
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"{controller}_{seed}.json"
+        args = ["run", "--tree", tree, "--controller", controller, "--seed", str(seed)]
+        code = main([*args, "--json", str(report)])
+        data = json.loads(report.read_text(encoding="utf-8"))
+        wins += code == 0 and data["bars_advanced"] == -3
+    assert wins >= least_wins
+
+
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
     """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
     as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""

@@ -33,7 +33,7 @@ n_knots: 40  # as BF: 20 knots leave large dynamics residuals
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true
-hold_initial_guess_duration: false
+hold_initial_guess_duration: false  # T free from the start, as BF (time_weight > 0)
 ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
 damping: true  # the scene has the URDF's damping
