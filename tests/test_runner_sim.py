@@ -182,8 +182,8 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
 def test_backward_3x_campaign(tmp_path, controller, least_wins):
     """Issue 6: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9 (the paper could not make
     backward brachiation reliable on the robot). Measured: tvlqr 10/10 with no recovery;
-    pd 7/10 (its FB misses in 5 of 10 seeds, a Z -> ZB -> BC recovery on hook_1 then lands;
-    hook_2's ZB does not)."""
+    pd 7/10 (an FB missed in 6 of the 10 seeds and the Z -> ZB -> BC recovery then landed
+    in 3; hook_2's ZB does not land)."""
     tree = str(resource_path("trees", "backward_3x.yaml"))
     wins = 0
     for seed in range(10):

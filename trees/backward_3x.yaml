@@ -1,13 +1,17 @@
 # Three backward brachiations (FR -> FB -> BC), each recovering via Z -> ZB -> BC on a miss.
-# The paper could not make backward brachiation reliable on the robot (Sec. VI); this is
-# the same tree run in simulation.
+# The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
+# MuJoCo scene (tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9): tvlqr
+# completes 10/10 missions with no recovery, pd 7/10 (an FB missed in 6 seeds, the ZB
+# recovery landed in 3 of them).
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1
 name: backward_3x
 description: Three backward brachiations, support bar 4 -> 1, with recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd, pause_s: 1.0}
+# controller: tvlqr (10/10 against pd's 7/10, above). pause_s: 1 s at rest in F before each
+# FR, as forward_5x pauses before BR (FR was measured from 0-1 s at rest).
+params: {controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
 start: {fixed_point: F, support_bar: 4, support: hook_1}
 max_time_s: 180
