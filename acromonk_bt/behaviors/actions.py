@@ -82,8 +82,9 @@ RELEASE_PROFILES = {
 class Release(AcromonkBehaviour):
     """Lift the swing hook off its bar (BR: the bar behind, FR: the bar ahead).
 
-    SUCCESS once the elbow velocity dq2 exceeds the threshold after the minimum time,
-    FAILURE after ``timeout_s``.
+    SUCCESS once the kick is over and the elbow velocity dq2 exceeds the threshold after
+    the minimum time (and the elbow has turned ``elbow_travel_rad``, if set: an angle the
+    encoder measures, no estimated shoulder needed), FAILURE after ``timeout_s``.
     """
 
     commands_elbow = True
