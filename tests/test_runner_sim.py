@@ -215,12 +215,12 @@ def test_the_backward_recovery_lands_from_rest_in_z_on_hook_1(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("controller", "least_wins"), [("tvlqr", 10), ("pd", 7)])
+@pytest.mark.parametrize(("controller", "least_wins"), [("tvlqr", 10), ("pd", 9)])
 def test_backward_3x_campaign(tmp_path, controller, least_wins):
     """Issue 6: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9 (the paper could not make
     backward brachiation reliable on the robot). Measured: tvlqr 10/10 with no recovery;
-    pd 7/10 (an FB missed in 6 of the 10 seeds and the Z -> ZB -> BC recovery then landed
-    in 3; hook_2's ZB does not land)."""
+    pd 9/10 (an FB missed in 6 of the 10 seeds and the recovery, Z -> ZB (tvlqr) -> BC,
+    landed in 5; hook_2's ZB does not land)."""
     tree = str(resource_path("trees", "backward_3x.yaml"))
     wins = 0
     for seed in range(10):

@@ -1,15 +1,15 @@
 # Three backward brachiations (FR -> FB -> BC), each recovering via Z -> ZB -> BC on a miss.
 # The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
 # MuJoCo scene (tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9): tvlqr
-# completes 10/10 missions with no recovery, pd 7/10 (an FB missed in 6 seeds, the ZB
-# recovery landed in 3 of them).
+# completes 10/10 missions with no recovery, pd 9/10 (an FB missed in 6 seeds, the
+# tvlqr ZB recovery landed in 5 of them; hook_2's ZB does not land).
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1
 name: backward_3x
 description: Three backward brachiations, support bar 4 -> 1, with recovery.
 include: [lib/brachiation.yaml]
-# controller: tvlqr (10/10 against pd's 7/10, above). pause_s: 1 s at rest in F before each
+# controller: tvlqr (10/10 against pd's 9/10, above). pause_s: 1 s at rest in F before each
 # FR, as forward_5x pauses before BR (FR was measured from 0-1 s at rest).
 params: {controller: tvlqr, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
