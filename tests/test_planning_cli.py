@@ -48,6 +48,14 @@ def test_infeasible_torque_limit_keeps_the_good_files(tmp_path: Path, capsys):
     assert _untouched(out, files)
 
 
+def test_a_missing_initial_guess_plan_is_a_usage_error(tmp_path: Path, capsys):
+    """ZB hook_2 starts from ZB.hook_1.yaml in --out: an empty folder has none."""
+    code = main(["trajopt", "ZB", "--support", "hook_2", "--out", str(tmp_path)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "ZB.hook_1.yaml: no such plan sidecar" in err and not list(tmp_path.iterdir())
+
+
 @pytest.mark.parametrize(
     ("text", "expected"),
     [

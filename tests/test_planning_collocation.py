@@ -1,5 +1,5 @@
-"""One quick solve (BF, hook_2: 6 s, hook_1 takes 20 s) reproducing the committed plan; the
-rest is in slow tests."""
+"""Two quick solves reproducing the committed plans (BF hook_2: 6 s, hook_1 takes 20 s; ZB
+hook_2 from hook_1's plan: 8 s); the rest is in slow tests."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from acromonk_bt.planning.config import (
     default_config_path,
     load_config,
 )
-from acromonk_bt.planning.planner import plan_swing
+from acromonk_bt.planning.planner import plan_guess, plan_swing
 from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.planning.verify import residual_bound
 from acromonk_bt.resources import resource_path
@@ -38,6 +38,23 @@ def test_bf_solve_reproduces_the_committed_plan():
     xdot_c = 1.5 / h * (xb - xa) - (fa + fb) / 4
     defects = xdot_c - np.array([f(x, u) for x, u in zip(xc, uc, strict=True)])
     assert np.max(np.abs(defects)) <= 1e-6
+
+
+def test_zb_hook_2_solves_from_hook_1s_plan_and_reproduces_the_committed_plan():
+    """From the straight lines IPOPT stopped at its iteration limit (trajectories/ZB.yaml)."""
+    config = load_config(default_config_path("ZB")).for_support("hook_2")
+    hook_1 = read_sidecar(resource_path("trajectories", "ZB.hook_1.yaml"))
+    guess = plan_guess(config, hook_1)
+    np.testing.assert_allclose(guess.x[[0, -1]], [config.x0, config.xf], atol=1e-12)
+    np.testing.assert_allclose(guess.u_nm, hook_1["knots"]["u_nm"], atol=1e-9)
+    assert guess.time_step_s == pytest.approx(hook_1["time_step_s"], rel=1e-6)  # clipped to h_min
+    result = plan_swing(config, Support.HOOK_2)
+    sol = result.solution
+    assert sol.status == "Solve_Succeeded" and not result.problems()
+    assert sol.max_defect <= 1e-6 and sol.iterations < 300
+    meta = read_sidecar(resource_path("trajectories", "ZB.hook_2.yaml"))
+    assert sol.cost == pytest.approx(meta["cost"], rel=1e-6)
+    assert sol.duration_s == pytest.approx(meta["duration_s"], rel=1e-6)
 
 
 @pytest.mark.slow

@@ -65,6 +65,14 @@ def test_defaults_fill_in_and_replace_checks(tmp_path: Path):
         (GOOD.replace("1.456502]", "1.456502, 0]"), "key 'x0'.*not a list of 4"),
         (GOOD + "state_limit: [0.5, 2.9, 10, 10]\n", r"key 'x0'\[0\] = -0.631562 is outside"),
         (GOOD + "max_time_step_s: 0.05\n", "max_time_step_s"),
+        (
+            GOOD + "initial_guess_plan_by_support: {hook_3: BF.hook_1.yaml}\n",
+            "key 'initial_guess_plan_by_support'",
+        ),
+        (
+            GOOD + "initial_guess_plan_by_support: {hook_2: ../BF.hook_1.yaml}\n",
+            r"key 'initial_guess_plan_by_support\.hook_2' = '\.\./BF\.hook_1\.yaml' is not a",
+        ),
     ],
 )
 def test_bad_files_name_the_key(tmp_path: Path, text: str, expected: str):
@@ -129,3 +137,13 @@ def test_xf_by_support_names_a_bad_entry(tmp_path: Path):
     path.write_text(text)
     with pytest.raises(UsageError, match="key 'xf_by_support'"):
         load_config(path)
+
+
+def test_zb_hook_2_starts_from_hook_1s_plan_and_only_hook_2_keeps_that_entry():
+    config = load_config(default_config_path("ZB"))
+    assert config.initial_guess_plan_by_support == {"hook_2": "ZB.hook_1.yaml"}
+    hook_2 = config.for_support("hook_2")
+    assert hook_2.initial_guess_plan_by_support == {"hook_2": "ZB.hook_1.yaml"}
+    assert hook_2.for_support("hook_2") == hook_2
+    assert config.for_support("hook_1").initial_guess_plan_by_support is None
+    np.testing.assert_allclose(hook_2.x0, (0.111, -0.077, 0.0, 0.0))

@@ -6,21 +6,28 @@ behavior: ZB
 x0: [0.0, 0.0, 0.0, 0.0]  # hanging at rest in the pinned model (kept for reference)
 # Where the scene's robot comes to rest in Z (the recovery waits until it has settled): the
 # groove is not the pinned pivot, so the arm hangs tilted ((0.107, -0.069) on hook_1,
-# (0.111, -0.077) on hook_2, after 3 s at rest). hook_1 is planned from there. hook_2 is
-# still planned from x0 = 0: from its rest state IPOPT stopped at its iteration limit (guesses
-# 0.5/2 s and 3 s), and its ZB ends ~30 mm below the bar behind, where BC misses.
+# (0.111, -0.077) on hook_2, after 3 s at rest). Both arms are planned from there.
 x0_by_support:
   hook_1: [0.107, -0.069, 0.0, 0.0]
+  hook_2: [0.111, -0.077, 0.0, 0.0]
 # xf: as FB's (trajectories/FB.yaml), where BC seats the hook: coming onto the bar behind
 # from behind, moving forward. Planned to FB's hook_1 xf (groove 20 mm behind and 5 mm above
 # the bar, 1.5 m/s forward), hook_1's ZB ended 10 mm low in every seed (tvlqr) and BC missed;
 # it aims 15 mm above: IK (-0.36, 0.015), dq = J^-1 (1.5, 0). The authors' xf (groove 7 mm
 # behind, 13 mm above, forward-up at 1 m/s) is outside what BC seats in the scene.
 xf: [-0.5876701471158725, -1.9223248748898298, 2.73153851163827, -5.809697473883127]
-# hook_2: to that xf its path goes over the bar behind (as FB's did); it takes FB's hook_2 xf
-# (from below: 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar).
+# hook_2: to that xf its path goes over the bar behind (as FB's did), and, warm-started from
+# hook_1's plan, it seated in 0 of 10 seeds (tvlqr); it takes FB's hook_2 xf (from below:
+# 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar).
 xf_by_support:
   hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
+# hook_2 from its rest: from the straight lines IPOPT stopped at its iteration limit
+# (guesses 0.5/2 s, 1 s, 2 s, 3 s). The pinned coordinates mean the same geometry on both
+# arms, so hook_2 starts from hook_1's plan (its path swings up from below the bar behind):
+# the full problem then converges in ~80 iterations. (The relaxed stage from that plan
+# reached the iteration limit when polished.) Plan hook_1 first.
+initial_guess_plan_by_support:
+  hook_2: ZB.hook_1.yaml
 time_weight: 50.0  # as FB and ZF: reach the bar behind in as few swings as the torque allows
 initial_guess_durations_s: [0.5, 2.0]  # as ZF; the cheaper solve is kept
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q

@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
         label = f"[{i}/{len(jobs)}] {config.behavior} {support.value}"
         print(f"{label} ...", end=" ", flush=True)
         robot = robots[config.damping]
-        result = plan_swing(config, support, robot)
+        result = plan_swing(config, support, robot, plans_dir=args.out)
         sol = result.solution
         summary = (
             f"{sol.status}, T = {sol.duration_s:.3f} s, cost = {sol.cost:.1f}, "

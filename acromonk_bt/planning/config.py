@@ -56,16 +56,28 @@ class TrajoptConfig:
     # When set, every point of the swing hook's shell (hooks.HookGeometry's capsules,
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
+    # Per support arm, a plan in the plans folder (its sidecar's file name, e.g.
+    # ``ZB.hook_1.yaml``) whose knots, their ends moved linearly onto x0 and xf, start the
+    # full problem instead of the straight lines (for a solve they do not bring to converge).
+    initial_guess_plan_by_support: dict[str, str] | None = None
 
     def for_support(self, support: str) -> TrajoptConfig:
         """This config with x0 and xf for hanging from ``support`` (its x0_by_support and
-        xf_by_support entries)."""
-        if self.x0_by_support is None and self.xf_by_support is None:
-            return self
+        xf_by_support entries) and only that arm's initial_guess_plan_by_support entry."""
         key = str(getattr(support, "value", support))
+        plans = self.initial_guess_plan_by_support or {}
+        own_plan = {key: plans[key]} if key in plans else None
+        if self.x0_by_support is None and self.xf_by_support is None and plans == (own_plan or {}):
+            return self
         x0 = (self.x0_by_support or {}).get(key, self.x0)
         xf = (self.xf_by_support or {}).get(key, self.xf)
-        return self.replace(x0=list(x0), xf=list(xf), x0_by_support=None, xf_by_support=None)
+        return self.replace(
+            x0=list(x0),
+            xf=list(xf),
+            x0_by_support=None,
+            xf_by_support=None,
+            initial_guess_plan_by_support=own_plan,
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """Plain YAML-ready values (tuples as lists)."""
@@ -73,6 +85,8 @@ class TrajoptConfig:
         for key in _PER_SUPPORT:
             if getattr(self, key) is not None:
                 out[key] = {k: list(v) for k, v in getattr(self, key).items()}
+        if self.initial_guess_plan_by_support is not None:
+            out["initial_guess_plan_by_support"] = dict(self.initial_guess_plan_by_support)
         return out
 
     def replace(self, **changes: Any) -> TrajoptConfig:
@@ -82,6 +96,7 @@ class TrajoptConfig:
 
 _VECTORS = {"x0", "xf", "state_weight_diag", "state_limit"}
 _PER_SUPPORT = ("x0_by_support", "xf_by_support")
+_SUPPORTS = ("hook_1", "hook_2")
 _REQUIRED = tuple(f.name for f in fields(TrajoptConfig) if f.default is MISSING)
 
 
@@ -97,8 +112,7 @@ def _per_support(
     """``x0_by_support`` or ``xf_by_support``: a mapping hook_1/hook_2 -> 4 numbers (or null)."""
     if value is None:
         return None
-    supports = ("hook_1", "hook_2")
-    if not isinstance(value, dict) or not set(value) <= set(supports):
+    if not isinstance(value, dict) or not set(value) <= set(_SUPPORTS):
         raise UsageError(
             where, f"key '{key}' = {value!r}", "a mapping of hook_1/hook_2 to 4 numbers"
         )
@@ -108,6 +122,24 @@ def _per_support(
             raise UsageError(where, f"key '{key}.{support}' = {x!r} is not 4 numbers")
         out[support] = tuple(_number(where, f"{key}.{support}", v) for v in x)
     return out
+
+
+def _guess_plans(where: str, key: str, value: Any) -> dict[str, str] | None:
+    """``initial_guess_plan_by_support``: a mapping hook_1/hook_2 -> a sidecar file name."""
+    if value is None:
+        return None
+    if not isinstance(value, dict) or not set(value) <= set(_SUPPORTS):
+        raise UsageError(
+            where, f"key '{key}' = {value!r}", "a mapping of hook_1/hook_2 to a plan's .yaml"
+        )
+    for support, name in value.items():
+        if not isinstance(name, str) or Path(name).name != name or not name.endswith(".yaml"):
+            raise UsageError(
+                where,
+                f"key '{key}.{support}' = {name!r} is not a sidecar file name",
+                "e.g. ZB.hook_1.yaml (looked up in the plans folder)",
+            )
+    return dict(value)
 
 
 def config_from_dict(data: Any, where: str) -> TrajoptConfig:
@@ -141,6 +173,8 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             values[key] = tuple(_number(where, key, v) for v in value)
         elif key in _PER_SUPPORT:
             values[key] = _per_support(where, key, value)
+        elif key == "initial_guess_plan_by_support":
+            values[key] = _guess_plans(where, key, value)
         elif key == "hook_clearance_m":
             values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):

@@ -4,15 +4,22 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.collocation import (
     CollocationSolution,
+    InitialGuess,
     SwingProblem,
     straight_line_guess,
 )
 from acromonk_bt.planning.config import TrajoptConfig
+from acromonk_bt.planning.store import knot_splines, read_sidecar
 from acromonk_bt.planning.verify import SAMPLE_RATE_HZ, PlanCheck, check_plan
+from acromonk_bt.resources import resource_path
 
 # The hook can cut a bar's circle between two clearance checks: raise the clearance at the
 # checks by the shortfall seen on the 1 kHz samples (plus a step) and re-solve, a few times.
@@ -49,17 +56,46 @@ class PlanResult:
         return found
 
 
-def optimize(problem: SwingProblem) -> tuple[CollocationSolution, str]:
+def plan_guess(config: TrajoptConfig, meta: dict[str, Any]) -> InitialGuess:
+    """Another plan's splines (a sidecar, ``meta``) at ``config.n_knots`` equal steps over its
+    duration, u on its first-order hold, the states shifted linearly in time so that they
+    start at ``config.x0`` and end at ``config.xf``."""
+    plan = knot_splines(meta)
+    n = config.n_knots
+    time_s = np.linspace(0.0, plan.duration_s, n)
+    x = np.array([plan.state(t) for t in time_s])
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    x += (1.0 - s) * (np.asarray(config.x0) - x[0]) + s * (np.asarray(config.xf) - x[-1])
+    u_nm = np.array([plan.input(t) for t in time_s])
+    if config.zero_initial_torque:
+        u_nm[0] = 0.0
+    h = np.clip(plan.duration_s / (n - 1), config.min_time_step_s, config.max_time_step_s)
+    return InitialGuess(float(h), x, u_nm)
+
+
+def optimize(
+    problem: SwingProblem, start_plan: tuple[str, dict[str, Any]] | None = None
+) -> tuple[CollocationSolution, str]:
     """Two stages per configured straight-line guess, and the cheapest result.
 
     Stage 1 solves the relaxed problem (limits at the knots, no clearance) from the
     straight line, optionally with T held; stage 2 warm-starts the full problem (limits on
     the whole spline, clearance at and between the knots) from it with T free.
+    With ``start_plan`` (a sidecar's file name and contents) the full problem is solved
+    from that plan instead (``plan_guess``): its path already clears the bars, and relaxed
+    from it the solve can leave for one that does not.
     The returned time and iterations are the totals over all IPOPT calls.
     """
     c = problem.config
     problem.set_clearance_margin(0.0)
     runs: list[CollocationSolution] = []
+    if start_plan is not None:
+        name, meta = start_plan
+        runs.append(problem.solve(plan_guess(c, meta)))
+        return _clear_the_bars(problem, runs[-1], runs), (
+            f"{name}'s splines at {c.n_knots} knots, the states shifted linearly onto x0 and "
+            "xf; the full problem with T free"
+        )
     finals = []
     for duration_s in c.initial_guess_durations_s:
         guess = straight_line_guess(c, duration_s)
@@ -68,7 +104,22 @@ def optimize(problem: SwingProblem) -> tuple[CollocationSolution, str]:
         finals.append(runs[-1])
     solved = [i for i, s in enumerate(finals) if s.success]
     best = min(solved, key=lambda i: finals[i].cost) if solved else 0
-    final = finals[best]
+    final = _clear_the_bars(problem, finals[best], runs)
+    held = "held" if c.hold_initial_guess_duration else "free"
+    guess = (
+        f"straight line x0 -> xf, u = 0, over {c.initial_guess_durations_s[best]} s "
+        f"(best of {list(c.initial_guess_durations_s)} s); relaxed solve with T {held}, "
+        "then the full problem warm-started with T free"
+    )
+    return final, guess
+
+
+def _clear_the_bars(
+    problem: SwingProblem, final: CollocationSolution, runs: list[CollocationSolution]
+) -> CollocationSolution:
+    """Raise the clearance until ``final``'s 1 kHz samples keep it, re-solving; time and
+    iterations are the totals over ``runs`` (all IPOPT calls) and these re-solves."""
+    c = problem.config
     for _ in range(_CLEARANCE_ROUNDS):
         gap_m = c.bar_clearance_m - problem.min_bar_distance_m(final, SAMPLE_RATE_HZ)
         if not final.success or gap_m < 0.0:
@@ -83,22 +134,26 @@ def optimize(problem: SwingProblem) -> tuple[CollocationSolution, str]:
         solve_time_s=sum(r.solve_time_s for r in runs),
         iterations=sum(r.iterations for r in runs),
     )
-    held = "held" if c.hold_initial_guess_duration else "free"
-    guess = (
-        f"straight line x0 -> xf, u = 0, over {c.initial_guess_durations_s[best]} s "
-        f"(best of {list(c.initial_guess_durations_s)} s); relaxed solve with T {held}, "
-        "then the full problem warm-started with T free"
-    )
-    return final, guess
+    return final
 
 
 def plan_swing(
-    config: TrajoptConfig, support: Support, robot: RobotModel | None = None
+    config: TrajoptConfig,
+    support: Support,
+    robot: RobotModel | None = None,
+    plans_dir: str | Path | None = None,
 ) -> PlanResult:
-    """Solve ``config`` hanging from ``support`` from the default initial guesses and check it."""
+    """Solve ``config`` hanging from ``support`` and check it: from the straight lines, or
+    from the plan its ``initial_guess_plan_by_support`` names (in ``plans_dir``, default the
+    shipped trajectories/)."""
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
-    solution, guess = optimize(problem)
+    name = (config.initial_guess_plan_by_support or {}).get(problem.support.value)
+    start_plan = None
+    if name is not None:
+        folder = Path(plans_dir) if plans_dir is not None else resource_path("trajectories")
+        start_plan = (name, read_sidecar(folder / name))
+    solution, guess = optimize(problem, start_plan)
     check = check_plan(
         solution.trajectory(), problem.config, robot.pinned(support), problem.bars_yz
     )
