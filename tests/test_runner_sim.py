@@ -192,13 +192,14 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
     assert backend.ground_truth().seated_bar == {support: 2, support.other: 1}
 
 
-def test_the_backward_recovery_lands_from_rest_in_z_on_hook_1(tmp_path):
-    """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2, hook_1: the back hook seats on bar 1
-    (ground truth). hook_2's ZB does not land yet (docs/trees.md, "Known limits")."""
+@pytest.mark.parametrize("support", list(Support))
+def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
+    """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2: the back hook seats on bar 1 (ground
+    truth). Seeds 0-9 (tvlqr): hook_1 10/10, hook_2 8/10 (docs/trees.md, "Known limits")."""
     path = tmp_path / "zb.yaml"
     path.write_text(
         "ladder: {n_bars: 4, spacing_m: 0.34}\n"
-        "start: {fixed_point: Z, support_bar: 2, support: hook_1}\n"
+        f"start: {{fixed_point: Z, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
         "      - idle: {duration_s: 3.0}\n      - at_fixed_point: {point: Z}\n"
         "      - swing: {behavior: ZB, controller: tvlqr, recovery: true}\n"
@@ -211,7 +212,8 @@ def test_the_backward_recovery_lands_from_rest_in_z_on_hook_1(tmp_path):
     estimator = ImuEncoderEkf(RobotModel(damping=True))
     result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
     assert result.outcome is Outcome.SUCCESS, result.message
-    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 2, Support.HOOK_2: 1}
+    swing_hook = Support.HOOK_2 if support is Support.HOOK_1 else Support.HOOK_1
+    assert backend.ground_truth().seated_bar == {support: 2, swing_hook: 1}
 
 
 @pytest.mark.slow
