@@ -18,13 +18,16 @@ x0_by_support:
 xf: [-0.5876701471158725, -1.9223248748898298, 2.73153851163827, -5.809697473883127]
 # hook_2: to that xf its path goes over the bar behind (as FB's did), and, warm-started from
 # hook_1's plan, it seated in 0 of 10 seeds (tvlqr); it takes FB's hook_2 xf (from below:
-# 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar).
+# 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar). Aimed 15, 30, 35 mm above (same
+# velocity, same warm start), ZB from 3 s at rest landed 0, 5, 4 of 10 seeds (tvlqr) against
+# 8 of 10 at 25 mm; 45 mm was infeasible. The shoulder ends 0.09-0.11 rad ahead of the plan
+# at the plan's end (-0.53 against -0.62 rad at 25 mm, -0.54 against -0.65 at 35 mm).
 xf_by_support:
   hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
 # hook_2 from its rest: from the straight lines IPOPT stopped at its iteration limit
 # (guesses 0.5/2 s, 1 s, 2 s, 3 s). The pinned coordinates mean the same geometry on both
 # arms, so hook_2 starts from hook_1's plan (its path swings up from below the bar behind):
-# the full problem then converges in ~80 iterations. (The relaxed stage from that plan
+# the full problem then converges in 76 iterations. (The relaxed stage from that plan
 # reached the iteration limit when polished.) Plan hook_1 first.
 initial_guess_plan_by_support:
   hook_2: ZB.hook_1.yaml
