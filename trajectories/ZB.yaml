@@ -17,17 +17,17 @@ x0_by_support:
 # behind, 13 mm above, forward-up at 1 m/s) is outside what BC seats in the scene.
 xf: [-0.5876701471158725, -1.9223248748898298, 2.73153851163827, -5.809697473883127]
 # hook_2: to that xf its path goes over the bar behind (as FB's did), and, warm-started from
-# hook_1's plan, it seated in 0 of 10 seeds (tvlqr); it takes FB's hook_2 xf (from below:
-# 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar). Aimed 15, 30, 35 mm above (same
-# velocity, same warm start), ZB from 3 s at rest landed 0, 5, 4 of 10 seeds (tvlqr) against
-# 8 of 10 at 25 mm; 45 mm was infeasible. The shoulder ends 0.09-0.11 rad ahead of the plan
-# at the plan's end (-0.53 against -0.62 rad at 25 mm, -0.54 against -0.65 at 35 mm).
+# hook_1's plan (5 mm shell clearance), it seated in 0 of 10 seeds (tvlqr); it takes FB's
+# hook_2 xf (from below: 1.5 m/s forward, 0.3 m/s up, aimed 25 mm above the bar). Aimed 15,
+# 30, 35 mm above (same velocity, warm start and 5 mm), ZB from 3 s at rest landed 0, 5, 4 of
+# 10 seeds (tvlqr) against 8 of 10 at 25 mm; 45 mm was infeasible. The shoulder ends 0.09-0.11 rad
+# ahead of the plan at its end (-0.53 against -0.62 rad at 25 mm, -0.54 against -0.65 at 35).
 xf_by_support:
   hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
 # hook_2 from its rest: from the straight lines IPOPT stopped at its iteration limit
 # (guesses 0.5/2 s, 1 s, 2 s, 3 s). The pinned coordinates mean the same geometry on both
 # arms, so hook_2 starts from hook_1's plan (its path swings up from below the bar behind):
-# the full problem then converges in 76 iterations. (The relaxed stage from that plan
+# the full problem then converges in 77 iterations. (The relaxed stage from that plan
 # reached the iteration limit when polished.) Plan hook_1 first.
 initial_guess_plan_by_support:
   hook_2: ZB.hook_1.yaml
@@ -45,4 +45,9 @@ hold_initial_guess_duration: false  # T free from the start, as BF (time_weight 
 ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
 damping: true  # the scene has the URDF's damping
-hook_clearance_m: 0.005  # the whole hook shell 5 mm off the bars, as BF
+# The whole hook shell 9 mm off the bars (BF: 5 mm; capped at what x0 and xf have: hook_2's
+# xf shell is 9.6 mm off the bar behind, hook_1's 13.6 mm). At 5 mm hook_2's swing hook met
+# the bar behind 0.06 s before the plan's end (shoulder -0.60 against the plan's -0.67 rad,
+# backward_3x --controller pd --seed 6) and BC seated it from 3 s at rest in 8 of 10 seeds
+# (tvlqr); at 9 mm in 10 of 10. hook_1's plan barely changes (cost 451.1 at both).
+hook_clearance_m: 0.009
