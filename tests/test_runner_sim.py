@@ -195,7 +195,7 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
 @pytest.mark.parametrize("support", list(Support))
 def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
     """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2: the back hook seats on bar 1 (ground
-    truth). Seeds 0-9 (tvlqr): hook_1 10/10, hook_2 8/10 (docs/trees.md, "Known limits")."""
+    truth). Seeds 0-9 (tvlqr): 10/10 on either arm (docs/trees.md, "Known limits")."""
     path = tmp_path / "zb.yaml"
     path.write_text(
         "ladder: {n_bars: 4, spacing_m: 0.34}\n"
@@ -222,7 +222,7 @@ def test_backward_3x_campaign(tmp_path, controller, least_wins):
     """Issue 6: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9 (the paper could not make
     backward brachiation reliable on the robot). Measured: tvlqr 10/10 with no recovery;
     pd 9/10 (an FB missed in 6 of the 10 seeds and the recovery, Z -> ZB (tvlqr) -> BC,
-    landed in 5; hook_2's ZB does not land)."""
+    landed in 5; in seed 0 hook_1's ZB missed twice)."""
     tree = str(resource_path("trees", "backward_3x.yaml"))
     wins = 0
     for seed in range(10):

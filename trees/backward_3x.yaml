@@ -2,7 +2,7 @@
 # The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
 # MuJoCo scene (tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9): tvlqr
 # completes 10/10 missions with no recovery, pd 9/10 (an FB missed in 6 seeds, the
-# tvlqr ZB recovery landed in 5 of them; hook_2's ZB does not land).
+# tvlqr ZB recovery landed in 5 of them; in seed 0 hook_1's ZB missed twice).
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1
