@@ -136,8 +136,9 @@ def bar_positions_yz(config: TrajoptConfig, reach_m: float | None = None) -> np.
 
     With ``reach_m`` (the robot's), a spacing it cannot span is refused.
     """
-    spacing = config.ladder_spacing_m
-    ladder = Ladder((-spacing, 0.0, spacing), where="ladder_spacing_m")
+    ahead = config.ladder_spacing_m
+    behind = ahead if config.spacing_behind_m is None else config.spacing_behind_m
+    ladder = Ladder((-behind, 0.0, ahead), where="ladder_spacing_m")
     if reach_m is not None:
         ladder.check_span(reach_m)
     return np.array([ladder.bar_yz(0), ladder.bar_yz(2)])

@@ -44,7 +44,9 @@ class TrajoptConfig:
     # Hold T at each guess's duration in the first stage: with W = 0 a free T runs to its
     # lower bound from any straight line, held durations reach other (cheaper) swings.
     hold_initial_guess_duration: bool = False
-    ladder_spacing_m: float = 0.34
+    ladder_spacing_m: float = 0.34  # support bar to the bar ahead (and behind, by default)
+    # Support bar to the bar behind when it differs (an irregular ladder); None: as ahead.
+    spacing_behind_m: float | None = None
     bar_clearance_m: float = 0.01  # the swing hook stays this far from the bar centres
     damping: bool = False  # plan with the URDF's joint damping (the authors planned without)
     # Per support arm, a start state replacing x0 (e.g. the release state the simulation
@@ -132,7 +134,7 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             values[key] = tuple(_number(where, key, v) for v in value)
         elif key == "x0_by_support":
             values[key] = _per_support(where, value)
-        elif key == "hook_clearance_m":
+        elif key in ("hook_clearance_m", "spacing_behind_m"):
             values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
             if not isinstance(value, bool):
@@ -170,6 +172,8 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
             where,
             f"key 'max_time_step_s' = {c.max_time_step_s} < min_time_step_s = {c.min_time_step_s}",
         )
+    if c.spacing_behind_m is not None and c.spacing_behind_m <= 0.0:
+        raise UsageError(where, f"key 'spacing_behind_m' = {c.spacing_behind_m} must be positive")
     if c.hook_clearance_m is not None and c.hook_clearance_m < 0.0:
         raise UsageError(where, f"key 'hook_clearance_m' = {c.hook_clearance_m} is negative")
     starts = [(f"x0_by_support.{k}", v) for k, v in (c.x0_by_support or {}).items()]

@@ -15,6 +15,7 @@ from acromonk_bt.planning.collocation import bar_positions_yz
 from acromonk_bt.planning.config import TrajoptConfig
 
 _BEHIND, _AHEAD = -1.0, 1.0
+_RELEASE_MARGIN_M = 1e-3  # the groove's clearance from the release bar, inside x0's
 
 
 def _bar_sides(behavior: str) -> dict[str, float]:
@@ -72,3 +73,53 @@ def arc_approach_state(
     q = pinned.inverse_kinematics(np.asarray(bar_yz, dtype=float))
     offsets = np.array([shoulder_offset_rad, elbow_offset_rad])
     return np.concatenate([q + offsets, [shoulder_rate_rad_s, 0.0]])
+
+
+def for_gaps(
+    config: TrajoptConfig,
+    behind_m: float,
+    ahead_m: float,
+    pinned: PinnedModel,
+    x0: np.ndarray | None = None,
+) -> TrajoptConfig:
+    """One support's forward swing (BF, ZF) for a support bar with these gaps to its bars.
+
+    xf keeps its joint offsets from the IK pose on the bar ahead and its rates (the arc
+    approach of trajectories/BF.yaml, moved to the new bar); x0 is ``x0`` (for BF the
+    release state measured at this gap behind) or the config's own (ZF: rest in Z).
+    A release leaves the groove closer to the bar behind's centre than ``bar_clearance_m``
+    (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
+    groove's clearance is capped 1 mm inside x0's (the hook shell's clearance, capped at
+    x0's too, keeps the hook off that bar).
+    """
+    where = f"gaps {behind_m:.3f} m behind, {ahead_m:.3f} m ahead"
+    if config.behavior[1] != "F":
+        raise UsageError(where, f"{config.behavior} ends behind", "plan BF or ZF per gap")
+    xf = np.asarray(config.xf, dtype=float)
+    x0 = np.asarray(config.x0 if x0 is None else x0, dtype=float)
+    clearance_m = config.bar_clearance_m
+    if config.behavior[0] == "B":
+        groove = pinned.frame_position(pinned.swing_hook, x0[:2])
+        released_m = float(np.linalg.norm(groove - np.array([-behind_m, 0.0])))
+        clearance_m = min(clearance_m, released_m - _RELEASE_MARGIN_M)
+        if clearance_m <= 0.0:
+            raise UsageError(
+                where,
+                f"x0's groove is {released_m * 1e3:.1f} mm from the bar behind's centre",
+                "x0 must be a release state: the hook lifted off the bar behind",
+            )
+    try:
+        planned = pinned.inverse_kinematics(np.array([config.ladder_spacing_m, 0.0]))
+        moved = pinned.inverse_kinematics(np.array([ahead_m, 0.0])) + xf[:2] - planned
+        return config.replace(
+            x0=[float(v) for v in x0],
+            bar_clearance_m=clearance_m,
+            x0_by_support=None,
+            xf=[*(float(v) for v in moved), *(float(v) for v in xf[2:])],
+            ladder_spacing_m=ahead_m,
+            spacing_behind_m=behind_m,
+        )
+    except ValueError as exc:
+        raise UsageError(where, str(exc), "choose gaps the arm can reach") from None
+    except UsageError as exc:
+        raise UsageError(where, exc.problem, exc.hint) from None

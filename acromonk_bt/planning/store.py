@@ -26,9 +26,10 @@ from acromonk_bt.trajectory import Trajectory
 _FILE_MODE = 0o644  # shipped data: readable by everyone, like the rest of the checkout
 
 
-def plan_paths(out_dir: str | Path, behavior: str, support: Support) -> tuple[Path, Path]:
-    """(csv, sidecar yaml) of one plan in ``out_dir``."""
-    stem = f"{behavior}.{Support(support).value}"
+def plan_paths(out_dir: str | Path, name: str, support: Support) -> tuple[Path, Path]:
+    """(csv, sidecar yaml) of plan ``name`` (a behaviour, or a per-gap plan's stem such as
+    ``BF.300-450mm``) for ``support`` in ``out_dir``."""
+    stem = f"{name}.{Support(support).value}"
     out = Path(out_dir)
     return out / f"{stem}.csv", out / f"{stem}.yaml"
 
@@ -66,12 +67,17 @@ def sidecar(
 
 
 def write_plan(
-    solution: CollocationSolution, meta: dict[str, Any], out_dir: str | Path
+    solution: CollocationSolution,
+    meta: dict[str, Any],
+    out_dir: str | Path,
+    name: str | None = None,
 ) -> tuple[Path, Path]:
-    """Write the 1 kHz CSV and the sidecar of a successful solve (temp files, then renames)."""
+    """Write the 1 kHz CSV and the sidecar of a successful solve (temp files, then renames);
+    ``name`` defaults to the behaviour."""
     if not solution.success:
         raise ValueError(f"refusing to write a failed solve ({solution.status})")
-    csv_path, yaml_path = plan_paths(out_dir, solution.config.behavior, solution.support)
+    name = name if name is not None else solution.config.behavior
+    csv_path, yaml_path = plan_paths(out_dir, name, solution.support)
     csv_path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_yaml = tempfile.mkstemp(prefix=f".{yaml_path.name}.", dir=yaml_path.parent)
     tmp_csv = csv_path.with_name(f".{csv_path.name}.{Path(tmp_yaml).name[-8:]}")
