@@ -12,7 +12,7 @@ from pathlib import Path
 
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
-from acromonk_bt.commands.common import add_model_argument, print_table
+from acromonk_bt.commands.common import add_model_argument, parse_ladder, print_table
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
@@ -91,19 +91,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_model_argument(parser)
     add_output_arguments(parser)
     parser.set_defaults(func=run)
-
-
-def parse_ladder(text: str) -> Ladder:
-    """``--ladder 0,0.34,0.68``: bar positions in metres."""
-    try:
-        positions = tuple(float(v) for v in text.split(","))
-    except ValueError:
-        raise UsageError(
-            f"--ladder {text}", "not a list of numbers", "e.g. --ladder 0,0.34,0.68,1.02"
-        ) from None
-    if len(positions) < 2 or not all(math.isfinite(y) for y in positions):
-        raise UsageError(f"--ladder {text}", "needs at least two finite bar positions")
-    return Ladder(positions, where="--ladder")
 
 
 def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):

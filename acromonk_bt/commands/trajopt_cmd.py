@@ -1,19 +1,32 @@
-"""``acromonk trajopt BF [--support hook_1|hook_2] | all``: (re)plan the swings, write the files."""
+"""``acromonk trajopt BF [--support hook_1|hook_2] | all``: (re)plan the swings, write the files.
+
+``--ladder`` plans the forward swings for every support bar of an irregular ladder, one plan
+per (gap behind, gap ahead) pair, BF from the release state the contact scene measures there.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
+from typing import Any
 
-from acromonk_bt.commands.common import add_model_argument
+import numpy as np
+
+from acromonk_bt.behaviors.loader import mission_ladder
+from acromonk_bt.commands.common import add_model_argument, parse_ladder
+from acromonk_bt.control.plans import gap_plan_stem, gaps_by_bar
 from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
+from acromonk_bt.planning.config import BEHAVIORS, TrajoptConfig, default_config_path, load_config
 from acromonk_bt.planning.planner import plan_swing
-from acromonk_bt.planning.retarget import for_ladder_spacing
+from acromonk_bt.planning.retarget import for_gaps, for_ladder_spacing
 from acromonk_bt.planning.store import sidecar, write_plan
 from acromonk_bt.resources import resource_path
+
+_RELEASE_SEEDS = range(5)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -36,6 +49,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="bar spacing in m (default: the config's); x0/xf at a bar move with it by IK",
     )
     parser.add_argument(
+        "--ladder",
+        metavar="TREE|Y0,Y1,...",
+        help="plan BF/ZF (all: both) for every support bar of this ladder (a mission file's, "
+        "or bar positions in m): <B>.<behind>-<ahead>mm.<support>.csv, BF from the release "
+        "state measured in the contact scene at that gap",
+    )
+    parser.add_argument(
+        "--pause",
+        type=float,
+        default=1.0,
+        metavar="S",
+        help="with --ladder: rest in B before the measured BR (default 1.0, the missions' pause_s)",
+    )
+    parser.add_argument(
         "--config", type=Path, metavar="PATH", help="configuration YAML (one behaviour only)"
     )
     parser.add_argument(
@@ -49,8 +76,73 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
+def _ladder(text: str) -> Ladder:
+    """``--ladder``: a mission file's ladder, or comma-separated bar positions."""
+    if Path(text).suffix in (".yaml", ".yml"):
+        return mission_ladder(text)
+    return parse_ladder(text)
+
+
+def _gap_jobs(
+    args: argparse.Namespace,
+    configs: list[TrajoptConfig],
+    supports: list[Support],
+    robots: dict[bool, RobotModel],
+) -> list[tuple[TrajoptConfig, Support, str, dict[str, Any]]]:
+    """One job per forward swing, gap pair (rounded to 1 mm) and support of ``--ladder``."""
+    if args.ladder_spacing is not None:
+        raise UsageError("--ladder-spacing", "cannot be combined with --ladder", "give one")
+    if not (math.isfinite(args.pause) and args.pause >= 0.0):
+        raise UsageError(f"--pause {args.pause}", "must be >= 0 s")
+    ladder = _ladder(args.ladder)
+    ladder.check_span(robots[configs[0].damping].reach_m)
+    pairs = sorted({(round(b, 3), round(a, 3)) for b, a in gaps_by_bar(ladder).values()})
+    if not pairs:
+        raise UsageError(f"--ladder {args.ladder}", "no bar has a bar on each side")
+    jobs = []
+    for config in configs:
+        robot = robots[config.damping]
+        for behind_m, ahead_m in pairs:
+            for support in supports:
+                x0, note = None, {}
+                if config.behavior == "BF":
+                    x0, note = _release(args, behind_m, ahead_m, support)
+                own = for_gaps(
+                    config.for_support(support), behind_m, ahead_m, robot.pinned(support), x0
+                )
+                name = gap_plan_stem(config.behavior, behind_m, ahead_m)
+                jobs.append((own, support, name, note))
+    return jobs
+
+
+def _release(
+    args: argparse.Namespace, behind_m: float, ahead_m: float, support: Support
+) -> tuple[np.ndarray, dict[str, Any]]:
+    """BF's x0 at this gap behind: the release state the contact scene measures, and how."""
+    from acromonk_bt.eval.release import release_state  # imports MuJoCo: only when needed
+
+    x0 = release_state(
+        RobotModel(args.model), behind_m, ahead_m, support, args.pause, _RELEASE_SEEDS
+    )
+    print(f"release state {support.value}, {behind_m:.3f} m behind: {np.round(x0, 4).tolist()}")
+    note = {
+        "x0_measured": f"acromonk_bt.eval.release.release_state: BR from rest in B after "
+        f"{args.pause} s, mean ground truth of seeds {list(_RELEASE_SEEDS)}",
+    }
+    return x0, note
+
+
 def run(args: argparse.Namespace) -> int:
-    behaviors = list(BEHAVIORS) if args.behavior == "all" else [args.behavior]
+    if args.ladder is not None:
+        if args.behavior in ("ZB", "FB"):
+            raise UsageError(
+                f"--ladder {args.ladder}",
+                f"{args.behavior} is not re-made for the contact scene",
+                "plan BF or ZF (all: both) per gap",
+            )
+        behaviors = ["BF", "ZF"] if args.behavior == "all" else [args.behavior]
+    else:
+        behaviors = list(BEHAVIORS) if args.behavior == "all" else [args.behavior]
     if args.config is not None and len(behaviors) > 1:
         raise UsageError("--config", "one configuration cannot plan all behaviours", "name one")
     supports = [Support(args.support)] if args.support else list(Support)
@@ -65,19 +157,19 @@ def run(args: argparse.Namespace) -> int:
     robots = {
         damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
     }
-    jobs = []
-    for config in configs:
+    jobs: list[tuple[TrajoptConfig, Support, str, dict[str, Any]]] = []
+    if args.ladder is not None:
+        jobs = _gap_jobs(args, configs, supports, robots)
+    for config in configs if args.ladder is None else []:
         robot = robots[config.damping]
         for support in supports:
             own = config.for_support(support)
-            if args.ladder_spacing is None:
-                jobs.append((own, support))
-                continue
-            moved = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
-            jobs.append((moved, support))
+            if args.ladder_spacing is not None:
+                own = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
+            jobs.append((own, support, config.behavior, {}))
     failures = []
-    for i, (config, support) in enumerate(jobs, start=1):
-        label = f"[{i}/{len(jobs)}] {config.behavior} {support.value}"
+    for i, (config, support, name, note) in enumerate(jobs, start=1):
+        label = f"[{i}/{len(jobs)}] {name} {support.value}"
         print(f"{label} ...", end=" ", flush=True)
         robot = robots[config.damping]
         result = plan_swing(config, support, robot)
@@ -89,13 +181,11 @@ def run(args: argparse.Namespace) -> int:
         problems = result.problems()
         if problems:
             print(f"FAILED ({summary})")
-            failures.append(
-                f"{config.behavior} {support.value}: {'; '.join(problems)} — files left untouched"
-            )
+            failures.append(f"{name} {support.value}: {'; '.join(problems)} — files left untouched")
             continue
-        meta = sidecar(sol, result.check, robot.urdf_path, result.guess)
+        meta = {**sidecar(sol, result.check, robot.urdf_path, result.guess), **note}
         try:
-            csv_path, _ = write_plan(sol, meta, args.out)
+            csv_path, _ = write_plan(sol, meta, args.out, name)
         except OSError as exc:
             print("NOT WRITTEN")
             raise UsageError(
