@@ -18,7 +18,7 @@ from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
-from acromonk_bt.control.plans import load_plan, plan_support
+from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
 from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
@@ -101,6 +101,9 @@ class Swing(AcromonkBehaviour):
     Each support has its own plan and controller instance: by default the shipped
     ``trajectories/<behavior>.<support>.csv`` (``plan: hook_1`` flies hook_1's plan for
     both, the authors' approach), or ``trajectory``, in which ``{support}`` is replaced.
+    With ``gap_plans`` (a folder) the swing from support bar k flies the plan made for the
+    gaps around bar k (control.plans: ``<behavior>.<behind>-<ahead>mm.<support>.csv``),
+    one per bar of the ladder, chosen from ``/mission/bar`` when the swing starts.
 
     With ``hold_s`` > 0 the swing then holds the plan's final elbow angle (PD, the
     support's gains) for up to ``hold_s``: the plans end with the hook above the target bar
@@ -125,6 +128,7 @@ class Swing(AcromonkBehaviour):
         hold_s: float = 0.0,
         touch_m: float = 0.002,
         hold_tolerance_rad: float = 0.02,
+        gap_plans: str = "",
     ) -> None:
         super().__init__(name)
         self.behavior = behavior
@@ -136,13 +140,15 @@ class Swing(AcromonkBehaviour):
         self.hold_s = hold_s
         self.touch_m = touch_m
         self.hold_tolerance_rad = hold_tolerance_rad
+        self.gap_plans = gap_plans
         self.target_step = 1 if behavior.endswith("F") else -1
         for key in (keys.SWINGS, keys.ACTIVE_SWING, keys.RECOVERIES):
             self.bb.register_key(key=key, access=Access.WRITE)
         self.bb.register_key(key=keys.BAR, access=Access.READ)
-        self._plans: dict[Support, Trajectory] = {}
-        self._controllers: dict[Support, Controller] = {}
-        self._holds: dict[Support, Controller] = {}
+        # keyed by (support bar, support); the bar is None when one plan serves every bar
+        self._plans: dict[tuple[int | None, Support], Trajectory] = {}
+        self._controllers: dict[tuple[int | None, Support], Controller] = {}
+        self._holds: dict[tuple[int | None, Support], Controller] = {}
         self._pinned: dict[Support, PinnedModel] = {}
         self._active: Controller | None = None
         self._hold: Controller | None = None
@@ -155,21 +161,36 @@ class Swing(AcromonkBehaviour):
         self._target_yz: np.ndarray | None = None
         self._touched = False
 
-    def _load_plan(self, support: Support) -> Trajectory:
+    def _plan_files(self, ladder: Ladder) -> dict[tuple[int | None, Support], Path | None]:
+        """Each (support bar, support)'s plan file; None: the shipped plan of the support."""
+        if self.gap_plans:
+            folder = gap_plans_folder(self.gap_plans)
+            return dict(gap_plan_paths(folder, self.behavior, ladder, self.hook_1_plan_for_both))
         if self.trajectory_template is None:
-            return load_plan(self.behavior, support, self.hook_1_plan_for_both)
-        planned_for = plan_support(support, self.hook_1_plan_for_both)
-        return Trajectory.from_csv(Path(self.trajectory_template.format(support=planned_for.value)))
+            return {(None, support): None for support in Support}
+        return {
+            (None, support): Path(
+                self.trajectory_template.format(
+                    support=plan_support(support, self.hook_1_plan_for_both).value
+                )
+            )
+            for support in Support
+        }
 
     def setup(self, **kwargs: object) -> None:
-        """Load both supports' plans and build their controllers (file I/O, gain solves)."""
+        """Load every plan and build its controllers (file I/O, gain solves)."""
         model, ladder = kwargs["model"], kwargs["ladder"]
         assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
         self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
-        for support in Support:
-            plan = self._load_plan(support)
+        for key, path in self._plan_files(ladder).items():
+            support = key[1]
+            plan = (
+                load_plan(self.behavior, support, self.hook_1_plan_for_both)
+                if path is None
+                else Trajectory.from_csv(path)
+            )
             controller = make_controller(
                 self.controller_name,
                 model,
@@ -178,27 +199,32 @@ class Swing(AcromonkBehaviour):
                 self.torque_limit_nm,
             )
             controller.reset(plan)  # any per-plan solve (TVLQR gains) happens here, once
-            self._plans[support] = plan
-            self._controllers[support] = controller
+            self._plans[key] = plan
+            self._controllers[key] = controller
             self._pinned[support] = model.pinned(support)
             if self.hold_s > 0.0:
                 hold = make_controller(
                     "pd", model, support, self.hook_1_plan_for_both, self.torque_limit_nm
                 )
                 hold.reset(plan)
-                self._holds[support] = hold
+                self._holds[key] = hold
 
     def initialise(self) -> None:
         support = self._support()
-        self._plan = self._plans[support]
-        self._active = self._controllers[support]
-        self._active.reset(self._plan)
-        self._hold = self._holds.get(support)
-        if self._hold is not None:
-            self._hold.reset(self._plan)
+        bar = self.bb.get(keys.BAR)
+        key = (bar if self.gap_plans else None, support)
         self._t0_s = self._time_s()
         self._touched = False
-        bar = self.bb.get(keys.BAR)
+        self._plan = self._plans.get(key)
+        self._active = self._controllers.get(key)
+        self._hold = self._holds.get(key)
+        if self._plan is None:
+            self.feedback_message = f"no {self.behavior} plan for the gaps at bar {bar}"
+            return
+        assert self._active is not None
+        self._active.reset(self._plan)
+        if self._hold is not None:
+            self._hold.reset(self._plan)
         target = bar + self.target_step
         self._target_yz = None
         if 0 <= target < self._bars_y_m.size and 0 <= bar < self._bars_y_m.size:
@@ -228,7 +254,9 @@ class Swing(AcromonkBehaviour):
         return gap <= self.touch_m
 
     def update(self) -> Status:
-        assert self._active is not None and self._plan is not None
+        if self._plan is None:
+            return Status.FAILURE
+        assert self._active is not None
         t_s = self._time_s() - self._t0_s
         x = self._x()
         duration_s = self._plan.duration_s

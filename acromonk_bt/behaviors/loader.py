@@ -23,6 +23,7 @@ from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.controllers import controller_names
 from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS, NodeType
 from acromonk_bt.behaviors.schema import closest, first_error, validate_document
+from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
@@ -465,6 +466,7 @@ def load_mission(
         document["root"], mission_params, "the mission", (), document.where("root")
     )
     ladder = ladder if ladder is not None else _ladder(document)
+    _check_gap_plans(root, ladder)
     return Mission(
         path=path,
         name=document.get("name", path.stem),
@@ -477,6 +479,20 @@ def load_mission(
         root=root,
         subtrees=tuple(library.subtrees),
     )
+
+
+def _check_gap_plans(root: NodeSpec, ladder: Ladder) -> None:
+    """Every swing with ``gap_plans`` finds a plan for each bar of this ladder."""
+    for spec in root.walk():
+        if spec.type == "swing" and spec.params["gap_plans"]:
+            folder = gap_plans_folder(spec.params["gap_plans"])
+            hook_1_for_both = spec.params["plan"] == "hook_1"
+            gap_plan_paths(folder, spec.params["behavior"], ladder, hook_1_for_both)
+
+
+def mission_ladder(path: str | Path) -> Ladder:
+    """The ``ladder:`` of the mission file ``path`` (checked), without building its tree."""
+    return _ladder(_checked_document(Path(path)))
 
 
 def build_tree(spec: NodeSpec) -> py_trees.behaviour.Behaviour:

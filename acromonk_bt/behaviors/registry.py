@@ -326,6 +326,13 @@ def _node_types() -> dict[str, NodeType]:
                     0.02,
                     minimum=0.0,
                 ),
+                Param(
+                    "gap_plans",
+                    "string",
+                    "folder of per-gap plans <behavior>.<behind>-<ahead>mm.<support>.csv, "
+                    "absolute or under trajectories/ (empty: the plans for 0.34 m)",
+                    "",
+                ),
             ),
             lambda name, p, ch: Swing(name, **p),
             lambda p: f"{p['behavior']} ({p['controller']})",

@@ -18,8 +18,10 @@ subtrees:
             child: {settled: {rate_rad_s: $rate_rad_s, hold_s: $hold_s}}
 
   recover_forward:
-    doc: From rest in Z, swing ZF onto the bar ahead and catch it (ends at F).
-    params: {controller: pd}
+    doc: >
+      From rest in Z, swing ZF onto the bar ahead and catch it (ends at F). gap_plans: a
+      folder of per-gap plans (docs/trees.md, "Irregular ladders"); empty: the 0.34 m plans.
+    params: {controller: pd, gap_plans: ""}
     root:
       sequence:
         name: recover forward (Z -> ZF -> FC)
@@ -29,7 +31,12 @@ subtrees:
           - at_fixed_point: {point: Z}
           # hold_s: like BF, the ZF plans end with the hook above the bar ahead, coming
           # down on the support arm's arc; the elbow angle is held until it touches
-          - swing: {behavior: ZF, controller: $controller, recovery: true, hold_s: 0.4}
+          - swing:
+              behavior: ZF
+              controller: $controller
+              recovery: true
+              hold_s: 0.4
+              gap_plans: $gap_plans
           - catch: {kind: FC}
           - at_fixed_point: {point: F}
 
@@ -51,7 +58,8 @@ subtrees:
     doc: >
       One bar forward: B -> BR -> BF -> FC -> F, then the front hook becomes the support
       (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC.
-    params: {controller: pd, pause_s: 0.0}
+      gap_plans: a folder of per-gap plans for BF and ZF; empty: the 0.34 m plans.
+    params: {controller: pd, pause_s: 0.0, gap_plans: ""}
     root:
       sequence:
         name: forward brachiation
@@ -72,12 +80,16 @@ subtrees:
                       # down on the support arm's arc; holding the final elbow angle until
                       # the hook touches the bar lands it whether the (unactuated) support
                       # arm runs early or late (measured: sigma_BR0 leaves +-0.04 rad in q1)
-                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
+                      - swing:
+                          behavior: BF
+                          controller: $controller
+                          hold_s: 0.4
+                          gap_plans: $gap_plans
                       - catch: {kind: FC}
                       - at_fixed_point: {point: F}
                 - retry:
                     num_failures: 2
-                    child: {recover_forward: {controller: $controller}}
+                    child: {recover_forward: {controller: $controller, gap_plans: $gap_plans}}
           - switch_support: {to: F}
 
   backward_brachiation:
