@@ -1,16 +1,19 @@
-# Forward brachiation along a ladder with uneven gaps (0.33, 0.35, 0.34, 0.35 m).
-# LIMIT: every swing flies the shipped plans, made for 0.34 m, although the fixed points
-# B and F (and so a plan's start and end states) move with the gap; how far from 0.34 m
-# a plan still catches is not measured yet. Gaps across the paper's 0.22-0.58 m need a
-# plan per gap, given to the swing as its own 'trajectory:' (docs/trees.md, "Irregular
-# ladders"). The conditions and the bookkeeping (at_fixed_point, switch_support) already
-# use the real bar positions.
+# Forward brachiation along a ladder with clearly uneven gaps (0.25, 0.45, 0.37, 0.30,
+# 0.42 m), with recovery. Every swing flies the plan made for the gaps around its support
+# bar (gap_plans: trajectories/irregular_ladder/, made by
+#   acromonk trajopt all --ladder trees/irregular_ladder.yaml --out trajectories/irregular_ladder
+# ): BF from the release state the contact scene measures at the gap behind, to the arc
+# approach above the bar ahead; ZF (the recovery) from rest to the same end. docs/trees.md,
+# "Irregular ladders", has the measured gap range and the campaign.
+# The robot starts in B: hook_2 on bar 0, hook_1 supporting on bar 1; four BFs carry the
+# support to bar 5. pause_s: 1 s at rest in B before each BR, as forward_5x (the plans start
+# at the release from rest).
 version: 1
 name: irregular_ladder
-description: Four forward brachiations on a ladder with uneven gaps, with recovery.
+description: Four forward brachiations on uneven gaps (0.25-0.45 m), per-gap plans, recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd}
-ladder: {bars_m: [0.0, 0.33, 0.68, 1.02, 1.37, 1.71]}
+params: {controller: tvlqr, pause_s: 1.0}
+ladder: {bars_m: [0.0, 0.25, 0.70, 1.07, 1.37, 1.79]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
 root:
@@ -20,5 +23,9 @@ root:
     children:
       - repeat:
           num_success: 4
-          child: {forward_brachiation: {controller: $controller}}
+          child:
+            forward_brachiation:
+              controller: $controller
+              pause_s: $pause_s
+              gap_plans: irregular_ladder
       - check: {key: /mission/bar, op: "==", value: 5}
