@@ -95,3 +95,41 @@ def test_trajopt_all_writes_eight_plans(tmp_path: Path, capsys):
     assert "[8/8]" in out
     names = sorted(p.name for p in tmp_path.iterdir())
     assert len(names) == 16 and "BF.hook_2.csv" in names and "ZF.hook_1.yaml" in names
+
+
+def test_ladder_usage_errors(tmp_path: Path, capsys):
+    for args, expected in (
+        (["FB", "--ladder", "0,0.3,0.6"], "FB is not re-made for the contact scene"),
+        (["BF", "--ladder", "0,0.3,0.6", "--ladder-spacing", "0.3"], "cannot be combined"),
+        (["ZF", "--ladder", "0,0.3"], "no bar has a bar on each side"),
+        (["ZF", "--ladder", "0,0.3,1.0"], "spans at most"),
+        (["ZF", "--ladder", "0,x"], "not a list of numbers"),
+    ):
+        assert main(["trajopt", *args, "--out", str(tmp_path)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and expected in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_ladder_plans_bf_per_gap_pair_from_the_release_state_the_scene_measures(
+    tmp_path: Path, capsys
+):
+    """0.28 m behind, 0.40 m ahead, hook_1: one plan, named by its gaps, starting where BR
+    leaves the robot in the contact scene (solved in 4.5 s on this machine)."""
+    from acromonk_bt.eval.release import release_state
+    from acromonk_bt.model import RobotModel, Support
+    from acromonk_bt.planning.store import read_sidecar
+
+    args = ["trajopt", "BF", "--support", "hook_1", "--ladder", "0,0.28,0.68"]
+    assert main([*args, "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "BF.280-400mm.hook_1.csv",
+        "BF.280-400mm.hook_1.yaml",
+    ]
+    meta = read_sidecar(tmp_path / "BF.280-400mm.hook_1.yaml")
+    config = meta["config"]
+    assert (config["spacing_behind_m"], config["ladder_spacing_m"]) == (0.28, 0.4)
+    x0 = release_state(RobotModel(), 0.28, 0.40, Support.HOOK_1)
+    assert config["x0"] == pytest.approx(x0.tolist(), abs=1e-9)
+    assert "release_state" in meta["x0_measured"]
+    assert meta["checks"]["peak_torque_nm"] <= 3.0

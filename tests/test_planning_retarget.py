@@ -8,7 +8,7 @@ import pytest
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
-from acromonk_bt.planning.retarget import arc_approach_state, for_ladder_spacing
+from acromonk_bt.planning.retarget import arc_approach_state, for_gaps, for_ladder_spacing
 
 
 @pytest.fixture(scope="module")
@@ -69,3 +69,35 @@ def test_shipped_bf_ends_on_the_arc_through_the_bar_ahead():
     hook = [pinned.frame_position(pinned.swing_hook, np.array([a, config.xf[1]])) for a in q1]
     assert min(np.linalg.norm(np.asarray(hook) - [0.34, 0.0], axis=1)) < 0.0045
     assert pinned.frame_position(pinned.swing_hook, np.asarray(config.xf[:2]))[1] > 0.025
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_release(
+    support: Support, robot
+):
+    """xf keeps BF.yaml's offsets from the IK pose on the bar ahead (+0.08 rad shoulder,
+    +0.015 rad elbow; groove ~29 mm above the bar) and its rates, for an uneven pair."""
+    pinned = robot.pinned(support)
+    config = load_config(default_config_path("BF")).for_support(support)
+    release = np.array([-0.37, -2.28, -0.27, 1.6])  # ~ the scene's release at 0.25 m behind
+    gapped = for_gaps(config, 0.25, 0.45, pinned, release)
+    assert (gapped.spacing_behind_m, gapped.ladder_spacing_m) == (0.25, 0.45)
+    np.testing.assert_allclose(gapped.x0, release)
+    on_bar = pinned.inverse_kinematics(np.array([0.45, 0.0]))
+    np.testing.assert_allclose(np.asarray(gapped.xf[:2]) - on_bar, [0.08, 0.015], atol=1e-6)
+    np.testing.assert_allclose(gapped.xf[2:], config.xf[2:])
+    groove = pinned.frame_position(pinned.swing_hook, np.asarray(gapped.xf[:2]))
+    assert np.linalg.norm(groove - [0.45, 0.0]) == pytest.approx(0.029, abs=0.006)
+    # the groove starts closer to the bar behind's centre than 10 mm: the clearance follows
+    start = pinned.frame_position(pinned.swing_hook, release[:2])
+    assert gapped.bar_clearance_m == pytest.approx(
+        min(0.01, np.linalg.norm(start - [-0.25, 0.0]) - 3e-3)
+    )
+
+
+def test_for_gaps_refuses_backward_swings_and_unreachable_gaps(robot):
+    pinned = robot.pinned(Support.HOOK_1)
+    with pytest.raises(UsageError, match="FB ends behind"):
+        for_gaps(load_config(default_config_path("FB")), 0.3, 0.3, pinned)
+    with pytest.raises(UsageError, match=r"gaps 0\.300 m behind, 0\.700 m ahead"):
+        for_gaps(load_config(default_config_path("ZF")), 0.3, 0.7, pinned)

@@ -15,7 +15,7 @@ from acromonk_bt.planning.collocation import bar_positions_yz
 from acromonk_bt.planning.config import TrajoptConfig
 
 _BEHIND, _AHEAD = -1.0, 1.0
-_RELEASE_MARGIN_M = 1e-3  # the groove's clearance from the release bar, inside x0's
+_RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside x0's
 
 
 def _bar_sides(behavior: str) -> dict[str, float]:
@@ -89,8 +89,9 @@ def for_gaps(
     release state measured at this gap behind) or the config's own (ZF: rest in Z).
     A release leaves the groove closer to the bar behind's centre than ``bar_clearance_m``
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
-    groove's clearance is capped 1 mm inside x0's (the hook shell's clearance, capped at
-    x0's too, keeps the hook off that bar).
+    groove's clearance is capped 3 mm inside x0's: after the release the groove may first
+    slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
+    while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
     """
     where = f"gaps {behind_m:.3f} m behind, {ahead_m:.3f} m ahead"
     if config.behavior[1] != "F":

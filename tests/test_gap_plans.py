@@ -1,0 +1,162 @@
+"""Per-gap plans on an irregular ladder (trees/irregular_ladder.yaml): the swing picks the
+plan made for the gaps around its support bar, a missing plan is a one-line error naming the
+command that makes it, and a swing across a gap far from 0.34 m lands in the contact scene."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import py_trees
+import pytest
+
+from acromonk_bt.behaviors import keys
+from acromonk_bt.behaviors.actions import Swing
+from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.cli import main
+from acromonk_bt.control.plans import gap_plan_stem, gaps_by_bar
+from acromonk_bt.errors import UsageError
+from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import resource_path
+from acromonk_bt.runner import Outcome, Runner
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+
+TREE = resource_path("trees", "irregular_ladder.yaml")
+PLANS = resource_path("trajectories", "irregular_ladder")
+# missions of 10 (seeds 0-9) that reach bar 5, as measured (docs/trees.md)
+MIN_WINS = {"tvlqr": 10, "pd": 10}
+
+
+def test_gaps_by_bar_and_plan_names():
+    ladder = Ladder((0.0, 0.30, 0.55, 1.00))
+    gaps = gaps_by_bar(ladder)
+    assert list(gaps) == [1, 2]  # bars 0 and 3 have no bar on one side
+    np.testing.assert_allclose(gaps[1], (0.30, 0.25), atol=1e-12)
+    np.testing.assert_allclose(gaps[2], (0.25, 0.45), atol=1e-12)
+    assert gap_plan_stem("BF", *gaps[2]) == "BF.250-450mm"  # 0.55 - 0.30 is 0.25000000000000006
+
+
+def _swings(mission, model: RobotModel) -> dict[str, Swing]:
+    py_trees.blackboard.Blackboard.clear()
+    tree = mission.build()
+    swings = {node.behavior: node for node in tree.iterate() if isinstance(node, Swing)}
+    for node in swings.values():
+        node.setup(model=model, ladder=mission.ladder)
+    return swings
+
+
+def test_the_mission_ladder_has_clearly_uneven_gaps():
+    gaps = load_mission(TREE).ladder.spacings_m()
+    assert gaps.max() - gaps.min() >= 0.15  # not 0.34 m give or take a centimetre
+
+
+def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar():
+    """For every support bar and arm, the plan BF (and ZF) starts from ends on *this* bar's
+    neighbours: the groove 29 mm above the bar ahead at the plan's end, and for BF within
+    15 mm of the bar behind at its start (the release state). A plan for another gap puts
+    them centimetres off."""
+    mission = load_mission(TREE, params={"controller": "pd"})
+    model = RobotModel()
+    swings = _swings(mission, model)
+    assert set(swings) == {"BF", "ZF"}
+    bb = py_trees.blackboard.Client(name="test")
+    for key in (keys.BAR, keys.SUPPORT, keys.TIME_S, keys.SWINGS, keys.ACTIVE_SWING):
+        bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+    bb.set(keys.TIME_S, 0.0)
+    bb.set(keys.SWINGS, [])
+    bb.set(keys.ACTIVE_SWING, -1)
+    bars_m = np.asarray(mission.ladder.bar_positions_m)
+    for bar, (behind_m, ahead_m) in gaps_by_bar(mission.ladder).items():
+        for support in Support:
+            pinned = model.pinned(support)
+            bb.set(keys.BAR, bar)
+            bb.set(keys.SUPPORT, support)
+            for behavior, node in swings.items():
+                node.initialise()
+                plan = node._plan
+                assert plan is not None
+                name = f"{gap_plan_stem(behavior, behind_m, ahead_m)}.{support.value}.csv"
+                np.testing.assert_array_equal(plan.x, node._plans[bar, support].x)
+                assert (PLANS / name).is_file()
+                end = pinned.frame_position(pinned.swing_hook, plan.xf[:2])
+                ahead = np.array([bars_m[bar + 1] - bars_m[bar], 0.0])
+                assert np.linalg.norm(end - ahead) == pytest.approx(0.029, abs=0.006)
+                assert end[1] > 0.02  # above the bar, coming down onto it
+                if behavior == "BF":
+                    start = pinned.frame_position(pinned.swing_hook, plan.x0[:2])
+                    behind = np.array([bars_m[bar - 1] - bars_m[bar], 0.0])
+                    assert np.linalg.norm(start - behind) <= 0.015
+                node.terminate(py_trees.common.Status.INVALID)
+
+
+def _one_forward_mission(tmp_path: Path, ladder: Ladder, gap_plans: str, start: str) -> Path:
+    """A forward brachiation from ``start`` on ``ladder`` with per-gap plans."""
+    tree = tmp_path / "mission.yaml"
+    bars = ", ".join(f"{y:g}" for y in ladder.bar_positions_m)
+    tree.write_text(
+        "include: [lib/brachiation.yaml]\n"
+        f"ladder: {{bars_m: [{bars}]}}\n"
+        f"start: {start}\n"
+        "root:\n  forward_brachiation:\n"
+        f"    {{controller: tvlqr, pause_s: 1.0, gap_plans: '{gap_plans}'}}\n",
+        encoding="utf-8",
+    )
+    return tree
+
+
+def test_a_missing_gap_plan_names_the_file_and_the_command(tmp_path, capsys):
+    plans = tmp_path / "plans"
+    shutil.copytree(PLANS, plans)
+    ladder = load_mission(TREE).ladder
+    behind_m, ahead_m = gaps_by_bar(ladder)[2]
+    missing = plans / f"{gap_plan_stem('BF', behind_m, ahead_m)}.hook_2.csv"
+    missing.unlink()
+    tree = _one_forward_mission(tmp_path, ladder, str(plans), "{fixed_point: B}")
+    with pytest.raises(UsageError) as error:
+        load_mission(tree)
+    text = str(error.value)
+    assert str(missing) in text and "bar 2" in text and "hook_2" in text
+    bars = ",".join(f"{y:g}" for y in ladder.bar_positions_m)
+    assert f"acromonk trajopt BF --ladder {bars} --out {plans}" in text
+    assert main(["tree", "validate", str(tree)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(missing) in err
+
+
+def test_a_swing_across_the_widest_gap_lands_with_its_own_plan(tmp_path):
+    """One BR -> BF -> FC from B on bar 2 of the irregular ladder, hook_2 supporting (as in
+    the mission), with TVLQR, the EKF and the scene's sensor noise as `acromonk run` flies
+    it: both gaps are far from 0.34 m."""
+    ladder = load_mission(TREE).ladder
+    start = "{fixed_point: B, support_bar: 2, support: hook_2}"
+    mission = load_mission(_one_forward_mission(tmp_path, ladder, "irregular_ladder", start))
+    assert min(abs(g - 0.34) for g in gaps_by_bar(ladder)[2]) >= 0.05
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel(), max_time_s=20.0).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.final_bar == 3
+    assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [("BF", False, True)]
+    assert backend.ground_truth().seated_bar == {Support.HOOK_2: 2, Support.HOOK_1: 3}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("controller", "at_least"), [("tvlqr", MIN_WINS["tvlqr"]), ("pd", MIN_WINS["pd"])]
+)
+def test_irregular_ladder_campaign(tmp_path, controller, at_least, capsys):
+    """`acromonk run --tree trees/irregular_ladder.yaml` over seeds 0-9: missions that reach
+    bar 5 (docs/trees.md, "Irregular ladders", has the measured counts)."""
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"{controller}_{seed}.json"
+        args = ["run", "--tree", str(TREE), "--controller", controller, "--seed", str(seed)]
+        code = main([*args, "--no-record", "--runs-dir", str(tmp_path), "--json", str(report)])
+        data = json.loads(report.read_text(encoding="utf-8"))
+        wins += code == 0 and data["bars_advanced"] == 4
+    assert wins >= at_least
