@@ -12,7 +12,7 @@ version: 1
 name: irregular_ladder
 description: Four forward brachiations on uneven gaps (0.25-0.45 m), per-gap plans, recovery.
 include: [lib/brachiation.yaml]
-params: {controller: tvlqr, pause_s: 1.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {bars_m: [0.0, 0.25, 0.70, 1.07, 1.37, 1.79]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -26,6 +26,7 @@ root:
           child:
             forward_brachiation:
               controller: $controller
+              recovery_controller: $recovery_controller
               pause_s: $pause_s
               gap_plans: irregular_ladder
       - check: {key: /mission/bar, op: "==", value: 5}
