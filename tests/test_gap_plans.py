@@ -21,6 +21,7 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
@@ -39,6 +40,23 @@ def test_gaps_by_bar_and_plan_names():
     np.testing.assert_allclose(gaps[1], (0.30, 0.25), atol=1e-12)
     np.testing.assert_allclose(gaps[2], (0.25, 0.45), atol=1e-12)
     assert gap_plan_stem("BF", *gaps[2]) == "BF.250-450mm"  # 0.55 - 0.30 is 0.25000000000000006
+
+
+def test_the_shipped_gap_plans_solved_and_keep_the_hook_shell_out_of_the_bars():
+    """Every plan the mission needs, as its sidecar reports it: IPOPT converged, torque and
+    state within limits, and on the 1 kHz samples the hook shell never inside a bar."""
+    ladder = load_mission(TREE).ladder
+    for behavior in ("BF", "ZF"):
+        for behind_m, ahead_m in gaps_by_bar(ladder).values():
+            for support in Support:
+                stem = gap_plan_stem(behavior, behind_m, ahead_m)
+                meta = read_sidecar(PLANS / f"{stem}.{support.value}.yaml")
+                assert meta["ipopt_status"] == "Solve_Succeeded"
+                assert meta["config"]["spacing_behind_m"] == pytest.approx(behind_m)
+                assert meta["config"]["ladder_spacing_m"] == pytest.approx(ahead_m)
+                checks = meta["checks"]
+                assert checks["peak_torque_nm"] <= 3.0 and checks["max_state_limit_ratio"] <= 1.0
+                assert checks["min_shell_gap_m"] >= 0.0
 
 
 def _swings(mission, model: RobotModel) -> dict[str, Swing]:
@@ -128,21 +146,21 @@ def test_a_missing_gap_plan_names_the_file_and_the_command(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and str(missing) in err
 
 
-def test_a_swing_across_the_widest_gap_lands_with_its_own_plan(tmp_path):
-    """One BR -> BF -> FC from B on bar 2 of the irregular ladder, hook_2 supporting (as in
-    the mission), with TVLQR, the EKF and the scene's sensor noise as `acromonk run` flies
-    it: both gaps are far from 0.34 m."""
+def test_a_swing_from_a_short_gap_to_a_long_one_lands_with_its_own_plan(tmp_path):
+    """The mission's first BR -> BF -> FC, from B on bar 1 (0.25 m gap behind, 0.45 m ahead:
+    both far from 0.34 m), with TVLQR, the EKF and the scene's sensor noise as `acromonk run`
+    flies it. The 0.34 m plans miss here and so does their ZF recovery (docs/trees.md)."""
     ladder = load_mission(TREE).ladder
-    start = "{fixed_point: B, support_bar: 2, support: hook_2}"
+    start = "{fixed_point: B, support_bar: 1, support: hook_1}"
     mission = load_mission(_one_forward_mission(tmp_path, ladder, "irregular_ladder", start))
-    assert min(abs(g - 0.34) for g in gaps_by_bar(ladder)[2]) >= 0.05
+    assert min(abs(g - 0.34) for g in gaps_by_bar(ladder)[1]) >= 0.09
     backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=0))
     estimator = ImuEncoderEkf(RobotModel(damping=True))
     result = Runner(mission, backend, estimator, RobotModel(), max_time_s=20.0).run(seed=0)
     assert result.outcome is Outcome.SUCCESS, result.message
-    assert result.final_bar == 3
+    assert result.final_bar == 2
     assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [("BF", False, True)]
-    assert backend.ground_truth().seated_bar == {Support.HOOK_2: 2, Support.HOOK_1: 3}
+    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 1, Support.HOOK_2: 2}
 
 
 @pytest.mark.slow

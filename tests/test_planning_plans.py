@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.planning.collocation import bar_positions_yz, drake_cost
+from acromonk_bt.planning.collocation import SwingProblem, bar_positions_yz, drake_cost
 from acromonk_bt.planning.config import (
     BEHAVIORS,
     authors_config_path,
@@ -20,7 +20,7 @@ from acromonk_bt.planning.config import (
 )
 from acromonk_bt.planning.planner import plan_swing
 from acromonk_bt.planning.store import knot_splines, read_sidecar
-from acromonk_bt.planning.verify import residual_bound
+from acromonk_bt.planning.verify import check_plan, residual_bound
 from acromonk_bt.resources import resource_path
 from acromonk_bt.trajectory import Trajectory
 
@@ -130,3 +130,25 @@ def test_rk4_rollout_is_reported():
     # BF (40 knots, h ~ 0.11 s) ends within 0.1 rad and 0.3 rad/s of xf without feedback
     _, meta = _load("BF", Support.HOOK_1)
     assert np.all(np.abs(meta["checks"]["rk4_final_error"]) < [0.1, 0.1, 0.3, 0.3])
+
+
+def test_check_plan_reports_a_hook_shell_inside_a_bar():
+    """The 1 kHz shell check (what the clearance checks between knots can miss): a pose
+    with the groove on the bar ahead's centre puts the shell inside that bar."""
+    robot = RobotModel(damping=True)
+    config = load_config(default_config_path("BF"))
+    problem = SwingProblem(config, Support.HOOK_1, robot)
+    pinned = robot.pinned(Support.HOOK_1)
+    q = pinned.inverse_kinematics(np.array([0.34, 0.0]))
+    x = np.tile(np.concatenate([q, [0.0, 0.0]]), (2, 1))
+    still = Trajectory(np.array([0.0, 0.1]), x, np.zeros(2), np.zeros((2, 4)))
+    check = check_plan(
+        still,
+        config,
+        pinned,
+        problem.bars_yz,
+        shell_rest_yz=problem.outline_rest_yz,
+        bar_radius_m=problem.bar_radius_m,
+    )
+    assert check.min_shell_gap_m < -0.005  # the bar sits in the hook: capsules around it
+    assert check_plan(still, config, pinned, problem.bars_yz).min_shell_gap_m is None

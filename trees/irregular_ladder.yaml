@@ -13,7 +13,7 @@ name: irregular_ladder
 description: Four forward brachiations on uneven gaps (0.25-0.45 m), per-gap plans, recovery.
 include: [lib/brachiation.yaml]
 params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
-ladder: {bars_m: [0.0, 0.25, 0.70, 1.07, 1.37, 1.79]}
+ladder: {bars_m: [0.0, 0.25, 0.60, 1.05, 1.50, 2.00]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
 root:

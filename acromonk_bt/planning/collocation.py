@@ -47,9 +47,9 @@ _WARM_OPTIONS = {
 # moves up to ~4 m/s, so between two checks it can cut a bar's circle on a chord; the
 # planner then raises the clearance at the checks (``set_clearance_margin``) and re-solves.
 _CLEARANCE_POINTS = tuple(k / 16 for k in range(1, 16))
-# The hook shell (``hook_clearance_m``) is checked at fewer fractions: ~40 points per pose
-# make it the bulk of the constraints; the 1 kHz check in the tests covers the rest.
-_OUTLINE_POINTS = (0.25, 0.5, 0.75)
+# The hook shell (``hook_clearance_m``) is checked at fewer fractions (TrajoptConfig.
+# hook_checks_per_segment, evenly spaced): ~40 points per pose make it the bulk of the
+# constraints; the 1 kHz check (verify.check_plan) covers the rest.
 
 
 def hook_outline_function(hook_yz: cs.Function, rest_yz: np.ndarray) -> cs.Function:
@@ -197,8 +197,10 @@ class SwingProblem:
         outline: list[cs.MX] = []
         if c.hook_clearance_m is not None:
             shell = hook_outline_function(hook, self.outline_rest_yz)
+            m = c.hook_checks_per_segment
+            fractions = [k / (m + 1) for k in range(1, m + 1)]
             poses = cs.horzcat(
-                X[:2, :], *(_hermite(s, xa, fa, xb, fb, h)[:2, :] for s in _OUTLINE_POINTS)
+                X[:2, :], *(_hermite(s, xa, fa, xb, fb, h)[:2, :] for s in fractions)
             )
             pts = shell.map(poses.shape[1])(poses)
             outline = [cs.sum1((pts - cs.DM(bar).reshape((2, 1))) ** 2).T for bar in self.bars_yz]

@@ -55,6 +55,8 @@ class TrajoptConfig:
     # When set, every point of the swing hook's shell (hooks.HookGeometry's capsules,
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
+    # Poses between two knots where the shell's clearance is imposed (evenly spaced).
+    hook_checks_per_segment: int = 3
 
     def for_support(self, support: str) -> TrajoptConfig:
         """This config with x0 for hanging from ``support`` (its x0_by_support entry)."""
@@ -143,6 +145,10 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
         elif key == "n_knots":
             if isinstance(value, bool) or not isinstance(value, int) or value < 3:
                 raise UsageError(where, f"key 'n_knots' = {value!r}", "an integer >= 3")
+            values[key] = value
+        elif key == "hook_checks_per_segment":
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise UsageError(where, f"key '{key}' = {value!r}", "an integer >= 1")
             values[key] = value
         else:
             values[key] = _number(where, key, value)

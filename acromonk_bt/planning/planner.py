@@ -41,6 +41,11 @@ class PlanResult:
             found.append(f"state at {chk.max_state_limit_ratio:.4f} of its limit between knots")
         if chk.peak_torque_nm > c.torque_limit_nm * (1.0 + 1e-9):
             found.append(f"peak torque {chk.peak_torque_nm:.4f} N m > {c.torque_limit_nm} N m")
+        if chk.min_shell_gap_m is not None and chk.min_shell_gap_m < 0.0:
+            found.append(
+                f"hook shell {-chk.min_shell_gap_m * 1e3:.1f} mm inside a bar between the "
+                "clearance checks"
+            )
         if chk.min_bar_distance_m <= c.bar_clearance_m:
             found.append(
                 f"swing hook {chk.min_bar_distance_m:.4f} m from a bar "
@@ -99,7 +104,13 @@ def plan_swing(
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
     solution, guess = optimize(problem)
+    shell = problem.outline_rest_yz if config.hook_clearance_m is not None else None
     check = check_plan(
-        solution.trajectory(), problem.config, robot.pinned(support), problem.bars_yz
+        solution.trajectory(),
+        problem.config,
+        robot.pinned(support),
+        problem.bars_yz,
+        shell_rest_yz=shell,
+        bar_radius_m=problem.bar_radius_m,
     )
     return PlanResult(solution, check, guess)

@@ -11,6 +11,7 @@ import numpy as np
 
 from acromonk_bt.model import PinnedModel
 from acromonk_bt.planning.config import TrajoptConfig
+from acromonk_bt.planning.shell import shell_gap_m
 from acromonk_bt.trajectory import Trajectory
 
 SAMPLE_RATE_HZ = 1000.0
@@ -27,6 +28,8 @@ class PlanCheck:
     # max over segments of that residual over its interpolation bound (residual_bound): <= 1
     residual_to_bound_ratio: tuple[float, float, float, float]
     rk4_final_error: tuple[float, float, float, float]  # open-loop x(T) - xf, rad and rad/s
+    # the swing hook's shell to the nearer bar surface (< 0: inside it); None: not checked
+    min_shell_gap_m: float | None = None
 
     def to_dict(self) -> dict[str, float | list[float]]:
         return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
@@ -83,8 +86,11 @@ def check_plan(
     pinned: PinnedModel,
     bars_yz: np.ndarray,
     rate_hz: float = SAMPLE_RATE_HZ,
+    shell_rest_yz: np.ndarray | None = None,
+    bar_radius_m: float = 0.0,
 ) -> PlanCheck:
-    """Limits, clearance and dynamics residual along ``splines`` sampled at ``rate_hz``.
+    """Limits, clearance and dynamics residual along ``splines`` sampled at ``rate_hz``;
+    with ``shell_rest_yz`` (planning.shell) also the hook shell's gap to the bars.
 
     ``splines`` must carry the collocation knot slopes (``CollocationSolution.trajectory()``)
     so that the residual measures the plan, not a re-fit.
@@ -101,6 +107,13 @@ def check_plan(
     )
     per_segment, bound = residual_bound(splines, pinned)
     rollout = rk4_open_loop(pinned, splines, rate_hz)
+    shell_m = None
+    if shell_rest_yz is not None:
+        shell_m = min(
+            shell_gap_m(pinned, x, shell_rest_yz, np.asarray(bar), bar_radius_m)
+            for x in samples.x
+            for bar in bars_yz
+        )
     return PlanCheck(
         peak_torque_nm=float(np.max(np.abs(samples.u_nm))),
         max_state_limit_ratio=float(np.max(np.abs(samples.x) / x_lim)),
@@ -108,4 +121,5 @@ def check_plan(
         max_dynamics_residual=tuple(float(v) for v in np.max(np.abs(residual), axis=0)),
         residual_to_bound_ratio=tuple(float(v) for v in np.max(per_segment / bound, axis=0)),
         rk4_final_error=tuple(float(v) for v in rollout[-1] - splines.xf),
+        min_shell_gap_m=shell_m,
     )
