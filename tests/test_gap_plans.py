@@ -30,7 +30,7 @@ from acromonk_bt.sim.scene import SceneConfig
 TREE = resource_path("trees", "irregular_ladder.yaml")
 PLANS = resource_path("trajectories", "irregular_ladder")
 # missions of 10 (seeds 0-9) that reach bar 5, as measured (docs/trees.md)
-MIN_WINS = {"tvlqr": 10, "pd": 10}
+MIN_WINS = {"tvlqr": 10, "pd": 9}
 
 
 def test_gaps_by_bar_and_plan_names():

@@ -1,19 +1,21 @@
-# Forward brachiation along a ladder with clearly uneven gaps (0.25, 0.45, 0.37, 0.30,
-# 0.42 m), with recovery. Every swing flies the plan made for the gaps around its support
-# bar (gap_plans: trajectories/irregular_ladder/, made by
+# Forward brachiation along a ladder with uneven gaps (0.25, 0.35, 0.45, 0.45, 0.45 m), with
+# recovery. Every swing flies the plan made for the gaps around its support bar (gap_plans:
+# trajectories/irregular_ladder/, made by
 #   acromonk trajopt all --ladder trees/irregular_ladder.yaml --out trajectories/irregular_ladder
 # ): BF from the release state the contact scene measures at the gap behind, to the arc
-# approach above the bar ahead; ZF (the recovery) from rest to the same end. docs/trees.md,
-# "Irregular ladders", has the measured gap range and the campaign.
-# The robot starts in B: hook_2 on bar 0, hook_1 supporting on bar 1; four BFs carry the
-# support to bar 5. pause_s: 1 s at rest in B before each BR, as forward_5x (the plans start
-# at the release from rest).
+# approach above the bar ahead; ZF (the recovery) from rest to the same end.
+# The gaps never shrink: towards a bar nearer than the one behind the planner's plans drive
+# the hook shell into the bar ahead and are refused; after 0.45 m a 0.50 m gap lands with
+# tvlqr but not with pd. docs/trees.md, "Irregular ladders", has these measurements and the
+# campaign. The robot starts in B: hook_2 on bar 0, hook_1 supporting on bar 1; four BFs
+# carry the support to bar 5. pause_s: 1 s at rest in B before each BR, as forward_5x (the
+# plans start at the release from rest).
 version: 1
 name: irregular_ladder
-description: Four forward brachiations on uneven gaps (0.25-0.45 m), per-gap plans, recovery.
+description: Four forward brachiations on gaps of 0.25-0.45 m, per-gap plans, recovery.
 include: [lib/brachiation.yaml]
 params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
-ladder: {bars_m: [0.0, 0.25, 0.60, 1.05, 1.50, 2.00]}
+ladder: {bars_m: [0.0, 0.25, 0.60, 1.05, 1.50, 1.95]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
 root:
