@@ -54,6 +54,41 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
 
 
 @pytest.mark.parametrize("support", list(Support))
+def test_fr_frees_the_front_hook_and_the_support_hook_reseats(tmp_path, support):
+    """FR from F after 0-1 s at rest (as after a catch), as `acromonk run` flies it (EKF,
+    the scene's sensor noise), retried as trees/lib/brachiation.yaml does: every start
+    frees the front hook, the support hook ends seated on its bar, and the release hands
+    over with the elbow 0.1-0.2 rad past F's angle, opening fast (paper: x_FR0 has q2 2.21
+    from F's 2.04 on the robot, dq2 4.68 rad/s)."""
+    model = RobotModel()
+    q2_f = model.pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
+    for seed, rest_s in enumerate((0.0, 0.05, 0.2, 0.5, 1.0)):
+        path = tmp_path / f"fr_{seed}.yaml"
+        path.write_text(
+            "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+            f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
+            "root: {sequence: {memory: true, children: ["
+            f"{{idle: {{duration_s: {rest_s}}}}}, "
+            "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
+            "{idle: {duration_s: 0.2}}]}}\n",
+            encoding="utf-8",
+        )
+        mission = load_mission(path)
+        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=seed))
+        estimator = ImuEncoderEkf(RobotModel(damping=True))
+        result = Runner(mission, backend, estimator, model).run(seed=seed)
+        truth = backend.ground_truth()
+        assert result.outcome is Outcome.SUCCESS, (seed, result.message)
+        assert truth.seated_bar[support] == 1, seed
+        assert truth.touching_bars[support.other] == (), seed
+        u = result.log.u_cmd_nm[: result.log.n]
+        handover = np.flatnonzero(u != 0.0)[-1] + 1
+        x = result.log.x[handover]
+        assert 0.1 <= x[1] - q2_f <= 0.2, (seed, x)
+        assert x[3] > 4.0, (seed, x)
+
+
+@pytest.mark.parametrize("support", list(Support))
 def test_fc_seats_the_hook_on_the_bar_ahead_and_the_support_switches(tmp_path, model, support):
     q = model.pinned(support).inverse_kinematics(np.array([0.34, 0.01]))  # 1 cm above
     result, truth = fly(
@@ -128,6 +163,73 @@ def test_recovery_demo_succeeds_in_nine_of_ten_seeds(tmp_path, capsys):
         data = json.loads(report.read_text(encoding="utf-8"))
         wins += code == 0 and data["bars_advanced"] == 3 and data["recoveries"] == 1
     assert wins >= 9
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
+    """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, either arm, as backward_brachiation
+    flies it (1 s pause, FR retried), EKF and the scene's sensor noise: the back hook seats
+    on bar 1 and the front hook (the old support) is off bar 2's neighbour, ground truth."""
+    path = tmp_path / "backward_1x.yaml"
+    path.write_text(
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - at_fixed_point: {point: F}\n      - idle: {duration_s: 1.0}\n"
+        "      - retry: {num_failures: 4, child: {release: {kind: FR}}}\n"
+        "      - swing: {behavior: FB, controller: tvlqr}\n"
+        "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
+        "      - at_fixed_point: {point: B}\n      - switch_support: {to: B}\n"
+        "      - at_fixed_point: {point: F}\n",
+        encoding="utf-8",
+    )
+    mission = load_mission(path)
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert result.final_bar == 1
+    assert backend.ground_truth().seated_bar == {support: 2, support.other: 1}
+
+
+def test_the_backward_recovery_lands_from_rest_in_z_on_hook_1(tmp_path):
+    """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2, hook_1: the back hook seats on bar 1
+    (ground truth). hook_2's ZB does not land yet (docs/trees.md, "Known limits")."""
+    path = tmp_path / "zb.yaml"
+    path.write_text(
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "start: {fixed_point: Z, support_bar: 2, support: hook_1}\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - idle: {duration_s: 3.0}\n      - at_fixed_point: {point: Z}\n"
+        "      - swing: {behavior: ZB, controller: tvlqr, recovery: true}\n"
+        "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
+        "      - at_fixed_point: {point: B}\n",
+        encoding="utf-8",
+    )
+    mission = load_mission(path)
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 2, Support.HOOK_2: 1}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("controller", "least_wins"), [("tvlqr", 10), ("pd", 9)])
+def test_backward_3x_campaign(tmp_path, controller, least_wins):
+    """Issue 6: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9 (the paper could not make
+    backward brachiation reliable on the robot). Measured: tvlqr 10/10 with no recovery;
+    pd 9/10 (an FB missed in 6 of the 10 seeds and the recovery, Z -> ZB (tvlqr) -> BC,
+    landed in 5; hook_2's ZB does not land)."""
+    tree = str(resource_path("trees", "backward_3x.yaml"))
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"{controller}_{seed}.json"
+        args = ["run", "--tree", tree, "--controller", controller, "--seed", str(seed)]
+        code = main([*args, "--json", str(report)])
+        data = json.loads(report.read_text(encoding="utf-8"))
+        wins += code == 0 and data["bars_advanced"] == -3
+    assert wins >= least_wins
 
 
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
