@@ -44,7 +44,9 @@ class TrajoptConfig:
     # Hold T at each guess's duration in the first stage: with W = 0 a free T runs to its
     # lower bound from any straight line, held durations reach other (cheaper) swings.
     hold_initial_guess_duration: bool = False
-    ladder_spacing_m: float = 0.34
+    ladder_spacing_m: float = 0.34  # support bar to the bar ahead (and behind, by default)
+    # Support bar to the bar behind when it differs (an irregular ladder); None: as ahead.
+    spacing_behind_m: float | None = None
     bar_clearance_m: float = 0.01  # the swing hook stays this far from the bar centres
     damping: bool = False  # plan with the URDF's joint damping (the authors planned without)
     # Per support arm, a start state replacing x0 (e.g. the release state the simulation
@@ -60,6 +62,8 @@ class TrajoptConfig:
     # ``ZB.hook_1.yaml``) whose knots, their ends moved linearly onto x0 and xf, start the
     # full problem instead of the straight lines (for a solve they do not bring to converge).
     initial_guess_plan_by_support: dict[str, str] | None = None
+    # Poses between two knots where the shell's clearance is imposed (evenly spaced).
+    hook_checks_per_segment: int = 3
 
     def for_support(self, support: str) -> TrajoptConfig:
         """This config with x0 and xf for hanging from ``support`` (its x0_by_support and
@@ -175,7 +179,7 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             values[key] = _per_support(where, key, value)
         elif key == "initial_guess_plan_by_support":
             values[key] = _guess_plans(where, key, value)
-        elif key == "hook_clearance_m":
+        elif key in ("hook_clearance_m", "spacing_behind_m"):
             values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
             if not isinstance(value, bool):
@@ -184,6 +188,10 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
         elif key == "n_knots":
             if isinstance(value, bool) or not isinstance(value, int) or value < 3:
                 raise UsageError(where, f"key 'n_knots' = {value!r}", "an integer >= 3")
+            values[key] = value
+        elif key == "hook_checks_per_segment":
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise UsageError(where, f"key '{key}' = {value!r}", "an integer >= 1")
             values[key] = value
         else:
             values[key] = _number(where, key, value)
@@ -213,6 +221,8 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
             where,
             f"key 'max_time_step_s' = {c.max_time_step_s} < min_time_step_s = {c.min_time_step_s}",
         )
+    if c.spacing_behind_m is not None and c.spacing_behind_m <= 0.0:
+        raise UsageError(where, f"key 'spacing_behind_m' = {c.spacing_behind_m} must be positive")
     if c.hook_clearance_m is not None and c.hook_clearance_m < 0.0:
         raise UsageError(where, f"key 'hook_clearance_m' = {c.hook_clearance_m} is negative")
     per_support = [
