@@ -27,12 +27,25 @@ def model() -> RobotModel:
     return RobotModel()
 
 
-def fly(tmp_path: Path, model: RobotModel, text: str, seed: int = 0):
-    path = tmp_path / "mission.yaml"
+def mission_from_text(tmp_path: Path, text: str, name: str = "mission.yaml"):
+    path = tmp_path / name
     path.write_text(text, encoding="utf-8")
-    mission = load_mission(path)
+    return load_mission(path)
+
+
+def fly(tmp_path: Path, model: RobotModel, text: str, seed: int = 0):
+    """The IMU pass-through, no sensor noise: the node's own physics."""
+    mission = mission_from_text(tmp_path, text)
     backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder)))
     result = Runner(mission, backend, ImuPassThrough(model), model).run(seed=seed)
+    return result, backend.ground_truth()
+
+
+def fly_as_run(mission, seed: int = 0):
+    """As `acromonk run` flies it: the scene's sensor noise, the EKF in the loop."""
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=seed))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel()).run(seed=seed)
     return result, backend.ground_truth()
 
 
@@ -63,21 +76,17 @@ def test_fr_frees_the_front_hook_and_the_support_hook_reseats(tmp_path, support)
     model = RobotModel()
     q2_f = model.pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
     for seed, rest_s in enumerate((0.0, 0.05, 0.2, 0.5, 1.0)):
-        path = tmp_path / f"fr_{seed}.yaml"
-        path.write_text(
+        mission = mission_from_text(
+            tmp_path,
             "ladder: {n_bars: 4, spacing_m: 0.34}\n"
             f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
             "root: {sequence: {memory: true, children: ["
             f"{{idle: {{duration_s: {rest_s}}}}}, "
             "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
             "{idle: {duration_s: 0.2}}]}}\n",
-            encoding="utf-8",
+            f"fr_{seed}.yaml",
         )
-        mission = load_mission(path)
-        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=seed))
-        estimator = ImuEncoderEkf(RobotModel(damping=True))
-        result = Runner(mission, backend, estimator, model).run(seed=seed)
-        truth = backend.ground_truth()
+        result, truth = fly_as_run(mission, seed)
         assert result.outcome is Outcome.SUCCESS, (seed, result.message)
         assert truth.seated_bar[support] == 1, seed
         assert truth.touching_bars[support.other] == (), seed
@@ -170,8 +179,8 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
     """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, either arm, as backward_brachiation
     flies it (1 s pause, FR retried), EKF and the scene's sensor noise: the back hook seats
     on bar 1 and the front hook (the old support) is off bar 2's neighbour, ground truth."""
-    path = tmp_path / "backward_1x.yaml"
-    path.write_text(
+    mission = mission_from_text(
+        tmp_path,
         "ladder: {n_bars: 4, spacing_m: 0.34}\n"
         f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
@@ -181,23 +190,19 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
         "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
         "      - at_fixed_point: {point: B}\n      - switch_support: {to: B}\n"
         "      - at_fixed_point: {point: F}\n",
-        encoding="utf-8",
     )
-    mission = load_mission(path)
-    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
-    estimator = ImuEncoderEkf(RobotModel(damping=True))
-    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    result, truth = fly_as_run(mission)
     assert result.outcome is Outcome.SUCCESS, result.message
     assert result.final_bar == 1
-    assert backend.ground_truth().seated_bar == {support: 2, support.other: 1}
+    assert truth.seated_bar == {support: 2, support.other: 1}
 
 
 @pytest.mark.parametrize("support", list(Support))
 def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
     """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2: the back hook seats on bar 1 (ground
     truth). Seeds 0-9 (tvlqr): 10/10 on either arm (docs/trees.md, "Known limits")."""
-    path = tmp_path / "zb.yaml"
-    path.write_text(
+    mission = mission_from_text(
+        tmp_path,
         "ladder: {n_bars: 4, spacing_m: 0.34}\n"
         f"start: {{fixed_point: Z, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
@@ -205,15 +210,10 @@ def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
         "      - swing: {behavior: ZB, controller: tvlqr, recovery: true}\n"
         "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
         "      - at_fixed_point: {point: B}\n",
-        encoding="utf-8",
     )
-    mission = load_mission(path)
-    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
-    estimator = ImuEncoderEkf(RobotModel(damping=True))
-    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    result, truth = fly_as_run(mission)
     assert result.outcome is Outcome.SUCCESS, result.message
-    swing_hook = Support.HOOK_2 if support is Support.HOOK_1 else Support.HOOK_1
-    assert backend.ground_truth().seated_bar == {support: 2, swing_hook: 1}
+    assert truth.seated_bar == {support: 2, support.other: 1}
 
 
 @pytest.mark.slow
@@ -237,10 +237,7 @@ def test_backward_3x_campaign(tmp_path, controller, least_wins):
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
     """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
     as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""
-    mission = load_mission(resource_path("trees", "recovery_demo.yaml"))
-    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
-    estimator = ImuEncoderEkf(RobotModel(damping=True))
-    result = Runner(mission, backend, estimator, RobotModel()).run(seed=0)
+    result, truth = fly_as_run(load_mission(resource_path("trees", "recovery_demo.yaml")))
     assert result.outcome is Outcome.SUCCESS, result.message
     assert result.final_bar == 4
     assert [(s.behavior, s.support, s.recovery) for s in result.swings] == [
@@ -249,7 +246,6 @@ def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_
         ("BF", "hook_1", False),
     ]
     assert all(s.completed and s.caught for s in result.swings)
-    truth = backend.ground_truth()
     assert truth.seated_bar == {Support.HOOK_2: 4, Support.HOOK_1: 3}
 
 
