@@ -109,6 +109,10 @@ class Swing(AcromonkBehaviour):
     shell touches the target bar (estimated state and kinematics, never ground truth),
     within ``touch_m`` of it, once the elbow is within ``hold_tolerance_rad`` of the final
     angle (touching earlier, it is held there meanwhile).
+
+    A controller that flies without a plan (``controller: rl``) flies for its own horizon
+    (the policy's training episodes) instead of the plan's duration, and ends the swing
+    itself once it reaches q_F (its episodes ended there; the catch follows).
     """
 
     commands_elbow = True
@@ -231,7 +235,10 @@ class Swing(AcromonkBehaviour):
         assert self._active is not None and self._plan is not None
         t_s = self._time_s() - self._t0_s
         x = self._x()
-        duration_s = self._plan.duration_s
+        if self._active.finished:  # the RL policy reached q_F: its swing ends there
+            return Status.SUCCESS
+        horizon_s = self._active.horizon_s
+        duration_s = self._plan.duration_s if horizon_s is None else horizon_s
         touching = self._touched = self._touched or self._touching(x)
         # the landing needs the final elbow angle (an early arrival: the support arm ahead
         # of the plan; a late elbow): hold it, and hand over once the elbow is there
@@ -240,8 +247,8 @@ class Swing(AcromonkBehaviour):
             return Status.SUCCESS
         if touching or t_s >= duration_s:
             assert self._hold is not None
-            u_nm = self._hold.torque(duration_s, x)
-            t_s = duration_s
+            t_s = self._plan.duration_s
+            u_nm = self._hold.torque(t_s, x)
         else:
             u_nm = self._active.torque(t_s, x)
         self._command(u_nm, self._plan.state(t_s), self._plan.input(t_s))

@@ -17,6 +17,8 @@ from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 
+WARM_START_EPISODE_S = 5.0  # the BF plans the experts track take 4.37 s, then the hold
+
 
 def _rl_module(name: str) -> ModuleType:
     """Import ``acromonk_bt.rl.<name>``, or say how to install the extra it needs."""
@@ -30,16 +32,31 @@ def _rl_module(name: str) -> ModuleType:
         ) from None
 
 
-def _add_hold_target(parser: argparse.ArgumentParser) -> None:
+def _add_env_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--hold-target",
         action="store_true",
         help="episodes go on at q_F and r_tar pays each step (default: end there, as the paper)",
     )
+    parser.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
+    parser.add_argument(
+        "--episode-s",
+        type=float,
+        default=None,
+        help="episode length (default: the paper's 2 s; 5 s with --warm-start, the BF plans "
+        "take 4.37 s)",
+    )
 
 
 def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the extra)
-    return _rl_module("env").BFEnvConfig(end_at_target=not args.hold_target)
+    env = _rl_module("env")
+    episode_s = args.episode_s
+    if episode_s is None:
+        episode_s = WARM_START_EPISODE_S if getattr(args, "warm_start", None) else 2.0
+    if not episode_s > 0.0:
+        raise UsageError("rl", f"--episode-s {episode_s}", "use a positive length, e.g. 5")
+    swing = env.SwingConfig(support=Support(args.support))
+    return env.BFEnvConfig(swing=swing, end_at_target=not args.hold_target, episode_s=episode_s)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -60,13 +77,27 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="P",
         help="probability of starting an episode above the target bar instead of after BR",
     )
-    _add_hold_target(train)
+    train.add_argument(
+        "--warm-start",
+        choices=["tvlqr", "pd"],
+        help="first clone this plan tracker into the actor (DART + DAgger), then fine-tune",
+    )
+    train.add_argument("--clone-rounds", type=int, default=6, help="DAgger rounds")
+    train.add_argument("--expert-episodes", type=int, default=300, help="DART episodes")
+    train.add_argument("--dagger-episodes", type=int, default=100, help="per DAgger round")
+    train.add_argument(
+        "--landing-reward",
+        type=float,
+        default=0.0,
+        help="pay this when the catch at q_F seats the hook (not in the paper; default 0)",
+    )
+    _add_env_options(train)
     train.set_defaults(func=run_train)
     export = rl_sub.add_parser("export", help="write an SB3 PPO policy as a numpy .npz")
     export.add_argument("checkpoint", type=Path, metavar="ZIP", help="SB3 PPO .zip")
     export.add_argument("--out", type=Path, required=True, metavar="NPZ")
     export.add_argument("--note", default="", help="provenance kept in the file")
-    _add_hold_target(export)
+    _add_env_options(export)
     export.set_defaults(func=run_export)
     evaluate = rl_sub.add_parser(
         "evaluate", help="landing rate of a policy over seeded single-BF trials in the contact sim"
@@ -75,6 +106,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     evaluate.add_argument("--trials", type=int, default=100)
     evaluate.add_argument("--first-seed", type=int, default=0)
     evaluate.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
+    evaluate.add_argument(
+        "--max-swing-s", type=float, help="default: the policy's training episode length"
+    )
     evaluate.add_argument("--rate", type=float, default=DEFAULT_POLICY_RATE_HZ, help="policy Hz")
     evaluate.add_argument("--sim-rate", type=float, default=250.0, help="control tick Hz")
     evaluate.add_argument("--torque-scale", type=float, help="default: the support's own")
@@ -94,7 +128,19 @@ def run_train(args: argparse.Namespace) -> int:
     )
     env_config = _env_config(args)
     swing = replace(env_config.swing, arrival_start_probability=args.arrival_starts)
-    train.train(config, args.out, replace(env_config, swing=swing), resume=args.resume)
+    env_config = replace(env_config, swing=swing, landing_reward=args.landing_reward)
+    clone = None
+    if args.warm_start:
+        clone = _rl_module("clone").CloneConfig(
+            expert=args.warm_start,
+            seed=args.seed,
+            expert_episodes=args.expert_episodes,
+            dagger_rounds=args.clone_rounds,
+            dagger_episodes=args.dagger_episodes,
+        )
+        if args.resume is not None:
+            raise UsageError("rl train", "--warm-start with --resume", "use one of them")
+    train.train(config, args.out, env_config, resume=args.resume, clone=clone)
     print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
     return 0
 
@@ -123,7 +169,10 @@ def run_evaluate(args: argparse.Namespace) -> int:
         )
     )
     seeds = range(args.first_seed, args.first_seed + args.trials)
-    results = landing_trials(controller, swing, seeds)
+    max_swing_s = controller.horizon_s if args.max_swing_s is None else args.max_swing_s
+    if not max_swing_s > 0.0:
+        raise UsageError("rl evaluate", f"--max-swing-s {max_swing_s}", "use a positive time")
+    results = landing_trials(controller, swing, seeds, max_swing_s=max_swing_s)
     landed = [r for r in results if r.landed]
     print_table(
         [

@@ -32,6 +32,9 @@ class Controller(ABC):
     """
 
     requires_trajectory: ClassVar[bool] = True  # False for policies that need no plan
+    # how long the controller flies a swing, None: the plan's duration (the RL policy: its
+    # training episodes' length)
+    horizon_s: float | None = None
 
     def __init__(self, torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM) -> None:
         if not math.isfinite(torque_limit_nm) or torque_limit_nm <= 0.0:
@@ -74,6 +77,12 @@ class Controller(ABC):
         if not math.isfinite(tau):
             return self._fault(f"{type(self).__name__} computed {tau} at t={t_s:.4f} s")
         return min(max(tau, -self.torque_limit_nm), self.torque_limit_nm)
+
+    @property
+    def finished(self) -> bool:
+        """The controller ended the swing itself (the RL policy at q_F, where its training
+        episodes ended): the swing node hands over to the catch. Plan trackers never do."""
+        return False
 
     def desired(self, t_s: float) -> np.ndarray | None:
         """The nominal state at ``t_s``, for logging; None without a plan."""

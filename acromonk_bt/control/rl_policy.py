@@ -19,6 +19,7 @@ from acromonk_bt.trajectory import Trajectory
 
 FORMAT_VERSION = 1
 DEFAULT_POLICY_RATE_HZ = 80.0  # the robot ran the paper's policy at 80 Hz (Sec. IV-C)
+PAPER_EPISODE_S = 2.0  # the training episodes' length where a policy file does not say
 _ACTIVATIONS = {"tanh": np.tanh, "relu": lambda z: np.maximum(z, 0.0)}
 
 
@@ -127,9 +128,15 @@ class RLPolicy(Controller):
         self.q_target_rad = np.asarray(policy.meta["q_target_rad"], dtype=float)
         self.target_tolerance_rad = float(policy.meta["target_tolerance_rad"])
         self.stops_at_target = bool(policy.meta.get("end_at_target", True))
+        # how long a swing the policy was trained to fly (its episodes' length)
+        self.horizon_s = float(policy.meta.get("episode_s", PAPER_EPISODE_S))
         self._next_update_s = 0.0
         self._held_nm = 0.0
         self.reached = False
+
+    @property
+    def finished(self) -> bool:
+        return self.reached and self.stops_at_target
 
     def _on_reset(self, trajectory: Trajectory | None) -> None:
         self._next_update_s = -math.inf

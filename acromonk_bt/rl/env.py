@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 from acromonk_bt.rl.episode import BFSwing, SwingConfig
+from acromonk_bt.rl.landing import catch
 from acromonk_bt.rl.reward import RewardConfig, reward_terms
 
 ENV_ID = "AcroMonkBF-v0"
@@ -32,6 +33,9 @@ class BFEnvConfig:
     # 3 cm behind the bar at 1.9 per step). Paying r_tar per step makes a seated hook,
     # which stays seated in the contact scene, the best place to be.
     end_at_target: bool = True
+    # Not in the paper: at q_F (with end_at_target) fly the paper's catch in the sim and pay
+    # this if the hook is then seated (the mission's success, which Table III never pays).
+    landing_reward: float = 0.0
 
 
 class AcroMonkBFEnv(gym.Env):
@@ -55,7 +59,8 @@ class AcroMonkBFEnv(gym.Env):
     Episodes end (terminated) on a collision, when the support hook leaves its bar, or
     (``end_at_target``, the paper's setting) when ||q - q_F|| < Δq; they are truncated
     after ``episode_s``. ``info`` carries the
-    reward terms, ``collision``, ``reached`` and ``is_success`` (= reached).
+    reward terms, ``collision``, ``reached`` and ``is_success`` (= reached); with a
+    ``landing_reward``, also ``landed`` (the catch seated the hook; the term ``r_landed``).
     """
 
     metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 - gymnasium's convention
@@ -105,8 +110,14 @@ class AcroMonkBFEnv(gym.Env):
         self._u_prev_nm = u_requested
         reached = terms["r_tar"] > 0.0
         terminated = collided or (reached and self.config.end_at_target)
+        landed = False
+        if reached and self.config.end_at_target and self.config.landing_reward > 0.0:
+            landed = catch(self.swing)
+            terms["r_landed"] = self.config.landing_reward if landed else 0.0
         truncated = not terminated and self._steps >= self._steps_per_episode
         info = {"terms": terms, "collision": collided, "reached": reached, "x": x}
+        if self.config.landing_reward > 0.0:
+            info["landed"] = landed
         if terminated or truncated:
             info["is_success"] = reached
         return self._observe(x), float(sum(terms.values())), terminated, truncated, info

@@ -37,6 +37,7 @@ def policy_from_model(
         "q_target_rad": geometry.q_target_rad.tolist(),
         "target_tolerance_rad": env_config.reward.target_tolerance_rad,
         "end_at_target": env_config.end_at_target,
+        "episode_s": env_config.episode_s,
         "num_timesteps": int(model.num_timesteps),
         "seed": model.seed,
         "note": note,

@@ -1,6 +1,8 @@
 """Does a BF controller land? Seeded single-BF trials in the contact sim (numpy only):
-back release, the controller until it reaches q_F or 2 s pass, then the paper's front
-catch; a landing is the swing hook seated on the target bar (ground truth, evaluation only).
+back release, the controller until it reaches q_F or ``max_swing_s`` pass, then the paper's
+front catch; a landing is the swing hook seated on the target bar (ground truth, evaluation
+only). Plan trackers (PD, TVLQR) run on the same episodes given their ``plan``, so all
+controllers are compared on one judge.
 """
 
 from __future__ import annotations
@@ -12,8 +14,10 @@ import numpy as np
 from acromonk_bt.control.base import Controller
 from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
+from acromonk_bt.trajectory import Trajectory
 
 CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
+PAPER_EPISODE_S = 2.0  # paper Sec. III-C2: the training episodes' length
 
 
 @dataclass(frozen=True)
@@ -29,18 +33,24 @@ class LandingResult:
 
 
 def landing_trial(
-    controller: Controller, swing: BFSwing, seed: int, obs_noise_std: float = 0.025
+    controller: Controller,
+    swing: BFSwing,
+    seed: int,
+    obs_noise_std: float = 0.025,
+    max_swing_s: float = PAPER_EPISODE_S,
+    plan: Trajectory | None = None,
 ) -> LandingResult:
-    """One seeded BF: the controller sees the true state plus N(0, ``obs_noise_std``)."""
+    """One seeded BF: the controller (reset with ``plan``) sees the true state plus
+    N(0, ``obs_noise_std``) for up to ``max_swing_s``."""
     rng = np.random.default_rng(seed)
     x = swing.start(rng)
     x_start = x.copy()
-    controller.reset(None)
+    controller.reset(plan)
     period_s = swing.backend.control_period_s
     t_s, energy_j, collided = 0.0, 0.0, False
     target = swing.geometry.q_target_rad
     closest = float(np.linalg.norm(x[:2] - target))
-    while t_s < 2.0 and closest >= TARGET_TOLERANCE_RAD:
+    while t_s < max_swing_s - 1e-9 and closest >= TARGET_TOLERANCE_RAD:
         u = controller.torque(t_s, x + rng.normal(0.0, obs_noise_std, 4))
         swing.step(u)
         x_next = swing.state()
@@ -50,15 +60,25 @@ def landing_trial(
         if swing.support_lost() or swing.collided():
             collided = True
             break
-    swing_s = t_s
+    return LandingResult(catch(swing), collided, t_s, float(energy_j), closest, x_start)
+
+
+def catch(swing: BFSwing) -> bool:
+    """The paper's front catch after the swing, then rest: is the swing hook seated?"""
+    period_s = swing.backend.control_period_s
     for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM), (REST_S, 0.0)):
         for _ in range(round(duration_s / period_s)):
             swing.step(torque_nm)
-    return LandingResult(swing.landed(), collided, swing_s, float(energy_j), closest, x_start)
+    return swing.landed()
 
 
 def landing_trials(
-    controller: Controller, swing: BFSwing, seeds: range, obs_noise_std: float = 0.025
+    controller: Controller,
+    swing: BFSwing,
+    seeds: range,
+    obs_noise_std: float = 0.025,
+    max_swing_s: float = PAPER_EPISODE_S,
+    plan: Trajectory | None = None,
 ) -> list[LandingResult]:
     """``landing_trial`` for each seed."""
-    return [landing_trial(controller, swing, s, obs_noise_std) for s in seeds]
+    return [landing_trial(controller, swing, s, obs_noise_std, max_swing_s, plan) for s in seeds]

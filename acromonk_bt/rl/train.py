@@ -1,5 +1,12 @@
 """PPO on ``AcroMonkBF-v0`` with Stable-Baselines3's defaults (as the paper), seeded, on one
-CPU thread, with progress lines, periodic deterministic evaluation and checkpoints."""
+CPU thread, with progress lines, periodic deterministic evaluation and checkpoints.
+
+With a warm start (``acromonk_bt.rl.clone``) the actor first clones a plan tracker, and the
+PPO that follows fine-tunes it: a smaller action spread, learning rate and clip range (so
+the first updates do not undo the clone), and a ground-truth landing check (numpy policy,
+``landing_trials``) that keeps the checkpoint landing most often, then with the least
+elbow work, as ``best_landing.zip``.
+"""
 
 from __future__ import annotations
 
@@ -20,28 +27,45 @@ from stable_baselines3.common.callbacks import (
 )
 from stable_baselines3.common.monitor import Monitor
 
+from acromonk_bt.control.rl_policy import RLPolicy
 from acromonk_bt.errors import UsageError
+from acromonk_bt.rl.clone import CloneConfig, warm_start
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
+from acromonk_bt.rl.episode import BFSwing
+from acromonk_bt.rl.export import policy_from_model
+from acromonk_bt.rl.landing import landing_trials
 
 log = logging.getLogger(__name__)
 
 BEST_MODEL = "best_model.zip"  # EvalCallback's name for the best evaluated policy
+BEST_LANDING = "best_landing.zip"  # the checkpoint that landed most often (warm starts)
+WARM_START = "warm_start.zip"  # the clone, before any PPO update
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes never share seeds with training ones
+LANDING_SEED_OFFSET = 30_000  # the landing checks' seeds, apart from both
 
 
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run; everything else is SB3's PPO default."""
 
-    total_timesteps: int = 2_000_000
+    total_timesteps: int = 2_000_000  # PPO steps; 0 with a warm start: the clone alone
     seed: int = 0
     eval_every_steps: int = 20_000
     eval_episodes: int = 20
     checkpoint_every_steps: int = 50_000
     progress_every_steps: int = 10_000
+    # fine-tuning a warm start (SB3's defaults: std 1, i.e. 3 N m of exploration noise,
+    # learning rate 3e-4, clip 0.2)
+    fine_tune_std: float = 0.1
+    fine_tune_learning_rate: float = 3e-5
+    fine_tune_clip_range: float = 0.05
+    landing_every_steps: int = 50_000
+    landing_trials: int = 50
 
     def __post_init__(self) -> None:
-        for name in ("total_timesteps", "eval_every_steps", "eval_episodes"):
+        if self.total_timesteps < 0:
+            raise UsageError("rl train", f"total_timesteps = {self.total_timesteps}", "use >= 0")
+        for name in ("eval_every_steps", "eval_episodes", "landing_every_steps"):
             if getattr(self, name) < 1:
                 raise UsageError("rl train", f"{name} = {getattr(self, name)}", "use >= 1")
         if self.checkpoint_every_steps < 1 or self.progress_every_steps < 1:
@@ -85,14 +109,62 @@ class _Progress(BaseCallback):
         return True
 
 
+class _Landing(BaseCallback):
+    """Every ``every_steps``: the deterministic policy (numpy, 80 Hz, as ``RLPolicy`` runs
+    it) in ``trials`` seeded landing trials; saves the best as ``best_landing.zip``."""
+
+    def __init__(self, env_config: BFEnvConfig, out_dir: Path, every_steps: int, trials: int):
+        super().__init__()
+        self.env_config, self.out_dir = env_config, out_dir
+        self.every_steps, self.trials = every_steps, trials
+        self.swing = BFSwing(env_config.swing)
+        self.best: tuple[float, float] | None = None
+        self.history: list[dict] = []
+
+    def check(self) -> None:
+        policy = RLPolicy(policy_from_model(self.model, self.env_config))
+        seeds = range(LANDING_SEED_OFFSET, LANDING_SEED_OFFSET + self.trials)
+        results = landing_trials(
+            policy, self.swing, seeds, self.env_config.obs_noise_std, self.env_config.episode_s
+        )
+        landed = sum(r.landed for r in results) / len(results)
+        energy_j = float(np.mean([r.energy_j for r in results]))
+        self.history.append({"steps": self.num_timesteps, "landed": landed, "energy_j": energy_j})
+        log.info("steps %d: lands %.2f (%.2f J)", self.num_timesteps, landed, energy_j)
+        if self.best is None or (landed, -energy_j) > self.best:
+            self.best = (landed, -energy_j)
+            self.model.save(self.out_dir / BEST_LANDING)
+        (self.out_dir / "landing.json").write_text(json.dumps(self.history, indent=2))
+
+    def _on_training_start(self) -> None:
+        self.check()
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps % self.every_steps == 0:
+            self.check()
+        return True
+
+
+def _fine_tune_settings(model: PPO, config: TrainConfig) -> None:
+    """Small exploration, learning rate and clip range around a cloned actor."""
+    with torch.no_grad():
+        model.policy.log_std.fill_(float(np.log(config.fine_tune_std)))
+    model.learning_rate = config.fine_tune_learning_rate
+    model.lr_schedule = lambda _progress: config.fine_tune_learning_rate
+    model.clip_range = lambda _progress: config.fine_tune_clip_range
+
+
 def train(
     config: TrainConfig,
     out_dir: Path,
     env_config: BFEnvConfig | None = None,
     resume: Path | None = None,
+    clone: CloneConfig | None = None,
 ) -> PPO:
-    """Train (or continue ``resume``) and save ``final.zip``, ``best_model.zip``,
-    ``checkpoints/`` and ``run.json`` (the configuration) under ``out_dir``."""
+    """Train (or continue ``resume``, or first clone ``clone.expert``) and save
+    ``final.zip``, ``best_model.zip``, ``checkpoints/`` and ``run.json`` (the
+    configuration) under ``out_dir``; with ``clone`` also ``warm_start.zip``,
+    ``best_landing.zip`` and ``landing.json``."""
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     env_config = env_config if env_config is not None else BFEnvConfig()
@@ -110,10 +182,28 @@ def train(
         "train": asdict(config),
         "env": asdict(env_config),
         "resumed_from": str(resume) if resume else None,
+        "warm_start": asdict(clone) if clone else None,
     }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
+    extra: list[BaseCallback] = []
+    if clone is not None:
+        start = time.perf_counter()
+        run["clone_rounds"] = warm_start(model, env_config, clone)
+        run["clone_s"] = time.perf_counter() - start
+        (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
+        model.save(out_dir / WARM_START)
+        _fine_tune_settings(model, config)
+        extra.append(
+            _Landing(env_config, out_dir, config.landing_every_steps, config.landing_trials)
+        )
+    if config.total_timesteps == 0:
+        if clone is None:
+            raise UsageError("rl train", "--steps 0", "only with --warm-start (the clone alone)")
+        model.save(out_dir / "final.zip")
+        return model
     callbacks = CallbackList(
         [
+            *extra,
             _Progress(config.progress_every_steps),
             CheckpointCallback(config.checkpoint_every_steps, str(out_dir / "checkpoints"), "ppo"),
             EvalCallback(
