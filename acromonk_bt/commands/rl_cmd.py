@@ -13,6 +13,8 @@ from types import ModuleType
 import numpy as np
 
 from acromonk_bt.commands.common import print_table
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
@@ -103,6 +105,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         "evaluate", help="landing rate of a policy over seeded single-BF trials in the contact sim"
     )
     evaluate.add_argument("policy", type=Path, nargs="?", metavar="NPZ", help="default: shipped")
+    evaluate.add_argument(
+        "--controller",
+        choices=["rl", "pd", "tvlqr"],
+        default="rl",
+        help="pd/tvlqr: the plan trackers on the same trials (the shipped BF plan), to compare",
+    )
     evaluate.add_argument("--trials", type=int, default=100)
     evaluate.add_argument("--first-seed", type=int, default=0)
     evaluate.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
@@ -160,41 +168,57 @@ def run_evaluate(args: argparse.Namespace) -> int:
     if args.trials < 1:
         raise UsageError("rl evaluate", f"--trials {args.trials}", "use >= 1")
     support = Support(args.support)
-    controller = make_rl_policy(
-        support, path=args.policy, rate_hz=args.rate, torque_scale=args.torque_scale
-    )
     swing = BFSwing(
         SwingConfig(
             support=support, control_rate_hz=args.sim_rate, start_noise_scale=args.start_noise
         )
     )
+    plan = None
+    if args.controller == "rl":
+        controller = make_rl_policy(
+            support, path=args.policy, rate_hz=args.rate, torque_scale=args.torque_scale
+        )
+        horizon_s, rate = controller.horizon_s, f"{args.rate:g}"
+        scale = f"{controller.torque_scale:g}"
+    else:
+        if args.policy is not None:
+            raise UsageError("rl evaluate", f"a policy file with --controller {args.controller}")
+        robot = swing.backend.scene.robot
+        controller = make_controller(args.controller, robot, support)
+        plan = load_plan("BF", support)
+        horizon_s, rate, scale = WARM_START_EPISODE_S, f"{args.sim_rate:g}", "-"
     seeds = range(args.first_seed, args.first_seed + args.trials)
-    max_swing_s = controller.horizon_s if args.max_swing_s is None else args.max_swing_s
+    max_swing_s = horizon_s if args.max_swing_s is None else args.max_swing_s
     if not max_swing_s > 0.0:
         raise UsageError("rl evaluate", f"--max-swing-s {max_swing_s}", "use a positive time")
-    results = landing_trials(controller, swing, seeds, max_swing_s=max_swing_s)
+    results = landing_trials(controller, swing, seeds, max_swing_s=max_swing_s, plan=plan)
     landed = [r for r in results if r.landed]
+    energy_landed = f"{np.mean([r.energy_j for r in landed]):.3f}" if landed else "-"
     print_table(
         [
+            "controller",
             "support",
-            "policy Hz",
+            "Hz",
             "scale",
             "trials",
             "landed",
             "collided",
             "closest |q-q_F| rad",
             "energy J",
+            "energy J (landed)",
         ],
         [
             [
+                args.controller,
                 support.value,
-                f"{args.rate:g}",
-                f"{controller.torque_scale:g}",
+                rate,
+                scale,
                 str(len(results)),
                 str(len(landed)),
                 str(sum(r.collided for r in results)),
                 f"{np.median([r.closest_rad for r in results]):.3f} (median)",
                 f"{np.mean([r.energy_j for r in results]):.3f} (mean)",
+                energy_landed,
             ]
         ],
     )
