@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from acromonk_bt.control.rl_policy import NumpyPolicy, RLPolicy, shipped_policy
+from acromonk_bt.control.rl_policy import NumpyPolicy, RLPolicy, make_rl_policy, shipped_policy
 from acromonk_bt.errors import UsageError
+from acromonk_bt.model import Support
 
 Q_F = [0.63, 2.0]
 
@@ -97,6 +98,7 @@ def test_torque_scale_and_the_stop_at_the_target() -> None:
     assert scaled.torque(0.0, x) == pytest.approx(0.92 * full.torque(0.0, x))
     at_target = np.array([Q_F[0] + 0.03, Q_F[1] - 0.03, -2.0, -1.0])
     assert full.torque(0.004, at_target) == 0.0 and full.reached
+    assert full.finished  # the swing node ends the swing there (the catch follows)
     assert full.torque(0.008, x) == 0.0  # latched until the next reset
     full.reset(None)
     assert full.torque(0.0, x) != 0.0
@@ -109,11 +111,17 @@ def test_rejects_bad_rate_and_scale() -> None:
         RLPolicy(_policy(), torque_scale=-1.0)
 
 
-def test_the_shipped_policy_loads_and_says_what_it_was_trained_for() -> None:
-    policy = NumpyPolicy.load(shipped_policy())
+@pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
+def test_each_support_has_its_own_shipped_policy_that_says_what_it_was_trained_for(
+    support: Support,
+) -> None:
+    policy = NumpyPolicy.load(shipped_policy(support))
     assert policy.layer_sizes[0] == 4 and policy.layer_sizes[-1] == 1
-    assert policy.meta["support"] == "hook_1" and policy.meta["num_timesteps"] > 0
+    assert policy.meta["support"] == support.value and policy.meta["seed"] == 0
     assert policy.meta["trained_control_rate_hz"] == 250.0
+    # trained on 5 s episodes (the cloned plan takes 4.37 s): the swing node flies it as long
+    assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 5.0
+    assert make_rl_policy(support).torque_scale == 1.0
 
 
 def test_numpy_equals_the_torch_policys_deterministic_action() -> None:
@@ -141,4 +149,4 @@ def test_a_policy_trained_to_hold_the_target_keeps_acting_there() -> None:
     controller.reset(None)
     at_target = np.array([Q_F[0] + 0.03, Q_F[1] - 0.03, -2.0, -1.0])
     assert controller.torque(0.0, at_target) == pytest.approx(3.0 * hold.action(at_target))
-    assert controller.reached
+    assert controller.reached and not controller.finished  # the swing node lets it go on

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import logging
 from dataclasses import replace
 from pathlib import Path
@@ -40,7 +41,13 @@ def _add_env_options(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="episodes go on at q_F and r_tar pays each step (default: end there, as the paper)",
     )
-    parser.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
+    parser.add_argument(
+        "--support",
+        choices=[s.value for s in Support],
+        default=None,
+        dest="env_support",
+        help="the support arm (default hook_1; rl export: the training run's)",
+    )
     parser.add_argument(
         "--episode-s",
         type=float,
@@ -57,7 +64,7 @@ def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the 
         episode_s = WARM_START_EPISODE_S if getattr(args, "warm_start", None) else 2.0
     if not episode_s > 0.0:
         raise UsageError("rl", f"--episode-s {episode_s}", "use a positive length, e.g. 5")
-    swing = env.SwingConfig(support=Support(args.support))
+    swing = env.SwingConfig(support=Support(args.env_support or Support.HOOK_1.value))
     return env.BFEnvConfig(swing=swing, end_at_target=not args.hold_target, episode_s=episode_s)
 
 
@@ -83,6 +90,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--warm-start",
         choices=["tvlqr", "pd"],
         help="first clone this plan tracker into the actor (DART + DAgger), then fine-tune",
+    )
+    train.add_argument(
+        "--fine-tune",
+        action="store_true",
+        help="--resume is a clone (warm_start.zip): fine-tune it (small std, lr, clip)",
     )
     train.add_argument("--clone-rounds", type=int, default=6, help="DAgger rounds")
     train.add_argument("--expert-episodes", type=int, default=300, help="DART episodes")
@@ -148,13 +160,34 @@ def run_train(args: argparse.Namespace) -> int:
         )
         if args.resume is not None:
             raise UsageError("rl train", "--warm-start with --resume", "use one of them")
-    train.train(config, args.out, env_config, resume=args.resume, clone=clone)
+    if args.fine_tune and args.resume is None:
+        raise UsageError("rl train", "--fine-tune without --resume", "give the clone's .zip")
+    train.train(config, args.out, env_config, args.resume, clone, args.fine_tune)
     print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
     return 0
 
 
+def _trained_env(checkpoint: Path) -> dict | None:
+    """The env section of the run.json beside ``checkpoint`` (or its run directory's)."""
+    for run_dir in (checkpoint.parent, checkpoint.parent.parent):
+        run = run_dir / "run.json"
+        if run.is_file():
+            try:
+                return json.loads(run.read_text(encoding="utf-8"))["env"]
+            except (ValueError, KeyError):
+                return None
+    return None
+
+
 def run_export(args: argparse.Namespace) -> int:
+    """The support and episode length default to the training run's (its run.json)."""
     export = _rl_module("export")
+    trained = _trained_env(args.checkpoint)
+    if trained is not None:
+        if args.episode_s is None:
+            args.episode_s = float(trained["episode_s"])
+        if args.env_support is None:
+            args.env_support = trained["swing"]["support"]
     policy = export.export_checkpoint(args.checkpoint, args.out, args.note, _env_config(args))
     print(f"exported {args.checkpoint} -> {args.out} (layers {policy.layer_sizes})")
     return 0

@@ -23,9 +23,11 @@ PAPER_EPISODE_S = 2.0  # the training episodes' length where a policy file does 
 _ACTIVATIONS = {"tanh": np.tanh, "relu": lambda z: np.maximum(z, 0.0)}
 
 
-def shipped_policy() -> Path:
-    """The trained BF policy that ships with the package."""
-    return resource_path("policies", "bf_hook_1.npz")
+def shipped_policy(support: Support = Support.HOOK_1) -> Path:
+    """The trained BF policy that ships with the package for swings hanging from
+    ``support``: its own (``bf_<support>.npz``), else hook_1's."""
+    own = resource_path("policies", f"bf_{Support(support).value}.npz")
+    return own if own.is_file() else resource_path("policies", "bf_hook_1.npz")
 
 
 @dataclass(frozen=True)
@@ -170,9 +172,9 @@ def make_rl_policy(
     rate_hz: float = DEFAULT_POLICY_RATE_HZ,
     torque_scale: float | None = None,
 ) -> RLPolicy:
-    """The shipped (or ``path``'s) policy for swings hanging from ``support``; the torque
+    """The shipped policy for swings hanging from ``support`` (or ``path``'s); the torque
     scale defaults to 1 on the support it was trained for, ``HOOK_2_TORQUE_SCALE`` else."""
-    policy = NumpyPolicy.load(path if path is not None else shipped_policy())
+    policy = NumpyPolicy.load(path if path is not None else shipped_policy(support))
     if torque_scale is None:
         trained_for = Support(policy.meta.get("support", Support.HOOK_1.value))
         torque_scale = 1.0 if support is trained_for else HOOK_2_TORQUE_SCALE

@@ -144,6 +144,10 @@ class _Landing(BaseCallback):
             self.check()
         return True
 
+    def _on_training_end(self) -> None:
+        if self.history[-1]["steps"] != self.num_timesteps:
+            self.check()
+
 
 def _fine_tune_settings(model: PPO, config: TrainConfig) -> None:
     """Small exploration, learning rate and clip range around a cloned actor."""
@@ -160,11 +164,13 @@ def train(
     env_config: BFEnvConfig | None = None,
     resume: Path | None = None,
     clone: CloneConfig | None = None,
+    fine_tune: bool = False,
 ) -> PPO:
     """Train (or continue ``resume``, or first clone ``clone.expert``) and save
     ``final.zip``, ``best_model.zip``, ``checkpoints/`` and ``run.json`` (the
-    configuration) under ``out_dir``; with ``clone`` also ``warm_start.zip``,
-    ``best_landing.zip`` and ``landing.json``."""
+    configuration) under ``out_dir``; with ``clone`` also ``warm_start.zip``; with
+    ``clone`` or ``fine_tune`` (``resume`` is a clone) ``best_landing.zip`` and
+    ``landing.json``."""
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     env_config = env_config if env_config is not None else BFEnvConfig()
@@ -176,6 +182,7 @@ def train(
         if not resume.is_file():
             raise UsageError(str(resume), "no such checkpoint", "give a .zip saved by rl train")
         model = PPO.load(resume, env=env, device="cpu")
+        model.set_random_seed(config.seed)
     else:
         model = PPO("MlpPolicy", env, seed=config.seed, device="cpu")
     run = {
@@ -183,6 +190,7 @@ def train(
         "env": asdict(env_config),
         "resumed_from": str(resume) if resume else None,
         "warm_start": asdict(clone) if clone else None,
+        "fine_tune": fine_tune,
     }
     (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
     extra: list[BaseCallback] = []
@@ -192,6 +200,7 @@ def train(
         run["clone_s"] = time.perf_counter() - start
         (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
         model.save(out_dir / WARM_START)
+    if clone is not None or fine_tune:
         _fine_tune_settings(model, config)
         extra.append(
             _Landing(env_config, out_dir, config.landing_every_steps, config.landing_trials)
