@@ -100,6 +100,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     train.add_argument("--expert-episodes", type=int, default=300, help="DART episodes")
     train.add_argument("--dagger-episodes", type=int, default=100, help="per DAgger round")
     train.add_argument(
+        "--start-noise",
+        type=float,
+        default=1.0,
+        metavar="K",
+        help="start states: the simulated release + K sigma_BR0 noise (default 1)",
+    )
+    train.add_argument(
         "--landing-reward",
         type=float,
         default=0.0,
@@ -147,7 +154,13 @@ def run_train(args: argparse.Namespace) -> int:
         checkpoint_every_steps=args.checkpoint_every,
     )
     env_config = _env_config(args)
-    swing = replace(env_config.swing, arrival_start_probability=args.arrival_starts)
+    if not args.start_noise >= 0.0:
+        raise UsageError("rl train", f"--start-noise {args.start_noise}", "use >= 0")
+    swing = replace(
+        env_config.swing,
+        arrival_start_probability=args.arrival_starts,
+        start_noise_scale=args.start_noise,
+    )
     env_config = replace(env_config, swing=swing, landing_reward=args.landing_reward)
     clone = None
     if args.warm_start:
