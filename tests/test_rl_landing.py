@@ -29,11 +29,11 @@ def _trials(support: Support, seeds: range, start_noise_scale: float = 0.0):
 def test_shipped_policy_lands_the_first_seeded_trials(support: Support) -> None:
     results = _trials(support, range(5))
     assert sum(r.landed for r in results) >= 4
-    # the policy swings the tracker's plan (three swings, 4.4 s): the elbow's work per swing
-    # is the tracker's, ~2.9 J (docs/rl.md)
+    # the policy pumps like the tracker's plan (4.4 s; hook_2's clone flips up one swing
+    # early, at 3.2 s) with about the tracker's elbow work, 2.9-3.3 J (docs/rl.md)
     energy = np.mean([r.energy_j for r in results if r.landed])
-    assert 2.3 < energy < 3.5
-    assert all(4.0 < r.swing_s < 5.0 for r in results if r.landed)
+    assert 2.5 < energy < 3.6
+    assert all(3.0 < r.swing_s < 5.0 and r.support_kept for r in results if r.landed)
 
 
 def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:

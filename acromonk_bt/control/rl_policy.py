@@ -159,9 +159,10 @@ class RLPolicy(Controller):
         return self._held_nm
 
 
-# Hanging from hook_2 the hook_1 policy drives the other arm. Measured on the shipped
-# policy, 100 trials each (acromonk rl evaluate --support hook_2 --torque-scale S): the
-# paper's 0.92 collides in 100, 1.0 in 18 (closest approach to q_F 0.136 vs 0.113 rad).
+# A policy flown on the arm it was not trained on (the shipped files are one per arm) drives
+# the other arm with this times its torque (the paper: 0.92). Neither works for the hook_1
+# TVLQR clone on hook_2 (acromonk rl evaluate policies/bf_hook_1.npz --support hook_2
+# --torque-scale S --trials 20: 0 landings with 1.0 and with 0.92): the arms' plans differ.
 HOOK_2_TORQUE_SCALE = 1.0
 
 

@@ -26,6 +26,7 @@ class LandingResult:
 
     landed: bool
     collided: bool
+    support_kept: bool  # after the catch the old support groove is still on its bar (<= 1 cm)
     swing_s: float
     energy_j: float
     closest_rad: float  # min over the swing of ||q - q_F||
@@ -60,7 +61,9 @@ def landing_trial(
         if swing.support_lost() or swing.collided():
             collided = True
             break
-    return LandingResult(catch(swing), collided, t_s, float(energy_j), closest, x_start)
+    landed = catch(swing)
+    kept = not swing.support_lost()
+    return LandingResult(landed, collided, kept, t_s, float(energy_j), closest, x_start)
 
 
 def catch(swing: BFSwing) -> bool:
