@@ -183,6 +183,11 @@ class BFSwing:
         groove = self.backend.scene.groove_yz(self.backend.data, self.support)
         return bool(np.hypot(*(groove - self._support_bar_yz)) > SUPPORT_LOST_M)
 
+    def support_seated(self) -> bool:
+        """The support hook is still seated on its bar (the scene's seat test)."""
+        scene = self.backend.scene
+        return scene.seated_bar(self.backend.data, self.support) == self.config.support_bar
+
     def landed(self) -> bool:
         """The swing hook is seated on the target bar (the scene's seat test)."""
         scene = self.backend.scene

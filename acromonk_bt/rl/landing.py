@@ -26,7 +26,9 @@ class LandingResult:
 
     landed: bool
     collided: bool
-    support_kept: bool  # after the catch the old support groove is still on its bar (<= 1 cm)
+    # after the catch the old support hook is still seated on its bar: a hook knocked beside
+    # its groove makes the next back release of a mission jerk the elbow (docs/rl.md)
+    support_seated: bool
     swing_s: float
     energy_j: float
     closest_rad: float  # min over the swing of ||q - q_F||
@@ -62,8 +64,8 @@ def landing_trial(
             collided = True
             break
     landed = catch(swing)
-    kept = not swing.support_lost()
-    return LandingResult(landed, collided, kept, t_s, float(energy_j), closest, x_start)
+    seated = swing.support_seated()
+    return LandingResult(landed, collided, seated, t_s, float(energy_j), closest, x_start)
 
 
 def catch(swing: BFSwing) -> bool:
