@@ -82,3 +82,25 @@ def test_at_the_front_bar_r_tar_pays_and_the_paper_ends_the_episode(end_at_targe
         if terminated:
             assert info["is_success"]
             break
+
+
+def test_the_landing_reward_flies_the_catch_at_q_f_and_pays_a_seated_hook() -> None:
+    """Not in the paper: at F (the hook seated) the catch keeps it seated, so it pays; the
+    reached-but-unseated case is the catch's own outcome, checked in the ground truth."""
+    from acromonk_bt.backend import FixedPoint, InitialCondition
+
+    env = AcroMonkBFEnv(BFEnvConfig(landing_reward=25.0))
+    env.reset(seed=0)
+    env.swing.backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=2))
+    t0_s = env.swing.time_s
+    _, reward, terminated, _, info = env.step(np.zeros(1, np.float32))
+    assert terminated and info["reached"] and info["landed"]
+    assert info["terms"]["r_landed"] == 25.0 and reward > 55.0  # + r_tar 30 + r_tb+ ...
+    # the step ran the paper's catch and the rest after it: 0.1 + 0.1 + 0.3 s
+    assert env.swing.time_s - t0_s == pytest.approx(0.004 + 0.5, abs=0.005)
+    assert env.swing.landed()
+    plain = AcroMonkBFEnv(BFEnvConfig())
+    plain.reset(seed=0)
+    plain.swing.backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=2))
+    _, _, _, _, info = plain.step(np.zeros(1, np.float32))
+    assert "r_landed" not in info["terms"] and "landed" not in info
