@@ -8,6 +8,7 @@ hold for both arms (the runner applies the motor's sign).
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +19,7 @@ from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
-from acromonk_bt.control.plans import load_plan, plan_support
+from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
 from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
@@ -31,8 +32,11 @@ SWINGS = ("ZB", "ZF", "BF", "FB")
 
 @dataclass(frozen=True)
 class ReleaseProfile:
-    """A release: ``kick_torque_nm`` for ``kick_s``, then ``torque_nm`` until the elbow
-    velocity passes ``velocity_threshold_rad_s`` (no earlier than ``min_duration_s``)."""
+    """A release: ``kick_torque_nm`` for ``kick_s`` (shorter if ``kick_travel_rad`` is set:
+    until the elbow has turned that far from its start angle in the kick's direction), then
+    ``torque_nm`` until the elbow velocity passes ``velocity_threshold_rad_s`` (no earlier
+    than ``min_duration_s``) and, if ``elbow_travel_rad`` is set, the elbow has also turned
+    that far past its start angle in the direction of ``torque_nm``."""
 
     torque_nm: float
     min_duration_s: float
@@ -40,24 +44,37 @@ class ReleaseProfile:
     timeout_s: float
     kick_torque_nm: float = 0.0
     kick_s: float = 0.0
+    kick_travel_rad: float | None = None
+    elbow_travel_rad: float | None = None
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
-# kick, then a lower sustained positive torque) and the start state of FB (dq2 = 4.68 rad/s).
-# These values have NOT been found to free the front hook in the current MuJoCo scene: in a
-# grid over kick -3..-5 N m for 0.06..0.15 s and +1..3 N m after it, the kick unseats the
-# support hook instead (docs/trees.md, "Known limits"); override them from YAML.
+# kick, then a lower sustained positive torque); the values are the MuJoCo scene's
+# (tests/test_runner_sim.py, docs/trees.md "FR"). With both hooks seated the robot is a
+# rigid triangle whose elbow torque cannot lift the front hook: it only squeezes the hooks
+# (a sustained +1..5 N m from rest jams the front hook on its tip). The kick pushes the
+# support hook back off its bar (as the authors' log suggests: -3.5 N m for ~0.05 s), the
+# robot hangs for ~0.05 s from the front hook, and the sustained torque swings the support
+# hook back into its groove while it throws the front hook up and off. A fixed-length kick
+# was knife-edge (it lands or loses the support depending on the rest state), so the kick
+# ends once the elbow has opened 0.06 rad (the support hook is off), and the release once
+# the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
+# their release ended on the elbow angle too). +3 N m (the authors') lost the support in
+# 2 of 12 exploration starts, +4 N m in none; a jammed release times out after 0.3 s and
+# the tree retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
     ),
     "FR": ReleaseProfile(
-        torque_nm=1.5,
+        torque_nm=4.0,
         min_duration_s=0.05,
         velocity_threshold_rad_s=1.0,
-        timeout_s=1.0,
-        kick_torque_nm=-3.0,
-        kick_s=0.08,
+        timeout_s=0.3,
+        kick_torque_nm=-5.0,
+        kick_s=0.12,
+        kick_travel_rad=0.06,
+        elbow_travel_rad=0.1,
     ),
 }
 
@@ -65,8 +82,9 @@ RELEASE_PROFILES = {
 class Release(AcromonkBehaviour):
     """Lift the swing hook off its bar (BR: the bar behind, FR: the bar ahead).
 
-    SUCCESS once the elbow velocity dq2 exceeds the threshold after the minimum time,
-    FAILURE after ``timeout_s``.
+    SUCCESS once the kick is over and the elbow velocity dq2 exceeds the threshold after
+    the minimum time (and the elbow has turned ``elbow_travel_rad``, if set: an angle the
+    encoder measures, no estimated shoulder needed), FAILURE after ``timeout_s``.
     """
 
     commands_elbow = True
@@ -78,9 +96,23 @@ class Release(AcromonkBehaviour):
         self.kind = kind
         self.profile = ReleaseProfile(**{**base.__dict__, **values})
         self._t0_s = 0.0
+        self._q2_start_rad = 0.0
+        self._kicking = False
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
+        self._q2_start_rad = float(self._x()[1])
+        self._kicking = self.profile.kick_s > 0.0
+
+    def _travel_rad(self, x: np.ndarray, torque_nm: float) -> float:
+        """How far the elbow has turned from its start angle in the direction of a torque."""
+        return math.copysign(1.0, torque_nm) * (x[1] - self._q2_start_rad)
+
+    def _released(self, x: np.ndarray) -> bool:
+        p = self.profile
+        if x[3] <= p.velocity_threshold_rad_s:
+            return False
+        return p.elbow_travel_rad is None or self._travel_rad(x, p.torque_nm) >= p.elbow_travel_rad
 
     def update(self) -> Status:
         p = self.profile
@@ -88,10 +120,19 @@ class Release(AcromonkBehaviour):
         if elapsed_s >= p.timeout_s:
             self.feedback_message = f"hook still on the bar after {p.timeout_s} s"
             return Status.FAILURE
-        if elapsed_s >= p.min_duration_s and self._x()[3] > p.velocity_threshold_rad_s:
-            self.feedback_message = f"released at dq2 = {self._x()[3]:.2f} rad/s"
+        x = self._x()
+        if self._kicking and (
+            elapsed_s >= p.kick_s
+            or (
+                p.kick_travel_rad is not None
+                and self._travel_rad(x, p.kick_torque_nm) >= p.kick_travel_rad
+            )
+        ):
+            self._kicking = False
+        if not self._kicking and elapsed_s >= p.min_duration_s and self._released(x):
+            self.feedback_message = f"released at q2 = {x[1]:.2f} rad, dq2 = {x[3]:.2f} rad/s"
             return Status.SUCCESS
-        self._command(p.kick_torque_nm if elapsed_s < p.kick_s else p.torque_nm)
+        self._command(p.kick_torque_nm if self._kicking else p.torque_nm)
         return Status.RUNNING
 
 
@@ -101,6 +142,9 @@ class Swing(AcromonkBehaviour):
     Each support has its own plan and controller instance: by default the shipped
     ``trajectories/<behavior>.<support>.csv`` (``plan: hook_1`` flies hook_1's plan for
     both, the authors' approach), or ``trajectory``, in which ``{support}`` is replaced.
+    With ``gap_plans`` (a folder) the swing from support bar k flies the plan made for the
+    gaps around bar k (control.plans: ``<behavior>.<behind>-<ahead>mm.<support>.csv``),
+    one per bar of the ladder, chosen from ``/mission/bar`` when the swing starts.
 
     With ``hold_s`` > 0 the swing then holds the plan's final elbow angle (PD, the
     support's gains) for up to ``hold_s``: the plans end with the hook above the target bar
@@ -129,6 +173,7 @@ class Swing(AcromonkBehaviour):
         hold_s: float = 0.0,
         touch_m: float = 0.002,
         hold_tolerance_rad: float = 0.02,
+        gap_plans: str = "",
     ) -> None:
         super().__init__(name)
         self.behavior = behavior
@@ -140,13 +185,15 @@ class Swing(AcromonkBehaviour):
         self.hold_s = hold_s
         self.touch_m = touch_m
         self.hold_tolerance_rad = hold_tolerance_rad
+        self.gap_plans = gap_plans
         self.target_step = 1 if behavior.endswith("F") else -1
         for key in (keys.SWINGS, keys.ACTIVE_SWING, keys.RECOVERIES):
             self.bb.register_key(key=key, access=Access.WRITE)
         self.bb.register_key(key=keys.BAR, access=Access.READ)
-        self._plans: dict[Support, Trajectory] = {}
-        self._controllers: dict[Support, Controller] = {}
-        self._holds: dict[Support, Controller] = {}
+        # keyed by (support bar, support); the bar is None when one plan serves every bar
+        self._plans: dict[tuple[int | None, Support], Trajectory] = {}
+        self._controllers: dict[tuple[int | None, Support], Controller] = {}
+        self._holds: dict[tuple[int | None, Support], Controller] = {}
         self._pinned: dict[Support, PinnedModel] = {}
         self._active: Controller | None = None
         self._hold: Controller | None = None
@@ -159,21 +206,36 @@ class Swing(AcromonkBehaviour):
         self._target_yz: np.ndarray | None = None
         self._touched = False
 
-    def _load_plan(self, support: Support) -> Trajectory:
+    def _plan_files(self, ladder: Ladder) -> dict[tuple[int | None, Support], Path | None]:
+        """Each (support bar, support)'s plan file; None: the shipped plan of the support."""
+        if self.gap_plans:
+            folder = gap_plans_folder(self.gap_plans)
+            return dict(gap_plan_paths(folder, self.behavior, ladder, self.hook_1_plan_for_both))
         if self.trajectory_template is None:
-            return load_plan(self.behavior, support, self.hook_1_plan_for_both)
-        planned_for = plan_support(support, self.hook_1_plan_for_both)
-        return Trajectory.from_csv(Path(self.trajectory_template.format(support=planned_for.value)))
+            return {(None, support): None for support in Support}
+        return {
+            (None, support): Path(
+                self.trajectory_template.format(
+                    support=plan_support(support, self.hook_1_plan_for_both).value
+                )
+            )
+            for support in Support
+        }
 
     def setup(self, **kwargs: object) -> None:
-        """Load both supports' plans and build their controllers (file I/O, gain solves)."""
+        """Load every plan and build its controllers (file I/O, gain solves)."""
         model, ladder = kwargs["model"], kwargs["ladder"]
         assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
         self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
-        for support in Support:
-            plan = self._load_plan(support)
+        for key, path in self._plan_files(ladder).items():
+            support = key[1]
+            plan = (
+                load_plan(self.behavior, support, self.hook_1_plan_for_both)
+                if path is None
+                else Trajectory.from_csv(path)
+            )
             controller = make_controller(
                 self.controller_name,
                 model,
@@ -182,27 +244,32 @@ class Swing(AcromonkBehaviour):
                 self.torque_limit_nm,
             )
             controller.reset(plan)  # any per-plan solve (TVLQR gains) happens here, once
-            self._plans[support] = plan
-            self._controllers[support] = controller
+            self._plans[key] = plan
+            self._controllers[key] = controller
             self._pinned[support] = model.pinned(support)
             if self.hold_s > 0.0:
                 hold = make_controller(
                     "pd", model, support, self.hook_1_plan_for_both, self.torque_limit_nm
                 )
                 hold.reset(plan)
-                self._holds[support] = hold
+                self._holds[key] = hold
 
     def initialise(self) -> None:
         support = self._support()
-        self._plan = self._plans[support]
-        self._active = self._controllers[support]
-        self._active.reset(self._plan)
-        self._hold = self._holds.get(support)
-        if self._hold is not None:
-            self._hold.reset(self._plan)
+        bar = self.bb.get(keys.BAR)
+        key = (bar if self.gap_plans else None, support)
         self._t0_s = self._time_s()
         self._touched = False
-        bar = self.bb.get(keys.BAR)
+        self._plan = self._plans.get(key)
+        self._active = self._controllers.get(key)
+        self._hold = self._holds.get(key)
+        if self._plan is None:
+            self.feedback_message = f"no {self.behavior} plan for the gaps at bar {bar}"
+            return
+        assert self._active is not None
+        self._active.reset(self._plan)
+        if self._hold is not None:
+            self._hold.reset(self._plan)
         target = bar + self.target_step
         self._target_yz = None
         if 0 <= target < self._bars_y_m.size and 0 <= bar < self._bars_y_m.size:
@@ -232,7 +299,9 @@ class Swing(AcromonkBehaviour):
         return gap <= self.touch_m
 
     def update(self) -> Status:
-        assert self._active is not None and self._plan is not None
+        if self._plan is None:
+            return Status.FAILURE
+        assert self._active is not None
         t_s = self._time_s() - self._t0_s
         x = self._x()
         if self._active.finished:  # the RL policy reached q_F: its swing ends there
