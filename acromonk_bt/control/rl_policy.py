@@ -19,12 +19,15 @@ from acromonk_bt.trajectory import Trajectory
 
 FORMAT_VERSION = 1
 DEFAULT_POLICY_RATE_HZ = 80.0  # the robot ran the paper's policy at 80 Hz (Sec. IV-C)
+PAPER_EPISODE_S = 2.0  # the training episodes' length where a policy file does not say
 _ACTIVATIONS = {"tanh": np.tanh, "relu": lambda z: np.maximum(z, 0.0)}
 
 
-def shipped_policy() -> Path:
-    """The trained BF policy that ships with the package."""
-    return resource_path("policies", "bf_hook_1.npz")
+def shipped_policy(support: Support = Support.HOOK_1) -> Path:
+    """The trained BF policy that ships with the package for swings hanging from
+    ``support``: its own (``bf_<support>.npz``), else hook_1's."""
+    own = resource_path("policies", f"bf_{Support(support).value}.npz")
+    return own if own.is_file() else resource_path("policies", "bf_hook_1.npz")
 
 
 @dataclass(frozen=True)
@@ -127,9 +130,15 @@ class RLPolicy(Controller):
         self.q_target_rad = np.asarray(policy.meta["q_target_rad"], dtype=float)
         self.target_tolerance_rad = float(policy.meta["target_tolerance_rad"])
         self.stops_at_target = bool(policy.meta.get("end_at_target", True))
+        # how long a swing the policy was trained to fly (its episodes' length)
+        self.horizon_s = float(policy.meta.get("episode_s", PAPER_EPISODE_S))
         self._next_update_s = 0.0
         self._held_nm = 0.0
         self.reached = False
+
+    @property
+    def finished(self) -> bool:
+        return self.reached and self.stops_at_target
 
     def _on_reset(self, trajectory: Trajectory | None) -> None:
         self._next_update_s = -math.inf
@@ -150,9 +159,10 @@ class RLPolicy(Controller):
         return self._held_nm
 
 
-# Hanging from hook_2 the hook_1 policy drives the other arm. Measured on the shipped
-# policy, 100 trials each (acromonk rl evaluate --support hook_2 --torque-scale S): the
-# paper's 0.92 collides in 100, 1.0 in 18 (closest approach to q_F 0.136 vs 0.113 rad).
+# A policy flown on the arm it was not trained on (the shipped files are one per arm) drives
+# the other arm with this times its torque (the paper: 0.92). Neither works for the hook_1
+# TVLQR clone on hook_2 (acromonk rl evaluate policies/bf_hook_1.npz --support hook_2
+# --torque-scale S --trials 20: 0 landings with 1.0 and with 0.92): the arms' plans differ.
 HOOK_2_TORQUE_SCALE = 1.0
 
 
@@ -163,9 +173,9 @@ def make_rl_policy(
     rate_hz: float = DEFAULT_POLICY_RATE_HZ,
     torque_scale: float | None = None,
 ) -> RLPolicy:
-    """The shipped (or ``path``'s) policy for swings hanging from ``support``; the torque
+    """The shipped policy for swings hanging from ``support`` (or ``path``'s); the torque
     scale defaults to 1 on the support it was trained for, ``HOOK_2_TORQUE_SCALE`` else."""
-    policy = NumpyPolicy.load(path if path is not None else shipped_policy())
+    policy = NumpyPolicy.load(path if path is not None else shipped_policy(support))
     if torque_scale is None:
         trained_for = Support(policy.meta.get("support", Support.HOOK_1.value))
         torque_scale = 1.0 if support is trained_for else HOOK_2_TORQUE_SCALE
