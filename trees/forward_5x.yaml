@@ -11,7 +11,9 @@ include: [lib/brachiation.yaml]
 # scene measures from rest; straight after a catch and support switch the robot still rocks,
 # the release comes out different and the next swing may miss (measured: without the pause
 # 8/10 seeds with pd and 7/10 with tvlqr complete the mission, with it 10/10 and 10/10).
-params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
+# reseat_s: 0.5 s closing the elbow after each support switch re-seats an old support hook a
+# landing left beside its groove (trees/lib/brachiation.yaml, docs/rl.md).
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -27,4 +29,5 @@ root:
               controller: $controller
               recovery_controller: $recovery_controller
               pause_s: $pause_s
+              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}

@@ -64,7 +64,12 @@ subtrees:
       (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC,
       flown by recovery_controller. gap_plans: a folder of per-gap plans for BF and ZF
       (docs/trees.md, "Irregular ladders"); empty: the 0.34 m plans.
-    params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0, gap_plans: ""}
+    params:
+      controller: pd
+      recovery_controller: tvlqr
+      pause_s: 0.0
+      gap_plans: ""
+      reseat_s: 0.0
     root:
       sequence:
         name: forward brachiation
@@ -97,6 +102,16 @@ subtrees:
                     child:
                       recover_forward: {controller: $recovery_controller, gap_plans: $gap_plans}
           - switch_support: {to: F}
+          # a landing can pull the old support hook (now the back hook) out of its groove:
+          # it rests beside it, the elbow 0.03 rad short of B's angle, and the next BR, with
+          # nothing to lift, flings the elbow at 8-15 rad/s. Closing the elbow (-1.5 N m for
+          # reseat_s) slides it back in; a seated hook stays seated (docs/rl.md)
+          - catch:
+              name: re-seat the back hook
+              kind: FC
+              idle_s: 0.0
+              duration_s: $reseat_s
+              torque_nm: 1.5
 
   backward_brachiation:
     doc: >
