@@ -7,6 +7,7 @@ a one-line reason, a non-zero exit code and a tick log that is complete up to th
 from __future__ import annotations
 
 import csv
+import logging
 import math
 import os
 import signal
@@ -167,12 +168,15 @@ def test_clean_run_ends_with_stop_and_a_closed_log(hil):
     assert abs(float(rows[-2]["elbow_vel_rad_s"])) > 0.5
 
 
-def test_dropped_replies_stop_the_motor(hil):
+def test_dropped_replies_stop_the_motor(hil, caplog):
     make, monitor, log_path = hil
-    stop = _run(make(FaultPlan(drop_replies_from=FAULT_AT)))
+    with caplog.at_level(logging.WARNING, logger="acromonk_bt.hw.backend"):
+        stop = _run(make(FaultPlan(drop_replies_from=FAULT_AT)))
     monitor.close()
     assert stop is not None and stop.exit_code != 0
     assert "no reply from motor 1" in stop.reason and "\n" not in stop.reason
+    # the stop went out unanswered too, and the operator is told so
+    assert any("stop command sent, no reply" in r.getMessage() for r in caplog.records)
     t_fault = _nth_command(monitor, FAULT_AT).time_s
     assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
     _assert_complete_log(log_path, stop.reason)

@@ -420,8 +420,8 @@ class HwBackend:
         try:
             command = self._controller.make_stop(query=query)
             self._run(self._transport.cycle([command]), _STOP_TIMEOUT_S)
-        except TimeoutError:
-            pass  # the stop went out; only its reply is missing
+        except TimeoutError:  # the stop went out; only its reply is missing
+            log.warning("stop command sent, no reply within %.2f s", _STOP_TIMEOUT_S)
         except Exception as exc:  # the watchdog still stops the motor
             log.error("could not send the stop command: %s", exc)
 
