@@ -8,14 +8,13 @@ hold), and both are held at their end values outside [0, T].
 from __future__ import annotations
 
 import csv
-import os
-import tempfile
 from bisect import bisect_right
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.errors import UsageError
 
 CSV_COLUMNS = ("time_s", "q1", "q2", "dq1", "dq2", "u_nm")
@@ -151,15 +150,9 @@ class Trajectory:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         table = np.column_stack([self.time_s, self.x, self.u_nm])
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-        try:
-            with os.fdopen(fd, "w", newline="") as stream:
-                stream.write(",".join(CSV_COLUMNS) + "\n")
-                np.savetxt(stream, table, delimiter=",", fmt="%.17g")
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        with atomic_write(path, newline="") as stream:
+            stream.write(",".join(CSV_COLUMNS) + "\n")
+            np.savetxt(stream, table, delimiter=",", fmt="%.17g")
 
     @classmethod
     def from_csv(cls, path: str | Path) -> Trajectory:

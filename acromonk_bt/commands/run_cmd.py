@@ -5,11 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
 from acromonk_bt.commands.common import add_model_argument, parse_ladder, print_table
@@ -228,12 +227,6 @@ def print_summary(name: str, result: RunResult) -> None:
 
 def write_json(path: Path, report: dict) -> None:
     """Write atomically: a temporary file beside ``path``, then a rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            json.dump(report, handle, indent=2)
-            handle.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_write(path) as handle:
+        json.dump(report, handle, indent=2)
+        handle.write("\n")

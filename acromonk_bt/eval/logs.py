@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import csv
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.metrics import JointErrors, Metrics, compute_metrics, joint_errors
 from acromonk_bt.runner import TickLog
@@ -247,14 +246,8 @@ def write_tick_log(path: str | Path, log: TickLog) -> None:
             log.swing[:n],
         ]
     )
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(ACROMONK_COLUMNS)
-            for row in table:
-                writer.writerow([repr(float(v)) for v in row[:-3]] + [int(v) for v in row[-3:]])
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_write(path, newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(ACROMONK_COLUMNS)
+        for row in table:
+            writer.writerow([repr(float(v)) for v in row[:-3]] + [int(v) for v in row[-3:]])

@@ -4,14 +4,13 @@ to the paper's numbers (``report.md``), and success rate against perturbation si
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.eval.scenarios import PAPER_SUCCESS, PAPER_TABLE_IV, Scenario
 
 NOMINAL = "nominal_bf"
@@ -123,14 +122,8 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
 
 def write_text(path: Path, text: str) -> None:
     """Write atomically: a temporary file beside ``path``, then a rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_write(path) as handle:
+        handle.write(text)
 
 
 def plot_success(cells: Sequence[Cell], scenarios: Sequence[Scenario], out_dir: Path) -> list[Path]:

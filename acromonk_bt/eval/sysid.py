@@ -9,8 +9,6 @@ applies the measured elbow torque, held between samples, at the sim's control ra
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -19,6 +17,7 @@ import numpy as np
 import yaml
 from scipy.optimize import shgo
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.backend import InitialCondition
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.logs import RunLog
@@ -222,15 +221,9 @@ def write_parameters(path: str | Path, result: SysidResult, source: str) -> None
         "elbow_damping_nms_rad": result.after.elbow_nms_rad,
         "identified_from": {"log": source, **result.as_dict()},
     }
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write("# Scene parameters identified by 'acromonk sysid'\n")
-            yaml.safe_dump(document, handle, sort_keys=False)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_write(path) as handle:
+        handle.write("# Scene parameters identified by 'acromonk sysid'\n")
+        yaml.safe_dump(document, handle, sort_keys=False)
 
 
 def read_parameters(path: str | Path) -> Damping:

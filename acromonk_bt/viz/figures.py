@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.runner import RunResult
 
 _COLORS = ("tab:blue", "tab:green")
@@ -62,15 +61,8 @@ def joints_figure(result: RunResult, title: str = "") -> Figure:
 
 def save_figure(fig: Figure, path: Path, dpi: int = 120) -> None:
     """Write ``fig`` as PNG atomically: a temporary file beside ``path``, then a rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        os.chmod(tmp, 0o644)  # mkstemp makes it 0600
-        with os.fdopen(fd, "wb") as handle:
-            fig.savefig(handle, format="png", dpi=dpi)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_write(path, binary=True) as handle:
+        fig.savefig(handle, format="png", dpi=dpi)
 
 
 def write_joints_png(result: RunResult, path: Path, title: str = "") -> None:
