@@ -19,7 +19,7 @@ from acromonk_bt.trajectory import Trajectory
 
 FORMAT_VERSION = 1
 DEFAULT_POLICY_RATE_HZ = 80.0  # the robot ran the paper's policy at 80 Hz (Sec. IV-C)
-PAPER_EPISODE_S = 2.0  # the training episodes' length where a policy file does not say
+PAPER_EPISODE_S = 2.0  # paper Sec. III-C2: the episodes' length (where a policy file is silent)
 _ACTIVATIONS = {"tanh": np.tanh, "relu": lambda z: np.maximum(z, 0.0)}
 
 

@@ -10,6 +10,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
 from acromonk_bt.rl.episode import BFSwing, SwingConfig
 from acromonk_bt.rl.landing import catch
 from acromonk_bt.rl.reward import RewardConfig, reward_terms
@@ -24,7 +25,7 @@ class BFEnvConfig:
 
     swing: SwingConfig = field(default_factory=SwingConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
-    episode_s: float = 2.0
+    episode_s: float = PAPER_EPISODE_S
     obs_noise_std: float = 0.025
     # Paper: the episode ends once ||q - q_F|| < Δq. False: it goes on and r_tar pays at
     # every step there. Ending there makes the paper's reward an invitation to hover: each

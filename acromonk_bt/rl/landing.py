@@ -12,12 +12,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from acromonk_bt.control.base import Controller
+from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
 from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
 from acromonk_bt.trajectory import Trajectory
 
 CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
-PAPER_EPISODE_S = 2.0  # paper Sec. III-C2: the training episodes' length
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ from stable_baselines3.common.callbacks import (
 )
 from stable_baselines3.common.monitor import Monitor
 
+from acromonk_bt.atomic import atomic_write
 from acromonk_bt.control.rl_policy import RLPolicy
 from acromonk_bt.errors import UsageError
 from acromonk_bt.rl.clone import CloneConfig, warm_start
@@ -134,7 +135,7 @@ class _Landing(BaseCallback):
         if self.best is None or (landed, -energy_j) > self.best:
             self.best = (landed, -energy_j)
             self.model.save(self.out_dir / BEST_LANDING)
-        (self.out_dir / "landing.json").write_text(json.dumps(self.history, indent=2))
+        _write_json(self.out_dir / "landing.json", self.history)
 
     def _on_training_start(self) -> None:
         self.check()
@@ -147,6 +148,11 @@ class _Landing(BaseCallback):
     def _on_training_end(self) -> None:
         if self.history[-1]["steps"] != self.num_timesteps:
             self.check()
+
+
+def _write_json(path: Path, data: object) -> None:
+    with atomic_write(path) as handle:
+        json.dump(data, handle, indent=2, default=str)
 
 
 def _fine_tune_settings(model: PPO, config: TrainConfig) -> None:
@@ -171,6 +177,8 @@ def train(
     configuration) under ``out_dir``; with ``clone`` also ``warm_start.zip``; with
     ``clone`` or ``fine_tune`` (``resume`` is a clone) ``best_landing.zip`` and
     ``landing.json``."""
+    if config.total_timesteps == 0 and clone is None:
+        raise UsageError("rl train", "--steps 0", "only with --warm-start (the clone alone)")
     torch.set_num_threads(1)
     out_dir.mkdir(parents=True, exist_ok=True)
     env_config = env_config if env_config is not None else BFEnvConfig()
@@ -192,24 +200,22 @@ def train(
         "warm_start": asdict(clone) if clone else None,
         "fine_tune": fine_tune,
     }
-    (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
+    _write_json(out_dir / "run.json", run)
     extra: list[BaseCallback] = []
     if clone is not None:
         start = time.perf_counter()
         run["clone_rounds"] = warm_start(model, env_config, clone)
         run["clone_s"] = time.perf_counter() - start
-        (out_dir / "run.json").write_text(json.dumps(run, indent=2, default=str))
+        _write_json(out_dir / "run.json", run)
         model.save(out_dir / WARM_START)
+        if config.total_timesteps == 0:  # the clone alone
+            model.save(out_dir / "final.zip")
+            return model
     if clone is not None or fine_tune:
         _fine_tune_settings(model, config)
         extra.append(
             _Landing(env_config, out_dir, config.landing_every_steps, config.landing_trials)
         )
-    if config.total_timesteps == 0:
-        if clone is None:
-            raise UsageError("rl train", "--steps 0", "only with --warm-start (the clone alone)")
-        model.save(out_dir / "final.zip")
-        return model
     callbacks = CallbackList(
         [
             *extra,
