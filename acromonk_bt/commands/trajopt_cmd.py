@@ -115,6 +115,24 @@ def _gap_jobs(
     return jobs
 
 
+def _spacing_jobs(
+    args: argparse.Namespace,
+    configs: list[TrajoptConfig],
+    supports: list[Support],
+    robots: dict[bool, RobotModel],
+) -> list[tuple[TrajoptConfig, Support, str, dict[str, Any]]]:
+    """One job per behaviour and support, on the config's ladder or ``--ladder-spacing``."""
+    jobs = []
+    for config in configs:
+        robot = robots[config.damping]
+        for support in supports:
+            own = config.for_support(support)
+            if args.ladder_spacing is not None:
+                own = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
+            jobs.append((own, support, config.behavior, {}))
+    return jobs
+
+
 def _release(
     args: argparse.Namespace, behind_m: float, ahead_m: float, support: Support
 ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -157,16 +175,10 @@ def run(args: argparse.Namespace) -> int:
     robots = {
         damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
     }
-    jobs: list[tuple[TrajoptConfig, Support, str, dict[str, Any]]] = []
     if args.ladder is not None:
         jobs = _gap_jobs(args, configs, supports, robots)
-    for config in configs if args.ladder is None else []:
-        robot = robots[config.damping]
-        for support in supports:
-            own = config.for_support(support)
-            if args.ladder_spacing is not None:
-                own = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
-            jobs.append((own, support, config.behavior, {}))
+    else:
+        jobs = _spacing_jobs(args, configs, supports, robots)
     failures = []
     for i, (config, support, name, note) in enumerate(jobs, start=1):
         label = f"[{i}/{len(jobs)}] {name} {support.value}"
