@@ -24,8 +24,8 @@ from acromonk_bt.backend import Backend, BackendStop, SensorFrame
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.estimation import Estimator
-from acromonk_bt.eval.metrics import Metrics, compute_metrics
 from acromonk_bt.ladder import Ladder
+from acromonk_bt.metrics import Metrics, compute_metrics
 from acromonk_bt.model import RobotModel, Support, motor_sign
 
 log = logging.getLogger(__name__)

@@ -10,7 +10,7 @@ import pytest
 
 from acromonk_bt.cli import main
 from acromonk_bt.eval.logs import read_log, swing_index, write_tick_log
-from acromonk_bt.eval.metrics import METRIC_KEYS
+from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.runner import TickLog
 
 

@@ -13,7 +13,7 @@ from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.control.feedforward import FeedforwardController
 from acromonk_bt.control.rollout import rollout
 from acromonk_bt.estimation import ImuPassThrough
-from acromonk_bt.eval.metrics import METRIC_KEYS
+from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.trajectory import Trajectory

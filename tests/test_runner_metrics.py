@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from acromonk_bt.eval.metrics import METRIC_KEYS, compute_metrics
+from acromonk_bt.metrics import METRIC_KEYS, compute_metrics
 
 
 def test_energy_is_the_signed_work_of_the_elbow():

@@ -14,7 +14,7 @@ from acromonk_bt.cli import main
 from acromonk_bt.estimation import ImuPassThrough
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.eval.campaign import IMPULSE_DURATION_S, PerturbedBackend
-from acromonk_bt.eval.metrics import METRIC_KEYS
+from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner

@@ -15,8 +15,8 @@ from acromonk_bt.commands.common import add_model_argument, parse_ladder, print_
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
-from acromonk_bt.eval.metrics import Metrics
 from acromonk_bt.ladder import Ladder
+from acromonk_bt.metrics import Metrics
 from acromonk_bt.model import RobotModel
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner, RunResult

@@ -1,1 +1,3 @@
-"""Evaluation of runs: the paper's Table IV metrics, campaigns over seeds."""
+"""Evaluation of runs: metrics of logs, campaigns over seeds, system identification.
+
+The metric functions themselves sit below the runner, in ``acromonk_bt.metrics``."""

@@ -30,7 +30,6 @@ from acromonk_bt.behaviors.loader import Mission, load_mission
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import ImuPassThrough
-from acromonk_bt.eval.metrics import METRIC_KEYS
 from acromonk_bt.eval.scenarios import (
     ADDED_MASS_DISTANCE_M,
     BOX_MASS_KG,
@@ -39,6 +38,7 @@ from acromonk_bt.eval.scenarios import (
 )
 from acromonk_bt.eval.sysid import Damping, apply_elbow_damping, scene_damping
 from acromonk_bt.ladder import Ladder
+from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import default_urdf, resource_path
 from acromonk_bt.runner import Runner

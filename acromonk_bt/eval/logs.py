@@ -16,7 +16,7 @@ import numpy as np
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.errors import UsageError
-from acromonk_bt.eval.metrics import JointErrors, Metrics, compute_metrics, joint_errors
+from acromonk_bt.metrics import JointErrors, Metrics, compute_metrics, joint_errors
 from acromonk_bt.runner import TickLog
 
 FORMATS = ("acromonk", "upstream")

@@ -3,7 +3,8 @@
 Energy is the signed mechanical work of the elbow motor, ``sum tau_k dq2_k (t_k+1 - t_k)``,
 as the authors computed it from their logs (8.939 J for BF_pd_5x.csv), not the integral
 of |tau dq2|. Tracking errors are those of the elbow (q2, dq2, tau) against the plan, over
-the ticks that have a plan.
+the ticks that have a plan. Pure functions of arrays, below the runner: the runner's totals and
+``eval/``'s log metrics are computed by the same code.
 """
 
 from __future__ import annotations
