@@ -16,8 +16,9 @@ import time
 from pathlib import Path
 
 from acromonk_bt.commands.common import print_table
-from acromonk_bt.eval.campaign import Trial, run_campaign
+from acromonk_bt.eval.campaign import run_campaign
 from acromonk_bt.eval.scenarios import default_scenarios
+from acromonk_bt.eval.trial import Trial
 
 TARGET_TRIALS_PER_MIN = 750 / 15.0
 

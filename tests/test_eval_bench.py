@@ -15,22 +15,21 @@ import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.cli import main
-from acromonk_bt.eval.campaign import (
-    RESULT_COLUMNS,
-    PerturbedBackend,
-    Trial,
-    _scaled_urdf,
-    plant_damping,
-    read_results,
-    run_campaign,
-    run_trial,
-    trials_of,
-)
+from acromonk_bt.eval.campaign import read_results, run_campaign
 from acromonk_bt.eval.report import markdown, plot_success, summarize
 from acromonk_bt.eval.scenarios import Scenario, default_scenarios
 from acromonk_bt.eval.sysid import Damping
+from acromonk_bt.eval.trial import (
+    RESULT_COLUMNS,
+    Trial,
+    _scaled_urdf,
+    plant_damping,
+    run_trial,
+    trials_of,
+)
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.wrappers import DelayedReadings, Impulse
 
 SCENARIOS = {s.name: s for s in default_scenarios()}
 HAS_RAY = importlib.util.find_spec("ray") is not None
@@ -87,7 +86,9 @@ def test_a_trial_that_raises_is_a_row_not_a_crash():
 
 def _hanging(delay_ticks=0, impulse_at_s=None, force=(0.0, 0.0)):
     sim = SimBackend(SimConfig())
-    backend = PerturbedBackend(sim, delay_ticks, impulse_at_s, force)
+    backend = DelayedReadings(
+        sim if impulse_at_s is None else Impulse(sim, impulse_at_s, force), delay_ticks
+    )
     backend.reset(InitialCondition(fixed_point=FixedPoint.Z))
     return sim, backend
 

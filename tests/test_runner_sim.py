@@ -13,13 +13,13 @@ from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.estimation import ImuPassThrough
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
-from acromonk_bt.eval.campaign import IMPULSE_DURATION_S, PerturbedBackend
 from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.wrappers import IMPULSE_DURATION_S, Impulse
 
 
 @pytest.fixture(scope="module")
@@ -258,7 +258,7 @@ def test_a_push_that_makes_the_first_catch_miss_is_recovered_and_the_mission_end
     mission = load_mission(Path(__file__).parent / "data" / "trees" / "impulse_2x.yaml")
     sim = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=1))
     force_y_n = -0.6 / IMPULSE_DURATION_S
-    backend = PerturbedBackend(sim, impulse_at_s=1.8, impulse_force_yz_n=(force_y_n, 0.0))
+    backend = Impulse(sim, at_s=1.8, force_yz_n=(force_y_n, 0.0))
     estimator = ImuEncoderEkf(RobotModel(damping=True))
     result = Runner(mission, backend, estimator, RobotModel()).run(seed=1)
     assert result.outcome is Outcome.SUCCESS, result.message

@@ -15,10 +15,11 @@ from acromonk_bt.cli import EXIT_INTERRUPTED, EXIT_OK
 from acromonk_bt.commands.common import print_table
 from acromonk_bt.control.registry import CONTROLLER_KINDS
 from acromonk_bt.errors import UsageError
-from acromonk_bt.eval.campaign import progress_bar, run_campaign, trials_of
+from acromonk_bt.eval.campaign import progress_bar, run_campaign
 from acromonk_bt.eval.report import markdown, plot_success, summarize, write_text
 from acromonk_bt.eval.scenarios import default_scenarios, select
 from acromonk_bt.eval.sysid import read_parameters
+from acromonk_bt.eval.trial import trials_of
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")

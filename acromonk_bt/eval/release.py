@@ -8,15 +8,13 @@ release succeeds (where the swing takes over) is averaged over seeds.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
-from acromonk_bt.behaviors.loader import Mission, NodeSpec
-from acromonk_bt.behaviors.registry import NODE_TYPES
+from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.eval.missions import code_mission, node
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Runner
@@ -26,29 +24,20 @@ from acromonk_bt.sim.scene import SceneConfig
 _WHERE = "release state"
 
 
-def _node(type_name: str, children: tuple[NodeSpec, ...] = (), **values: Any) -> NodeSpec:
-    node_type = NODE_TYPES[type_name]
-    params = node_type.with_defaults(values)
-    return NodeSpec(type_name, node_type.default_name(params), params, children, _WHERE)
-
-
 def release_mission(ladder: Ladder, support: Support, pause_s: float) -> Mission:
     """From rest in B on bar 1: wait ``pause_s`` (the missions' ``pause_s``), then BR."""
     steps = (
-        _node("at_fixed_point", point="B"),
-        _node("idle", duration_s=pause_s),
-        _node("release", kind="BR"),
+        node("at_fixed_point", _WHERE, point="B"),
+        node("idle", _WHERE, duration_s=pause_s),
+        node("release", _WHERE, kind="BR"),
     )
-    return Mission(
-        path=None,  # type: ignore[arg-type]  # built in code, not read from a file
+    return code_mission(
         name="release BR",
         description="BR from rest in B",
         ladder=ladder,
         start=InitialCondition(FixedPoint.B, support_bar=1, support=Support(support)),
         max_time_s=pause_s + 5.0,
-        params={},
-        blackboard={},
-        root=_node("sequence", steps, memory=True),
+        root=node("sequence", _WHERE, *steps, memory=True),
     )
 
 

@@ -1,0 +1,301 @@
+"""One campaign trial: its world (mission, plant, perturbations) built from a scenario, flown
+in the contact simulation, judged on the ground truth; a pure function of (scenario,
+controller, seed) -> one result row. ``campaign.py`` runs many of them.
+"""
+
+from __future__ import annotations
+
+import atexit
+import functools
+import logging
+import math
+import os
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.backend import Backend, InitialCondition
+from acromonk_bt.behaviors.loader import Mission, load_mission
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.eval.missions import code_mission, node
+from acromonk_bt.eval.scenarios import (
+    ADDED_MASS_DISTANCE_M,
+    BOX_MASS_KG,
+    BOX_SIZE_M,
+    Scenario,
+)
+from acromonk_bt.eval.sysid import Damping, apply_elbow_damping, scene_damping
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.metrics import METRIC_KEYS
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import default_urdf, resource_path
+from acromonk_bt.runner import Runner
+from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
+from acromonk_bt.sim.scene import AddedMass, ContactParameters, Obstacle, SceneConfig
+from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
+from acromonk_bt.sim.wrappers import (
+    IMPULSE_DURATION_S,
+    DelayedReadings,
+    Impulse,
+    SettleOnClose,
+)
+
+log = logging.getLogger(__name__)
+
+RESULT_COLUMNS = (
+    "scenario",
+    "family",
+    "level",
+    "controller",
+    "seed",
+    "success",
+    "outcome",
+    "bars_advanced",
+    "recoveries",
+    "swings",
+    *METRIC_KEYS,
+    "wall_s",
+    "message",
+)
+SETTLE_S = 0.5  # after the mission, at zero torque, before the ground truth is judged
+IMPULSE_WINDOW_S = (0.3, 2.0)  # after the start: during BR and the BF swing
+# A swing that starts from a state: the plan's first state plus noise, then catch.
+_STATE_MISSIONS = {
+    "bf_from_br0": ("BF", "FC", "F", 2),
+    "fb_from_fr0": ("FB", "BC", "B", 0),
+}
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One campaign entry: everything its result depends on. ``identified_damping``
+    (from ``acromonk sysid --write``) replaces the URDF's damping in the plant."""
+
+    scenario: Scenario
+    controller: str
+    seed: int
+    identified_damping: Damping | None = None
+
+
+def trials_of(
+    scenarios: Iterable[Scenario],
+    controllers: Iterable[str],
+    n_trials: int,
+    seed: int = 0,
+    identified_damping: Damping | None = None,
+) -> list[Trial]:
+    """Scenario x controller x seed; deterministic scenarios once. Seeds are shared across
+    controllers (common random numbers: each controller meets the same perturbations)."""
+    controllers = list(controllers)
+    return [
+        Trial(s, c, seed + k, identified_damping)
+        for s in scenarios
+        for c in controllers
+        for k in range(n_trials if s.stochastic else 1)
+    ]
+
+
+# the world of a trial -----------------------------------------------------------------------
+@functools.lru_cache(maxsize=4)
+def _robot(urdf: str) -> RobotModel:
+    return RobotModel(Path(urdf))
+
+
+@functools.lru_cache(maxsize=16)
+def _scaled_urdf(parameter: str, scale: float) -> Path:
+    """The measured URDF with one arm's mass and inertia times ``scale`` (a temp file)."""
+    tree = ET.parse(default_urdf())
+    links = {"arm_1_mass": ("hook_1",), "arm_2_mass": ("link_2", "hook_2", "imu")}[parameter]
+    for link in tree.getroot().iter("link"):
+        if link.get("name") not in links or link.find("inertial") is None:
+            continue
+        inertial = link.find("inertial")
+        mass = inertial.find("mass")
+        mass.set("value", repr(float(mass.get("value")) * scale))
+        inertia = inertial.find("inertia")
+        for key, value in inertia.attrib.items():
+            inertia.set(key, repr(float(value) * scale))
+    fd, name = tempfile.mkstemp(prefix=f"acromonk_{parameter}_{scale:.3f}_", suffix=".urdf")
+    atexit.register(os.unlink, name)
+    with os.fdopen(fd, "wb") as handle:
+        tree.write(handle, encoding="utf-8", xml_declaration=True)
+    return Path(name)
+
+
+def _state_mission(s: Scenario, controller: str, x0: np.ndarray) -> Mission:
+    """Swing, catch, then be at the fixed point, from the pinned state ``x0`` on bar 1."""
+    behavior, catch, point, _ = _STATE_MISSIONS[s.mission]
+    where = f"scenario {s.name}"
+    steps = (
+        node("swing", where, behavior=behavior, controller=controller),
+        node("catch", where, kind=catch),
+        node("at_fixed_point", where, point=point),
+    )
+    return code_mission(
+        name=s.mission,
+        description=f"{behavior} from a state near its plan's start, then {catch}",
+        ladder=Ladder.uniform(4, 0.34),
+        start=InitialCondition(fixed_point=None, x=tuple(float(v) for v in x0), support_bar=1),
+        max_time_s=s.max_time_s,
+        root=node("sequence", where, *steps, memory=True),
+    )
+
+
+def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mission, int]:
+    """The mission of ``s`` and the bar the robot must end on."""
+    if s.mission in _STATE_MISSIONS:
+        behavior, _, _, target = _STATE_MISSIONS[s.mission]
+        x0 = load_plan(behavior, Support.HOOK_1).x0.copy()
+        if s.initial_sigma is not None:
+            x0 += rng.normal(0.0, s.initial_sigma)
+        return _state_mission(s, controller, x0), target
+    n_bars = 7 if s.mission == "forward_5x" else 4
+    ladder = Ladder.uniform(n_bars, s.spacing_m)
+    mission = load_mission(
+        resource_path("trees", f"{s.mission}.yaml"),
+        params={"controller": controller},
+        ladder=ladder,
+    )
+    return mission, mission.start.support_bar + (5 if s.mission == "forward_5x" else 1)
+
+
+@functools.lru_cache(maxsize=1)
+def _urdf_damping() -> Damping:
+    return scene_damping()
+
+
+def plant_damping(s: Scenario, identified: Damping | None) -> Damping:
+    """The damping the plant simulates: identified (or the URDF's), over (1 + e) when the
+    controller's damping is off by e."""
+    base = identified if identified is not None else _urdf_damping()
+    if s.model_error is None or s.model_error[0] != "damping":
+        return base
+    scale = 1.0 / (1.0 + s.model_error[1])
+    return Damping(base.hook_bar_nms_rad * scale, base.elbow_nms_rad * scale)
+
+
+def _sim_config(
+    s: Scenario, ladder: Ladder, urdf: Path | None, damping: Damping, seed: int
+) -> SimConfig:
+    contact = ContactParameters(hook_bar_damping_nms_rad=damping.hook_bar_nms_rad)
+    obstacles = ()
+    if s.box:
+        target_y = ladder.bar_yz(2)[0]
+        obstacles = (Obstacle(centre_y_m=target_y, size_m=BOX_SIZE_M, mass_kg=BOX_MASS_KG),)
+    masses = ()
+    if s.added_mass_kg > 0.0:
+        masses = (AddedMass(Support.HOOK_2, s.added_mass_kg, ADDED_MASS_DISTANCE_M),)
+    noise = ChannelNoise(std=s.sensor_std)
+    sensors = (
+        SensorConfig(
+            elbow_pos_rad=noise,
+            elbow_vel_rad_s=noise,
+            imu_gyro_rad_s=noise,
+            imu_attitude_rad=noise,
+        )
+        if s.sensor_std > 0.0
+        else SensorConfig()
+    )
+    return SimConfig(
+        scene=SceneConfig(
+            ladder=ladder,
+            contact=contact,
+            urdf_path=urdf,
+            obstacles=obstacles,
+            added_masses=masses,
+        ),
+        actuator=ActuatorConfig(
+            time_constant_s=s.torque_lag_s, torque_noise_std_nm=s.torque_noise_std_nm
+        ),
+        sensors=sensors,
+        seed=seed,
+    )
+
+
+def _perturbed(s: Scenario, sim: SimBackend, rng: np.random.Generator) -> Backend:
+    """``sim`` behind the scenario's wrappers: settling before the ground truth is judged,
+    a random push on the swing arm, late readings."""
+    backend: Backend = SettleOnClose(sim, SETTLE_S)
+    if s.impulse_ns > 0.0:
+        at_s = float(rng.uniform(*IMPULSE_WINDOW_S))
+        angle = float(rng.uniform(0.0, 2.0 * math.pi))
+        magnitude = s.impulse_ns / IMPULSE_DURATION_S
+        backend = Impulse(backend, at_s, (magnitude * math.cos(angle), magnitude * math.sin(angle)))
+    delay_ticks = round(s.delay_s / sim.control_period_s)
+    if delay_ticks > 0:
+        backend = DelayedReadings(backend, delay_ticks)
+    return backend
+
+
+def run_trial(trial: Trial) -> dict:
+    """``fly_trial``, with a trial that raises recorded as a row of outcome "error"."""
+    began = time.perf_counter()
+    try:
+        return fly_trial(trial)
+    except Exception as exc:  # one broken trial must not end a campaign of hundreds
+        log.exception("trial %s failed", trial)
+        return {
+            **dict.fromkeys(RESULT_COLUMNS),
+            "scenario": trial.scenario.name,
+            "family": trial.scenario.family,
+            "level": trial.scenario.level,
+            "controller": trial.controller,
+            "seed": trial.seed,
+            "success": False,
+            "outcome": "error",
+            "bars_advanced": 0,
+            "recoveries": 0,
+            "swings": 0,
+            "wall_s": time.perf_counter() - began,
+            "message": f"{exc.__class__.__name__}: {exc}",
+        }
+
+
+def fly_trial(trial: Trial) -> dict:
+    """Fly one trial in the contact sim; the result row (``RESULT_COLUMNS``).
+
+    Success means the tree succeeded and, in the simulation's ground truth after
+    ``SETTLE_S`` at zero torque, a hook is seated on the bar the mission had to reach.
+    """
+    began = time.perf_counter()
+    s = trial.scenario
+    seeds = np.random.SeedSequence(trial.seed)
+    sim_seed = int(seeds.generate_state(1)[0])
+    rng = np.random.default_rng(seeds.spawn(1)[0])
+    nominal = _robot(str(default_urdf()))
+    mission, target_bar = _mission(s, trial.controller, rng)
+    plant_urdf = None
+    if s.model_error is not None and s.model_error[0] != "damping":
+        plant_urdf = _scaled_urdf(s.model_error[0], 1.0 / (1.0 + s.model_error[1]))
+    damping = plant_damping(s, trial.identified_damping)
+    sim = SimBackend(_sim_config(s, mission.ladder, plant_urdf, damping, sim_seed))
+    apply_elbow_damping(sim, damping.elbow_nms_rad)
+    backend = _perturbed(s, sim, rng)
+    runner = Runner(mission, backend, ImuPassThrough(nominal), nominal, max_time_s=s.max_time_s)
+    result = runner.run(seed=sim_seed)
+    truth = sim.ground_truth()
+    seated = target_bar in truth.seated_bar.values()
+    totals = result.totals.as_dict() if result.totals else dict.fromkeys(METRIC_KEYS)
+    return {
+        "scenario": s.name,
+        "family": s.family,
+        "level": s.level,
+        "controller": trial.controller,
+        "seed": trial.seed,
+        "success": bool(result.success and seated),
+        "outcome": result.outcome.value,
+        "bars_advanced": result.bars_advanced,
+        "recoveries": result.recoveries,
+        "swings": len(result.swings),
+        **totals,
+        "wall_s": time.perf_counter() - began,
+        "message": result.message
+        if seated or not result.success
+        else f"tree succeeded, but no hook is seated on bar {target_bar}",
+    }
