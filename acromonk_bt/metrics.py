@@ -14,14 +14,39 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-METRIC_KEYS = (
-    "max_torque_nm",
-    "rms_pos_rad",
-    "rms_vel_rad_s",
-    "rms_torque_nm",
-    "energy_j",
-    "duration_s",
+# Every metric once: its key (in reports, JSON and CSV), the label people read, its unit.
+METRIC_TABLE = (
+    ("max_torque_nm", "max |tau|", "N m"),
+    ("rms_pos_rad", "RMS pos error", "rad"),
+    ("rms_vel_rad_s", "RMS vel error", "rad/s"),
+    ("rms_torque_nm", "RMS tau error", "N m"),
+    ("energy_j", "energy", "J"),
+    ("duration_s", "duration", "s"),
 )
+METRIC_KEYS = tuple(key for key, _, _ in METRIC_TABLE)
+_LABEL_UNIT = {key: (label, unit) for key, label, unit in METRIC_TABLE}
+
+
+def metric_label(key: str) -> str:
+    """The label of metric ``key``, without its unit."""
+    return _LABEL_UNIT[key][0]
+
+
+def metric_unit(key: str) -> str:
+    """The unit of metric ``key`` (SI, as its key says)."""
+    return _LABEL_UNIT[key][1]
+
+
+def metric_heading(key: str) -> str:
+    """A column heading: label and unit, e.g. ``energy J``."""
+    label, unit = _LABEL_UNIT[key]
+    return f"{label} {unit}"
+
+
+def format_metric(value: float | None, digits: int = 3) -> str:
+    """A metric for people: fixed ``digits``; "-" when there is none (None or NaN: no tick
+    had a plan to track). Infinities print as such: a diverged value must show."""
+    return "-" if value is None or math.isnan(value) else f"{value:.{digits}f}"
 
 
 @dataclass(frozen=True)

@@ -20,9 +20,11 @@ from acromonk_bt.eval.report import markdown, plot_success, summarize, write_tex
 from acromonk_bt.eval.scenarios import default_scenarios, select
 from acromonk_bt.eval.sysid import read_parameters
 from acromonk_bt.eval.trial import trials_of
+from acromonk_bt.metrics import format_metric, metric_heading
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")
+_PRINTED = ("energy_j", "duration_s")  # the metrics on the console; report.md has all
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -138,14 +140,13 @@ def run(args: argparse.Namespace) -> int:
     write_text(out / "report.md", markdown(cells, scenarios, header))
     plot_success(cells, scenarios, out)
     print_table(
-        ["scenario", "controller", "success", "energy J", "duration s"],
+        ["scenario", "controller", "success", *map(metric_heading, _PRINTED)],
         [
             [
                 c.scenario,
                 c.controller,
                 f"{c.successes}/{c.trials}",
-                f"{c.means['energy_j']:.3f}",
-                f"{c.means['duration_s']:.3f}",
+                *(format_metric(c.means[k]) for k in _PRINTED),
             ]
             for c in cells
         ],

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 from acromonk_bt.cli import EXIT_OK
 from acromonk_bt.commands.common import print_table
 from acromonk_bt.eval.logs import FORMATS, read_log
+from acromonk_bt.metrics import format_metric, metric_label, metric_unit
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -29,8 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _fmt(value: float | None, digits: int = 3) -> str:
-    return "-" if value is None or math.isnan(value) else f"{value:.{digits}f}"
+def _row(key: str, value: float | None, label: str | None = None) -> list[str]:
+    """One metric's line; ``label`` names another quantity in the same unit (Table IV's)."""
+    return [label or metric_label(key), format_metric(value), metric_unit(key)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -44,16 +45,16 @@ def run(args: argparse.Namespace) -> int:
     print_table(
         ["metric", "value", "unit"],
         [
-            ["max |tau|", _fmt(t["max_torque_nm"]), "N m"],
-            ["energy (signed elbow work)", _fmt(t["energy_j"]), "J"],
-            ["transport duration", _fmt(t["duration_s"]), "s"],
+            _row("max_torque_nm", t["max_torque_nm"]),
+            _row("energy_j", t["energy_j"]),
+            _row("duration_s", t["duration_s"]),
             ["swings", str(report["swings"]), ""],
-            ["RMS elbow pos error", _fmt(t["rms_pos_rad"]), "rad"],
-            ["RMS elbow vel error", _fmt(t["rms_vel_rad_s"]), "rad/s"],
-            ["RMS torque error vs plan", _fmt(t["rms_torque_nm"]), "N m"],
-            ["Table IV avg RMS pos (both joints)", _fmt(paper["rms_pos_rad"]), "rad"],
-            ["Table IV avg RMS vel (both joints)", _fmt(paper["rms_vel_rad_s"]), "rad/s"],
-            ["Table IV RMS torque (meas - cmd)", _fmt(paper["rms_torque_nm"]), "N m"],
+            _row("rms_pos_rad", t["rms_pos_rad"]),
+            _row("rms_vel_rad_s", t["rms_vel_rad_s"]),
+            _row("rms_torque_nm", t["rms_torque_nm"]),
+            _row("rms_pos_rad", paper["rms_pos_rad"], "Table IV avg RMS pos (both joints)"),
+            _row("rms_vel_rad_s", paper["rms_vel_rad_s"], "Table IV avg RMS vel (both joints)"),
+            _row("rms_torque_nm", paper["rms_torque_nm"], "Table IV RMS torque (meas - cmd)"),
         ],
     )
     return EXIT_OK

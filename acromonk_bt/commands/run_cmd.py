@@ -16,7 +16,7 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.metrics import Metrics
+from acromonk_bt.metrics import METRIC_KEYS, Metrics, format_metric, metric_heading
 from acromonk_bt.model import RobotModel
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner, RunResult
@@ -171,19 +171,8 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK if result.success else EXIT_FAILURE
 
 
-def _fmt(value: float, digits: int = 3) -> str:
-    return "-" if math.isnan(value) else f"{value:.{digits}f}"
-
-
 def _metric_cells(m: Metrics) -> list[str]:
-    return [
-        _fmt(m.max_torque_nm),
-        _fmt(m.rms_pos_rad),
-        _fmt(m.rms_vel_rad_s),
-        _fmt(m.rms_torque_nm),
-        _fmt(m.energy_j),
-        _fmt(m.duration_s),
-    ]
+    return [format_metric(getattr(m, key)) for key in METRIC_KEYS]
 
 
 def print_summary(name: str, result: RunResult) -> None:
@@ -214,12 +203,7 @@ def print_summary(name: str, result: RunResult) -> None:
             "controller",
             "support",
             "success",
-            "max|tau| Nm",
-            "rms pos rad",
-            "rms vel rad/s",
-            "rms tau Nm",
-            "energy J",
-            "duration s",
+            *map(metric_heading, METRIC_KEYS),
         ],
         rows,
     )

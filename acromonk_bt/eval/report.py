@@ -12,17 +12,19 @@ import numpy as np
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.eval.scenarios import PAPER_SUCCESS, PAPER_TABLE_IV, Scenario
+from acromonk_bt.metrics import format_metric, metric_heading
 
 NOMINAL = "nominal_bf"
 _NO_LEVEL = ("nominal", "box", "initial_noise")  # families without a size to print
 NOMINAL_LEVEL = {"spacing": 0.34}  # where the nominal swing sits on a sweep (0 elsewhere)
+# Table IV's order: energy, duration, max |tau|, then the tracking errors
 _METRICS = (
-    ("energy_j", "energy J"),
-    ("duration_s", "duration s"),
-    ("max_torque_nm", "max abs tau N m"),
-    ("rms_pos_rad", "RMS pos rad"),
-    ("rms_vel_rad_s", "RMS vel rad/s"),
-    ("rms_torque_nm", "RMS tau N m"),
+    "energy_j",
+    "duration_s",
+    "max_torque_nm",
+    "rms_pos_rad",
+    "rms_vel_rad_s",
+    "rms_torque_nm",
 )
 
 
@@ -64,15 +66,11 @@ def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: 
                     controller=c,
                     trials=len(mine),
                     successes=sum(bool(r["success"]) for r in mine),
-                    means={k: _mean([r[k] for r in mine]) for k, _ in _METRICS},
+                    means={k: _mean([r[k] for r in mine]) for k in _METRICS},
                     outcomes=outcomes,
                 )
             )
     return cells
-
-
-def _fmt(value: float, digits: int = 3) -> str:
-    return "-" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
 
 
 def _paper(scenario: str, controller: str, key: str) -> str:
@@ -92,7 +90,7 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
     )
     lines.append("")
     columns = ["scenario", "level", "controller", "trials", "success", "paper success"]
-    columns += [label for _, label in _METRICS] + ["outcomes"]
+    columns += [metric_heading(k).replace("|", "\\|") for k in _METRICS] + ["outcomes"]
     lines.append("| " + " | ".join(columns) + " |")
     lines.append("|" + "---|" * len(columns))
     for cell in cells:
@@ -108,7 +106,8 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
             PAPER_SUCCESS.get(cell.scenario, {}).get(cell.controller, ""),
         ]
         row += [
-            _fmt(cell.means[k]) + _paper(cell.scenario, cell.controller, k) for k, _ in _METRICS
+            format_metric(cell.means[k]) + _paper(cell.scenario, cell.controller, k)
+            for k in _METRICS
         ]
         row.append(outcomes)
         lines.append("| " + " | ".join(row) + " |")
