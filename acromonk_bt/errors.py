@@ -15,3 +15,12 @@ class UsageError(Exception):
         if hint:
             text += f" (hint: {hint})"
         super().__init__(text)
+
+
+def require_at_least(where: str, config: object, names: tuple[str, ...], minimum: int = 1) -> None:
+    """A config's counts checked when it is made: the first of its fields ``names`` below
+    ``minimum`` raises ``UsageError`` naming the field and its value."""
+    for name in names:
+        value = getattr(config, name)
+        if value < minimum:
+            raise UsageError(where, f"{name} = {value}", f"use >= {minimum}")

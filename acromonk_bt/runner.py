@@ -31,7 +31,6 @@ from acromonk_bt.model import RobotModel, Support, motor_sign
 log = logging.getLogger(__name__)
 
 DEFAULT_SAFETY_LIMIT_NM = 5.0  # every node's request fits (FR kick 5 N m, swings 3 N m)
-_NAN4 = np.full(4, math.nan)
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
 _status_code = STATUS_CODE.__getitem__
@@ -229,7 +228,7 @@ class Runner:
         for key, value in self.mission.blackboard.items():
             self.bb.set(key, value)
         self.bb.set(keys.TIME_S, 0.0)
-        self.bb.set(keys.X, _NAN4)
+        self.bb.set(keys.X, keys.NAN_X)
         self.bb.set(keys.VALID, False)
         self.bb.set(keys.SUPPORT, Support(start.support))
         self.bb.set(keys.BAR, start.support_bar)
@@ -242,7 +241,7 @@ class Runner:
     def _clear_command(self) -> None:
         """No node commanding the elbow this tick means zero torque, never a stale one."""
         self.bb.set(keys.TORQUE_NM, 0.0)
-        self.bb.set(keys.DESIRED_X, _NAN4)
+        self.bb.set(keys.DESIRED_X, keys.NAN_X)
         self.bb.set(keys.DESIRED_U_NM, math.nan)
         self.bb.set(keys.PHASE, "")
 

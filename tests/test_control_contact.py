@@ -15,9 +15,9 @@ from acromonk_bt.backend import InitialCondition
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rollout import Rollout, TrackingErrors, tracking_errors
+from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.ladder import DEFAULT_BAR_RADIUS_M
 from acromonk_bt.model import Support, motor_sign
-from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.sim.backend import SimBackend
 
 SUPPORT_BAR = 2

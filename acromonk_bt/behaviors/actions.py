@@ -20,9 +20,9 @@ from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
+from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
-from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.trajectory import Trajectory
 
 log = logging.getLogger(__name__)

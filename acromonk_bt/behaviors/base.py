@@ -11,9 +11,6 @@ from py_trees.common import Access, Status
 from acromonk_bt.behaviors import keys
 from acromonk_bt.model import Support
 
-_NAN4 = np.full(4, math.nan)
-_NAN4.setflags(write=False)
-
 
 class AcromonkBehaviour(py_trees.behaviour.Behaviour):
     """A behaviour that reads the estimated state and mission time; subclasses add keys.
@@ -43,7 +40,7 @@ class AcromonkBehaviour(py_trees.behaviour.Behaviour):
         return self.bb.get(keys.SUPPORT)
 
     def _command(
-        self, torque_nm: float, desired_x: np.ndarray = _NAN4, desired_u_nm: float = math.nan
+        self, torque_nm: float, desired_x: np.ndarray = keys.NAN_X, desired_u_nm: float = math.nan
     ) -> None:
         """Request ``torque_nm`` (pinned u of the current support) for this tick."""
         self.bb.set(keys.TORQUE_NM, float(torque_nm))

@@ -7,7 +7,10 @@ the bookkeeping of where the robot is on the ladder; ``/swing/*`` feeds the metr
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+import numpy as np
 
 TIME_S = "/state/time_s"  # backend clock of the current reading, s
 X = "/state/x"  # estimated pinned state [q1, q2, dq1, dq2] of the current support
@@ -22,6 +25,10 @@ START_BAR = "/mission/start_bar"  # index of the support bar when the mission st
 RECOVERIES = "/mission/recoveries"  # number of recovery swings started
 SWINGS = "/swing/records"  # list of SwingRecord, one per swing started (bounded by swings)
 ACTIVE_SWING = "/swing/active"  # index into SWINGS of the running swing, -1 when none
+
+# The value of X before the first estimate and of DESIRED_X outside swings (read-only).
+NAN_X = np.full(4, math.nan)
+NAN_X.setflags(write=False)
 
 # Keys the runner itself initialises before the first tick.
 RUNNER_KEYS = (

@@ -40,7 +40,7 @@ from acromonk_bt.hw.imu import (
 )
 from acromonk_bt.hw.motor import MotorConvention, make_torque_command
 from acromonk_bt.hw.plant import initial_state
-from acromonk_bt.hw.runlog import TickLog
+from acromonk_bt.hw.runlog import CanLog
 from acromonk_bt.hw.safety import (
     EXIT_SIGNAL,
     SafetyStop,
@@ -155,7 +155,7 @@ class HwBackend:
             query_resolution=_query_resolution(config),
             transport=self._transport,
         )
-        self._log = TickLog(log_path)
+        self._log = CanLog(log_path)
         self._placer = placer
         self._on_close = on_close
         self._frame: SensorFrame | None = None

@@ -1,4 +1,6 @@
-"""The backend's own tick log: one CSV row per CAN cycle, flushed as it is written.
+"""The hardware backend's CAN log: one CSV row per CAN cycle, flushed as it is written.
+
+(The runner's per-tick arrays are ``runner.TickLog``; this is the backend's own file.)
 
 A run that ends in a stop leaves a complete file: every tick up to the fault, then one row
 whose ``event`` column holds the reason.
@@ -28,7 +30,7 @@ COLUMNS = (
 )
 
 
-class TickLog:
+class CanLog:
     """Append-only CSV at ``path`` (None: log nothing)."""
 
     def __init__(self, path: str | Path | None) -> None:

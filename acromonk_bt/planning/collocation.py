@@ -15,12 +15,12 @@ from dataclasses import dataclass, field
 import casadi as cs
 import numpy as np
 
+from acromonk_bt.hook_shell import shell_rest_yz
 from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import TrajoptConfig
 from acromonk_bt.planning.dynamics import SymbolicDynamics, symbolic_dynamics
-from acromonk_bt.planning.shell import shell_rest_yz
 from acromonk_bt.trajectory import Trajectory
 
 log = logging.getLogger(__name__)

@@ -9,9 +9,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from acromonk_bt.hook_shell import shell_gap_m
 from acromonk_bt.model import PinnedModel
 from acromonk_bt.planning.config import TrajoptConfig
-from acromonk_bt.planning.shell import shell_gap_m
 from acromonk_bt.trajectory import Trajectory
 
 SAMPLE_RATE_HZ = 1000.0
@@ -90,7 +90,7 @@ def check_plan(
     bar_radius_m: float = 0.0,
 ) -> PlanCheck:
     """Limits, clearance and dynamics residual along ``splines`` sampled at ``rate_hz``;
-    with ``shell_rest_yz`` (planning.shell) also the hook shell's gap to the bars.
+    with ``shell_rest_yz`` (hook_shell) also the hook shell's gap to the bars.
 
     ``splines`` must carry the collocation knot slopes (``CollocationSolution.trajectory()``)
     so that the residual measures the plan, not a re-fit.

@@ -26,7 +26,7 @@ from acromonk_bt.control.base import Controller
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import RLPolicy
-from acromonk_bt.errors import UsageError
+from acromonk_bt.errors import UsageError, require_at_least
 from acromonk_bt.rl.env import BFEnvConfig
 from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.export import policy_from_model
@@ -67,9 +67,7 @@ class CloneConfig:
     def __post_init__(self) -> None:
         if self.expert not in EXPERTS:
             raise UsageError("rl train", f"--warm-start {self.expert}", "one of tvlqr, pd")
-        for name in ("expert_episodes", "epochs_per_round", "batch_size"):
-            if getattr(self, name) < 1:
-                raise UsageError("rl train", f"{name} = {getattr(self, name)}", "use >= 1")
+        require_at_least("rl train", self, ("expert_episodes", "epochs_per_round", "batch_size"))
         if self.dagger_rounds < 0 or self.dagger_episodes < 1:
             raise UsageError("rl train", "DAgger rounds must be >= 0 with >= 1 episode each")
 

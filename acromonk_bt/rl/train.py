@@ -29,7 +29,7 @@ from stable_baselines3.common.monitor import Monitor
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.control.rl_policy import RLPolicy
-from acromonk_bt.errors import UsageError
+from acromonk_bt.errors import UsageError, require_at_least
 from acromonk_bt.rl.clone import CloneConfig, warm_start
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 from acromonk_bt.rl.episode import BFSwing
@@ -64,11 +64,10 @@ class TrainConfig:
     landing_trials: int = 50
 
     def __post_init__(self) -> None:
-        if self.total_timesteps < 0:
-            raise UsageError("rl train", f"total_timesteps = {self.total_timesteps}", "use >= 0")
-        for name in ("eval_every_steps", "eval_episodes", "landing_every_steps"):
-            if getattr(self, name) < 1:
-                raise UsageError("rl train", f"{name} = {getattr(self, name)}", "use >= 1")
+        require_at_least("rl train", self, ("total_timesteps",), minimum=0)
+        require_at_least(
+            "rl train", self, ("eval_every_steps", "eval_episodes", "landing_every_steps")
+        )
         if self.checkpoint_every_steps < 1 or self.progress_every_steps < 1:
             raise UsageError("rl train", "checkpoint and progress intervals must be >= 1")
 
