@@ -28,7 +28,7 @@ from acromonk_bt.eval.campaign import (
 )
 from acromonk_bt.eval.report import markdown, plot_success, summarize
 from acromonk_bt.eval.scenarios import Scenario, default_scenarios
-from acromonk_bt.eval.sysid import Damping
+from acromonk_bt.identified import JointParameters
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 
@@ -217,11 +217,13 @@ def test_every_scenario_runs_without_errors_for_pd_and_tvlqr(tmp_path):
 
 
 def test_identified_damping_reaches_the_plant_and_model_errors_scale_it():
-    fitted = Damping(0.08, 0.07)
-    assert plant_damping(SCENARIOS["model_damping_25"], fitted) == Damping(
-        pytest.approx(0.064), pytest.approx(0.056)
-    )
-    assert plant_damping(SCENARIOS["nominal_bf"], None) == Damping(0.044, 0.06)
+    fitted = JointParameters(0.08, 0.07, elbow_armature_kg_m2=0.006)
+    scaled = plant_damping(SCENARIOS["model_damping_25"], fitted)
+    # a 25 % damping error scales both viscous terms by 1 / 1.25 and nothing else
+    assert scaled.hook_bar_viscous_nms_rad == pytest.approx(0.064)
+    assert scaled.elbow_viscous_nms_rad == pytest.approx(0.056)
+    assert scaled.elbow_armature_kg_m2 == 0.006
+    assert plant_damping(SCENARIOS["nominal_bf"], None) == JointParameters(0.044, 0.06)
     trial = Trial(short("nominal_bf", 1.0), "pd", 0)
     urdf, identified = run_trial(trial), run_trial(replace(trial, identified_damping=fitted))
     assert urdf["energy_j"] != pytest.approx(identified["energy_j"], rel=1e-6)

@@ -1,4 +1,4 @@
-"""`acromonk sysid`: damping identified by replaying torques in the contact scene."""
+"""`acromonk sysid`: joint parameters identified by replaying the robot's torques."""
 
 from __future__ import annotations
 
@@ -6,80 +6,145 @@ import json
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from acromonk_bt.cli import main
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.sysid import (
-    Damping,
     FitOptions,
+    PlanarDynamics,
     Replay,
-    cost,
     identify,
-    read_parameters,
+    parameter_matrix,
     replay_of_swing,
-    scene_damping,
     simulate,
+    simulate_in_scene,
+    trajectory_error,
+)
+from acromonk_bt.identified import JointParameters, load_identified
+from acromonk_bt.model import RobotModel, Support
+
+FITTED_PARAMETERS = JointParameters(
+    hook_bar_viscous_nms_rad=0.03,
+    elbow_viscous_nms_rad=0.08,
+    elbow_armature_kg_m2=0.006,
+    elbow_coulomb_nm=0.05,
+    elbow_torque_scale=1.1,
 )
 
 
-def test_the_scene_starts_from_the_urdf_damping():
-    assert scene_damping() == Damping(0.044, 0.06)
+@pytest.fixture(scope="module")
+def dynamics() -> PlanarDynamics:
+    return PlanarDynamics.of(RobotModel().pinned(Support.HOOK_1))
 
 
-def test_shgo_recovers_the_damping_a_simulated_log_was_made_with():
-    """A 1 s swing driven by 0.6 N m at 1.2 Hz, simulated with (0.09, 0.03): the fit finds them."""
+def test_the_closed_form_is_the_pinocchio_model(dynamics):
+    """With the URDF's damping and no armature the closed form is Pinocchio's ABA."""
+    pinned = RobotModel(damping=True).pinned(Support.HOOK_1)
+    p = parameter_matrix([JointParameters.urdf()])
+    for x in np.random.default_rng(1).uniform(-3.0, 3.0, (20, 4)):
+        ddq = np.array(dynamics.acceleration(x[:, None], 0.7, p))[:, 0]
+        assert ddq == pytest.approx(pinned.forward_dynamics(x, 0.7)[2:], rel=1e-9, abs=1e-9)
+
+
+def test_the_replay_integrates_the_pinned_model(dynamics):
+    """1 s of a swing under a sine torque: the RK4 replay and SciPy's solve_ivp on the
+    Pinocchio model agree to 1e-5 rad (integration error only)."""
     t = np.arange(0.0, 1.0, 1.0 / 300.0)
-    torque = 0.6 * np.sin(2.0 * np.pi * 1.2 * t)
-    x0 = np.array([-0.3, -1.0, 0.0, 0.0])
-    truth = Damping(0.09, 0.03)
-    made = simulate(Replay(t, np.zeros((t.size, 4)), torque, x0), truth)
-    result = identify(Replay(t, made, torque, x0), Damping(0.044, 0.06), FitOptions(n_points=8))
-    assert result.after.hook_bar_nms_rad == pytest.approx(0.09, abs=0.005)
-    assert result.after.elbow_nms_rad == pytest.approx(0.03, abs=0.003)
-    assert result.rms_before[0] > 0.1 and result.rms_after[0] < 1e-3
+    torque = 0.8 * np.sin(2.0 * np.pi * 1.3 * t)
+    x0 = np.array([-0.56, -1.93, -0.45, 1.4])
+    replay = Replay("sine", t, np.tile(x0, (t.size, 1)), torque)
+    ours = simulate(replay, parameter_matrix([JointParameters.urdf()]), dynamics)[0]
+    pinned = RobotModel(damping=True).pinned(Support.HOOK_1)
+
+    def f(time_s, x):
+        k = min(int(np.searchsorted(t, time_s, side="right")) - 1, t.size - 1)
+        return pinned.forward_dynamics(x, torque[k])
+
+    reference = solve_ivp(f, (0.0, t[-1]), x0, t_eval=t, rtol=1e-10, atol=1e-10, max_step=1e-3)
+    assert np.max(np.abs(ours[:, :2] - reference.y[:2].T)) < 1e-5
 
 
-def test_the_first_swing_of_the_5x_log_replays_from_its_initial_state(upstream_dir):
+def test_differential_evolution_recovers_the_parameters_a_log_was_made_with(dynamics):
+    """A 1.5 s swing made with known parameters: the fit brings the replay error from
+    > 0.05 rad to < 5 mrad and finds the armature and torque scale within 10 %."""
+    t = np.arange(0.0, 1.5, 1.0 / 300.0)
+    torque = 1.2 * np.sin(2.0 * np.pi * 1.1 * t) + 0.4 * np.sin(2.0 * np.pi * 2.9 * t)
+    x0 = np.array([-0.5, -1.9, -0.4, 1.4])
+    made = simulate(
+        Replay("made", t, np.tile(x0, (t.size, 1)), torque),
+        parameter_matrix([FITTED_PARAMETERS]),
+        dynamics,
+    )[0]
+    log = Replay("made", t, made, torque)
+    result = identify([log], [], JointParameters.urdf(), FitOptions(population=6, generations=25))
+    assert result.errors_before[0].rms_pos_rad > 0.05
+    assert result.errors_after[0].rms_pos_rad < 0.005
+    assert result.after.elbow_armature_kg_m2 == pytest.approx(0.006, rel=0.1)
+    assert result.after.elbow_torque_scale == pytest.approx(1.1, rel=0.1)
+
+
+def test_replays_start_at_the_logged_state_at_the_release_switch(upstream_dir):
+    log = read_log(upstream_dir / "hardware" / "BF_pd_5x.csv")
+    replay = replay_of_swing(log)
+    switch = int(np.flatnonzero(log.swing == 0)[0]) - 1  # the last BR sample
+    assert replay.x0 == pytest.approx(log.x[switch], abs=0.0)
+    assert replay.time_s[0] == 0.0 and replay.time_s[-1] == pytest.approx(1.95, abs=0.01)
+    # the older FB log runs its FR kick with an all-zero plan: the replay starts after it
+    fb = replay_of_swing(read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv"))
+    assert fb.x0[1] == pytest.approx(2.2, abs=0.05) and abs(fb.x0[3]) > 4.0
+    # a swing from rest (ZB) starts at its first sample
+    zb_log = read_log(upstream_dir / "hardware" / "ZB_pd_1x.csv")
+    assert replay_of_swing(zb_log).x0 == pytest.approx(zb_log.x[0], abs=0.0)
+
+
+def test_the_scene_takes_the_parameters_and_agrees_with_the_pinned_replay(upstream_dir, dynamics):
+    """The first 0.4 s of the 5x log in the contact scene and in the pinned model, with the
+    same armature, friction and torque scale: within 0.02 rad (the seated hook's clearance
+    and contact softness are the difference)."""
     replay = replay_of_swing(read_log(upstream_dir / "hardware" / "BF_pd_5x.csv"))
-    # the paper's BF starts near x_BR0 = [-0.63, -1.87, -0.63, 1.45] and lasts ~1.94 s
-    assert replay.x0[:2] == pytest.approx([-0.56, -1.93], abs=0.02)
-    assert replay.time_s[-1] == pytest.approx(1.94, abs=0.01)
-    simulated = simulate(replay.window(0.2), Damping(0.044, 0.06))
-    # open loop over the first 0.2 s, the replay stays within 0.1 rad of the robot
-    assert np.max(np.abs(simulated[:, :2] - replay.window(0.2).x[:, :2])) < 0.1
+    keep = replay.time_s <= 0.4
+    short = Replay("short", replay.time_s[keep], replay.x[keep], replay.torque_nm[keep])
+    scene = simulate_in_scene(short, FITTED_PARAMETERS)
+    pinned = simulate(short, parameter_matrix([FITTED_PARAMETERS]), dynamics)[0]
+    assert np.max(np.abs(scene[:, :2] - pinned[:, :2])) < 0.02
+    urdf = simulate(short, parameter_matrix([JointParameters.urdf()]), dynamics)[0]
+    # and the parameters matter there: the URDF's replay is further away than that
+    assert np.max(np.abs(urdf[:, :2] - pinned[:, :2])) > 0.02
 
 
-def test_sysid_cli_reduces_the_error_and_writes_scene_parameters(upstream_dir, tmp_path, capsys):
-    log = upstream_dir / "hardware" / "BF_pd_5x.csv"
-    out = tmp_path / "scene.yaml"
-    args = ["sysid", str(log), "--window", "0.5", "--points", "8", "--iters", "1", "--json"]
-    assert main([*args, "--write", str(out)]) == 0
+def test_sysid_cli_fits_validates_writes_and_plots(upstream_dir, tmp_path, capsys):
+    hw = upstream_dir / "hardware"
+    out = tmp_path / "identified.yaml"
+    args = ["sysid", str(hw / "BF_pd_5x.csv"), "--hold-out", str(hw / "BF_tvlqr_1x.csv")]
+    budget = ["--population", "3", "--generations", "2", "--json"]
+    assert main([*args, *budget, "--write", str(out), "--plots", str(tmp_path)]) == 0
     result = json.loads(capsys.readouterr().out)
-    replay = replay_of_swing(read_log(log)).window(0.5)
-    fitted = read_parameters(out)
-    assert fitted == Damping(**result["after"])
-    assert cost(replay, fitted) < cost(replay, Damping(0.044, 0.06))
-    assert result["rms_pos_rad"]["after"] < result["rms_pos_rad"]["before"]
+    assert result["fitted_logs"] == ["BF_pd_5x"] and result["held_out_logs"] == ["BF_tvlqr_1x"]
+    stored = load_identified(out)
+    assert stored.joints == JointParameters(**result["after"])
+    assert "BF_pd_5x" in stored.sources["elbow_armature_kg_m2"]
+    assert (tmp_path / "sysid_BF_tvlqr_1x.png").stat().st_size > 10_000
+    fitted = result["errors_after"]["BF_pd_5x"]["rms_pos_rad"]
+    assert fitted < result["errors_before"]["BF_pd_5x"]["rms_pos_rad"]
 
 
 def test_bad_input_is_a_one_line_error(tmp_path, capsys):
-    bad = tmp_path / "p.yaml"
-    bad.write_text("contact: {}\n", encoding="utf-8")
-    with pytest.raises(Exception, match="not a scene-parameter file"):
-        read_parameters(bad)
     log = tmp_path / "log.csv"
     log.write_text("meas_time,x\n0,1\n", encoding="utf-8")
     assert main(["sysid", str(log)]) == 2
-    assert main(["sysid", str(log), "--window", "-1"]) == 2
+    assert main(["sysid", str(log), "--generations", "0"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 2 and "--window" in err
+    assert err.count("\n") == 2 and "--generations" in err
 
 
 @pytest.mark.slow
-def test_full_first_swing_fit_reduces_the_rms_error(upstream_dir):
-    """The whole first BF swing of the 5x log, SHGO with 32 points and 2 iterations."""
-    replay = replay_of_swing(read_log(upstream_dir / "hardware" / "BF_pd_5x.csv"))
-    result = identify(replay, scene_damping())
-    assert result.rms_after[0] < 0.9 * result.rms_before[0]
-    for value in (result.after.hook_bar_nms_rad, result.after.elbow_nms_rad):
-        assert 0.0 <= value <= 0.15
+def test_the_shipped_parameters_replay_the_robot_better_than_the_urdf(upstream_dir, dynamics):
+    """Every shared log's first swing: the identified parameters' RMS error is below the
+    URDF's (the numbers are in docs/fidelity.md)."""
+    shipped = load_identified().joints
+    for name in ("BF_pd_5x", "BF_tvlqr_1x", "ZB_pd_1x", "ZF_pd_1x", "FB_pd_1x_"):
+        replay = replay_of_swing(read_log(upstream_dir / "hardware" / f"{name}.csv"))
+        p = parameter_matrix([JointParameters.urdf(), shipped])
+        urdf, identified = trajectory_error(replay, simulate(replay, p, dynamics))[0]
+        assert identified < urdf, name

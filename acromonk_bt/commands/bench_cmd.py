@@ -18,7 +18,7 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.campaign import progress_bar, run_campaign, trials_of
 from acromonk_bt.eval.report import markdown, plot_success, summarize, write_text
 from acromonk_bt.eval.scenarios import default_scenarios, select
-from acromonk_bt.eval.sysid import read_parameters
+from acromonk_bt.identified import load_identified
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")
@@ -54,7 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--scene-params",
         type=Path,
         metavar="YAML",
-        help="plant damping identified by 'acromonk sysid --write' (default: the URDF's)",
+        help="plant joint parameters from 'acromonk sysid --write' (default: the URDF's)",
     )
     parser.add_argument("--list", action="store_true", help="list the scenarios and exit")
     parser.set_defaults(func=run)
@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if args.address is not None and args.executor != "ray":
         raise UsageError("--address", "only applies to --executor ray")
     controllers = _controllers(args.controllers)
-    identified = read_parameters(args.scene_params) if args.scene_params else None
+    identified = load_identified(args.scene_params).joints if args.scene_params else None
     trials = trials_of(scenarios, controllers, args.trials, args.seed, identified)
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = args.out / stamp
@@ -128,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
         f"acromonk {__version__}, {platform.node()} ({os.cpu_count()} cores), "
         f"executor {args.executor}; {len(outcome.rows)} of {outcome.total} trials ran"
         + (" (interrupted)" if outcome.interrupted else "")
-        + f"; seeds {args.seed}..{args.seed + args.trials - 1}; plant damping "
+        + f"; seeds {args.seed}..{args.seed + args.trials - 1}; plant joint parameters "
         + (f"from {args.scene_params}" if identified else "the URDF's")
         + ".",
         "",

@@ -1,13 +1,17 @@
-"""``acromonk model info``: the robot's parameters as the URDF gives them."""
+"""``acromonk model info``: the robot's parameters as the URDF gives them; ``acromonk model
+hooks``: the hooks' profiles from the authors' meshes, fitted with capsules."""
 
 from __future__ import annotations
 
 import argparse
+import itertools
+from pathlib import Path
 
 import numpy as np
 
 from acromonk_bt.commands.common import add_model_argument, print_table
-from acromonk_bt.model import RobotModel
+from acromonk_bt.errors import UsageError
+from acromonk_bt.model import RobotModel, Support
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -16,6 +20,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     info = model_sub.add_parser("info", help="print masses, lengths, COMs, inertias, limits")
     add_model_argument(info)
     info.set_defaults(func=run_info)
+    hooks = model_sub.add_parser(
+        "hooks",
+        help="slice the hook meshes in the swing plane and fit capsule chains to them",
+        description="Read the authors' hook meshes (hook_1.STL, hook_2_*.STL) from MESH_DIR, "
+        "take each hook's profile in the swing plane, fill it with capsules and print the fit "
+        "error; --out writes a PNG per hook (profile over the fitted and the hand-made capsules).",
+    )
+    hooks.add_argument("mesh_dir", type=Path, metavar="MESH_DIR", help="upstream/models/meshes")
+    hooks.add_argument("--surface-radius-mm", type=float, default=0.5, help="outline capsules")
+    hooks.add_argument("--core-radius-mm", type=float, default=3.0, help="filling capsules")
+    hooks.add_argument("--out", type=Path, metavar="DIR", help="write hook_<n>_profile.png here")
+    hooks.set_defaults(func=run_hooks)
 
 
 def run_info(args: argparse.Namespace) -> int:
@@ -73,3 +89,66 @@ def _hanging_q1(robot: RobotModel) -> float:
         stiffness = pinned.gravity(np.array([q1 + 1e-6, 0.0]))[0] - g
         q1 -= g * 1e-6 / stiffness
     return q1
+
+
+def run_hooks(args: argparse.Namespace) -> int:
+    try:
+        from acromonk_bt.sim import hook_profile as hp
+    except ImportError as exc:
+        raise UsageError(
+            "acromonk model hooks", f"needs {exc.name}", "pip install numpy-stl shapely"
+        ) from None
+    if not (0.0 < args.surface_radius_mm <= args.core_radius_mm):
+        raise UsageError("--surface-radius-mm", "must be > 0 and at most --core-radius-mm")
+    if args.out is not None and not args.out.is_dir():
+        raise UsageError(f"--out {args.out}", "the folder does not exist", "create it first")
+    bar_m = hp.bar_radius_m(args.mesh_dir)
+    rows = []
+    for hook in (Support.HOOK_1, Support.HOOK_2):
+        profile = hp.hook_profile(args.mesh_dir, hook)
+        capsules = hp.capsule_cover(
+            profile, args.surface_radius_mm * 1e-3, args.core_radius_mm * 1e-3
+        )
+        groove_tip = hp.fit_error_m(profile, capsules, hp.GROOVE_TIP_RADIUS_M)
+        rows.append(
+            [
+                hook.value,
+                str(len(capsules)),
+                f"{hp.fit_error_m(profile, capsules) * 1e3:.2f}",
+                f"{groove_tip * 1e3:.2f}",
+                f"{hp.groove_radius_m(profile) * 1e3:.2f}",
+            ]
+        )
+        if args.out is not None:
+            _write_hook_png(args.out / f"{hook.value}_profile.png", hook, profile, capsules, bar_m)
+    print(f"bar radius (stick mesh) {bar_m * 1e3:.2f} mm")
+    print_table(
+        [
+            "hook",
+            "capsules",
+            "fit error, whole outline mm",
+            f"fit error, groove and tip (< {hp.GROOVE_TIP_RADIUS_M * 1e3:.0f} mm) mm",
+            "groove radius mm",
+        ],
+        rows,
+    )
+    return 0
+
+
+def _write_hook_png(path: Path, hook: Support, profile, capsules, bar_m: float) -> None:
+    from acromonk_bt.hooks import ARM_ATTACH_D_M, HookGeometry
+    from acromonk_bt.viz.fidelity import hook_profile_figure
+    from acromonk_bt.viz.figures import save_figure
+
+    geometry = HookGeometry()
+    elbow_yz = RobotModel().pinned(Support.HOOK_1).joint_position(2, np.zeros(2))
+    elbow_f = float(elbow_yz[0])  # hook_1 hanging straight: f is world y
+    line = geometry.centreline_df(bar_m, np.array([ARM_ATTACH_D_M, elbow_f]))
+    hand_made = [(np.array([a, b]), geometry.capsule_radius_m) for a, b in itertools.pairwise(line)]
+    fitted = [(np.array([c.a, c.b]), c.radius_m) for c in capsules]
+    title = (
+        f"{hook.value}: mesh profile in the swing plane (canonical hook frame) over "
+        f"{len(capsules)} fitted capsules and the scene's {len(hand_made)} hand-made ones"
+    )
+    outline = np.asarray(profile.exterior.coords)
+    save_figure(hook_profile_figure(outline, fitted, hand_made, bar_m, title), path, dpi=90)

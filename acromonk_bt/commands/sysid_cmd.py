@@ -1,94 +1,160 @@
-"""``acromonk sysid``: fit the scene's hook-on-bar and elbow damping to a robot log."""
+"""``acromonk sysid``: fit the elbow's armature, friction and torque scale and the hook-on-bar
+damping to robot logs, and validate on logs the fit did not use."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 from acromonk_bt.cli import EXIT_OK
 from acromonk_bt.commands.common import print_table
 from acromonk_bt.errors import UsageError
-from acromonk_bt.eval.logs import FORMATS, read_log
 from acromonk_bt.eval.sysid import (
+    FITTED,
     FitOptions,
+    PlanarDynamics,
+    Replay,
+    SysidResult,
     identify,
-    replay_of_swing,
-    scene_damping,
-    write_parameters,
+    parameter_matrix,
+    replays_of,
+    simulate,
+    simulate_in_scene,
+    trajectory_error,
 )
+from acromonk_bt.identified import JointParameters, load_identified, write_identified
+from acromonk_bt.model import RobotModel, Support
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "sysid",
-        help="fit hook-on-bar and elbow damping by replaying a robot log's torques in the sim",
-        description="Replay the measured elbow torques of one swing of LOG in the MuJoCo scene "
-        "from the log's initial state, fit the two viscous dampings with SciPy's SHGO and print "
-        "them with the RMS trajectory error before and after.",
+        help="fit joint friction, armature and torque scale by replaying robot logs",
+        description="Replay the first swing of each LOG from the logged state at its release "
+        "switch with the logged elbow torque, in the pinned model, and fit the elbow's "
+        "armature, viscous and Coulomb friction and torque scale and the hook-on-bar damping "
+        "jointly over the LOGs with SciPy's differential evolution; print the RMS error of "
+        "every log (fitted and --hold-out) before and after.",
     )
-    parser.add_argument("log", type=Path, metavar="LOG", help="robot log (upstream/hardware/*.csv)")
-    parser.add_argument("--format", choices=FORMATS, help="log format (default: detected)")
-    parser.add_argument("--swing", type=int, default=0, help="which swing, from 0 (default 0)")
+    parser.add_argument("logs", type=Path, nargs="+", metavar="LOG", help="logs to fit on")
     parser.add_argument(
-        "--window", type=float, metavar="S", help="fit only the swing's first S seconds"
+        "--hold-out", type=Path, nargs="+", default=[], metavar="LOG", help="logs to validate on"
     )
-    parser.add_argument("--points", type=int, default=32, help="SHGO sampling points (32)")
-    parser.add_argument("--iters", type=int, default=2, help="SHGO iterations (2)")
     parser.add_argument(
-        "--write", type=Path, metavar="PATH", help="store the fit as scene parameters (YAML)"
+        "--start",
+        type=Path,
+        metavar="YAML",
+        help="parameters to compare with (default: the URDF's dampings, no armature/friction)",
+    )
+    parser.add_argument("--population", type=int, default=8, help="DE population per parameter")
+    parser.add_argument("--generations", type=int, default=30, help="DE generations (30)")
+    parser.add_argument("--seed", type=int, default=0, help="DE seed (0)")
+    parser.add_argument("--write", type=Path, metavar="PATH", help="store the fit (YAML)")
+    parser.add_argument(
+        "--plots", type=Path, metavar="DIR", help="a PNG per log: logged against replayed states"
+    )
+    parser.add_argument(
+        "--scene",
+        action="store_true",
+        help="also replay the fit in the MuJoCo contact scene (slower) and print its error",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.window is not None and not (math.isfinite(args.window) and args.window > 0.0):
-        raise UsageError(f"--window {args.window}", "must be a positive number of seconds")
-    if args.points < 4 or args.iters < 1:
-        raise UsageError("--points/--iters", "need at least 4 points and 1 iteration")
-    if args.write is not None and not args.write.parent.is_dir():
-        raise UsageError(f"--write {args.write}", "the folder does not exist", "create it first")
-    replay = replay_of_swing(read_log(args.log, args.format), args.swing).window(args.window)
+    if args.population < 2 or args.generations < 1:
+        raise UsageError("--population/--generations", "need at least 2 and 1")
+    for flag, folder in (("--write", args.write and args.write.parent), ("--plots", args.plots)):
+        if folder is not None and not folder.is_dir():
+            raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
+    start = load_identified(args.start).joints if args.start else JointParameters.urdf()
+    fit_on, held_out = replays_of(args.logs), replays_of(args.hold_out)
     result = identify(
-        replay, scene_damping(), FitOptions(n_points=args.points, iterations=args.iters)
+        fit_on,
+        held_out,
+        start,
+        FitOptions(population=args.population, generations=args.generations, seed=args.seed),
     )
+    everything = fit_on + held_out
+    scene_rms = {r.name: _scene_rms(r, result.after) for r in everything} if args.scene else {}
     if args.write is not None:
-        write_parameters(args.write, result, str(args.log))
+        write_identified(args.write, result.after, _sources(result))
+    if args.plots is not None:
+        _write_plots(args.plots, fit_on + held_out, result)
     if args.json:
-        print(json.dumps(result.as_dict(), indent=2))
+        document = result.as_dict()
+        if scene_rms:
+            document["scene_rms_pos_rad"] = scene_rms
+        print(json.dumps(document, indent=2))
         return EXIT_OK
-    print(
-        f"{args.log}: swing {args.swing}, {replay.time_s.size} samples over "
-        f"{result.window_s:.3f} s; {result.evaluations} replays in {result.wall_s:.1f} s"
-    )
-    b, a = result.before, result.after
-    print_table(
-        [
-            "",
-            "hook-bar damping N m s/rad",
-            "elbow damping N m s/rad",
-            "RMS pos rad",
-            "RMS vel rad/s",
-        ],
-        [
-            [
-                "scene now",
-                f"{b.hook_bar_nms_rad:.4f}",
-                f"{b.elbow_nms_rad:.4f}",
-                f"{result.rms_before[0]:.4f}",
-                f"{result.rms_before[1]:.4f}",
-            ],
-            [
-                "fitted",
-                f"{a.hook_bar_nms_rad:.4f}",
-                f"{a.elbow_nms_rad:.4f}",
-                f"{result.rms_after[0]:.4f}",
-                f"{result.rms_after[1]:.4f}",
-            ],
-        ],
-    )
-    if args.write is not None:
-        print(f"wrote {args.write}")
+    _print(result, fit_on + held_out, scene_rms)
+    for path in (args.write,):
+        if path is not None:
+            print(f"wrote {path}")
     return EXIT_OK
+
+
+def _scene_rms(replay: Replay, joints: JointParameters) -> float:
+    simulated = simulate_in_scene(replay, joints)
+    return float(trajectory_error(replay, simulated[None])[0][0])
+
+
+def _sources(result: SysidResult) -> dict[str, str]:
+    fitted = ", ".join(result.fitted)
+    held = ", ".join(result.held_out) or "none"
+    after = {e.name: e.rms_pos_rad for e in result.errors_after}
+    rms = ", ".join(f"{name} {value:.3f}" for name, value in after.items())
+    text = (
+        f"fitted by acromonk sysid (differential evolution, first swings) on {fitted}; "
+        f"held out {held}; RMS position error rad: {rms}"
+    )
+    return dict.fromkeys(FITTED, text)
+
+
+def _print(result: SysidResult, replays: list[Replay], scene_rms: dict[str, float]) -> None:
+    durations = {r.name: (r.time_s.size, r.duration_s) for r in replays}
+    before = {e.name: e for e in result.errors_before}
+    rows = []
+    for e in result.errors_after:
+        n, duration = durations[e.name]
+        row = [
+            e.name,
+            "fit" if e.name in result.fitted else "held out",
+            f"{n} / {duration:.2f} s",
+            f"{before[e.name].rms_pos_rad:.3f}",
+            f"{e.rms_pos_rad:.3f}",
+            f"{e.rms_vel_rad_s:.3f}",
+        ]
+        if scene_rms:
+            row.append(f"{scene_rms[e.name]:.3f}")
+        rows.append(row)
+    header = ["log", "role", "samples", "RMS pos start rad", "RMS pos fit rad", "RMS vel fit rad/s"]
+    print(
+        f"{result.evaluations} replays in {result.wall_s:.1f} s (pinned model, hanging from hook_1)"
+    )
+    print_table(header + (["RMS pos scene rad"] if scene_rms else []), rows)
+    print()
+    print_table(
+        ["parameter", "start", "fitted"],
+        [
+            [name, f"{getattr(result.before, name):.5g}", f"{getattr(result.after, name):.5g}"]
+            for name in FITTED
+        ],
+    )
+
+
+def _write_plots(folder: Path, replays: list[Replay], result: SysidResult) -> None:
+    from acromonk_bt.viz.fidelity import replay_figure
+    from acromonk_bt.viz.figures import save_figure
+
+    dynamics = PlanarDynamics.of(RobotModel().pinned(Support.HOOK_1))
+    p = parameter_matrix([result.before, result.after])
+    after = {e.name: e.rms_pos_rad for e in result.errors_after}
+    for r in replays:
+        start, fitted = simulate(r, p, dynamics)
+        role = "fit" if r.name in result.fitted else "held out"
+        title = f"{r.name} ({role}): first swing replayed, RMS pos {after[r.name]:.3f} rad fitted"
+        figure = replay_figure(r.time_s, r.x, {"start": start, "fitted": fitted}, title)
+        save_figure(figure, folder / f"sysid_{r.name}.png", dpi=90)

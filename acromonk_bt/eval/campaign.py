@@ -37,13 +37,13 @@ from acromonk_bt.eval.scenarios import (
     BOX_SIZE_M,
     Scenario,
 )
-from acromonk_bt.eval.sysid import Damping, apply_elbow_damping, scene_damping
+from acromonk_bt.identified import JointParameters
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import default_urdf, resource_path
 from acromonk_bt.runner import Runner
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
-from acromonk_bt.sim.scene import AddedMass, ContactParameters, Obstacle, SceneConfig
+from acromonk_bt.sim.scene import AddedMass, Obstacle, SceneConfig
 from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
 
 log = logging.getLogger(__name__)
@@ -77,12 +77,12 @@ _STATE_MISSIONS = {
 @dataclass(frozen=True)
 class Trial:
     """One campaign entry: everything its result depends on. ``identified_damping``
-    (from ``acromonk sysid --write``) replaces the URDF's damping in the plant."""
+    (joint parameters from ``acromonk sysid --write``) replaces the URDF's in the plant."""
 
     scenario: Scenario
     controller: str
     seed: int
-    identified_damping: Damping | None = None
+    identified_damping: JointParameters | None = None
 
 
 def trials_of(
@@ -90,7 +90,7 @@ def trials_of(
     controllers: Iterable[str],
     n_trials: int,
     seed: int = 0,
-    identified_damping: Damping | None = None,
+    identified_damping: JointParameters | None = None,
 ) -> list[Trial]:
     """Scenario x controller x seed; deterministic scenarios once. Seeds are shared across
     controllers (common random numbers: each controller meets the same perturbations)."""
@@ -167,25 +167,23 @@ def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mi
     return mission, mission.start.support_bar + (5 if s.mission == "forward_5x" else 1)
 
 
-@functools.lru_cache(maxsize=1)
-def _urdf_damping() -> Damping:
-    return scene_damping()
-
-
-def plant_damping(s: Scenario, identified: Damping | None) -> Damping:
+def plant_damping(s: Scenario, identified: JointParameters | None) -> JointParameters:
     """The damping the plant simulates: identified (or the URDF's), over (1 + e) when the
     controller's damping is off by e."""
-    base = identified if identified is not None else _urdf_damping()
+    base = identified if identified is not None else JointParameters.urdf()
     if s.model_error is None or s.model_error[0] != "damping":
         return base
     scale = 1.0 / (1.0 + s.model_error[1])
-    return Damping(base.hook_bar_nms_rad * scale, base.elbow_nms_rad * scale)
+    return replace(
+        base,
+        hook_bar_viscous_nms_rad=base.hook_bar_viscous_nms_rad * scale,
+        elbow_viscous_nms_rad=base.elbow_viscous_nms_rad * scale,
+    )
 
 
 def _sim_config(
-    s: Scenario, ladder: Ladder, urdf: Path | None, damping: Damping, seed: int
+    s: Scenario, ladder: Ladder, urdf: Path | None, joints: JointParameters, seed: int
 ) -> SimConfig:
-    contact = ContactParameters(hook_bar_damping_nms_rad=damping.hook_bar_nms_rad)
     obstacles = ()
     if s.box:
         target_y = ladder.bar_yz(2)[0]
@@ -207,7 +205,7 @@ def _sim_config(
     return SimConfig(
         scene=SceneConfig(
             ladder=ladder,
-            contact=contact,
+            joints=joints,
             urdf_path=urdf,
             obstacles=obstacles,
             added_masses=masses,
@@ -323,7 +321,6 @@ def fly_trial(trial: Trial) -> dict:
         plant_urdf = _scaled_urdf(s.model_error[0], 1.0 / (1.0 + s.model_error[1]))
     damping = plant_damping(s, trial.identified_damping)
     sim = SimBackend(_sim_config(s, mission.ladder, plant_urdf, damping, sim_seed))
-    apply_elbow_damping(sim, damping.elbow_nms_rad)
     impulse_at, force = None, (0.0, 0.0)
     if s.impulse_ns > 0.0:
         impulse_at = float(rng.uniform(*IMPULSE_WINDOW_S))

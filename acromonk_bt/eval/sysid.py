@@ -1,104 +1,353 @@
-"""Sim-to-real identification: replay a robot log's torques in the contact scene and fit the
-hook-on-bar and elbow damping with SciPy's SHGO (paper Sec. IV-C: about 0.044 and 0.06).
+"""System identification from the robot's logs: the elbow's armature, viscous and Coulomb
+friction and the hook-on-bar damping, fitted jointly over whole swings of several logs.
 
-The replay starts from the log's state at the swing's first sample (velocities from a
-quadratic fit over the first samples: the IMU's rate is noisy) hanging from hook_1, and
-applies the measured elbow torque, held between samples, at the sim's control rate.
+Each replay starts at the logged state at the release switch (the last release sample
+before the swing; the first sample of a swing from rest) and applies the logged measured
+elbow torque, held between samples. It runs in the pinned Pinocchio model hanging from
+hook_1 (no contact: the support hook stays seated through a swing), written as the planar
+two-link closed form whose coefficients are read from that model, so that one pass
+integrates a whole population of candidate parameters at once (RK4, ~1 ms steps). The fit
+is SciPy's differential evolution over that population; logs the fit did not use validate
+it. ``simulate_in_scene`` replays the same torques in the MuJoCo contact scene as a check.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
-from scipy.optimize import shgo
+from scipy.optimize import differential_evolution
 
-from acromonk_bt.atomic import atomic_write
 from acromonk_bt.backend import InitialCondition
 from acromonk_bt.errors import UsageError
-from acromonk_bt.eval.logs import RunLog
-from acromonk_bt.model import ELBOW_JOINT, Support
+from acromonk_bt.eval.logs import RunLog, read_log
+from acromonk_bt.identified import JointParameters
+from acromonk_bt.model import PinnedModel, RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
 VEL_WEIGHT_S = 0.1  # cost = RMS pos error (rad) + 0.1 s * RMS vel error (rad/s)
-_FIT_SAMPLES = 10  # ~33 ms of a 300 Hz log for the initial velocities
-
-
-@dataclass(frozen=True)
-class Damping:
-    """Viscous losses, N m s/rad: the seated hook on its bar, and the elbow motor."""
-
-    hook_bar_nms_rad: float
-    elbow_nms_rad: float
+COULOMB_SMOOTHING_RAD_S = 0.05  # sign(dq2) as tanh(dq2 / 0.05): smooth for RK4
+MAX_STEP_S = 0.0012  # RK4 sub-steps of at most ~1 ms between the log's ~3.3 ms samples
+_MIN_SAMPLES = 10
+# The fitted vector, in this order (JointParameters field names).
+FITTED = (
+    "elbow_armature_kg_m2",
+    "elbow_viscous_nms_rad",
+    "elbow_coulomb_nm",
+    "hook_bar_viscous_nms_rad",
+    "elbow_torque_scale",
+)
+DEFAULT_BOUNDS = {
+    "elbow_armature_kg_m2": (0.0, 0.02),  # qdd100 rotor x 6^2 is ~0.005: room on both sides
+    "elbow_viscous_nms_rad": (0.0, 0.3),
+    "elbow_coulomb_nm": (0.0, 0.3),
+    "hook_bar_viscous_nms_rad": (0.0, 0.15),
+    "elbow_torque_scale": (0.7, 1.4),
+}
 
 
 @dataclass(frozen=True, eq=False)
 class Replay:
-    """One recorded swing: its clock from 0, measured states (n, 4), measured torque (n,),
-    the initial state, and the support it hangs from."""
+    """One recorded swing from its release switch: clock from 0, logged states (n, 4),
+    logged measured torque (n,) held from each sample to the next, and its support."""
 
+    name: str
     time_s: np.ndarray
     x: np.ndarray
     torque_nm: np.ndarray
-    x0: np.ndarray
     support: Support = Support.HOOK_1
 
-    def window(self, duration_s: float | None) -> Replay:
-        """The first ``duration_s`` of the swing (all of it for None)."""
-        if duration_s is None:
-            return self
-        keep = self.time_s <= duration_s + 1e-9
-        if keep.sum() < _FIT_SAMPLES:
-            raise UsageError(f"--window {duration_s}", "shorter than the log's first samples")
-        return replace(
-            self, time_s=self.time_s[keep], x=self.x[keep], torque_nm=self.torque_nm[keep]
-        )
+    @property
+    def x0(self) -> np.ndarray:
+        """The logged state at the release switch, where the replay starts."""
+        return self.x[0]
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1])
 
 
-def replay_of_swing(log: RunLog, swing: int = 0) -> Replay:
-    """The ``swing``-th swing of ``log`` (the first by default) as a replay."""
+def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Replay:
+    """The ``swing``-th swing of ``log`` (the first by default), from its release switch.
+
+    The swing's ticks are the log's (``state_machine_flag`` 1, or where it has a plan);
+    leading ticks whose plan is all exactly 0 are the release still running (the older
+    FB_pd_1x_ log carries des 0.0 through its FR kick). The replay starts at the tick
+    before the plan starts when that tick is a release tick, at the first tick otherwise.
+    """
     ticks = np.flatnonzero(log.swing == swing)
-    if ticks.size < _FIT_SAMPLES:
+    plan_zero = np.all(log.x_des[ticks] == 0.0, axis=1)
+    ticks = ticks[np.argmax(~plan_zero) :] if not plan_zero.all() else ticks[:0]
+    if ticks.size < _MIN_SAMPLES:
         raise UsageError(
             str(log.path),
-            f"the log has no swing {swing} of at least {_FIT_SAMPLES} samples",
+            f"the log has no swing {swing} of at least {_MIN_SAMPLES} samples",
             f"it has {log.n_swings} swing(s)",
         )
-    t = log.time_s[ticks] - log.time_s[ticks[0]]
-    x = log.x[ticks]
-    torque = log.torque_nm[ticks]
+    before = ticks[0] - 1
+    start = before if before >= 0 and log.swing[before] in (-1, swing) else ticks[0]
+    span = np.arange(start, ticks[-1] + 1)
+    x, torque = log.x[span], log.torque_nm[span]
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(torque))):
         raise UsageError(str(log.path), f"swing {swing} has NaN states or torques")
-    x0 = x[0].copy()
-    head = slice(0, _FIT_SAMPLES)
-    for j in range(2):
-        _curvature, c1, c0 = np.polyfit(t[head], x[head, j], 2)
-        x0[j], x0[2 + j] = c0, c1
-    return Replay(t, x, torque, x0)
+    t = log.time_s[span] - log.time_s[start]
+    return Replay(name or log.path.stem, t, x, torque)
 
 
-def simulate(
-    replay: Replay,
-    damping: Damping,
-    scene: SceneConfig | None = None,
-    control_rate_hz: float = 300.0,
-) -> np.ndarray:
-    """The simulated states at the replay's sample times, (n, 4), replaying its torques."""
-    base = scene if scene is not None else SceneConfig()
-    contact = replace(base.contact, hook_bar_damping_nms_rad=damping.hook_bar_nms_rad)
-    backend = SimBackend(
-        SimConfig(scene=replace(base, contact=contact), control_rate_hz=control_rate_hz)
+def replays_of(paths: list[Path]) -> list[Replay]:
+    """The first swing of each log."""
+    return [replay_of_swing(read_log(p)) for p in paths]
+
+
+@dataclass(frozen=True)
+class PlanarDynamics:
+    """The pinned model's M(q), Coriolis and g(q) in the planar two-link closed form
+
+    ``M = [[m0 + 2h, m1 + h], [m1 + h, m1]]``, ``h = a cos q2 + b sin q2``,
+    ``g = [s1 sin q1 + c1 cos q1 + s12 sin q12 + c12 cos q12, s12 sin q12 + c12 cos q12]``,
+    coefficients read from a ``PinnedModel`` by least squares (exact to rounding).
+    """
+
+    m0: float
+    m1: float
+    a: float
+    b: float
+    s1: float
+    c1: float
+    s12: float
+    c12: float
+
+    @classmethod
+    def of(cls, pinned: PinnedModel) -> PlanarDynamics:
+        q = np.random.default_rng(0).uniform(-math.pi, math.pi, (24, 2))
+        trig = np.column_stack([np.ones(len(q)), np.cos(q[:, 1]), np.sin(q[:, 1])])
+        masses = np.array([pinned.mass_matrix(qi) for qi in q])
+        (m11_0, two_a, two_b), *_ = np.linalg.lstsq(trig, masses[:, 0, 0], rcond=None)
+        q12 = q[:, 0] + q[:, 1]
+        basis = np.column_stack([np.sin(q[:, 0]), np.cos(q[:, 0]), np.sin(q12), np.cos(q12)])
+        gravity = np.array([pinned.gravity(qi) for qi in q])
+        (s1, c1, s12, c12), *_ = np.linalg.lstsq(basis, gravity[:, 0], rcond=None)
+        dynamics = cls(float(m11_0), float(masses[0, 1, 1]), two_a / 2, two_b / 2, s1, c1, s12, c12)
+        worst = max(
+            float(np.max(np.abs(dynamics.mass_matrix(qi) - m)))
+            for qi, m in zip(q, masses, strict=True)
+        )
+        worst = max(worst, float(np.max(np.abs(dynamics.gravity(q.T) - gravity.T))))
+        if worst > 1e-9:
+            raise UsageError("sysid", f"the model is not a planar two-link (off by {worst:.1e})")
+        return dynamics
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        h = self.a * math.cos(q[1]) + self.b * math.sin(q[1])
+        return np.array([[self.m0 + 2 * h, self.m1 + h], [self.m1 + h, self.m1]])
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """g(q) for q of shape (2, ...)."""
+        q12 = q[0] + q[1]
+        g2 = self.s12 * np.sin(q12) + self.c12 * np.cos(q12)
+        return np.array([self.s1 * np.sin(q[0]) + self.c1 * np.cos(q[0]) + g2, g2])
+
+    def acceleration(self, x: np.ndarray, u: float, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """ddq1, ddq2 for states ``x`` (5, S) under torque ``u`` and parameters ``p``
+        (5, S) in ``FITTED`` order."""
+        q1, q2, dq1, dq2 = x
+        armature, viscous, coulomb, hook_bar, torque_scale = p
+        cos2, sin2 = np.cos(q2), np.sin(q2)
+        h = self.a * cos2 + self.b * sin2
+        dh = -self.a * sin2 + self.b * cos2
+        q12 = q1 + q2
+        g2 = self.s12 * np.sin(q12) + self.c12 * np.cos(q12)
+        g1 = self.s1 * np.sin(q1) + self.c1 * np.cos(q1) + g2
+        rhs1 = -dh * (2.0 * dq1 * dq2 + dq2 * dq2) - g1 - hook_bar * dq1
+        friction = viscous * dq2 + coulomb * np.tanh(dq2 / COULOMB_SMOOTHING_RAD_S)
+        rhs2 = torque_scale * u + dh * dq1 * dq1 - g2 - friction
+        m11, m12, m22 = self.m0 + 2.0 * h, self.m1 + h, self.m1 + armature
+        det = m11 * m22 - m12 * m12
+        return (m22 * rhs1 - m12 * rhs2) / det, (m11 * rhs2 - m12 * rhs1) / det
+
+
+def parameter_matrix(candidates: list[JointParameters] | np.ndarray) -> np.ndarray:
+    """(5, S) in ``FITTED`` order from joint parameters (or an array already so)."""
+    if isinstance(candidates, np.ndarray):
+        return np.atleast_2d(candidates.T).T if candidates.ndim == 1 else candidates
+    return np.array([[getattr(c, name) for c in candidates] for name in FITTED])
+
+
+def joints_of(vector: np.ndarray) -> JointParameters:
+    return JointParameters(**{name: float(v) for name, v in zip(FITTED, vector, strict=True)})
+
+
+def simulate(replay: Replay, p: np.ndarray, dynamics: PlanarDynamics) -> np.ndarray:
+    """Replayed states at the replay's sample times for each candidate, (S, n, 4).
+
+    ``p`` is (5, S) (see ``parameter_matrix``). RK4 with the logged torque held per sample.
+    """
+    n_candidates = p.shape[1]
+    x = np.repeat(replay.x0[:, None], n_candidates, axis=1).astype(float)
+    out = np.empty((n_candidates, replay.time_s.size, 4))
+    out[:, 0] = x.T
+
+    def f(state: np.ndarray, u: float) -> np.ndarray:
+        ddq1, ddq2 = dynamics.acceleration(state, u, p)
+        return np.stack([state[2], state[3], ddq1, ddq2])
+
+    for k, dt in enumerate(np.diff(replay.time_s)):
+        u = float(replay.torque_nm[k])
+        n_sub = max(1, math.ceil(dt / MAX_STEP_S))
+        h = dt / n_sub
+        for _ in range(n_sub):
+            k1 = f(x, u)
+            k2 = f(x + 0.5 * h * k1, u)
+            k3 = f(x + 0.5 * h * k2, u)
+            k4 = f(x + h * k3, u)
+            x = x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        out[:, k + 1] = x.T
+    return out
+
+
+def trajectory_error(replay: Replay, simulated: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """RMS position (rad) and velocity (rad/s) error over both joints, per candidate."""
+    error = simulated - replay.x[None]
+    bad = ~np.all(np.isfinite(error), axis=(1, 2))
+    error[bad] = 10.0  # a diverged candidate is simply bad
+    pos = np.sqrt(np.mean(error[..., :2] ** 2, axis=(1, 2)))
+    vel = np.sqrt(np.mean(error[..., 2:] ** 2, axis=(1, 2)))
+    return pos, vel
+
+
+@dataclass(frozen=True)
+class LogError:
+    """One log's replay error: RMS position (rad) and velocity (rad/s)."""
+
+    name: str
+    rms_pos_rad: float
+    rms_vel_rad_s: float
+
+
+def errors(
+    replays: list[Replay], joints: JointParameters, dynamics: PlanarDynamics
+) -> list[LogError]:
+    p = parameter_matrix([joints])
+    result = []
+    for r in replays:
+        pos, vel = trajectory_error(r, simulate(r, p, dynamics))
+        result.append(LogError(r.name, float(pos[0]), float(vel[0])))
+    return result
+
+
+@dataclass(frozen=True)
+class FitOptions:
+    """Differential evolution's search: bounds per fitted parameter, population size
+    (times the 4 parameters), generations, seed."""
+
+    bounds: dict[str, tuple[float, float]] = field(default_factory=lambda: dict(DEFAULT_BOUNDS))
+    population: int = 10
+    generations: int = 40
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class SysidResult:
+    """The fit: start and fitted parameters, per-log errors at each (fitted and held-out
+    logs), and the effort."""
+
+    before: JointParameters
+    after: JointParameters
+    fitted: tuple[str, ...]
+    held_out: tuple[str, ...]
+    errors_before: tuple[LogError, ...]
+    errors_after: tuple[LogError, ...]
+    evaluations: int
+    wall_s: float
+
+    def as_dict(self) -> dict:
+        def table(rows: tuple[LogError, ...]) -> dict:
+            return {
+                e.name: {"rms_pos_rad": e.rms_pos_rad, "rms_vel_rad_s": e.rms_vel_rad_s}
+                for e in rows
+            }
+
+        return {
+            "before": self.before.as_dict(),
+            "after": self.after.as_dict(),
+            "fitted_logs": list(self.fitted),
+            "held_out_logs": list(self.held_out),
+            "errors_before": table(self.errors_before),
+            "errors_after": table(self.errors_after),
+            "evaluations": self.evaluations,
+            "wall_s": self.wall_s,
+        }
+
+
+def identify(
+    fit_on: list[Replay],
+    held_out: list[Replay],
+    start: JointParameters,
+    options: FitOptions | None = None,
+    model: RobotModel | None = None,
+) -> SysidResult:
+    """Fit ``FITTED`` jointly over ``fit_on`` (mean cost per log) with differential
+    evolution, the whole population integrated in one pass per log; report every log's
+    error at ``start`` and at the fit."""
+    if not fit_on:
+        raise UsageError("sysid", "no log to fit on")
+    options = options if options is not None else FitOptions()
+    dynamics = PlanarDynamics.of((model or RobotModel()).pinned(Support.HOOK_1))
+    began = time.perf_counter()
+    count = 0
+
+    def objective(p: np.ndarray) -> np.ndarray:
+        nonlocal count
+        p = p if p.ndim == 2 else p[:, None]
+        count += p.shape[1]
+        total = np.zeros(p.shape[1])
+        for r in fit_on:
+            pos, vel = trajectory_error(r, simulate(r, p, dynamics))
+            total += pos + VEL_WEIGHT_S * vel
+        return total / len(fit_on)
+
+    fit = differential_evolution(
+        objective,
+        bounds=[options.bounds[name] for name in FITTED],
+        popsize=options.population,
+        maxiter=options.generations,
+        seed=options.seed,
+        vectorized=True,
+        updating="deferred",
+        polish=False,
+        tol=1e-6,
+        x0=parameter_matrix([start])[:, 0].clip(
+            [options.bounds[n][0] for n in FITTED], [options.bounds[n][1] for n in FITTED]
+        ),
     )
-    apply_elbow_damping(backend, damping.elbow_nms_rad)
+    after = joints_of(fit.x)
+    everything = [*fit_on, *held_out]
+    return SysidResult(
+        before=start,
+        after=after,
+        fitted=tuple(r.name for r in fit_on),
+        held_out=tuple(r.name for r in held_out),
+        errors_before=tuple(errors(everything, start, dynamics)),
+        errors_after=tuple(errors(everything, after, dynamics)),
+        evaluations=count,
+        wall_s=time.perf_counter() - began,
+    )
+
+
+def simulate_in_scene(
+    replay: Replay, joints: JointParameters, scene: SceneConfig | None = None
+) -> np.ndarray:
+    """The replay in the MuJoCo contact scene (hook seated on its bar), (n, 4)."""
+    base = scene if scene is not None else SceneConfig()
+    backend = SimBackend(SimConfig(scene=SceneConfig(**{**vars(base), "joints": joints})))
     support = replay.support
     backend.reset(InitialCondition(fixed_point=None, x=tuple(replay.x0), support=support))
     period_s = backend.control_period_s
-    n = math.ceil(replay.time_s[-1] / period_s - 1e-9)
+    n = math.ceil(replay.duration_s / period_s - 1e-9)
     times = np.arange(n + 1) * period_s
     held = np.searchsorted(replay.time_s, times, side="right") - 1
     states = np.empty((n + 1, 4))
@@ -109,140 +358,3 @@ def simulate(
         states[k + 1] = backend.pinned_state(support)
     backend.close()
     return np.column_stack([np.interp(replay.time_s, times, states[:, i]) for i in range(4)])
-
-
-def apply_elbow_damping(backend: SimBackend, elbow_nms_rad: float) -> None:
-    """Set the elbow joint's viscous damping in the backend's compiled model (the URDF's
-    value otherwise; SceneConfig has no field for it)."""
-    backend.model.dof_damping[backend.scene.dof_adr[ELBOW_JOINT]] = elbow_nms_rad
-
-
-def trajectory_error(replay: Replay, simulated: np.ndarray) -> tuple[float, float]:
-    """RMS position (rad) and velocity (rad/s) error over both joints."""
-    error = simulated - replay.x
-    return (
-        float(np.sqrt(np.mean(error[:, :2] ** 2))),
-        float(np.sqrt(np.mean(error[:, 2:] ** 2))),
-    )
-
-
-def cost(replay: Replay, damping: Damping, scene: SceneConfig | None = None) -> float:
-    pos, vel = trajectory_error(replay, simulate(replay, damping, scene))
-    return pos + VEL_WEIGHT_S * vel
-
-
-@dataclass(frozen=True)
-class SysidResult:
-    """Start and fitted damping, their RMS errors (pos rad, vel rad/s), and the effort."""
-
-    before: Damping
-    after: Damping
-    rms_before: tuple[float, float]
-    rms_after: tuple[float, float]
-    evaluations: int
-    wall_s: float
-    window_s: float
-
-    def as_dict(self) -> dict:
-        return {
-            "before": vars(self.before),
-            "after": vars(self.after),
-            "rms_pos_rad": {"before": self.rms_before[0], "after": self.rms_after[0]},
-            "rms_vel_rad_s": {"before": self.rms_before[1], "after": self.rms_after[1]},
-            "evaluations": self.evaluations,
-            "wall_s": self.wall_s,
-            "window_s": self.window_s,
-        }
-
-
-@dataclass(frozen=True)
-class FitOptions:
-    """SHGO's search: damping bounds (N m s/rad), sampling points and iterations."""
-
-    bounds_nms_rad: tuple[tuple[float, float], tuple[float, float]] = ((0.0, 0.15), (0.0, 0.15))
-    n_points: int = 32
-    iterations: int = 2
-    local_maxiter: int = 20
-
-
-def identify(
-    replay: Replay,
-    start: Damping,
-    options: FitOptions | None = None,
-    scene: SceneConfig | None = None,
-) -> SysidResult:
-    """Fit both dampings with SHGO (Sobol sampling, SLSQP local steps) from the cost of
-    each replay; report the errors at ``start`` and at the fit."""
-    options = options if options is not None else FitOptions()
-    began = time.perf_counter()
-    count = 0
-
-    def objective(p: np.ndarray) -> float:
-        nonlocal count
-        count += 1
-        return cost(replay, Damping(float(p[0]), float(p[1])), scene)
-
-    fit = shgo(
-        objective,
-        bounds=list(options.bounds_nms_rad),
-        n=options.n_points,
-        iters=options.iterations,
-        sampling_method="sobol",
-        minimizer_kwargs={"options": {"maxiter": options.local_maxiter}},
-    )
-    after = Damping(float(fit.x[0]), float(fit.x[1]))
-    if cost(replay, start, scene) < cost(replay, after, scene):
-        after = start  # the search found nothing better than where it started
-    return SysidResult(
-        before=start,
-        after=after,
-        rms_before=trajectory_error(replay, simulate(replay, start, scene)),
-        rms_after=trajectory_error(replay, simulate(replay, after, scene)),
-        evaluations=count,
-        wall_s=time.perf_counter() - began,
-        window_s=float(replay.time_s[-1]),
-    )
-
-
-def scene_damping(scene: SceneConfig | None = None) -> Damping:
-    """The damping a scene simulates with now (the URDF's unless the config overrides)."""
-    backend = SimBackend(SimConfig(scene=scene if scene is not None else SceneConfig()))
-    return Damping(
-        backend.scene.hook_bar_damping_nms_rad,
-        float(backend.model.dof_damping[backend.scene.dof_adr[ELBOW_JOINT]]),
-    )
-
-
-def write_parameters(path: str | Path, result: SysidResult, source: str) -> None:
-    """Store the fitted damping as scene parameters (YAML), atomically."""
-    path = Path(path)
-    document = {
-        "contact": {"hook_bar_damping_nms_rad": result.after.hook_bar_nms_rad},
-        "elbow_damping_nms_rad": result.after.elbow_nms_rad,
-        "identified_from": {"log": source, **result.as_dict()},
-    }
-    with atomic_write(path) as handle:
-        handle.write("# Scene parameters identified by 'acromonk sysid'\n")
-        yaml.safe_dump(document, handle, sort_keys=False)
-
-
-def read_parameters(path: str | Path) -> Damping:
-    """The damping stored by ``write_parameters``."""
-    path = Path(path)
-    try:
-        document = yaml.safe_load(path.read_text(encoding="utf-8"))
-        damping = Damping(
-            float(document["contact"]["hook_bar_damping_nms_rad"]),
-            float(document["elbow_damping_nms_rad"]),
-        )
-    except OSError as exc:
-        raise UsageError(str(path), f"cannot read ({exc.strerror})") from None
-    except (yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
-        raise UsageError(
-            str(path),
-            f"not a scene-parameter file ({exc.__class__.__name__}: {exc})",
-            "write one with 'acromonk sysid LOG --write PATH'",
-        ) from None
-    if not all(math.isfinite(v) and v >= 0.0 for v in vars(damping).values()):
-        raise UsageError(str(path), "damping values must be finite and >= 0")
-    return damping

@@ -19,6 +19,7 @@ import numpy as np
 
 from acromonk_bt.errors import UsageError
 from acromonk_bt.hooks import ARM_ATTACH_D_M, HookGeometry
+from acromonk_bt.identified import JointParameters
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import (
     ELBOW_JOINT,
@@ -110,6 +111,10 @@ class SceneConfig:
     added_masses: tuple[AddedMass, ...] = ()
     arm_radius_m: float = 0.006  # arms as thin capsules: they may touch bars, not each other
     bar_length_m: float = 0.2
+    # Joint losses and the elbow's armature (``acromonk_bt.identified``). None: the URDF's
+    # dampings, no armature, no Coulomb friction. A contact hook_bar_damping_nms_rad, when
+    # given, still decides the seated hook's damping.
+    joints: JointParameters | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.timestep_s <= 0.002:
@@ -163,6 +168,9 @@ class Scene:
         self.ladder.check_span(self.robot.reach_m)
         self.spec, urdf_hook_damping = self._build_spec()
         damping = self.config.contact.hook_bar_damping_nms_rad
+        joints = self.config.joints
+        if damping is None and joints is not None:
+            damping = joints.hook_bar_viscous_nms_rad
         self.hook_bar_damping_nms_rad = urdf_hook_damping if damping is None else damping
         self.model = self.spec.compile()
         m = self.model
@@ -201,6 +209,11 @@ class Scene:
         if shoulder is None or spec.joint(ELBOW_JOINT) is None:
             raise UsageError(str(urdf), "MuJoCo did not import joints 'shoulder' and 'elbow'")
         hook_bar_damping = float(shoulder.damping[0])
+        if cfg.joints is not None:
+            elbow = spec.joint(ELBOW_JOINT)
+            elbow.damping = cfg.joints.elbow_viscous_nms_rad
+            elbow.armature = cfg.joints.elbow_armature_kg_m2
+            elbow.frictionloss = cfg.joints.elbow_coulomb_nm
         hook_1 = spec.body(Support.HOOK_1.value)
         spec.delete(shoulder)
         # hook_1's body frame: local y points down the arm, local z forward (URDF rpy -pi/2)
@@ -249,6 +262,8 @@ class Scene:
         limit = self.robot.elbow_effort_limit_nm
         actuator.ctrlrange = [-limit, limit]
         actuator.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        if cfg.joints is not None:
+            actuator.gear = [cfg.joints.elbow_torque_scale, 0, 0, 0, 0, 0]
         if self.actuator_time_constant_s > 0.0:
             actuator.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
             actuator.dynprm = [self.actuator_time_constant_s] + [0.0] * 9

@@ -1,0 +1,125 @@
+"""The joint losses and rotor inertia the URDF does not carry, each with where it comes from.
+
+The URDF gives masses, lengths and the authors' two viscous dampings; the qdd100's rotor
+inertia seen at the output (armature) and its Coulomb friction are not in it. They live in
+one file, ``models/identified.yaml``, read by ``load_identified``; ``acromonk sysid --write``
+produces such a file. ``JointParameters.urdf()`` is what the scene simulates when it is given
+none: the URDF's dampings, no armature, no Coulomb friction.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import yaml
+
+from acromonk_bt.atomic import atomic_write
+from acromonk_bt.errors import UsageError
+from acromonk_bt.resources import resource_path
+
+URDF_HOOK_BAR_DAMPING_NMS_RAD = 0.044  # the authors' MJCF, as the URDF carries it
+URDF_ELBOW_DAMPING_NMS_RAD = 0.06
+
+
+@dataclass(frozen=True)
+class JointParameters:
+    """Losses and rotor inertia of the two joints (hook on bar, elbow motor).
+
+    Viscous terms act as ``-b dq``; the elbow's Coulomb friction as ``-f sign(dq2)``; the
+    armature adds to the elbow's diagonal of the mass matrix (the rotor's inertia times the
+    gear ratio squared, as MuJoCo's ``armature``); the motor delivers ``elbow_torque_scale``
+    times the torque it reports and is commanded.
+    """
+
+    hook_bar_viscous_nms_rad: float = URDF_HOOK_BAR_DAMPING_NMS_RAD
+    elbow_viscous_nms_rad: float = URDF_ELBOW_DAMPING_NMS_RAD
+    elbow_armature_kg_m2: float = 0.0
+    elbow_coulomb_nm: float = 0.0
+    # Output torque per N m the motor reports (its torque-constant error): 1 is exact.
+    elbow_torque_scale: float = 1.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0.0):
+                raise UsageError("joint parameters", f"{f.name} = {value!r}", "a finite value >= 0")
+        if self.elbow_torque_scale <= 0.0:
+            raise UsageError("joint parameters", "elbow_torque_scale must be > 0")
+
+    @classmethod
+    def urdf(cls) -> JointParameters:
+        """The URDF's viscous dampings alone: what the scene simulates by default."""
+        return cls()
+
+    def as_dict(self) -> dict[str, float]:
+        return {f.name: float(getattr(self, f.name)) for f in fields(self)}
+
+
+@dataclass(frozen=True)
+class Identified:
+    """Joint parameters read from a file, with each one's source (fitted from which logs,
+    datasheet, measured) and the file they came from."""
+
+    joints: JointParameters
+    sources: dict[str, str]
+    path: Path
+
+
+def default_identified_path() -> Path:
+    """The shipped identified-parameter file."""
+    return resource_path("models", "identified.yaml")
+
+
+def load_identified(path: str | Path | None = None) -> Identified:
+    """Read an identified-parameter file (the shipped one by default).
+
+    Each key of ``JointParameters`` is a mapping ``{value: <number>, source: <text>}``;
+    a missing key keeps the URDF's value, with that as its source.
+    """
+    path = Path(path) if path is not None else default_identified_path()
+    try:
+        document = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise UsageError(str(path), f"cannot read ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise UsageError(str(path), f"not YAML ({exc.__class__.__name__})") from None
+    hint = "write one with 'acromonk sysid --write PATH'"
+    if not isinstance(document, dict) or not isinstance(document.get("joints"), dict):
+        raise UsageError(str(path), "no 'joints' mapping", hint)
+    known = {f.name for f in fields(JointParameters)}
+    entries = document["joints"]
+    unknown = sorted(set(entries) - known)
+    if unknown:
+        raise UsageError(str(path), f"unknown key joints.{unknown[0]}", f"one of {sorted(known)}")
+    values, sources = {}, {}
+    for name in sorted(known):
+        if name not in entries:
+            sources[name] = "URDF (authors' MJCF) default"
+            continue
+        entry = entries[name]
+        if not isinstance(entry, dict) or set(entry) != {"value", "source"}:
+            raise UsageError(str(path), f"joints.{name} must be {{value: ..., source: ...}}", hint)
+        value = entry["value"]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise UsageError(str(path), f"joints.{name}.value {value!r} is not a number")
+        values[name], sources[name] = float(value), str(entry["source"])
+    try:
+        joints = JointParameters(**values)
+    except UsageError as exc:
+        raise UsageError(str(path), exc.problem, exc.hint) from None
+    return Identified(joints, sources, path)
+
+
+def write_identified(path: str | Path, joints: JointParameters, sources: dict[str, str]) -> None:
+    """Store ``joints`` with a source per value, atomically (read back by ``load_identified``)."""
+    document = {
+        "joints": {
+            name: {"value": value, "source": sources[name]}
+            for name, value in joints.as_dict().items()
+        }
+    }
+    with atomic_write(Path(path)) as handle:
+        handle.write("# Joint parameters: armature, viscous and Coulomb friction (SI units)\n")
+        yaml.safe_dump(document, handle, sort_keys=False, width=100)

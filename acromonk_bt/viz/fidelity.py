@@ -1,0 +1,90 @@
+"""Figures that compare the simulator with the robot: a log replayed, and a hook's mesh
+profile over its collision capsules (matplotlib, Agg canvas)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+_LABELS = ("q1 rad", "q2 rad", "dq1 rad/s", "dq2 rad/s")
+
+
+def replay_figure(
+    time_s: np.ndarray,
+    logged: np.ndarray,
+    replayed: dict[str, np.ndarray],
+    title: str,
+) -> Figure:
+    """Logged q1, q2, dq1, dq2 against one or more replays (label -> (n, 4) states)."""
+    fig = Figure(figsize=(10, 6.5))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 2, sharex=True)
+    for i, a in enumerate(axes.flat):
+        a.plot(time_s, logged[:, i], "k-", lw=1.2, label="robot log")
+        for (label, states), style in zip(replayed.items(), ("C3-", "C0--", "C2:"), strict=False):
+            a.plot(time_s, states[:, i], style, lw=1.0, label=label)
+        a.set_ylabel(_LABELS[i])
+        a.grid(True, lw=0.3)
+    for a in axes[1]:
+        a.set_xlabel("time from the release switch, s")
+    axes[0, 0].legend(loc="best", fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def hook_profile_figure(
+    profile_df: np.ndarray,
+    capsules: Sequence[tuple[np.ndarray, float]],
+    hand_made: Sequence[tuple[np.ndarray, float]],
+    bar_radius_m: float,
+    title: str,
+) -> Figure:
+    """The mesh profile (d, f) over the fitted capsules and the hand-made ones, in mm.
+
+    ``capsules`` and ``hand_made`` are (2x2 segment ends, radius) pairs.
+    """
+    fig = Figure(figsize=(11, 5.5))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, 2)
+    circle = np.linspace(0.0, 2.0 * np.pi, 200)
+    for a, chain, name in (
+        (axes[0], capsules, "capsules fitted to the mesh"),
+        (axes[1], hand_made, "hand-made capsules (scene now)"),
+    ):
+        for ends, radius in chain:
+            _draw_capsule(a, ends * 1e3, radius * 1e3)
+        a.plot(profile_df[:, 1] * 1e3, -profile_df[:, 0] * 1e3, "k-", lw=1.2, label="mesh profile")
+        a.plot(
+            bar_radius_m * 1e3 * np.cos(circle),
+            bar_radius_m * 1e3 * np.sin(circle),
+            "-",
+            color="saddlebrown",
+            lw=1.0,
+            label="bar (stick mesh)",
+        )
+        a.set_aspect("equal")
+        a.grid(True, lw=0.3)
+        a.set_xlabel("f (forward with the arm hanging), mm")
+        a.set_ylabel("-d (up the arm), mm")
+        a.set_title(name, fontsize=9)
+        a.legend(loc="lower left", fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def _draw_capsule(axes, ends_mm: np.ndarray, radius_mm: float) -> None:
+    """A capsule's outline (drawn with d down the page: x = f, y = -d)."""
+    (d0, f0), (d1, f1) = ends_mm
+    angle = np.arctan2(-(d1 - d0), f1 - f0)
+    half = np.linspace(-np.pi / 2, np.pi / 2, 24)
+    cap_b = np.column_stack([np.cos(half + angle), np.sin(half + angle)]) * radius_mm
+    cap_a = -cap_b
+    end_b, end_a = np.array([f1, -d1]), np.array([f0, -d0])
+    outline = np.vstack([cap_b + end_b, cap_a + end_a, cap_b[:1] + end_b])
+    axes.fill(outline[:, 0], outline[:, 1], color="C0", alpha=0.25, lw=0)
+    axes.plot(outline[:, 0], outline[:, 1], "-", color="C0", lw=0.4)
