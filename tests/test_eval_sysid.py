@@ -65,9 +65,12 @@ def test_the_replay_integrates_the_pinned_model(dynamics):
     assert np.max(np.abs(ours[:, :2] - reference.y[:2].T)) < 1e-5
 
 
+@pytest.mark.slow
 def test_differential_evolution_recovers_the_parameters_a_log_was_made_with(dynamics):
     """A 1.5 s swing made with known parameters: the fit brings the replay error from
-    > 0.05 rad to < 5 mrad and finds the armature and torque scale within 10 %."""
+    > 0.05 rad to < 5 mrad, finds the armature and torque scale within 5 % and the viscous
+    terms within 10 %. (The Coulomb term is weakly seen over 1.5 s of fast motion: the
+    measured fit finds 0.03 for 0.05 N m, so it is not asserted.)"""
     t = np.arange(0.0, 1.5, 1.0 / 300.0)
     torque = 1.2 * np.sin(2.0 * np.pi * 1.1 * t) + 0.4 * np.sin(2.0 * np.pi * 2.9 * t)
     x0 = np.array([-0.5, -1.9, -0.4, 1.4])
@@ -77,11 +80,13 @@ def test_differential_evolution_recovers_the_parameters_a_log_was_made_with(dyna
         dynamics,
     )[0]
     log = Replay("made", t, made, torque)
-    result = identify([log], [], JointParameters.urdf(), FitOptions(population=6, generations=25))
+    result = identify([log], [], JointParameters.urdf(), FitOptions(population=6, generations=40))
     assert result.errors_before[0].rms_pos_rad > 0.05
     assert result.errors_after[0].rms_pos_rad < 0.005
-    assert result.after.elbow_armature_kg_m2 == pytest.approx(0.006, rel=0.1)
-    assert result.after.elbow_torque_scale == pytest.approx(1.1, rel=0.1)
+    assert result.after.elbow_armature_kg_m2 == pytest.approx(0.006, rel=0.05)
+    assert result.after.elbow_torque_scale == pytest.approx(1.1, rel=0.05)
+    assert result.after.elbow_viscous_nms_rad == pytest.approx(0.08, rel=0.1)
+    assert result.after.hook_bar_viscous_nms_rad == pytest.approx(0.03, rel=0.1)
 
 
 def test_replays_start_at_the_logged_state_at_the_release_switch(upstream_dir):

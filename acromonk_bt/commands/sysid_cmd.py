@@ -78,11 +78,11 @@ def run(args: argparse.Namespace) -> int:
         FitOptions(population=args.population, generations=args.generations, seed=args.seed),
     )
     everything = fit_on + held_out
-    scene_rms = {r.name: _scene_rms(r, result.after) for r in everything} if args.scene else {}
     if args.write is not None:
         write_identified(args.write, result.after, _sources(result))
     if args.plots is not None:
-        _write_plots(args.plots, fit_on + held_out, result)
+        _write_plots(args.plots, everything, result)
+    scene_rms = {r.name: _scene_rms(r, result.after) for r in everything} if args.scene else {}
     if args.json:
         document = result.as_dict()
         if scene_rms:

@@ -1,10 +1,12 @@
 """System identification from the robot's logs: the elbow's armature, viscous and Coulomb
-friction and the hook-on-bar damping, fitted jointly over whole swings of several logs.
+friction and torque scale and the hook-on-bar damping, fitted jointly over whole swings of
+several logs.
 
 Each replay starts at the logged state at the release switch (the last release sample
 before the swing; the first sample of a swing from rest) and applies the logged measured
 elbow torque, held between samples. It runs in the pinned Pinocchio model hanging from
-hook_1 (no contact: the support hook stays seated through a swing), written as the planar
+hook_1 (no contact: the support hook stays seated through a swing, and the swing hook is
+20 mm off the bar behind at the switch and 40 mm off 40 ms later), written as the planar
 two-link closed form whose coefficients are read from that model, so that one pass
 integrates a whole population of candidate parameters at once (RK4, ~1 ms steps). The fit
 is SciPy's differential evolution over that population; logs the fit did not use validate
@@ -152,7 +154,7 @@ class PlanarDynamics:
         return np.array([self.s1 * np.sin(q[0]) + self.c1 * np.cos(q[0]) + g2, g2])
 
     def acceleration(self, x: np.ndarray, u: float, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """ddq1, ddq2 for states ``x`` (5, S) under torque ``u`` and parameters ``p``
+        """ddq1, ddq2 for states ``x`` (4, S) under torque ``u`` and parameters ``p``
         (5, S) in ``FITTED`` order."""
         q1, q2, dq1, dq2 = x
         armature, viscous, coulomb, hook_bar, torque_scale = p
@@ -170,10 +172,8 @@ class PlanarDynamics:
         return (m22 * rhs1 - m12 * rhs2) / det, (m11 * rhs2 - m12 * rhs1) / det
 
 
-def parameter_matrix(candidates: list[JointParameters] | np.ndarray) -> np.ndarray:
-    """(5, S) in ``FITTED`` order from joint parameters (or an array already so)."""
-    if isinstance(candidates, np.ndarray):
-        return np.atleast_2d(candidates.T).T if candidates.ndim == 1 else candidates
+def parameter_matrix(candidates: list[JointParameters]) -> np.ndarray:
+    """(5, S): the candidates' ``FITTED`` values, one column each."""
     return np.array([[getattr(c, name) for c in candidates] for name in FITTED])
 
 
@@ -242,7 +242,7 @@ def errors(
 @dataclass(frozen=True)
 class FitOptions:
     """Differential evolution's search: bounds per fitted parameter, population size
-    (times the 4 parameters), generations, seed."""
+    (times the number of parameters), generations, seed."""
 
     bounds: dict[str, tuple[float, float]] = field(default_factory=lambda: dict(DEFAULT_BOUNDS))
     population: int = 10

@@ -211,7 +211,10 @@ class Scene:
         hook_bar_damping = float(shoulder.damping[0])
         if cfg.joints is not None:
             elbow = spec.joint(ELBOW_JOINT)
-            elbow.damping = cfg.joints.elbow_viscous_nms_rad
+            # MuJoCo 4 keeps damping as polynomial coefficients, 3.x as one number
+            damping = np.atleast_1d(np.asarray(elbow.damping, dtype=float)).copy()
+            damping[0] = cfg.joints.elbow_viscous_nms_rad
+            elbow.damping = damping if damping.size > 1 else float(damping[0])
             elbow.armature = cfg.joints.elbow_armature_kg_m2
             elbow.frictionloss = cfg.joints.elbow_coulomb_nm
         hook_1 = spec.body(Support.HOOK_1.value)
