@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -343,7 +343,7 @@ def simulate_in_scene(
 ) -> np.ndarray:
     """The replay in the MuJoCo contact scene (hook seated on its bar), (n, 4)."""
     base = scene if scene is not None else SceneConfig()
-    backend = SimBackend(SimConfig(scene=SceneConfig(**{**vars(base), "joints": joints})))
+    backend = SimBackend(SimConfig(scene=replace(base, joints=joints)))
     support = replay.support
     backend.reset(InitialCondition(fixed_point=None, x=tuple(replay.x0), support=support))
     period_s = backend.control_period_s
