@@ -1,0 +1,62 @@
+"""The identified joint parameters: one file, each value with its source."""
+
+from __future__ import annotations
+
+import pytest
+
+from acromonk_bt.cli import main
+from acromonk_bt.errors import UsageError
+from acromonk_bt.identified import JointParameters, load_identified, write_identified
+
+
+def test_the_shipped_file_loads_and_names_where_each_value_comes_from():
+    shipped = load_identified()
+    assert shipped.joints != JointParameters.urdf()
+    for name, source in shipped.sources.items():
+        assert "BF_pd_5x" in source, name
+    # the rotor inertia at the output: the fit lands near the ~0.006 kg m^2 of issue 15
+    assert 0.003 < shipped.joints.elbow_armature_kg_m2 < 0.01
+
+
+def test_written_parameters_read_back(tmp_path):
+    joints = JointParameters(0.05, 0.07, 0.004, 0.02, 0.95)
+    sources = {name: f"measured: {name}" for name in joints.as_dict()}
+    write_identified(tmp_path / "p.yaml", joints, sources)
+    back = load_identified(tmp_path / "p.yaml")
+    assert back.joints == joints and back.sources == sources
+
+
+def test_a_missing_key_keeps_the_urdf_value_and_says_so(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text(
+        "joints:\n  elbow_armature_kg_m2: {value: 0.005, source: qdd100 datasheet}\n",
+        encoding="utf-8",
+    )
+    loaded = load_identified(path)
+    assert loaded.joints == JointParameters(elbow_armature_kg_m2=0.005)
+    assert loaded.sources["elbow_viscous_nms_rad"].startswith("URDF")
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("joints:\n  elbow_inertia: {value: 1, source: x}\n", "unknown key joints.elbow_inertia"),
+        ("joints:\n  elbow_coulomb_nm: 0.1\n", "joints.elbow_coulomb_nm must be"),
+        ("joints:\n  elbow_coulomb_nm: {value: fast, source: x}\n", "is not a number"),
+        ("joints:\n  elbow_coulomb_nm: {value: -0.1, source: x}\n", "elbow_coulomb_nm = -0.1"),
+        ("- a list\n", "no 'joints' mapping"),
+    ],
+)
+def test_bad_files_are_one_line_errors_naming_the_key(tmp_path, text, message):
+    path = tmp_path / "p.yaml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(UsageError, match=message) as error:
+        load_identified(path)
+    assert str(path) in str(error.value) and "\n" not in str(error.value)
+
+
+def test_bench_refuses_a_bad_parameter_file_with_exit_2(tmp_path, capsys):
+    path = tmp_path / "p.yaml"
+    path.write_text("joints:\n  nope: {value: 1, source: x}\n", encoding="utf-8")
+    assert main(["bench", "--scene-params", str(path), "--scenarios", "nominal_bf"]) == 2
+    assert "unknown key joints.nope" in capsys.readouterr().err
