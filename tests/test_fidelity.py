@@ -47,11 +47,12 @@ def _rest(fixed_point: FixedPoint) -> np.ndarray:
 @pytest.mark.xfail(
     strict=True,
     reason="measured: B (-0.507, -2.001) against the robot's (-0.533, -1.975), F (0.634, "
-    "2.001) against (0.568, 2.035): the hooks' seats on the bars are not the robot's",
+    "2.001) against (0.568, 2.035); a +0.03 rad elbow-encoder zero in the logs would explain "
+    "most of it (docs/fidelity.md)",
 )
 def test_resting_poses_are_the_robot_s(upstream_dir):
     """In B (both hooks on bars, the swing hook behind) and F (ahead), at rest: the pose is
-    set by where each bar seats in its groove, so it tests the hooks' geometry."""
+    the closed chain's kinematics, set by the arms and where each bar seats in its groove."""
     logged = {
         FixedPoint.B: read_log(upstream_dir / "hardware" / "BF_pd_5x.csv").x[0, :2],
         FixedPoint.F: read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2],
