@@ -19,8 +19,8 @@ from acromonk_bt.eval.campaign import progress_bar, run_campaign
 from acromonk_bt.eval.report import markdown, plot_success, summarize, write_text
 from acromonk_bt.eval.scenarios import default_scenarios, select
 from acromonk_bt.eval.trial import trials_of
-from acromonk_bt.metrics import format_metric, metric_heading
 from acromonk_bt.identified import load_identified
+from acromonk_bt.metrics import format_metric, metric_heading
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")
