@@ -171,6 +171,10 @@ class PinnedModel:
         pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
         return pin.updateFramePlacement(self.model, self.data, fid).translation[_PLANE].copy()
 
+    def com_position(self, q: np.ndarray) -> np.ndarray:
+        """Planar (y, z) position of the whole robot's centre of mass, m."""
+        return pin.centerOfMass(self.model, self.data, np.asarray(q, dtype=float))[_PLANE].copy()
+
     def frame_jacobian(self, frame: str, q: np.ndarray) -> np.ndarray:
         """d(y, z)/dq of a frame's origin, 2x2."""
         fid = self._frame_id[frame]

@@ -1,4 +1,5 @@
-"""Conditions on the estimated state (never simulation ground truth): fixed points, rest."""
+"""Conditions on the estimated state (never simulation ground truth): fixed points, which
+hook holds, rest."""
 
 from __future__ import annotations
 
@@ -13,25 +14,26 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 FIXED_POINTS = ("Z", "B", "F")
+NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
 _MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
 
 
-class AtFixedPoint(AcromonkBehaviour):
-    """SUCCESS when the robot is at fixed point Z, B or F, else FAILURE.
+def hang_angle_rad(pivot_yz: np.ndarray, com_yz: np.ndarray) -> float:
+    """Angle of the centre of mass about a pivot from the downward vertical, rad (0: hanging
+    straight below it, pi: standing straight above it)."""
+    d = np.asarray(com_yz) - np.asarray(pivot_yz)
+    return math.atan2(float(d[0]), -float(d[1]))
 
-    B / F: the swing hook (by forward kinematics of the estimated state) is within
-    ``tolerance_m`` of the bar behind / ahead of the support bar. Z: hanging from the
-    support bar alone, the swing hook farther than ``tolerance_m`` from every other bar
-    and the elbow within ``elbow_tolerance_rad`` of straight.
+
+class _LadderCondition(AcromonkBehaviour):
+    """A condition on the estimated configuration against the ladder's bars.
+
+    The estimate's pinned coordinates put the support hook on its bar's centre; with it the
+    forward kinematics give where the swing hook and the centre of mass are (``_pose``).
     """
 
-    def __init__(
-        self, name: str, point: str, tolerance_m: float = 0.04, elbow_tolerance_rad: float = 0.5
-    ) -> None:
+    def __init__(self, name: str) -> None:
         super().__init__(name)
-        self.point = point
-        self.tolerance_m = tolerance_m
-        self.elbow_tolerance_rad = elbow_tolerance_rad
         self.bb.register_key(key=keys.BAR, access=Access.READ)
         self._pinned: dict[Support, PinnedModel] = {}
         self._bars_y_m = np.zeros(0)
@@ -42,29 +44,149 @@ class AtFixedPoint(AcromonkBehaviour):
         self._pinned = {support: model.pinned(support) for support in Support}
         self._bars_y_m = np.asarray(ladder.bar_positions_m)
 
+    def _bar_offset_yz(self, bar: int, other: int) -> np.ndarray | None:
+        """Bar ``other``'s centre relative to bar ``bar``'s; None when there is no such bar."""
+        if not 0 <= other < self._bars_y_m.size:
+            return None
+        return np.array([self._bars_y_m[other] - self._bars_y_m[bar], 0.0])
+
+    def _pose(self, support: Support, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(swing hook, centre of mass), planar, relative to the support hook, m."""
+        pinned = self._pinned[support]
+        return pinned.frame_position(pinned.swing_hook, x[:2]), pinned.com_position(x[:2])
+
     def _hook_distance_m(self, support: Support, x: np.ndarray, bar: int, other: int) -> float:
         """Distance from the swing hook to bar ``other``, the support hook on bar ``bar``."""
-        if not 0 <= other < self._bars_y_m.size:
+        target_yz = self._bar_offset_yz(bar, other)
+        if target_yz is None:
             return math.inf
-        pinned = self._pinned[support]
-        hook_yz = pinned.frame_position(pinned.swing_hook, x[:2])
-        target_yz = np.array([self._bars_y_m[other] - self._bars_y_m[bar], 0.0])
-        return float(np.linalg.norm(hook_yz - target_yz))
+        return float(np.linalg.norm(self._pose(support, x)[0] - target_yz))
+
+
+class AtFixedPoint(_LadderCondition):
+    """SUCCESS when the robot is at fixed point Z, B or F, else FAILURE.
+
+    B / F: the swing hook (by forward kinematics of the estimated state) is within
+    ``tolerance_m`` of the bar behind / ahead of the support bar. Z: hanging from the
+    support bar alone (its centre of mass below the support hook), the swing hook farther
+    than ``tolerance_m`` from every other bar and the elbow within ``elbow_tolerance_rad``
+    of straight. A state that hangs from no hook the tree knows (the centre of mass above
+    the support hook: another hook holds, see ``SwingHookHolds``) is not Z.
+
+    The feedback says where the robot is, so a subtree whose start check fails says why.
+    """
+
+    def __init__(
+        self, name: str, point: str, tolerance_m: float = 0.04, elbow_tolerance_rad: float = 0.5
+    ) -> None:
+        super().__init__(name)
+        self.point = point
+        self.tolerance_m = tolerance_m
+        self.elbow_tolerance_rad = elbow_tolerance_rad
+
+    def _where(self, support: Support, x: np.ndarray, bar: int) -> str:
+        """Where the estimate puts the robot, in words."""
+        swing = support.other.value
+        near = [
+            f"{self._hook_distance_m(support, x, bar, other):.3f} m from bar {other}"
+            for other in (bar - 1, bar + 1)
+            if self._bar_offset_yz(bar, other) is not None
+        ]
+        return (
+            f"{support.value} on bar {bar}, {swing} {' and '.join(near) or 'alone'}, "
+            f"q2 = {x[1]:.2f} rad"
+        )
 
     def update(self) -> Status:
         x, support, bar = self._x(), self._support(), self.bb.get(keys.BAR)
         if not np.all(np.isfinite(x)):
             self.feedback_message = "no valid state estimate"
             return Status.FAILURE
+        tol = self.tolerance_m
         if self.point == "Z":
             near = min(self._hook_distance_m(support, x, bar, bar + d) for d in (-1, 1))
-            ok = near > self.tolerance_m and abs(x[1]) <= self.elbow_tolerance_rad
-            self.feedback_message = f"hook {near:.3f} m from the nearest bar, q2 = {x[1]:.2f}"
+            hanging = abs(hang_angle_rad(np.zeros(2), self._pose(support, x)[1])) <= math.pi / 2
+            straight = abs(x[1]) <= self.elbow_tolerance_rad
+            ok = near > tol and straight and hanging
+            needs = (
+                f"Z needs the swing hook > {tol:g} m from the bars, |q2| <= "
+                f"{self.elbow_tolerance_rad:g} rad and the robot below its support hook"
+            )
+            if not hanging:
+                needs = f"the robot is above {support.value}: another hook holds; {needs}"
+            self.feedback_message = f"{self._where(support, x, bar)} ({needs})"
         else:
             other = bar + (1 if self.point == "F" else -1)
             dist = self._hook_distance_m(support, x, bar, other)
-            ok = dist <= self.tolerance_m
+            ok = dist <= tol
             self.feedback_message = f"hook {dist:.3f} m from bar {other}"
+            if not ok:
+                self.feedback_message += (
+                    f" ({self.point} needs <= {tol:g} m; {self._where(support, x, bar)})"
+                )
+        return Status.SUCCESS if ok else Status.FAILURE
+
+
+class SwingHookHolds(_LadderCondition):
+    """SUCCESS when the robot hangs from its swing hook on the bar ahead (``bar: ahead``) or
+    behind, and the support hook the tree believes in has let go of its bar.
+
+    What the estimate knows: the IMU on link_2 gives link_2's absolute angle, the encoder
+    the elbow, so the estimated q (pinned at the believed support) holds both arms' absolute
+    angles whichever hook really holds; only the translation, the pivot, is assumed. (The
+    EKF's prediction is pinned at the wrong hook then, but the IMU and encoder rows correct
+    q at every frame.) So the node tests two hypotheses on the same configuration:
+
+    - the support hook holds its bar: the centre of mass hangs about the support hook;
+    - the swing hook holds bar ahead/behind: it hangs about the swing hook. If the support
+      hook is then on its bar too (the swing hook within ``tolerance_m`` of that bar: F or
+      B), both hooks hold and the support the tree believes holds: FAILURE.
+
+    At rest the holding hook has the centre of mass straight below it; the other one has it
+    far off the vertical (hanging straight from the other hook: above it). SUCCESS when the
+    swing-hook hypothesis hangs within ``hang_tolerance_rad`` of the vertical and the support
+    hypothesis does not. Which of the two neighbouring bars the swing hook holds cannot be
+    told from these sensors (neither sees where the robot is along the ladder): ``bar``
+    names the one the last swing went for. Meant for rest (the recoveries call it after
+    ``wait_settled``); while swinging, the angle also moves by the swing's amplitude.
+    """
+
+    def __init__(
+        self, name: str, bar: str, tolerance_m: float = 0.04, hang_tolerance_rad: float = 0.35
+    ) -> None:
+        super().__init__(name)
+        self.bar = bar
+        self.tolerance_m = tolerance_m
+        self.hang_tolerance_rad = hang_tolerance_rad
+
+    def update(self) -> Status:
+        x, support, bar = self._x(), self._support(), self.bb.get(keys.BAR)
+        swing = support.other.value
+        other = bar + NEIGHBOUR_BARS[self.bar]
+        target_yz = self._bar_offset_yz(bar, other)
+        if not np.all(np.isfinite(x)) or target_yz is None:
+            self.feedback_message = (
+                "no valid state estimate" if target_yz is not None else f"no bar {other}"
+            )
+            return Status.FAILURE
+        hook_yz, com_yz = self._pose(support, x)
+        both_m = float(np.linalg.norm(hook_yz - target_yz))
+        about_support = hang_angle_rad(np.zeros(2), com_yz)
+        about_swing = hang_angle_rad(hook_yz, com_yz)
+        tol = self.hang_tolerance_rad
+        ok = both_m > self.tolerance_m and abs(about_swing) <= tol < abs(about_support)
+        if both_m <= self.tolerance_m:
+            verdict = f"both hooks on bars ({swing} {both_m:.3f} m from bar {other})"
+        elif ok:
+            verdict = f"{swing} holds bar {other}, {support.value} has let go of bar {bar}"
+        elif abs(about_support) <= tol:
+            verdict = f"{support.value} holds bar {bar}"
+        else:
+            verdict = "neither hook has the centre of mass below it (not at rest?)"
+        self.feedback_message = (
+            f"{verdict}: centre of mass {about_support:+.2f} rad from the vertical below "
+            f"{support.value}, {about_swing:+.2f} rad below {swing}"
+        )
         return Status.SUCCESS if ok else Status.FAILURE
 
 

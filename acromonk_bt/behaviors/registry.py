@@ -24,7 +24,13 @@ from acromonk_bt.behaviors.actions import (
     Swing,
     SwitchSupport,
 )
-from acromonk_bt.behaviors.conditions import FIXED_POINTS, AtFixedPoint, Settled
+from acromonk_bt.behaviors.conditions import (
+    FIXED_POINTS,
+    NEIGHBOUR_BARS,
+    AtFixedPoint,
+    Settled,
+    SwingHookHolds,
+)
 from acromonk_bt.behaviors.decorators import MissionTimeout
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM
 
@@ -385,6 +391,25 @@ def _node_types() -> dict[str, NodeType]:
             ),
             lambda name, p, ch: AtFixedPoint(name, **p),
             lambda p: f"at {p['point']}?",
+        ),
+        NodeType(
+            "swing_hook_holds",
+            "leaf",
+            "Condition on the estimated state: the robot hangs from its swing hook on the bar "
+            "ahead / behind and the support hook has let go (docs/trees.md, 'Which hook holds').",
+            (
+                Param("bar", "string", "ahead or behind", choices=tuple(NEIGHBOUR_BARS)),
+                Param("tolerance_m", "number", "both hooks on bars within, m", 0.04, minimum=0.0),
+                Param(
+                    "hang_tolerance_rad",
+                    "number",
+                    "centre of mass below the holding hook within, rad",
+                    0.35,
+                    exclusive_minimum=0.0,
+                ),
+            ),
+            lambda name, p, ch: SwingHookHolds(name, **p),
+            lambda p: f"swing hook holds the bar {p['bar']}?",
         ),
         NodeType(
             "settled",

@@ -21,14 +21,14 @@ subtrees:
           failure_is_running:
             child: {settled: {rate_rad_s: $rate_rad_s, hold_s: $hold_s}}
 
-  recover_forward:
+  swing_up_forward:
     doc: >
       From rest in Z, swing ZF onto the bar ahead and catch it (ends at F). gap_plans: a
       folder of per-gap plans (docs/trees.md, "Irregular ladders"); empty: the 0.34 m plans.
     params: {controller: pd, gap_plans: ""}
     root:
       sequence:
-        name: recover forward (Z -> ZF -> FC)
+        name: Z -> ZF -> FC
         memory: true
         children:
           - wait_settled: {}
@@ -44,12 +44,12 @@ subtrees:
           - catch: {kind: FC}
           - at_fixed_point: {point: F}
 
-  recover_backward:
+  swing_up_backward:
     doc: From rest in Z, swing ZB onto the bar behind and catch it (ends at B).
     params: {controller: pd}
     root:
       sequence:
-        name: recover backward (Z -> ZB -> BC)
+        name: Z -> ZB -> BC
         memory: true
         children:
           - wait_settled: {}
@@ -58,12 +58,102 @@ subtrees:
           - catch: {kind: BC}
           - at_fixed_point: {point: B}
 
+  # The recoveries first establish which hook holds (docs/trees.md, "Which hook holds"): a
+  # catch can miss with the swing hook holding the target bar and the support hook off its
+  # own; the estimate then still hangs the robot from the old support. They swing only from
+  # the hook that holds, and end where the brachiation would have: one bar on, so that the
+  # missions count bars as written. After a switch to the hook that holds, a missed swing
+  # fails the brachiation rather than fall through to the other branch (which would fly
+  # from the new support towards the next bar but one).
+  recover_forward:
+    doc: >
+      After a missed forward catch (or from Z), from rest: end at B one bar ahead of the
+      support bar. If the swing hook holds the bar ahead, it becomes the support and
+      Z -> ZB -> BC takes the bar behind; else Z -> ZF -> FC takes the bar ahead, which then
+      becomes the support. Each swing is tried twice.
+    params: {controller: pd, gap_plans: ""}
+    root:
+      sequence:
+        name: recover forward
+        memory: true
+        children:
+          - wait_settled: {}
+          - selector:
+              name: from the hook that holds
+              memory: true
+              children:
+                - sequence:
+                    name: the swing hook holds the bar ahead
+                    memory: true
+                    children:
+                      - swing_hook_holds: {bar: ahead}
+                      - switch_support: {to: F}
+                      - failure_is_success:
+                          child:
+                            retry:
+                              num_failures: 2
+                              child: {swing_up_backward: {controller: $controller}}
+                - sequence:
+                    name: the support holds
+                    memory: true
+                    children:
+                      - retry:
+                          num_failures: 2
+                          child:
+                            swing_up_forward: {controller: $controller, gap_plans: $gap_plans}
+                      - switch_support: {to: F}
+          - at_fixed_point: {name: "recovered to B?", point: B}
+
+  recover_backward:
+    doc: >
+      After a missed backward catch (or from Z), from rest: end at F one bar behind the
+      support bar. If the swing hook holds the bar behind, it becomes the support and
+      Z -> ZF -> FC takes the bar ahead; else Z -> ZB -> BC takes the bar behind, which
+      then becomes the support. Each swing is tried twice.
+    params: {controller: pd}
+    root:
+      sequence:
+        name: recover backward
+        memory: true
+        children:
+          - wait_settled: {}
+          - selector:
+              name: from the hook that holds
+              memory: true
+              children:
+                - sequence:
+                    name: the swing hook holds the bar behind
+                    memory: true
+                    children:
+                      - swing_hook_holds: {bar: behind}
+                      - switch_support: {to: B}
+                      - failure_is_success:
+                          child:
+                            retry:
+                              num_failures: 2
+                              child: {swing_up_forward: {controller: $controller}}
+                - sequence:
+                    name: the support holds
+                    memory: true
+                    children:
+                      - retry:
+                          num_failures: 2
+                          child: {swing_up_backward: {controller: $controller}}
+                      - switch_support: {to: B}
+          - at_fixed_point: {name: "recovered to F?", point: F}
+
+  # Each brachiation starts from whichever fixed point it finds. B with the support on bar
+  # k and the swing hook on bar k-1 is F on bar k-1 seen from the other hook
+  # (model.switch_support), so a switch_support with no motion turns one into the other;
+  # from Z the recovery swings up. Any sequence of forward and backward brachiations then
+  # composes as written, each moving the pair of bars the hooks hold by one.
   forward_brachiation:
     doc: >
       One bar forward: B -> BR -> BF -> FC -> F, then the front hook becomes the support
-      (B again, one bar on). A missed catch (or a start in Z) recovers via Z -> ZF -> FC,
-      flown by recovery_controller. gap_plans: a folder of per-gap plans for BF and ZF
-      (docs/trees.md, "Irregular ladders"); empty: the 0.34 m plans.
+      (B again, one bar on). From F the front hook first becomes the support (F on bar k is
+      B on bar k+1); from Z, or after a missed catch, recover_forward (flown by
+      recovery_controller) ends at B one bar on. gap_plans: a folder of per-gap plans for
+      BF and ZF (docs/trees.md, "Irregular ladders"); empty: the 0.34 m plans.
     params:
       controller: pd
       recovery_controller: tvlqr
@@ -75,6 +165,18 @@ subtrees:
         name: forward brachiation
         memory: true
         children:
+          - selector:
+              name: start from B
+              memory: true
+              children:
+                - at_fixed_point: {point: B}
+                - sequence:
+                    name: F is B from the other hook
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: F}
+                      - switch_support: {to: F}
+                - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
           - selector:
               name: reach the bar ahead
               memory: true
@@ -97,11 +199,8 @@ subtrees:
                           gap_plans: $gap_plans
                       - catch: {kind: FC}
                       - at_fixed_point: {point: F}
-                - retry:
-                    num_failures: 2
-                    child:
-                      recover_forward: {controller: $recovery_controller, gap_plans: $gap_plans}
-          - switch_support: {to: F}
+                      - switch_support: {to: F}
+                - recover_forward: {controller: $recovery_controller, gap_plans: $gap_plans}
           # a landing can pull the old support hook (now the back hook) out of its groove:
           # it rests beside it, the elbow 0.03 rad short of B's angle, and the next BR, with
           # nothing to lift, flings the elbow at 8-15 rad/s. Closing the elbow (-1.5 N m for
@@ -116,14 +215,27 @@ subtrees:
   backward_brachiation:
     doc: >
       One bar backward: F -> FR -> FB -> BC -> B, then the back hook becomes the support
-      (F again, one bar back). A missed catch recovers via Z -> ZB -> BC, flown by
-      recovery_controller.
+      (F again, one bar back). From B the back hook first becomes the support (B on bar k
+      is F on bar k-1); from Z, or after a missed catch, recover_backward (flown by
+      recovery_controller) ends at F one bar back.
     params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
     root:
       sequence:
         name: backward brachiation
         memory: true
         children:
+          - selector:
+              name: start from F
+              memory: true
+              children:
+                - at_fixed_point: {point: F}
+                - sequence:
+                    name: B is F from the other hook
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: B}
+                      - switch_support: {to: B}
+                - at_fixed_point: {name: "backward brachiation starts at Z, B or F", point: Z}
           - selector:
               name: reach the bar behind
               memory: true
@@ -144,7 +256,5 @@ subtrees:
                       - swing: {behavior: FB, controller: $controller}
                       - catch: {kind: BC}
                       - at_fixed_point: {point: B}
-                - retry:
-                    num_failures: 2
-                    child: {recover_backward: {controller: $recovery_controller}}
-          - switch_support: {to: B}
+                      - switch_support: {to: B}
+                - recover_backward: {controller: $recovery_controller}
