@@ -8,11 +8,19 @@ import numpy as np
 import py_trees
 import pytest
 from py_trees.common import Access, Status
+from runner_support import sensor_frame
 
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.actions import Catch, Idle, Release, SwitchSupport
-from acromonk_bt.behaviors.conditions import AtFixedPoint, Settled
+from acromonk_bt.behaviors.conditions import (
+    AtFixedPoint,
+    Settled,
+    SwingHookHolds,
+    hang_angle_rad,
+)
 from acromonk_bt.behaviors.decorators import MissionTimeout
+from acromonk_bt.estimation import ImuPassThrough
+from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support, switch_support
 
@@ -191,6 +199,56 @@ def test_at_fixed_point_uses_the_hook_position_of_the_estimated_state(world, mod
         assert results == {p: Status.SUCCESS if p == point else Status.FAILURE for p in "ZBF"}
     world.set(keys.X, np.full(4, math.nan))
     assert tick(nodes["Z"], world) == Status.FAILURE
+
+
+def _estimate_hanging_from(model, real: Support, believed: Support, x_real, ekf: bool):
+    """What the estimator says when the robot really hangs from ``real`` at ``x_real`` (its
+    pinned state) and the tree believes ``believed`` holds: 1 s of frames at rest."""
+    estimator = ImuEncoderEkf(RobotModel(damping=True)) if ekf else ImuPassThrough(model)
+    estimator.reset(sensor_frame(model, real, x_real, 0.0), believed)
+    for k in range(1, 301):
+        x = estimator.update(sensor_frame(model, real, x_real, k * PERIOD_S), believed, 0.0)
+    return x
+
+
+@pytest.mark.parametrize("ekf", [False, True])
+@pytest.mark.parametrize("believed", list(Support))
+def test_swing_hook_holds_from_the_estimate_when_the_other_hook_holds(world, model, believed, ekf):
+    """The sensors see the arms' absolute angles, not the pivot: hanging at rest from the
+    other hook (the elbow 0.1 rad bent, the centre of mass below that hook), the estimate
+    pinned at the believed support still lets the node tell which hook holds; hanging from
+    the believed support it says the support holds; in F (both hooks on bars) too."""
+    ladder = Ladder.uniform(4)
+    nodes = {bar: SwingHookHolds(f"holds {bar}?", bar) for bar in ("ahead", "behind")}
+    for node in nodes.values():
+        node.setup(model=model, ladder=ladder)
+    world.set(keys.SUPPORT, believed)
+    for real in Support:
+        pinned = model.pinned(real)
+        q2 = 0.1
+        # the shoulder angle at which the centre of mass hangs below the holding hook
+        q1 = -hang_angle_rad(np.zeros(2), pinned.com_position(np.array([0.0, q2])))
+        x = _estimate_hanging_from(model, real, believed, np.array([q1, q2, 0.0, 0.0]), ekf)
+        world.set(keys.X, x)
+        expected = Status.SUCCESS if real is not believed else Status.FAILURE
+        results = {b: tick(n, world) for b, n in nodes.items()}
+        assert results == dict.fromkeys(nodes, expected), nodes["ahead"].feedback_message
+    q_f = model.pinned(believed).inverse_kinematics(np.array([0.34, 0.0]))
+    world.set(keys.X, np.concatenate([q_f, [0.0, 0.0]]))
+    assert tick(nodes["ahead"], world) == Status.FAILURE
+    assert "both hooks on bars" in nodes["ahead"].feedback_message
+
+
+def test_at_z_refuses_a_robot_that_hangs_from_the_other_hook(world, model):
+    """Hanging straight from hook_2 while the tree believes hook_1: the estimate has the
+    arms pointing up from hook_1's bar; that is no Z to swing up from."""
+    node = AtFixedPoint("at Z?", "Z")
+    node.setup(model=model, ladder=Ladder.uniform(4))
+    world.set(keys.X, switch_support(np.zeros(4), Support.HOOK_2)[0])
+    assert tick(node, world) == Status.FAILURE
+    assert "another hook holds" in node.feedback_message
+    world.set(keys.X, np.zeros(4))
+    assert tick(node, world) == Status.SUCCESS
 
 
 def test_at_fixed_point_f_fails_when_the_hook_is_beyond_the_tolerance(world, model):

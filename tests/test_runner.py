@@ -176,3 +176,27 @@ def test_feedforward_swing_on_the_exact_model_tracks_its_plan(tmp_path, model):
     assert set(report["swings"][0]) == {"behavior", "controller", "success", *METRIC_KEYS}
     assert report["swings"][0]["behavior"] == "BF"
     assert report["swings"][0]["controller"] == "feedforward"
+
+
+@pytest.mark.parametrize(
+    ("subtree", "needs"), [("forward_brachiation", "forward"), ("backward_brachiation", "backward")]
+)
+def test_a_brachiation_that_cannot_start_says_where_the_robot_is(tmp_path, model, subtree, needs):
+    """Mid-swing (the swing hook 0.35 m from bar 2, the elbow bent) the robot is at none of
+    Z, B, F: the subtree fails at once, naming what it needs and where the robot is."""
+    runner, backend = make_runner(
+        tmp_path,
+        model,
+        "include: [lib/brachiation.yaml]\nladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "start: {x: [0.3, 1.2, 0.0, 0.0], support_bar: 1}\n"
+        f"root: {{{subtree}: {{}}}}\n",
+    )
+    result = runner.run()
+    assert result.outcome is Outcome.FAILURE and result.swings == []
+    assert f"'{needs} brachiation starts at Z, B or F'" in result.message
+    hook_yz = model.pinned(Support.HOOK_1).frame_position("hook_2", np.array([0.3, 1.2]))
+    behind, ahead = (np.linalg.norm(hook_yz - [y, 0.0]) for y in (-0.34, 0.34))
+    where = f"hook_1 on bar 1, hook_2 {behind:.3f} m from bar 0 and {ahead:.3f} m from bar 2"
+    assert where in result.message
+    assert "q2 = 1.20 rad" in result.message and "B, F need" in result.message
+    assert backend.applied[-1] == 0.0

@@ -8,7 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from py_trees.common import Status
 
+from acromonk_bt.behaviors.conditions import SwingHookHolds
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.estimation import ImuPassThrough
@@ -17,7 +19,7 @@ from acromonk_bt.eval.campaign import IMPULSE_DURATION_S, PerturbedBackend
 from acromonk_bt.eval.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
-from acromonk_bt.runner import Outcome, Runner
+from acromonk_bt.runner import STATUS_CODE, Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
@@ -269,3 +271,73 @@ def test_a_push_that_makes_the_first_catch_miss_is_recovered_and_the_mission_end
         ("BF", False, True),
     ]
     assert sim.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 2}
+
+
+def test_a_forward_then_a_backward_brachiation_pass_the_turn(tmp_path):
+    """The shipped subtrees compose as written: forward_brachiation ends in B on bar 2,
+    which backward_brachiation takes as F on bar 1 from the other hook; its FB flies from
+    hook_1, the arm that did not just land, and the hooks end on bars 0 and 1 (ground
+    truth), as they started. EKF, the scene's sensor noise, tvlqr as there_and_back."""
+    mission = mission_from_text(
+        tmp_path,
+        "include: [lib/brachiation.yaml]\n"
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "start: {fixed_point: B, support_bar: 1, support: hook_1}\n"
+        "max_time_s: 60\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - forward_brachiation: {controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}\n"
+        "      - backward_brachiation: {controller: tvlqr, pause_s: 1.0}\n",
+    )
+    result, truth = fly_as_run(mission)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert [(s.behavior, s.support, s.success) for s in result.swings] == [
+        ("BF", "hook_1", True),
+        ("FB", "hook_1", True),
+    ]
+    assert result.final_bar == 0 and result.recoveries == 0
+    assert truth.seated_bar == {Support.HOOK_2: 0, Support.HOOK_1: 1}
+
+
+def test_a_catch_that_leaves_the_robot_on_its_swing_hook_is_recovered_from_that_hook(tmp_path):
+    """The induced miss: in F on bars 1 and 2 (as after the FC of a BF from bar 1), a
+    -3 N m kick for 0.1 s throws hook_1 back off bar 1 and the robot hangs from hook_2 on
+    bar 2 (ground truth), while the tree still believes hook_1 supports on bar 1. The
+    shipped recover_forward, from the EKF's estimate only, must find that hook_2 holds, make
+    it the support on bar 2 and fly its recovery swing (ZB, onto bar 1) from hook_2; the
+    old tree flew ZF from hook_1. Measured (seed 0): the decision at 25.6 s, after the robot
+    settled; the ZB from hook_2 then arrives 0.09 rad short in q1 and misses, twice
+    (docs/trees.md, "Which hook holds"): the test stops after the first one."""
+    mission = mission_from_text(
+        tmp_path,
+        "include: [lib/brachiation.yaml]\n"
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "start: {fixed_point: F, support_bar: 1, support: hook_1}\n"
+        "max_time_s: 40\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - idle: {duration_s: 0.5}\n"
+        "      - failure_is_success:\n          child:\n            release:\n"
+        "              {kind: FR, kick_torque_nm: -3.0, kick_s: 0.1, kick_travel_rad: 3.0,\n"
+        "               torque_nm: 0.0, timeout_s: 0.11}\n"
+        "      - idle: {duration_s: 6.0}\n"
+        "      - recover_forward: {controller: tvlqr}\n",
+    )
+    sim = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=0))
+    runner = Runner(mission, sim, ImuEncoderEkf(RobotModel(damping=True)), RobotModel())
+    # the let-go, in the ground truth, 6.6 s in: hook_2 alone on bar 2
+    truth_after_kick = []
+    tick = runner.tick
+
+    def watch(frame, u_prev_nm):
+        if not truth_after_kick and frame.time_s >= 6.5:
+            truth_after_kick.append(sim.ground_truth().seated_bar)
+        return tick(frame, u_prev_nm)
+
+    runner.tick = watch
+    result = runner.run(seed=0)
+    assert truth_after_kick == [{Support.HOOK_1: None, Support.HOOK_2: 2}]
+    (holds,) = [i for i, n in enumerate(result.log.nodes) if isinstance(n, SwingHookHolds)]
+    assert (result.log.node_status[: result.log.n, holds] == STATUS_CODE[Status.SUCCESS]).any()
+    assert [(s.behavior, s.support, s.recovery) for s in result.swings][:1] == [
+        ("ZB", "hook_2", True)
+    ]
+    assert result.final_bar == 2

@@ -109,8 +109,9 @@ class AtFixedPoint(_LadderCondition):
             straight = abs(x[1]) <= self.elbow_tolerance_rad
             ok = near > tol and straight and hanging
             needs = (
-                f"Z needs the swing hook > {tol:g} m from the bars, |q2| <= "
-                f"{self.elbow_tolerance_rad:g} rad and the robot below its support hook"
+                f"B, F need the swing hook <= {tol:g} m from bar {bar - 1} / {bar + 1}; Z needs "
+                f"it farther, |q2| <= {self.elbow_tolerance_rad:g} rad and the robot below "
+                f"{support.value}"
             )
             if not hanging:
                 needs = f"the robot is above {support.value}: another hook holds; {needs}"
