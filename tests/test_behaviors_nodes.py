@@ -239,9 +239,10 @@ def test_swing_hook_holds_from_the_estimate_when_the_other_hook_holds(world, mod
     assert "both hooks on bars" in nodes["ahead"].feedback_message
 
 
-def test_at_z_refuses_a_robot_that_hangs_from_the_other_hook(world, model):
+def test_at_z_refuses_a_robot_that_hangs_from_the_other_hook_or_lies_off_the_ladder(world, model):
     """Hanging straight from hook_2 while the tree believes hook_1: the estimate has the
-    arms pointing up from hook_1's bar; that is no Z to swing up from."""
+    arms pointing up from hook_1's bar; lying on the floor: horizontal. Neither is a Z to
+    swing up from."""
     node = AtFixedPoint("at Z?", "Z")
     node.setup(model=model, ladder=Ladder.uniform(4))
     world.set(keys.X, switch_support(np.zeros(4), Support.HOOK_2)[0])
@@ -249,6 +250,9 @@ def test_at_z_refuses_a_robot_that_hangs_from_the_other_hook(world, model):
     assert "another hook holds" in node.feedback_message
     world.set(keys.X, np.zeros(4))
     assert tick(node, world) == Status.SUCCESS
+    # lying on the floor off the ladder (measured after an FR threw both hooks off)
+    world.set(keys.X, np.array([1.56, 0.1, 0.0, 0.0]))
+    assert tick(node, world) == Status.FAILURE
 
 
 def test_at_fixed_point_f_fails_when_the_hook_is_beyond_the_tolerance(world, model):

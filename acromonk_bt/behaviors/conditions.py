@@ -15,6 +15,9 @@ from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 FIXED_POINTS = ("Z", "B", "F")
 NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
+# At rest the holding hook has the centre of mass straight below it (0.07 rad off, with the
+# authors' off-line centre of mass); wait_settled's 0.3 rad/s leaves ~0.06 rad of swing.
+HANG_TOLERANCE_RAD = 0.35
 _MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
 
 
@@ -68,10 +71,11 @@ class AtFixedPoint(_LadderCondition):
 
     B / F: the swing hook (by forward kinematics of the estimated state) is within
     ``tolerance_m`` of the bar behind / ahead of the support bar. Z: hanging from the
-    support bar alone (its centre of mass below the support hook), the swing hook farther
-    than ``tolerance_m`` from every other bar and the elbow within ``elbow_tolerance_rad``
-    of straight. A state that hangs from no hook the tree knows (the centre of mass above
-    the support hook: another hook holds, see ``SwingHookHolds``) is not Z.
+    support bar alone, at rest (its centre of mass within ``HANG_TOLERANCE_RAD`` of the
+    vertical below the support hook), the swing hook farther than ``tolerance_m`` from
+    every other bar and the elbow within ``elbow_tolerance_rad`` of straight. So a robot
+    that hangs from the other hook (the estimate has it above its believed support, see
+    ``SwingHookHolds``) or lies off the ladder is not Z: no recovery swings from there.
 
     The feedback says where the robot is, so a subtree whose start check fails says why.
     """
@@ -105,16 +109,21 @@ class AtFixedPoint(_LadderCondition):
         tol = self.tolerance_m
         if self.point == "Z":
             near = min(self._hook_distance_m(support, x, bar, bar + d) for d in (-1, 1))
-            hanging = abs(hang_angle_rad(np.zeros(2), self._pose(support, x)[1])) <= math.pi / 2
+            hang_rad = hang_angle_rad(np.zeros(2), self._pose(support, x)[1])
+            hanging = abs(hang_rad) <= HANG_TOLERANCE_RAD
             straight = abs(x[1]) <= self.elbow_tolerance_rad
             ok = near > tol and straight and hanging
             needs = (
                 f"B, F need the swing hook <= {tol:g} m from bar {bar - 1} / {bar + 1}; Z needs "
-                f"it farther, |q2| <= {self.elbow_tolerance_rad:g} rad and the robot below "
-                f"{support.value}"
+                f"it farther, |q2| <= {self.elbow_tolerance_rad:g} rad and the robot hanging "
+                f"below {support.value}"
             )
             if not hanging:
-                needs = f"the robot is above {support.value}: another hook holds; {needs}"
+                needs = (
+                    f"centre of mass {hang_rad:+.2f} rad from the vertical below "
+                    f"{support.value}: another hook holds, or the robot is off the ladder; "
+                    f"{needs}"
+                )
             self.feedback_message = f"{self._where(support, x, bar)} ({needs})"
         else:
             other = bar + (1 if self.point == "F" else -1)
@@ -153,7 +162,11 @@ class SwingHookHolds(_LadderCondition):
     """
 
     def __init__(
-        self, name: str, bar: str, tolerance_m: float = 0.04, hang_tolerance_rad: float = 0.35
+        self,
+        name: str,
+        bar: str,
+        tolerance_m: float = 0.04,
+        hang_tolerance_rad: float = HANG_TOLERANCE_RAD,
     ) -> None:
         super().__init__(name)
         self.bar = bar

@@ -26,6 +26,7 @@ from acromonk_bt.behaviors.actions import (
 )
 from acromonk_bt.behaviors.conditions import (
     FIXED_POINTS,
+    HANG_TOLERANCE_RAD,
     NEIGHBOUR_BARS,
     AtFixedPoint,
     Settled,
@@ -404,7 +405,7 @@ def _node_types() -> dict[str, NodeType]:
                     "hang_tolerance_rad",
                     "number",
                     "centre of mass below the holding hook within, rad",
-                    0.35,
+                    HANG_TOLERANCE_RAD,
                     exclusive_minimum=0.0,
                 ),
             ),

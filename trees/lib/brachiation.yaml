@@ -58,30 +58,40 @@ subtrees:
           - catch: {kind: BC}
           - at_fixed_point: {point: B}
 
-  # The recoveries first establish which hook holds (docs/trees.md, "Which hook holds"): a
-  # catch can miss with the swing hook holding the target bar and the support hook off its
-  # own; the estimate then still hangs the robot from the old support. They swing only from
-  # the hook that holds, and end where the brachiation would have: one bar on, so that the
-  # missions count bars as written. After a switch to the hook that holds, a missed swing
-  # fails the brachiation rather than fall through to the other branch (which would fly
-  # from the new support towards the next bar but one).
+  # The recoveries swing only from the hook that holds (docs/trees.md, "Which hook holds"):
+  # a catch can miss with the swing hook holding the target bar and the support hook off its
+  # own, while the estimate still hangs the robot from the old support. at_fixed_point Z
+  # refuses that state (the robot is above its believed support), so the usual swing-up
+  # does not start; swing_hook_holds then confirms that the swing hook holds, and it becomes
+  # the support. Either way the recovery ends where the brachiation would have, one bar on,
+  # so that missions count bars as written. After the switch to the hook that holds, a
+  # missed swing fails the brachiation at the last check instead of trying the swing-up
+  # from the new support, which would head for the bar after next.
   recover_forward:
     doc: >
       After a missed forward catch (or from Z), from rest: end at B one bar ahead of the
-      support bar. If the swing hook holds the bar ahead, it becomes the support and
-      Z -> ZB -> BC takes the bar behind; else Z -> ZF -> FC takes the bar ahead, which then
-      becomes the support. Each swing is tried twice.
+      support bar. Z -> ZF -> FC onto the bar ahead (tried twice), which then becomes the
+      support; or, if the swing hook holds the bar ahead and the support has let go, that
+      hook becomes the support and Z -> ZB -> BC takes the bar behind (tried twice).
     params: {controller: pd, gap_plans: ""}
     root:
       sequence:
         name: recover forward
         memory: true
         children:
-          - wait_settled: {}
           - selector:
               name: from the hook that holds
               memory: true
               children:
+                - sequence:
+                    name: the support holds
+                    memory: true
+                    children:
+                      - retry:
+                          num_failures: 2
+                          child:
+                            swing_up_forward: {controller: $controller, gap_plans: $gap_plans}
+                      - switch_support: {to: F}
                 - sequence:
                     name: the swing hook holds the bar ahead
                     memory: true
@@ -93,34 +103,32 @@ subtrees:
                             retry:
                               num_failures: 2
                               child: {swing_up_backward: {controller: $controller}}
-                - sequence:
-                    name: the support holds
-                    memory: true
-                    children:
-                      - retry:
-                          num_failures: 2
-                          child:
-                            swing_up_forward: {controller: $controller, gap_plans: $gap_plans}
-                      - switch_support: {to: F}
           - at_fixed_point: {name: "recovered to B?", point: B}
 
   recover_backward:
     doc: >
       After a missed backward catch (or from Z), from rest: end at F one bar behind the
-      support bar. If the swing hook holds the bar behind, it becomes the support and
-      Z -> ZF -> FC takes the bar ahead; else Z -> ZB -> BC takes the bar behind, which
-      then becomes the support. Each swing is tried twice.
+      support bar. Z -> ZB -> BC onto the bar behind (tried twice), which then becomes the
+      support; or, if the swing hook holds the bar behind and the support has let go, that
+      hook becomes the support and Z -> ZF -> FC takes the bar ahead (tried twice).
     params: {controller: pd}
     root:
       sequence:
         name: recover backward
         memory: true
         children:
-          - wait_settled: {}
           - selector:
               name: from the hook that holds
               memory: true
               children:
+                - sequence:
+                    name: the support holds
+                    memory: true
+                    children:
+                      - retry:
+                          num_failures: 2
+                          child: {swing_up_backward: {controller: $controller}}
+                      - switch_support: {to: B}
                 - sequence:
                     name: the swing hook holds the bar behind
                     memory: true
@@ -132,14 +140,6 @@ subtrees:
                             retry:
                               num_failures: 2
                               child: {swing_up_forward: {controller: $controller}}
-                - sequence:
-                    name: the support holds
-                    memory: true
-                    children:
-                      - retry:
-                          num_failures: 2
-                          child: {swing_up_backward: {controller: $controller}}
-                      - switch_support: {to: B}
           - at_fixed_point: {name: "recovered to F?", point: F}
 
   # Each brachiation starts from whichever fixed point it finds. B with the support on bar
