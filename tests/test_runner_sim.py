@@ -236,6 +236,28 @@ def test_backward_3x_campaign(tmp_path, controller, least_wins):
     assert wins >= least_wins
 
 
+@pytest.mark.slow
+def test_there_and_back_campaign(tmp_path):
+    """Issue 16: three forward, three backward, two forward brachiations as the shipped
+    subtrees compose them (trees/there_and_back.yaml, tvlqr), seeds 0-9. Measured: 9 of 10,
+    no recovery in the 9, every swing landing where the tree expects (support bar 1 -> 4 ->
+    0 -> 3); seed 4 fails because the FR before the fifth swing threw both hooks off the
+    ladder (ground truth 25.5 s in), not at a turn."""
+    tree = str(resource_path("trees", "there_and_back.yaml"))
+    wins = 0
+    for seed in range(10):
+        report = tmp_path / f"there_and_back_{seed}.json"
+        args = ["run", "--tree", tree, "--seed", str(seed), "--no-record", "--json", str(report)]
+        code = main(args)
+        data = json.loads(report.read_text(encoding="utf-8"))
+        behaviors = [s["behavior"] for s in data["swings"]]
+        wins += code == 0 and data["bars_advanced"] == 2 and behaviors == FORWARD_BACK_FORWARD
+    assert wins >= 9
+
+
+FORWARD_BACK_FORWARD = ["BF"] * 3 + ["FB"] * 3 + ["BF"] * 2
+
+
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
     """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
     as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""
@@ -304,9 +326,10 @@ def test_a_catch_that_leaves_the_robot_on_its_swing_hook_is_recovered_from_that_
     bar 2 (ground truth), while the tree still believes hook_1 supports on bar 1. The
     shipped recover_forward, from the EKF's estimate only, must find that hook_2 holds, make
     it the support on bar 2 and fly its recovery swing (ZB, onto bar 1) from hook_2; the
-    old tree flew ZF from hook_1. Measured (seed 0): the decision at 25.6 s, after the robot
-    settled; the ZB from hook_2 then arrives 0.09 rad short in q1 and misses, twice
-    (docs/trees.md, "Which hook holds"): the test stops after the first one."""
+    old tree flew ZF from hook_1. Measured (seed 0): the decision at 25.15 s, once settled
+    (the EKF's q1 3.12 rad; the centre of mass 0.01 rad off the vertical below hook_2); the
+    ZB from hook_2 then misses, twice: the let-go leaves hook_2 12 mm behind its usual seat
+    (docs/trees.md, "Which hook holds"). The test stops during the first ZB."""
     mission = mission_from_text(
         tmp_path,
         "include: [lib/brachiation.yaml]\n"
