@@ -196,7 +196,7 @@ class SwingHookHolds(_LadderCondition):
         elif abs(about_support) <= tol:
             verdict = f"{support.value} holds bar {bar}"
         else:
-            verdict = "neither hook has the centre of mass below it (not at rest?)"
+            verdict = "neither hook has the centre of mass below it (off the ladder, or swinging?)"
         self.feedback_message = (
             f"{verdict}: centre of mass {about_support:+.2f} rad from the vertical below "
             f"{support.value}, {about_swing:+.2f} rad below {swing}"
