@@ -15,8 +15,8 @@ from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 FIXED_POINTS = ("Z", "B", "F")
 NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
-# At rest the holding hook has the centre of mass straight below it (0.07 rad off, with the
-# authors' off-line centre of mass); wait_settled's 0.3 rad/s leaves ~0.06 rad of swing.
+# At rest the holding hook has the centre of mass straight below it (measured in the scene,
+# from the EKF: 0.01 rad off); wait_settled's 0.3 rad/s leaves a swing of ~0.06 rad.
 HANG_TOLERANCE_RAD = 0.35
 _MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
 
