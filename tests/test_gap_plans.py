@@ -81,6 +81,9 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar():
     mission = load_mission(TREE, params={"controller": "pd"})
     model = RobotModel()
     swings = _swings(mission, model)
+    # the ZB that returns the robot to B from a swing hook that holds the bar ahead (the
+    # recovery's rare branch) flies the shipped 0.34 m plan: no per-gap ZB plans exist
+    assert swings.pop("ZB").gap_plans == ""
     assert set(swings) == {"BF", "ZF"}
     bb = py_trees.blackboard.Client(name="test")
     for key in (keys.BAR, keys.SUPPORT, keys.TIME_S, keys.SWINGS, keys.ACTIVE_SWING):

@@ -86,7 +86,8 @@ def test_forward_5x_is_five_forward_brachiations_with_recovery():
     repeat = mission.root.children[0]
     assert repeat.type == "repeat" and repeat.params["num_success"] == 5
     behaviors = sorted({n.params["behavior"] for n in mission.root.walk() if n.type == "swing"})
-    assert behaviors == ["BF", "ZF"]
+    # ZF: the recovery from Z; ZB: its return to B when the swing hook holds the bar ahead
+    assert behaviors == ["BF", "ZB", "ZF"]
     assert mission.ladder.n_bars == 7 and mission.start.support_bar == 1
 
 
