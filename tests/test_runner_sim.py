@@ -328,8 +328,9 @@ def test_a_catch_that_leaves_the_robot_on_its_swing_hook_is_recovered_from_that_
     it the support on bar 2 and fly its recovery swing (ZB, onto bar 1) from hook_2; the
     old tree flew ZF from hook_1. Measured (seed 0): the decision at 25.15 s, once settled
     (the EKF's q1 3.12 rad; the centre of mass 0.01 rad off the vertical below hook_2); the
-    ZB from hook_2 then misses, twice: the let-go leaves hook_2 12 mm behind its usual seat
-    (docs/trees.md, "Which hook holds"). The test stops during the first ZB."""
+    ZB from hook_2 then misses, twice: it starts with the robot still swinging (dq1 -0.09
+    rad/s) and brings hook_1 7 mm under bar 1 (docs/trees.md, "Which hook holds"). The
+    test stops during the first ZB."""
     mission = mission_from_text(
         tmp_path,
         "include: [lib/brachiation.yaml]\n"
