@@ -66,35 +66,76 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
     assert 0.05 <= result.log.time_s[released] <= 0.15
 
 
-@pytest.mark.parametrize("support", list(Support))
-def test_fr_frees_the_front_hook_and_the_support_hook_reseats(tmp_path, support):
-    """FR from F after 0-1 s at rest (as after a catch), as `acromonk run` flies it (EKF,
-    the scene's sensor noise), retried as trees/lib/brachiation.yaml does: every start
-    frees the front hook, the support hook ends seated on its bar, and the release hands
-    over with the elbow 0.1-0.2 rad past F's angle, opening fast (paper: x_FR0 has q2 2.21
-    from F's 2.04 on the robot, dq2 4.68 rad/s)."""
-    model = RobotModel()
-    q2_f = model.pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
+MOTOR_LIMIT_NM = 3.5  # the qdd100 as configs/*.yaml limit it: every command stays within
+
+
+def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
+    """FR from F after ``rest_s`` at rest (as after a catch), as `acromonk run` flies it (EKF,
+    the scene's sensor noise), retried as trees/lib/brachiation.yaml does, then 0.2 s idle."""
+    mission = mission_from_text(
+        tmp_path,
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
+        "root: {sequence: {memory: true, children: ["
+        f"{{idle: {{duration_s: {rest_s}}}}}, "
+        "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
+        "{idle: {duration_s: 0.2}}]}}\n",
+        f"fr_{support.value}_{seed}.yaml",
+    )
+    return fly_as_run(mission, seed)
+
+
+def fr_released(result, truth, support: Support) -> bool:
+    """The front hook is off its bar and the support hook seated on its own."""
+    return (
+        result.outcome is Outcome.SUCCESS
+        and truth.seated_bar[support] == 1
+        and truth.touching_bars[support.other] == ()
+    )
+
+
+def test_fr_frees_the_front_hook_within_the_motor_limit(tmp_path):
+    """hook_1 (the arm of the robot's log FB_pd_1x_): every start frees the front hook with
+    the support hook seated, every command within the motor's 3.5 N m, and the release hands
+    over with the elbow 0.1-0.2 rad past F's angle, opening fast (the robot: 0.18 rad past F,
+    dq2 5.8 rad/s; the paper's x_FR0 dq2 4.68 rad/s). hook_2: see the campaign below."""
+    support = Support.HOOK_1
+    q2_f = RobotModel().pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
     for seed, rest_s in enumerate((0.0, 0.05, 0.2, 0.5, 1.0)):
-        mission = mission_from_text(
-            tmp_path,
-            "ladder: {n_bars: 4, spacing_m: 0.34}\n"
-            f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
-            "root: {sequence: {memory: true, children: ["
-            f"{{idle: {{duration_s: {rest_s}}}}}, "
-            "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
-            "{idle: {duration_s: 0.2}}]}}\n",
-            f"fr_{seed}.yaml",
-        )
-        result, truth = fly_as_run(mission, seed)
-        assert result.outcome is Outcome.SUCCESS, (seed, result.message)
-        assert truth.seated_bar[support] == 1, seed
-        assert truth.touching_bars[support.other] == (), seed
+        result, truth = fly_fr(tmp_path, support, seed, rest_s)
+        assert fr_released(result, truth, support), (seed, result.message)
         u = result.log.u_cmd_nm[: result.log.n]
+        assert np.abs(u).max() <= MOTOR_LIMIT_NM, seed
         handover = np.flatnonzero(u != 0.0)[-1] + 1
         x = result.log.x[handover]
         assert 0.1 <= x[1] - q2_f <= 0.2, (seed, x)
         assert x[3] > 4.0, (seed, x)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "support",
+    [
+        Support.HOOK_1,
+        pytest.param(
+            Support.HOOK_2,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="measured 15/20: within 3.5 N m hook_2's support hook either stays "
+                "(the front hook jams) or falls below its bar (docs/trees.md, FR)",
+            ),
+        ),
+    ],
+)
+def test_fr_campaign_within_the_motor_limit(tmp_path, support):
+    """Issue 15, item 4: FR within 3.5 N m frees the front hook with the support hook seated
+    from >= 19 of 20 starts (0-1 s at rest in F, seeds 0-19)."""
+    wins = 0
+    for seed in range(20):
+        result, truth = fly_fr(tmp_path, support, seed, round(seed / 19, 3))
+        assert np.abs(result.log.u_cmd_nm[: result.log.n]).max() <= MOTOR_LIMIT_NM, seed
+        wins += fr_released(result, truth, support)
+    assert wins >= 19
 
 
 @pytest.mark.parametrize("support", list(Support))

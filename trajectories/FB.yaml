@@ -3,12 +3,14 @@
 # authors/FB.yaml), except where a comment says why the MuJoCo contact scene needs otherwise.
 behavior: FB
 x0: [0.506588, 2.215851, -0.634777, 4.677687]  # the paper's x_FR0 (kept for reference)
-# The release states our scene measures (FR as RELEASE_PROFILES flies it, after 0-2 s at
-# rest in F, EKF; mean of 10 starts per arm): the kick hops the support hook, so dq2 comes
-# out at ~9 rad/s (std 0.6 hook_1, 2.2 hook_2), not the robot's 4.68.
+# The release states our scene measures (FR as RELEASE_PROFILES flies it: -3.5 N m until
+# the elbow has opened 0.07 rad, then +3.5 N m; after 1 s at rest in F, EKF, mean ground
+# truth of seeds 0-9: acromonk_bt.eval.release.release_state(..., kind="FR")). The kick
+# hops the support hook 26-41 mm back and the sustain swings it back in, so dq2 comes out
+# at 5.4-6.1 rad/s (the robot's log: 5.8 at the switch; the paper's x_FR0: 4.68).
 x0_by_support:
-  hook_1: [0.657, 2.119, 0.475, 9.038]
-  hook_2: [0.66, 2.124, 0.102, 8.834]
+  hook_1: [0.6547, 2.1056, 0.9983, 6.103]
+  hook_2: [0.6568, 2.1054, 0.2565, 5.4258]
 # xf: the back hook's mouth faces forward in B, so BC lands a hook that comes onto the bar
 # behind from behind, moving forward (the authors' xf too: groove 7 mm behind and 13 mm
 # above the bar, moving forward-up at 1 m/s). Measured in the scene (start there, BC's

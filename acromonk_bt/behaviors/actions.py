@@ -67,13 +67,13 @@ RELEASE_PROFILES = {
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
     ),
     "FR": ReleaseProfile(
-        torque_nm=4.0,
+        torque_nm=3.5,
         min_duration_s=0.05,
         velocity_threshold_rad_s=1.0,
         timeout_s=0.3,
-        kick_torque_nm=-5.0,
+        kick_torque_nm=-3.5,
         kick_s=0.12,
-        kick_travel_rad=0.06,
+        kick_travel_rad=0.07,
         elbow_travel_rad=0.1,
     ),
 }

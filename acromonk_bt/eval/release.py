@@ -1,9 +1,11 @@
-"""The state BR leaves the robot in, measured in the contact scene as a mission flies it.
+"""The state a release leaves the robot in, measured in the contact scene as a mission flies it.
 
-A BF plan must start where the release ends: from rest in B (the swing hook on the bar
-``gap_behind_m`` behind), the tree's own nodes (at_fixed_point B, idle, release BR) run on
-the MuJoCo backend through the EKF, and the ground-truth pinned state at the tick the
-release succeeds (where the swing takes over) is averaged over seeds.
+A swing plan must start where its release ends: BF where BR from rest in B ends (the swing
+hook on the bar ``gap_behind_m`` behind), FB where FR from rest in F ends (the swing hook on
+the bar ``gap_ahead_m`` ahead). The tree's own nodes (at_fixed_point, idle, release; FR
+retried as ``backward_brachiation`` retries it) run on the MuJoCo backend through the EKF,
+and the ground-truth pinned state at the tick the release succeeds (where the swing takes
+over) is averaged over seeds.
 """
 
 from __future__ import annotations
@@ -24,6 +26,9 @@ from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
 _WHERE = "release state"
+# where each release starts, and the bar its swing hook leaves (support bar 1)
+_START = {"BR": (FixedPoint.B, 0), "FR": (FixedPoint.F, 2)}
+FR_RETRIES = 4  # trees/lib/brachiation.yaml: a jammed FR is tried again
 
 
 def _node(type_name: str, children: tuple[NodeSpec, ...] = (), **values: Any) -> NodeSpec:
@@ -32,19 +37,20 @@ def _node(type_name: str, children: tuple[NodeSpec, ...] = (), **values: Any) ->
     return NodeSpec(type_name, node_type.default_name(params), params, children, _WHERE)
 
 
-def release_mission(ladder: Ladder, support: Support, pause_s: float) -> Mission:
-    """From rest in B on bar 1: wait ``pause_s`` (the missions' ``pause_s``), then BR."""
-    steps = (
-        _node("at_fixed_point", point="B"),
-        _node("idle", duration_s=pause_s),
-        _node("release", kind="BR"),
-    )
+def release_mission(ladder: Ladder, support: Support, pause_s: float, kind: str = "BR") -> Mission:
+    """From rest in B (BR) or F (FR) on bar 1: wait ``pause_s`` (the missions' ``pause_s``),
+    then the release."""
+    point, _ = _START[kind]
+    release = _node("release", kind=kind)
+    if kind == "FR":
+        release = _node("retry", (release,), num_failures=FR_RETRIES)
+    steps = (_node("at_fixed_point", point=point.value), _node("idle", duration_s=pause_s), release)
     return Mission(
         path=None,  # type: ignore[arg-type]  # built in code, not read from a file
-        name="release BR",
-        description="BR from rest in B",
+        name=f"release {kind}",
+        description=f"{kind} from rest in {point.value}",
         ladder=ladder,
-        start=InitialCondition(FixedPoint.B, support_bar=1, support=Support(support)),
+        start=InitialCondition(point, support_bar=1, support=Support(support)),
         max_time_s=pause_s + 5.0,
         params={},
         blackboard={},
@@ -59,23 +65,32 @@ def release_state(
     support: Support,
     pause_s: float = 1.0,
     seeds: range = range(5),
+    kind: str = "BR",
 ) -> np.ndarray:
-    """Mean ground-truth pinned state [q1, q2, dq1, dq2] when BR succeeds, over ``seeds``.
+    """Mean ground-truth pinned state [q1, q2, dq1, dq2] when the release succeeds, over
+    ``seeds``.
 
-    Raises ``UsageError`` when BR fails to lift the hook for some seed.
+    Raises ``UsageError`` when the release fails to lift the hook for some seed, or (FR)
+    leaves the support hook off its bar (at the hand-over it may still be sliding back
+    into its groove: touching it is enough).
     """
+    if kind not in _START:
+        raise UsageError(_WHERE, f"release kind {kind!r}", "use BR or FR")
     ladder = Ladder((0.0, gap_behind_m, gap_behind_m + gap_ahead_m), where=_WHERE)
-    mission = release_mission(ladder, support, pause_s)
+    mission = release_mission(ladder, support, pause_s, kind)
+    _, left_bar = _START[kind]
     states = []
     for seed in seeds:
         backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=seed))
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
-        if not result.success:
+        truth = backend.ground_truth()
+        if not result.success or 1 not in truth.touching_bars[Support(support)]:
+            problem = result.message if not result.success else "the support hook is off its bar"
             raise UsageError(
                 _WHERE,
-                f"BR from B with a {gap_behind_m:.3f} m gap behind failed (seed {seed}): "
-                f"{result.message}",
+                f"{kind} from {_START[kind][0].value} with gaps {gap_behind_m:.3f} / "
+                f"{gap_ahead_m:.3f} m failed (seed {seed}, bar {left_bar}): {problem}",
                 "the release needs a gap the hook can leave",
             )
         states.append(backend.pinned_state(Support(support)))
