@@ -23,7 +23,11 @@ xf: [-0.5593775227198989, -1.9234009573465352, 2.8481381077636776, -5.8119946340
 # ending at 1.5 m/s forward and 0.3 m/s up it comes from below, but its shoulder then ended
 # 0.06 rad behind the plan in every seed (groove 15 mm below the bar centre instead of 5 mm
 # above). So hook_2 aims 25 mm above: IK (-0.36, 0.025), dq = J^-1 (1.5, 0.3).
+# hook_1: from the FR release state above (-3.5/+3.5 N m) its shoulder ended 0.02-0.04 rad
+# ahead of the plan at 5 mm above (tvlqr, seeds 0-1: groove 3-8 mm below the bar centre,
+# BC missed), so hook_1 aims 17 mm above: IK (-0.36, 0.017), dq = J^-1 (1.5, 0).
 xf_by_support:
+  hook_1: [-0.593386864569645, -1.9219806182471542, 2.7081607142228337, -5.808964377425175]
   hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
 time_weight: 50.0  # as BF: reach the bar behind in as few swings as the torque allows
 initial_guess_durations_s: [2.0]
