@@ -15,7 +15,9 @@ from acromonk_bt.estimation import ImuPassThrough
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.eval.campaign import IMPULSE_DURATION_S, PerturbedBackend
 from acromonk_bt.eval.metrics import METRIC_KEYS
+from acromonk_bt.eval.release import release_state
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
@@ -136,6 +138,19 @@ def test_fr_campaign_within_the_motor_limit(tmp_path, support):
         assert np.abs(result.log.u_cmd_nm[: result.log.n]).max() <= MOTOR_LIMIT_NM, seed
         wins += fr_released(result, truth, support)
     assert wins >= 19
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_the_fb_plans_start_where_fr_leaves_the_robot(support):
+    """trajectories/FB.yaml's x0_by_support is FR's release state (eval.release, seeds 0-9):
+    two seeds land within the release's own scatter of it (seeds 0-9 spread dq1 over
+    -0.2..1.2 rad/s on hook_1), the elbow 0.1-0.13 rad past F."""
+    x0 = release_state(RobotModel(), 0.34, 0.34, support, seeds=range(2), kind="FR")
+    planned = read_sidecar(resource_path("trajectories", f"FB.{support.value}.yaml"))["config"]
+    assert x0[:2] == pytest.approx(planned["x0"][:2], abs=0.01)
+    assert x0[2:] == pytest.approx(planned["x0"][2:], abs=0.6)
+    q2_f = RobotModel().pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
+    assert 0.1 <= x0[1] - q2_f <= 0.13
 
 
 @pytest.mark.parametrize("support", list(Support))
