@@ -30,7 +30,7 @@ from acromonk_bt.model import RobotModel, Support, motor_sign
 
 log = logging.getLogger(__name__)
 
-DEFAULT_SAFETY_LIMIT_NM = 5.0  # every node's request fits (FR kick 5 N m, swings 3 N m)
+DEFAULT_SAFETY_LIMIT_NM = 3.5  # the motor's limit (configs/*.yaml); FR asks 3.5 N m, swings 3 N m
 _NAN4 = np.full(4, math.nan)
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}

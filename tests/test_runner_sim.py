@@ -140,11 +140,12 @@ def test_fr_campaign_within_the_motor_limit(tmp_path, support):
     assert wins >= 19
 
 
-@pytest.mark.parametrize("support", list(Support))
-def test_the_fb_plans_start_where_fr_leaves_the_robot(support):
-    """trajectories/FB.yaml's x0_by_support is FR's release state (eval.release, seeds 0-9):
-    two seeds land within the release's own scatter of it (seeds 0-9 spread dq1 over
-    -0.2..1.2 rad/s on hook_1), the elbow 0.1-0.13 rad past F."""
+def test_hook_1s_fb_plan_starts_where_fr_leaves_the_robot():
+    """trajectories/FB.yaml's x0_by_support for hook_1 is FR's release state (eval.release,
+    seeds 0-9): two seeds land within the release's own scatter of it (seeds 0-19 spread dq1
+    over -0.2..1.2 rad/s), the elbow 0.1-0.13 rad past F. (hook_2's plan starts elsewhere,
+    measured: trajectories/FB.yaml.)"""
+    support = Support.HOOK_1
     x0 = release_state(RobotModel(), 0.34, 0.34, support, seeds=range(2), kind="FR")
     planned = read_sidecar(resource_path("trajectories", f"FB.{support.value}.yaml"))["config"]
     assert x0[:2] == pytest.approx(planned["x0"][:2], abs=0.01)
@@ -232,9 +233,9 @@ def test_recovery_demo_succeeds_in_nine_of_ten_seeds(tmp_path, capsys):
 
 @pytest.mark.parametrize("support", list(Support))
 def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
-    """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, either arm, as backward_brachiation
-    flies it (1 s pause, FR retried), EKF and the scene's sensor noise: the back hook seats
-    on bar 1 and the front hook (the old support) is off bar 2's neighbour, ground truth."""
+    """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, as backward_brachiation flies it
+    (1 s pause, FR retried), EKF and the scene's sensor noise: the back hook seats on bar 1
+    and the front hook (the old support) is off bar 2's neighbour, ground truth."""
     mission = mission_from_text(
         tmp_path,
         "ladder: {n_bars: 4, spacing_m: 0.34}\n"

@@ -8,9 +8,16 @@ x0: [0.506588, 2.215851, -0.634777, 4.677687]  # the paper's x_FR0 (kept for ref
 # truth of seeds 0-9: acromonk_bt.eval.release.release_state(..., kind="FR")). The kick
 # hops the support hook 26-41 mm back and the sustain swings it back in, so dq2 comes out
 # at 5.4-6.1 rad/s (the robot's log: 5.8 at the switch; the paper's x_FR0: 4.68).
+# hook_2 measures (0.6568, 2.1054, 0.2565, 5.4258), but the plan made from it ended with
+# the shoulder 0.08 rad behind the plan in every seed (tvlqr, backward_3x seeds 0-2 and
+# one backward brachiation seeds 0-1: groove 4-5 mm below the bar behind, BC missed; aiming
+# 35 mm above instead of 25 ended 10-15 mm below). The plan made from the release state of
+# the earlier -5/+4 N m FR, (0.66, 2.124, 0.102, 8.834), lands from this FR's release
+# (one backward brachiation, seeds 0-2: groove 5-6 mm above the bar centre, BC seats), so
+# hook_2 keeps that start. The hand-over itself scatters: dq2 5.2-7.7 rad/s in the missions.
 x0_by_support:
   hook_1: [0.6547, 2.1056, 0.9983, 6.103]
-  hook_2: [0.6568, 2.1054, 0.2565, 5.4258]
+  hook_2: [0.66, 2.124, 0.102, 8.834]
 # xf: the back hook's mouth faces forward in B, so BC lands a hook that comes onto the bar
 # behind from behind, moving forward (the authors' xf too: groove 7 mm behind and 13 mm
 # above the bar, moving forward-up at 1 m/s). Measured in the scene (start there, BC's
