@@ -92,24 +92,26 @@ def test_release_fr_kicks_negative_then_sustains_positive(world):
     profile = node.profile
     kick = [u for u, t in zip(torques, times, strict=True) if t < profile.kick_s]
     sustain = [u for u, t in zip(torques[:-1], times[:-1], strict=True) if t >= profile.kick_s]
-    assert profile.kick_torque_nm < 0.0 < profile.torque_nm < abs(profile.kick_torque_nm)
+    assert profile.kick_torque_nm < 0.0 < profile.torque_nm <= abs(profile.kick_torque_nm)
+    # the motor's limit (configs/*.yaml): the robot's own FR kicked at it (FB_pd_1x_)
+    assert max(abs(profile.kick_torque_nm), profile.torque_nm) <= 3.5
     assert kick and all(u == profile.kick_torque_nm for u in kick)
     assert sustain and all(u == profile.torque_nm for u in sustain)
 
 
 def test_release_fr_kick_ends_on_elbow_travel_and_the_release_on_the_turn_back(world):
-    """FR: -5 N m until the elbow has opened 0.06 rad, then +4 N m; SUCCESS only once the
+    """FR: -3.5 N m until the elbow has opened 0.07 rad, then +3.5 N m; SUCCESS only once the
     elbow has closed 0.1 rad past its start angle, moving (dq2 > 1 rad/s)."""
     q2_start = 2.0
     world.set(keys.X, np.array([0.63, q2_start, 0.0, 0.0]))
     node = Release("FR", "FR")
     # (q2, dq2) seen on each tick, and the torque the node must command after it
     script = [
-        (q2_start, 0.0, -5.0),
-        (q2_start - 0.03, -2.0, -5.0),
-        (q2_start - 0.06, -3.0, 4.0),  # opened 0.06 rad: the kick ends
-        (q2_start - 0.02, 5.0, 4.0),  # moving fast, but not yet past the start
-        (q2_start + 0.09, 6.0, 4.0),  # 0.09 rad past the start: not yet
+        (q2_start, 0.0, -3.5),
+        (q2_start - 0.06, -2.0, -3.5),
+        (q2_start - 0.07, -3.0, 3.5),  # opened 0.07 rad: the kick ends
+        (q2_start - 0.02, 5.0, 3.5),  # moving fast, but not yet past the start
+        (q2_start + 0.09, 6.0, 3.5),  # 0.09 rad past the start: not yet
     ]
     for k, (q2, dq2, torque_nm) in enumerate(script):
         world.set(keys.X, np.array([0.63, q2, 0.0, dq2]))

@@ -49,19 +49,17 @@ class ReleaseProfile:
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
-# kick, then a lower sustained positive torque); the values are the MuJoCo scene's
-# (tests/test_runner_sim.py, docs/trees.md "FR"). With both hooks seated the robot is a
-# rigid triangle whose elbow torque cannot lift the front hook: it only squeezes the hooks
-# (a sustained +1..5 N m from rest jams the front hook on its tip). The kick pushes the
-# support hook back off its bar (as the authors' log suggests: -3.5 N m for ~0.05 s), the
-# robot hangs for ~0.05 s from the front hook, and the sustained torque swings the support
-# hook back into its groove while it throws the front hook up and off. A fixed-length kick
-# was knife-edge (it lands or loses the support depending on the rest state), so the kick
-# ends once the elbow has opened 0.06 rad (the support hook is off), and the release once
-# the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
-# their release ended on the elbow angle too). +3 N m (the authors') lost the support in
-# 2 of 12 exploration starts, +4 N m in none; a jammed release times out after 0.3 s and
-# the tree retries it (trees/lib/brachiation.yaml).
+# kick, then a lower sustained positive torque); the robot's log (FB_pd_1x_) has -3.5 N m
+# for ~0.05 s, then +3 N m. With both hooks seated the robot is a rigid triangle whose elbow
+# torque cannot lift the front hook: it only squeezes the hooks. The kick pushes the
+# support hook back off its bar (the robot's log shows the same hop), the robot hangs for a
+# moment from the front hook, and the sustained torque swings the support hook back into
+# its groove while it throws the front hook up and off. The kick ends once the elbow has
+# opened 0.07 rad, the release once the elbow has closed 0.1 rad past its start (the
+# authors' x_FR0 has sigma 0.002 rad in q2: their release ended on the elbow angle). Both at
+# the motor's 3.5 N m: from 0-1 s at rest in F this frees hook_1's front hook in 20 of 20
+# starts and hook_2's in 15 of 20 (docs/trees.md, "FR"); a jammed release times out after
+# 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
