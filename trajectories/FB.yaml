@@ -6,8 +6,9 @@ x0: [0.506588, 2.215851, -0.634777, 4.677687]  # the paper's x_FR0 (kept for ref
 # The release states our scene measures (FR as RELEASE_PROFILES flies it: -3.5 N m until
 # the elbow has opened 0.07 rad, then +3.5 N m; after 1 s at rest in F, EKF, mean ground
 # truth of seeds 0-9: acromonk_bt.eval.release.release_state(..., kind="FR")). The kick
-# hops the support hook 26-41 mm back and the sustain swings it back in, so dq2 comes out
-# at 5.4-6.1 rad/s (the robot's log: 5.8 at the switch; the paper's x_FR0: 4.68).
+# hops the support hook 26-41 mm back and the sustain swings it back in; dq2 comes out at
+# 6.1 (hook_1) and 5.4 (hook_2) rad/s on average (the robot's log: 5.8 at the switch; the
+# paper's x_FR0: 4.68).
 # hook_2 measures (0.6568, 2.1054, 0.2565, 5.4258), but the plan made from it ended with
 # the shoulder 0.08 rad behind the plan in every seed (tvlqr, backward_3x seeds 0-2 and
 # one backward brachiation seeds 0-1: groove 4-5 mm below the bar behind, BC missed; aiming
