@@ -285,7 +285,14 @@ def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
                 "recovery flew from the wrong support (docs/trees.md, FR)",
             ),
         ),
-        pytest.param("pd", marks=pytest.mark.xfail(strict=False, reason="PD_REASON")),
+        pytest.param(
+            "pd",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="measured 0/3 (seeds 0-2): PD's FB missed on both arms, the plans' "
+                "end states aimed for TVLQR's shoulder (trajectories/FB.yaml)",
+            ),
+        ),
     ],
 )
 def test_backward_3x_campaign(tmp_path, controller):

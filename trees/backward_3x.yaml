@@ -3,7 +3,8 @@
 # MuJoCo scene, every command within the motor's 3.5 N m (FR -3.5/+3.5 N m, the FB swings
 # <= 2.0 N m; tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9): tvlqr
 # completes 9/10 missions, none needing a recovery; in seed 8 hook_2's FR lost its support
-# hook and the recovery flew from the wrong support (docs/trees.md, "FR"). pd: PD_LINE
+# hook and the recovery flew from the wrong support (docs/trees.md, "FR"). pd: 0/3 (seeds
+# 0-2; 3-9 not run): its FB missed on both arms (the end states are aimed for tvlqr).
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1
