@@ -123,8 +123,8 @@ def test_fr_frees_the_front_hook_within_the_motor_limit(tmp_path):
             Support.HOOK_2,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured 15/20: within 3.5 N m hook_2's support hook either stays "
-                "(the front hook jams) or falls below its bar (docs/trees.md, FR)",
+                reason="measured 15/20: within 3.5 N m hook_2's support hook fell below its "
+                "bar in the 5 failures (docs/trees.md, FR)",
             ),
         ),
     ],
