@@ -142,14 +142,15 @@ def test_fr_campaign_within_the_motor_limit(tmp_path, support):
 
 def test_hook_1s_fb_plan_starts_where_fr_leaves_the_robot():
     """trajectories/FB.yaml's x0_by_support for hook_1 is FR's release state (eval.release,
-    seeds 0-9): two seeds land within the release's own scatter of it (seeds 0-19 spread dq1
-    over -0.2..1.2 rad/s), the elbow 0.1-0.13 rad past F. (hook_2's plan starts elsewhere,
-    measured: trajectories/FB.yaml.)"""
+    seeds 0-9): two seeds land within the release's own scatter of it (20 starts handed
+    over at dq1 -0.2..1.2 and dq2 5.7..6.9 rad/s), the elbow 0.1-0.13 rad past F. (hook_2's
+    plan starts elsewhere, measured: trajectories/FB.yaml.)"""
     support = Support.HOOK_1
     x0 = release_state(RobotModel(), 0.34, 0.34, support, seeds=range(2), kind="FR")
     planned = read_sidecar(resource_path("trajectories", f"FB.{support.value}.yaml"))["config"]
     assert x0[:2] == pytest.approx(planned["x0"][:2], abs=0.01)
-    assert x0[2:] == pytest.approx(planned["x0"][2:], abs=0.6)
+    assert x0[2] == pytest.approx(planned["x0"][2], abs=1.0)
+    assert x0[3] == pytest.approx(planned["x0"][3], abs=0.6)
     q2_f = RobotModel().pinned(support).inverse_kinematics(np.array([0.34, 0.0]))[1]
     assert 0.1 <= x0[1] - q2_f <= 0.13
 

@@ -24,18 +24,17 @@ x0_by_support:
 # above the bar, moving forward-up at 1 m/s). Measured in the scene (start there, BC's
 # 0.1 s idle then +0.8 N m for 0.1 s): the hook seats from grooves 15-25 mm behind and 0-10
 # mm above the bar centre moving forward at 1.5 m/s, vertical -0.3..+0.3 m/s, on both arms.
-# xf: IK with the groove 20 mm behind and 5 mm above, moving forward at 1.5 m/s
-# (q = (-0.5594, -1.9234), dq = J^-1 (1.5, 0)); hook_1 ends there (3-10 mm above, tvlqr).
-xf: [-0.5593775227198989, -1.9234009573465352, 2.8481381077636776, -5.811994634042308]
-# hook_2: planned to that xf, its path went over the bar behind (the arm then hit the bar);
+# xf: IK with the groove 20 mm behind and 17 mm above, moving forward at 1.5 m/s
+# (q = (-0.5934, -1.9220), dq = J^-1 (1.5, 0)). At 5 mm above (hook_1 ended there, 3-10 mm
+# above, from the earlier -5/+4 N m FR's release) the release above left hook_1's shoulder
+# 0.02-0.04 rad ahead of the plan (tvlqr, seeds 0-1: groove 3-8 mm below the bar centre, BC
+# missed); aimed 17 mm above it ends 5-8 mm above (backward_3x, tvlqr, seeds 0 and 8).
+xf: [-0.593386864569645, -1.9219806182471542, 2.7081607142228337, -5.808964377425175]
+# hook_2: planned to the 5 mm xf, its path went over the bar behind (the arm then hit the bar);
 # ending at 1.5 m/s forward and 0.3 m/s up it comes from below, but its shoulder then ended
 # 0.06 rad behind the plan in every seed (groove 15 mm below the bar centre instead of 5 mm
 # above). So hook_2 aims 25 mm above: IK (-0.36, 0.025), dq = J^-1 (1.5, 0.3).
-# hook_1: from the FR release state above (-3.5/+3.5 N m) its shoulder ended 0.02-0.04 rad
-# ahead of the plan at 5 mm above (tvlqr, seeds 0-1: groove 3-8 mm below the bar centre,
-# BC missed), so hook_1 aims 17 mm above: IK (-0.36, 0.017), dq = J^-1 (1.5, 0).
 xf_by_support:
-  hook_1: [-0.593386864569645, -1.9219806182471542, 2.7081607142228337, -5.808964377425175]
   hook_2: [-0.616436148246299, -1.920173981808217, 1.7449553210766664, -5.72450461412492]
 time_weight: 50.0  # as BF: reach the bar behind in as few swings as the torque allows
 initial_guess_durations_s: [2.0]
