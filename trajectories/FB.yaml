@@ -3,21 +3,34 @@
 # authors/FB.yaml), except where a comment says why the MuJoCo contact scene needs otherwise.
 behavior: FB
 x0: [0.506588, 2.215851, -0.634777, 4.677687]  # the paper's x_FR0 (kept for reference)
-# The release states our scene measures (FR as RELEASE_PROFILES flies it, after 0-2 s at
-# rest in F, EKF; mean of 10 starts per arm): the kick hops the support hook, so dq2 comes
-# out at ~9 rad/s (std 0.6 hook_1, 2.2 hook_2), not the robot's 4.68.
+# The release states our scene measures (FR as RELEASE_PROFILES flies it: -3.5 N m until
+# the elbow has opened 0.07 rad, then +3.5 N m; after 1 s at rest in F, EKF, mean ground
+# truth of seeds 0-9: acromonk_bt.eval.release.release_state(..., kind="FR")). The kick
+# hops the support hook 26-41 mm back and the sustain swings it back in; dq2 comes out at
+# 6.1 (hook_1) and 5.4 (hook_2) rad/s on average (the robot's log: 5.8 at the switch; the
+# paper's x_FR0: 4.68).
+# hook_2 measures (0.6568, 2.1054, 0.2565, 5.4258), but the plan made from it ended with
+# the shoulder 0.08 rad behind the plan in every seed (tvlqr, backward_3x seeds 0-2 and
+# one backward brachiation seeds 0-1: groove 4-5 mm below the bar behind, BC missed; aiming
+# 35 mm above instead of 25 ended 10-15 mm below). The plan made from the release state of
+# the earlier -5/+4 N m FR, (0.66, 2.124, 0.102, 8.834), lands from this FR's release
+# (one backward brachiation, seeds 0-2: groove 5-6 mm above the bar centre, BC seats), so
+# hook_2 keeps that start. The hand-over itself scatters: dq2 5.2-7.7 rad/s in the missions.
 x0_by_support:
-  hook_1: [0.657, 2.119, 0.475, 9.038]
+  hook_1: [0.6547, 2.1056, 0.9983, 6.103]
   hook_2: [0.66, 2.124, 0.102, 8.834]
 # xf: the back hook's mouth faces forward in B, so BC lands a hook that comes onto the bar
 # behind from behind, moving forward (the authors' xf too: groove 7 mm behind and 13 mm
 # above the bar, moving forward-up at 1 m/s). Measured in the scene (start there, BC's
 # 0.1 s idle then +0.8 N m for 0.1 s): the hook seats from grooves 15-25 mm behind and 0-10
 # mm above the bar centre moving forward at 1.5 m/s, vertical -0.3..+0.3 m/s, on both arms.
-# xf: IK with the groove 20 mm behind and 5 mm above, moving forward at 1.5 m/s
-# (q = (-0.5594, -1.9234), dq = J^-1 (1.5, 0)); hook_1 ends there (3-10 mm above, tvlqr).
-xf: [-0.5593775227198989, -1.9234009573465352, 2.8481381077636776, -5.811994634042308]
-# hook_2: planned to that xf, its path went over the bar behind (the arm then hit the bar);
+# xf: IK with the groove 20 mm behind and 17 mm above, moving forward at 1.5 m/s
+# (q = (-0.5934, -1.9220), dq = J^-1 (1.5, 0)). At 5 mm above (hook_1 ended there, 3-10 mm
+# above, from the earlier -5/+4 N m FR's release) the release above left hook_1's shoulder
+# 0.02-0.04 rad ahead of the plan (tvlqr, seeds 0-1: groove 3-8 mm below the bar centre, BC
+# missed); aimed 17 mm above it ends 5-8 mm above (backward_3x, tvlqr, seeds 0 and 8).
+xf: [-0.593386864569645, -1.9219806182471542, 2.7081607142228337, -5.808964377425175]
+# hook_2: planned to the 5 mm xf, its path went over the bar behind (the arm then hit the bar);
 # ending at 1.5 m/s forward and 0.3 m/s up it comes from below, but its shoulder then ended
 # 0.06 rad behind the plan in every seed (groove 15 mm below the bar centre instead of 5 mm
 # above). So hook_2 aims 25 mm above: IK (-0.36, 0.025), dq = J^-1 (1.5, 0.3).
