@@ -30,7 +30,6 @@ from acromonk_bt.model import RobotModel, Support, motor_sign
 
 log = logging.getLogger(__name__)
 
-DEFAULT_SAFETY_LIMIT_NM = 5.0  # every node's request fits (FR kick 5 N m, swings 3 N m)
 _NAN4 = np.full(4, math.nan)
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
@@ -182,7 +181,9 @@ class Runner:
         model: the robot (kinematics for conditions, dynamics for controllers).
         ladder: the bars (the mission's unless overridden).
         max_time_s: mission timeout; the mission's ``max_time_s`` by default.
-        safety_limit_nm: clamp on the pinned torque before it reaches the backend.
+        safety_limit_nm: clamp on the pinned torque before it reaches the backend; the
+            mission's ``motor_limit_nm`` by default (3.5 N m, the hardware configs' limit),
+            the one limit of every backend, and never above it.
         recorder: observes every tick (None: nothing beyond the TickLog).
 
     py_trees keeps one blackboard per process: a new Runner clears it, so run missions one
@@ -197,7 +198,7 @@ class Runner:
         model: RobotModel,
         ladder: Ladder | None = None,
         max_time_s: float | None = None,
-        safety_limit_nm: float = DEFAULT_SAFETY_LIMIT_NM,
+        safety_limit_nm: float | None = None,
         recorder: TickRecorder | None = None,
     ) -> None:
         self.mission = mission
@@ -206,7 +207,10 @@ class Runner:
         self.model = model
         self.ladder = ladder if ladder is not None else mission.ladder
         self.max_time_s = float(max_time_s if max_time_s is not None else mission.max_time_s)
-        self.safety_limit_nm = safety_limit_nm
+        limit_nm = mission.motor_limit_nm
+        self.safety_limit_nm = (
+            limit_nm if safety_limit_nm is None else min(safety_limit_nm, limit_nm)
+        )
         self.recorder = recorder
         self.period_s = float(backend.control_period_s)
         self.max_ticks = math.ceil(self.max_time_s / self.period_s) + 1

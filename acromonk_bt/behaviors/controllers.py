@@ -13,11 +13,25 @@ from acromonk_bt.model import RobotModel, Support
 ControllerFactory = Callable[[RobotModel, Support, bool, float], Controller]
 
 _EXTRA: dict[str, ControllerFactory] = {}
+# The swings a controller can fly, where it cannot fly all of them: the RL policies are
+# trained on BF swings only (policies/bf_<support>.npz); on a ZB it would fly BF's policy.
+_ONLY: dict[str, tuple[str, ...]] = {"rl": ("BF",)}
 
 
-def register_controller(name: str, factory: ControllerFactory) -> None:
-    """Make ``controller: name`` available to swing nodes."""
+def register_controller(
+    name: str, factory: ControllerFactory, swings: tuple[str, ...] | None = None
+) -> None:
+    """Make ``controller: name`` available to swing nodes (to ``swings`` only, if given)."""
     _EXTRA[name] = factory
+    if swings is not None:
+        _ONLY[name] = tuple(swings)
+    else:
+        _ONLY.pop(name, None)
+
+
+def swings_flown_by(name: str) -> tuple[str, ...] | None:
+    """The swings controller ``name`` can fly; None: every swing."""
+    return _ONLY.get(name)
 
 
 def controller_names() -> list[str]:

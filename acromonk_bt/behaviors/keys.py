@@ -8,6 +8,7 @@ the bookkeeping of where the robot is on the ladder; ``/swing/*`` feeds the metr
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 TIME_S = "/state/time_s"  # backend clock of the current reading, s
 X = "/state/x"  # estimated pinned state [q1, q2, dq1, dq2] of the current support
@@ -23,22 +24,37 @@ RECOVERIES = "/mission/recoveries"  # number of recovery swings started
 SWINGS = "/swing/records"  # list of SwingRecord, one per swing started (bounded by swings)
 ACTIVE_SWING = "/swing/active"  # index into SWINGS of the running swing, -1 when none
 
+# What each runner key holds: "number" and "integer" keys are what a check node compares.
+KINDS = {
+    TIME_S: "number",
+    X: "vector",
+    SUPPORT: "support",
+    VALID: "boolean",
+    TORQUE_NM: "number",
+    DESIRED_X: "vector",
+    DESIRED_U_NM: "number",
+    PHASE: "string",
+    BAR: "integer",
+    START_BAR: "integer",
+    RECOVERIES: "integer",
+    SWINGS: "list of swing records",
+    ACTIVE_SWING: "integer",
+}
+COMPARABLE_KINDS = ("number", "integer")
+
 # Keys the runner itself initialises before the first tick.
-RUNNER_KEYS = (
-    TIME_S,
-    X,
-    SUPPORT,
-    VALID,
-    TORQUE_NM,
-    DESIRED_X,
-    DESIRED_U_NM,
-    PHASE,
-    BAR,
-    START_BAR,
-    RECOVERIES,
-    SWINGS,
-    ACTIVE_SWING,
-)
+RUNNER_KEYS = tuple(KINDS)
+
+
+def kind_of(value: Any) -> str:
+    """The kind of a mission's own key, from its initial value."""
+    if isinstance(value, bool):
+        return "boolean"
+    if isinstance(value, int):
+        return "integer"
+    if isinstance(value, float):
+        return "number"
+    return "string" if isinstance(value, str) else "null"
 
 
 @dataclass

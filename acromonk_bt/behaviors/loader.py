@@ -1,29 +1,44 @@
 """YAML tree files -> checked ``Mission`` -> py_trees tree.
 
-A file is composed with PyYAML (keeping every key's line), checked against the JSON
-Schema of ``schema.py``, its ``include:`` files loaded, its subtrees expanded with their
-parameters, and every node checked against its type's schema, all before anything is
-built. Any problem is a ``UsageError`` naming ``file:line``, the key and a hint.
+A file is read by ``yaml_reader`` (plain data only, every key's line kept, size and
+nesting capped), checked against the JSON Schema of ``schema.py``, its ``include:`` files
+loaded (from the allowed folders only, ``paths.py``), its subtrees expanded with their
+parameters (depth and node count capped, ``limits.py``), and every node checked against
+its type's schema, the mission's motor limit, its controller and its plan files, all
+before anything is built. Any problem is a ``UsageError`` naming ``file:line`` (the line
+where a value was written, also when it reached a node through ``$parameters``), the key
+and a hint.
 """
 
 from __future__ import annotations
 
+import math
 import re
-from collections.abc import Iterator
+import string
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import jsonschema
 import py_trees
-import yaml
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.behaviors import keys
-from acromonk_bt.behaviors.controllers import controller_names
+from acromonk_bt.behaviors.controllers import controller_names, swings_flown_by
+from acromonk_bt.behaviors.limits import (
+    DEFAULT_MOTOR_LIMIT_NM,
+    MAX_INCLUDED_FILES,
+    MAX_SUBTREE_DEPTH,
+    MAX_TREE_DEPTH,
+    MAX_TREE_NODES,
+)
+from acromonk_bt.behaviors.paths import AllowedFolders
+from acromonk_bt.behaviors.plan_check import check_plan_file
 from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS, NodeType
-from acromonk_bt.behaviors.schema import closest, first_error, validate_document
-from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder
+from acromonk_bt.behaviors.schema import StrictValidator, closest, first_error, validate_document
+from acromonk_bt.behaviors.yaml_reader import At, YList, YMap, read_yaml
+from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, plan_support
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
@@ -33,93 +48,6 @@ DEFAULT_MAX_TIME_S = 60.0
 _STRUCTURAL = ("name", "children", "child")
 _WHOLE_REF = re.compile(r"^\$([a-z_][a-z0-9_]*)$")
 _INLINE_REF = re.compile(r"\$\{([a-z_][a-z0-9_]*)\}")
-
-
-class YMap(dict):
-    """A YAML mapping that remembers its file and the line of every key and value."""
-
-    def __init__(self, file: Path, line: int) -> None:
-        super().__init__()
-        self.file, self.line = file, line
-        self.key_lines: dict[str, int] = {}
-
-    def where(self, key: str | None = None) -> str:
-        return f"{self.file}:{self.key_lines.get(key, self.line) if key else self.line}"
-
-
-class YList(list):
-    """A YAML sequence that remembers its file and the line of every item."""
-
-    def __init__(self, file: Path, line: int) -> None:
-        super().__init__()
-        self.file, self.line = file, line
-        self.item_lines: list[int] = []
-
-    def where(self, index: int | None = None) -> str:
-        return f"{self.file}:{self.item_lines[index] if index is not None else self.line}"
-
-
-_SCALARS = yaml.SafeLoader("")  # only its scalar constructor is used
-
-
-def _convert(node: yaml.Node, file: Path) -> Any:
-    line = node.start_mark.line + 1
-    if isinstance(node, yaml.MappingNode):
-        result = YMap(file, line)
-        for key_node, value_node in node.value:
-            key = _convert(key_node, file)
-            key_line = key_node.start_mark.line + 1
-            if not isinstance(key, str):
-                raise UsageError(f"{file}:{key_line}", f"key {key!r} is not a string")
-            if key in result:
-                raise UsageError(
-                    f"{file}:{key_line}",
-                    f"duplicate key '{key}' (first at line {result.key_lines[key]})",
-                    "remove one of them",
-                )
-            result[key] = _convert(value_node, file)
-            result.key_lines[key] = key_line
-        return result
-    if isinstance(node, yaml.SequenceNode):
-        items = YList(file, line)
-        for item in node.value:
-            items.append(_convert(item, file))
-            items.item_lines.append(item.start_mark.line + 1)
-        return items
-    return _SCALARS.construct_object(node, deep=True)
-
-
-def read_yaml(path: Path) -> YMap:
-    """Compose ``path`` into YMap/YList/scalars; refuse unreadable, empty or non-mapping files."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise UsageError(str(path), "no such tree file", "check the path") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise UsageError(str(path), f"cannot read it ({exc})") from None
-    if not text.strip():
-        raise UsageError(f"{path}:1", "empty file", "a mission needs at least a 'root:' node")
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line = mark.line + 1 if mark is not None else 1
-        problem = (exc.problem or exc.context or "syntax error").strip()
-        raise UsageError(
-            f"{path}:{line}", f"invalid YAML: {problem}", "check indentation, colons and quotes"
-        ) from None
-    except yaml.YAMLError as exc:
-        raise UsageError(str(path), f"invalid YAML: {exc}") from None
-    if node is None:
-        raise UsageError(f"{path}:1", "empty file", "a mission needs at least a 'root:' node")
-    document = _convert(node, path)
-    if not isinstance(document, YMap):
-        raise UsageError(
-            f"{path}:1",
-            "the file is a list or a scalar, not a mapping",
-            "start with root:",
-        )
-    return document
 
 
 def _locate(document: Any, path: list[str | int]) -> str:
@@ -147,6 +75,7 @@ class NodeSpec:
     params: dict[str, Any]
     children: tuple[NodeSpec, ...] = ()
     where: str = ""
+    origins: dict[str, At] = field(default_factory=dict, compare=False, repr=False)
 
     def walk(self) -> Iterator[NodeSpec]:
         """This node and every descendant, depth first."""
@@ -157,13 +86,27 @@ class NodeSpec:
 
 @dataclass(frozen=True)
 class Subtree:
-    """A named subtree as written: declared parameters (null = required) and its root node."""
+    """A named subtree as written: declared parameters (null = required), where each was
+    declared, and its root node."""
 
     name: str
     params: dict[str, Any]
+    param_at: dict[str, At]
     root: Any
-    where: str
+    at: At
     doc: str = ""
+
+    @property
+    def where(self) -> str:
+        return str(self.at)
+
+
+@dataclass(frozen=True)
+class _Arg:
+    """A parameter's value and where it was written."""
+
+    value: Any
+    at: At
 
 
 @dataclass
@@ -186,6 +129,7 @@ class Mission:
     blackboard: dict[str, Any]
     root: NodeSpec
     subtrees: tuple[str, ...] = ()
+    motor_limit_nm: float = DEFAULT_MOTOR_LIMIT_NM  # every torque of every node, N m
 
     def build(self) -> py_trees.behaviour.Behaviour:
         """A fresh py_trees tree for this mission."""
@@ -201,30 +145,40 @@ def _checked_document(path: Path) -> YMap:
     return document
 
 
-def _resolve_include(name: str, base: Path) -> Path | None:
+def _resolve_include(name: str, base: Path, allowed: AllowedFolders, at: At) -> Path | None:
+    """The include ``name``: beside ``base``, else under trees/; refused outside ``allowed``."""
     for candidate in (base.parent / name, resource_path("trees", name)):
-        if candidate.is_file():
-            return candidate.resolve()
+        if candidate.exists():
+            return allowed.confine(candidate, at, "include")
     return None
 
 
-def _load_library(document: YMap, path: Path, library: _Library, stack: tuple[Path, ...]) -> None:
+def _load_library(
+    document: YMap,
+    path: Path,
+    library: _Library,
+    stack: tuple[Path, ...],
+    allowed: AllowedFolders,
+) -> None:
     """Load ``include:`` files (depth first, cycles refused) and register the subtrees."""
     library.loaded.add(path)
     includes = document.get("include", YList(path, document.line))
     for index, name in enumerate(includes):
-        target = _resolve_include(name, path)
+        at = includes.at(index)
+        target = _resolve_include(name, path, allowed, at)
         if target is None:
             raise UsageError(
-                includes.where(index),
-                f"include '{name}': no such file",
-                f"paths are relative to {path.parent}",
+                str(at), f"include '{name}': no such file", f"paths are relative to {path.parent}"
             )
         if target in stack:
             chain = " -> ".join(p.name for p in (*stack, target))
-            raise UsageError(includes.where(index), f"recursive include ({chain})")
+            raise UsageError(str(at), f"recursive include ({chain})")
         if target not in library.loaded:
-            _load_library(_checked_document(target), target, library, (*stack, target))
+            if len(library.loaded) >= MAX_INCLUDED_FILES:
+                raise UsageError(
+                    str(at), f"more than {MAX_INCLUDED_FILES} files included", "merge libraries"
+                )
+            _load_library(_checked_document(target), target, library, (*stack, target), allowed)
     subtrees = document.get("subtrees", {})
     for name, body in subtrees.items():
         where = subtrees.where(name)
@@ -236,86 +190,151 @@ def _load_library(document: YMap, path: Path, library: _Library, stack: tuple[Pa
                 f"subtree '{name}' is already defined at {library.subtrees[name].where}",
                 "rename one of them",
             )
-        params = body.get("params", {})
+        params = body.get("params", YMap(path, body.line))
         library.subtrees[name] = Subtree(
-            name, dict(params), body["root"], where, body.get("doc", "")
+            name,
+            dict(params),
+            {key: params.at(key) for key in params},
+            body["root"],
+            subtrees.at(name),
+            body.get("doc", ""),
         )
 
 
-def _substitute(value: Any, env: dict[str, Any], where: str, scope: str) -> Any:
+def _substitute(value: Any, env: dict[str, _Arg], at: At, scope: str) -> _Arg:
+    """``$name``: the parameter (its value and where it was written); ``${name}`` inside a
+    string: its text; anything else as it is, written at ``at``."""
     if not isinstance(value, str):
-        return value
+        return _Arg(value, at)
     whole = _WHOLE_REF.match(value)
     if whole:
-        return _lookup(whole.group(1), env, where, scope)
-    return _INLINE_REF.sub(lambda m: str(_lookup(m.group(1), env, where, scope)), value)
+        return _lookup(whole.group(1), env, at, scope)
+    text = _INLINE_REF.sub(lambda m: str(_lookup(m.group(1), env, at, scope).value), value)
+    return _Arg(text, at)
 
 
-def _lookup(name: str, env: dict[str, Any], where: str, scope: str) -> Any:
+def _lookup(name: str, env: dict[str, _Arg], at: At, scope: str) -> _Arg:
     if name not in env:
         hint = closest(name, list(env)) if env else f"declare it under params: of {scope}"
-        raise UsageError(where, f"'${name}' is not a parameter of {scope}", hint)
+        raise UsageError(str(at), f"'${name}' is not a parameter of {scope}", hint)
     return env[name]
+
+
+def _check_format(template: str, at: At) -> None:
+    """A ``trajectory:`` may hold one format field, ``{support}``, and nothing else."""
+    hint = "the only field is {support}; write a literal brace as {{ or }}"
+    try:
+        fields = [f for f in string.Formatter().parse(template) if f[1] is not None]
+    except ValueError as exc:
+        raise UsageError(str(at), f"trajectory '{template}': {exc}", hint) from None
+    for _, name, spec, conversion in fields:
+        if name != "support" or spec or conversion:
+            shown = (
+                "{"
+                + name
+                + (f"!{conversion}" if conversion else "")
+                + (f":{spec}" if spec else "")
+                + "}"
+            )
+            raise UsageError(
+                str(at), f"trajectory '{template}': unknown format field '{shown}'", hint
+            )
 
 
 class _Expander:
     """Turns YAML nodes into ``NodeSpec``s: subtrees expanded, parameters checked."""
 
-    def __init__(self, library: _Library, blackboard_keys: set[str]) -> None:
+    def __init__(
+        self,
+        library: _Library,
+        blackboard_kinds: dict[str, str],
+        allowed: AllowedFolders,
+        motor_limit_nm: float,
+    ) -> None:
         self.library = library
-        self.blackboard_keys = blackboard_keys
+        self.blackboard_kinds = blackboard_kinds
+        self.allowed = allowed
+        self.motor_limit_nm = motor_limit_nm
+        self.n_nodes = 0
         self._validators: dict[str, jsonschema.protocols.Validator] = {}
+        self._checked_plans: set[Path] = set()
 
     def _validator(self, node_type: NodeType) -> jsonschema.protocols.Validator:
         if node_type.name not in self._validators:
-            self._validators[node_type.name] = jsonschema.Draft202012Validator(node_type.schema())
+            self._validators[node_type.name] = StrictValidator(node_type.schema())
         return self._validators[node_type.name]
 
     def expand(
-        self, node: Any, env: dict[str, Any], scope: str, stack: tuple[str, ...], where: str
+        self,
+        node: Any,
+        env: dict[str, _Arg],
+        scope: str,
+        stack: tuple[str, ...],
+        at: At,
+        depth: int,
     ) -> NodeSpec:
         if not isinstance(node, YMap) or len(node) != 1:
             found = f"{len(node)} keys" if isinstance(node, YMap) else repr(node)
             raise UsageError(
-                node.where() if isinstance(node, (YMap, YList)) else where,
+                node.where() if isinstance(node, (YMap, YList)) else str(at),
                 f"a node is a mapping with exactly one key, its type; found {found}",
                 "write e.g. '- catch: {kind: FC}'",
             )
+        if depth > MAX_TREE_DEPTH:
+            raise UsageError(
+                node.where(),
+                f"the expanded tree is more than {MAX_TREE_DEPTH} levels deep",
+                "flatten the tree",
+            )
         ((type_name, body),) = node.items()
-        at = node.where(type_name)
+        at = node.at(type_name)
         if body is None:
             body = YMap(node.file, node.key_lines[type_name])
         if not isinstance(body, YMap):
             raise UsageError(
-                at, f"'{type_name}' takes a mapping of parameters, not {body!r}", "use {} for none"
+                str(at),
+                f"'{type_name}' takes a mapping of parameters, not {body!r}",
+                "use {} for none",
             )
         values = YMap(body.file, body.line)
+        origins: dict[str, At] = {}
         for key, value in body.items():
-            values[key] = (
-                value
+            arg = (
+                _Arg(value, body.at(key))
                 if key in ("children", "child")
-                else _substitute(value, env, body.where(key), scope)
+                else _substitute(value, env, body.at(key), scope)
             )
+            values[key] = arg.value
             values.key_lines[key] = body.key_lines[key]
+            origins[key] = arg.at
         if type_name in self.library.subtrees:
-            return self._call(type_name, values, stack, at)
+            return self._call(type_name, values, origins, stack, at, depth)
         if type_name not in NODE_TYPES:
             raise UsageError(
-                at,
+                str(at),
                 f"unknown node type '{type_name}'",
                 closest(type_name, [*NODE_TYPES, *self.library.subtrees]),
             )
-        return self._node(NODE_TYPES[type_name], values, env, scope, stack, at)
+        return self._node(NODE_TYPES[type_name], values, origins, env, scope, stack, at, depth)
 
     def _node(
         self,
         node_type: NodeType,
         values: YMap,
-        env: dict[str, Any],
+        origins: dict[str, At],
+        env: dict[str, _Arg],
         scope: str,
         stack: tuple[str, ...],
-        at: str,
+        at: At,
+        depth: int,
     ) -> NodeSpec:
+        self.n_nodes += 1
+        if self.n_nodes > MAX_TREE_NODES:
+            raise UsageError(
+                str(at),
+                f"the expanded tree has more than {MAX_TREE_NODES} nodes",
+                "a subtree called more than once at several levels multiplies its nodes",
+            )
         problem = first_error(self._validator(node_type), values)
         if problem is not None:
             path, text, hint = problem
@@ -323,59 +342,132 @@ class _Expander:
                 text = text.replace("unknown key", "unknown parameter", 1) + f" of {node_type.name}"
             elif text.startswith("missing required key"):
                 text = f"{node_type.name}: " + text.replace("key", "parameter", 1)
-            raise UsageError(_locate(values, path) if path else at, text, hint)
+            where = origins.get(path[0]) if path and isinstance(path[0], str) else None
+            raise UsageError(str(where or at), text, hint)
         params = node_type.with_defaults({k: v for k, v in values.items() if k not in _STRUCTURAL})
-        self._check_references(node_type, params, values, at)
+        self._check_torques(node_type, params, values, origins)
+        self._check_references(node_type, params, origins, at)
         children: list[NodeSpec] = []
         if node_type.kind == "composite":
             items = values["children"]
             children = [
-                self.expand(item, env, scope, stack, items.where(i)) for i, item in enumerate(items)
+                self.expand(item, env, scope, stack, items.at(i), depth + 1)
+                for i, item in enumerate(items)
             ]
         elif node_type.kind == "decorator":
-            children = [self.expand(values["child"], env, scope, stack, values.where("child"))]
+            children = [
+                self.expand(values["child"], env, scope, stack, values.at("child"), depth + 1)
+            ]
         name = values.get("name") or node_type.default_name(params)
-        return NodeSpec(node_type.name, name, params, tuple(children), at)
+        return NodeSpec(node_type.name, name, params, tuple(children), str(at), origins)
+
+    def _check_torques(
+        self, node_type: NodeType, params: dict[str, Any], values: YMap, origins: dict[str, At]
+    ) -> None:
+        """A torque given is within the motor limit; a default above it is lowered to it."""
+        limit = self.motor_limit_nm
+        for param in node_type.params:
+            value = params[param.name]
+            if not param.torque or value is None:
+                continue
+            if param.name not in values:
+                params[param.name] = min(value, limit)
+            elif abs(value) > limit:
+                raise UsageError(
+                    str(origins[param.name]),
+                    f"{node_type.name}: '{param.name}' = {value:g} N m is beyond the mission's "
+                    f"motor limit of {limit:g} N m",
+                    "the motor limit bounds every torque (motor_limit_nm:, at most 3.5 N m)",
+                )
 
     def _check_references(
-        self, node_type: NodeType, params: dict[str, Any], values: YMap, at: str
+        self, node_type: NodeType, params: dict[str, Any], origins: dict[str, At], at: At
     ) -> None:
-        """Checks the schema cannot express: controller names, plan files, blackboard keys."""
+        """Checks the schema cannot express: controllers, plan files, blackboard keys."""
         if node_type.name == "swing":
-            if params["controller"] not in controller_names():
-                raise UsageError(
-                    values.where("controller"),
-                    f"unknown controller '{params['controller']}'",
-                    closest(params["controller"], controller_names()),
-                )
+            self._check_controller(params, origins.get("controller", at))
             if params["trajectory"] is not None:
-                template = str(params["trajectory"])
-                absolute = (
-                    str(values.file.parent / template)
-                    if not Path(template).is_absolute()
-                    else template
-                )
-                for support in Support:
-                    path = Path(absolute.format(support=support.value))
-                    if not path.is_file():
-                        raise UsageError(
-                            values.where("trajectory"),
-                            f"trajectory '{path}' does not exist",
-                            "paths are relative to the tree file",
-                        )
-                params["trajectory"] = absolute
-        if node_type.name == "check" and params["key"] not in self.blackboard_keys:
+                params["trajectory"] = self._trajectory(params, origins["trajectory"])
+        if node_type.name == "check":
+            self._check_key(params["key"], origins.get("key", at))
+
+    def _check_controller(self, params: dict[str, Any], at: At) -> None:
+        name, behavior = params["controller"], params["behavior"]
+        if name not in controller_names():
             raise UsageError(
-                values.where("key"),
-                f"blackboard key '{params['key']}' is never set",
-                closest(params["key"], sorted(self.blackboard_keys)),
+                str(at), f"unknown controller '{name}'", closest(name, controller_names())
+            )
+        only = swings_flown_by(name)
+        if only is not None and behavior not in only:
+            raise UsageError(
+                str(at),
+                f"controller '{name}' cannot fly a {behavior} swing (it flies {', '.join(only)})",
+                "use pd or tvlqr for this swing",
             )
 
-    def _call(self, name: str, args: YMap, stack: tuple[str, ...], at: str) -> NodeSpec:
+    def _trajectory(self, params: dict[str, Any], at: At) -> str:
+        """The ``trajectory:`` template made absolute (relative to the file it was written
+        in), after every plan it names was found in the allowed folders and checked."""
+        template = str(params["trajectory"])
+        _check_format(template, at)
+        if not Path(template).is_absolute():
+            folder = str(at.file.absolute().parent).replace("{", "{{").replace("}", "}}")
+            template = f"{folder}/{template}"
+        hook_1_for_both = params["plan"] == "hook_1"
+        for support in {plan_support(s, hook_1_for_both) for s in Support}:
+            path = Path(template.format(support=support.value))
+            real = self.allowed.confine(path, at, "trajectory")
+            if not real.is_file():
+                raise UsageError(
+                    str(at),
+                    f"trajectory '{path}' does not exist",
+                    "paths are relative to the tree file",
+                )
+            self.check_plan(real, at)
+        return template
+
+    def check_plan(self, path: Path, at: At) -> None:
+        if path not in self._checked_plans:
+            check_plan_file(path, at, self.motor_limit_nm)
+            self._checked_plans.add(path)
+
+    def _check_key(self, key: str, at: At) -> None:
+        if key not in self.blackboard_kinds:
+            raise UsageError(
+                str(at),
+                f"blackboard key '{key}' is never set",
+                closest(key, sorted(self.blackboard_kinds)),
+            )
+        kind = self.blackboard_kinds[key]
+        if kind not in keys.COMPARABLE_KINDS:
+            raise UsageError(
+                str(at),
+                f"blackboard key '{key}' holds a {kind}; check compares numbers",
+                "check a number key such as /mission/bar",
+            )
+
+    def _call(
+        self,
+        name: str,
+        args: YMap,
+        origins: dict[str, At],
+        stack: tuple[str, ...],
+        at: At,
+        depth: int,
+    ) -> NodeSpec:
         subtree = self.library.subtrees[name]
         if name in stack:
             chain = " -> ".join((*stack, name))
-            raise UsageError(at, f"recursive subtree ({chain})", "a subtree may not contain itself")
+            raise UsageError(
+                str(at), f"recursive subtree ({chain})", "a subtree may not contain itself"
+            )
+        if len(stack) >= MAX_SUBTREE_DEPTH:
+            raise UsageError(
+                str(at),
+                f"subtree calls nested more than {MAX_SUBTREE_DEPTH} deep ({stack[0]} -> ... "
+                f"-> {name})",
+                "flatten the subtrees",
+            )
         declared = subtree.params
         display = args.get("name")
         for key in args:
@@ -386,9 +478,12 @@ class _Expander:
                 )
         missing = [p for p, default in declared.items() if default is None and p not in args]
         if missing:
-            raise UsageError(at, f"subtree '{name}' needs parameter '{missing[0]}'")
-        env = {**declared, **{k: v for k, v in args.items() if k != "name"}}
-        spec = self.expand(subtree.root, env, f"subtree '{name}'", (*stack, name), subtree.where)
+            raise UsageError(str(at), f"subtree '{name}' needs parameter '{missing[0]}'")
+        env = {key: _Arg(value, subtree.param_at[key]) for key, value in declared.items()}
+        env.update({k: _Arg(v, origins[k]) for k, v in args.items() if k != "name"})
+        spec = self.expand(
+            subtree.root, env, f"subtree '{name}'", (*stack, name), subtree.at, depth
+        )
         ((_, body),) = subtree.root.items() if isinstance(subtree.root, YMap) else ((0, {}),)
         explicit = body.get("name") if isinstance(body, YMap) else None
         return replace(spec, name=display or (spec.name if explicit else name))
@@ -434,39 +529,55 @@ def _start(document: YMap, ladder: Ladder) -> InitialCondition:
     return start
 
 
+def _mission_params(
+    document: YMap, path: Path, overrides: dict[str, Any] | None
+) -> dict[str, _Arg]:
+    """The mission's ``params:``, each with its line; ``overrides`` replace declared ones."""
+    section = document.get("params", YMap(path, document.line))
+    env = {key: _Arg(value, section.at(key)) for key, value in section.items()}
+    for key, value in (overrides or {}).items():
+        if key not in env:
+            raise UsageError(
+                str(path),
+                f"the mission has no parameter '{key}'",
+                f"its parameters: {', '.join(env) or 'none'}",
+            )
+        if isinstance(value, float) and not math.isfinite(value):
+            raise UsageError(str(path), f"parameter '{key}' = {value} is not a finite number")
+        env[key] = _Arg(value, At(path, None, f"{key} = {value!r} from the command line"))
+    return env
+
+
 def load_mission(
-    path: str | Path, params: dict[str, Any] | None = None, ladder: Ladder | None = None
+    path: str | Path,
+    params: dict[str, Any] | None = None,
+    ladder: Ladder | None = None,
+    allow_dirs: Iterable[Path] = (),
 ) -> Mission:
-    """Load and check the mission in ``path``; ``params`` override its ``params:`` values and
-    ``ladder`` its ``ladder:`` section."""
+    """Load and check the mission in ``path``; ``params`` override its ``params:`` values,
+    ``ladder`` its ``ladder:`` section; ``allow_dirs`` are folders it may read plans and
+    includes from besides its own, trees/ and trajectories/."""
     path = Path(path)
     document = _checked_document(path)
     if "root" not in document:
         raise UsageError(
             document.where(), "no 'root:' node", "a mission needs root:, e.g. root: {single_bf: {}}"
         )
+    allowed = AllowedFolders.for_mission(path, allow_dirs)
+    motor_limit_nm = float(document.get("motor_limit_nm", DEFAULT_MOTOR_LIMIT_NM))
     library = _Library()
-    _load_library(document, path.resolve(), library, (path.resolve(),))
-    mission_params = dict(document.get("params", {}))
-    for key, value in (params or {}).items():
-        if key not in mission_params:
-            raise UsageError(
-                str(path),
-                f"the mission has no parameter '{key}'",
-                f"its parameters: {', '.join(mission_params) or 'none'}",
-            )
-        mission_params[key] = value
+    _load_library(document, path.resolve(), library, (path.resolve(),), allowed)
+    env = _mission_params(document, path, params)
     blackboard = dict(document.get("blackboard", {}))
     section = document.get("blackboard")
     for key in blackboard:
         if key in RESERVED_KEYS:
             raise UsageError(section.where(key), f"'{key}' is set by the runner", "use another key")
-    expander = _Expander(library, set(blackboard) | set(keys.RUNNER_KEYS))
-    root = expander.expand(
-        document["root"], mission_params, "the mission", (), document.where("root")
-    )
+    kinds = {**keys.KINDS, **{key: keys.kind_of(value) for key, value in blackboard.items()}}
+    expander = _Expander(library, kinds, allowed, motor_limit_nm)
+    root = expander.expand(document["root"], env, "the mission", (), document.at("root"), 1)
     ladder = ladder if ladder is not None else _ladder(document)
-    _check_gap_plans(root, ladder)
+    _check_gap_plans(root, ladder, expander)
     return Mission(
         path=path,
         name=document.get("name", path.stem),
@@ -474,20 +585,37 @@ def load_mission(
         ladder=ladder,
         start=_start(document, ladder),
         max_time_s=float(document.get("max_time_s", DEFAULT_MAX_TIME_S)),
-        params=mission_params,
+        params={key: arg.value for key, arg in env.items()},
         blackboard=blackboard,
         root=root,
         subtrees=tuple(library.subtrees),
+        motor_limit_nm=motor_limit_nm,
     )
 
 
-def _check_gap_plans(root: NodeSpec, ladder: Ladder) -> None:
-    """Every swing with ``gap_plans`` finds a plan for each bar of this ladder."""
+def _check_gap_plans(root: NodeSpec, ladder: Ladder, expander: _Expander) -> None:
+    """Every swing with ``gap_plans`` finds, in an allowed folder, a plan for each bar of
+    this ladder that passes ``check_plan_file``; its folder is then made absolute."""
     for spec in root.walk():
-        if spec.type == "swing" and spec.params["gap_plans"]:
-            folder = gap_plans_folder(spec.params["gap_plans"])
-            hook_1_for_both = spec.params["plan"] == "hook_1"
-            gap_plan_paths(folder, spec.params["behavior"], ladder, hook_1_for_both)
+        if spec.type != "swing" or not spec.params["gap_plans"]:
+            continue
+        at = spec.origins["gap_plans"]
+        folder = gap_plans_folder(spec.params["gap_plans"])
+        expander.allowed.confine(folder, at, "gap_plans folder")
+        if not folder.is_dir():
+            raise UsageError(
+                str(at),
+                f"gap_plans folder '{folder}' does not exist",
+                "give a folder under trajectories/ or an absolute one",
+            )
+        hook_1_for_both = spec.params["plan"] == "hook_1"
+        try:
+            paths = gap_plan_paths(folder, spec.params["behavior"], ladder, hook_1_for_both)
+        except UsageError as exc:
+            raise UsageError(str(at), f"gap_plans: {exc.problem}: {exc.where}", exc.hint) from None
+        for path in paths.values():
+            expander.check_plan(expander.allowed.confine(path, at, "gap plan"), at)
+        spec.params["gap_plans"] = str(folder.absolute())
 
 
 def mission_ladder(path: str | Path) -> Ladder:

@@ -26,6 +26,13 @@ from acromonk_bt.behaviors.actions import (
 )
 from acromonk_bt.behaviors.conditions import FIXED_POINTS, AtFixedPoint, Settled
 from acromonk_bt.behaviors.decorators import MissionTimeout
+from acromonk_bt.behaviors.limits import (
+    MAX_CHECK_VALUE,
+    MAX_COUNT,
+    MAX_DURATION_S,
+    MAX_NAME_CHARS,
+    MAX_STRING_CHARS,
+)
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM
 
 REQUIRED = object()  # marks a parameter without default
@@ -50,7 +57,9 @@ class Param:
     choices: tuple[str, ...] | None = None
     minimum: float | None = None
     exclusive_minimum: float | None = None
+    maximum: float | None = None
     nullable: bool = False
+    torque: bool = False  # |value| within the mission's motor_limit_nm (checked by the loader)
 
     @property
     def required(self) -> bool:
@@ -65,6 +74,10 @@ class Param:
             schema["minimum"] = self.minimum
         if self.exclusive_minimum is not None:
             schema["exclusiveMinimum"] = self.exclusive_minimum
+        if self.maximum is not None:
+            schema["maximum"] = self.maximum
+        if self.type in ("string", "path"):
+            schema["maxLength"] = MAX_STRING_CHARS
         if self.nullable:
             schema = {"anyOf": [schema, {"type": "null"}]}
         return schema
@@ -94,7 +107,9 @@ class NodeType:
 
     def schema(self) -> dict[str, Any]:
         """JSON Schema of the node's mapping (parameters plus ``name`` and its children)."""
-        properties: dict[str, Any] = {"name": {"type": "string", "minLength": 1}}
+        properties: dict[str, Any] = {
+            "name": {"type": "string", "minLength": 1, "maxLength": MAX_NAME_CHARS}
+        }
         properties.update({p.name: p.schema() for p in self.params})
         required = [p.name for p in self.params if p.required]
         if self.kind == "composite":
@@ -170,12 +185,18 @@ _MEMORY = Param(
     "boolean",
     "true: resume at the running child on the next tick; false: re-tick from the first child",
 )
-_DURATION = {"exclusive_minimum": 0.0}
+_DURATION = {"exclusive_minimum": 0.0, "maximum": MAX_DURATION_S}  # a timeout's
+_PAUSE = {"minimum": 0.0, "maximum": MAX_DURATION_S}  # any other duration, s
+_SHORT = {"minimum": 0.0, "maximum": 60.0}  # a phase of one swing, s
+_ANGLE = {"minimum": 0.0, "maximum": 3.2}  # an elbow turn or tolerance, rad
+_RATE = {"maximum": 100.0}  # a joint rate, rad/s
 
 
-def _release_param(field: str, doc: str) -> Param:
+def _release_param(field: str, doc: str, **bounds: Any) -> Param:
     br, fr = (getattr(RELEASE_PROFILES[k], field) for k in ("BR", "FR"))
-    return Param(field, "number", f"{doc} (default BR {br}, FR {fr})", None, nullable=True)
+    return Param(
+        field, "number", f"{doc} (default BR {br}, FR {fr})", None, nullable=True, **bounds
+    )
 
 
 def _node_types() -> dict[str, NodeType]:
@@ -222,7 +243,7 @@ def _node_types() -> dict[str, NodeType]:
             "repeat",
             "decorator",
             "Re-run the child until it has succeeded num_success times; FAILURE on a failure.",
-            (Param("num_success", "integer", "successes needed", minimum=1),),
+            (Param("num_success", "integer", "successes needed", minimum=1, maximum=MAX_COUNT),),
             _decorator(py_trees.decorators.Repeat),
             lambda p: f"repeat x{p['num_success']}",
         ),
@@ -230,7 +251,7 @@ def _node_types() -> dict[str, NodeType]:
             "retry",
             "decorator",
             "Re-run a failing child, up to num_failures failures; SUCCESS on a success.",
-            (Param("num_failures", "integer", "failures allowed", minimum=1),),
+            (Param("num_failures", "integer", "failures allowed", minimum=1, maximum=MAX_COUNT),),
             _decorator(py_trees.decorators.Retry),
             lambda p: f"retry x{p['num_failures']}",
         ),
@@ -267,17 +288,25 @@ def _node_types() -> dict[str, NodeType]:
             "min_duration_s and the kick; FAILURE after timeout_s.",
             (
                 Param("kind", "string", "BR or FR", choices=("BR", "FR")),
-                _release_param("torque_nm", "sustained elbow torque, N m"),
-                _release_param("min_duration_s", "least time at the torque, s"),
-                _release_param("velocity_threshold_rad_s", "dq2 that means released, rad/s"),
-                _release_param("timeout_s", "give up after, s"),
-                _release_param("kick_torque_nm", "initial torque, N m"),
-                _release_param("kick_s", "initial torque's longest duration, s"),
+                _release_param("torque_nm", "sustained elbow torque, N m", torque=True),
+                _release_param("min_duration_s", "least time at the torque, s", **_SHORT),
                 _release_param(
-                    "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad"
+                    "velocity_threshold_rad_s", "dq2 that means released, rad/s", **_RATE
                 ),
                 _release_param(
-                    "elbow_travel_rad", "elbow turn past its start angle that means released, rad"
+                    "timeout_s", "give up after, s", exclusive_minimum=0.0, maximum=60.0
+                ),
+                _release_param("kick_torque_nm", "initial torque, N m", torque=True),
+                _release_param("kick_s", "initial torque's longest duration, s", **_SHORT),
+                _release_param(
+                    "kick_travel_rad",
+                    "elbow turn in the kick's direction that ends it, rad",
+                    **_ANGLE,
+                ),
+                _release_param(
+                    "elbow_travel_rad",
+                    "elbow turn past its start angle that means released, rad",
+                    **_ANGLE,
                 ),
             ),
             lambda name, p, ch: Release(name, **p),
@@ -308,9 +337,10 @@ def _node_types() -> dict[str, NodeType]:
                 Param(
                     "torque_limit_nm",
                     "number",
-                    "controller saturation, N m",
+                    "controller saturation, N m (default: the lower of 3 and motor_limit_nm)",
                     DEFAULT_TORQUE_LIMIT_NM,
                     exclusive_minimum=0.0,
+                    torque=True,
                 ),
                 Param("recovery", "boolean", "count this swing as a recovery", False),
                 Param(
@@ -318,20 +348,22 @@ def _node_types() -> dict[str, NodeType]:
                     "number",
                     "after the plan, hold its final elbow angle (PD) up to this long, s",
                     0.0,
-                    minimum=0.0,
+                    **_SHORT,
                 ),
                 Param(
                     "touch_m",
                     "number",
                     "with hold_s > 0: end when the hook shell is this close to the target bar",
                     0.002,
+                    minimum=0.0,
+                    maximum=0.1,
                 ),
                 Param(
                     "hold_tolerance_rad",
                     "number",
                     "touching before the plan's end: hold until q2 is this close to its end",
                     0.02,
-                    minimum=0.0,
+                    **_ANGLE,
                 ),
                 Param(
                     "gap_plans",
@@ -351,9 +383,16 @@ def _node_types() -> dict[str, NodeType]:
             "(FC: negative, BC: positive).",
             (
                 Param("kind", "string", "FC or BC", choices=("FC", "BC")),
-                Param("idle_s", "number", "pause before pushing, s", 0.1, minimum=0.0),
-                Param("torque_nm", "number", "push magnitude, N m", 0.8, minimum=0.0),
-                Param("duration_s", "number", "push duration, s", 0.1, minimum=0.0),
+                Param("idle_s", "number", "pause before pushing, s", 0.1, **_SHORT),
+                Param(
+                    "torque_nm",
+                    "number",
+                    "push magnitude, N m (default: the lower of 0.8 and motor_limit_nm)",
+                    0.8,
+                    minimum=0.0,
+                    torque=True,
+                ),
+                Param("duration_s", "number", "push duration, s", 0.1, **_SHORT),
             ),
             lambda name, p, ch: Catch(name, **p),
             lambda p: p["kind"],
@@ -362,7 +401,7 @@ def _node_types() -> dict[str, NodeType]:
             "idle",
             "leaf",
             "Zero torque for duration_s, then SUCCESS.",
-            (Param("duration_s", "number", "pause, s", minimum=0.0),),
+            (Param("duration_s", "number", "pause, s", **_PAUSE),),
             lambda name, p, ch: Idle(name, **p),
             lambda p: f"idle {p['duration_s']} s",
         ),
@@ -380,8 +419,15 @@ def _node_types() -> dict[str, NodeType]:
             "Condition on the estimated state: at Z (hanging), B or F (hook on that bar).",
             (
                 Param("point", "string", "Z, B or F", choices=FIXED_POINTS),
-                Param("tolerance_m", "number", "hook-to-bar distance, m", 0.04, minimum=0.0),
-                Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, minimum=0.0),
+                Param(
+                    "tolerance_m",
+                    "number",
+                    "hook-to-bar distance, m",
+                    0.04,
+                    minimum=0.0,
+                    maximum=1.0,
+                ),
+                Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, **_ANGLE),
             ),
             lambda name, p, ch: AtFixedPoint(name, **p),
             lambda p: f"at {p['point']}?",
@@ -391,8 +437,15 @@ def _node_types() -> dict[str, NodeType]:
             "leaf",
             "Condition: both joint rates below rate_rad_s for hold_s.",
             (
-                Param("rate_rad_s", "number", "rest threshold, rad/s", 0.2, exclusive_minimum=0.0),
-                Param("hold_s", "number", "how long they must stay below, s", 0.0, minimum=0.0),
+                Param(
+                    "rate_rad_s",
+                    "number",
+                    "rest threshold, rad/s",
+                    0.2,
+                    exclusive_minimum=0.0,
+                    **_RATE,
+                ),
+                Param("hold_s", "number", "how long they must stay below, s", 0.0, **_PAUSE),
             ),
             lambda name, p, ch: Settled(name, **p),
             lambda p: "settled?",
@@ -404,7 +457,13 @@ def _node_types() -> dict[str, NodeType]:
             (
                 Param("key", "string", "namespaced key such as /mission/bar"),
                 Param("op", "string", "comparison", "==", tuple(_OPERATORS)),
-                Param("value", "number", "right-hand side"),
+                Param(
+                    "value",
+                    "number",
+                    "right-hand side",
+                    minimum=-MAX_CHECK_VALUE,
+                    maximum=MAX_CHECK_VALUE,
+                ),
             ),
             lambda name, p, ch: Check(name, **p),
             lambda p: f"{p['key']} {p['op']} {p['value']}?",

@@ -8,8 +8,35 @@ from typing import Any
 
 import jsonschema
 
+from acromonk_bt.behaviors.limits import (
+    HARDWARE_MOTOR_LIMIT_NM,
+    MAX_BAR_POSITION_M,
+    MAX_BARS,
+    MAX_NAME_CHARS,
+    MAX_START_STATE,
+    MAX_STRING_CHARS,
+    MAX_TIME_S,
+)
+
+
+def _is_integer(checker: Any, instance: Any) -> bool:
+    """An int, not a bool and not a float such as 6.0 (JSON Schema's own 'integer' takes 6.0)."""
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+# Draft 2020-12 with integers that are Python ints: a count of 6.0 is refused.
+StrictValidator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer),
+)
+
 _NAMESPACED = {"type": "string", "pattern": "^/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)+$"}
-_SCALAR = {"type": ["number", "integer", "boolean", "string", "null"]}
+_SCALAR = {
+    "type": ["number", "integer", "boolean", "string", "null"],
+    "maxLength": MAX_STRING_CHARS,  # applies to strings only
+}
+_NAME = {"type": "string", "minLength": 1, "maxLength": MAX_NAME_CHARS}
+_TEXT = {"type": "string", "maxLength": MAX_STRING_CHARS}
 
 DOCUMENT_SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -17,17 +44,34 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
     "type": "object",
     "properties": {
         "version": {"const": 1},
-        "name": {"type": "string", "minLength": 1},
-        "description": {"type": "string"},
-        "include": {"type": "array", "items": {"type": "string", "minLength": 1}},
+        "name": _NAME,
+        "description": _TEXT,
+        "include": {
+            "type": "array",
+            "items": {"type": "string", "minLength": 1, "maxLength": MAX_STRING_CHARS},
+        },
+        "motor_limit_nm": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "maximum": HARDWARE_MOTOR_LIMIT_NM,
+        },
         "params": {"type": "object", "additionalProperties": _SCALAR},
         "ladder": {
             "type": "object",
             "properties": {
-                "n_bars": {"type": "integer", "minimum": 2},
-                "spacing_m": {"type": "number", "exclusiveMinimum": 0},
-                "bars_m": {"type": "array", "items": {"type": "number"}, "minItems": 2},
-                "radius_m": {"type": "number", "exclusiveMinimum": 0},
+                "n_bars": {"type": "integer", "minimum": 2, "maximum": MAX_BARS},
+                "spacing_m": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0},
+                "bars_m": {
+                    "type": "array",
+                    "items": {
+                        "type": "number",
+                        "minimum": -MAX_BAR_POSITION_M,
+                        "maximum": MAX_BAR_POSITION_M,
+                    },
+                    "minItems": 2,
+                    "maxItems": MAX_BARS,
+                },
+                "radius_m": {"type": "number", "exclusiveMinimum": 0, "maximum": 0.1},
             },
             "additionalProperties": False,
         },
@@ -35,13 +79,22 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
             "type": "object",
             "properties": {
                 "fixed_point": {"enum": ["Z", "B", "F"]},
-                "support_bar": {"type": "integer", "minimum": 0},
+                "support_bar": {"type": "integer", "minimum": 0, "maximum": MAX_BARS - 1},
                 "support": {"enum": ["hook_1", "hook_2"]},
-                "x": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
+                "x": {
+                    "type": "array",
+                    "items": {
+                        "type": "number",
+                        "minimum": -MAX_START_STATE,
+                        "maximum": MAX_START_STATE,
+                    },
+                    "minItems": 4,
+                    "maxItems": 4,
+                },
             },
             "additionalProperties": False,
         },
-        "max_time_s": {"type": "number", "exclusiveMinimum": 0},
+        "max_time_s": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_TIME_S},
         "blackboard": {
             "type": "object",
             "propertyNames": _NAMESPACED,
@@ -53,7 +106,7 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
             "additionalProperties": {
                 "type": "object",
                 "properties": {
-                    "doc": {"type": "string"},
+                    "doc": _TEXT,
                     "params": {"type": "object", "additionalProperties": _SCALAR},
                     "root": {"type": "object"},
                 },
@@ -66,7 +119,7 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
     "additionalProperties": False,
 }
 
-_DOCUMENT_VALIDATOR = jsonschema.Draft202012Validator(DOCUMENT_SCHEMA)
+_DOCUMENT_VALIDATOR = StrictValidator(DOCUMENT_SCHEMA)
 
 
 def closest(word: str, candidates: Sequence[str]) -> str:

@@ -6,10 +6,15 @@ import argparse
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.resources import default_urdf
+
+if TYPE_CHECKING:
+    from acromonk_bt.behaviors.loader import Mission
+    from acromonk_bt.model import RobotModel
 
 
 def add_model_argument(parser: argparse.ArgumentParser) -> None:
@@ -44,3 +49,49 @@ def parse_ladder(text: str) -> Ladder:
     if len(positions) < 2 or not all(math.isfinite(y) for y in positions):
         raise UsageError(f"--ladder {text}", "needs at least two finite bar positions")
     return Ladder(positions, where="--ladder")
+
+
+def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
+    """What ``acromonk run`` and ``acromonk tree validate`` both take to check a mission."""
+    parser.add_argument(
+        "--controller",
+        metavar="NAME",
+        help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...; "
+        "default: the mission's, pd for the shipped missions)",
+    )
+    parser.add_argument(
+        "--recovery-controller",
+        metavar="NAME",
+        help="controller of the recovery swings (ZF, ZB from Z), the mission's "
+        "'recovery_controller' parameter (default: the mission's, tvlqr for the shipped ones)",
+    )
+    parser.add_argument(
+        "--ladder",
+        metavar="Y0,Y1,...",
+        help="bar positions in m, comma-separated, replacing the mission's ladder",
+    )
+    parser.add_argument(
+        "--allow-dir",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder the mission may read plans and includes from, besides its own, "
+        "trees/ and trajectories/ (repeatable)",
+    )
+    add_model_argument(parser)
+
+
+def load_checked_mission(tree: Path, args: argparse.Namespace) -> tuple[Mission, RobotModel]:
+    """The mission ``tree`` with the options of ``add_mission_arguments``, checked for the
+    robot of ``--model``: the one validation ``run`` and ``tree validate`` share."""
+    from acromonk_bt.behaviors.loader import load_mission
+    from acromonk_bt.model import RobotModel
+
+    ladder = parse_ladder(args.ladder) if args.ladder else None
+    overrides = {"controller": args.controller, "recovery_controller": args.recovery_controller}
+    params = {k: v for k, v in overrides.items() if v is not None}
+    mission = load_mission(tree, params=params, ladder=ladder, allow_dirs=args.allow_dir)
+    model = RobotModel(args.model)
+    mission.ladder.check_span(model.reach_m)
+    return mission, model

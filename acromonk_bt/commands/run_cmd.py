@@ -9,9 +9,9 @@ import sys
 from pathlib import Path
 
 from acromonk_bt.atomic import atomic_write
-from acromonk_bt.behaviors.loader import load_mission
+from acromonk_bt.behaviors.limits import MAX_TIME_S
 from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
-from acromonk_bt.commands.common import add_model_argument, parse_ladder, print_table
+from acromonk_bt.commands.common import add_mission_arguments, load_checked_mission, print_table
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
@@ -68,24 +68,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="state estimator: the EKF over IMU and encoder (default), or the IMU "
         "pass-through the authors used",
     )
-    parser.add_argument(
-        "--controller",
-        metavar="NAME",
-        help="swing controller, the mission's 'controller' parameter (pd, tvlqr, ...; "
-        "default: the mission's, pd for the shipped missions)",
-    )
-    parser.add_argument(
-        "--recovery-controller",
-        metavar="NAME",
-        help="controller of the recovery swings (ZF, ZB from Z), the mission's "
-        "'recovery_controller' parameter (default: the mission's, tvlqr for the shipped ones)",
-    )
     parser.add_argument("--seed", type=int, default=0, help="backend random seed (default 0)")
-    parser.add_argument(
-        "--ladder",
-        metavar="Y0,Y1,...",
-        help="bar positions in m, comma-separated, replacing the mission's ladder",
-    )
     parser.add_argument("--json", type=Path, metavar="PATH", help="write the report as JSON")
     parser.add_argument(
         "--log", type=Path, metavar="PATH", help="write every tick as CSV (for acromonk metrics)"
@@ -93,7 +76,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--max-time", type=float, metavar="S", help="mission timeout in s (default: mission's)"
     )
-    add_model_argument(parser)
+    add_mission_arguments(parser)
     add_output_arguments(parser)
     parser.set_defaults(func=run)
 
@@ -131,15 +114,14 @@ def _check_backend_arguments(args: argparse.Namespace) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.max_time is not None and not (math.isfinite(args.max_time) and args.max_time > 0):
-        raise UsageError(f"--max-time {args.max_time}", "must be a positive number of seconds")
+    if args.max_time is not None and not (
+        math.isfinite(args.max_time) and 0 < args.max_time <= MAX_TIME_S
+    ):
+        raise UsageError(
+            f"--max-time {args.max_time}", f"must be a number of seconds in (0, {MAX_TIME_S:g}]"
+        )
     _check_backend_arguments(args)
-    ladder = parse_ladder(args.ladder) if args.ladder else None
-    overrides = {"controller": args.controller, "recovery_controller": args.recovery_controller}
-    params = {k: v for k, v in overrides.items() if v is not None}
-    mission = load_mission(args.tree, params=params, ladder=ladder)
-    model = RobotModel(args.model)
-    mission.ladder.check_span(model.reach_m)
+    mission, model = load_checked_mission(args.tree, args)
     for flag, path in (("--json", args.json), ("--log", args.log), ("--hw-log", args.hw_log)):
         if path is not None and not path.parent.is_dir():
             raise UsageError(f"{flag} {path}", "the folder does not exist", "create it first")

@@ -7,16 +7,21 @@ from pathlib import Path
 
 import py_trees
 
-from acromonk_bt.behaviors.loader import Mission, load_mission
+from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.behaviors.registry import NODE_TYPES
-from acromonk_bt.commands.common import print_table
+from acromonk_bt.commands.common import add_mission_arguments, load_checked_mission, print_table
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     tree = sub.add_parser("tree", help="validate, show and document behaviour-tree files")
     tree_sub = tree.add_subparsers(dest="tree_command", metavar="SUBCOMMAND", required=True)
-    validate = tree_sub.add_parser("validate", help="check a tree file; exit 2 with the reason")
+    validate = tree_sub.add_parser(
+        "validate",
+        help="check a tree file as `acromonk run` would, without running it; exit 2 with the "
+        "reason",
+    )
     validate.add_argument("file", type=Path, help="tree YAML")
+    add_mission_arguments(validate)
     validate.set_defaults(func=run_validate)
     show = tree_sub.add_parser("show", help="print the expanded tree")
     show.add_argument("file", type=Path, help="tree YAML")
@@ -26,13 +31,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         default="unicode",
         help="unicode (terminal, default) or dot (Graphviz)",
     )
+    add_mission_arguments(show)
     show.set_defaults(func=run_show)
     nodes = tree_sub.add_parser("nodes", help="every node type with its parameters")
     nodes.set_defaults(func=run_nodes)
 
 
 def run_validate(args: argparse.Namespace) -> int:
-    mission = load_mission(args.file)
+    mission, _ = load_checked_mission(args.file, args)
     n_nodes = sum(1 for _ in mission.root.walk())
     swings = sorted({n.params["behavior"] for n in mission.root.walk() if n.type == "swing"})
     print(
@@ -49,7 +55,7 @@ def _start_label(mission: Mission) -> str:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    mission = load_mission(args.file)
+    mission, _ = load_checked_mission(args.file, args)
     root = mission.build()
     if args.format == "dot":
         graph = py_trees.display.dot_tree(root)
