@@ -149,7 +149,10 @@ def _resolve_include(name: str, base: Path, allowed: AllowedFolders, at: At) -> 
     """The include ``name``: beside ``base``, else under trees/; refused outside ``allowed``."""
     for candidate in (base.parent / name, resource_path("trees", name)):
         if candidate.exists():
-            return allowed.confine(candidate, at, "include")
+            target = allowed.confine(candidate, at, "include")
+            if not target.is_file():
+                raise UsageError(str(at), f"include '{name}' is not a file", "name a YAML file")
+            return target
     return None
 
 
@@ -414,7 +417,7 @@ class _Expander:
             folder = str(at.file.absolute().parent).replace("{", "{{").replace("}", "}}")
             template = f"{folder}/{template}"
         hook_1_for_both = params["plan"] == "hook_1"
-        for support in {plan_support(s, hook_1_for_both) for s in Support}:
+        for support in dict.fromkeys(plan_support(s, hook_1_for_both) for s in Support):
             path = Path(template.format(support=support.value))
             real = self.allowed.confine(path, at, "trajectory")
             if not real.is_file():

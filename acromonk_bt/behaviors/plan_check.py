@@ -49,6 +49,7 @@ def check_plan_file(path: Path, at: object, motor_limit_nm: float) -> None:
     peak_nm = float(np.max(np.abs(plan.u_nm)))
     if peak_nm > motor_limit_nm:
         raise refuse(
-            f"its torque peaks at {peak_nm:g} N m, above the motor limit {motor_limit_nm:g} N m",
+            f"its torque peaks at {peak_nm:g} N m, beyond the mission's motor limit of "
+            f"{motor_limit_nm:g} N m",
             "re-plan it within the limit (acromonk trajopt), or raise motor_limit_nm",
         )

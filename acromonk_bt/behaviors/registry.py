@@ -78,8 +78,10 @@ class Param:
             schema["maximum"] = self.maximum
         if self.type in ("string", "path"):
             schema["maxLength"] = MAX_STRING_CHARS
-        if self.nullable:
-            schema = {"anyOf": [schema, {"type": "null"}]}
+        if self.nullable:  # bounds and lengths apply to numbers and strings only
+            schema["type"] = [schema["type"], "null"]
+            if "enum" in schema:
+                schema["enum"].append(None)
         return schema
 
     def type_text(self) -> str:
@@ -185,9 +187,8 @@ _MEMORY = Param(
     "boolean",
     "true: resume at the running child on the next tick; false: re-tick from the first child",
 )
-_DURATION = {"exclusive_minimum": 0.0, "maximum": MAX_DURATION_S}  # a timeout's
+_DURATION = {"exclusive_minimum": 0.0, "maximum": MAX_DURATION_S}  # a timeout, s
 _PAUSE = {"minimum": 0.0, "maximum": MAX_DURATION_S}  # any other duration, s
-_SHORT = {"minimum": 0.0, "maximum": 60.0}  # a phase of one swing, s
 _ANGLE = {"minimum": 0.0, "maximum": 3.2}  # an elbow turn or tolerance, rad
 _RATE = {"maximum": 100.0}  # a joint rate, rad/s
 
@@ -289,15 +290,13 @@ def _node_types() -> dict[str, NodeType]:
             (
                 Param("kind", "string", "BR or FR", choices=("BR", "FR")),
                 _release_param("torque_nm", "sustained elbow torque, N m", torque=True),
-                _release_param("min_duration_s", "least time at the torque, s", **_SHORT),
+                _release_param("min_duration_s", "least time at the torque, s", **_PAUSE),
                 _release_param(
                     "velocity_threshold_rad_s", "dq2 that means released, rad/s", **_RATE
                 ),
-                _release_param(
-                    "timeout_s", "give up after, s", exclusive_minimum=0.0, maximum=60.0
-                ),
+                _release_param("timeout_s", "give up after, s", **_DURATION),
                 _release_param("kick_torque_nm", "initial torque, N m", torque=True),
-                _release_param("kick_s", "initial torque's longest duration, s", **_SHORT),
+                _release_param("kick_s", "initial torque's longest duration, s", **_PAUSE),
                 _release_param(
                     "kick_travel_rad",
                     "elbow turn in the kick's direction that ends it, rad",
@@ -348,7 +347,7 @@ def _node_types() -> dict[str, NodeType]:
                     "number",
                     "after the plan, hold its final elbow angle (PD) up to this long, s",
                     0.0,
-                    **_SHORT,
+                    **_PAUSE,
                 ),
                 Param(
                     "touch_m",
@@ -383,7 +382,7 @@ def _node_types() -> dict[str, NodeType]:
             "(FC: negative, BC: positive).",
             (
                 Param("kind", "string", "FC or BC", choices=("FC", "BC")),
-                Param("idle_s", "number", "pause before pushing, s", 0.1, **_SHORT),
+                Param("idle_s", "number", "pause before pushing, s", 0.1, **_PAUSE),
                 Param(
                     "torque_nm",
                     "number",
@@ -392,7 +391,7 @@ def _node_types() -> dict[str, NodeType]:
                     minimum=0.0,
                     torque=True,
                 ),
-                Param("duration_s", "number", "push duration, s", 0.1, **_SHORT),
+                Param("duration_s", "number", "push duration, s", 0.1, **_PAUSE),
             ),
             lambda name, p, ch: Catch(name, **p),
             lambda p: p["kind"],

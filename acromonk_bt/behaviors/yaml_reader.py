@@ -210,8 +210,19 @@ def read_yaml(path: Path) -> YMap:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark is not None else 1
         problem = (exc.problem or exc.context or "syntax error").strip()
+        if "maximum nesting depth" in problem:  # libyaml's own cap (1000 levels)
+            raise UsageError(
+                f"{path}:{line}", f"nested more than {MAX_YAML_DEPTH} levels deep"
+            ) from None
         raise UsageError(
             f"{path}:{line}", f"invalid YAML: {problem}", "check indentation, colons and quotes"
+        ) from None
+    except yaml.reader.ReaderError as exc:
+        line = text.count("\n", 0, max(exc.position, 0)) + 1
+        raise UsageError(
+            f"{path}:{line}",
+            f"invalid YAML: character #x{exc.character:04x} is not allowed",
+            "remove control characters",
         ) from None
     except yaml.YAMLError as exc:
         first = str(exc).splitlines()[0] if str(exc) else "syntax error"

@@ -1,0 +1,2 @@
+# expect: 2: anchors and aliases
+root: &r {sequence: {memory: true, children: [*r]}}

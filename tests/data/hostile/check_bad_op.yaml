@@ -1,0 +1,2 @@
+# expect: 2: 'op' = '=~' is not allowed
+root: {check: {key: /mission/bar, op: '=~', value: 0}}

@@ -1,0 +1,2 @@
+# expect: 2: '/cmd/phase' holds a string
+root: {check: {key: /cmd/phase, op: '<', value: 0}}

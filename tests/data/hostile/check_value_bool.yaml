@@ -1,0 +1,2 @@
+# expect: 2: 'value' = True is not a number
+root: {check: {key: /mission/bar, op: '==', value: true}}

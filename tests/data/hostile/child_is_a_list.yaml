@@ -1,0 +1,2 @@
+# expect: 2: 'child' = [
+root: {inverter: {child: [{success: {}}]}}

@@ -1,0 +1,2 @@
+# expect: 2: 'children' = 
+root: {sequence: {memory: true, children: {success: {}}}}

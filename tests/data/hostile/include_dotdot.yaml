@@ -1,0 +1,3 @@
+# expect: 2: is outside the folders a mission may read
+include: [../../../../../../../../../etc/passwd]
+root: {idle: {duration_s: 1.0}}

@@ -1,0 +1,4 @@
+version: 1
+subtrees:
+  a: &a {root: {success: {}}}
+  b: *a

@@ -1,0 +1,4 @@
+version: 1
+subtrees:
+  push:
+    root: {catch: {kind: FC, torque_nm: 1.5}}

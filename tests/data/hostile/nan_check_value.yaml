@@ -1,0 +1,3 @@
+# expect: 3: 'value' = .nan is not a finite number
+root:
+  check: {key: /mission/bar, op: '>=', value: .nan}

@@ -1,0 +1,2 @@
+# expect: 2: 'duration_s' = -.inf
+root: {idle: {duration_s: -.inf}}

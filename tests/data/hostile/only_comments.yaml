@@ -1,0 +1,2 @@
+# expect: 1: empty file
+# nothing else

@@ -1,0 +1,2 @@
+# expect: 2: unknown node type '__class__'
+root: {__class__: {}}

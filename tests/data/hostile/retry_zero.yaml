@@ -1,0 +1,3 @@
+# expect: 3: 'num_failures' = 0
+root:
+  retry: {num_failures: 0, child: {success: {}}}

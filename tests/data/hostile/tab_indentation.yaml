@@ -1,0 +1,3 @@
+# expect: 3: invalid YAML
+root:
+	idle: {duration_s: 1}

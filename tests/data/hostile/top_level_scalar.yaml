@@ -1,0 +1,2 @@
+# expect: 1: not a mapping
+just a sentence

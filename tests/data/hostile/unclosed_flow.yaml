@@ -1,0 +1,2 @@
+# expect: 3: invalid YAML
+root: {idle: {duration_s: 1}
