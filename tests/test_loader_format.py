@@ -97,3 +97,53 @@ def test_tree_nodes_lists_every_type_and_its_defaults(capsys):
         assert f"\n{name}: " in out
     assert "velocity_threshold_rad_s" in out and "(default BR 1.45" in out
     assert "(required)" in out
+
+
+def test_motor_limit_defaults_to_the_hardware_limit_and_lowers_torque_defaults(tmp_path):
+    tree = tmp_path / "mission.yaml"
+    tree.write_text(
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "root: {sequence: {memory: true, children:\n"
+        "  [{swing: {behavior: BF}}, {catch: {kind: FC}}]}}\n",
+        encoding="utf-8",
+    )
+    mission = load_mission(tree)
+    assert mission.motor_limit_nm == 3.5
+    swing, catch = mission.root.children
+    assert swing.params["torque_limit_nm"] == 3.0 and catch.params["torque_nm"] == 0.8
+    tree.write_text("motor_limit_nm: 0.5\n" + tree.read_text(encoding="utf-8"), encoding="utf-8")
+    swing, catch = load_mission(tree).root.children
+    assert swing.params["torque_limit_nm"] == 0.5 and catch.params["torque_nm"] == 0.5
+
+
+def test_a_trajectory_is_made_absolute_beside_the_file_that_names_it(tmp_path):
+    plans = tmp_path / "plans"
+    plans.mkdir()
+    for support in Support:
+        source = resource_path("trajectories", f"BF.{support.value}.csv")
+        (plans / f"BF.{support.value}.csv").write_bytes(source.read_bytes())
+    tree = tmp_path / "mission.yaml"
+    tree.write_text(
+        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        "root: {swing: {behavior: BF, trajectory: 'plans/BF.{support}.csv'}}\n",
+        encoding="utf-8",
+    )
+    template = load_mission(tree).root.params["trajectory"]
+    assert template == f"{tmp_path}/plans/BF.{{support}}.csv"
+
+
+def test_a_check_compares_numeric_keys_of_the_runner_and_the_mission(tmp_path):
+    tree = tmp_path / "mission.yaml"
+    tree.write_text(
+        "blackboard: {/mission/goal_s: 1.5}\n"
+        "root: {sequence: {memory: false, children: [\n"
+        "  {check: {key: /mission/goal_s, op: '<', value: 2}},\n"
+        "  {check: {key: /state/time_s, op: '>=', value: 0}},\n"
+        "  {check: {key: /mission/recoveries, op: '<=', value: 1}}]}}\n",
+        encoding="utf-8",
+    )
+    assert [c.params["key"] for c in load_mission(tree).root.children] == [
+        "/mission/goal_s",
+        "/state/time_s",
+        "/mission/recoveries",
+    ]

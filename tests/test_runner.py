@@ -134,6 +134,7 @@ def test_no_node_commanding_means_zero_torque_never_a_stale_one(tmp_path, model)
 def test_safety_clamp_and_invalid_frames(tmp_path, model):
     runner, _ = make_runner(tmp_path, model, "root: {idle: {duration_s: 0.1}}\n")
     frame = runner.backend.reset(runner.mission.start)
+    assert runner.safety_limit_nm == 3.5  # the hardware configs' motor limit, on every backend
     assert runner._safe(40.0, frame) == runner.safety_limit_nm
     assert runner._safe(-40.0, frame) == -runner.safety_limit_nm
     assert runner._safe(math.nan, frame) == 0.0
@@ -176,3 +177,19 @@ def test_feedforward_swing_on_the_exact_model_tracks_its_plan(tmp_path, model):
     assert set(report["swings"][0]) == {"behavior", "controller", "success", *METRIC_KEYS}
     assert report["swings"][0]["behavior"] == "BF"
     assert report["swings"][0]["controller"] == "feedforward"
+
+
+def test_the_clamp_is_the_missions_motor_limit_and_never_above_it(tmp_path, model):
+    """FR's built-in kick asks -5 N m: the runner sends at most the mission's limit."""
+    runner, backend = make_runner(
+        tmp_path,
+        model,
+        "motor_limit_nm: 2.0\nstart: {fixed_point: F, support_bar: 1}\n"
+        "root: {release: {kind: FR, torque_nm: 2.0}}\n",
+    )
+    assert runner.safety_limit_nm == 2.0
+    runner.run()
+    assert backend.applied[0] == pytest.approx(-2.0)  # hook_1's motor sign is +1
+    assert max(abs(u) for u in backend.applied) == pytest.approx(2.0)
+    wider = Runner(runner.mission, backend, ImuPassThrough(model), model, safety_limit_nm=9.0)
+    assert wider.safety_limit_nm == 2.0

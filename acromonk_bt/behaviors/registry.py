@@ -190,7 +190,7 @@ _MEMORY = Param(
 _DURATION = {"exclusive_minimum": 0.0, "maximum": MAX_DURATION_S}  # a timeout, s
 _PAUSE = {"minimum": 0.0, "maximum": MAX_DURATION_S}  # any other duration, s
 _ANGLE = {"minimum": 0.0, "maximum": 3.2}  # an elbow turn or tolerance, rad
-_RATE = {"maximum": 100.0}  # a joint rate, rad/s
+_RATE = {"maximum": 1000.0}  # a joint rate, rad/s
 
 
 def _release_param(field: str, doc: str, **bounds: Any) -> Param:
