@@ -127,7 +127,7 @@ def test_a_file_just_under_the_limit_is_read_and_refused_at_its_line(tmp_path, c
     path = tmp_path / "almost_1mb.yaml"
     path.write_text(text[: MAX_FILE_BYTES - 100].rsplit("\n", 1)[0] + "\n", encoding="utf-8")
     message = refusal(["tree", "validate", str(path)], capsys)
-    assert "more than 20000 YAML nodes" in message
+    assert "more than 5000 YAML nodes" in message
 
 
 def test_a_symlink_out_of_the_mission_folder_is_refused(tmp_path, capsys):

@@ -4,12 +4,13 @@ quickly and in one line (docs/trees.md, "Limits")."""
 from __future__ import annotations
 
 MAX_FILE_BYTES = 1_000_000  # a tree file or library; checked before parsing
-MAX_YAML_DEPTH = 40  # nested mappings/lists in one file (the shipped library nests 14)
-MAX_YAML_NODES = 20_000  # scalars, mappings and lists in one file (the library has ~400)
+MAX_YAML_DEPTH = 40  # nested mappings/lists in one file (the shipped library nests 16)
+MAX_YAML_NODES = 5_000  # scalars, mappings and lists in one file (the shipped library: 340)
 MAX_INCLUDED_FILES = 32  # files loaded for one mission, the mission included
-MAX_SUBTREE_DEPTH = 16  # subtree calls nested in subtree calls (shipped: 3)
-MAX_TREE_DEPTH = 64  # node levels of the expanded tree (shipped: 12)
-MAX_TREE_NODES = 1_000  # nodes of the expanded tree (forward_5x has 47)
+MAX_SUBTREE_DEPTH = 16  # subtree calls nested in subtree calls (the shipped missions: 3)
+MAX_TREE_DEPTH = 64  # node levels of the expanded tree (the shipped missions: 9)
+MAX_TREE_NODES = 500  # nodes of the expanded tree (the shipped missions: 23); the run logs
+# every node's status every tick: 500 nodes x 3600 s x 300 Hz is 540 MB
 MAX_NAME_CHARS = 200  # a node's or mission's name: it is shown in every log line
 MAX_STRING_CHARS = 1_000  # any other string value (paths, descriptions)
 

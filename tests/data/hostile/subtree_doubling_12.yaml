@@ -1,4 +1,4 @@
-# expect: 3: the expanded tree has more than 1000 nodes
+# expect: 6: the expanded tree has more than 500 nodes
 subtrees:
   l0: {root: {success: {}}}
   l1: {root: {sequence: {memory: true, children: [{l0: {}}, {l0: {}}]}}}

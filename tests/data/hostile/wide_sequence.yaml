@@ -1,4 +1,4 @@
-# expect: 1005: the expanded tree has more than 1000 nodes
+# expect: 505: the expanded tree has more than 500 nodes
 root:
   sequence:
     memory: true
