@@ -1,10 +1,15 @@
-"""Conditions on the estimated state (never simulation ground truth): fixed points, rest."""
+"""Conditions on the estimated state (never simulation ground truth): fixed points, rest;
+and ``Check``, a comparison of a number on the blackboard."""
 
 from __future__ import annotations
 
 import math
+import operator
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
+import py_trees
 from py_trees.common import Access, Status
 
 from acromonk_bt.behaviors import keys
@@ -95,3 +100,28 @@ class Settled(AcromonkBehaviour):
         calm_s = 0.0 if self._calm_since_s is None else now_s - self._calm_since_s
         self.feedback_message = f"max joint rate {rate:.2f} rad/s, calm for {calm_s:.2f} s"
         return Status.SUCCESS if calm and calm_s >= self.hold_s else Status.FAILURE
+
+
+OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
+    "==": operator.eq,
+    "!=": operator.ne,
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+}
+
+
+class Check(py_trees.behaviour.Behaviour):
+    """SUCCESS when blackboard ``key`` compares true with ``value``, else FAILURE."""
+
+    def __init__(self, name: str, key: str, op: str, value: float) -> None:
+        super().__init__(name=name)
+        self.key, self.op, self.value = key, op, value
+        self.bb = self.attach_blackboard_client(name=name)
+        self.bb.register_key(key=key, access=Access.READ)
+
+    def update(self) -> Status:
+        current = self.bb.get(self.key)
+        self.feedback_message = f"{self.key} = {current}"
+        return Status.SUCCESS if OPERATORS[self.op](current, self.value) else Status.FAILURE

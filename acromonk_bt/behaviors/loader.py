@@ -4,8 +4,8 @@ A file is read by ``yaml_reader`` (plain data only, every key's line kept, size 
 nesting capped), checked against the JSON Schema of ``schema.py``, its ``include:`` files
 loaded (from the allowed folders only, ``paths.py``), its subtrees expanded with their
 parameters (depth and node count capped, ``limits.py``), and every node checked against
-its type's schema, the mission's motor limit, its controller and its plan files, all
-before anything is built. Any problem is a ``UsageError`` naming ``file:line`` (the line
+its type's schema, the mission's motor limit and its type's own check (``validation.py``:
+controllers, plan files, blackboard keys), all before anything is built. Any problem is a ``UsageError`` naming ``file:line`` (the line
 where a value was written, also when it reached a node through ``$parameters``), the key
 and a hint.
 """
@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 import re
-import string
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -25,7 +24,6 @@ import py_trees
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.behaviors import keys
-from acromonk_bt.behaviors.controllers import controller_names, swings_flown_by
 from acromonk_bt.behaviors.limits import (
     DEFAULT_MOTOR_LIMIT_NM,
     MAX_INCLUDED_FILES,
@@ -34,11 +32,10 @@ from acromonk_bt.behaviors.limits import (
     MAX_TREE_NODES,
 )
 from acromonk_bt.behaviors.paths import AllowedFolders
-from acromonk_bt.behaviors.plan_check import check_plan_file
 from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS, NodeType
 from acromonk_bt.behaviors.schema import StrictValidator, closest, first_error, validate_document
+from acromonk_bt.behaviors.validation import MissionContext
 from acromonk_bt.behaviors.yaml_reader import At, YList, YMap, read_yaml
-from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, plan_support
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
@@ -223,44 +220,14 @@ def _lookup(name: str, env: dict[str, _Arg], at: At, scope: str) -> _Arg:
     return env[name]
 
 
-def _check_format(template: str, at: At) -> None:
-    """A ``trajectory:`` may hold one format field, ``{support}``, and nothing else."""
-    hint = "the only field is {support}; write a literal brace as {{ or }}"
-    try:
-        fields = [f for f in string.Formatter().parse(template) if f[1] is not None]
-    except ValueError as exc:
-        raise UsageError(str(at), f"trajectory '{template}': {exc}", hint) from None
-    for _, name, spec, conversion in fields:
-        if name != "support" or spec or conversion:
-            shown = (
-                "{"
-                + name
-                + (f"!{conversion}" if conversion else "")
-                + (f":{spec}" if spec else "")
-                + "}"
-            )
-            raise UsageError(
-                str(at), f"trajectory '{template}': unknown format field '{shown}'", hint
-            )
-
-
 class _Expander:
     """Turns YAML nodes into ``NodeSpec``s: subtrees expanded, parameters checked."""
 
-    def __init__(
-        self,
-        library: _Library,
-        blackboard_kinds: dict[str, str],
-        allowed: AllowedFolders,
-        motor_limit_nm: float,
-    ) -> None:
+    def __init__(self, library: _Library, context: MissionContext) -> None:
         self.library = library
-        self.blackboard_kinds = blackboard_kinds
-        self.allowed = allowed
-        self.motor_limit_nm = motor_limit_nm
+        self.context = context
         self.n_nodes = 0
         self._validators: dict[str, jsonschema.protocols.Validator] = {}
-        self._checked_plans: set[Path] = set()
 
     def _validator(self, node_type: NodeType) -> jsonschema.protocols.Validator:
         if node_type.name not in self._validators:
@@ -349,7 +316,8 @@ class _Expander:
             raise UsageError(str(where or at), text, hint)
         params = node_type.with_defaults({k: v for k, v in values.items() if k not in _STRUCTURAL})
         self._check_torques(node_type, params, values, origins)
-        self._check_references(node_type, params, origins, at)
+        if node_type.check is not None:
+            node_type.check(params, origins, at, self.context)
         children: list[NodeSpec] = []
         if node_type.kind == "composite":
             items = values["children"]
@@ -368,7 +336,7 @@ class _Expander:
         self, node_type: NodeType, params: dict[str, Any], values: YMap, origins: dict[str, At]
     ) -> None:
         """A torque given is within the motor limit; a default above it is lowered to it."""
-        limit = self.motor_limit_nm
+        limit = self.context.motor_limit_nm
         for param in node_type.params:
             value = params[param.name]
             if not param.torque or value is None:
@@ -382,72 +350,6 @@ class _Expander:
                     f"motor limit of {limit:g} N m",
                     "the motor limit bounds every torque (motor_limit_nm:, at most 3.5 N m)",
                 )
-
-    def _check_references(
-        self, node_type: NodeType, params: dict[str, Any], origins: dict[str, At], at: At
-    ) -> None:
-        """Checks the schema cannot express: controllers, plan files, blackboard keys."""
-        if node_type.name == "swing":
-            self._check_controller(params, origins.get("controller", at))
-            if params["trajectory"] is not None:
-                params["trajectory"] = self._trajectory(params, origins["trajectory"])
-        if node_type.name == "check":
-            self._check_key(params["key"], origins.get("key", at))
-
-    def _check_controller(self, params: dict[str, Any], at: At) -> None:
-        name, behavior = params["controller"], params["behavior"]
-        if name not in controller_names():
-            raise UsageError(
-                str(at), f"unknown controller '{name}'", closest(name, controller_names())
-            )
-        only = swings_flown_by(name)
-        if only is not None and behavior not in only:
-            raise UsageError(
-                str(at),
-                f"controller '{name}' cannot fly a {behavior} swing (it flies {', '.join(only)})",
-                "use pd or tvlqr for this swing",
-            )
-
-    def _trajectory(self, params: dict[str, Any], at: At) -> str:
-        """The ``trajectory:`` template made absolute (relative to the file it was written
-        in), after every plan it names was found in the allowed folders and checked."""
-        template = str(params["trajectory"])
-        _check_format(template, at)
-        if not Path(template).is_absolute():
-            folder = str(at.file.absolute().parent).replace("{", "{{").replace("}", "}}")
-            template = f"{folder}/{template}"
-        hook_1_for_both = params["plan"] == "hook_1"
-        for support in dict.fromkeys(plan_support(s, hook_1_for_both) for s in Support):
-            path = Path(template.format(support=support.value))
-            real = self.allowed.confine(path, at, "trajectory")
-            if not real.is_file():
-                raise UsageError(
-                    str(at),
-                    f"trajectory '{path}' does not exist",
-                    "paths are relative to the tree file",
-                )
-            self.check_plan(real, at)
-        return template
-
-    def check_plan(self, path: Path, at: At) -> None:
-        if path not in self._checked_plans:
-            check_plan_file(path, at, self.motor_limit_nm)
-            self._checked_plans.add(path)
-
-    def _check_key(self, key: str, at: At) -> None:
-        if key not in self.blackboard_kinds:
-            raise UsageError(
-                str(at),
-                f"blackboard key '{key}' is never set",
-                closest(key, sorted(self.blackboard_kinds)),
-            )
-        kind = self.blackboard_kinds[key]
-        if kind not in keys.COMPARABLE_KINDS:
-            raise UsageError(
-                str(at),
-                f"blackboard key '{key}' holds a {kind}; check compares numbers",
-                "check a number key such as /mission/bar",
-            )
 
     def _call(
         self,
@@ -577,10 +479,11 @@ def load_mission(
         if key in RESERVED_KEYS:
             raise UsageError(section.where(key), f"'{key}' is set by the runner", "use another key")
     kinds = {**keys.KINDS, **{key: keys.kind_of(value) for key, value in blackboard.items()}}
-    expander = _Expander(library, kinds, allowed, motor_limit_nm)
-    root = expander.expand(document["root"], env, "the mission", (), document.at("root"), 1)
     ladder = ladder if ladder is not None else _ladder(document)
-    _check_gap_plans(root, ladder, expander)
+    context = MissionContext(allowed, motor_limit_nm, kinds, ladder)
+    root = _Expander(library, context).expand(
+        document["root"], env, "the mission", (), document.at("root"), 1
+    )
     return Mission(
         path=path,
         name=document.get("name", path.stem),
@@ -594,31 +497,6 @@ def load_mission(
         subtrees=tuple(library.subtrees),
         motor_limit_nm=motor_limit_nm,
     )
-
-
-def _check_gap_plans(root: NodeSpec, ladder: Ladder, expander: _Expander) -> None:
-    """Every swing with ``gap_plans`` finds, in an allowed folder, a plan for each bar of
-    this ladder that passes ``check_plan_file``; its folder is then made absolute."""
-    for spec in root.walk():
-        if spec.type != "swing" or not spec.params["gap_plans"]:
-            continue
-        at = spec.origins["gap_plans"]
-        folder = gap_plans_folder(spec.params["gap_plans"])
-        expander.allowed.confine(folder, at, "gap_plans folder")
-        if not folder.is_dir():
-            raise UsageError(
-                str(at),
-                f"gap_plans folder '{folder}' does not exist",
-                "give a folder under trajectories/ or an absolute one",
-            )
-        hook_1_for_both = spec.params["plan"] == "hook_1"
-        try:
-            paths = gap_plan_paths(folder, spec.params["behavior"], ladder, hook_1_for_both)
-        except UsageError as exc:
-            raise UsageError(str(at), f"gap_plans: {exc.problem}: {exc.where}", exc.hint) from None
-        for path in paths.values():
-            expander.check_plan(expander.allowed.confine(path, at, "gap plan"), at)
-        spec.params["gap_plans"] = str(folder.absolute())
 
 
 def mission_ladder(path: str | Path) -> Ladder:

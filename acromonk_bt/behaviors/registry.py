@@ -1,18 +1,18 @@
 """Every node type a YAML tree may use: its parameters (type, default, doc) and its builder.
 
-The loader validates a node against ``NodeType.schema()`` (JSON Schema) before calling
-``NodeType.build``; ``acromonk tree nodes`` prints this table.
+The loader validates a node against ``NodeType.schema()`` (JSON Schema) and its
+``NodeType.check`` before calling ``NodeType.build``; ``acromonk tree nodes`` prints this
+table.
 """
 
 from __future__ import annotations
 
-import operator
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import py_trees
-from py_trees.common import Access, ParallelPolicy, Status
+from py_trees.common import ParallelPolicy
 
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.actions import (
@@ -24,7 +24,7 @@ from acromonk_bt.behaviors.actions import (
     Swing,
     SwitchSupport,
 )
-from acromonk_bt.behaviors.conditions import FIXED_POINTS, AtFixedPoint, Settled
+from acromonk_bt.behaviors.conditions import FIXED_POINTS, OPERATORS, AtFixedPoint, Check, Settled
 from acromonk_bt.behaviors.decorators import MissionTimeout
 from acromonk_bt.behaviors.limits import (
     MAX_CHECK_VALUE,
@@ -33,6 +33,7 @@ from acromonk_bt.behaviors.limits import (
     MAX_NAME_CHARS,
     MAX_STRING_CHARS,
 )
+from acromonk_bt.behaviors.validation import NodeCheck, check_comparison, check_swing
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM
 
 REQUIRED = object()  # marks a parameter without default
@@ -103,6 +104,7 @@ class NodeType:
     params: tuple[Param, ...]
     build: Builder
     default_name: Callable[[dict[str, Any]], str]
+    check: NodeCheck | None = None  # what the schema cannot express (validation.py)
 
     def param(self, name: str) -> Param | None:
         return next((p for p in self.params if p.name == name), None)
@@ -155,31 +157,6 @@ def _parallel(name: str, params: dict[str, Any], children: list[Any]) -> Any:
         else policy_cls()
     )
     return py_trees.composites.Parallel(name=name, policy=policy, children=children)
-
-
-_OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
-    "==": operator.eq,
-    "!=": operator.ne,
-    "<": operator.lt,
-    "<=": operator.le,
-    ">": operator.gt,
-    ">=": operator.ge,
-}
-
-
-class Check(py_trees.behaviour.Behaviour):
-    """SUCCESS when blackboard ``key`` compares true with ``value``, else FAILURE."""
-
-    def __init__(self, name: str, key: str, op: str, value: float) -> None:
-        super().__init__(name=name)
-        self.key, self.op, self.value = key, op, value
-        self.bb = self.attach_blackboard_client(name=name)
-        self.bb.register_key(key=key, access=Access.READ)
-
-    def update(self) -> Status:
-        current = self.bb.get(self.key)
-        self.feedback_message = f"{self.key} = {current}"
-        return Status.SUCCESS if _OPERATORS[self.op](current, self.value) else Status.FAILURE
 
 
 _MEMORY = Param(
@@ -374,6 +351,7 @@ def _node_types() -> dict[str, NodeType]:
             ),
             lambda name, p, ch: Swing(name, **p),
             lambda p: f"{p['behavior']} ({p['controller']})",
+            check_swing,
         ),
         NodeType(
             "catch",
@@ -455,7 +433,7 @@ def _node_types() -> dict[str, NodeType]:
             "Condition: blackboard key <op> value (e.g. /mission/bar >= 5).",
             (
                 Param("key", "string", "namespaced key such as /mission/bar"),
-                Param("op", "string", "comparison", "==", tuple(_OPERATORS)),
+                Param("op", "string", "comparison", "==", tuple(OPERATORS)),
                 Param(
                     "value",
                     "number",
@@ -466,6 +444,7 @@ def _node_types() -> dict[str, NodeType]:
             ),
             lambda name, p, ch: Check(name, **p),
             lambda p: f"{p['key']} {p['op']} {p['value']}?",
+            check_comparison,
         ),
         NodeType(
             "success",
