@@ -1,5 +1,20 @@
 """The one error type that the CLI turns into a one-line message and exit code 2."""
 
+from typing import Any
+
+
+def shown(value: Any, limit: int = 80) -> str:
+    """``repr(value)``, cut to ``limit`` characters: a message stays short whatever it quotes."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _one_line(text: str) -> str:
+    """Control and line-break characters (from a file's keys or values) escaped."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
 
 class UsageError(Exception):
     """Bad input from the user: a file, a key or a value, with a hint how to fix it.
@@ -14,4 +29,4 @@ class UsageError(Exception):
         text = f"{where}: {problem}"
         if hint:
             text += f" (hint: {hint})"
-        super().__init__(text)
+        super().__init__(_one_line(text))

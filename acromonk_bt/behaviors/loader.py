@@ -5,9 +5,9 @@ nesting capped), checked against the JSON Schema of ``schema.py``, its ``include
 loaded (from the allowed folders only, ``paths.py``), its subtrees expanded with their
 parameters (depth and node count capped, ``limits.py``), and every node checked against
 its type's schema, the mission's motor limit and its type's own check (``validation.py``:
-controllers, plan files, blackboard keys), all before anything is built. Any problem is a ``UsageError`` naming ``file:line`` (the line
-where a value was written, also when it reached a node through ``$parameters``), the key
-and a hint.
+controllers, plan files, blackboard keys), all before anything is built. Any problem is a
+``UsageError`` naming ``file:line`` (the line where a value was written, also when it
+reached a node through ``$parameters``), the key and a hint.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS, NodeType
 from acromonk_bt.behaviors.schema import StrictValidator, closest, first_error, validate_document
 from acromonk_bt.behaviors.validation import MissionContext
 from acromonk_bt.behaviors.yaml_reader import At, YList, YMap, read_yaml
-from acromonk_bt.errors import UsageError
+from acromonk_bt.errors import UsageError, shown
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
 from acromonk_bt.resources import resource_path
@@ -244,7 +244,7 @@ class _Expander:
         depth: int,
     ) -> NodeSpec:
         if not isinstance(node, YMap) or len(node) != 1:
-            found = f"{len(node)} keys" if isinstance(node, YMap) else repr(node)
+            found = f"{len(node)} keys" if isinstance(node, YMap) else shown(node)
             raise UsageError(
                 node.where() if isinstance(node, (YMap, YList)) else str(at),
                 f"a node is a mapping with exactly one key, its type; found {found}",
@@ -263,7 +263,7 @@ class _Expander:
         if not isinstance(body, YMap):
             raise UsageError(
                 str(at),
-                f"'{type_name}' takes a mapping of parameters, not {body!r}",
+                f"'{shown(type_name)[1:-1]}' takes a mapping of parameters, not {shown(body)}",
                 "use {} for none",
             )
         values = YMap(body.file, body.line)
@@ -282,7 +282,7 @@ class _Expander:
         if type_name not in NODE_TYPES:
             raise UsageError(
                 str(at),
-                f"unknown node type '{type_name}'",
+                f"unknown node type {shown(type_name)}",
                 closest(type_name, [*NODE_TYPES, *self.library.subtrees]),
             )
         return self._node(NODE_TYPES[type_name], values, origins, env, scope, stack, at, depth)

@@ -17,6 +17,7 @@ from acromonk_bt.behaviors.limits import (
     MAX_STRING_CHARS,
     MAX_TIME_S,
 )
+from acromonk_bt.errors import shown
 
 
 def _is_integer(checker: Any, instance: Any) -> bool:
@@ -124,7 +125,11 @@ _DOCUMENT_VALIDATOR = StrictValidator(DOCUMENT_SCHEMA)
 
 def closest(word: str, candidates: Sequence[str]) -> str:
     """A hint naming the candidates closest to ``word`` (or all of them when none is close)."""
-    near = difflib.get_close_matches(word, list(candidates), n=3, cutoff=0.5)
+    near = (
+        difflib.get_close_matches(word, list(candidates), n=3, cutoff=0.5)
+        if len(word) < 100
+        else []
+    )
     if near:
         return "did you mean " + " or ".join(f"'{n}'" for n in near) + "?"
     return "known: " + ", ".join(sorted(candidates))
@@ -159,11 +164,12 @@ def first_error(
             if isinstance(error.instance, str)
             else f"use one of {', '.join(str(a) for a in allowed)}"
         )
-        return path, f"'{where}' = {error.instance!r} is not allowed", hint
+        return path, f"'{where}' = {shown(error.instance)} is not allowed", hint
     if error.validator in ("type", "anyOf"):
         expected = _expected_type(schema)
-        return path, f"'{where}' = {error.instance!r} is not {expected}", None
-    return path, f"'{where}' = {error.instance!r}: {error.message}", None
+        return path, f"'{where}' = {shown(error.instance)} is not {expected}", None
+    message = error.message.replace(repr(error.instance), shown(error.instance, 40))
+    return path, f"'{where}' = {shown(error.instance)}: {message}", None
 
 
 def _expected_type(schema: dict[str, Any]) -> str:

@@ -17,8 +17,13 @@ from typing import Any
 
 import yaml
 
-from acromonk_bt.behaviors.limits import MAX_FILE_BYTES, MAX_YAML_DEPTH, MAX_YAML_NODES
-from acromonk_bt.errors import UsageError
+from acromonk_bt.behaviors.limits import (
+    MAX_FILE_BYTES,
+    MAX_NAME_CHARS,
+    MAX_YAML_DEPTH,
+    MAX_YAML_NODES,
+)
+from acromonk_bt.errors import UsageError, shown
 
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml: ~20x faster events
 _RESOLVER = yaml.resolver.Resolver()
@@ -122,7 +127,9 @@ class _Composer:
                 return result
             key = self.node(key_event, depth + 1, None)
             if not isinstance(key, str):
-                raise self.fail(key_event, f"key {key!r} is not a string", "quote it")
+                raise self.fail(key_event, f"key {shown(key)} is not a string", "quote it")
+            if len(key) > MAX_NAME_CHARS:
+                raise self.fail(key_event, f"a key of {len(key)} characters", "keys are names")
             line = _line(key_event)
             if key in result:
                 raise self.fail(

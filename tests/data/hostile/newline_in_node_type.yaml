@@ -1,0 +1,2 @@
+# expect: 2: unknown node type 'a\nb'
+root: {"a\nb": {}}
