@@ -19,7 +19,9 @@ MAX_DURATION_S = 3600.0  # any duration parameter of a node
 MAX_COUNT = 1_000  # repeat's num_success, retry's num_failures
 MAX_BARS = 100
 MAX_BAR_POSITION_M = 100.0  # |bar position|
-MAX_START_STATE = 50.0  # |q| in rad, |dq| in rad/s of start.x
+MAX_ANGLE_RAD = 3.1415926  # |q1|, |q2|: the URDF's joint limits
+MAX_START_RATE_RAD_S = 20.0  # |dq| of start.x: twice the shipped plans' fastest (10 rad/s);
+# at 50 rad/s the scene goes unstable and the EKF's matrices singular
 MAX_CHECK_VALUE = 1e9  # |value| of a check node
 
 HARDWARE_MOTOR_LIMIT_NM = 3.5  # configs/*.yaml motor.torque_limit_nm: the robot's limit
@@ -27,4 +29,4 @@ DEFAULT_MOTOR_LIMIT_NM = HARDWARE_MOTOR_LIMIT_NM  # a mission's motor_limit_nm b
 
 MAX_PLAN_BYTES = 20_000_000  # a plan CSV (the shipped ones: 0.1-0.6 MB)
 MAX_PLAN_DURATION_S = 60.0
-MAX_PLAN_STATE = 100.0  # |q| in rad, |dq| in rad/s of any plan sample
+MAX_PLAN_RATE_RAD_S = 40.0  # |dq| of any plan sample: the URDF's velocity limit

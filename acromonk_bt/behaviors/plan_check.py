@@ -10,7 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
-from acromonk_bt.behaviors.limits import MAX_PLAN_BYTES, MAX_PLAN_DURATION_S, MAX_PLAN_STATE
+from acromonk_bt.behaviors.limits import (
+    MAX_ANGLE_RAD,
+    MAX_PLAN_BYTES,
+    MAX_PLAN_DURATION_S,
+    MAX_PLAN_RATE_RAD_S,
+)
 from acromonk_bt.behaviors.yaml_reader import read_bytes
 from acromonk_bt.errors import UsageError
 from acromonk_bt.trajectory import Trajectory
@@ -43,9 +48,14 @@ def check_plan_file(path: Path, at: object, motor_limit_nm: float) -> None:
         raise refuse(f"not a numeric CSV ({reason})", "make it with `acromonk trajopt`") from None
     if plan.duration_s > MAX_PLAN_DURATION_S:
         raise refuse(f"lasts {plan.duration_s:g} s, more than {MAX_PLAN_DURATION_S:g} s")
-    worst = float(np.max(np.abs(plan.x)))
-    if worst > MAX_PLAN_STATE:
-        raise refuse(f"a state sample of {worst:g} (rad or rad/s), beyond +-{MAX_PLAN_STATE:g}")
+    angle_rad = float(np.max(np.abs(plan.x[:, :2])))
+    if angle_rad > MAX_ANGLE_RAD:
+        raise refuse(f"a joint angle of {angle_rad:g} rad, beyond the joints' +-pi")
+    rate_rad_s = float(np.max(np.abs(plan.x[:, 2:])))
+    if rate_rad_s > MAX_PLAN_RATE_RAD_S:
+        raise refuse(
+            f"a joint rate of {rate_rad_s:g} rad/s, beyond the joints' {MAX_PLAN_RATE_RAD_S:g}"
+        )
     peak_nm = float(np.max(np.abs(plan.u_nm)))
     if peak_nm > motor_limit_nm:
         raise refuse(

@@ -10,10 +10,11 @@ import jsonschema
 
 from acromonk_bt.behaviors.limits import (
     HARDWARE_MOTOR_LIMIT_NM,
+    MAX_ANGLE_RAD,
     MAX_BAR_POSITION_M,
     MAX_BARS,
     MAX_NAME_CHARS,
-    MAX_START_STATE,
+    MAX_START_RATE_RAD_S,
     MAX_STRING_CHARS,
     MAX_TIME_S,
 )
@@ -36,6 +37,8 @@ _SCALAR = {
     "type": ["number", "integer", "boolean", "string", "null"],
     "maxLength": MAX_STRING_CHARS,  # applies to strings only
 }
+_ANGLE = {"type": "number", "minimum": -MAX_ANGLE_RAD, "maximum": MAX_ANGLE_RAD}
+_START_RATE = {"type": "number", "minimum": -MAX_START_RATE_RAD_S, "maximum": MAX_START_RATE_RAD_S}
 _NAME = {"type": "string", "minLength": 1, "maxLength": MAX_NAME_CHARS}
 _TEXT = {"type": "string", "maxLength": MAX_STRING_CHARS}
 
@@ -84,11 +87,7 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
                 "support": {"enum": ["hook_1", "hook_2"]},
                 "x": {
                     "type": "array",
-                    "items": {
-                        "type": "number",
-                        "minimum": -MAX_START_STATE,
-                        "maximum": MAX_START_STATE,
-                    },
+                    "prefixItems": [_ANGLE, _ANGLE, _START_RATE, _START_RATE],
                     "minItems": 4,
                     "maxItems": 4,
                 },

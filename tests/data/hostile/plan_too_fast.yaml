@@ -1,0 +1,4 @@
+# expect: 4: a joint rate of 50 rad/s
+ladder: {n_bars: 4, spacing_m: 0.34}
+start: {fixed_point: B, support_bar: 1}
+root: {swing: {behavior: BF, plan: hook_1, trajectory: 'plans/fast.{support}.csv'}}

@@ -1,0 +1,4 @@
+# expect: 3: 'start.x.1' = 3.2
+ladder: {n_bars: 4, spacing_m: 0.34}
+start: {x: [0, 3.2, 0, 0]}
+root: {idle: {duration_s: 1.0}}
