@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -166,9 +167,26 @@ def first_error(
         return path, f"'{where}' = {shown(error.instance)} is not allowed", hint
     if error.validator in ("type", "anyOf"):
         expected = _expected_type(schema)
-        return path, f"'{where}' = {shown(error.instance)} is not {expected}", None
+        return path, f"'{where}' = {shown(error.instance)} is not {expected}", _text_hint(error)
     message = error.message.replace(repr(error.instance), shown(error.instance, 40))
     return path, f"'{where}' = {shown(error.instance)}: {message}", None
+
+
+def _text_hint(error: jsonschema.ValidationError) -> str | None:
+    """YAML 1.1 reads ``1e9`` (no dot) as text: say how to write the number."""
+    if isinstance(error.instance, str) and "number" in str(error.validator_value):
+        try:
+            value = float(error.instance)
+        except ValueError:
+            return None
+        if not math.isfinite(value):
+            return None
+        return (
+            f"YAML reads {error.instance} as text; write {value:.1e}"
+            if "e" in error.instance.lower()
+            else "unquote it"
+        )
+    return None
 
 
 def _expected_type(schema: dict[str, Any]) -> str:

@@ -31,7 +31,7 @@ class MissionContext:
     motor_limit_nm: float
     blackboard_kinds: dict[str, str]
     ladder: Ladder
-    _checked_plans: set[Path] = field(default_factory=set)
+    _checked_plans: set[Path] = field(default_factory=set, init=False, repr=False)
 
     def check_plan(self, path: Path, at: At) -> None:
         """``path`` (named at ``at``) confined to the allowed folders and a valid plan."""
