@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -30,22 +31,37 @@ ACTIVE_SWING = "/swing/active"  # index into SWINGS of the running swing, -1 whe
 NAN_X = np.full(4, math.nan)
 NAN_X.setflags(write=False)
 
+# What each runner key holds: "number" and "integer" keys are what a check node compares.
+KINDS = {
+    TIME_S: "number",
+    X: "vector",
+    SUPPORT: "support",
+    VALID: "boolean",
+    TORQUE_NM: "number",
+    DESIRED_X: "vector",
+    DESIRED_U_NM: "number",
+    PHASE: "string",
+    BAR: "integer",
+    START_BAR: "integer",
+    RECOVERIES: "integer",
+    SWINGS: "list of swing records",
+    ACTIVE_SWING: "integer",
+}
+COMPARABLE_KINDS = ("number", "integer")
+
 # Keys the runner itself initialises before the first tick.
-RUNNER_KEYS = (
-    TIME_S,
-    X,
-    SUPPORT,
-    VALID,
-    TORQUE_NM,
-    DESIRED_X,
-    DESIRED_U_NM,
-    PHASE,
-    BAR,
-    START_BAR,
-    RECOVERIES,
-    SWINGS,
-    ACTIVE_SWING,
-)
+RUNNER_KEYS = tuple(KINDS)
+
+
+def kind_of(value: Any) -> str:
+    """The kind of a mission's own key, from its initial value."""
+    if isinstance(value, bool):
+        return "boolean"
+    if isinstance(value, int):
+        return "integer"
+    if isinstance(value, float):
+        return "number"
+    return "string" if isinstance(value, str) else "null"
 
 
 @dataclass

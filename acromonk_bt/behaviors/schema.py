@@ -3,13 +3,45 @@
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Sequence
 from typing import Any
 
 import jsonschema
 
+from acromonk_bt.behaviors.limits import (
+    HARDWARE_MOTOR_LIMIT_NM,
+    MAX_ANGLE_RAD,
+    MAX_BAR_POSITION_M,
+    MAX_BARS,
+    MAX_NAME_CHARS,
+    MAX_START_RATE_RAD_S,
+    MAX_STRING_CHARS,
+    MAX_TIME_S,
+)
+from acromonk_bt.errors import shown
+
+
+def _is_integer(checker: Any, instance: Any) -> bool:
+    """An int, not a bool and not a float such as 6.0 (JSON Schema's own 'integer' takes 6.0)."""
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+# Draft 2020-12 with integers that are Python ints: a count of 6.0 is refused.
+StrictValidator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer),
+)
+
 _NAMESPACED = {"type": "string", "pattern": "^/[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)+$"}
-_SCALAR = {"type": ["number", "integer", "boolean", "string", "null"]}
+_SCALAR = {
+    "type": ["number", "integer", "boolean", "string", "null"],
+    "maxLength": MAX_STRING_CHARS,  # applies to strings only
+}
+_ANGLE = {"type": "number", "minimum": -MAX_ANGLE_RAD, "maximum": MAX_ANGLE_RAD}
+_START_RATE = {"type": "number", "minimum": -MAX_START_RATE_RAD_S, "maximum": MAX_START_RATE_RAD_S}
+_NAME = {"type": "string", "minLength": 1, "maxLength": MAX_NAME_CHARS}
+_TEXT = {"type": "string", "maxLength": MAX_STRING_CHARS}
 
 DOCUMENT_SCHEMA: dict[str, Any] = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -17,17 +49,34 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
     "type": "object",
     "properties": {
         "version": {"const": 1},
-        "name": {"type": "string", "minLength": 1},
-        "description": {"type": "string"},
-        "include": {"type": "array", "items": {"type": "string", "minLength": 1}},
+        "name": _NAME,
+        "description": _TEXT,
+        "include": {
+            "type": "array",
+            "items": {"type": "string", "minLength": 1, "maxLength": MAX_STRING_CHARS},
+        },
+        "motor_limit_nm": {
+            "type": "number",
+            "exclusiveMinimum": 0,
+            "maximum": HARDWARE_MOTOR_LIMIT_NM,
+        },
         "params": {"type": "object", "additionalProperties": _SCALAR},
         "ladder": {
             "type": "object",
             "properties": {
-                "n_bars": {"type": "integer", "minimum": 2},
-                "spacing_m": {"type": "number", "exclusiveMinimum": 0},
-                "bars_m": {"type": "array", "items": {"type": "number"}, "minItems": 2},
-                "radius_m": {"type": "number", "exclusiveMinimum": 0},
+                "n_bars": {"type": "integer", "minimum": 2, "maximum": MAX_BARS},
+                "spacing_m": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0},
+                "bars_m": {
+                    "type": "array",
+                    "items": {
+                        "type": "number",
+                        "minimum": -MAX_BAR_POSITION_M,
+                        "maximum": MAX_BAR_POSITION_M,
+                    },
+                    "minItems": 2,
+                    "maxItems": MAX_BARS,
+                },
+                "radius_m": {"type": "number", "exclusiveMinimum": 0, "maximum": 0.1},
             },
             "additionalProperties": False,
         },
@@ -35,13 +84,18 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
             "type": "object",
             "properties": {
                 "fixed_point": {"enum": ["Z", "B", "F"]},
-                "support_bar": {"type": "integer", "minimum": 0},
+                "support_bar": {"type": "integer", "minimum": 0, "maximum": MAX_BARS - 1},
                 "support": {"enum": ["hook_1", "hook_2"]},
-                "x": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4},
+                "x": {
+                    "type": "array",
+                    "prefixItems": [_ANGLE, _ANGLE, _START_RATE, _START_RATE],
+                    "minItems": 4,
+                    "maxItems": 4,
+                },
             },
             "additionalProperties": False,
         },
-        "max_time_s": {"type": "number", "exclusiveMinimum": 0},
+        "max_time_s": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_TIME_S},
         "blackboard": {
             "type": "object",
             "propertyNames": _NAMESPACED,
@@ -53,7 +107,7 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
             "additionalProperties": {
                 "type": "object",
                 "properties": {
-                    "doc": {"type": "string"},
+                    "doc": _TEXT,
                     "params": {"type": "object", "additionalProperties": _SCALAR},
                     "root": {"type": "object"},
                 },
@@ -66,12 +120,16 @@ DOCUMENT_SCHEMA: dict[str, Any] = {
     "additionalProperties": False,
 }
 
-_DOCUMENT_VALIDATOR = jsonschema.Draft202012Validator(DOCUMENT_SCHEMA)
+_DOCUMENT_VALIDATOR = StrictValidator(DOCUMENT_SCHEMA)
 
 
 def closest(word: str, candidates: Sequence[str]) -> str:
     """A hint naming the candidates closest to ``word`` (or all of them when none is close)."""
-    near = difflib.get_close_matches(word, list(candidates), n=3, cutoff=0.5)
+    near = (
+        difflib.get_close_matches(word, list(candidates), n=3, cutoff=0.5)
+        if len(word) < 100
+        else []
+    )
     if near:
         return "did you mean " + " or ".join(f"'{n}'" for n in near) + "?"
     return "known: " + ", ".join(sorted(candidates))
@@ -106,11 +164,29 @@ def first_error(
             if isinstance(error.instance, str)
             else f"use one of {', '.join(str(a) for a in allowed)}"
         )
-        return path, f"'{where}' = {error.instance!r} is not allowed", hint
+        return path, f"'{where}' = {shown(error.instance)} is not allowed", hint
     if error.validator in ("type", "anyOf"):
         expected = _expected_type(schema)
-        return path, f"'{where}' = {error.instance!r} is not {expected}", None
-    return path, f"'{where}' = {error.instance!r}: {error.message}", None
+        return path, f"'{where}' = {shown(error.instance)} is not {expected}", _text_hint(error)
+    message = error.message.replace(repr(error.instance), shown(error.instance, 40))
+    return path, f"'{where}' = {shown(error.instance)}: {message}", None
+
+
+def _text_hint(error: jsonschema.ValidationError) -> str | None:
+    """YAML 1.1 reads ``1e9`` (no dot) as text: say how to write the number."""
+    if isinstance(error.instance, str) and "number" in str(error.validator_value):
+        try:
+            value = float(error.instance)
+        except ValueError:
+            return None
+        if not math.isfinite(value):
+            return None
+        return (
+            f"YAML reads {error.instance} as text; write {value:.1e}"
+            if "e" in error.instance.lower()
+            else "unquote it"
+        )
+    return None
 
 
 def _expected_type(schema: dict[str, Any]) -> str:
