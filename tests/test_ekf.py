@@ -13,6 +13,7 @@ from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.estimation.ekf import EkfNoise, ImuEncoderEkf
+from acromonk_bt.estimation.ekf_filterpy import FilterpyEkf
 from acromonk_bt.estimation.imu import ImuPassThrough
 from acromonk_bt.model import IMU_FRAME, RobotModel, Support, motor_sign, switch_support, wrap_angle
 from acromonk_bt.resources import resource_path
@@ -164,31 +165,52 @@ def test_ekf_on_the_authors_robot_log(upstream_dir, robot, capsys):
 
 
 class _Recording:
-    """An estimator wrapper that keeps (estimate, ground truth) for every tick."""
+    """An estimator wrapper that keeps every tick's input, estimate and ground truth."""
 
     def __init__(self, inner, sim: SimBackend) -> None:
         self.inner, self.sim = inner, sim
         self.estimates: list[np.ndarray] = []
         self.truth: list[np.ndarray] = []
         self.supports: list[Support] = []
+        self.frames: list[SensorFrame] = []
+        self.torques_nm: list[float] = []
 
-    def _keep(self, x: np.ndarray, support: Support) -> np.ndarray:
+    def _keep(self, frame, support, torque_nm, x: np.ndarray) -> np.ndarray:
+        self.frames.append(frame)
+        self.torques_nm.append(torque_nm)
         self.estimates.append(x)
         self.truth.append(self.sim.pinned_state(support))
         self.supports.append(Support(support))
         return x
 
     def reset(self, frame, support):
-        return self._keep(self.inner.reset(frame, support), support)
+        return self._keep(frame, support, 0.0, self.inner.reset(frame, support))
 
     def update(self, frame, support, torque_nm):
-        return self._keep(self.inner.update(frame, support, torque_nm), support)
+        return self._keep(frame, support, torque_nm, self.inner.update(frame, support, torque_nm))
+
+    def replay(self, estimator) -> np.ndarray:
+        """The same frames, supports and torques through another estimator."""
+        out = [estimator.reset(self.frames[0], self.supports[0])]
+        for frame, support, torque_nm in zip(
+            self.frames[1:], self.supports[1:], self.torques_nm[1:], strict=True
+        ):
+            out.append(estimator.update(frame, support, torque_nm))
+        return np.array(out)
 
 
-def test_ekf_in_the_loop_of_forward_5x(robot):
+def _rms_errors(est: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
+    """(q1 RMS, dq1 RMS) against the truth, rad and rad/s."""
+    return _wrapped_rms(est[:, 0], truth[:, 0]), float(
+        np.sqrt(np.mean((est[:, 2] - truth[:, 2]) ** 2))
+    )
+
+
+def test_ekf_in_the_loop_of_forward_5x(robot, capsys):
     """The runner with the EKF on forward_5x (TVLQR) in MuJoCo with noisy sensors: the
-    mission succeeds, and every tick (swings, releases, catches, support switches) is
-    within the issue's RMS bounds of the truth."""
+    mission succeeds, and over every tick (swings, releases, catches, support switches) the
+    numpy EKF is as accurate as the filterpy reference fed the same frames (the "before" of
+    issue 17: q1 3.5 mrad, dq1 0.056 rad/s), and both beat the raw pass-through."""
     mission = load_mission(
         resource_path("trees", "forward_5x.yaml"), params={"controller": "tvlqr"}
     )
@@ -199,5 +221,26 @@ def test_ekf_in_the_loop_of_forward_5x(robot):
     est, truth = np.array(recording.estimates), np.array(recording.truth)
     assert {Support.HOOK_1, Support.HOOK_2} <= set(recording.supports)
     assert len(est) > 1000
-    assert _wrapped_rms(est[:, 0], truth[:, 0]) <= 0.02
-    assert float(np.sqrt(np.mean((est[:, 2] - truth[:, 2]) ** 2))) <= 0.15
+    before = recording.replay(FilterpyEkf(robot))
+    raw = recording.replay(ImuPassThrough(robot))
+    (q1_after, dq1_after), (q1_before, dq1_before) = (
+        _rms_errors(est, truth),
+        _rms_errors(before, truth),
+    )
+    q1_raw, dq1_raw = _rms_errors(raw, truth)
+    with capsys.disabled():
+        print(
+            f"\nforward_5x RMS vs truth: numpy EKF q1 {q1_after * 1e3:.2f} mrad, dq1 "
+            f"{dq1_after:.4f} rad/s; filterpy EKF q1 {q1_before * 1e3:.2f} mrad, dq1 "
+            f"{dq1_before:.4f} rad/s; pass-through q1 {q1_raw * 1e3:.2f} mrad, dq1 {dq1_raw:.4f}"
+        )
+    # the same filter: the two differ by round-off only (the closed-form Jacobian agrees
+    # with Pinocchio's to 1e-11), not by anything that accumulates over 9000 frames
+    np.testing.assert_allclose(est, before, atol=1e-8)
+    # the attitude noise is 10 mrad: the filter must average it well below half of that
+    assert q1_after <= 0.005
+    assert q1_after <= 0.5 * q1_raw
+    # the rate error is dominated by the hook rocking in its groove, which the pinned model
+    # cannot see; the gyro's 0.03 rad/s plus that rocking, and better than the raw gyro
+    assert dq1_after <= 0.08
+    assert dq1_after <= 1.05 * dq1_raw

@@ -2,10 +2,17 @@
 
 The process model is the pinned rigid-body dynamics of the current support (``RobotModel``
 with its URDF damping) driven by the commanded torque, integrated with RK4 over each
-frame's time step; its Jacobian comes from Pinocchio's analytic derivatives. Measurements,
-in pinned coordinates: link_2's angle and rate from the IMU (the same yaw-free extraction
-as ``ImuPassThrough``), the elbow's angle and rate from the encoder. A support switch maps
-the state with ``model.switch_support`` and the covariance with that map's Jacobian.
+frame's time step; its Jacobian is analytic (``closed_form``: the 2-DOF model read off
+Pinocchio's once, checked against Pinocchio's ABA derivatives in tests/test_ekf.py).
+Measurements, in pinned coordinates: link_2's angle and rate from the IMU (the same
+yaw-free extraction as ``ImuPassThrough``), the elbow's angle and rate from the encoder. A
+support switch maps the state with ``model.switch_support`` and the covariance with that
+map's Jacobian.
+
+The filter is the textbook one on 4x4 numpy arrays (prediction P = F P F^T + Q, Joseph-form
+update), a few tens of microseconds per frame; ``ekf_filterpy.FilterpyEkf`` is the same
+filter on filterpy and Pinocchio, kept as the reference the tests and bench_tick.py
+compare against.
 """
 
 from __future__ import annotations
@@ -14,16 +21,17 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from filterpy.kalman import ExtendedKalmanFilter
 
 from acromonk_bt.backend import SensorFrame
+from acromonk_bt.closed_form import ClosedFormPinned
 from acromonk_bt.estimation.imu import ImuPassThrough
 from acromonk_bt.model import RobotModel, Support, motor_sign, switch_support, wrap_angle
 
 # d(switch_support)/dx: q1' = q1 + q2 + pi, q2' = -q2, dq1' = dq1 + dq2, dq2' = -dq2
-_SWITCH_JACOBIAN = np.array(
+SWITCH_JACOBIAN = np.array(
     [[1.0, 1.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 0.0, -1.0]]
 )
+_EYE4 = np.eye(4)
 
 
 @dataclass(frozen=True)
@@ -51,27 +59,70 @@ class EkfNoise:
     initial_rate_rad_s: float = 0.2
 
 
-class _PinnedEkf(ExtendedKalmanFilter):
-    """filterpy's EKF with the nonlinear prediction of the pinned dynamics."""
+def white_acceleration_q(dt_s: float, shoulder_std: float, elbow_std: float) -> np.ndarray:
+    """Discrete process noise of white joint accelerations (spectral densities std^2)."""
+    Q = np.zeros((4, 4))
+    for joint, std in ((0, shoulder_std), (1, elbow_std)):
+        s2 = std**2
+        Q[joint, joint] = s2 * dt_s**3 / 3.0
+        Q[joint, joint + 2] = Q[joint + 2, joint] = s2 * dt_s**2 / 2.0
+        Q[joint + 2, joint + 2] = s2 * dt_s
+    return Q
 
-    def __init__(self, model: RobotModel) -> None:
-        super().__init__(dim_x=4, dim_z=4)
-        self.robot = model
-        self.support = Support.HOOK_1
-        self.dt_s = 0.0
-        self.x = np.zeros(4)
 
-    def predict_x(self, u: float = 0.0) -> None:
-        pinned = self.robot.pinned(self.support)
-        h = self.dt_s
-        x = self.x
-        k1 = pinned.f(x, u)
-        k2 = pinned.f(x + 0.5 * h * k1, u)
-        k3 = pinned.f(x + 0.5 * h * k2, u)
-        k4 = pinned.f(x + h * k3, u)
-        x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        x[0] = wrap_angle(float(x[0]))
-        self.x = x
+@dataclass(frozen=True)
+class _Measurement:
+    """One combination of available sensors: z = H x + offset, noise R; angle rows wrap."""
+
+    H: np.ndarray
+    offset: np.ndarray
+    R: np.ndarray
+    angle_rows: tuple[int, ...]
+
+
+def _measurement(support: Support, encoder: bool, imu: bool, n: EkfNoise) -> _Measurement:
+    rows: list[list[float]] = []
+    stds: list[float] = []
+    offsets: list[float] = []
+    angle_rows: list[int] = []
+    if encoder:
+        rows += [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+        stds += [n.elbow_pos_rad, n.elbow_vel_rad_s]
+        offsets += [0.0, 0.0]
+    if imu:
+        # hook_1: link_2 is the swing arm, theta = q1 + q2; hook_2: theta = q1 - pi
+        angle_rows.append(len(rows))
+        if support is Support.HOOK_1:
+            rows += [[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]]
+            offsets += [0.0, 0.0]
+        else:
+            rows += [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
+            offsets += [-math.pi, 0.0]
+        stds += [n.imu_angle_rad, n.imu_rate_rad_s]
+    return _Measurement(
+        np.array(rows), np.array(offsets), np.diag(np.square(stds)), tuple(angle_rows)
+    )
+
+
+def rk4_step(dynamics: ClosedFormPinned, x: tuple, u: float, h: float) -> list[float]:
+    """One RK4 step of the pinned dynamics on plain floats."""
+    accel = dynamics.accelerations
+    q1, q2, v1, v2 = x
+    a1, b1 = accel(q1, q2, v1, v2, u)
+    h2 = 0.5 * h
+    a2, b2 = accel(q1 + h2 * v1, q2 + h2 * v2, v1 + h2 * a1, v2 + h2 * b1, u)
+    w1, w2 = v1 + h2 * a1, v2 + h2 * b1
+    a3, b3 = accel(q1 + h2 * w1, q2 + h2 * w2, v1 + h2 * a2, v2 + h2 * b2, u)
+    y1, y2 = v1 + h2 * a2, v2 + h2 * b2
+    a4, b4 = accel(q1 + h * y1, q2 + h * y2, v1 + h * a3, v2 + h * b3, u)
+    z1, z2 = v1 + h * a3, v2 + h * b3
+    h6 = h / 6.0
+    return [
+        q1 + h6 * (v1 + 2.0 * w1 + 2.0 * y1 + z1),
+        q2 + h6 * (v2 + 2.0 * w2 + 2.0 * y2 + z2),
+        v1 + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+        v2 + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
+    ]
 
 
 class ImuEncoderEkf:
@@ -92,16 +143,28 @@ class ImuEncoderEkf:
         self.noise = noise if noise is not None else EkfNoise()
         self.max_step_s = float(max_step_s)
         self._imu = ImuPassThrough(self.robot)
-        self._kf = _PinnedEkf(self.robot)
+        self._dynamics = {s: ClosedFormPinned(self.robot.pinned(s)) for s in Support}
+        n = self.noise
+        self._measurements = {
+            (s, encoder, imu): _measurement(s, encoder, imu, n)
+            for s in Support
+            for encoder in (False, True)
+            for imu in (False, True)
+            if encoder or imu
+        }
+        self._q_step = (math.nan, np.zeros((4, 4)))  # (h, Q(h)): the step rarely changes
+        self._support = Support.HOOK_1
+        self._x = np.zeros(4)
+        self._P = np.eye(4)
         self._time_s = 0.0
 
     @property
     def x(self) -> np.ndarray:
-        return np.array(self._kf.x, dtype=float)
+        return self._x.copy()
 
     @property
     def covariance(self) -> np.ndarray:
-        return np.array(self._kf.P, dtype=float)
+        return self._P.copy()
 
     def reset(self, frame: SensorFrame, support: Support) -> np.ndarray:
         """Start at the pass-through estimate of ``frame`` with the initial uncertainty."""
@@ -110,94 +173,73 @@ class ImuEncoderEkf:
         if not np.all(np.isfinite(x0)):
             raise ValueError("the EKF needs a first frame with finite IMU and encoder values")
         n = self.noise
-        self._kf.support = support
-        self._kf.x = x0
-        self._kf.P = np.diag([n.initial_angle_rad**2] * 2 + [n.initial_rate_rad_s**2] * 2)
+        self._support = support
+        self._x = np.asarray(x0, dtype=float)
+        self._P = np.diag([n.initial_angle_rad**2] * 2 + [n.initial_rate_rad_s**2] * 2)
         self._time_s = float(frame.time_s)
         return self.x
 
     def update(self, frame: SensorFrame, support: Support, torque_nm: float) -> np.ndarray:
         """Predict to ``frame.time_s`` with ``torque_nm`` (pinned u), switch support, correct."""
-        support = Support(support)
-        kf = self._kf
-        if support is not kf.support:
-            kf.x, kf.support = switch_support(kf.x, kf.support)
-            kf.P = _SWITCH_JACOBIAN @ kf.P @ _SWITCH_JACOBIAN.T
-        self._predict(float(frame.time_s) - self._time_s, float(torque_nm))
-        self._time_s = float(frame.time_s)
+        if support is not self._support:
+            support = Support(support)
+            if support is not self._support:
+                self._x, self._support = switch_support(self._x, self._support)
+                self._P = SWITCH_JACOBIAN @ self._P @ SWITCH_JACOBIAN.T
+        time_s = float(frame.time_s)
+        self._predict(time_s - self._time_s, float(torque_nm))
+        self._time_s = time_s
         if frame.valid:
-            self._correct(frame, support)
-        return self.x
+            self._correct(frame, self._support)
+        return self._x.copy()
+
+    def _process_noise(self, h: float) -> np.ndarray:
+        if h != self._q_step[0]:
+            n = self.noise
+            self._q_step = (
+                h,
+                white_acceleration_q(h, n.shoulder_accel_rad_s2, n.elbow_accel_rad_s2),
+            )
+        return self._q_step[1]
 
     def _predict(self, dt_s: float, u: float) -> None:
         if dt_s <= 0.0:
             return
-        kf, n = self._kf, self.noise
         pieces = max(1, math.ceil(dt_s / self.max_step_s - 1e-9))
         h = dt_s / pieces
+        dynamics = self._dynamics[self._support]
+        Q = self._process_noise(h)
+        x, P = self._x.tolist(), self._P
         for _ in range(pieces):
-            A, _ = kf.robot.pinned(kf.support).linearize(kf.x, u)
+            A, _ = dynamics.linearize(x, u)
             Ah = A * h
-            kf.F = np.eye(4) + Ah + 0.5 * Ah @ Ah
-            kf.Q = _white_acceleration_q(h, n.shoulder_accel_rad_s2, n.elbow_accel_rad_s2)
-            kf.dt_s = h
-            kf.predict(u)
+            F = _EYE4 + Ah + 0.5 * (Ah @ Ah)
+            x = rk4_step(dynamics, x, u, h)
+            x[0] = wrap_angle(x[0])
+            P = F @ P @ F.T + Q
+        self._x, self._P = np.array(x), P
 
     def _correct(self, frame: SensorFrame, support: Support) -> None:
-        n = self.noise
         sign = motor_sign(support)
-        rows: list[np.ndarray] = []
-        values: list[float] = []
-        stds: list[float] = []
-        angle_rows: list[int] = []
-        offsets: list[float] = []
-        encoder = np.array([sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s])
-        if np.all(np.isfinite(encoder)):
-            rows += [np.array([0.0, 1.0, 0.0, 0.0]), np.array([0.0, 0.0, 0.0, 1.0])]
-            values += list(encoder)
-            stds += [n.elbow_pos_rad, n.elbow_vel_rad_s]
-            offsets += [0.0, 0.0]
-        imu_values = np.concatenate([frame.imu_attitude_wxyz, frame.imu_gyro_rad_s])
-        if np.all(np.isfinite(imu_values)):
-            theta, omega = self._imu.link_2_angle(frame)
-            # hook_1: link_2 is the swing arm, theta = q1 + q2; hook_2: theta = q1 - pi
-            if support is Support.HOOK_1:
-                angle_row, rate_row, offset = [1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0], 0.0
-            else:
-                angle_row, rate_row, offset = [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], -math.pi
-            angle_rows.append(len(values))
-            rows += [np.array(angle_row), np.array(rate_row)]
-            values += [theta, omega]
-            stds += [n.imu_angle_rad, n.imu_rate_rad_s]
-            offsets += [offset, 0.0]
-        if not rows:
-            return
-        H = np.vstack(rows)
-        z = np.array(values)
-        c = np.array(offsets)
-
-        def residual(measured: np.ndarray, predicted: np.ndarray) -> np.ndarray:
-            y = measured - predicted
-            for i in angle_rows:
-                y[i] = wrap_angle(float(y[i]))
-            return y
-
-        self._kf.update(
-            z,
-            lambda _x: H,
-            lambda x: H @ x + c,
-            R=np.diag(np.square(stds)),
-            residual=residual,
+        elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
+        encoder = math.isfinite(elbow_pos) and math.isfinite(elbow_vel)
+        imu = bool(
+            np.isfinite(frame.imu_attitude_wxyz).all() and np.isfinite(frame.imu_gyro_rad_s).all()
         )
-        self._kf.x[0] = wrap_angle(float(self._kf.x[0]))
-
-
-def _white_acceleration_q(dt_s: float, shoulder_std: float, elbow_std: float) -> np.ndarray:
-    """Discrete process noise of white joint accelerations (spectral densities std^2)."""
-    Q = np.zeros((4, 4))
-    for joint, std in ((0, shoulder_std), (1, elbow_std)):
-        s2 = std**2
-        Q[joint, joint] = s2 * dt_s**3 / 3.0
-        Q[joint, joint + 2] = Q[joint + 2, joint] = s2 * dt_s**2 / 2.0
-        Q[joint + 2, joint + 2] = s2 * dt_s
-    return Q
+        if not (encoder or imu):
+            return
+        z = [elbow_pos, elbow_vel] if encoder else []
+        if imu:
+            z += self._imu.link_2_angle(frame)
+        m = self._measurements[support, encoder, imu]
+        x, P, H, R = self._x, self._P, m.H, m.R
+        y = np.array(z) - (H @ x + m.offset)
+        for i in m.angle_rows:
+            y[i] = wrap_angle(float(y[i]))
+        PHT = P @ H.T
+        K = PHT @ np.linalg.inv(H @ PHT + R)
+        x = x + K @ y
+        I_KH = _EYE4 - K @ H
+        self._P = I_KH @ P @ I_KH.T + K @ R @ K.T
+        x[0] = wrap_angle(float(x[0]))
+        self._x = x

@@ -19,11 +19,6 @@ from acromonk_bt.backend import SensorFrame
 from acromonk_bt.model import IMU_FRAME, RobotModel, Support, motor_sign, wrap_angle
 
 
-def _rotation_wxyz(quat_wxyz: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in quat_wxyz)
-    return pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
-
-
 class ImuPassThrough:
     """No filtering: every frame gives x directly (the hardware scripts' estimate).
 
@@ -37,15 +32,26 @@ class ImuPassThrough:
         # world_R_imu with hook_1 hanging at q = 0: link_2's zero orientation
         self._r0 = pin.updateFramePlacement(pinned.model, pinned.data, fid).rotation.copy()
         self._axis_in_imu = self._r0.T @ np.array([1.0, 0.0, 0.0])
+        self._r0_rows = self._r0[1].tolist(), self._r0[2].tolist()
+        self._axis = self._axis_in_imu.tolist()
         self._x = np.zeros(4)
 
     def link_2_angle(self, frame: SensorFrame) -> tuple[float, float]:
-        """(theta, omega): link_2's rotation about x from its q = 0 orientation, and its rate."""
-        gravity_in_imu = _rotation_wxyz(frame.imu_attitude_wxyz).T @ np.array([0.0, 0.0, -1.0])
-        v = self._r0 @ gravity_in_imu  # = -(0, sin theta, cos theta)
-        theta = math.atan2(-v[1], -v[2])
-        omega = float(self._axis_in_imu @ np.asarray(frame.imu_gyro_rad_s, dtype=float))
-        return theta, omega
+        """(theta, omega): link_2's rotation about x from its q = 0 orientation, and its rate.
+
+        Gravity's direction in the IMU frame is minus the third row of world_R_imu, here
+        from the quaternion unnormalized (a positive scale, which atan2 ignores); then
+        ``r0 @ gravity_in_imu = -(0, sin theta, cos theta)``.
+        """
+        w, x, y, z = np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist()
+        row = (2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z)
+        (a0, a1, a2), (b0, b1, b2) = self._r0_rows
+        theta = math.atan2(
+            a0 * row[0] + a1 * row[1] + a2 * row[2], b0 * row[0] + b1 * row[1] + b2 * row[2]
+        )
+        g0, g1, g2 = np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist()
+        e0, e1, e2 = self._axis
+        return theta, e0 * g0 + e1 * g1 + e2 * g2
 
     def estimate(self, frame: SensorFrame, support: Support) -> np.ndarray:
         """x from ``frame`` alone."""
