@@ -131,3 +131,23 @@ def test_sampled_plans_are_shared_by_content_and_read_only():
     assert all(a is b for a, b in zip(first, second, strict=True))
     assert not first[1].flags.writeable
     assert sampled_plan(plan, 2e-3)[0].size == 501
+
+
+def test_a_second_reset_with_the_same_plan_only_restarts_the_swing():
+    """The per-plan work runs at the first reset (a node's setup), not at every swing's
+    start: the same plan again keeps the schedule object and gives the same torques
+    (exactly: nothing is recomputed); another plan is prepared afresh."""
+    plan, other = swing_like_plan(), swing_like_plan(duration_s=1.5)
+    controller, fresh = PDController(), PDController()
+    controller.reset(plan)
+    schedule = controller._schedule
+    controller.reset(plan)
+    assert controller._schedule is schedule
+    fresh.reset(plan)
+    rng = np.random.default_rng(0)
+    for t in rng.uniform(0.0, 1.0, 50):
+        x = rng.normal(size=4)
+        assert controller.torque(float(t), x) == fresh.torque(float(t), x)
+    controller.reset(other)
+    assert controller._schedule is not schedule
+    assert controller._schedule.duration_s == pytest.approx(1.5)

@@ -117,6 +117,10 @@ def test_closest_point_lookup_follows_a_swing_that_started_late(model, plan):
         rms[window] = np.sqrt(np.mean((run.x - ref)[:, :2] ** 2))
         if window is not None:
             assert controller.time_shift_s == pytest.approx(late_s, abs=0.01)
+            # the next swing on the same plan starts unshifted, with the same gains object
+            gains_before = controller.gains
+            controller.reset(plan)
+            assert controller.time_shift_s == 0.0 and controller.gains is gains_before
     # clock-indexed, it chases a plan 0.15 s ahead of it; matched, it rides the plan
     assert rms[0.1] < 0.1 * rms[None]
 

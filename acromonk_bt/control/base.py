@@ -3,8 +3,10 @@
 A swing node owns one controller: it calls ``reset(trajectory)`` when the swing starts and
 ``torque(t_s, x)`` every tick. The base class does the checks, the saturation and the
 fault bookkeeping once, so a controller only writes ``_compute``. Per-plan work (sampling,
-TVLQR gains) is cached on the plan's content: call ``reset`` once in the node's ``setup()``
-and the one in ``initialise()`` costs about a millisecond.
+TVLQR gains: ``_prepare``) runs when ``reset`` is given a plan other than the one it last
+prepared (plans are immutable, so identity is enough): call ``reset`` once in the node's
+``setup()`` and the one in ``initialise()`` only restarts the swing (microseconds, so the
+first tick of a swing is as fast as any other).
 """
 
 from __future__ import annotations
@@ -44,6 +46,8 @@ class Controller(ABC):
         self.last_fault: str | None = None
         self.fault_count = 0
         self._ready = False
+        self._prepared_for: Trajectory | None = None
+        self._prepared = False
 
     def reset(self, trajectory: Trajectory | None) -> None:
         """Start a swing along ``trajectory`` (None for controllers that need no plan).
@@ -59,6 +63,10 @@ class Controller(ABC):
                 f"{name}.reset: expected a Trajectory, got {type(trajectory).__name__}"
             )
         self._ready = False
+        if not self._prepared or trajectory is not self._prepared_for:
+            self._prepared = False
+            self._prepare(trajectory)
+            self._prepared_for, self._prepared = trajectory, True
         self.trajectory = trajectory
         self.last_fault = None
         self._on_reset(trajectory)
@@ -94,8 +102,11 @@ class Controller(ABC):
         log.error("controller fault, torque set to 0: %s", message)
         return 0.0
 
+    def _prepare(self, trajectory: Trajectory | None) -> None:  # noqa: B027 - optional hook
+        """Per-plan set-up (schedules, gains), once per plan; the default needs none."""
+
     def _on_reset(self, trajectory: Trajectory | None) -> None:  # noqa: B027 - optional hook
-        """Per-trajectory set-up (gains, caches); the default needs none."""
+        """Per-swing state (a policy's held action, a lookup's time shift); cheap."""
 
     @abstractmethod
     def _compute(self, t_s: float, x: np.ndarray) -> float:

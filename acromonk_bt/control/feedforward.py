@@ -21,7 +21,7 @@ class FeedforwardController(Controller):
         self.schedule_period_s = schedule_period_s
         self._schedule: Schedule | None = None
 
-    def _on_reset(self, trajectory: Trajectory | None) -> None:
+    def _prepare(self, trajectory: Trajectory | None) -> None:
         times, _, inputs = sampled_plan(trajectory, self.schedule_period_s)
         self._schedule = Schedule(times, inputs[:, None])
 

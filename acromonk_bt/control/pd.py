@@ -88,7 +88,7 @@ class PDController(Controller):
         self.schedule_period_s = schedule_period_s
         self._schedule: Schedule | None = None
 
-    def _on_reset(self, trajectory: Trajectory | None) -> None:
+    def _prepare(self, trajectory: Trajectory | None) -> None:
         times, states, inputs = sampled_plan(trajectory, self.schedule_period_s)
         self._schedule = Schedule(times, np.column_stack([states[:, 1], states[:, 3], inputs]))
 

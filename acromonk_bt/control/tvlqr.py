@@ -165,10 +165,12 @@ class TVLQRController(Controller):
         self._schedule: Schedule | None = None
         self._distance_weights = np.asarray(self.weights.q_diag)
 
-    def _on_reset(self, trajectory: Trajectory | None) -> None:
+    def _prepare(self, trajectory: Trajectory | None) -> None:
         self.gains = cached_gains(self.model, trajectory, self.weights, self.schedule_period_s)
         g = self.gains
         self._schedule = Schedule(g.times_s, np.column_stack([g.x_ref, g.u_ref, g.k]))
+
+    def _on_reset(self, trajectory: Trajectory | None) -> None:
         self.time_shift_s = 0.0
 
     def _compute(self, t_s: float, x: np.ndarray) -> float:
