@@ -82,10 +82,11 @@ class ClosedFormPinned:
         ddq1, ddq2 = self.accelerations(q1, q2, dq1, dq2, float(u))
         return np.array([dq1, dq2, ddq1, ddq2])
 
-    def linearize(self, x: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
-        """A = df/dx (4x4) and B = df/du (4x1), analytic."""
-        q1, q2, dq1, dq2 = (float(v) for v in x)
-        i11, i12, i22, s, ddq1, ddq2, c2, s2, s12, c12 = self._terms(q1, q2, dq1, dq2, float(u))
+    def acceleration_jacobian(
+        self, q1: float, q2: float, dq1: float, dq2: float, u: float
+    ) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float], float, float]:
+        """d ddq1 / dx and d ddq2 / dx (the last two rows of A), and d ddq / du (B's)."""
+        i11, i12, i22, s, ddq1, ddq2, c2, s2, s12, c12 = self._terms(q1, q2, dq1, dq2, u)
         ds = -self._c * s2 - self._b * c2  # d s / d q2
         dg2 = self._e3 * c12 - self._e4 * s12  # d g2 / d q1 = d g2 / d q2
         dg1_dq1 = self._e1 * math.cos(q1) - self._e2 * math.sin(q1) + dg2
@@ -96,23 +97,23 @@ class ClosedFormPinned:
         # d r / d dq
         v1_v1, v1_v2 = -self._d1 - 2.0 * s * dq2, -2.0 * s * (dq1 + dq2)
         v2_v1, v2_v2 = 2.0 * s * dq1, -self._d2
-        A = np.array(
-            [
-                [0.0, 0.0, 1.0, 0.0],
-                [0.0, 0.0, 0.0, 1.0],
-                [
-                    i11 * v1_q1 + i12 * v2_q1,
-                    i11 * v1_q2 + i12 * v2_q2,
-                    i11 * v1_v1 + i12 * v2_v1,
-                    i11 * v1_v2 + i12 * v2_v2,
-                ],
-                [
-                    i12 * v1_q1 + i22 * v2_q1,
-                    i12 * v1_q2 + i22 * v2_q2,
-                    i12 * v1_v1 + i22 * v2_v1,
-                    i12 * v1_v2 + i22 * v2_v2,
-                ],
-            ]
+        row_1 = (
+            i11 * v1_q1 + i12 * v2_q1,
+            i11 * v1_q2 + i12 * v2_q2,
+            i11 * v1_v1 + i12 * v2_v1,
+            i11 * v1_v2 + i12 * v2_v2,
         )
-        B = np.array([[0.0], [0.0], [i12], [i22]])
-        return A, B
+        row_2 = (
+            i12 * v1_q1 + i22 * v2_q1,
+            i12 * v1_q2 + i22 * v2_q2,
+            i12 * v1_v1 + i22 * v2_v1,
+            i12 * v1_v2 + i22 * v2_v2,
+        )
+        return row_1, row_2, i12, i22
+
+    def linearize(self, x: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
+        """A = df/dx (4x4) and B = df/du (4x1), analytic."""
+        q1, q2, dq1, dq2 = (float(v) for v in x)
+        row_1, row_2, b1, b2 = self.acceleration_jacobian(q1, q2, dq1, dq2, float(u))
+        A = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], row_1, row_2])
+        return A, np.array([[0.0], [0.0], [b1], [b2]])

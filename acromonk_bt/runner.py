@@ -11,7 +11,7 @@ from __future__ import annotations
 import logging
 import math
 import operator
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Protocol
@@ -80,25 +80,26 @@ class TickLog:
         frame: SensorFrame,
         x: np.ndarray,
         support: Support,
-        bb: py_trees.blackboard.Client,
+        bb: Mapping[str, object],
         u_cmd_nm: float,
     ) -> None:
+        """Keep tick ``n``; ``bb`` is the blackboard's storage (key -> value)."""
         k = self.n
         if k >= self.capacity:
             return
         sign = motor_sign(support)
         self.time_s[k] = frame.time_s
         self.x[k] = x
-        self.x_des[k] = bb.get(keys.DESIRED_X)
-        self.u_des_nm[k] = bb.get(keys.DESIRED_U_NM)
-        self.u_req_nm[k] = bb.get(keys.TORQUE_NM)
+        self.x_des[k] = bb[keys.DESIRED_X]
+        self.u_des_nm[k] = bb[keys.DESIRED_U_NM]
+        self.u_req_nm[k] = bb[keys.TORQUE_NM]
         self.u_cmd_nm[k] = u_cmd_nm
         self.elbow_torque_nm[k] = sign * frame.elbow_torque_nm
         self.elbow_vel_rad_s[k] = sign * frame.elbow_vel_rad_s
         self.support[k] = 1 if support is Support.HOOK_1 else 2
-        self.bar[k] = bb.get(keys.BAR)
-        self.swing[k] = bb.get(keys.ACTIVE_SWING)
-        self.recoveries[k] = bb.get(keys.RECOVERIES)
+        self.bar[k] = bb[keys.BAR]
+        self.swing[k] = bb[keys.ACTIVE_SWING]
+        self.recoveries[k] = bb[keys.RECOVERIES]
         self.node_status[k] = list(map(_status_code, map(_node_status, self.nodes)))
         self.n = k + 1
 
@@ -215,6 +216,9 @@ class Runner:
         self.bb = py_trees.blackboard.Client(name="runner")
         for key in (*keys.RUNNER_KEYS, *mission.blackboard):
             self.bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+        # the tick reads and writes its declared keys in the storage directly (as
+        # behaviors.base.AcromonkBehaviour does): the client's checks cost ~5 us a call
+        self._storage = py_trees.blackboard.Blackboard.storage
         self._setup_done = False
 
     def setup(self) -> None:
@@ -241,10 +245,11 @@ class Runner:
 
     def _clear_command(self) -> None:
         """No node commanding the elbow this tick means zero torque, never a stale one."""
-        self.bb.set(keys.TORQUE_NM, 0.0)
-        self.bb.set(keys.DESIRED_X, _NAN4)
-        self.bb.set(keys.DESIRED_U_NM, math.nan)
-        self.bb.set(keys.PHASE, "")
+        storage = self._storage
+        storage[keys.TORQUE_NM] = 0.0
+        storage[keys.DESIRED_X] = _NAN4
+        storage[keys.DESIRED_U_NM] = math.nan
+        storage[keys.PHASE] = ""
 
     def _safe(self, torque_nm: float, frame: SensorFrame) -> float:
         if not frame.valid or not math.isfinite(torque_nm):
@@ -254,15 +259,18 @@ class Runner:
     def tick(self, frame: SensorFrame, u_prev_nm: float) -> tuple[Status, float, Support]:
         """One control tick on ``frame``: the tree's status, the clamped pinned torque, and
         the support it is meant for (after any support switch in this tick)."""
-        bb = self.bb
-        support = bb.get(keys.SUPPORT)
-        x = self.estimator.update(frame, support, u_prev_nm)
-        bb.set(keys.TIME_S, frame.time_s)
-        bb.set(keys.X, x)
-        bb.set(keys.VALID, frame.valid)
+        storage = self._storage
+        x = self.estimator.update(frame, storage[keys.SUPPORT], u_prev_nm)
+        storage[keys.TIME_S] = frame.time_s
+        storage[keys.X] = x
+        storage[keys.VALID] = frame.valid
         self._clear_command()
         self.tree.tick_once()
-        return self.tree.status, self._safe(bb.get(keys.TORQUE_NM), frame), bb.get(keys.SUPPORT)
+        return (
+            self.tree.status,
+            self._safe(storage[keys.TORQUE_NM], frame),
+            storage[keys.SUPPORT],
+        )
 
     def run(self, seed: int | None = None) -> RunResult:
         """Reset the backend to the mission's start and tick until the mission ends."""
@@ -288,7 +296,7 @@ class Runner:
                     break
                 status, u_nm, support = self.tick(frame, u_nm)
                 backend.apply(motor_sign(support) * u_nm)
-                log_.append(frame, self.bb.get(keys.X), support, self.bb, u_nm)
+                log_.append(frame, self._storage[keys.X], support, self._storage, u_nm)
                 if recorder is not None:
                     recorder.on_tick(log_)
                 if status == Status.SUCCESS:

@@ -20,6 +20,7 @@ from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
 from acromonk_bt.planning.shell import shell_gap_m, shell_rest_yz
@@ -203,6 +204,7 @@ class Swing(AcromonkBehaviour):
         self._bars_y_m = np.zeros(0)
         self._bar_radius_m = 0.0
         self._shell_rest_yz = np.zeros((0, 2))
+        self._shell_reach_m = 0.0
         self._target_yz: np.ndarray | None = None
         self._touched = False
 
@@ -229,6 +231,10 @@ class Swing(AcromonkBehaviour):
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
         self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
+        # no part of the shell's surface is farther than this from the groove
+        self._shell_reach_m = float(np.max(np.hypot(*self._shell_rest_yz.T))) + (
+            HookGeometry().capsule_radius_m
+        )
         for key, path in self._plan_files(ladder).items():
             support = key[1]
             plan = (
@@ -293,7 +299,13 @@ class Swing(AcromonkBehaviour):
         if self._target_yz is None or self.hold_s <= 0.0 or not np.all(np.isfinite(x)):
             return False
         pinned = self._pinned[self._support()]
-        if pinned.frame_position(pinned.swing_hook, x[:2])[1] <= self._target_yz[1]:
+        groove_y, groove_z = pinned.frame_position(pinned.swing_hook, x[:2]).tolist()
+        target_y, target_z = self._target_yz.tolist()
+        if groove_z <= target_z:
+            return False
+        # far from the bar (most ticks) the shell cannot touch it: skip the shell's points
+        far_m = math.hypot(groove_y - target_y, groove_z - target_z) - self._shell_reach_m
+        if far_m - self._bar_radius_m > self.touch_m:
             return False
         gap = shell_gap_m(pinned, x, self._shell_rest_yz, self._target_yz, self._bar_radius_m)
         return gap <= self.touch_m

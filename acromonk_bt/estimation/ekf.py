@@ -71,37 +71,62 @@ def white_acceleration_q(dt_s: float, shoulder_std: float, elbow_std: float) -> 
 
 
 @dataclass(frozen=True)
-class _Measurement:
-    """One combination of available sensors: z = H x + offset, noise R; angle rows wrap."""
+class _Scalar:
+    """One measured value: z = sum of x[i] for i in ``indices`` + ``offset``, variance
+    ``variance``; ``angle`` residuals wrap."""
 
-    H: np.ndarray
-    offset: np.ndarray
-    R: np.ndarray
-    angle_rows: tuple[int, ...]
+    indices: tuple[int, ...]
+    offset: float
+    variance: float
+    angle: bool
 
 
-def _measurement(support: Support, encoder: bool, imu: bool, n: EkfNoise) -> _Measurement:
-    rows: list[list[float]] = []
-    stds: list[float] = []
-    offsets: list[float] = []
-    angle_rows: list[int] = []
+def _measurements(support: Support, encoder: bool, imu: bool, n: EkfNoise) -> tuple[_Scalar, ...]:
+    """The scalars of one combination of available sensors, in the order of z."""
+    out: list[_Scalar] = []
     if encoder:
-        rows += [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
-        stds += [n.elbow_pos_rad, n.elbow_vel_rad_s]
-        offsets += [0.0, 0.0]
+        out += [
+            _Scalar((1,), 0.0, n.elbow_pos_rad**2, False),
+            _Scalar((3,), 0.0, n.elbow_vel_rad_s**2, False),
+        ]
     if imu:
         # hook_1: link_2 is the swing arm, theta = q1 + q2; hook_2: theta = q1 - pi
-        angle_rows.append(len(rows))
         if support is Support.HOOK_1:
-            rows += [[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]]
-            offsets += [0.0, 0.0]
+            angle, rate, offset = (0, 1), (2, 3), 0.0
         else:
-            rows += [[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
-            offsets += [-math.pi, 0.0]
-        stds += [n.imu_angle_rad, n.imu_rate_rad_s]
-    return _Measurement(
-        np.array(rows), np.array(offsets), np.diag(np.square(stds)), tuple(angle_rows)
-    )
+            angle, rate, offset = (0,), (2,), -math.pi
+        out += [
+            _Scalar(angle, offset, n.imu_angle_rad**2, True),
+            _Scalar(rate, 0.0, n.imu_rate_rad_s**2, False),
+        ]
+    return tuple(out)
+
+
+def transition_matrix(dynamics: ClosedFormPinned, x: list[float], u: float, h: float) -> list:
+    """F = I + A h + (A h)^2 / 2 at ``x``, on floats: A = [[0, I], [L, V]] in 2x2 blocks, so
+    A^2 = [[L, V], [V L, L + V^2]]."""
+    (l11, l12, v11, v12), (l21, l22, v21, v22), _, _ = dynamics.acceleration_jacobian(*x, u)
+    hh = 0.5 * h * h
+    vl11, vl12 = v11 * l11 + v12 * l21, v11 * l12 + v12 * l22
+    vl21, vl22 = v21 * l11 + v22 * l21, v21 * l12 + v22 * l22
+    vv11, vv12 = v11 * v11 + v12 * v21, v11 * v12 + v12 * v22
+    vv21, vv22 = v21 * v11 + v22 * v21, v21 * v12 + v22 * v22
+    return [
+        [1.0 + hh * l11, hh * l12, h + hh * v11, hh * v12],
+        [hh * l21, 1.0 + hh * l22, hh * v21, h + hh * v22],
+        [
+            h * l11 + hh * vl11,
+            h * l12 + hh * vl12,
+            1.0 + h * v11 + hh * (l11 + vv11),
+            h * v12 + hh * (l12 + vv12),
+        ],
+        [
+            h * l21 + hh * vl21,
+            h * l22 + hh * vl22,
+            h * v21 + hh * (l21 + vv21),
+            1.0 + h * v22 + hh * (l22 + vv22),
+        ],
+    ]
 
 
 def rk4_step(dynamics: ClosedFormPinned, x: tuple, u: float, h: float) -> list[float]:
@@ -146,7 +171,7 @@ class ImuEncoderEkf:
         self._dynamics = {s: ClosedFormPinned(self.robot.pinned(s)) for s in Support}
         n = self.noise
         self._measurements = {
-            (s, encoder, imu): _measurement(s, encoder, imu, n)
+            (s, encoder, imu): _measurements(s, encoder, imu, n)
             for s in Support
             for encoder in (False, True)
             for imu in (False, True)
@@ -211,15 +236,15 @@ class ImuEncoderEkf:
         Q = self._process_noise(h)
         x, P = self._x.tolist(), self._P
         for _ in range(pieces):
-            A, _ = dynamics.linearize(x, u)
-            Ah = A * h
-            F = _EYE4 + Ah + 0.5 * (Ah @ Ah)
+            F = np.array(transition_matrix(dynamics, x, u, h))
             x = rk4_step(dynamics, x, u, h)
             x[0] = wrap_angle(x[0])
             P = F @ P @ F.T + Q
         self._x, self._P = np.array(x), P
 
     def _correct(self, frame: SensorFrame, support: Support) -> None:
+        """The measurements one at a time (R is diagonal, so this is the batch update): for
+        each, the gain k = P h / s and the Joseph form P - k (Ph)^T - (Ph) k^T + s k k^T."""
         sign = motor_sign(support)
         elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
         encoder = math.isfinite(elbow_pos) and math.isfinite(elbow_vel)
@@ -231,15 +256,26 @@ class ImuEncoderEkf:
         z = [elbow_pos, elbow_vel] if encoder else []
         if imu:
             z += self._imu.link_2_angle(frame)
-        m = self._measurements[support, encoder, imu]
-        x, P, H, R = self._x, self._P, m.H, m.R
-        y = np.array(z) - (H @ x + m.offset)
-        for i in m.angle_rows:
-            y[i] = wrap_angle(float(y[i]))
-        PHT = P @ H.T
-        K = PHT @ np.linalg.inv(H @ PHT + R)
-        x = x + K @ y
-        I_KH = _EYE4 - K @ H
-        self._P = I_KH @ P @ I_KH.T + K @ R @ K.T
-        x[0] = wrap_angle(float(x[0]))
-        self._x = x
+        x, P = self._x.tolist(), self._P.tolist()
+        for m, z_j in zip(self._measurements[support, encoder, imu], z, strict=True):
+            if len(m.indices) == 1:
+                (i,) = m.indices
+                ph = [row[i] for row in P]
+                predicted, s = x[i], ph[i]
+            else:
+                i, j = m.indices
+                ph = [row[i] + row[j] for row in P]
+                predicted, s = x[i] + x[j], ph[i] + ph[j]
+            s += m.variance
+            y = z_j - (predicted + m.offset)
+            if m.angle:
+                y = wrap_angle(y)
+            k = [p / s for p in ph]
+            x = [xa + ka * y for xa, ka in zip(x, k, strict=True)]
+            for a in range(4):
+                row, ka, pa = P[a], k[a], ph[a]
+                for b in range(a, 4):
+                    value = row[b] - ka * ph[b] - pa * k[b] + s * ka * k[b]
+                    row[b] = P[b][a] = value
+        x[0] = wrap_angle(x[0])
+        self._x, self._P = np.array(x), np.array(P)
