@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 
 import pytest
 
 from acromonk_bt import __version__
-from acromonk_bt.cli import main
+from acromonk_bt.cli import COMMANDS, build_parser, main
 from acromonk_bt.resources import symmetric_urdf
 
 
@@ -67,3 +68,34 @@ def test_unknown_command_is_a_usage_error():
     result = run_cli("fly")
     assert result.returncode == 2
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_help_imports_no_numerics():
+    """``acromonk --help`` lists every command without importing any command's module, so
+    none of the heavy libraries (issue 17: the parser took 2 s importing them)."""
+    code = (
+        "import sys\n"
+        "from acromonk_bt.cli import main\n"
+        "try:\n"
+        "    main(['--help'])\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "heavy = ('numpy', 'scipy', 'casadi', 'mujoco', 'pinocchio', 'py_trees', 'matplotlib',\n"
+        "         'rerun', 'moteus', 'filterpy', 'yaml', 'acromonk_bt.commands.run_cmd')\n"
+        "print('imported:', *[m for m in heavy if m in sys.modules])\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.strip().splitlines()
+    assert "rl" in result.stdout and "trajopt" in result.stdout
+    assert lines[-1] == "imported:", lines[-1]
+
+
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+def test_every_command_registers_itself_with_its_listed_help(command):
+    """The command's module adds the parser named in COMMANDS, with that help line."""
+    parser = build_parser(command)
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    listed = {a.dest: a.help for a in sub._choices_actions}
+    assert listed[command] == COMMANDS[command].help
+    assert sub.choices[command].add_help, "registered, not a placeholder"

@@ -24,10 +24,10 @@ BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KI
 EXECUTORS = ("process", "serial", "ray")
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "bench",
-        help="Monte Carlo campaign: scenarios x controllers x seeded trials in simulation",
+        help=help_text,
         description="Run every scenario (the paper's hardware tests and robustness sweeps) "
         "with each controller over seeded trials, in parallel; write "
         "OUT/<timestamp>/results.csv (appended as trials finish), report.md and plots. "

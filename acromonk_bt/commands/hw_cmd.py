@@ -26,8 +26,8 @@ from acromonk_bt.model import RobotModel
 EXIT_OK, EXIT_FAILURE = 0, 1
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    hw = sub.add_parser("hw", help="talk to the robot's motor and IMU (nothing moves)")
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
+    hw = sub.add_parser("hw", help=help_text)
     hw_sub = hw.add_subparsers(dest="hw_command", metavar="SUBCOMMAND", required=True)
     check = hw_sub.add_parser("check", help="connect, print motor and IMU status, move nothing")
     zero = hw_sub.add_parser(

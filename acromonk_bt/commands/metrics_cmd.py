@@ -12,10 +12,10 @@ from acromonk_bt.commands.common import print_table
 from acromonk_bt.eval.logs import FORMATS, read_log
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "metrics",
-        help="Table IV metrics of a run log (acromonk run --log, or the authors' robot logs)",
+        help=help_text,
         description="Print max |tau|, RMS tracking errors, signed elbow work "
         "(sum tau_k dq2_k (t_k+1 - t_k)), transport duration and number of swings of a log.",
     )

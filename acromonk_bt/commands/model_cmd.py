@@ -10,8 +10,8 @@ from acromonk_bt.commands.common import add_model_argument, print_table
 from acromonk_bt.model import RobotModel
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    model = sub.add_parser("model", help="inspect the robot model")
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
+    model = sub.add_parser("model", help=help_text)
     model_sub = model.add_subparsers(dest="model_command", metavar="SUBCOMMAND", required=True)
     info = model_sub.add_parser("info", help="print masses, lengths, COMs, inertias, limits")
     add_model_argument(info)

@@ -68,8 +68,8 @@ def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the 
     return env.BFEnvConfig(swing=swing, end_at_target=not args.hold_target, episode_s=episode_s)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    rl = sub.add_parser("rl", help="train and export the reinforcement-learning BF policy")
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
+    rl = sub.add_parser("rl", help=help_text)
     rl_sub = rl.add_subparsers(dest="rl_command", metavar="SUBCOMMAND", required=True)
     train = rl_sub.add_parser("train", help="PPO on AcroMonkBF-v0 (SB3 defaults, seeded)")
     train.add_argument("--out", type=Path, required=True, metavar="DIR", help="run directory")

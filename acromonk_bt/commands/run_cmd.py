@@ -26,10 +26,10 @@ BACKENDS = ("sim", "hw")
 ESTIMATORS = ("ekf", "imu")
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "run",
-        help="run a mission tree (default: five forward brachiations in simulation)",
+        help=help_text,
         description="Run a behaviour-tree mission and print success, bars advanced, recoveries "
         "and Table IV metrics per swing and in total; write <runs-dir>/<timestamp>/ with "
         "recording.rrd (rerun), joints.png and summary.json. Exit 0 on success, 1 on mission "

@@ -20,10 +20,10 @@ from acromonk_bt.eval.sysid import (
 )
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "sysid",
-        help="fit hook-on-bar and elbow damping by replaying a robot log's torques in the sim",
+        help=help_text,
         description="Replay the measured elbow torques of one swing of LOG in the MuJoCo scene "
         "from the log's initial state, fit the two viscous dampings with SciPy's SHGO and print "
         "them with the RMS trajectory error before and after.",

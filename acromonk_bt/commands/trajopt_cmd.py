@@ -29,10 +29,10 @@ from acromonk_bt.resources import resource_path
 _RELEASE_SEEDS = range(5)
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "trajopt",
-        help="plan swings by direct collocation (CasADi + IPOPT)",
+        help=help_text,
         description="Plan ZB, ZF, BF, FB for each support arm; writes <B>.<support>.csv/.yaml. "
         "A failed solve leaves existing files untouched and exits with code 2.",
     )

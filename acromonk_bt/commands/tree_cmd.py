@@ -12,8 +12,8 @@ from acromonk_bt.behaviors.registry import NODE_TYPES
 from acromonk_bt.commands.common import print_table
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    tree = sub.add_parser("tree", help="validate, show and document behaviour-tree files")
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
+    tree = sub.add_parser("tree", help=help_text)
     tree_sub = tree.add_subparsers(dest="tree_command", metavar="SUBCOMMAND", required=True)
     validate = tree_sub.add_parser("validate", help="check a tree file; exit 2 with the reason")
     validate.add_argument("file", type=Path, help="tree YAML")

@@ -11,10 +11,10 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.viz.outputs import RECORDING_NAME, viewer_executable
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "view",
-        help="open a run recording (recording.rrd) in the rerun viewer",
+        help=help_text,
         description="Open a recording written by `acromonk run` in the rerun viewer. PATH is "
         "the .rrd file or its run folder. --stats prints its entities instead (no viewer).",
     )
