@@ -8,7 +8,7 @@ import pytest
 import scipy.linalg
 from control_support import X_BR0, feasible_plan
 
-from acromonk_bt.control import tvlqr
+from acromonk_bt.control import gain_store, tvlqr
 from acromonk_bt.control.feedforward import FeedforwardController
 from acromonk_bt.control.rollout import rollout
 from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights, compute_gains
@@ -76,6 +76,7 @@ def test_gains_are_cached_per_model_plan_content_and_weights(model, plan, monkey
     real = tvlqr.compute_gains
     monkeypatch.setattr(tvlqr, "compute_gains", lambda *a: calls.append(1) or real(*a))
     monkeypatch.setattr(tvlqr, "_GAIN_CACHE", type(tvlqr._GAIN_CACHE)())
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))  # nothing on disk yet
     first = TVLQRController(model)
     first.reset(plan)
     first.reset(plan)
@@ -86,6 +87,56 @@ def test_gains_are_cached_per_model_plan_content_and_weights(model, plan, monkey
     assert len(calls) == 1
     TVLQRController(model, TVLQRWeights(r=1.0)).reset(plan)
     assert len(calls) == 2
+
+
+def test_gains_on_disk_are_reused_and_a_bad_file_is_recomputed(
+    model, plan, monkeypatch, tmp_path, caplog
+):
+    """A second run (empty memory cache) loads the schedule the first one wrote, bit for
+    bit, in the user's cache dir; a truncated, foreign or corrupted file is ignored with a
+    warning, recomputed and replaced; another model (damped) has its own file."""
+    calls = []
+    real = tvlqr.compute_gains
+    monkeypatch.setattr(tvlqr, "compute_gains", lambda *a: calls.append(1) or real(*a))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    folder = tmp_path / "acromonk_bt" / "tvlqr"
+
+    def fresh_run() -> TVLQRController:
+        monkeypatch.setattr(tvlqr, "_GAIN_CACHE", type(tvlqr._GAIN_CACHE)())
+        controller = TVLQRController(model)
+        controller.reset(plan)
+        return controller
+
+    first = fresh_run()
+    (path,) = folder.glob("*.npz")
+    second = fresh_run()
+    assert len(calls) == 1
+    for name in ("times_s", "k", "s", "x_ref", "u_ref"):
+        np.testing.assert_array_equal(getattr(second.gains, name), getattr(first.gains, name))
+    good = path.read_bytes()
+    with np.load(path) as stored:
+        arrays = {name: stored[name] for name in stored.files}
+    nan_k = {**arrays, "k": np.full_like(arrays["k"], np.nan)}
+    for bad in (good[: len(good) // 2], b"not a zip file", None, nan_k):
+        if isinstance(bad, dict):
+            np.savez(path, **bad)
+        elif bad is None:
+            np.savez(path, **{**arrays, "key": np.array("another key")})
+        else:
+            path.write_bytes(bad)
+        caplog.clear()
+        with caplog.at_level("WARNING", logger="acromonk_bt.control.gain_store"):
+            again = fresh_run()
+        assert "ignoring the TVLQR cache file" in caplog.text
+        np.testing.assert_array_equal(again.gains.k, first.gains.k)
+        rewritten = gain_store.load_schedule(path.stem)  # recomputed and written again
+        assert rewritten is not None
+        np.testing.assert_array_equal(rewritten["k"], first.gains.k)
+    assert len(calls) == 5
+    damped = RobotModel(damping=True).pinned(model.support)
+    monkeypatch.setattr(tvlqr, "_GAIN_CACHE", type(tvlqr._GAIN_CACHE)())
+    TVLQRController(damped).reset(plan)
+    assert len(list(folder.glob("*.npz"))) == 2 and len(calls) == 6
 
 
 @pytest.mark.parametrize("offset", [[0.1, 0, 0, 0], [0, 0.1, 0, 0]], ids=["q1", "q2"])

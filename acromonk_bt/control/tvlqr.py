@@ -3,7 +3,8 @@
 The error dynamics are linearized along the plan with the support's Pinocchio model (ABA
 derivatives), the differential Riccati equation is integrated backward from Qf with SciPy,
 and K(t) = R^-1 B(t)^T S(t) is sampled on a uniform grid once per (model, plan, weights),
-so a tick only interpolates.
+so a tick only interpolates. The schedules are kept in memory and on disk (``gain_store``:
+the user's cache), so a mission's start does not solve again what an earlier run solved.
 """
 
 from __future__ import annotations
@@ -16,12 +17,13 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
+from acromonk_bt.control import gain_store
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import (
     DEFAULT_SCHEDULE_PERIOD_S,
     Schedule,
+    grid_times,
     plan_digest,
     sampled_plan,
 )
@@ -31,6 +33,7 @@ from acromonk_bt.trajectory import Trajectory
 log = logging.getLogger(__name__)
 
 _CACHE_PER_MODEL = 16  # plans x weights kept per model; a mission uses a handful
+_RICCATI_SOLVER = {"method": "RK45", "rtol": 1e-6, "atol": 1e-8}
 
 
 @dataclass(frozen=True)
@@ -70,6 +73,8 @@ def compute_gains(
     period_s: float = DEFAULT_SCHEDULE_PERIOD_S,
 ) -> TVLQRGains:
     """Integrate -dS/dt = Q - S B R^-1 B^T S + S A + A^T S from S(T) = Qf back to 0."""
+    from scipy.integrate import solve_ivp  # ~1 s to import: only when a plan is solved
+
     weights = weights if weights is not None else TVLQRWeights()
     start = time.perf_counter()
     q = np.diag(weights.q_diag)
@@ -87,10 +92,8 @@ def compute_gains(
         riccati,
         (duration, 0.0),
         np.diag(weights.qf_diag).ravel(),
-        method="RK45",
-        rtol=1e-6,
-        atol=1e-8,
         dense_output=True,
+        **_RICCATI_SOLVER,
     )
     if not solution.success:
         raise RuntimeError(f"Riccati integration failed: {solution.message}")
@@ -111,11 +114,29 @@ _GAIN_CACHE: weakref.WeakKeyDictionary[PinnedModel, OrderedDict[tuple, TVLQRGain
 def cached_gains(
     model: PinnedModel, trajectory: Trajectory, weights: TVLQRWeights, period_s: float
 ) -> TVLQRGains:
-    """``compute_gains`` memoized per model on (plan content, weights, period), LRU-bounded."""
+    """``compute_gains`` memoized per model on (plan content, weights, period), LRU-bounded,
+    and on disk (``gain_store``) across runs."""
     per_model = _GAIN_CACHE.setdefault(model, OrderedDict())
-    key = (plan_digest(trajectory), weights, period_s)
+    digest = plan_digest(trajectory)
+    key = (digest, weights, period_s)
     gains = per_model.get(key)
-    if gains is None:
+    if gains is not None:
+        per_model.move_to_end(key)
+        return gains
+    start = time.perf_counter()
+    file_key = gain_store.schedule_key(
+        "tvlqr-gains-1",
+        gain_store.model_digest(model),
+        digest,
+        repr((weights.q_diag, weights.qf_diag, weights.r)),
+        repr(float(period_s)),
+        repr(sorted(_RICCATI_SOLVER.items())),
+    )
+    stored = gain_store.load_schedule(file_key)
+    if stored is not None and _matches_grid(stored["times_s"], trajectory, period_s):
+        gains = TVLQRGains(**stored, setup_time_s=time.perf_counter() - start)
+        log.info("TVLQR gains for %s from %s", model.support.value, gain_store.cache_dir())
+    else:
         gains = compute_gains(model, trajectory, weights, period_s)
         log.info(
             "TVLQR gains for %s (%.2f s plan) in %.3f s",
@@ -123,12 +144,25 @@ def cached_gains(
             trajectory.duration_s,
             gains.setup_time_s,
         )
-        per_model[key] = gains
-        while len(per_model) > _CACHE_PER_MODEL:
-            per_model.popitem(last=False)
-    else:
-        per_model.move_to_end(key)
+        gain_store.save_schedule(
+            file_key,
+            {
+                "times_s": gains.times_s,
+                "k": gains.k,
+                "s": gains.s,
+                "x_ref": gains.x_ref,
+                "u_ref": gains.u_ref,
+            },
+        )
+    per_model[key] = gains
+    while len(per_model) > _CACHE_PER_MODEL:
+        per_model.popitem(last=False)
     return gains
+
+
+def _matches_grid(times_s: np.ndarray, trajectory: Trajectory, period_s: float) -> bool:
+    expected = grid_times(trajectory.duration_s, period_s)
+    return times_s.shape == expected.shape and bool(np.allclose(times_s, expected, atol=1e-12))
 
 
 class TVLQRController(Controller):

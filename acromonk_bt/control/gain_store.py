@@ -1,0 +1,100 @@
+"""TVLQR gain schedules kept on disk between runs, so that a mission starts in well under a
+second instead of integrating a Riccati equation per plan (~0.7 s each) at every start.
+
+Files live in the user's cache (``$XDG_CACHE_HOME/acromonk_bt/tvlqr``, ``~/.cache`` by
+default), never beside the shipped plans, one ``<key>.npz`` per schedule. The key hashes
+everything the gains depend on: the pinned model's inertias, joint placements and damping,
+the plan's content, the weights, the grid period and the solver's settings. A file is
+written atomically and checked when read (its own copy of the key, shapes, finite values,
+the grid); anything that fails is ignored (and recomputed), never trusted.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.atomic import atomic_write
+from acromonk_bt.model import PinnedModel
+
+log = logging.getLogger(__name__)
+
+_ARRAYS = ("times_s", "k", "s", "x_ref", "u_ref")
+
+
+def cache_dir() -> Path:
+    """Where the schedules are kept: ``$XDG_CACHE_HOME/acromonk_bt/tvlqr``."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "acromonk_bt" / "tvlqr"
+
+
+def model_digest(model: PinnedModel) -> str:
+    """Hash of the pinned dynamics: joint types and placements, inertias, damping."""
+    h = hashlib.sha256(model.support.value.encode())
+    pin_model = model.model
+    for i in range(1, pin_model.njoints):
+        inertia = pin_model.inertias[i]
+        h.update(pin_model.joints[i].shortname().encode())
+        for values in (
+            pin_model.jointPlacements[i].homogeneous,
+            np.array([inertia.mass]),
+            inertia.lever,
+            inertia.inertia,
+        ):
+            h.update(np.ascontiguousarray(values, dtype=float).tobytes())
+    h.update(np.ascontiguousarray(model.damping_nms_rad, dtype=float).tobytes())
+    return h.hexdigest()
+
+
+def schedule_key(*parts: str) -> str:
+    """The file key of a schedule from the digests and settings it depends on."""
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()
+
+
+def load_schedule(key: str) -> dict[str, np.ndarray] | None:
+    """The arrays stored under ``key``, or None when absent or not a valid schedule."""
+    path = cache_dir() / f"{key}.npz"
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            if str(stored["key"]) != key:
+                raise ValueError("the file holds another key")
+            arrays = {name: np.array(stored[name], dtype=float) for name in _ARRAYS}
+        _check(arrays)
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        log.warning("ignoring the TVLQR cache file %s (%s); recomputing", path, exc)
+        return None
+    return arrays
+
+
+def save_schedule(key: str, arrays: dict[str, np.ndarray]) -> None:
+    """Store ``arrays`` under ``key`` (atomically); a cache that cannot be written is only
+    logged: the run goes on with the gains it computed."""
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with atomic_write(folder / f"{key}.npz", binary=True) as handle:
+            np.savez(handle, key=np.array(key), **{name: arrays[name] for name in _ARRAYS})
+    except OSError as exc:
+        log.warning("cannot write the TVLQR cache in %s (%s)", folder, exc)
+
+
+def _check(arrays: dict[str, np.ndarray]) -> None:
+    times, s = arrays["times_s"], arrays["s"]
+    m = times.size
+    shapes = {"k": (m, 4), "s": (m, 4, 4), "x_ref": (m, 4), "u_ref": (m,)}
+    for name, shape in shapes.items():
+        if arrays[name].shape != shape:
+            raise ValueError(f"{name} has shape {arrays[name].shape}, expected {shape}")
+    if m < 2 or times[0] != 0.0 or not np.all(np.diff(times) > 0.0):
+        raise ValueError("the time grid does not start at 0 and increase")
+    if not all(np.isfinite(arrays[name]).all() for name in _ARRAYS):
+        raise ValueError("non-finite values")
+    if not np.allclose(s, np.transpose(s, (0, 2, 1)), rtol=1e-9, atol=1e-12):
+        raise ValueError("the cost-to-go is not symmetric")
