@@ -136,6 +136,29 @@ class Trajectory:
         s = (t_s - self._times[k]) / h
         return float((1.0 - s) * self.u_nm[k] + s * self.u_nm[k + 1])
 
+    def states_and_inputs(self, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``state`` (M, 4) and ``input`` (M,) at many times at once: the same formulas on
+        arrays (a controller samples ~3000 times per plan at start-up)."""
+        t = np.asarray(times_s, dtype=float)
+        times = self.time_s
+        k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2)
+        h = times[k + 1] - times[k]
+        s = (t - times[k]) / h
+        s2, s3 = s * s, s * s * s
+        h00, h10 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s
+        h01, h11 = -2 * s3 + 3 * s2, s3 - s2
+        states = (
+            h00[:, None] * self.x[k]
+            + (h10 * h)[:, None] * self.xdot[k]
+            + h01[:, None] * self.x[k + 1]
+            + (h11 * h)[:, None] * self.xdot[k + 1]
+        )
+        inputs = (1.0 - s) * self.u_nm[k] + s * self.u_nm[k + 1]
+        before, after = t <= 0.0, t >= self._times[-1]
+        states[before], inputs[before] = self.x[0], self.u_nm[0]
+        states[after], inputs[after] = self.x[-1], self.u_nm[-1]
+        return states, inputs
+
     def resampled(self, rate_hz: float) -> Trajectory:
         """Samples every 1/rate_hz s from the splines (the last sample lands on T)."""
         n = max(round(self.duration_s * rate_hz), 1) + 1

@@ -139,3 +139,16 @@ def test_authors_bf_file(upstream_dir: Path):
     assert plan.duration_s == pytest.approx(1.910, abs=1e-3)
     np.testing.assert_allclose(plan.x0, [-0.631562, -1.872709, -0.633643, 1.456502], atol=1e-6)
     np.testing.assert_allclose(plan.xf, [0.6806784, 1.9198622, -3.0, -2.5], atol=1e-6)
+
+
+def test_states_and_inputs_at_many_times_are_state_and_input_at_each():
+    """The array form (start-up sampling) is the scalar spline, to the last bit: at knots,
+    between them, and held outside [0, T]."""
+    t = np.linspace(0.0, 1.2, 13)
+    x = np.column_stack([np.sin(t), np.cos(2 * t), np.cos(t), -2 * np.sin(2 * t)])
+    plan = Trajectory(t, x, np.sin(3 * t))
+    times = np.concatenate([t, np.random.default_rng(1).uniform(-0.3, 1.5, 200), [0.0, 1.2]])
+    states, inputs = plan.states_and_inputs(times)
+    for i, time_s in enumerate(times.tolist()):
+        np.testing.assert_array_equal(states[i], plan.state(time_s))
+        assert inputs[i] == plan.input(time_s)

@@ -28,9 +28,7 @@ def grid_times(duration_s: float, period_s: float) -> np.ndarray:
 
 def sample_plan(trajectory: Trajectory, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """x*(t) (M, 4) from the trajectory's Hermite spline and u*(t) (M,) at ``times_s``."""
-    states = np.array([trajectory.state(float(t)) for t in times_s])
-    inputs = np.array([trajectory.input(float(t)) for t in times_s])
-    return states, inputs
+    return trajectory.states_and_inputs(times_s)
 
 
 def plan_digest(trajectory: Trajectory) -> str:

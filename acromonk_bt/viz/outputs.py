@@ -101,16 +101,16 @@ class RunOutputs:
     ) -> RunOutputs:
         """Make the folder and open the stream's sinks (file and/or live viewer). The clock's
         timeline is ``sim_time`` in simulation, ``time`` (the backend's wall clock) otherwise."""
-        import rerun as rr
-
-        from acromonk_bt.viz.blueprint import run_blueprint
-
         if spawn:
             check_display()
         folder = new_run_folder(runs_dir)
         timeline = "sim_time" if simulated else "time"
         if not (record or spawn):
             return cls(folder, None, None, timeline)
+        import rerun as rr  # ~1 s to import: only for a run that records or streams
+
+        from acromonk_bt.viz.blueprint import run_blueprint
+
         stream = rr.RecordingStream(APPLICATION_ID, recording_id=folder.name)
         recording = folder / RECORDING_NAME if record else None
         blueprint = run_blueprint(timeline, with_truth=simulated)
