@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -105,6 +106,9 @@ def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):
 
         config = load_hw_config(args.hw_config)
         return open_backend(config, model=model, ladder=ladder, log_path=args.hw_log)
+    # nothing in a run renders with MuJoCo (rerun draws): spare importing its OpenGL
+    # bindings (glfw, ~0.1 s of start-up) unless the user asked for a GL backend
+    os.environ.setdefault("MUJOCO_GL", "disable")
     from acromonk_bt.sim.backend import SimBackend, SimConfig
     from acromonk_bt.sim.scene import SceneConfig
 

@@ -11,6 +11,7 @@ the elbow chatters at the torque limit. ``kd_limit_nms_rad`` gives the bound for
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +41,7 @@ class PDGains:
                 raise ValueError(f"PD gain {name} = {value}: must be finite and >= 0")
 
 
+@functools.lru_cache(maxsize=8)  # per support model: every PD controller of a mission asks
 def max_elbow_mobility(model: PinnedModel, n_samples: int = 361) -> float:
     """max over q2 of (M^-1)_22, 1/(kg m^2): M of a planar two-link chain depends on q2 only."""
     return max(
