@@ -166,3 +166,40 @@ def test_default_sensors_are_noisy_so_seeds_differ() -> None:
     assert readings[0] == readings[1] != readings[2]
     truth = backend.pinned_state(Support.HOOK_1)[1]
     assert 0.0 < abs(readings[2] - truth) < 5 * 0.002
+
+
+def test_noise_is_one_normal_draw_per_noisy_value_in_channel_order() -> None:
+    """The batched draw gives what one ``rng.normal(0, std, size)`` per channel gave (the
+    sensors before issue 17), value for value: elbow angle, rate, torque, gyro (3), accel
+    (3), then the attitude's turn about x; an ideal channel draws nothing."""
+    sensors = SensorConfig(
+        elbow_pos_rad=ChannelNoise(std=0.002, bias=0.01),
+        elbow_torque_nm=ChannelNoise(std=0.05),
+        imu_gyro_rad_s=ChannelNoise(std=0.03),
+        imu_attitude_rad=ChannelNoise(std=0.01),
+    )
+    noisy = SimBackend(SimConfig(sensors=sensors, seed=4))
+    ideal = SimBackend(SimConfig(sensors=SensorConfig(), seed=4))
+    start = InitialCondition(fixed_point=None, support_bar=2, x=(0.4, 0.3, 0.0, 0.0))
+    rng = np.random.default_rng(4)
+
+    def check(got: SensorFrame, true: SensorFrame) -> None:
+        assert got.elbow_pos_rad == true.elbow_pos_rad + (0.01 + rng.normal(0.0, 0.002, 1)[0])
+        assert got.elbow_vel_rad_s == true.elbow_vel_rad_s
+        assert got.elbow_torque_nm == true.elbow_torque_nm + (0.0 + rng.normal(0.0, 0.05, 1)[0])
+        np.testing.assert_array_equal(
+            got.imu_gyro_rad_s, true.imu_gyro_rad_s + (0.0 + rng.normal(0.0, 0.03, 3))
+        )
+        np.testing.assert_array_equal(got.imu_accel_m_s2, true.imu_accel_m_s2)
+        half = 0.5 * (0.0 + rng.normal(0.0, 0.01, 1)[0])
+        w, x, y, z = true.imu_attitude_wxyz
+        c, s = math.cos(half), math.sin(half)
+        turned = [c * w - s * x, c * x + s * w, c * y - s * z, c * z + s * y]
+        np.testing.assert_allclose(got.imu_attitude_wxyz, turned, rtol=0, atol=1e-15)
+
+    check(noisy.reset(start), ideal.reset(start))
+    for k in range(50):
+        for backend in (noisy, ideal):
+            backend.apply(math.sin(0.1 * k))
+            backend.step()
+        check(noisy.read(), ideal.read())

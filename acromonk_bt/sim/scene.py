@@ -176,6 +176,7 @@ class Scene:
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
         self._bars_yz = np.array([self.ladder.bar_yz(i) for i in range(self.ladder.n_bars)])
+        self._bar_list = self._bars_yz.tolist()
         self.bar_geoms = tuple(m.geom(f"bar_{i}").id for i in range(self.ladder.n_bars))
         self.hook_geoms = {
             hook: frozenset(
@@ -393,7 +394,9 @@ class Scene:
 
     def seated_bar(self, data: mujoco.MjData, hook: Support) -> int | None:
         """The bar whose centre is within the seat tolerance of ``hook``'s groove, if any."""
-        groove = data.site_xpos[self.groove_site[hook]][1:3]
-        distances = np.hypot(*(self._bars_yz - groove).T)
-        nearest = int(np.argmin(distances))
-        return nearest if distances[nearest] < self.config.contact.seat_tolerance_m else None
+        # plain floats: the backend asks twice per control tick
+        _, groove_y, groove_z = data.site_xpos[self.groove_site[hook]].tolist()
+        distance, nearest = min(
+            (math.hypot(y - groove_y, z - groove_z), i) for i, (y, z) in enumerate(self._bar_list)
+        )
+        return nearest if distance < self.config.contact.seat_tolerance_m else None

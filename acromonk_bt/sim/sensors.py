@@ -3,6 +3,7 @@ and the pi3hat IMU on link_2, each with its own noise, bias and sample rate."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import mujoco
@@ -65,32 +66,33 @@ def realistic_sensors() -> SensorConfig:
     )
 
 
-def _rotate_about_x(quat_wxyz: np.ndarray, angle_rad: float) -> np.ndarray:
-    """World-frame rotation by ``angle_rad`` about x applied to ``quat_wxyz``."""
+def _rotate_about_x(quat_wxyz: list[float], angle_rad: float) -> list[float]:
+    """World-frame rotation by ``angle_rad`` about x applied to ``quat_wxyz``: the product
+    (cos a/2, sin a/2, 0, 0) * q written out (``mju_mulQuat``'s terms without its zeros)."""
     if angle_rad == 0.0:
         return quat_wxyz
-    half = 0.5 * angle_rad
-    turn = np.array([np.cos(half), np.sin(half), 0.0, 0.0])
-    out = np.zeros(4)
-    mujoco.mju_mulQuat(out, turn, quat_wxyz)
-    return out
+    c, s = math.cos(0.5 * angle_rad), math.sin(0.5 * angle_rad)
+    w, x, y, z = quat_wxyz
+    return [c * w - s * x, c * x + s * w, c * y - s * z, c * z + s * y]
 
 
 class _Channel:
-    """Sample-and-hold of one noisy channel of ``size`` values."""
+    """Sample-and-hold of one noisy channel of ``size`` values (plain floats)."""
 
     def __init__(self, noise: ChannelNoise, size: int) -> None:
         self.noise = noise
         self.size = size
         self.ideal = noise.std == 0.0 and noise.bias == 0.0 and noise.rate_hz is None
-        self.value = np.zeros(size)
+        self.draws = size if noise.std > 0.0 else 0  # normal draws per fresh sample
+        self.value = [0.0] * size
         self.next_sample_s = 0.0
 
     def reset(self) -> None:
-        self.value = np.zeros(self.size)
+        self.value = [0.0] * self.size
         self.next_sample_s = 0.0
 
-    def _due(self, time_s: float) -> bool:
+    def due(self, time_s: float) -> bool:
+        """Whether a fresh sample is taken at ``time_s`` (and, if so, the next one's time)."""
         if self.noise.rate_hz is None:
             return True
         if time_s < self.next_sample_s - 1e-9:
@@ -98,42 +100,22 @@ class _Channel:
         self.next_sample_s = time_s + 1.0 / self.noise.rate_hz
         return True
 
-    def _error(self, rng: np.random.Generator, size: int) -> np.ndarray:
-        """bias + white noise, shape (size,)."""
-        if self.noise.std == 0.0:
-            return np.full(size, self.noise.bias)
-        return self.noise.bias + rng.normal(0.0, self.noise.std, size)
-
-    def sample(self, time_s: float, truth: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """The reading at ``time_s``: a fresh ``truth + error`` when due, else the held one."""
-        if self.ideal:
-            return np.array(truth, dtype=float)
-        if self._due(time_s):
-            self.value = np.asarray(truth, dtype=float) + self._error(rng, self.size)
-        return self.value.copy()
-
-    def sample_scalar(self, time_s: float, truth: float, rng: np.random.Generator) -> float:
-        """``sample`` for a one-value channel, as a float."""
-        if self.ideal:
-            return float(truth)
-        if self._due(time_s):
-            self.value = np.array([truth]) + self._error(rng, 1)
-        return float(self.value[0])
-
-    def sample_attitude(
-        self, time_s: float, quat_wxyz: np.ndarray, rng: np.random.Generator
-    ) -> np.ndarray:
-        """Like ``sample`` for a quaternion, the error being a turn about x."""
-        if self.ideal:
-            return np.array(quat_wxyz, dtype=float)
-        if self._due(time_s):
-            error = float(self._error(rng, 1)[0])
-            self.value = _rotate_about_x(np.array(quat_wxyz, dtype=float), error)
-        return self.value.copy()
+    def errors(self, z: list[float]) -> list[float]:
+        """bias + std * z for this sample's standard normal draws ``z`` (bias alone: none)."""
+        bias, std = self.noise.bias, self.noise.std
+        if not self.draws:
+            return [bias] * self.size
+        return [bias + std * v for v in z]
 
 
 class SensorSuite:
-    """Turns the MuJoCo state into a ``SensorFrame``; holds the per-channel sample state."""
+    """Turns the MuJoCo state into a ``SensorFrame``; holds the per-channel sample state.
+
+    A tick's noise comes from one ``standard_normal`` call for all the channels due, in
+    channel order: the same stream, value for value, as one ``normal(0, std)`` call per
+    channel (Generator draws one variate after the other either way), at a fifth of the
+    cost.
+    """
 
     def __init__(
         self,
@@ -155,8 +137,9 @@ class SensorSuite:
             "elbow_torque": _Channel(config.elbow_torque_nm, 1),
             "gyro": _Channel(config.imu_gyro_rad_s, 3),
             "accel": _Channel(config.imu_accel_m_s2, 3),
-            "attitude": _Channel(config.imu_attitude_rad, 4),
+            "attitude": _Channel(config.imu_attitude_rad, 1),  # a turn about x
         }
+        self._order = tuple(self._channels.values())
 
     def reset(self) -> None:
         for channel in self._channels.values():
@@ -170,17 +153,40 @@ class SensorSuite:
         0.83 ms at 300 Hz control), which spares a second forward pass per tick.
         """
         t = float(data.time)
-        ch = self._channels
         sd = data.sensordata
         gyro, accel, quat = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
+        truth = (
+            [float(data.qpos[self._elbow_qpos])],
+            [float(data.qvel[self._elbow_dof])],
+            [float(data.actuator_force[self._actuator])],
+            sd[gyro : gyro + 3].tolist(),
+            sd[accel : accel + 3].tolist(),
+            None,
+        )
+        fresh = [not ch.ideal and ch.due(t) for ch in self._order]
+        n = sum(ch.draws for ch, f in zip(self._order, fresh, strict=True) if f)
+        z = rng.standard_normal(n).tolist() if n else []
+        used = 0
+        values: list[list[float]] = []
+        for ch, f, true in zip(self._order, fresh, truth, strict=True):
+            if f:
+                errors = ch.errors(z[used : used + ch.draws])
+                used += ch.draws
+                if true is None:  # the attitude: its error is a turn about x
+                    ch.value = _rotate_about_x(sd[quat : quat + 4].tolist(), errors[0])
+                else:
+                    ch.value = [v + e for v, e in zip(true, errors, strict=True)]
+            if ch.ideal:
+                values.append(true if true is not None else sd[quat : quat + 4].tolist())
+            else:
+                values.append(ch.value)
+        pos, vel, torque, gyro_v, accel_v, attitude = values
         return SensorFrame(
             time_s=t,
-            elbow_pos_rad=ch["elbow_pos"].sample_scalar(t, data.qpos[self._elbow_qpos], rng),
-            elbow_vel_rad_s=ch["elbow_vel"].sample_scalar(t, data.qvel[self._elbow_dof], rng),
-            elbow_torque_nm=ch["elbow_torque"].sample_scalar(
-                t, data.actuator_force[self._actuator], rng
-            ),
-            imu_gyro_rad_s=ch["gyro"].sample(t, sd[gyro : gyro + 3], rng),
-            imu_accel_m_s2=ch["accel"].sample(t, sd[accel : accel + 3], rng),
-            imu_attitude_wxyz=ch["attitude"].sample_attitude(t, sd[quat : quat + 4], rng),
+            elbow_pos_rad=pos[0],
+            elbow_vel_rad_s=vel[0],
+            elbow_torque_nm=torque[0],
+            imu_gyro_rad_s=np.array(gyro_v),
+            imu_accel_m_s2=np.array(accel_v),
+            imu_attitude_wxyz=np.array(attitude),
         )
