@@ -1,26 +1,37 @@
-"""Speed of the MuJoCo scene and of SimBackend, hooks in contact: steps/s and real-time factor.
+"""Simulation speed: SimBackend against raw ``mj_step`` on the same scene and sensors, side
+by side, and the wall time of ``acromonk run --no-record`` (forward_5x), before and after
+issue 17 in one run, interleaved.
 
-Run: ``.venv/bin/python benchmarks/bench_sim.py``. Target (issue 3): >= 50x real time at
->= 1 kHz physics with contacts, sensors and backend overhead included.
+Raw is ``mj_step`` on a second MjData of the backend's own model (same scene, same MuJoCo
+sensors, same physics step, the torque set once per control period); SimBackend adds the
+hook-on-bar damping, the seat detection and the sensor noise of what ``acromonk run`` uses.
+Both run in alternating one-second blocks, so that the machine's load falls on both alike;
+the ratio is what the target is about. "before" is the code of a baseline commit exported
+with ``git archive`` (as in bench_startup.py) and run by this script in a subprocess.
+
+Run: .venv/bin/python benchmarks/bench_sim.py [--baseline REV] [--seconds S] [--runs N]
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
-from collections.abc import Callable
+from pathlib import Path
 
-import mujoco
-import numpy as np
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_startup import BASELINE, export  # noqa: E402 (the benchmarks folder, not a package)
 
-from acromonk_bt.backend import FixedPoint, InitialCondition
-from acromonk_bt.model import Support
-from acromonk_bt.sim.backend import SimBackend, SimConfig
-from acromonk_bt.sim.scene import Scene
-from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
-
-SIM_SECONDS = 20.0
-TARGET_RTF = 50.0
+TARGET_RATIO = 0.8  # issue 17: SimBackend >= 0.8 x raw mj_step
+TARGET_RUN_WALL_S = 3.0  # issue 17: forward_5x in <= 3 s (31 s of mission)
+BLOCK_TICKS = 300  # one simulated second at 300 Hz
 
 
 def _swing_torque(t: float, elbow_rad: float, elbow_rad_s: float) -> float:
@@ -29,80 +40,156 @@ def _swing_torque(t: float, elbow_rad: float, elbow_rad_s: float) -> float:
     return 4.0 * (reference - elbow_rad) - 0.2 * elbow_rad_s
 
 
-def bench_raw(swing: bool) -> tuple[float, float, float]:
-    """Bare ``mj_step`` on the scene, the torque set every 4 steps."""
-    scene = Scene()
-    m, d = scene.model, scene.new_data()
-    x0 = np.array([0.3, 0.0, 0.0, 0.0])
-    scene.set_pinned_state(d, x0, Support.HOOK_1, scene.ladder.bar_yz(2))
+def side_by_side(case: str, seconds: float) -> dict[str, float]:
+    """Physics steps per second of raw mj_step and of SimBackend, alternating blocks."""
+    import mujoco
+
+    from acromonk_bt.backend import FixedPoint, InitialCondition
+    from acromonk_bt.sim.backend import SimBackend
+
+    backend = SimBackend()  # the default config: what acromonk run uses (noisy sensors)
+    if case == "swinging":
+        start = InitialCondition(fixed_point=None, support_bar=2, x=(0.3, 0.0, 0.0, 0.0))
+    else:
+        start = InitialCondition(fixed_point=FixedPoint.B, support_bar=2)
+    backend.reset(start)
+    scene, m = backend.scene, backend.model
+    raw = scene.new_data()
+    mujoco.mj_copyData(raw, m, backend.data)
     elbow_q, elbow_v = scene.qpos_adr["elbow"], scene.dof_adr["elbow"]
-    n = round(SIM_SECONDS / m.opt.timestep)
+    actuator, substeps, swing = scene.actuator, backend.substeps, case == "swinging"
+    wall = {"raw": 0.0, "backend": 0.0}
+    blocks = max(1, round(seconds))
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(BLOCK_TICKS):
+            if swing:
+                raw.ctrl[actuator] = _swing_torque(raw.time, raw.qpos[elbow_q], raw.qvel[elbow_v])
+            mujoco.mj_step(m, raw, substeps)
+        t1 = time.perf_counter()
+        for _ in range(BLOCK_TICKS):
+            if swing:
+                frame = backend.read()
+                backend.apply(
+                    _swing_torque(frame.time_s, frame.elbow_pos_rad, frame.elbow_vel_rad_s)
+                )
+            backend.step()
+        t2 = time.perf_counter()
+        wall["raw"] += t1 - t0
+        wall["backend"] += t2 - t1
+    steps = blocks * BLOCK_TICKS * substeps
+    return {
+        "raw": steps / wall["raw"],
+        "backend": steps / wall["backend"],
+        "physics_hz": 1.0 / m.opt.timestep,
+        "seconds": blocks * BLOCK_TICKS / 300.0,
+    }
+
+
+def worker(seconds: float) -> None:
+    """Print the side-by-side figures of the acromonk_bt on sys.path as JSON."""
+    print(json.dumps({case: side_by_side(case, seconds) for case in ("swinging", "B")}))
+
+
+def run_worker(tree: Path, seconds: float) -> dict:
+    env = {**os.environ, "PYTHONPATH": str(tree), "MUJOCO_GL": "disable"}
+    out = subprocess.run(
+        [sys.executable, __file__, "--worker", "--seconds", str(seconds)],
+        cwd=tree,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def run_mission(tree: Path, cache: Path, runs: Path) -> tuple[float, float]:
+    """(wall s, simulated s) of ``acromonk run --no-record --seed 7`` in ``tree``."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env.update(XDG_CACHE_HOME=str(cache), MPLBACKEND="Agg")
     start = time.perf_counter()
-    for _ in range(0, n, 4):
-        if swing:
-            d.ctrl[0] = _swing_torque(d.time, d.qpos[elbow_q], d.qvel[elbow_v])
-        mujoco.mj_step(m, d, 4)
-    wall = time.perf_counter() - start
-    return n / wall, SIM_SECONDS / wall, 1.0 / m.opt.timestep
+    command = ["run", "--no-record", "--seed", "7", "--runs-dir", str(runs)]
+    out = subprocess.run(
+        [sys.executable, "-m", "acromonk_bt.cli", *command],
+        cwd=tree,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    wall_s = time.perf_counter() - start
+    total = [line for line in out.stdout.splitlines() if line.split()[:1] == ["total"]]
+    if out.returncode != 0 or not total:
+        raise RuntimeError(f"acromonk run failed in {tree}: {out.stderr.strip()[-500:]}")
+    return wall_s, float(total[-1].split()[-1])
 
 
-def bench_backend(swing: bool, noisy: bool) -> tuple[float, float, float]:
-    """SimBackend at 300 Hz control: sensors, hook damping, ground-truth-free stepping."""
-    sensors = SensorConfig()
-    if noisy:
-        sensors = SensorConfig(
-            elbow_pos_rad=ChannelNoise(std=1e-3),
-            elbow_vel_rad_s=ChannelNoise(std=0.02),
-            imu_gyro_rad_s=ChannelNoise(std=0.01, bias=0.002),
-            imu_accel_m_s2=ChannelNoise(std=0.05),
+def trees(before: Path) -> dict[str, Path]:
+    return {"before": before, "after": ROOT}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--baseline", default=BASELINE, help=f"before (default {BASELINE})")
+    parser.add_argument("--seconds", type=float, default=20.0, help="simulated s per case")
+    parser.add_argument("--runs", type=int, default=2, help="acromonk run repeats (median)")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.worker:
+        worker(args.seconds)
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp_path = Path(tmp)
+        before = export(args.baseline, tmp_path / "before")
+        runs = tmp_path / "runs"
+        runs.mkdir()
+        sims = {code: run_worker(tree, args.seconds) for code, tree in trees(before).items()}
+        missions: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
+        for _ in range(args.runs):
+            for code, tree in trees(before).items():
+                missions[code].append(run_mission(tree, tmp_path / f"cache-{code}", runs))
+    print(
+        f"SimBackend vs raw mj_step, same model and data layout, alternating 1 s blocks, "
+        f"{args.seconds:g} s per case; load average {os.getloadavg()[0]:.2f} on "
+        f"{os.cpu_count()} CPUs"
+    )
+    header = ("case", "code", "physics Hz", "raw steps/s", "SimBackend steps/s", "ratio")
+    widths = (20, 7, 10, 12, 19, 6)
+    print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
+    print("  ".join("-" * w for w in widths))
+    worst = math.inf
+    for case in ("swinging", "B"):
+        for code in ("before", "after"):
+            r = sims[code][case]
+            ratio = r["backend"] / r["raw"]
+            if code == "after":
+                worst = min(worst, ratio)
+            name = "hanging, swinging" if case == "swinging" else "double support (B)"
+            cells = (name, code, f"{r['physics_hz']:.0f}", f"{r['raw']:.0f}")
+            cells += (f"{r['backend']:.0f}", f"{ratio:.2f}")
+            print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
+    print(
+        f"target: SimBackend >= {TARGET_RATIO:g} x raw -> "
+        f"{'OK' if worst >= TARGET_RATIO else 'BELOW TARGET'} (worst {worst:.2f})"
+    )
+    print()
+    print(f"acromonk run --no-record --seed 7 (forward_5x, PD, EKF), median of {args.runs}")
+    for code in ("before", "after"):
+        wall = statistics.median(w for w, _ in missions[code])
+        simulated = missions[code][0][1]
+        print(
+            f"  {code:<6}  {wall:6.2f} s wall for {simulated:.1f} s of mission: "
+            f"{simulated / wall:5.1f}x real time"
         )
-    backend = SimBackend(SimConfig(sensors=sensors))
-    backend.reset(InitialCondition(fixed_point=None, support_bar=2, x=(0.3, 0.0, 0.0, 0.0)))
-    ticks = round(SIM_SECONDS / backend.control_period_s)
-    start = time.perf_counter()
-    for _ in range(ticks):
-        if swing:
-            frame = backend.read()
-            backend.apply(_swing_torque(frame.time_s, frame.elbow_pos_rad, frame.elbow_vel_rad_s))
-        backend.step()
-    wall = time.perf_counter() - start
-    assert backend.ground_truth().seated_bar[Support.HOOK_1] == 2, "the hook came off"
-    steps = ticks * backend.substeps
-    return steps / wall, SIM_SECONDS / wall, 1.0 / backend.model.opt.timestep
-
-
-def bench_double_support() -> tuple[float, float, float]:
-    """SimBackend resting in B: two hooks, more contacts."""
-    backend = SimBackend()
-    backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2))
-    ticks = round(SIM_SECONDS / backend.control_period_s)
-    start = time.perf_counter()
-    for _ in range(ticks):
-        backend.step()
-    wall = time.perf_counter() - start
-    return ticks * backend.substeps / wall, SIM_SECONDS / wall, 1.0 / backend.model.opt.timestep
-
-
-def main() -> None:
-    cases: list[tuple[str, Callable[[], tuple[float, float, float]]]] = [
-        ("raw mj_step, hanging", lambda: bench_raw(swing=False)),
-        ("raw mj_step, swinging", lambda: bench_raw(swing=True)),
-        ("SimBackend 300 Hz, hanging", lambda: bench_backend(swing=False, noisy=False)),
-        ("SimBackend 300 Hz, swinging", lambda: bench_backend(swing=True, noisy=False)),
-        ("SimBackend 300 Hz, swinging, noisy sensors", lambda: bench_backend(True, True)),
-        ("SimBackend 300 Hz, double support (B)", bench_double_support),
-    ]
-    print(f"{SIM_SECONDS:.0f} s of simulated time per case, hooks in contact throughout")
-    print(f"{'case':<44} {'physics Hz':>10} {'steps/s':>10} {'x real time':>12}")
-    slowest = math.inf
-    for name, run in cases:
-        steps_per_s, rtf, physics_hz = run()
-        if name.startswith("SimBackend"):
-            slowest = min(slowest, rtf)
-        print(f"{name:<44} {physics_hz:>10.0f} {steps_per_s:>10.0f} {rtf:>12.1f}")
-    verdict = "meets" if slowest >= TARGET_RTF else "MISSES"
-    print(f"slowest backend case: {slowest:.1f}x real time, {verdict} the {TARGET_RTF:.0f}x target")
+    wall_after = statistics.median(w for w, _ in missions["after"])
+    simulated = missions["after"][0][1]
+    ok_run = wall_after <= TARGET_RUN_WALL_S or simulated / wall_after >= 10.0
+    print(
+        f"target: <= {TARGET_RUN_WALL_S:g} s (>= 10x real time) -> "
+        f"{'OK' if ok_run else 'ABOVE TARGET'}"
+    )
+    return 0 if worst >= TARGET_RATIO and ok_run else 1
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -9,6 +9,7 @@ hook_1's groove), so grasp and release come out of contact alone.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -175,8 +176,7 @@ class Scene:
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
-        self._bars_yz = np.array([self.ladder.bar_yz(i) for i in range(self.ladder.n_bars)])
-        self._bar_list = self._bars_yz.tolist()
+        self._bar_y = list(self.ladder.bar_positions_m)
         self.bar_geoms = tuple(m.geom(f"bar_{i}").id for i in range(self.ladder.n_bars))
         self.hook_geoms = {
             hook: frozenset(
@@ -394,9 +394,14 @@ class Scene:
 
     def seated_bar(self, data: mujoco.MjData, hook: Support) -> int | None:
         """The bar whose centre is within the seat tolerance of ``hook``'s groove, if any."""
-        # plain floats: the backend asks twice per control tick
+        # plain floats, and only the two bars either side of the groove's y: the bars are
+        # sorted along y at one height (Ladder), so no other can be nearer; the backend
+        # asks twice per control tick
         _, groove_y, groove_z = data.site_xpos[self.groove_site[hook]].tolist()
+        k = bisect.bisect_left(self._bar_y, groove_y)
         distance, nearest = min(
-            (math.hypot(y - groove_y, z - groove_z), i) for i, (y, z) in enumerate(self._bar_list)
+            (math.hypot(self._bar_y[i] - groove_y, self.ladder.height_m - groove_z), i)
+            for i in (k - 1, k)
+            if 0 <= i < len(self._bar_y)
         )
         return nearest if distance < self.config.contact.seat_tolerance_m else None

@@ -140,6 +140,15 @@ class SensorSuite:
             "attitude": _Channel(config.imu_attitude_rad, 1),  # a turn about x
         }
         self._order = tuple(self._channels.values())
+        # when every channel samples every tick (no rate_hz, the usual case), one vector
+        # [pos, vel, torque, gyro (3), accel (3), attitude turn] takes the noise at once
+        self._every_tick = all(ch.noise.rate_hz is None for ch in self._order)
+        bias = [ch.noise.bias for ch in self._order for _ in range(ch.size)]
+        std = np.array([ch.noise.std for ch in self._order for _ in range(ch.size)])
+        self._bias = np.array(bias)
+        self._drawn = np.flatnonzero(std > 0.0)
+        self._drawn_bias, self._drawn_std = self._bias[self._drawn], std[self._drawn]
+        self._turns = not self._channels["attitude"].ideal
 
     def reset(self) -> None:
         for channel in self._channels.values():
@@ -152,6 +161,8 @@ class SensorSuite:
         those MuJoCo computed at the start of the last physics step (one step of latency,
         0.83 ms at 300 Hz control), which spares a second forward pass per tick.
         """
+        if self._every_tick:
+            return self._read_every_tick(data, rng)
         t = float(data.time)
         sd = data.sensordata
         gyro, accel, quat = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
@@ -189,4 +200,38 @@ class SensorSuite:
             imu_gyro_rad_s=np.array(gyro_v),
             imu_accel_m_s2=np.array(accel_v),
             imu_attitude_wxyz=np.array(attitude),
+        )
+
+    def _read_every_tick(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
+        """``read`` when no channel holds samples: the same values, in one vector."""
+        sd = data.sensordata
+        g, a, q = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
+        truth = np.array(
+            (
+                data.qpos[self._elbow_qpos],
+                data.qvel[self._elbow_dof],
+                data.actuator_force[self._actuator],
+                *sd[g : g + 3],
+                *sd[a : a + 3],
+                0.0,
+            )
+        )
+        error = self._bias.copy()
+        if self._drawn.size:
+            error[self._drawn] = self._drawn_bias + self._drawn_std * rng.standard_normal(
+                self._drawn.size
+            )
+        values = truth + error
+        quat = sd[q : q + 4].tolist()
+        if self._turns:
+            quat = _rotate_about_x(quat, float(error[9]))
+        pos, vel, torque = values[:3].tolist()
+        return SensorFrame(
+            time_s=float(data.time),
+            elbow_pos_rad=pos,
+            elbow_vel_rad_s=vel,
+            elbow_torque_nm=torque,
+            imu_gyro_rad_s=values[3:6],
+            imu_accel_m_s2=values[6:9],
+            imu_attitude_wxyz=np.array(quat),
         )
