@@ -8,6 +8,7 @@ preallocated arrays (``TickLog``) for metrics and recording.
 
 from __future__ import annotations
 
+import gc
 import logging
 import math
 import operator
@@ -285,6 +286,11 @@ class Runner:
         self._initialise_blackboard()
         if recorder is not None:
             recorder.start(self, log_)
+        # what exists now (models, plans, the tree, the libraries) lives for the whole run:
+        # out of the collector's generations, a full collection mid-mission walks only what
+        # the ticks made (milliseconds otherwise, on the clock); back in when the run ends
+        gc.collect()
+        gc.freeze()
         try:
             frame = backend.reset(start, seed)
             t0_s = frame.time_s
@@ -319,6 +325,7 @@ class Runner:
                 self.tree.stop(Status.INVALID)
             finally:
                 backend.close()
+                gc.unfreeze()
         result = self._result(outcome, message, log_, stop)
         if recorder is not None:
             recorder.finish(result)
