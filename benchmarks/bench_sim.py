@@ -59,14 +59,16 @@ def side_by_side(case: str, seconds: float) -> dict[str, float]:
     elbow_q, elbow_v = scene.qpos_adr["elbow"], scene.dof_adr["elbow"]
     actuator, substeps, swing = scene.actuator, backend.substeps, case == "swinging"
     wall = {"raw": 0.0, "backend": 0.0}
+    cpu = {"raw": 0.0, "backend": 0.0}
     blocks = max(1, round(seconds))
     for _ in range(blocks):
+        c0 = time.process_time()
         t0 = time.perf_counter()
         for _ in range(BLOCK_TICKS):
             if swing:
                 raw.ctrl[actuator] = _swing_torque(raw.time, raw.qpos[elbow_q], raw.qvel[elbow_v])
             mujoco.mj_step(m, raw, substeps)
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         for _ in range(BLOCK_TICKS):
             if swing:
                 frame = backend.read()
@@ -74,13 +76,16 @@ def side_by_side(case: str, seconds: float) -> dict[str, float]:
                     _swing_torque(frame.time_s, frame.elbow_pos_rad, frame.elbow_vel_rad_s)
                 )
             backend.step()
-        t2 = time.perf_counter()
+        t2, c2 = time.perf_counter(), time.process_time()
         wall["raw"] += t1 - t0
         wall["backend"] += t2 - t1
+        cpu["raw"] += c1 - c0
+        cpu["backend"] += c2 - c1
     steps = blocks * BLOCK_TICKS * substeps
     return {
         "raw": steps / wall["raw"],
         "backend": steps / wall["backend"],
+        "cpu_ratio": cpu["raw"] / cpu["backend"],
         "physics_hz": 1.0 / m.opt.timestep,
         "seconds": blocks * BLOCK_TICKS / 300.0,
     }
@@ -154,7 +159,8 @@ def main() -> int:
         f"{os.cpu_count()} CPUs"
     )
     header = ("case", "code", "physics Hz", "raw steps/s", "SimBackend steps/s", "ratio")
-    widths = (20, 7, 10, 12, 19, 6)
+    header += ("ratio of CPU times",)
+    widths = (20, 7, 10, 12, 19, 6, 18)
     print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
     print("  ".join("-" * w for w in widths))
     worst = math.inf
@@ -166,7 +172,7 @@ def main() -> int:
                 worst = min(worst, ratio)
             name = "hanging, swinging" if case == "swinging" else "double support (B)"
             cells = (name, code, f"{r['physics_hz']:.0f}", f"{r['raw']:.0f}")
-            cells += (f"{r['backend']:.0f}", f"{ratio:.2f}")
+            cells += (f"{r['backend']:.0f}", f"{ratio:.2f}", f"{r['cpu_ratio']:.2f}")
             print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
     print(
         f"target: SimBackend >= {TARGET_RATIO:g} x raw -> "

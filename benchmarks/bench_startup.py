@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import io
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -64,8 +65,14 @@ def _env(cache: Path) -> dict[str, str]:
     return env
 
 
-def help_time(tree: Path, cache: Path) -> float:
-    """Seconds of ``python -m acromonk_bt.cli --help`` in ``tree``."""
+def _children_cpu_s() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def help_time(tree: Path, cache: Path) -> tuple[float, float]:
+    """(wall s, CPU s) of ``python -m acromonk_bt.cli --help`` in ``tree``."""
+    cpu = _children_cpu_s()
     start = time.perf_counter()
     subprocess.run(
         [sys.executable, "-m", "acromonk_bt.cli", "--help"],
@@ -74,11 +81,13 @@ def help_time(tree: Path, cache: Path) -> float:
         check=True,
         capture_output=True,
     )
-    return time.perf_counter() - start
+    return time.perf_counter() - start, _children_cpu_s() - cpu
 
 
-def first_tick_time(tree: Path, cache: Path, runs: Path) -> float:
-    """Seconds from starting ``acromonk run --no-record`` in ``tree`` to its first tick."""
+def first_tick_time(tree: Path, cache: Path, runs: Path) -> tuple[float, float]:
+    """(wall s, CPU s) from starting ``acromonk run --no-record`` in ``tree`` to its first
+    tick (the child exits there)."""
+    cpu = _children_cpu_s()
     env = _env(cache)
     env["BENCH_START"] = repr(time.time())
     out = subprocess.run(
@@ -90,7 +99,7 @@ def first_tick_time(tree: Path, cache: Path, runs: Path) -> float:
     )
     for line in out.stdout.splitlines():
         if line.startswith("FIRST_TICK "):
-            return float(line.split()[1])
+            return float(line.split()[1]), _children_cpu_s() - cpu
     raise RuntimeError(f"no first tick in {tree}: {out.stderr.strip()[-500:]}")
 
 
@@ -105,7 +114,7 @@ def main() -> int:
     parser.add_argument("--baseline", default=BASELINE, help=f"before (default {BASELINE})")
     parser.add_argument("--repeats", type=int, default=3, help="runs per figure (median)")
     args = parser.parse_args()
-    samples: dict[str, list[float]] = {
+    samples: dict[str, list[tuple[float, float]]] = {
         k: [] for k in ("help before", "help after", "tick before", "tick cold", "tick warm")
     }
     python_s = []
@@ -122,28 +131,28 @@ def main() -> int:
             samples["tick before"].append(first_tick_time(before, tmp_path / "b-cache", runs))
             samples["tick cold"].append(first_tick_time(ROOT, cold, runs))
             samples["tick warm"].append(first_tick_time(ROOT, cold, runs))  # cold's cache
-    med = {k: statistics.median(v) for k, v in samples.items()}
+    med = {k: statistics.median(w for w, _ in v) for k, v in samples.items()}
+    cpu = {k: statistics.median(c for _, c in v) for k, v in samples.items()}
     print(
         f"start-up, median of {args.repeats} interleaved runs; before = {args.baseline} "
         f"(git archive), after = this checkout; load average {os.getloadavg()[0]:.2f} on "
         f"{os.cpu_count()} CPUs; `python -c pass` takes {statistics.median(python_s):.2f} s"
     )
     rows = [
-        ("acromonk --help", med["help before"], med["help after"], "-", TARGET_HELP_S),
-        (
-            "acromonk run --no-record: first tick",
-            med["tick before"],
-            med["tick cold"],
-            f"{med['tick warm']:.2f}",
-            TARGET_FIRST_TICK_S,
-        ),
+        ("acromonk --help", "help before", "help after", None, TARGET_HELP_S),
+        ("acromonk run: first tick", "tick before", "tick cold", "tick warm", TARGET_FIRST_TICK_S),
     ]
-    header = ("figure", "before s", "after s", "after, warm gain cache s", "target s")
-    widths = (38, 9, 8, 25, 8)
+    print("wall s (CPU s of the process, which the machine's load hardly changes)")
+    header = ("figure", "before", "after", "after, gains cached", "target s")
+    widths = (24, 13, 13, 19, 8)
     print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
     print("  ".join("-" * w for w in widths))
+
+    def cell(key: str | None) -> str:
+        return "-" if key is None else f"{med[key]:.2f} ({cpu[key]:.2f})"
+
     for name, old, new, warm, target in rows:
-        cells = (name, f"{old:.2f}", f"{new:.2f}", warm, f"{target:.1f}")
+        cells = (name, cell(old), cell(new), cell(warm), f"{target:.1f}")
         print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
     ok_help = med["help after"] <= TARGET_HELP_S
     ok_tick = med["tick warm"] <= TARGET_FIRST_TICK_S

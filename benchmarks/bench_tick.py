@@ -80,17 +80,20 @@ def make_runner(controller: str, before: bool, max_time_s: float, recorder=None)
 
 
 def time_ticks(controller: str, before: bool, max_time_s: float) -> dict[str, np.ndarray]:
-    """Microseconds per tick, and per tick: a swing running, a swing's first tick."""
+    """Microseconds per tick (wall, and this thread's CPU), and per tick: a swing running,
+    a swing's first tick."""
     runner = make_runner(controller, before, max_time_s)
     runner.setup()  # plans and gains, before the clock runs (as Runner.run would)
     samples = np.empty(runner.max_ticks)
+    cpu = np.empty(runner.max_ticks)
     count = [0]
     tick = runner.tick
 
     def timed(frame, u_prev_nm):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         out = tick(frame, u_prev_nm)
         samples[count[0]] = time.perf_counter() - start
+        cpu[count[0]] = time.thread_time() - start_cpu
         count[0] += 1
         return out
 
@@ -100,7 +103,12 @@ def time_ticks(controller: str, before: bool, max_time_s: float) -> dict[str, np
     n = count[0]
     swing = result.log.swing[:n]
     starts = np.r_[swing[0] >= 0, (swing[1:] >= 0) & (swing[1:] != swing[:-1])]
-    return {"us": samples[:n] * 1e6, "swinging": swing >= 0, "swing_start": starts}
+    return {
+        "us": samples[:n] * 1e6,
+        "cpu_us": cpu[:n] * 1e6,
+        "swinging": swing >= 0,
+        "swing_start": starts,
+    }
 
 
 def tick_table(rounds: int, max_time_s: float) -> bool:
@@ -113,6 +121,7 @@ def tick_table(rounds: int, max_time_s: float) -> bool:
     rows, ok = [], True
     for (controller, before), parts in runs.items():
         us = np.concatenate([p["us"] for p in parts])
+        cpu = np.concatenate([p["cpu_us"] for p in parts])
         starts = np.concatenate([p["swing_start"] for p in parts])
         median, p99 = float(np.median(us)), float(np.percentile(us, 99))
         if not before:
@@ -127,6 +136,7 @@ def tick_table(rounds: int, max_time_s: float) -> bool:
                 f"{us.max():.0f}",
                 f"{us[starts].max():.0f}",
                 str(int(np.sum(us > OVER_BUDGET_US))),
+                f"{np.median(cpu):.0f} / {np.percentile(cpu, 99):.0f} / {cpu.max():.0f}",
                 f"{median * PI4_SLOWDOWN / 1e3:.2f} / {p99 * PI4_SLOWDOWN / 1e3:.2f}",
             ]
         )
@@ -137,8 +147,8 @@ def tick_table(rounds: int, max_time_s: float) -> bool:
     print(
         f"Pi 4 budget: {PI4_PERIOD_US / 1e3:.1f} ms at 300 Hz; a Pi 4 is ~{PI4_SLOWDOWN:g}x "
         f"slower, so {BUDGET_HERE_US:.0f} us here. Load average "
-        f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs (p99 and max include the OS "
-        "preempting this process)"
+        f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs (wall p99 and max include the OS "
+        "preempting this process; the CPU columns are this thread's own time)"
     )
     print_table(
         [
@@ -150,6 +160,7 @@ def tick_table(rounds: int, max_time_s: float) -> bool:
             "max us",
             "swing start max us",
             "ticks > 1 ms",
+            "CPU median / p99 / max us",
             "Pi 4 est. median / p99 ms",
         ],
         rows,
