@@ -235,3 +235,26 @@ def test_settled_with_a_hold_ignores_the_turning_point_of_a_swing(world):
     status, _, times = run_until_done(node, world)
     assert status == Status.SUCCESS
     assert times[-1] - 1.0 == pytest.approx(0.3, abs=2 * PERIOD_S)
+
+
+def test_the_swing_skips_the_shell_only_where_it_cannot_touch_the_bar():
+    """Swing._touching skips the shell's points while groove-to-bar distance minus the
+    shell's reach exceeds the touch distance: that is a lower bound of the shell's gap
+    (triangle inequality), so the swing ends exactly where it did when every tick looked at
+    every point. Checked over random poses of either support near a bar ahead."""
+    from acromonk_bt.behaviors.actions import Swing
+    from acromonk_bt.planning.shell import shell_gap_m
+
+    robot, ladder = RobotModel(), Ladder.uniform(7, 0.34)
+    swing = Swing("BF", "BF")
+    swing.setup(model=robot, ladder=ladder)
+    bar_yz = np.array([0.34, 0.0])
+    rng = np.random.default_rng(3)
+    for support in Support:
+        pinned = robot.pinned(support)
+        for _ in range(300):
+            q = rng.uniform(-np.pi, np.pi, 2)
+            groove = pinned.frame_position(pinned.swing_hook, q)
+            bound = np.hypot(*(groove - bar_yz)) - swing._shell_reach_m - ladder.radius_m
+            gap = shell_gap_m(pinned, q, swing._shell_rest_yz, bar_yz, ladder.radius_m)
+            assert bound <= gap + 1e-12

@@ -3,16 +3,17 @@
 The process model is the pinned rigid-body dynamics of the current support (``RobotModel``
 with its URDF damping) driven by the commanded torque, integrated with RK4 over each
 frame's time step; its Jacobian is analytic (``closed_form``: the 2-DOF model read off
-Pinocchio's once, checked against Pinocchio's ABA derivatives in tests/test_ekf.py).
+Pinocchio's once, checked against Pinocchio's ABA derivatives in tests/test_closed_form.py).
 Measurements, in pinned coordinates: link_2's angle and rate from the IMU (the same
 yaw-free extraction as ``ImuPassThrough``), the elbow's angle and rate from the encoder. A
 support switch maps the state with ``model.switch_support`` and the covariance with that
 map's Jacobian.
 
-The filter is the textbook one on 4x4 numpy arrays (prediction P = F P F^T + Q, Joseph-form
-update), a few tens of microseconds per frame; ``ekf_filterpy.FilterpyEkf`` is the same
-filter on filterpy and Pinocchio, kept as the reference the tests and bench_tick.py
-compare against.
+The filter is the textbook one (P = F P F^T + Q with F = I + A h + (A h)^2 / 2; a
+Joseph-form update, one measurement at a time since R is diagonal) on plain floats and one
+4x4 product, a few tens of microseconds per frame; ``ekf_filterpy.FilterpyEkf`` is the same
+filter on filterpy and Pinocchio, kept as the reference the tests and bench_tick.py compare
+against (tests/test_ekf.py: the two agree to 1e-8 over a mission).
 """
 
 from __future__ import annotations
