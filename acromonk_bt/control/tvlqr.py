@@ -128,7 +128,7 @@ def cached_gains(
         return gains
     start = time.perf_counter()
     file_key = gain_store.schedule_key(
-        "tvlqr-gains-1",
+        "tvlqr-gains-1",  # bump when compute_gains changes what it computes
         gain_store.model_digest(model),
         digest,
         repr((weights.q_diag, weights.qf_diag, weights.r)),
