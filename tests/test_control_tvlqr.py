@@ -183,26 +183,3 @@ def test_bad_weights_are_refused():
         TVLQRWeights(r=0.0)
     with pytest.raises(ValueError, match="closest_point_window_s"):
         TVLQRController(RobotModel().pinned(), closest_point_window_s=-0.1)
-
-
-def test_gains_from_the_closed_form_match_pinocchios_linearization(model, plan, monkeypatch):
-    """The Riccati solve linearizes with ``closed_form`` (issue 17: a tenth of the start-up
-    time); with Pinocchio's ABA derivatives instead, as before, K and S agree to 1e-6 of
-    their size (the solver's own tolerance is rtol 1e-6)."""
-    fast = compute_gains(model, plan)
-
-    class PinocchioLinearization:
-        def __init__(self, pinned):
-            self.pinned = pinned
-
-        def linearize(self, x, u):
-            return self.pinned.linearize(np.asarray(x, dtype=float), u)
-
-        def acceleration_jacobian(self, q1, q2, dq1, dq2, u):
-            a, b = self.pinned.linearize(np.array([q1, q2, dq1, dq2]), u)
-            return tuple(a[2]), tuple(a[3]), float(b[2, 0]), float(b[3, 0])
-
-    monkeypatch.setattr(tvlqr, "ClosedFormPinned", PinocchioLinearization)
-    before = compute_gains(model, plan)
-    np.testing.assert_allclose(fast.k, before.k, rtol=0, atol=1e-6 * np.abs(before.k).max())
-    np.testing.assert_allclose(fast.s, before.s, rtol=0, atol=1e-6 * np.abs(before.s).max())

@@ -1,9 +1,9 @@
 """Time-varying LQR along a planned swing: u = u*(t) - K(t) (x - x*(t)) (paper Sec. IV-B).
 
-The error dynamics are linearized along the plan with the support's model (the closed form
-of its Pinocchio dynamics, ``closed_form``), the differential Riccati equation is integrated
-backward from Qf with SciPy, and K(t) = R^-1 B(t)^T S(t) is sampled on a uniform grid once
-per (model, plan, weights), so a tick only interpolates. The schedules are kept in memory
+The error dynamics are linearized along the plan with the support's Pinocchio model (ABA
+derivatives), the differential Riccati equation is integrated backward from Qf with SciPy,
+and K(t) = R^-1 B(t)^T S(t) is sampled on a uniform grid once per (model, plan, weights),
+so a tick only interpolates. The schedules are kept in memory
 and on disk (``gain_store``: the user's cache), so a mission's start does not solve again
 what an earlier run solved.
 """
@@ -19,7 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from acromonk_bt.closed_form import ClosedFormPinned
 from acromonk_bt.control import gain_store
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import (
@@ -79,12 +78,11 @@ def compute_gains(
 
     weights = weights if weights is not None else TVLQRWeights()
     start = time.perf_counter()
-    dynamics = ClosedFormPinned(model)  # = model.linearize to ~1e-11, a tenth of the time
     q = np.diag(weights.q_diag)
     r_inv = 1.0 / weights.r
 
     def riccati(t_s: float, s_flat: np.ndarray) -> np.ndarray:
-        a, b = dynamics.linearize(trajectory.state(t_s), trajectory.input(t_s))
+        a, b = model.linearize(trajectory.state(t_s), trajectory.input(t_s))
         s = s_flat.reshape(4, 4)
         sb = s @ b
         ds = -(q - r_inv * (sb @ sb.T) + s @ a + a.T @ s)
@@ -103,9 +101,9 @@ def compute_gains(
     times, x_ref, u_ref = sampled_plan(trajectory, period_s)
     s_grid = solution.sol(times).T.reshape(-1, 4, 4)
     k = np.empty((times.size, 4))
-    for i, (x_i, u_i) in enumerate(zip(x_ref.tolist(), u_ref.tolist(), strict=True)):
-        _, _, b1, b2 = dynamics.acceleration_jacobian(*x_i, u_i)
-        k[i] = r_inv * (b1 * s_grid[i, 2] + b2 * s_grid[i, 3])  # B = [0, 0, b1, b2]
+    for i, (x_i, u_i) in enumerate(zip(x_ref, u_ref, strict=True)):
+        _, b = model.linearize(x_i, u_i)
+        k[i] = r_inv * (b.T @ s_grid[i])[0]
     return TVLQRGains(times, k, s_grid, x_ref, u_ref, time.perf_counter() - start)
 
 
@@ -128,7 +126,7 @@ def cached_gains(
         return gains
     start = time.perf_counter()
     file_key = gain_store.schedule_key(
-        "tvlqr-gains-1",  # bump when compute_gains changes what it computes
+        "tvlqr-gains-2",  # bump when compute_gains changes what it computes
         gain_store.model_digest(model),
         digest,
         repr((weights.q_diag, weights.qf_diag, weights.r)),
