@@ -27,10 +27,10 @@ EXECUTORS = ("process", "serial", "ray")
 _PRINTED = ("energy_j", "duration_s")  # the metrics on the console; report.md has all
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "bench",
-        help="Monte Carlo campaign: scenarios x controllers x seeded trials in simulation",
+        help=help_text,
         description="Run every scenario (the paper's hardware tests and robustness sweeps) "
         "with each controller over seeded trials, in parallel; write "
         "OUT/<timestamp>/results.csv (appended as trials finish), report.md and plots. "

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -26,10 +27,10 @@ BACKENDS = ("sim", "hw")
 ESTIMATORS = ("ekf", "imu")
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "run",
-        help="run a mission tree (default: five forward brachiations in simulation)",
+        help=help_text,
         description="Run a behaviour-tree mission and print success, bars advanced, recoveries "
         "and Table IV metrics per swing and in total; write <runs-dir>/<timestamp>/ with "
         "recording.rrd (rerun), joints.png and summary.json. Exit 0 on success, 1 on mission "
@@ -88,6 +89,9 @@ def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):
 
         config = load_hw_config(args.hw_config)
         return open_backend(config, model=model, ladder=ladder, log_path=args.hw_log)
+    # nothing in a run renders with MuJoCo (rerun draws): spare importing its OpenGL
+    # bindings (glfw, ~0.1 s of start-up) unless the user asked for a GL backend
+    os.environ.setdefault("MUJOCO_GL", "disable")
     from acromonk_bt.sim.backend import SimBackend, SimConfig
     from acromonk_bt.sim.scene import SceneConfig
 

@@ -27,10 +27,10 @@ from acromonk_bt.identified import JointParameters, load_identified, write_ident
 from acromonk_bt.model import RobotModel, Support
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser = sub.add_parser(
         "sysid",
-        help="fit joint friction, armature and torque scale by replaying robot logs",
+        help=help_text,
         description="Replay the first swing of each LOG from the logged state at its release "
         "switch with the logged elbow torque, in the pinned model, and fit the elbow's "
         "armature, viscous and Coulomb friction and torque scale and the hook-on-bar damping "
