@@ -51,7 +51,7 @@ COMMANDS = {
     ),
     "sysid": Command(
         "acromonk_bt.commands.sysid_cmd",
-        "fit hook-on-bar and elbow damping by replaying a robot log's torques in the sim",
+        "fit joint friction, armature and torque scale by replaying robot logs",
     ),
     "bench": Command(
         "acromonk_bt.commands.bench_cmd",
