@@ -9,16 +9,19 @@ motor:
   torque_limit_nm: 3.5       # the paper's runs peak at 3.5 N m (Table IV)
   abort_torque_nm: 8.0       # a request beyond this is a controller bug: stop
   velocity_limit_rad_s: 20.0
+  velocity_noise_rad_s: 0.05   # the moteus velocity estimate's white noise (the EKF's figure)
   watchdog_timeout_s: 0.02   # six missed ticks at 300 Hz and the moteus stops by itself
 imu:
   source: pi3hat
   mounting_rpy_deg: [0.0, 0.0, 0.0]
+  gyro_noise_rad_s: 0.03       # per axis (the EKF's figure)
   rest_rate_limit_rad_s: 0.05  # the authors' pre-start condition
   max_missing_readings: 1
 control:
   rate_hz: 300.0
   deadline_margin_s: 0.002
 start:
+  rest_window_s: 0.2           # the pre-start rates: RMS over this window against the limit
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
 estop:

@@ -12,10 +12,12 @@ motor:
   torque_limit_nm: 3.5
   abort_torque_nm: 8.0
   velocity_limit_rad_s: 20.0
+  velocity_noise_rad_s: 0.05   # the moteus velocity estimate's white noise (the EKF's figure)
   watchdog_timeout_s: 0.05     # above one period plus the deadline margin
 imu:
   source: virtual
   mounting_rpy_deg: [0.0, 0.0, 0.0]
+  gyro_noise_rad_s: 0.03       # per axis (the EKF's figure)
   rest_rate_limit_rad_s: 0.05
   max_missing_readings: 1
 control:
@@ -25,6 +27,7 @@ control:
   # virtual bus tolerates 20 ms; the fault tests check the monitor itself.
   deadline_margin_s: 0.02
 start:
+  rest_window_s: 0.2           # the pre-start rates: RMS over this window against the limit
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
 estop:

@@ -67,7 +67,10 @@ def test_hw_run_stops_on_ctrl_c_with_exit_code_130(tmp_path):
     log_path = tmp_path / "ticks.csv"
     config = yaml.safe_load(VIRTUAL.read_text())
     # Ctrl-C is under test, not the host's timing: lenient monitors and the light plant
-    config["motor"].update(watchdog_timeout_s=0.5, velocity_limit_rad_s=40.0)
+    config["motor"].update(
+        watchdog_timeout_s=0.5, velocity_limit_rad_s=40.0, velocity_noise_rad_s=0.0
+    )
+    config["imu"]["gyro_noise_rad_s"] = 0.0  # the pinned plant's sensors are ideal
     config["control"].update(rate_hz=50.0, deadline_margin_s=0.1)
     config["virtual"]["plant"] = "pinned"
     lenient = tmp_path / "virtual.yaml"

@@ -41,9 +41,13 @@ def _config(channel: str, **motor: float) -> object:
     return parse_hw_config(
         {
             "bus": {"transport": "python-can", "interface": "virtual", "channel": channel},
-            "motor": {"watchdog_timeout_s": WATCHDOG_S, **motor},
-            "imu": {"source": "virtual"},
+            # the pinned plant's sensors are ideal
+            "motor": {"watchdog_timeout_s": WATCHDOG_S, "velocity_noise_rad_s": 0.0, **motor},
+            "imu": {"source": "virtual", "gyro_noise_rad_s": 0.0},
             "control": {"rate_hz": RATE_HZ, "deadline_margin_s": MARGIN_S},
+            # ideal sensors: one pre-start sample shows the robot at rest, and command 1 is
+            # the only stop before the torque commands (the window: test_hw_virtual.py)
+            "start": {"rest_window_s": PERIOD_S},
             "estop": {"source": "moteus_aux", "aux_port": 2, "pin": 0, "pressed_level": 1},
             "virtual": {"plant": "pinned"},
         },
@@ -348,9 +352,11 @@ def test_sigterm_ends_the_process_with_the_motor_stopped(tmp_path):
         from acromonk_bt.hw.config import parse_hw_config
         config = parse_hw_config({{
             "bus": {{"transport": "python-can", "interface": "virtual", "channel": "{channel}"}},
-            "imu": {{"source": "virtual"}}, "virtual": {{"plant": "pinned"}},
-            "motor": {{"watchdog_timeout_s": {WATCHDOG_S}}},
-            "control": {{"rate_hz": {RATE_HZ}, "deadline_margin_s": {MARGIN_S}}}}})
+            "imu": {{"source": "virtual", "gyro_noise_rad_s": 0.0}},
+            "virtual": {{"plant": "pinned"}},
+            "motor": {{"watchdog_timeout_s": {WATCHDOG_S}, "velocity_noise_rad_s": 0.0}},
+            "control": {{"rate_hz": {RATE_HZ}, "deadline_margin_s": {MARGIN_S}}},
+            "start": {{"rest_window_s": {PERIOD_S}}}}})
         backend = open_backend(config, log_path=r"{log_path}")
         try:
             backend.reset(InitialCondition(fixed_point=FixedPoint.B))

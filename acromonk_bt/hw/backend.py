@@ -184,44 +184,64 @@ class HwBackend:
         self._tick, self._missing_imu = 0, 0
         self._torque_request_nm = self._torque_sent_nm = 0.0
         self._start_s = time.monotonic()
-        try:
-            results = self._run(
-                self._cycle(self._controller.make_stop(query=True)), _PRESTART_TIMEOUT_S
-            )
-        except TimeoutError:
-            self._fail(
-                f"pre-start check: no reply from motor {self.config.motor.id} on {self.bus_name}"
-            )
-        values = self._reply_values(results)
-        if values is None:
-            self._fail(
-                f"pre-start check: no reply from motor {self.config.motor.id} on {self.bus_name}"
-            )
-        imu = self._imu_reading(results)
-        if imu is None:
-            self._fail(f"pre-start check: no IMU reading (imu.source = {self.config.imu.source})")
-        frame = self._make_frame(values, imu)
+        frames, values = self._watch_at_rest()
+        frame = frames[-1]
+        imu_config = self.config.imu
         self._guard(
-            lambda: check_motor_reply(
-                self.config.motor.id,
+            lambda: check_at_rest(
+                np.array([f.imu_gyro_rad_s for f in frames]),
+                np.array([f.elbow_vel_rad_s for f in frames]),
+                imu_config.rest_rate_limit_rad_s,
+                imu_config.gyro_noise_rad_s,
+                self.config.motor.velocity_noise_rad_s,
+                len(frames) * self.control_period_s,
+            )
+        )
+        self._guard(lambda: self._check_pose(initial, frame))
+        self._frame = frame
+        self._log_tick(frame, values, 0.0, 0.0, event="reset")
+        self._next_tick_s = time.monotonic() + self.control_period_s
+        return frame
+
+    def _watch_at_rest(self) -> tuple[list[SensorFrame], dict[int, Any]]:
+        """``start.rest_window_s`` of stop commands with a query, one per control period:
+        the motor stays stopped, the frames show whether the robot hangs still. Returns the
+        frames and the last reply's registers."""
+        motor_id = self.config.motor.id
+        no_reply = f"pre-start check: no reply from motor {motor_id} on {self.bus_name}"
+        count = max(1, round(self.config.start.rest_window_s / self.control_period_s))
+        frames: list[SensorFrame] = []
+        next_s = time.monotonic()
+        for _ in range(count):
+            time.sleep(max(0.0, next_s - time.monotonic()))
+            next_s += self.control_period_s
+            try:
+                results = self._run(
+                    self._cycle(self._controller.make_stop(query=True)), _PRESTART_TIMEOUT_S
+                )
+            except TimeoutError:
+                self._fail(no_reply)
+            values = self._reply_values(results)
+            if values is None:
+                self._fail(no_reply)
+            imu = self._imu_reading(results)
+            if imu is None:
+                self._fail(
+                    f"pre-start check: no IMU reading (imu.source = {self.config.imu.source})"
+                )
+            frame = self._make_frame(values, imu)
+            self._guard(
+                check_motor_reply,
+                motor_id,
                 int(values.get(Register.MODE, -1)),
                 int(values.get(Register.FAULT, 0)),
                 Mode.STOPPED,
                 frame.elbow_vel_rad_s,
                 math.inf,
             )
-        )
-        self._check_estop_input(values)
-        self._guard(
-            lambda: check_at_rest(
-                frame.imu_gyro_rad_s, frame.elbow_vel_rad_s, self.config.imu.rest_rate_limit_rad_s
-            )
-        )
-        self._guard(lambda: self._check_pose(initial, frame))
-        self._frame = frame
-        self._log_tick(frame, values, 0.0, event="reset")
-        self._next_tick_s = time.monotonic() + self.control_period_s
-        return frame
+            self._check_estop_input(values)
+            frames.append(frame)
+        return frames, values
 
     def read(self) -> SensorFrame:
         if self._frame is None:
@@ -250,13 +270,14 @@ class HwBackend:
         self._check_signal()
         margin_s = self.config.control.deadline_margin_s
         late_s = time.monotonic() - self._next_tick_s
+        if late_s < 0.0:
+            time.sleep(-late_s)
+            late_s = time.monotonic() - self._next_tick_s  # a sleep can overshoot too
         if late_s > margin_s:
             self._fail(
                 f"deadline: tick {self._tick + 1} started {late_s * 1e3:.2f} ms late "
                 f"(margin {margin_s * 1e3:.2f} ms)"
             )
-        if late_s < 0.0:
-            time.sleep(-late_s)
         self._check_signal()
         self._tick += 1
         motor = self.config.motor
@@ -283,7 +304,7 @@ class HwBackend:
         self._missing_imu = 0 if imu is not None else self._missing_imu + 1
         frame = self._make_frame(values, imu)
         self._frame = frame
-        self._log_tick(frame, values, cycle_s)
+        self._log_tick(frame, values, late_s, cycle_s)
         if self._missing_imu > self.config.imu.max_missing_readings:
             self._fail(f"IMU: no reading for {self._missing_imu} consecutive ticks")
         self._check_estop_input(values)
@@ -330,7 +351,11 @@ class HwBackend:
         return await self._transport.cycle([command], request_attitude=self._imu.request_attitude)
 
     def _run(self, coroutine: Any, timeout_s: float) -> Any:
-        return self._loop.run_until_complete(asyncio.wait_for(coroutine, timeout_s))
+        """Run one CAN exchange to completion; ``TimeoutError`` when ``timeout_s`` passes."""
+        try:
+            return self._loop.run_until_complete(asyncio.wait_for(coroutine, timeout_s))
+        except asyncio.TimeoutError:  # before Python 3.11 not the builtin TimeoutError
+            raise TimeoutError(f"no reply within {timeout_s} s") from None
 
     def query(self) -> tuple[dict[int, Any], ImuReading | None]:
         """One query (no command): motor registers and the IMU sample, for ``hw check``."""
@@ -401,10 +426,10 @@ class HwBackend:
                 f"(tolerance {tolerance} rad)"
             )
 
-    def _guard(self, check: Callable[[], Any]) -> Any:
-        """Run a check; a SafetyStop from it stops the motor first."""
+    def _guard(self, check: Callable[..., Any], *args: Any) -> Any:
+        """Run ``check(*args)``; a SafetyStop from it stops the motor first."""
         try:
-            return check()
+            return check(*args)
         except SafetyStop as stop:
             self._fail(stop.reason, stop.exit_code)
 
@@ -490,7 +515,12 @@ class HwBackend:
         return f"{bus.interface} {bus.channel}"
 
     def _log_tick(
-        self, frame: SensorFrame, values: dict[int, Any], cycle_s: float, event: str = ""
+        self,
+        frame: SensorFrame,
+        values: dict[int, Any],
+        late_s: float,
+        cycle_s: float,
+        event: str = "",
     ) -> None:
         self._log.row(
             tick=self._tick,
@@ -504,6 +534,7 @@ class HwBackend:
             fault=frame.motor_fault,
             imu_gyro_z_rad_s=float(np.asarray(frame.imu_gyro_rad_s)[2]),
             valid=int(frame.valid),
+            late_s=late_s,
             cycle_s=cycle_s,
             event=event,
         )

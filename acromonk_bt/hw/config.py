@@ -14,6 +14,7 @@ from typing import Any
 import yaml
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.hw.safety import rest_window_needed_s
 from acromonk_bt.ladder import Ladder
 
 TRANSPORTS = ("python-can", "pi3hat")
@@ -42,6 +43,8 @@ class MotorConfig:
     abort_torque_nm: float = 8.0  # a request beyond this is a bug upstream: stop
     velocity_limit_rad_s: float = 20.0  # a measured elbow rate beyond this: stop
     watchdog_timeout_s: float = 0.02  # the moteus stops by itself without commands
+    # white noise (std) of the moteus velocity estimate: the EKF's figure (estimation/ekf.py)
+    velocity_noise_rad_s: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -51,6 +54,7 @@ class ImuConfig:
     source: str = "pi3hat"
     mounting_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
     rest_rate_limit_rad_s: float = 0.05  # pre-start check: the robot hangs still
+    gyro_noise_rad_s: float = 0.03  # white noise (std) per axis: the EKF's figure
     max_missing_readings: int = 1  # consecutive dropouts tolerated before a stop
 
 
@@ -70,9 +74,11 @@ class ControlConfig:
 
 @dataclass(frozen=True)
 class StartConfig:
-    """The pre-start check: how far the measured pose may be from the first node's, and the
-    ladder spacing that places B and F when no mission gives a ladder."""
+    """The pre-start check: how long the robot is watched at rest, how far the measured pose
+    may be from the first node's, and the ladder spacing that places B and F when no
+    mission gives a ladder."""
 
+    rest_window_s: float = 0.2  # the rates are judged over this many seconds of samples
     pose_tolerance_rad: float = 0.35
     ladder_spacing_m: float = 0.34
 
@@ -143,10 +149,13 @@ _LIMITS: dict[str, tuple[float, float, bool]] = {
     "motor.abort_torque_nm": (0.0, 100.0, False),
     "motor.velocity_limit_rad_s": (0.1, 40.0, False),
     "motor.watchdog_timeout_s": (0.001, 2.0, False),
-    "imu.rest_rate_limit_rad_s": (0.0, 1.0, False),
+    "motor.velocity_noise_rad_s": (0.0, 1.0, False),
+    "imu.rest_rate_limit_rad_s": (0.001, 1.0, False),
+    "imu.gyro_noise_rad_s": (0.0, 1.0, False),
     "imu.max_missing_readings": (0, 10, True),
     "control.rate_hz": (10.0, 2000.0, False),
     "control.deadline_margin_s": (0.0001, 1.0, False),
+    "start.rest_window_s": (0.01, 5.0, False),
     "start.pose_tolerance_rad": (0.0, math.pi, False),
     "start.ladder_spacing_m": (0.1, 1.0, False),
     "estop.aux_port": (1, 2, True),
@@ -234,6 +243,16 @@ def _check_consistency(config: HwConfig) -> None:
             f"{max(2.0 * period_s, period_s + margin_s):.4f} s (two control periods, and one "
             "period plus the deadline margin)",
             "the motor would time out between regular commands",
+        )
+    noise_rad_s = max(motor.velocity_noise_rad_s, imu.gyro_noise_rad_s)
+    needed_s = rest_window_needed_s(imu.rest_rate_limit_rad_s, noise_rad_s, period_s)
+    if config.start.rest_window_s < needed_s:
+        raise UsageError(
+            where,
+            f"start.rest_window_s = {config.start.rest_window_s} is too short for "
+            f"{noise_rad_s} rad/s of rate noise against imu.rest_rate_limit_rad_s = "
+            f"{imu.rest_rate_limit_rad_s}: a robot at rest would be refused",
+            f"use at least {math.ceil(needed_s * 100) / 100:.2f} s",
         )
     if imu.source == "pi3hat" and bus.transport != "pi3hat":
         raise UsageError(where, "imu.source = pi3hat needs bus.transport = pi3hat")

@@ -23,6 +23,7 @@ COLUMNS = (
     "fault",
     "imu_gyro_z_rad_s",
     "valid",
+    "late_s",  # how late the tick's command went out against its schedule
     "cycle_s",
     "event",
 )

@@ -18,6 +18,9 @@ from acromonk_bt.hw.motor import fault_name
 
 EXIT_FAULT = 1
 EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}
+# how many standard deviations of the noise's mean square a robot at rest stays under the
+# pre-start bound: with chi-square tails, a false refusal well under once in 10^4 starts
+REST_NOISE_SIGMAS = 4.0
 
 
 class SafetyStop(BackendStop):
@@ -62,19 +65,69 @@ def check_estop(values: dict, port: int, pin: int, pressed_level: int) -> None:
         raise SafetyStop(f"e-stop pressed (moteus aux{port} pin {pin})")
 
 
-def check_at_rest(gyro_rad_s: np.ndarray, elbow_vel_rad_s: float, limit_rad_s: float) -> None:
-    """Pre-start: the robot hangs still (IMU rates and elbow rate under ``limit_rad_s``)."""
-    rate = float(np.max(np.abs(gyro_rad_s)))
-    if not rate < limit_rad_s:
+def rest_bound_rad_s(limit_rad_s: float, noise_rad_s: float) -> float:
+    """The RMS a rate at the rest limit reads through white sensor noise of std
+    ``noise_rad_s``: the mean squares of signal and noise add."""
+    return math.hypot(limit_rad_s, noise_rad_s)
+
+
+def rest_window_needed_s(limit_rad_s: float, noise_rad_s: float, period_s: float) -> float:
+    """The shortest window (whole periods) in which a robot at rest stays clear of the bound.
+
+    At rest, the mean square of N noise samples over ``noise_rad_s**2`` is chi-square/N:
+    mean 1, standard deviation sqrt(2/N). The bound sits ``limit**2 / noise**2`` above that
+    mean; ``REST_NOISE_SIGMAS`` deviations need N >= 2 (sigmas noise**2 / limit**2)**2.
+    """
+    if noise_rad_s == 0.0:
+        return period_s
+    ratio = REST_NOISE_SIGMAS * noise_rad_s**2 / limit_rad_s**2
+    return max(1, math.ceil(2.0 * ratio**2)) * period_s
+
+
+def _rest_rms(
+    name: str, rates_rad_s: np.ndarray, limit: float, noise: float, window_s: float, hint: str
+) -> None:
+    rms = float(np.max(np.sqrt(np.mean(np.square(rates_rad_s), axis=0))))
+    bound = rest_bound_rad_s(limit, noise)
+    if not rms < bound:
         raise SafetyStop(
-            f"pre-start check: IMU rate {rate:.3f} rad/s is not below {limit_rad_s} rad/s "
-            "(wait until the robot hangs still)"
+            f"pre-start check: {name} {rms:.3f} rad/s RMS over {window_s:.2f} s is not below "
+            f"{bound:.3f} rad/s (the {limit} rad/s rest limit through {noise} rad/s of "
+            f"sensor noise; {hint})"
         )
-    if not abs(elbow_vel_rad_s) < limit_rad_s:
-        raise SafetyStop(
-            f"pre-start check: elbow rate {elbow_vel_rad_s:+.3f} rad/s is not below "
-            f"{limit_rad_s} rad/s"
-        )
+
+
+def check_at_rest(
+    gyro_rad_s: np.ndarray,
+    elbow_vel_rad_s: np.ndarray,
+    limit_rad_s: float,
+    gyro_noise_rad_s: float,
+    elbow_noise_rad_s: float,
+    window_s: float,
+) -> None:
+    """Pre-start: the robot hangs still over a window of samples.
+
+    Each rate's RMS over the window (per IMU axis, shape (N, 3); the elbow, shape (N,)) must
+    be below what a rate of ``limit_rad_s`` reads through that sensor's noise. The RMS, not
+    the mean: a robot swinging through its turning point in the window has a mean rate
+    near zero.
+    """
+    _rest_rms(
+        "IMU rate",
+        np.asarray(gyro_rad_s, dtype=float).reshape(-1, 3),
+        limit_rad_s,
+        gyro_noise_rad_s,
+        window_s,
+        "wait until the robot hangs still",
+    )
+    _rest_rms(
+        "elbow rate",
+        np.asarray(elbow_vel_rad_s, dtype=float).reshape(-1, 1),
+        limit_rad_s,
+        elbow_noise_rad_s,
+        window_s,
+        "wait until the arm hangs still",
+    )
 
 
 def gravity_angle_rad(r_expected: np.ndarray, attitude_wxyz: np.ndarray) -> float:

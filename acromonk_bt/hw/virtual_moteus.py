@@ -1,9 +1,10 @@
 """A simulated moteus on a python-can virtual bus, for hardware-in-the-loop tests.
 
 It answers moteus register frames, decoded and encoded with the moteus library's own
-multiplex code, drives a plant (anything with the ``Backend`` interface: ``PinnedPlant``
-or the MuJoCo scene) in real time or in lockstep with the commands, and serves the plant's
-IMU through ``VirtualImu``. ``FaultPlan`` injects the failures the safety layer must catch.
+multiplex code, with the readings of a plant (``plant_clock``: the MuJoCo scene or the
+pinned model on its own real-time clock in its own process, or any ``Backend`` in lockstep
+with the commands), and serves the plant's IMU through ``VirtualImu``. ``FaultPlan``
+injects the failures the safety layer must catch.
 """
 
 from __future__ import annotations
@@ -20,9 +21,10 @@ import can
 from moteus import multiplex as mp
 from moteus.protocol import Mode, Register, Writer, parse_registers
 
-from acromonk_bt.backend import Backend, InitialCondition, SensorFrame
+from acromonk_bt.backend import InitialCondition, SensorFrame
 from acromonk_bt.hw.imu import ImuReading
 from acromonk_bt.hw.motor import MotorConvention
+from acromonk_bt.hw.plant_clock import PlantDriver
 
 log = logging.getLogger(__name__)
 
@@ -46,7 +48,6 @@ _ENCODERS: dict[int, Callable[[Writer, float, int], None]] = {
     Register.AUX2_GPIO_STATUS: Writer.write_int,
 }
 _READ_ERROR_UNKNOWN_REGISTER = 1
-_MAX_CATCH_UP_STEPS = 1000  # how far a plant catches up after a stalled host, at most
 _SUPPLY_V = 24.0
 _BOARD_TEMPERATURE_C = 35.0
 _QDD100_TORQUE_CONSTANT_NM_A = 0.106 * 6.0  # at the output of its 6:1 planetary stage
@@ -81,12 +82,10 @@ def _reached(count: int, start: int | None) -> bool:
 class VirtualMoteus:
     """One moteus (id ``motor_id``) on python-can virtual ``channel``, driving ``plant``.
 
-    Before answering a frame the plant is brought to the frame's time under the torque
-    applied so far: with ``realtime`` the wall time since the first torque command (as a
-    robot lives: a stalled host finds it further on; before that command it hangs at rest
-    where ``reset`` put it), else one control period per torque command received before
-    (deterministic, for tests that compare with an offline integration). Every frame
-    that writes a mode counts as one command. Like the firmware it obeys the watchdog: a
+    Every frame is answered at once with the plant's reading for that moment (``reading``:
+    the latest a real-time plant published, or a lockstep plant stepped to the commands so
+    far). Every frame that writes a mode counts as one command; the first torque command
+    releases a plant held where it was placed. Like the firmware it obeys the watchdog: a
     position command not followed by another within its ``watchdog_timeout`` drops to
     TIMEOUT mode (zero torque) until a stop command.
     """
@@ -94,14 +93,12 @@ class VirtualMoteus:
     def __init__(
         self,
         channel: str,
-        plant: Backend,
+        plant: PlantDriver,
         motor_id: int = 1,
         convention: MotorConvention | None = None,
         faults: FaultPlan | None = None,
-        realtime: bool = True,
     ) -> None:
         self.channel = channel
-        self.realtime = realtime
         self.plant = plant
         self.motor_id = int(motor_id)
         self.convention = convention if convention is not None else MotorConvention()
@@ -109,9 +106,7 @@ class VirtualMoteus:
         self.mode = Mode.STOPPED
         self.fault = 0
         self.commands = 0
-        self._torque_commands = 0
-        self._steps = 0  # plant steps since reset
-        self._clock_start_s: float | None = None  # wall time of the first torque command
+        self.torque_commands = 0
         self._offset_rev = 0.0
         self._torque_motor_nm = 0.0  # raw moteus direction
         self._watchdog_s = math.inf
@@ -127,11 +122,11 @@ class VirtualMoteus:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         """Place the plant (the robot hangs there, motor stopped)."""
         with self._lock:
-            self._frame = self._sample = self.plant.reset(initial, seed)
             self.mode, self.fault, self.commands = Mode.STOPPED, 0, 0
-            self._torque_commands = self._steps = 0
-            self._clock_start_s = None
+            self.torque_commands = 0
             self._torque_motor_nm = 0.0
+            self._watchdog_s = math.inf
+            self._frame = self._sample = self.plant.reset(initial, seed)
             return self._frame
 
     def latest(self) -> SensorFrame | None:
@@ -141,6 +136,7 @@ class VirtualMoteus:
 
     # bus side -----------------------------------------------------------------------------
     def start(self) -> VirtualMoteus:
+        """Answer frames from now on; a plant not placed yet hangs at B on bar 1."""
         if self._frame is None:
             self.reset(InitialCondition())
         self._running.set()
@@ -154,6 +150,7 @@ class VirtualMoteus:
             self._thread.join(timeout=1.0)
             self._thread = None
         self._bus.shutdown()
+        self.plant.close()
 
     def __enter__(self) -> VirtualMoteus:
         return self.start()
@@ -178,23 +175,24 @@ class VirtualMoteus:
         with self._lock:
             overdue = time.monotonic() - self._last_command_s > self._watchdog_s
             if self.mode == Mode.POSITION and overdue:
-                self._advance(time.monotonic())
                 self.mode, self._torque_motor_nm = Mode.TIMEOUT, 0.0
                 self.plant.apply(0.0)  # from here on, the plant swings freely
 
     def _handle(self, message: can.Message) -> None:
         parsed = parse_registers(bytes(message.data))
         with self._lock:
-            self._advance(time.monotonic())
-            if Register.MODE in parsed.command:
+            self._frame = self.plant.reading(self.torque_commands)
+            command = Register.MODE in parsed.command
+            if command:
                 self.commands += 1
                 self._last_command_s = time.monotonic()
             self._apply_writes(parsed.command)
-            if Register.MODE in parsed.command and self.mode == Mode.POSITION:
-                self._torque_commands += 1
-                if self._clock_start_s is None:
-                    self._clock_start_s = time.monotonic()
-            self.plant.apply(self.convention.elbow_nm(self._torque_motor_nm))
+            if command:
+                if self.mode == Mode.POSITION:
+                    self.torque_commands += 1
+                    if self.torque_commands == 1:
+                        self.plant.release()
+                self.plant.apply(self.convention.elbow_nm(self._torque_motor_nm))
             reply = self._encode_reply(parsed.query) if parsed.query else None
             self._sample = self._frame  # what the IMU reports for this cycle
             count = self.commands
@@ -212,21 +210,6 @@ class VirtualMoteus:
                     bitrate_switch=True,
                 )
             )
-
-    def _advance(self, now_s: float) -> None:
-        """Step the plant, under the torque applied so far, to the time of a frame at ``now_s``."""
-        if self.realtime:
-            if self._clock_start_s is None:
-                return
-            elapsed_s = now_s - self._clock_start_s
-            target = math.floor(elapsed_s / self.plant.control_period_s + 0.5)
-        else:
-            target = self._torque_commands
-        for _ in range(min(target - self._steps, _MAX_CATCH_UP_STEPS)):
-            self.plant.step()
-        if target > self._steps:
-            self._frame = self.plant.read()
-            self._steps = target  # after a very long stall the plant skips the rest
 
     def _apply_writes(self, command: dict[int, float]) -> None:
         if _reached(self.commands, self.faults.fault_from):
