@@ -24,6 +24,7 @@ from acromonk_bt.hw import SafetyStop, open_backend
 from acromonk_bt.hw.config import parse_hw_config
 from acromonk_bt.hw.motor import MotorConvention, make_torque_command
 from acromonk_bt.hw.plant import PinnedPlant
+from acromonk_bt.hw.plant_clock import LockstepPlant
 from acromonk_bt.hw.virtual_moteus import VirtualMoteus
 
 ROBOT_MARGIN_S = 0.002  # configs/robot.yaml's deadline margin
@@ -33,9 +34,10 @@ def _backend(rate_hz: float, log_path: Path):
     config = parse_hw_config(
         {
             "bus": {"interface": "virtual", "channel": f"bench-{uuid.uuid4().hex[:8]}"},
-            "imu": {"source": "virtual"},
+            # the pinned plant's sensors are ideal (a short pre-start window will do)
+            "imu": {"source": "virtual", "gyro_noise_rad_s": 0.0},
             # a lenient monitor: measure every reply instead of stopping at the first late one
-            "motor": {"watchdog_timeout_s": 0.2},
+            "motor": {"watchdog_timeout_s": 0.2, "velocity_noise_rad_s": 0.0},
             "control": {"rate_hz": rate_hz, "deadline_margin_s": 0.05},
             "virtual": {"plant": "pinned"},
         },
@@ -50,7 +52,7 @@ def round_trips(cycles: int) -> np.ndarray:
     """Back-to-back cycles, no waiting: seconds per torque command and its reply."""
     channel = f"bench-{uuid.uuid4().hex[:8]}"
     # lockstep: every command steps the plant once, as every tick of a real-time run does
-    device = VirtualMoteus(channel, PinnedPlant(), realtime=False).start()
+    device = VirtualMoteus(channel, LockstepPlant(PinnedPlant())).start()
     transport = moteus.Transport([moteus.PythonCanDevice(interface="virtual", channel=channel)])
     controller = moteus.Controller(id=1, transport=transport)
     convention = MotorConvention()

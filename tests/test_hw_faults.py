@@ -34,6 +34,7 @@ RATE_HZ = 25.0
 PERIOD_S = 1.0 / RATE_HZ
 MARGIN_S = 0.03
 WATCHDOG_S = 0.2
+REALTIME_PRIORITY = 10  # configs/virtual.yaml's
 FAULT_AT = 15  # command count at which a fault is injected: mid-swing (the robot falls from B)
 
 
@@ -44,7 +45,12 @@ def _config(channel: str, **motor: float) -> object:
             # the pinned plant's sensors are ideal
             "motor": {"watchdog_timeout_s": WATCHDOG_S, "velocity_noise_rad_s": 0.0, **motor},
             "imu": {"source": "virtual", "gyro_noise_rad_s": 0.0},
-            "control": {"rate_hz": RATE_HZ, "deadline_margin_s": MARGIN_S},
+            # real-time scheduling where permitted: a busy machine must not trip the monitors
+            "control": {
+                "rate_hz": RATE_HZ,
+                "deadline_margin_s": MARGIN_S,
+                "realtime_priority": REALTIME_PRIORITY,
+            },
             # ideal sensors: one pre-start sample shows the robot at rest, and command 1 is
             # the only stop before the torque commands (the window: test_hw_virtual.py)
             "start": {"rest_window_s": PERIOD_S},

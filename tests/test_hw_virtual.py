@@ -230,7 +230,7 @@ def test_the_virtual_robot_at_rest_starts_on_every_seed():
             backend.reset(InitialCondition(fixed_point=FixedPoint.B), seed)
             # the plant moved on through the 0.2 s window: fresh samples, not one held frame
             # (at least half of it, whatever the plant's lag on a busy machine)
-            assert device.plant.steps >= 0.1 * config.control.rate_hz
+            assert device.plant.steps * device.plant.spec.step_s >= 0.1
     finally:
         backend.close()
     assert bound == pytest.approx(0.0707, abs=1e-4)
@@ -300,7 +300,7 @@ def test_the_loop_never_waits_for_the_plant():
     finally:
         backend.close()
     # its clock ran on while it was stopped: now it is at the wall time, not 30 steps behind
-    expected = (released_s - device.plant.clock_start_s) * config.control.rate_hz
+    expected = (released_s - device.plant.clock_start_s) / device.plant.spec.step_s
     assert device.plant.steps >= expected
     assert backend.failure is None
 

@@ -43,6 +43,7 @@ def plant_spec(
         urdf_path=model.urdf_path if model is not None else None,
         elbow_vel_noise_rad_s=config.motor.velocity_noise_rad_s,
         gyro_noise_rad_s=config.imu.gyro_noise_rad_s,
+        realtime_priority=config.control.realtime_priority,
     )
 
 

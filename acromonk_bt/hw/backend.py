@@ -18,7 +18,7 @@ import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, NoReturn, Protocol
 
 import can
 import moteus
@@ -50,6 +50,7 @@ from acromonk_bt.hw.safety import (
     check_torque_request,
     gravity_angle_rad,
 )
+from acromonk_bt.hw.scheduling import back_to_normal, raise_to_realtime
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import IMU_FRAME, RobotModel, motor_sign, wrap_angle
 
@@ -164,6 +165,7 @@ class HwBackend:
         self._estop_reason: str | None = None
         self._old_handlers: dict[int, Any] = {}
         self._closed = False
+        self._realtime = False
         self._tick = 0
         self._start_s = 0.0
         self._next_tick_s = 0.0
@@ -175,6 +177,8 @@ class HwBackend:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         """Stop the motor, check the robot hangs still where the first node expects it."""
         self._install_signal_handlers()
+        if not self._realtime:
+            self._realtime = raise_to_realtime(self.config.control.realtime_priority, "hw loop")
         # Everything allocated so far leaves the garbage collector's view: a full collection
         # over a large heap stalls a tick by tens of ms; the run's own garbage stays collected.
         gc.freeze()
@@ -184,24 +188,38 @@ class HwBackend:
         self._tick, self._missing_imu = 0, 0
         self._torque_request_nm = self._torque_sent_nm = 0.0
         self._start_s = time.monotonic()
-        frames, values = self._watch_at_rest()
+        frames, values = self._wait_for_rest()
         frame = frames[-1]
-        imu_config = self.config.imu
-        self._guard(
-            lambda: check_at_rest(
-                np.array([f.imu_gyro_rad_s for f in frames]),
-                np.array([f.elbow_vel_rad_s for f in frames]),
-                imu_config.rest_rate_limit_rad_s,
-                imu_config.gyro_noise_rad_s,
-                self.config.motor.velocity_noise_rad_s,
-                len(frames) * self.control_period_s,
-            )
-        )
         self._guard(lambda: self._check_pose(initial, frame))
         self._frame = frame
         self._log_tick(frame, values, 0.0, 0.0, event="reset")
         self._next_tick_s = time.monotonic() + self.control_period_s
         return frame
+
+    def _wait_for_rest(self) -> tuple[list[SensorFrame], dict[int, Any]]:
+        """Windows of samples one after another until one shows the robot at rest (a robot
+        just hung on its bar settles); after ``start.rest_timeout_s`` the last refusal stops."""
+        start, imu, motor = self.config.start, self.config.imu, self.config.motor
+        windows = max(1, math.floor(start.rest_timeout_s / start.rest_window_s + 1e-9))
+        refusal = ""
+        for _ in range(windows):
+            frames, values = self._watch_at_rest()
+            try:
+                check_at_rest(
+                    np.array([f.imu_gyro_rad_s for f in frames]),
+                    np.array([f.elbow_vel_rad_s for f in frames]),
+                    imu.rest_rate_limit_rad_s,
+                    imu.gyro_noise_rad_s,
+                    motor.velocity_noise_rad_s,
+                    frames[-1].time_s - frames[0].time_s + self.control_period_s,
+                )
+            except SafetyStop as stop:
+                refusal = stop.reason
+                continue
+            return frames, values
+        self._fail(
+            f"{refusal}, still after {start.rest_timeout_s:g} s (wait until the robot hangs still)"
+        )
 
     def _watch_at_rest(self) -> tuple[list[SensorFrame], dict[int, Any]]:
         """``start.rest_window_s`` of stop commands with a query, one per control period:
@@ -333,6 +351,8 @@ class HwBackend:
                 self._log.row(tick=self._tick, time_s=self._now_s(), event="closed")
             self._log.close()
             self._restore_signal_handlers()
+            if self._realtime:
+                back_to_normal()
             gc.unfreeze()
             close_transport = getattr(self._transport, "close", None)
             if close_transport is not None:  # older Pi3HatRouter versions have none
@@ -433,7 +453,7 @@ class HwBackend:
         except SafetyStop as stop:
             self._fail(stop.reason, stop.exit_code)
 
-    def _fail(self, reason: str, exit_code: int = 1) -> None:
+    def _fail(self, reason: str, exit_code: int = 1) -> NoReturn:
         """Stop the motor, log the reason, remember it and raise it."""
         self._send_stop()
         self._failure = SafetyStop(reason, exit_code)

@@ -66,6 +66,9 @@ class ControlConfig:
     # A tick that starts, or a reply that comes, later than this: stop. On the robot well
     # under a period; a loaded desktop running the virtual bus needs more (bench_can.py).
     deadline_margin_s: float = 0.002
+    # SCHED_FIFO priority (1-99) for the control process (and the virtual plant) during a
+    # run, 0 for normal scheduling; not permitted: a warning and normal scheduling
+    realtime_priority: int = 0
 
     @property
     def period_s(self) -> float:
@@ -79,6 +82,7 @@ class StartConfig:
     mission gives a ladder."""
 
     rest_window_s: float = 0.2  # the rates are judged over this many seconds of samples
+    rest_timeout_s: float = 1.0  # windows follow one another until one is at rest, this long
     pose_tolerance_rad: float = 0.35
     ladder_spacing_m: float = 0.34
 
@@ -155,7 +159,9 @@ _LIMITS: dict[str, tuple[float, float, bool]] = {
     "imu.max_missing_readings": (0, 10, True),
     "control.rate_hz": (10.0, 2000.0, False),
     "control.deadline_margin_s": (0.0001, 1.0, False),
+    "control.realtime_priority": (0, 99, True),
     "start.rest_window_s": (0.01, 5.0, False),
+    "start.rest_timeout_s": (0.01, 60.0, False),
     "start.pose_tolerance_rad": (0.0, math.pi, False),
     "start.ladder_spacing_m": (0.1, 1.0, False),
     "estop.aux_port": (1, 2, True),
@@ -253,6 +259,13 @@ def _check_consistency(config: HwConfig) -> None:
             f"{noise_rad_s} rad/s of rate noise against imu.rest_rate_limit_rad_s = "
             f"{imu.rest_rate_limit_rad_s}: a robot at rest would be refused",
             f"use at least {math.ceil(needed_s * 100) / 100:.2f} s",
+        )
+    if config.start.rest_timeout_s < config.start.rest_window_s:
+        raise UsageError(
+            where,
+            f"start.rest_timeout_s = {config.start.rest_timeout_s} is shorter than "
+            f"start.rest_window_s = {config.start.rest_window_s}",
+            "the pre-start check waits at least one window",
         )
     if imu.source == "pi3hat" and bus.transport != "pi3hat":
         raise UsageError(where, "imu.source = pi3hat needs bus.transport = pi3hat")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import math
 import multiprocessing
+import os
 import signal
 import time
 from dataclasses import dataclass, replace
@@ -24,6 +25,7 @@ import numpy as np
 
 from acromonk_bt.backend import Backend, InitialCondition, SensorFrame
 from acromonk_bt.hw.plant import PinnedPlant
+from acromonk_bt.hw.scheduling import raise_to_realtime
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel
 
@@ -60,7 +62,8 @@ class PlantDriver(Protocol):
 class PlantSpec:
     """What the plant process builds: ``kind`` ``pinned`` or ``mujoco`` on ``ladder``.
 
-    The MuJoCo scene's encoder-rate and gyro noise are the figures the hardware config gives
+    It runs at the loop's real-time priority, if any. The MuJoCo scene's encoder-rate and gyro
+    noise are the figures the hardware config gives
     for the robot's sensors (its other channels as ``realistic_sensors``), so the pre-start
     check's bound and the virtual robot agree. The pinned model has ideal sensors.
     """
@@ -71,6 +74,7 @@ class PlantSpec:
     urdf_path: Path | None = None
     elbow_vel_noise_rad_s: float = 0.05
     gyro_noise_rad_s: float = 0.03
+    realtime_priority: int = 0  # SCHED_FIFO for the plant process, as for the loop
 
     @property
     def held_until_commanded(self) -> bool:
@@ -78,11 +82,17 @@ class PlantSpec:
         holds the robot at B) until the first torque command. The scene's bars hold it."""
         return self.kind == "pinned"
 
+    @property
+    def step_s(self) -> float:
+        """The plant's own step: one control period, the simulation's integration."""
+        return 1.0 / self.control_rate_hz
+
     def build(self) -> Backend:
+        step_s = self.step_s
         if self.kind == "pinned":
             return PinnedPlant(
                 RobotModel(self.urdf_path, damping=True),
-                control_period_s=1.0 / self.control_rate_hz,
+                control_period_s=step_s,
                 ladder=self.ladder,
             )
         from acromonk_bt.sim.backend import SimBackend, SimConfig  # MuJoCo: only when asked
@@ -95,9 +105,7 @@ class PlantSpec:
             imu_gyro_rad_s=ChannelNoise(std=self.gyro_noise_rad_s),
         )
         scene = SceneConfig(ladder=self.ladder, urdf_path=self.urdf_path)
-        return SimBackend(
-            SimConfig(scene=scene, control_rate_hz=self.control_rate_hz, sensors=sensors)
-        )
+        return SimBackend(SimConfig(scene=scene, control_rate_hz=1.0 / step_s, sensors=sensors))
 
 
 class LockstepPlant:
@@ -148,8 +156,8 @@ class PlantProcess:
     """The plant on its own real-time clock, in a child process.
 
     Step k of the plant happens at ``clock start + k`` control periods of wall time, under
-    the torque commanded last; a plant that falls behind (a busy machine) catches up, at most
-    ``MAX_CATCH_UP_STEPS`` at once, and the largest lag is kept (``max_lag_s``). The clock
+    the torque commanded last; a plant that falls behind (a busy machine) catches up, at
+    most ``MAX_CATCH_UP_STEPS`` at once, and the largest lag is kept (``max_lag_s``). The clock
     starts at ``reset``, or at the first torque command for a plant held until then. Every
     reading is the latest the plant published; nothing here waits for physics.
     """
@@ -263,8 +271,15 @@ def _publish(values: np.ndarray, lock: Any, frame: SensorFrame) -> None:
 
 
 def _serve(spec: PlantSpec, shared: Any, lock: Any, conn: Connection) -> None:
-    """The plant process: build the plant, then step it on its clock and answer resets."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the loop, which stops the motor
+    """The plant process: build the plant, then step it on its own clock and answer resets.
+
+    It leaves the loop's session: Ctrl-C in the terminal is for the loop (which stops the
+    motor), and where the kernel shares CPU time out by session (autogroup) the physics is
+    not charged to the loop's share, as a robot's physics costs its controller nothing.
+    """
+    os.setsid()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    raise_to_realtime(spec.realtime_priority, "virtual plant")
     values = np.frombuffer(shared, dtype=np.float64)
     try:
         plant = spec.build()

@@ -85,7 +85,7 @@ def rest_window_needed_s(limit_rad_s: float, noise_rad_s: float, period_s: float
 
 
 def _rest_rms(
-    name: str, rates_rad_s: np.ndarray, limit: float, noise: float, window_s: float, hint: str
+    name: str, rates_rad_s: np.ndarray, limit: float, noise: float, window_s: float
 ) -> None:
     rms = float(np.max(np.sqrt(np.mean(np.square(rates_rad_s), axis=0))))
     bound = rest_bound_rad_s(limit, noise)
@@ -93,7 +93,7 @@ def _rest_rms(
         raise SafetyStop(
             f"pre-start check: {name} {rms:.3f} rad/s RMS over {window_s:.2f} s is not below "
             f"{bound:.3f} rad/s (the {limit} rad/s rest limit through {noise} rad/s of "
-            f"sensor noise; {hint})"
+            "sensor noise)"
         )
 
 
@@ -118,7 +118,6 @@ def check_at_rest(
         limit_rad_s,
         gyro_noise_rad_s,
         window_s,
-        "wait until the robot hangs still",
     )
     _rest_rms(
         "elbow rate",
@@ -126,7 +125,6 @@ def check_at_rest(
         limit_rad_s,
         elbow_noise_rad_s,
         window_s,
-        "wait until the arm hangs still",
     )
 
 

@@ -48,6 +48,8 @@ _ENCODERS: dict[int, Callable[[Writer, float, int], None]] = {
     Register.AUX2_GPIO_STATUS: Writer.write_int,
 }
 _READ_ERROR_UNKNOWN_REGISTER = 1
+_IDLE_POLL_S = 0.05
+_WATCHDOG_RESOLUTION_S = 0.001  # the watchdog fires this soon after it expires
 _SUPPLY_V = 24.0
 _BOARD_TEMPERATURE_C = 35.0
 _QDD100_TORQUE_CONSTANT_NM_A = 0.106 * 6.0  # at the output of its 6:1 planetary stage
@@ -160,7 +162,7 @@ class VirtualMoteus:
 
     def _serve(self) -> None:
         while self._running.is_set():
-            message = self._bus.recv(timeout=0.002)
+            message = self._bus.recv(timeout=self._until_watchdog_s())
             self._check_watchdog()
             if message is None:
                 continue
@@ -170,6 +172,15 @@ class VirtualMoteus:
                 self._handle(message)
             except Exception:  # a bad frame must not kill the device thread
                 log.exception("virtual moteus: cannot handle frame %s", message.data.hex())
+
+    def _until_watchdog_s(self) -> float:
+        """How long the device may wait for a frame: until the watchdog would expire, and
+        at most ``_IDLE_POLL_S`` (to notice ``close``)."""
+        with self._lock:
+            if self.mode != Mode.POSITION:
+                return _IDLE_POLL_S
+            left_s = self._last_command_s + self._watchdog_s - time.monotonic()
+        return min(_IDLE_POLL_S, max(left_s, 0.0) + _WATCHDOG_RESOLUTION_S)
 
     def _check_watchdog(self) -> None:
         with self._lock:
