@@ -34,7 +34,7 @@ class Flight:
     seed: int
     condition: str
     exit_code: int
-    outcome: str
+    bars_advanced: int
     ticks: int
     late_ticks: int
     max_late_s: float
@@ -75,7 +75,7 @@ def fly(seed: int, condition: str, config: Path, folder: Path, record: bool) -> 
     if not record:
         command.append("--no-record")
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
-    outcome = json.loads(json_path.read_text())["outcome"] if json_path.exists() else "-"
+    report = json.loads(json_path.read_text()) if json_path.exists() else {}
     rows: list[dict[str, str]] = []
     if log_path.exists():
         with log_path.open(newline="") as f:
@@ -88,7 +88,7 @@ def fly(seed: int, condition: str, config: Path, folder: Path, record: bool) -> 
         seed=seed,
         condition=condition,
         exit_code=done.returncode,
-        outcome=outcome,
+        bars_advanced=int(report.get("bars_advanced", 0)),
         ticks=len(late),
         late_ticks=sum(v > ROBOT_MARGIN_S for v in late),
         max_late_s=max(late, default=float("nan")),
@@ -126,7 +126,11 @@ def main() -> None:
                 for seed in args.seeds:
                     flight = fly(seed, condition, args.config, Path(tmp), not args.no_record)
                     flights.append(flight)
-                    print(f"{condition} seed {seed}: {flight.outcome} {flight.stop}", flush=True)
+                    print(
+                        f"{condition} seed {seed}: exit {flight.exit_code}, "
+                        f"{flight.bars_advanced} bars {flight.stop}",
+                        flush=True,
+                    )
             finally:
                 stop_burners(burners)
     print()
@@ -139,6 +143,7 @@ def main() -> None:
             "condition",
             "seed",
             "success",
+            "bars",
             "ticks",
             f"late > {ROBOT_MARGIN_S * 1e3:.0f} ms",
             "max late (ms)",
@@ -148,7 +153,8 @@ def main() -> None:
             [
                 f.condition,
                 str(f.seed),
-                "yes" if f.exit_code == 0 else f"no ({f.outcome})",
+                "yes" if f.exit_code == 0 else "no",
+                str(f.bars_advanced),
                 str(f.ticks),
                 str(f.late_ticks),
                 f"{f.max_late_s * 1e3:.2f}",
