@@ -51,6 +51,19 @@ def _error(raw: dict) -> str:
         ({"bus": {"interface": "virtual"}, "imu": {"source": "none"}}, "needs a virtual section"),
         ({"imu": {"source": "none"}, "virtual": {"plant": "pinned"}}, "needs bus.interface"),
         ({**VIRTUAL, "virtual": {"plant": "gazebo"}}, "virtual.plant = 'gazebo'"),
+        # 0.05 rad/s of noise against the 0.05 rad/s limit needs 32 samples: 0.107 s at 300 Hz
+        (
+            {**VIRTUAL, "start": {"rest_window_s": 0.05}},
+            "start.rest_window_s = 0.05 is too short for 0.05 rad/s of rate noise against "
+            "imu.rest_rate_limit_rad_s = 0.05: a robot at rest would be refused "
+            "(hint: use at least 0.11 s)",
+        ),
+        (
+            {**VIRTUAL, "start": {"rest_timeout_s": 0.1}},
+            "start.rest_timeout_s = 0.1 is shorter than start.rest_window_s = 0.2",
+        ),
+        ({**VIRTUAL, "control": {"realtime_priority": 120}}, "realtime_priority = 120 is out"),
+        ({**VIRTUAL, "imu": {"gyro_noise_rad_s": -0.1}}, "gyro_noise_rad_s = -0.1 is out"),
     ],
 )
 def test_bad_values_are_refused_with_the_key(raw, expected):

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import can
 import pytest
+import yaml
 from moteus.protocol import Mode, Register, parse_registers
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
@@ -35,6 +36,7 @@ PERIOD_S = 1.0 / RATE_HZ
 MARGIN_S = 0.03
 WATCHDOG_S = 0.2
 REALTIME_PRIORITY = 10  # configs/virtual.yaml's
+VIRTUAL_YAML = Path(__file__).resolve().parents[1] / "configs" / "virtual.yaml"
 FAULT_AT = 15  # command count at which a fault is injected: mid-swing (the robot falls from B)
 
 
@@ -301,12 +303,43 @@ def test_software_estop_from_another_thread(hil):
     _assert_complete_log(log_path, stop.reason)
 
 
-def test_runner_overrun_misses_the_deadline(hil):
-    make, monitor, log_path = hil
-    stop = _run(make(), on_tick=lambda k: time.sleep(2 * PERIOD_S) if k == FAULT_AT else None)
+def _overrun_stops_the_motor(
+    backend, monitor: BusMonitor, log_path: Path, overrun_s: float, within_s: float
+) -> None:
+    """A controller tick that takes ``overrun_s``: the next tick is late, and instead of its
+    torque a stop command goes out at once (within ``within_s`` of the slow tick's end)."""
+    ended: list[float] = []
+
+    def slow(k: int) -> None:
+        if k == FAULT_AT:
+            time.sleep(overrun_s)
+            ended.append(time.time())
+
+    stop = _run(backend, on_tick=slow)
     monitor.close()
     assert stop is not None and stop.reason.startswith(f"deadline: tick {FAULT_AT + 1} started")
+    assert monitor.first_stop_after(ended[0]).time_s - ended[0] <= within_s
+    late_torques = [f for f in monitor.position_commands() if f.time_s >= ended[0]]
+    assert late_torques == []  # the late tick's torque never reached the motor
     _assert_complete_log(log_path, stop.reason)
+
+
+def test_runner_overrun_misses_the_deadline(hil):
+    make, monitor, log_path = hil
+    _overrun_stops_the_motor(make(), monitor, log_path, 2 * PERIOD_S, 2 * PERIOD_S)
+
+
+def test_runner_overrun_over_the_virtual_robot_stops_the_motor(tmp_path):
+    """configs/virtual.yaml as shipped (the MuJoCo plant in its own process, 300 Hz, 20 ms):
+    the plant keeps no tick waiting, a slow controller tick is still caught."""
+    raw = yaml.safe_load(VIRTUAL_YAML.read_text())
+    raw["bus"]["channel"] = f"acromonk-test-{uuid.uuid4().hex[:8]}"
+    config = parse_hw_config(raw, where=str(VIRTUAL_YAML))
+    margin_s = config.control.deadline_margin_s
+    monitor = BusMonitor(config.bus.channel)
+    log_path = tmp_path / "hw_log.csv"
+    backend = open_backend(config, log_path=log_path)
+    _overrun_stops_the_motor(backend, monitor, log_path, 3 * margin_s, margin_s)
 
 
 def test_sigint_mid_swing_stops_the_motor(hil):

@@ -14,6 +14,7 @@ import gc
 import logging
 import math
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -58,6 +59,7 @@ log = logging.getLogger(__name__)
 
 _PRESTART_TIMEOUT_S = 0.1  # the first query may take a while (routing, bus warm-up)
 _STOP_TIMEOUT_S = 0.05
+_GIL_SWITCH_INTERVAL_S = 0.0005
 
 
 class ImuSource(Protocol):
@@ -166,6 +168,7 @@ class HwBackend:
         self._old_handlers: dict[int, Any] = {}
         self._closed = False
         self._realtime = False
+        self._switch_interval_s: float | None = None
         self._tick = 0
         self._start_s = 0.0
         self._next_tick_s = 0.0
@@ -182,6 +185,11 @@ class HwBackend:
         # Everything allocated so far leaves the garbage collector's view: a full collection
         # over a large heap stalls a tick by tens of ms; the run's own garbage stays collected.
         gc.freeze()
+        # Another thread holding the GIL (the recorder's) hands it over after this long
+        # instead of Python's 5 ms, when the loop wants it.
+        if self._switch_interval_s is None:
+            self._switch_interval_s = sys.getswitchinterval()
+            sys.setswitchinterval(_GIL_SWITCH_INTERVAL_S)
         if self._placer is not None:
             self._placer(initial, seed)
         self._failure = None
@@ -353,6 +361,8 @@ class HwBackend:
             self._restore_signal_handlers()
             if self._realtime:
                 back_to_normal()
+            if self._switch_interval_s is not None:
+                sys.setswitchinterval(self._switch_interval_s)
             gc.unfreeze()
             close_transport = getattr(self._transport, "close", None)
             if close_transport is not None:  # older Pi3HatRouter versions have none
