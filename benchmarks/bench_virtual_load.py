@@ -7,7 +7,7 @@ The table gives, per seed and condition, whether the mission completed, its tick
 ticks whose command went out later than the robot's 2 ms deadline margin (configs/robot.yaml;
 the virtual config stops at 20 ms) and the latest one, from the backend's tick log.
 
-Run: ``.venv/bin/python benchmarks/bench_virtual_load.py [--seeds 0-9] [--burners 2]``
+Run: ``.venv/bin/python benchmarks/bench_virtual_load.py [--seeds 0-9] [--controller tvlqr]``
 (about 45 s per mission: 31 s of mission in real time plus start-up).
 """
 
@@ -50,7 +50,9 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def fly(seed: int, condition: str, config: Path, folder: Path, record: bool) -> Flight:
+def fly(
+    seed: int, condition: str, config: Path, folder: Path, record: bool, controller: str | None
+) -> Flight:
     """One mission through the CLI; its outcome and the tick log's lateness."""
     log_path = folder / f"hw_{condition}_{seed}.csv"
     json_path = folder / f"run_{condition}_{seed}.json"
@@ -74,6 +76,8 @@ def fly(seed: int, condition: str, config: Path, folder: Path, record: bool) -> 
     ]
     if not record:
         command.append("--no-record")
+    if controller is not None:
+        command += ["--controller", controller]
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
     report = json.loads(json_path.read_text()) if json_path.exists() else {}
     rows: list[dict[str, str]] = []
@@ -116,6 +120,7 @@ def main() -> None:
     )
     parser.add_argument("--config", type=Path, default=ROOT / "configs" / "virtual.yaml")
     parser.add_argument("--no-record", action="store_true", help="fly without recordings")
+    parser.add_argument("--controller", help="pd or tvlqr (default: the mission's, pd)")
     args = parser.parse_args()
     conditions = [c.strip() for c in args.conditions.split(",")]
     flights: list[Flight] = []
@@ -124,7 +129,9 @@ def main() -> None:
             burners = burning(args.burners) if condition == "loaded" else []
             try:
                 for seed in args.seeds:
-                    flight = fly(seed, condition, args.config, Path(tmp), not args.no_record)
+                    flight = fly(
+                        seed, condition, args.config, Path(tmp), not args.no_record, args.controller
+                    )
                     flights.append(flight)
                     print(
                         f"{condition} seed {seed}: exit {flight.exit_code}, "
@@ -135,8 +142,8 @@ def main() -> None:
                 stop_burners(burners)
     print()
     print(
-        f"forward_5x over the virtual moteus ({args.config.name}), "
-        f"loaded = {args.burners} CPU-bound processes beside it"
+        f"forward_5x ({args.controller or 'its controller'}) over the virtual moteus "
+        f"({args.config.name}), loaded = {args.burners} CPU-bound processes beside it"
     )
     print_table(
         [

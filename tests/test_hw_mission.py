@@ -6,10 +6,14 @@ Slow (real time): the first swing of ``forward_5x`` with the EKF in the loop.
 from __future__ import annotations
 
 import csv
+import subprocess
+import sys
 import uuid
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
@@ -20,6 +24,8 @@ from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+
+VIRTUAL_YAML = Path(__file__).resolve().parents[1] / "configs" / "virtual.yaml"
 
 
 class TruthAtEachFrame:
@@ -110,3 +116,30 @@ def test_a_motor_fault_in_a_mission_stops_the_motor_and_ends_the_run(tmp_path):
     ticks = [int(r["tick"]) for r in rows[:-1]]
     assert rows[-1]["event"] == result.stop.reason and ticks == list(range(len(ticks)))
     assert len(ticks) > 10
+
+
+@pytest.mark.slow
+def test_the_virtual_robot_keeps_its_deadline_beside_two_cpu_burners(tmp_path):
+    """configs/virtual.yaml as shipped (its plant in its own process): forward_5x for 6 s
+    while two CPU-bound processes spin beside it. No tick starts past the 20 ms margin
+    (benchmarks/bench_virtual_load.py flies whole missions, seeds 0-9, idle and loaded)."""
+    raw = yaml.safe_load(VIRTUAL_YAML.read_text())
+    raw["bus"]["channel"] = f"mission-{uuid.uuid4().hex[:8]}"
+    config = parse_hw_config(raw, where=str(VIRTUAL_YAML))
+    mission = load_mission(resource_path("trees", "forward_5x.yaml"))
+    model = RobotModel()
+    log_path = tmp_path / "hw_log.csv"
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        backend = open_backend(config, model=model, ladder=mission.ladder, log_path=log_path)
+        estimator = ImuEncoderEkf(RobotModel(damping=True))
+        result = Runner(mission, backend, estimator, model, max_time_s=6.0).run(seed=0)
+    finally:
+        for burner in burners:
+            burner.kill()
+            burner.wait()
+    assert result.stop is None or not result.stop.reason.startswith("deadline"), result.message
+    with log_path.open(newline="") as f:
+        late_s = [float(r["late_s"]) for r in csv.DictReader(f) if r["late_s"]]
+    assert len(late_s) > 1000  # 3.3 s of ticks at least
+    assert max(late_s) < config.control.deadline_margin_s
