@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import signal
 import subprocess
 import sys
 import tempfile
@@ -122,6 +123,7 @@ def main() -> None:
     parser.add_argument("--no-record", action="store_true", help="fly without recordings")
     parser.add_argument("--controller", help="pd or tvlqr (default: the mission's, pd)")
     args = parser.parse_args()
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the burners stop in `finally`
     conditions = [c.strip() for c in args.conditions.split(",")]
     flights: list[Flight] = []
     with tempfile.TemporaryDirectory() as tmp:
