@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -127,13 +128,28 @@ def run_check(args: argparse.Namespace) -> int:
 
 def run_zero(args: argparse.Namespace) -> int:
     backend, _ = _open(args)
+    config = backend.config
     try:
-        values, imu = backend.query()
-        if not values:
-            return _fail("zero", f"no reply from motor {backend.config.motor.id}")
-        gyro = imu.gyro_rad_s if imu is not None else np.zeros(3)
-        elbow_rate = backend.convention.elbow_rad_s(values.get(Register.VELOCITY, math.nan))
-        check_at_rest(gyro, elbow_rate, backend.config.imu.rest_rate_limit_rad_s)
+        # the pre-start check's window: start.rest_window_s of queries, one per period
+        count = max(1, round(config.start.rest_window_s * config.control.rate_hz))
+        gyro, elbow_rate = [], []
+        for _ in range(count):
+            values, imu = backend.query()
+            if not values:
+                return _fail("zero", f"no reply from motor {config.motor.id}")
+            gyro.append(imu.gyro_rad_s if imu is not None else np.zeros(3))
+            elbow_rate.append(
+                backend.convention.elbow_rad_s(values.get(Register.VELOCITY, math.nan))
+            )
+            time.sleep(config.control.period_s)
+        check_at_rest(
+            np.array(gyro),
+            np.array(elbow_rate),
+            config.imu.rest_rate_limit_rad_s,
+            config.imu.gyro_noise_rad_s,
+            config.motor.velocity_noise_rad_s,
+            count * config.control.period_s,
+        )
         old_rad = backend.set_zero()
         new_values, _ = backend.query()
     except SafetyStop as stop:
