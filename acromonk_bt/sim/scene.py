@@ -130,14 +130,50 @@ def _canonical_to_body(hook: Support) -> np.ndarray:
     return np.eye(2) if hook is Support.HOOK_1 else -np.eye(2)
 
 
+# MuJoCo stops the Newton solver when its improvement, scaled by a release-dependent measure
+# of the inertia (4.1.0 changed it), falls below the tolerance. At the default 1e-8 it stops
+# after 1-8 iterations short of the solution, where a release's scaling puts it: 4.0.1 and
+# 4.1.0 then drift 1e-4 rad apart over 10 s of double support, and hooks that sit in their
+# 0.5 mm clearance chatter differently. At 1e-10 it runs to the solution and the releases
+# agree to 1e-15 rad; the solution is exact after one warm-started iteration, so it is no
+# slower (docs/mujoco-versions.md).
+SOLVER_TOLERANCE = 1e-10
+# Contact geometry the scene relies on, on every geom that collides (MuJoCo's defaults today).
+SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)  # impedance 0.9 at contact, 0.95 at 1 mm depth
+
+
+def _pin_options(option: mujoco.MjOption, timestep_s: float) -> None:
+    """Set every engine option the scene's physics depends on, none left to a release's
+    defaults (docs/mujoco-versions.md lists them and what changed between releases)."""
+    option.timestep = timestep_s
+    option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST  # stable at 1 ms with damping
+    option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    option.tolerance = SOLVER_TOLERANCE
+    option.iterations = 100  # never reached: converged runs take 1-5
+    option.ls_tolerance, option.ls_iterations = 0.01, 50
+    option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+    option.impratio = 1.0
+    option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE  # 4 dofs
+    option.noslip_iterations = 0  # friction as soft as the normal force, no post-pass
+    option.ccd_iterations, option.ccd_tolerance = 35, 1e-6  # capsules and planes are analytic
+    option.gravity = [0.0, 0.0, -9.81]  # the pinned model's g
+    option.wind, option.density, option.viscosity = [0.0, 0.0, 0.0], 0.0, 0.0  # no fluid
+    # nothing switched on (no speculative contacts, sleep or overrides), nothing off
+    option.enableflags = option.disableflags = option.disableactuator = 0
+    if hasattr(option, "fricmix"):  # 4.1.0 made these options; priorities decide our pairs
+        option.fricmix = mujoco.mjtFricMix.mjFRICMIX_MAX
+        option.solmix = mujoco.mjtSolMix.mjSOLMIX_AVERAGE
+
+
 def _collide(geom: mujoco.MjsGeom, group: int, friction: float, solref: list[float]) -> None:
     """Robot geoms touch only the world (bars, floor) and loose obstacles, never each other."""
     contype, conaffinity = {ROBOT_GROUP: (1, 0), WORLD_GROUP: (0, 1), LOOSE_GROUP: (1, 1)}[group]
     geom.contype, geom.conaffinity = contype, conaffinity
     geom.condim = 3
-    geom.margin = 0.0  # margins add up and make hooks hover
+    geom.margin = geom.gap = 0.0  # margins add up and make hooks hover
     geom.friction = [friction, 0.005, 0.0001]
     geom.solref = solref
+    geom.solimp = SOLIMP
     # the robot's surfaces decide each contact's parameters (MuJoCo would take the larger
     # friction of the pair otherwise)
     geom.priority = 1 if group == ROBOT_GROUP else 0
@@ -193,8 +229,7 @@ class Scene:
         spec = mujoco.MjSpec.from_file(str(urdf))
         spec.compiler.fusestatic = False  # keep hook_2 and imu as frames of their own
         spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
-        spec.option.timestep = cfg.timestep_s
-        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        _pin_options(spec.option, cfg.timestep_s)
         spec.modelname = "acromonk_scene"
 
         shoulder = spec.joint(SHOULDER_JOINT)
