@@ -9,12 +9,14 @@ import json
 import numpy as np
 import pytest
 
+from acromonk_bt.backend import InitialCondition
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import make_rl_policy
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import resource_path
 from acromonk_bt.rl.episode import BFSwing, SwingConfig
@@ -74,40 +76,69 @@ def test_single_bf_mission_with_the_policy(tmp_path) -> None:
 
 RESEAT_MISSION = """version: 1
 ladder: {{n_bars: 4, spacing_m: 0.34}}
-start: {{fixed_point: B, support_bar: 1, support: {support}}}
+start: {{x: [{q1}, {q2}, 0.0, 0.0], support_bar: 2, support: {support}}}
 root: {{sequence: {{memory: true, children: [
-  {{idle: {{duration_s: 1.0}}}}, {{release: {{kind: BR}}}},
-  {{swing: {{behavior: BF, controller: rl, hold_s: 0.4}}}}, {{catch: {{kind: FC}}}},
-  {{at_fixed_point: {{point: F}}}}, {{switch_support: {{to: F}}}},
+  {{idle: {{duration_s: 1.0}}}},
   {{catch: {{kind: FC, idle_s: 0.0, duration_s: {reseat_s}, torque_nm: 1.5}}}},
   {{idle: {{duration_s: 0.5}}}}]}}}}
 """
+BESIDE_GROOVE_M = 0.008  # behind the bar: the 4 mm groove mouth and the tip's 5 mm
 
 
-@pytest.mark.parametrize(("support", "seed"), [(Support.HOOK_1, 1), (Support.HOOK_2, 10)])
+def _beside_the_groove(support: Support) -> tuple[float, float]:
+    """Elbow and support angles that put the old support hook ``BESIDE_GROOVE_M`` behind bar
+    1, just clear of it (hanging from ``support`` on bar 2), as a policy landing can leave
+    it; at rest, it then drops onto the bar beside its groove."""
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=Ladder.uniform(4, 0.34))))
+    ladder, pinned = backend.scene.ladder, backend.scene.robot.pinned(support)
+    for lift_mm in range(20):
+        offset = np.array([-BESIDE_GROOVE_M, 1e-3 * lift_mm])
+        q = pinned.inverse_kinematics(ladder.bar_yz(1) + offset - ladder.bar_yz(2))
+        x = (float(q[0]), float(q[1]), 0.0, 0.0)
+        backend.reset(InitialCondition(fixed_point=None, support_bar=2, support=support, x=x))
+        if all(backend.data.contact[i].dist > 0.0 for i in range(backend.data.ncon)):
+            return x[0], x[1]
+    pytest.fail("no collision-free start beside the groove")
+
+
+@pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
-    tmp_path, support: Support, seed: int
+    tmp_path, support: Support
 ) -> None:
-    """One BF flown by the policy as `acromonk run` flies it (EKF, the scene's sensor
-    noise): on these seeds the landing leaves the old support hook beside its groove
-    (ground truth), the elbow 0.03 rad short of B's angle; forward_5x's re-seat step
-    (-1.5 N m for reseat_s after the support switch) slides it back in."""
-    seated = {}
+    """forward_5x's re-seat step (-1.5 N m for reseat_s after the support switch), flown as
+    `acromonk run` flies it (EKF, the scene's sensor noise), from a landing that left the old
+    support hook resting on its bar beside the groove, the elbow open: it slides the hook
+    back in and closes the elbow onto B; without it, the hook stays out."""
+    q1, q2 = _beside_the_groove(support)
+    q_b_rad = RobotModel().pinned(support).inverse_kinematics(np.array([-0.34, 0.0]))
     for reseat_s in (0.0, 0.5):
         path = tmp_path / f"reseat_{reseat_s}.yaml"
-        path.write_text(RESEAT_MISSION.format(support=support.value, reseat_s=reseat_s))
+        text = RESEAT_MISSION.format(q1=q1, q2=q2, support=support.value, reseat_s=reseat_s)
+        path.write_text(text)
         mission = load_mission(path)
-        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=seed))
+        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=1))
         estimator = ImuEncoderEkf(RobotModel(damping=True))
-        result = Runner(mission, backend, estimator, RobotModel()).run(seed=seed)
+        result = Runner(mission, backend, estimator, RobotModel()).run(seed=1)
         assert result.outcome is Outcome.SUCCESS, result.message
         truth = backend.ground_truth()
-        assert truth.seated_bar[support.other] == 2  # the new support, on the bar ahead
-        seated[reseat_s] = truth.seated_bar[support]
-        q_b_rad = RobotModel().pinned(support.other).inverse_kinematics(np.array([-0.34, 0.0]))
-        gap_rad = abs(truth.x[1] - q_b_rad[1])
-        assert (gap_rad > 0.02) if reseat_s == 0.0 else (gap_rad < 0.005), (reseat_s, truth.x)
-    assert seated == {0.0: None, 0.5: 1}
+        assert truth.seated_bar[support] == 2  # the support never moved
+        old_offset_m = np.linalg.norm(
+            truth.groove_yz_m[support.other] - backend.scene.ladder.bar_yz(1)
+        )
+        gap_rad = abs(backend.pinned_state(support)[1] - q_b_rad[1])
+        print(
+            f"{support.value} reseat {reseat_s} s: old hook {1e3 * old_offset_m:.1f} mm off, "
+            f"elbow {1e3 * gap_rad:.1f} mrad from B"
+        )
+        if reseat_s == 0.0:
+            # resting on the bar 5-8 mm behind the groove centre: the elbow 0.02-0.03 rad open
+            assert truth.seated_bar[support.other] is None, old_offset_m
+            assert old_offset_m > 0.004 and gap_rad > 0.015, (old_offset_m, gap_rad)
+        else:
+            # seated: groove on the bar within its 0.5 mm clearance plus contact (1.5 mm), the
+            # elbow at B's angle within what that 1.5 mm allows over the 0.34 m span (5 mrad)
+            assert truth.seated_bar[support.other] == 1
+            assert old_offset_m < 0.0015 and gap_rad < 0.005, (old_offset_m, gap_rad)
 
 
 @pytest.mark.slow

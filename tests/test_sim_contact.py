@@ -60,29 +60,73 @@ def test_hanging_stays_hooked_for_60_s_and_the_swing_decays(backend: SimBackend)
     assert energy_end < energy_start - 0.1
 
 
+# A hook holding in double support does not creep: less than half its 0.5 mm clearance
+# between the first second (contacts settled) and the end. Creeping that fast, a seated hook
+# would still need 20 s to leave its 1.5 mm seat.
+CREEP_M = 0.00025
+
+
+def _hold(backend: SimBackend, bars: dict[Support, int], duration_s: float) -> tuple[float, float]:
+    """Zero torque for ``duration_s``; the worst groove-to-bar distance over every tick and
+    the farthest a groove moved between 1 s and the end (m)."""
+    scene = backend.scene
+    worst_m, settled = 0.0, {}
+    for tick in range(round(duration_s / backend.control_period_s)):
+        backend.apply(0.0)
+        backend.step()
+        for hook, bar in bars.items():
+            groove = scene.groove_yz(backend.data, hook)
+            worst_m = max(worst_m, float(np.linalg.norm(groove - scene.ladder.bar_yz(bar))))
+            if tick == round(1.0 / backend.control_period_s):
+                settled[hook] = groove
+    creep_m = max(
+        float(np.linalg.norm(scene.groove_yz(backend.data, hook) - settled[hook])) for hook in bars
+    )
+    return worst_m, creep_m
+
+
+def _seated_slack_rad(backend: SimBackend, bars: dict[Support, int]) -> np.ndarray:
+    """How far q1 and q2 (hanging from hook_1) can move with both grooves still within
+    ``SEATED_M`` of their bars: the swing groove anywhere within 2 SEATED_M of where the
+    support groove's bar puts it (inverse kinematics round that circle)."""
+    ladder, pinned = backend.scene.ladder, backend.scene.robot.pinned(Support.HOOK_1)
+    target = ladder.bar_yz(bars[Support.HOOK_2]) - ladder.bar_yz(bars[Support.HOOK_1])
+    q0 = pinned.inverse_kinematics(target)
+    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    ring = [2 * SEATED_M * np.array([np.cos(a), np.sin(a)]) for a in angles]
+    return np.max([np.abs(pinned.inverse_kinematics(target + d) - q0) for d in ring], axis=0)
+
+
 @pytest.mark.parametrize("fixed_point", [FixedPoint.B, FixedPoint.F])
 def test_double_support_holds_for_10_s(backend: SimBackend, fixed_point: FixedPoint) -> None:
+    """Both hooks stay in their grooves for 10 s at zero torque, without creeping; the joint
+    angles stay where both grooves can be on their bars. Not the joint rates at one instant:
+    in F a hook slips in its clearance now and then (up to 0.05 rad/s for a tick, rms 1 mrad/s),
+    and at MuJoCo's default solver tolerance both chattered at 0.03 rad/s, a solver residue."""
     backend.reset(InitialCondition(fixed_point=fixed_point, support_bar=2))
-    other_bar = 1 if fixed_point is FixedPoint.B else 3
+    bars = {Support.HOOK_1: 2, Support.HOOK_2: 1 if fixed_point is FixedPoint.B else 3}
     x_start = backend.pinned_state(Support.HOOK_1)
-    for _ in range(10):
-        _run(backend, 1.0)
-        seated = backend.ground_truth().seated_bar
-        assert seated == {Support.HOOK_1: 2, Support.HOOK_2: other_bar}
-    drift = np.abs(backend.pinned_state(Support.HOOK_1) - x_start)
-    assert np.all(drift[:2] < 0.002), drift  # rad: the reset places both grooves on bars
-    assert np.all(drift[2:] < 0.001), drift
-    assert _groove_offset_m(backend, Support.HOOK_2, other_bar) < SEATED_M
+    worst_m, creep_m = _hold(backend, bars, 10.0)
+    drift_rad = np.abs(backend.pinned_state(Support.HOOK_1) - x_start)[:2]
+    print(f"{fixed_point.name}: worst groove {1e3 * worst_m:.2f} mm, creep {1e3 * creep_m:.3f} mm")
+    assert backend.ground_truth().seated_bar == bars
+    assert worst_m < SEATED_M
+    assert creep_m < CREEP_M
+    assert np.all(drift_rad < _seated_slack_rad(backend, bars)), drift_rad
 
 
 @pytest.mark.parametrize("spacing_m", [0.22, 0.58])
 def test_double_support_holds_across_the_papers_spacings(spacing_m: float) -> None:
     backend = SimBackend(SimConfig(scene=SceneConfig(ladder=Ladder.uniform(6, spacing_m))))
     backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2))
+    bars = {Support.HOOK_1: 2, Support.HOOK_2: 1}
     x_start = backend.pinned_state(Support.HOOK_1)
-    _run(backend, 5.0)
-    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 2, Support.HOOK_2: 1}
-    assert np.all(np.abs(backend.pinned_state(Support.HOOK_1) - x_start) < 0.006)
+    worst_m, creep_m = _hold(backend, bars, 5.0)
+    drift_rad = np.abs(backend.pinned_state(Support.HOOK_1) - x_start)[:2]
+    assert backend.ground_truth().seated_bar == bars
+    assert worst_m < SEATED_M
+    assert creep_m < CREEP_M
+    assert np.all(drift_rad < _seated_slack_rad(backend, bars)), drift_rad
 
 
 def _back_release(backend: SimBackend, support: Support) -> tuple[float, np.ndarray]:

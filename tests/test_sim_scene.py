@@ -12,7 +12,7 @@ from acromonk_bt.errors import UsageError
 from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
-from acromonk_bt.sim.scene import AddedMass, Obstacle, Scene, SceneConfig
+from acromonk_bt.sim.scene import SOLVER_TOLERANCE, AddedMass, Obstacle, Scene, SceneConfig
 
 
 @pytest.fixture(scope="module")
@@ -149,3 +149,27 @@ def test_the_loose_box_stands_still_on_the_floor() -> None:
         mujoco.mj_step(m, d)
     assert np.linalg.norm(d.xpos[body] - start) < 0.002  # m
     assert np.linalg.norm(d.cvel[body]) < 0.01
+
+
+def test_the_contact_solver_converges_so_releases_agree() -> None:
+    """10 s of double support at 100x the solver's tolerance and at its tolerance end within
+    1e-9 rad: the scene's physics is the converged solution, not where a MuJoCo release's
+    termination test happens to stop (4.0.1 and 4.1.0 drifted 1e-4 rad apart at the default
+    1e-8; docs/mujoco-versions.md)."""
+    scene = Scene()
+    assert scene.model.opt.tolerance == SOLVER_TOLERANCE
+    ends = []
+    for tolerance in (SOLVER_TOLERANCE, 1e-2 * SOLVER_TOLERANCE):
+        scene.model.opt.tolerance = tolerance
+        d = scene.new_data()
+        q_b = scene.robot.pinned(Support.HOOK_1).inverse_kinematics(np.array([-0.34, 0.0]))
+        scene.set_pinned_state(
+            d, np.array([*q_b, 0.0, 0.0]), Support.HOOK_1, scene.ladder.bar_yz(2)
+        )
+        most_iterations = 0
+        for _ in range(round(10.0 / scene.model.opt.timestep)):
+            mujoco.mj_step(scene.model, d)
+            most_iterations = max(most_iterations, int(d.solver_niter[0]))
+        assert most_iterations < scene.model.opt.iterations  # stopped converged, not capped
+        ends.append(scene.pinned_state(d, Support.HOOK_1))
+    np.testing.assert_allclose(ends[0], ends[1], atol=1e-9)
