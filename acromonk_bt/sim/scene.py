@@ -130,13 +130,14 @@ def _canonical_to_body(hook: Support) -> np.ndarray:
     return np.eye(2) if hook is Support.HOOK_1 else -np.eye(2)
 
 
-# MuJoCo stops the Newton solver when its improvement, scaled by a release-dependent measure
-# of the inertia (4.1.0 changed it), falls below the tolerance. At the default 1e-8 it stops
-# after 1-8 iterations short of the solution, where a release's scaling puts it: 4.0.1 and
-# 4.1.0 then drift 1e-4 rad apart over 10 s of double support, and hooks that sit in their
-# 0.5 mm clearance chatter differently. At 1e-10 it runs to the solution and the releases
-# agree to 1e-15 rad; the solution is exact after one warm-started iteration, so it is no
-# slower (docs/mujoco-versions.md).
+# The Newton solver stops once a step improves the cost by less than the tolerance. At
+# MuJoCo's default 1e-8 it stops short of the solution on most steps of this scene, and
+# rounding at the 1e-16 level (4.1.0's new SIMD kernels) moves where it stops and, on some
+# steps, whether it takes one more iteration: 4.0.1 and 4.1.0 are 5e-10 rad apart after
+# 1.4 s, 1e-5 rad after the first step they iterate differently, 1e-4 rad within 10 s. At
+# 1e-10 every step ends at the exact Newton solution (gradient ~1e-15, usually one
+# warm-started iteration) and the two releases agree to 1e-15 rad over 10 s
+# (docs/mujoco-versions.md).
 SOLVER_TOLERANCE = 1e-10
 # Contact geometry the scene relies on, on every geom that collides (MuJoCo's defaults today).
 SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)  # impedance 0.9 at contact, 0.95 at 1 mm depth
@@ -160,7 +161,9 @@ def _pin_options(option: mujoco.MjOption, timestep_s: float) -> None:
     option.wind, option.density, option.viscosity = [0.0, 0.0, 0.0], 0.0, 0.0  # no fluid
     # nothing switched on (no speculative contacts, sleep or overrides), nothing off
     option.enableflags = option.disableflags = option.disableactuator = 0
-    if hasattr(option, "fricmix"):  # 4.1.0 made these options; priorities decide our pairs
+    # 4.1.0 replaced the per-geom solmix with these two options, defaulting to 4.0's rules;
+    # the robot's geoms have priority over the world's, so neither mixes any pair of ours
+    if hasattr(option, "fricmix"):
         option.fricmix = mujoco.mjtFricMix.mjFRICMIX_MAX
         option.solmix = mujoco.mjtSolMix.mjSOLMIX_AVERAGE
 
