@@ -23,6 +23,9 @@ from acromonk_bt.sim.scene import SceneConfig
 SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
 SUPPORT_LOST_M = 0.01  # support groove this far from its bar centre: the robot fell off
 LANDED_BELOW_M = 0.005  # a target-bar contact with the groove lower than this is from below
+# After the release the swing hook's tip drags off the back bar for ~40 ms, touching it at
+# most 0.006 mm deep; a hook driven back into the bar sinks 0.7 mm or more (solref 5 ms).
+GRAZE_DEPTH_M = 0.0001
 
 
 @dataclass(frozen=True)
@@ -80,6 +83,7 @@ class BFSwing:
         self._robot = scene.hook_geoms[self.support] | scene.hook_geoms[self.swing]
         self._support_bar_geom = scene.bar_geoms[cfg.support_bar]
         self._target_bar_geom = scene.bar_geoms[cfg.support_bar + 1]
+        self._back_bar_geom = scene.bar_geoms[cfg.support_bar - 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
 
@@ -160,8 +164,10 @@ class BFSwing:
         self.backend.step()
 
     def collided(self) -> bool:
-        """A robot geom touches anything but: the support hook its bar, or the swing hook
-        (not its arm) the target bar with its groove above the bar's centre (a landing)."""
+        """A robot geom touches anything but: the support hook its bar, the swing hook (not
+        its arm) the target bar with its groove above the bar's centre (a landing), or the
+        swing hook grazing the back bar (the release: its tip drags off the bar after the
+        switch, as the robot's does)."""
         data = self.backend.data
         groove_z = self.backend.scene.groove_yz(data, self.swing)[1]
         landing_allowed = groove_z > self._target_bar_yz[1] - LANDED_BELOW_M
@@ -174,6 +180,9 @@ class BFSwing:
             if mine in self._support_hook and other == self._support_bar_geom:
                 continue
             if landing_allowed and mine in self._swing_hook and other == self._target_bar_geom:
+                continue
+            grazing = contact.dist > -GRAZE_DEPTH_M
+            if grazing and mine in self._swing_hook and other == self._back_bar_geom:
                 continue
             return True
         return False
