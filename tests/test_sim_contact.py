@@ -163,8 +163,8 @@ def test_back_release_lifts_the_back_hook_within_0_3_s(
         f"(x - x_BR0) / sigma = {np.round(deviation, 1)}"
     )
     assert 0.05 <= switch_s <= 0.3
-    # Measured: hook_1 after 0.100 s at x = [-0.525, -1.960, -0.28, 1.74] (3.5, -3.0, 4.3,
-    # 2.7 sigma), hook_2 after 0.110 s at [-0.525, -1.958, -0.41, 2.45] (3.5, -2.9, 2.7, 9.1
+    # Measured: hook_1 after 0.097 s at x = [-0.523, -1.966, -0.78, 1.74] (3.6, -3.2, -1.8,
+    # 2.6 sigma; -0.28 rad/s, 4.3 sigma, before the solver ran to convergence), hook_2 after 0.110 s at [-0.525, -1.958, -0.41, 2.45] (3.5, -2.9, 2.7, 9.1
     # sigma): outside the 3 sigma target. The positions start 0.04 rad off: the measured
     # robot's exact B at 0.34 m is q = (-0.507, -2.001), the paper's (-0.55, -1.97). The
     # velocities differ because the simulated hook lets go at once, the elbow then gains up
