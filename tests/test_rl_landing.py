@@ -82,7 +82,9 @@ root: {{sequence: {{memory: true, children: [
   {{catch: {{kind: FC, idle_s: 0.0, duration_s: {reseat_s}, torque_nm: 1.5}}}},
   {{idle: {{duration_s: 0.5}}}}]}}}}
 """
-BESIDE_GROOVE_M = 0.008  # behind the bar: the 4 mm groove mouth and the tip's 5 mm
+# Behind the bar by more than the groove captures at rest (dropped from 6 mm behind,
+# hook_2 still slides in; from 8 mm both hooks come to rest beside the groove).
+BESIDE_GROOVE_M = 0.008
 
 
 def _beside_the_groove(support: Support) -> tuple[float, float]:

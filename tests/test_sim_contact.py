@@ -164,12 +164,13 @@ def test_back_release_lifts_the_back_hook_within_0_3_s(
     )
     assert 0.05 <= switch_s <= 0.3
     # Measured: hook_1 after 0.097 s at x = [-0.523, -1.966, -0.78, 1.74] (3.6, -3.2, -1.8,
-    # 2.6 sigma; -0.28 rad/s, 4.3 sigma, before the solver ran to convergence), hook_2 after 0.110 s at [-0.525, -1.958, -0.41, 2.45] (3.5, -2.9, 2.7, 9.1
-    # sigma): outside the 3 sigma target. The positions start 0.04 rad off: the measured
-    # robot's exact B at 0.34 m is q = (-0.507, -2.001), the paper's (-0.55, -1.97). The
-    # velocities differ because the simulated hook lets go at once, the elbow then gains up
-    # to 1 rad/s per 300 Hz tick, where the robot's hook drags for ~40 mm (its x_BR0 puts
-    # the swing hook 39 mm from its bar) and crosses 1.45 rad/s slowly.
+    # 2.6 sigma; dq1 was -0.28, 4.3 sigma, before the solver ran to convergence), hook_2
+    # after 0.110 s at [-0.525, -1.958, -0.41, 2.45] (3.5, -2.9, 2.7, 9.1 sigma): outside
+    # the 3 sigma target. The positions start 0.04 rad off: the measured robot's exact B at
+    # 0.34 m is q = (-0.507, -2.001), the paper's (-0.55, -1.97). The velocities differ
+    # because the simulated hook lets go within ~40 ms with its tip barely touching, the
+    # elbow then gains up to 1 rad/s per 300 Hz tick, where the robot's hook drags for
+    # ~40 mm (its x_BR0 puts the swing hook 39 mm from its bar) and crosses 1.45 rad/s slowly.
     assert np.all(np.abs(deviation[:2]) < 4.0), deviation
     assert -1.0 < x_switch[2] < 0.0  # the support arm turns back, as on the robot
     assert 1.45 < x_switch[3] < 1.45 + 1.2  # one tick of free elbow acceleration past it
