@@ -306,9 +306,8 @@ def test_the_swing_skips_the_shell_only_where_it_cannot_touch_the_bar():
     shell's reach exceeds the touch distance: that is a lower bound of the shell's gap
     (triangle inequality), so the swing ends exactly where it did when every tick looked at
     every point. Checked over random poses of either support near a bar ahead."""
-    from acromonk_bt.hook_shell import shell_gap_m
-
     from acromonk_bt.behaviors.actions import Swing
+    from acromonk_bt.hook_shell import shell_gap_m
 
     robot, ladder = RobotModel(), Ladder.uniform(7, 0.34)
     swing = Swing("BF", "BF")
