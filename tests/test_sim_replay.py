@@ -20,10 +20,10 @@ from acromonk_bt.sim.backend import SimBackend
 from acromonk_bt.trajectory import Trajectory
 
 
-def _rollout(model: RobotModel, plan: Trajectory, x0: np.ndarray) -> np.ndarray:
+def _rollout(model: RobotModel, plan: Trajectory, x0: np.ndarray, t0_s: float = 0.0) -> np.ndarray:
     solution = solve_ivp(
         lambda t, x: model.f(x, plan.input(t)),
-        (0.0, plan.duration_s),
+        (t0_s, plan.duration_s),
         x0,
         max_step=0.002,
         rtol=1e-9,
@@ -46,18 +46,25 @@ def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     swing_start = backend.time_s
     front_bar = backend.scene.ladder.bar_yz(3)
     closest_m = np.inf
+    # the pinned model has no bars: it is compared from the last tick the swing hook touched
+    # the bar behind (its tip drags off that bar for ~40 ms after the switch)
+    x_free, t_free_s = x_switch, 0.0
     while backend.time_s - swing_start < plan.duration_s - 1e-9:
         backend.apply(plan.input(backend.time_s - swing_start))
         backend.step()
         gt = backend.ground_truth()
         assert gt.seated_bar[Support.HOOK_1] == 2, "the support hook came off during the swing"
+        if gt.touching_bars[Support.HOOK_2]:
+            x_free = backend.pinned_state(Support.HOOK_1)
+            t_free_s = backend.time_s - swing_start
         closest_m = min(
             closest_m, float(np.linalg.norm(gt.groove_yz_m[Support.HOOK_2] - front_bar))
         )
     x_sim = backend.pinned_state(Support.HOOK_1)
 
     pinned = RobotModel(damping=True).pinned(Support.HOOK_1)
-    x_model = _rollout(RobotModel(damping=True), plan, x_switch)
+    assert t_free_s < 0.1, "the swing hook stayed on the bar behind"
+    x_model = _rollout(RobotModel(damping=True), plan, x_free, t_free_s)
     x_ideal = _rollout(RobotModel(damping=False), plan, plan.x0)
     reach = pinned.frame_position
     miss_sim = reach("hook_2", x_sim[:2]) - (front_bar - backend.scene.ladder.bar_yz(2))
@@ -71,7 +78,8 @@ def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     )
     # the plan itself is sound on the undamped model it was made for
     assert np.linalg.norm(miss_ideal) < 0.05
-    # the simulated flight is the damped pinned model's (measured: within 5 mrad)
+    # once free of the bars, the simulated flight is the damped pinned model's (the scene's
+    # contact-free dynamics are the URDF's; measured: its hook ends 4 mm from the scene's)
     assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.03), (x_sim, x_model)
     # and, like it, short of the catch region
     assert closest_m > 0.3
