@@ -11,6 +11,7 @@ import logging
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 from py_trees.common import Access, Status
@@ -18,6 +19,8 @@ from py_trees.common import Access, Status
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.controllers import make_controller
+from acromonk_bt.behaviors.params import ANGLE, DURATION, PAUSE, RATE, Param
+from acromonk_bt.behaviors.validation import NodeCheck, check_swing
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
 from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
@@ -78,6 +81,14 @@ RELEASE_PROFILES = {
 }
 
 
+def _release_param(field: str, doc: str, **bounds: Any) -> Param:
+    """A release parameter whose default (null) is the kind's profile value."""
+    br, fr = (getattr(RELEASE_PROFILES[k], field) for k in ("BR", "FR"))
+    return Param(
+        field, "number", f"{doc} (default BR {br}, FR {fr})", None, nullable=True, **bounds
+    )
+
+
 class Release(AcromonkBehaviour):
     """Lift the swing hook off its bar (BR: the bar behind, FR: the bar ahead).
 
@@ -86,7 +97,32 @@ class Release(AcromonkBehaviour):
     encoder measures, no estimated shoulder needed), FAILURE after ``timeout_s``.
     """
 
+    DOC: ClassVar[str] = (
+        "Lift the swing hook off its bar: BR (bar behind, before BF) or FR (bar ahead, "
+        "before FB). Kick torque for kick_s, then torque_nm; SUCCESS once dq2 exceeds "
+        "the threshold (and the elbow has turned elbow_travel_rad, if set) after "
+        "min_duration_s and the kick; FAILURE after timeout_s."
+    )
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("kind", "string", "BR or FR", choices=("BR", "FR")),
+        _release_param("torque_nm", "sustained elbow torque, N m", torque=True),
+        _release_param("min_duration_s", "least time at the torque, s", **PAUSE),
+        _release_param("velocity_threshold_rad_s", "dq2 that means released, rad/s", **RATE),
+        _release_param("timeout_s", "give up after, s", **DURATION),
+        _release_param("kick_torque_nm", "initial torque, N m", torque=True),
+        _release_param("kick_s", "initial torque's longest duration, s", **PAUSE),
+        _release_param(
+            "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad", **ANGLE
+        ),
+        _release_param(
+            "elbow_travel_rad", "elbow turn past its start angle that means released, rad", **ANGLE
+        ),
+    )
     commands_elbow = True
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return params["kind"]
 
     def __init__(self, name: str, kind: str, **overrides: float | None) -> None:
         super().__init__(name)
@@ -158,7 +194,70 @@ class Swing(AcromonkBehaviour):
     itself once it reaches q_F (its episodes ended there; the catch follows).
     """
 
+    DOC: ClassVar[str] = "Track the plan of a swing with a controller; SUCCESS at the plan's end."
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("behavior", "string", "which swing", choices=SWINGS),
+        Param("controller", "string", "controller name (pd, tvlqr, ...)", "pd"),
+        Param(
+            "trajectory",
+            "path",
+            "plan CSV; '{support}' is replaced by hook_1/hook_2 "
+            "(default trajectories/<behavior>.<support>.csv)",
+            None,
+            nullable=True,
+        ),
+        Param(
+            "plan",
+            "string",
+            "own: each support flies its own plan; hook_1: hook_1's plan for both",
+            "own",
+            ("own", "hook_1"),
+        ),
+        Param(
+            "torque_limit_nm",
+            "number",
+            "controller saturation, N m (default: the lower of 3 and motor_limit_nm)",
+            DEFAULT_TORQUE_LIMIT_NM,
+            exclusive_minimum=0.0,
+            torque=True,
+        ),
+        Param("recovery", "boolean", "count this swing as a recovery", False),
+        Param(
+            "hold_s",
+            "number",
+            "after the plan, hold its final elbow angle (PD) up to this long, s",
+            0.0,
+            **PAUSE,
+        ),
+        Param(
+            "touch_m",
+            "number",
+            "with hold_s > 0: end when the hook shell is this close to the target bar",
+            0.002,
+            minimum=0.0,
+            maximum=0.1,
+        ),
+        Param(
+            "hold_tolerance_rad",
+            "number",
+            "touching before the plan's end: hold until q2 is this close to its end",
+            0.02,
+            **ANGLE,
+        ),
+        Param(
+            "gap_plans",
+            "string",
+            "folder of per-gap plans <behavior>.<behind>-<ahead>mm.<support>.csv, "
+            "absolute or under trajectories/ (empty: the plans for 0.34 m)",
+            "",
+        ),
+    )
+    CHECK: ClassVar[NodeCheck] = staticmethod(check_swing)
     commands_elbow = True
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"{params['behavior']} ({params['controller']})"
 
     def __init__(
         self,
@@ -352,7 +451,28 @@ class Catch(AcromonkBehaviour):
     ``+torque_nm``, for ``duration_s`` (paper: 0.1 s idle, 0.8 N m for 0.1 s).
     """
 
+    DOC: ClassVar[str] = (
+        "Idle idle_s, then push the hook into the groove with torque_nm for duration_s "
+        "(FC: negative, BC: positive)."
+    )
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("kind", "string", "FC or BC", choices=("FC", "BC")),
+        Param("idle_s", "number", "pause before pushing, s", 0.1, **PAUSE),
+        Param(
+            "torque_nm",
+            "number",
+            "push magnitude, N m (default: the lower of 0.8 and motor_limit_nm)",
+            0.8,
+            minimum=0.0,
+            torque=True,
+        ),
+        Param("duration_s", "number", "push duration, s", 0.1, **PAUSE),
+    )
     commands_elbow = True
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return params["kind"]
 
     def __init__(
         self,
@@ -383,7 +503,13 @@ class Catch(AcromonkBehaviour):
 class Idle(AcromonkBehaviour):
     """Zero torque for ``duration_s``, e.g. the pause between swings; then SUCCESS."""
 
+    DOC: ClassVar[str] = "Zero torque for duration_s, then SUCCESS."
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (Param("duration_s", "number", "pause, s", **PAUSE),)
     commands_elbow = True
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"idle {params['duration_s']} s"
 
     def __init__(self, name: str, duration_s: float) -> None:
         super().__init__(name)
@@ -403,6 +529,15 @@ class Idle(AcromonkBehaviour):
 class SwitchSupport(AcromonkBehaviour):
     """The swing hook holds the bar ahead (``to: F``) or behind (``to: B``): it becomes the
     support. Re-expresses ``/state/x``, updates ``/state/support`` and ``/mission/bar``."""
+
+    DOC: ClassVar[str] = (
+        "The swing hook, now on the bar ahead (F) or behind (B), becomes the support."
+    )
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (Param("to", "string", "F or B", choices=("F", "B")),)
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"switch support to {params['to']}"
 
     def __init__(self, name: str, to: str) -> None:
         super().__init__(name)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Callable
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import py_trees
@@ -14,6 +14,9 @@ from py_trees.common import Access, Status
 
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
+from acromonk_bt.behaviors.limits import MAX_CHECK_VALUE
+from acromonk_bt.behaviors.params import ANGLE, PAUSE, RATE, Param
+from acromonk_bt.behaviors.validation import NodeCheck, check_comparison
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support
 
@@ -83,6 +86,19 @@ class AtFixedPoint(_LadderCondition):
 
     The feedback says where the robot is, so a subtree whose start check fails says why.
     """
+
+    DOC: ClassVar[str] = (
+        "Condition on the estimated state: at Z (hanging), B or F (hook on that bar)."
+    )
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("point", "string", "Z, B or F", choices=FIXED_POINTS),
+        Param("tolerance_m", "number", "hook-to-bar distance, m", 0.04, minimum=0.0, maximum=1.0),
+        Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, **ANGLE),
+    )
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"at {params['point']}?"
 
     def __init__(
         self, name: str, point: str, tolerance_m: float = 0.04, elbow_tolerance_rad: float = 0.5
@@ -165,6 +181,34 @@ class SwingHookHolds(_LadderCondition):
     ``wait_settled``); while swinging, the angle also moves by the swing's amplitude.
     """
 
+    DOC: ClassVar[str] = (
+        "Condition on the estimated state: the robot hangs from its swing hook on the bar "
+        "ahead / behind and the support hook has let go (docs/trees.md, 'Which hook holds')."
+    )
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("bar", "string", "ahead or behind", choices=tuple(NEIGHBOUR_BARS)),
+        Param(
+            "tolerance_m",
+            "number",
+            "both hooks on bars within, m",
+            0.04,
+            minimum=0.0,
+            maximum=0.2,
+        ),
+        Param(
+            "hang_tolerance_rad",
+            "number",
+            "centre of mass below the holding hook within, rad",
+            HANG_TOLERANCE_RAD,
+            exclusive_minimum=0.0,
+            maximum=math.pi,
+        ),
+    )
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"swing hook holds the bar {params['bar']}?"
+
     def __init__(
         self,
         name: str,
@@ -216,6 +260,16 @@ class Settled(AcromonkBehaviour):
     (inside a ``failure_is_running`` wait it is re-initialised each tick).
     """
 
+    DOC: ClassVar[str] = "Condition: both joint rates below rate_rad_s for hold_s."
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("rate_rad_s", "number", "rest threshold, rad/s", 0.2, exclusive_minimum=0.0, **RATE),
+        Param("hold_s", "number", "how long they must stay below, s", 0.0, **PAUSE),
+    )
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return "settled?"
+
     def __init__(self, name: str, rate_rad_s: float = 0.2, hold_s: float = 0.0) -> None:
         super().__init__(name)
         self.rate_rad_s = rate_rad_s
@@ -249,6 +303,24 @@ OPERATORS: dict[str, Callable[[Any, Any], bool]] = {
 
 class Check(py_trees.behaviour.Behaviour):
     """SUCCESS when blackboard ``key`` compares true with ``value``, else FAILURE."""
+
+    DOC: ClassVar[str] = "Condition: blackboard key <op> value (e.g. /mission/bar >= 5)."
+    PARAMETERS: ClassVar[tuple[Param, ...]] = (
+        Param("key", "string", "namespaced key such as /mission/bar"),
+        Param("op", "string", "comparison", "==", tuple(OPERATORS)),
+        Param(
+            "value",
+            "number",
+            "right-hand side",
+            minimum=-MAX_CHECK_VALUE,
+            maximum=MAX_CHECK_VALUE,
+        ),
+    )
+    CHECK: ClassVar[NodeCheck] = staticmethod(check_comparison)
+
+    @classmethod
+    def default_name(cls, params: dict[str, Any]) -> str:
+        return f"{params['key']} {params['op']} {params['value']}?"
 
     def __init__(self, name: str, key: str, op: str, value: float) -> None:
         super().__init__(name=name)

@@ -31,8 +31,9 @@ from acromonk_bt.behaviors.limits import (
     MAX_TREE_DEPTH,
     MAX_TREE_NODES,
 )
+from acromonk_bt.behaviors.params import NodeType
 from acromonk_bt.behaviors.paths import AllowedFolders
-from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS, NodeType
+from acromonk_bt.behaviors.registry import NODE_TYPES, RESERVED_KEYS
 from acromonk_bt.behaviors.schema import StrictValidator, closest, first_error, validate_document
 from acromonk_bt.behaviors.validation import MissionContext
 from acromonk_bt.behaviors.yaml_reader import At, YList, YMap, read_yaml

@@ -1,6 +1,6 @@
 """The checks of a node type that its JSON Schema cannot express (a swing's controller and
 plans, a check's blackboard key), run by the loader on every node before anything is
-built. The registry gives each node type its check; the loader knows no node by name."""
+built. Each node class names its own (``CHECK``); the loader knows no node by name."""
 
 from __future__ import annotations
 
