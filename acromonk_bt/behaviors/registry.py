@@ -8,7 +8,6 @@ declared here. ``acromonk tree nodes`` prints this table.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import py_trees
@@ -165,10 +164,6 @@ _TYPES = (
 )
 
 NODE_TYPES: dict[str, NodeType] = {t.name: t for t in _TYPES}
-
-
-def node_type_names() -> Sequence[str]:
-    return sorted(NODE_TYPES)
 
 
 # Keys a mission's ``blackboard:`` section may not set: the runner owns them.
