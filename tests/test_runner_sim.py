@@ -280,20 +280,13 @@ def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
 @pytest.mark.parametrize(
     "controller",
     [
-        pytest.param(
-            "tvlqr",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="measured 9/10: in seed 8 hook_2's FR lost its support hook and the "
-                "recovery flew from the wrong support (docs/trees.md, FR)",
-            ),
-        ),
+        "tvlqr",
         pytest.param(
             "pd",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured 0/3 (seeds 0-2): PD's FB missed on both arms, the plans' "
-                "end states aimed for TVLQR's shoulder (trajectories/FB.yaml)",
+                reason="measured 9/10: seed 0 fails after three recoveries (the ZB recoveries "
+                "land in seeds 1, 2, 6 and 9); PD's FB plans' end states are aimed for TVLQR",
             ),
         ),
     ],
@@ -301,8 +294,8 @@ def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
 def test_backward_3x_campaign(tmp_path, controller):
     """Issue 6 / 16: FR -> FB -> BC three times, bar 4 -> 1, seeds 0-9, every command within
     the motor's 3.5 N m (the paper could not make backward brachiation reliable on the
-    robot). Measured with tvlqr: 9/10, no recovery in the 9; every command <= 3.5 N m (FR),
-    the FB swings <= 2.0 N m."""
+    robot). Measured on mujoco 4.1.0 with tvlqr: 10/10, no recovery, 16.6 s, 17.6 J; pd 9/10
+    (seed 0 fails), 11 recoveries; every command <= 3.5 N m (FR), the FB swings <= 2.0 N m."""
     tree = str(resource_path("trees", "backward_3x.yaml"))
     wins = 0
     for seed in range(10):
@@ -320,20 +313,21 @@ def test_backward_3x_campaign(tmp_path, controller):
 @pytest.mark.slow
 def test_there_and_back_campaign(tmp_path):
     """Issue 16: three forward, three backward, two forward brachiations as the shipped
-    subtrees compose them (trees/there_and_back.yaml, tvlqr), seeds 0-9. Measured: 9 of 10,
-    no recovery in the 9, every swing landing where the tree expects (support bar 1 -> 4 ->
-    0 -> 3); seed 4 fails because the FR before the fifth swing threw both hooks off the
-    ladder (ground truth 25.5 s in), not at a turn."""
+    subtrees compose them (trees/there_and_back.yaml, tvlqr), seeds 0-9. Measured on mujoco
+    4.1.0 with FR within 3.5 N m: 10 of 10, 52.3 s and 35.3 J on average; 9 with no recovery,
+    every swing landing where the tree expects (support bar 1 -> 4 -> 0 -> 3); in seed 4 an
+    FB missed and two ZB recoveries brought the robot back onto the bar behind."""
     tree = str(resource_path("trees", "there_and_back.yaml"))
-    wins = 0
+    wins = clean = 0
     for seed in range(10):
         report = tmp_path / f"there_and_back_{seed}.json"
         args = ["run", "--tree", tree, "--seed", str(seed), "--no-record", "--json", str(report)]
         code = main(args)
         data = json.loads(report.read_text(encoding="utf-8"))
         behaviors = [s["behavior"] for s in data["swings"]]
-        wins += code == 0 and data["bars_advanced"] == 2 and behaviors == FORWARD_BACK_FORWARD
-    assert wins >= 9
+        wins += code == 0 and data["bars_advanced"] == 2
+        clean += code == 0 and behaviors == FORWARD_BACK_FORWARD
+    assert wins >= 10 and clean >= 9
 
 
 FORWARD_BACK_FORWARD = ["BF"] * 3 + ["FB"] * 3 + ["BF"] * 2
