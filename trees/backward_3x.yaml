@@ -1,17 +1,16 @@
 # Three backward brachiations (FR -> FB -> BC), each recovering via Z -> ZB -> BC on a miss.
 # The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
 # MuJoCo scene, every command within the motor's 3.5 N m (FR -3.5/+3.5 N m, the FB swings
-# <= 2.0 N m; tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9): tvlqr
-# completes 9/10 missions, none needing a recovery; in seed 8 hook_2's FR lost its support
-# hook and the recovery flew from the wrong support (docs/trees.md, "FR"). pd: 0/3 (seeds
-# 0-2; 3-9 not run): its FB missed on both arms (the end states are aimed for tvlqr).
+# <= 2.0 N m; tests/test_runner_sim.py::test_backward_3x_campaign, seeds 0-9, mujoco 4.1.0):
+# tvlqr completes 10/10 missions, none needing a recovery; pd 9/10, with 11 ZB recoveries
+# (its FB plans' end states are aimed for tvlqr; seed 0 fails).
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1
 name: backward_3x
 description: Three backward brachiations, support bar 4 -> 1, with recovery.
 include: [lib/brachiation.yaml]
-# controller: tvlqr (9/10; pd above). pause_s: 1 s at rest in F before each
+# controller: tvlqr (10/10; pd above). pause_s: 1 s at rest in F before each
 # FR, as forward_5x pauses before BR (FR was measured from 0-1 s at rest).
 params: {controller: tvlqr, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}
