@@ -99,3 +99,21 @@ def test_every_command_registers_itself_with_its_listed_help(command):
     listed = {a.dest: a.help for a in sub._choices_actions}
     assert listed[command] == COMMANDS[command].help
     assert sub.choices[command].add_help, "registered, not a placeholder"
+
+
+@pytest.mark.parametrize(
+    ("command", "value", "expected"),
+    [
+        (("run", "--no-record"), "-1", "seeds are non-negative"),
+        (("run", "--no-record"), "1.5", "not an integer"),
+        (("bench",), "-3", "seeds are non-negative"),
+        (("sysid", "log.csv"), "-1", "seeds are non-negative"),
+    ],
+)
+def test_a_bad_seed_is_one_line_and_exit_2(command, value, expected):
+    # numpy's generators take only non-negative integers: a negative seed used to reach
+    # default_rng and end in a traceback after the mission had been loaded
+    result = run_cli(*command, f"--seed={value}")
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0], result.stderr

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from acromonk_bt import __version__
 from acromonk_bt.cli import EXIT_INTERRUPTED, EXIT_OK
-from acromonk_bt.commands.common import print_table
+from acromonk_bt.commands.common import print_table, seed
 from acromonk_bt.control.registry import CONTROLLER_KINDS
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.campaign import progress_bar, run_campaign
@@ -46,7 +46,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     parser.add_argument(
         "--scenarios", metavar="NAMES", help="scenario or family names, comma-separated (all)"
     )
-    parser.add_argument("--seed", type=int, default=0, help="first trial seed (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="first trial seed (default 0)")
     parser.add_argument("--jobs", type=int, help="worker processes (default: all cores)")
     parser.add_argument("--executor", choices=EXECUTORS, default="process", help="default: process")
     parser.add_argument("--address", help="Ray cluster address for --executor ray (e.g. auto)")

@@ -13,7 +13,7 @@ from types import ModuleType
 
 import numpy as np
 
-from acromonk_bt.commands.common import print_table
+from acromonk_bt.commands.common import print_table, seed
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
@@ -74,7 +74,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     train = rl_sub.add_parser("train", help="PPO on AcroMonkBF-v0 (SB3 defaults, seeded)")
     train.add_argument("--out", type=Path, required=True, metavar="DIR", help="run directory")
     train.add_argument("--steps", type=int, default=2_000_000, help="total environment steps")
-    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("--seed", type=seed, default=0)
     train.add_argument("--eval-every", type=int, default=20_000, metavar="STEPS")
     train.add_argument("--eval-episodes", type=int, default=20)
     train.add_argument("--checkpoint-every", type=int, default=50_000, metavar="STEPS")
@@ -131,7 +131,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         help="pd/tvlqr: the plan trackers on the same trials (the shipped BF plan), to compare",
     )
     evaluate.add_argument("--trials", type=int, default=100)
-    evaluate.add_argument("--first-seed", type=int, default=0)
+    evaluate.add_argument("--first-seed", type=seed, default=0)
     evaluate.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
     evaluate.add_argument(
         "--max-swing-s", type=float, help="default: the policy's training episode length"

@@ -12,7 +12,12 @@ from pathlib import Path
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.behaviors.limits import MAX_TIME_S
 from acromonk_bt.cli import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK
-from acromonk_bt.commands.common import add_mission_arguments, load_checked_mission, print_table
+from acromonk_bt.commands.common import (
+    add_mission_arguments,
+    load_checked_mission,
+    print_table,
+    seed,
+)
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation import Estimator, ImuPassThrough
 from acromonk_bt.eval.logs import write_tick_log
@@ -69,7 +74,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         help="state estimator: the EKF over IMU and encoder (default), or the IMU "
         "pass-through the authors used",
     )
-    parser.add_argument("--seed", type=int, default=0, help="backend random seed (default 0)")
+    parser.add_argument("--seed", type=seed, default=0, help="backend random seed (default 0)")
     parser.add_argument("--json", type=Path, metavar="PATH", help="write the report as JSON")
     parser.add_argument(
         "--log", type=Path, metavar="PATH", help="write every tick as CSV (for acromonk metrics)"

@@ -8,7 +8,7 @@ import json
 from pathlib import Path
 
 from acromonk_bt.cli import EXIT_OK
-from acromonk_bt.commands.common import print_table
+from acromonk_bt.commands.common import print_table, seed
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.sysid import (
     FITTED,
@@ -49,7 +49,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     )
     parser.add_argument("--population", type=int, default=8, help="DE population per parameter")
     parser.add_argument("--generations", type=int, default=30, help="DE generations (30)")
-    parser.add_argument("--seed", type=int, default=0, help="DE seed (0)")
+    parser.add_argument("--seed", type=seed, default=0, help="DE seed (0)")
     parser.add_argument("--write", type=Path, metavar="PATH", help="store the fit (YAML)")
     parser.add_argument(
         "--plots", type=Path, metavar="DIR", help="a PNG per log: logged against replayed states"
