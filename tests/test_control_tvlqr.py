@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 import scipy.linalg
 from control_support import X_BR0, feasible_plan
+from scipy.integrate import solve_ivp
 
 from acromonk_bt.control import gain_store, tvlqr
 from acromonk_bt.control.feedforward import FeedforwardController
 from acromonk_bt.control.rollout import rollout
+from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, sampled_plan
 from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights, compute_gains
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.trajectory import Trajectory
@@ -69,6 +71,40 @@ def test_cost_to_go_satisfies_the_riccati_equation_along_the_plan(model, plan, g
         rhs = -(q - s @ b @ b.T @ s / r + s @ a + a.T @ s)
         central = (gains.s[i + 1] - gains.s[i - 1]) / (2.0 * h)
         np.testing.assert_allclose(central, rhs, atol=2e-3 * np.abs(rhs).max())
+
+
+def _scipy_gains(model, plan, rtol, atol):
+    """K on the gains' grid from SciPy's adaptive RK45 on the Riccati form, linearizing with
+    Pinocchio: the solver compute_gains used before its fixed-step Hamiltonian sweep."""
+    w = TVLQRWeights()
+    q, r_inv = np.diag(w.q_diag), 1.0 / w.r
+
+    def riccati(t_s, s_flat):
+        a, b = model.linearize(plan.state(t_s), plan.input(t_s))
+        s = s_flat.reshape(4, 4)
+        sb = s @ b
+        ds = -(q - r_inv * (sb @ sb.T) + s @ a + a.T @ s)
+        return (0.5 * (ds + ds.T)).ravel()
+
+    end = plan.duration_s
+    solution = solve_ivp(
+        riccati, (end, 0.0), np.diag(w.qf_diag).ravel(), dense_output=True, rtol=rtol, atol=atol
+    )
+    times, x_ref, u_ref = sampled_plan(plan, DEFAULT_SCHEDULE_PERIOD_S)
+    s = solution.sol(times).T.reshape(-1, 4, 4)
+    b = np.array([model.linearize(x, u)[1][:, 0] for x, u in zip(x_ref, u_ref, strict=True)])
+    return r_inv * np.einsum("mi,mij->mj", b, s)
+
+
+def test_gains_match_a_tight_adaptive_solve_and_the_solver_they_replaced(model, plan, gains):
+    # K relative to its largest entry: the sweep's 1 ms RK4 steps are 2e-8 (hook_1) and
+    # 9e-8 (hook_2) from a tight adaptive solve, SciPy's RK45 at the old rtol 1e-6 5e-7 and
+    # 9e-7 (on forward_5x's 4 s ZF plan, hook_1: 4e-7 and 1e-5); ten times that is allowed
+    reference = _scipy_gains(model, plan, rtol=1e-11, atol=1e-13)
+    scale = np.abs(reference).max()
+    np.testing.assert_allclose(gains.k, reference, atol=1e-6 * scale)
+    before = _scipy_gains(model, plan, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(gains.k, before, atol=1e-5 * scale)
 
 
 def test_gains_are_cached_per_model_plan_content_and_weights(model, plan, monkeypatch, tmp_path):

@@ -1,5 +1,5 @@
 """TVLQR gain schedules kept on disk between runs, so that a mission starts in well under a
-second instead of integrating a Riccati equation per plan (~0.7 s each) at every start.
+second instead of integrating a Riccati equation per plan (~60 ms each) at every start.
 
 Files live in the user's cache (``$XDG_CACHE_HOME/acromonk_bt/tvlqr``, ``~/.cache`` by
 default), never beside the shipped plans, one ``<key>.npz`` per schedule. The key hashes

@@ -1,11 +1,11 @@
 """Time-varying LQR along a planned swing: u = u*(t) - K(t) (x - x*(t)) (paper Sec. IV-B).
 
-The error dynamics are linearized along the plan with the support's Pinocchio model (ABA
-derivatives), the differential Riccati equation is integrated backward from Qf with SciPy,
-and K(t) = R^-1 B(t)^T S(t) is sampled on a uniform grid once per (model, plan, weights),
-so a tick only interpolates. The schedules are kept in memory
-and on disk (``gain_store``: the user's cache), so a mission's start does not solve again
-what an earlier run solved.
+The error dynamics are linearized along the plan with the support's closed-form model
+(``closed_form``: Pinocchio's ABA derivatives to ~1e-12), the differential Riccati equation
+is integrated backward from Qf in its linear (Hamiltonian) form with fixed RK4 steps, and
+K(t) = R^-1 B(t)^T S(t) is sampled on a uniform grid once per (model, plan, weights), so a
+tick only interpolates. The schedules are kept in memory and on disk (``gain_store``: the
+user's cache), so a mission's start does not solve again what an earlier run solved.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from acromonk_bt.closed_form import ClosedFormPinned
 from acromonk_bt.control import gain_store
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.schedule import (
@@ -34,7 +35,10 @@ from acromonk_bt.trajectory import Trajectory
 log = logging.getLogger(__name__)
 
 _CACHE_PER_MODEL = 16  # plans x weights kept per model; a mission uses a handful
-_RICCATI_SOLVER = {"method": "RK45", "rtol": 1e-6, "atol": 1e-8}
+# RK4 steps of at most 1 ms: K within 4e-7 of a tight adaptive solve on the ZF plan (SciPy's
+# RK45 at rtol 1e-6, used before, within 1e-5); [X; Y] renormalised every 25 steps, so X
+# stays well conditioned
+_RICCATI_SOLVER = {"method": "hamiltonian-rk4", "max_step_s": 1e-3, "renormalise_steps": 25}
 
 
 @dataclass(frozen=True)
@@ -73,38 +77,94 @@ def compute_gains(
     weights: TVLQRWeights | None = None,
     period_s: float = DEFAULT_SCHEDULE_PERIOD_S,
 ) -> TVLQRGains:
-    """Integrate -dS/dt = Q - S B R^-1 B^T S + S A + A^T S from S(T) = Qf back to 0."""
-    from scipy.integrate import solve_ivp  # ~1 s to import: only when a plan is solved
+    """Integrate -dS/dt = Q - S B R^-1 B^T S + S A + A^T S from S(T) = Qf back to 0.
 
+    With S = Y X^-1 the equation is the linear system d[X; Y]/dtau = H [X; Y] in backward
+    time tau, H = [[-A, B R^-1 B^T], [Q, A^T]]: each RK4 step is one 8x8 matrix built for
+    all steps at once, so the sweep itself is one small product per step (start-up time:
+    ~60 ms of CPU per 4 s plan, against ~0.7 s for SciPy's adaptive RK45 on the Riccati
+    form with Pinocchio, and no SciPy import).
+    """
     weights = weights if weights is not None else TVLQRWeights()
     start = time.perf_counter()
-    q = np.diag(weights.q_diag)
-    r_inv = 1.0 / weights.r
-
-    def riccati(t_s: float, s_flat: np.ndarray) -> np.ndarray:
-        a, b = model.linearize(trajectory.state(t_s), trajectory.input(t_s))
-        s = s_flat.reshape(4, 4)
-        sb = s @ b
-        ds = -(q - r_inv * (sb @ sb.T) + s @ a + a.T @ s)
-        return (0.5 * (ds + ds.T)).ravel()
-
-    duration = trajectory.duration_s
-    solution = solve_ivp(
-        riccati,
-        (duration, 0.0),
-        np.diag(weights.qf_diag).ravel(),
-        dense_output=True,
-        **_RICCATI_SOLVER,
-    )
-    if not solution.success:
-        raise RuntimeError(f"Riccati integration failed: {solution.message}")
     times, x_ref, u_ref = sampled_plan(trajectory, period_s)
-    s_grid = solution.sol(times).T.reshape(-1, 4, 4)
-    k = np.empty((times.size, 4))
-    for i, (x_i, u_i) in enumerate(zip(x_ref, u_ref, strict=True)):
-        _, b = model.linearize(x_i, u_i)
-        k[i] = r_inv * (b.T @ s_grid[i])[0]
-    return TVLQRGains(times, k, s_grid, x_ref, u_ref, time.perf_counter() - start)
+    substeps = max(1, math.ceil((times[1] - times[0]) / _RICCATI_SOLVER["max_step_s"] - 1e-9))
+    knots = np.linspace(0.0, times[-1], (times.size - 1) * substeps + 1)
+    dynamics = ClosedFormPinned(model)
+    q, r_inv = np.diag(weights.q_diag), 1.0 / weights.r
+    jacobian_knots = _acceleration_jacobians(dynamics, *trajectory.states_and_inputs(knots))
+    middles = 0.5 * (knots[:-1] + knots[1:])
+    jacobian_middles = _acceleration_jacobians(dynamics, *trajectory.states_and_inputs(middles))
+    steps = _rk4_step_matrices(
+        _hamiltonians(jacobian_knots, q, r_inv),
+        _hamiltonians(jacobian_middles, q, r_inv),
+        np.diff(knots),
+    )
+    xy = _sweep(steps, np.diag(weights.qf_diag), _RICCATI_SOLVER["renormalise_steps"])
+    xy = xy[::substeps]
+    s = np.linalg.solve(np.transpose(xy[:, :4], (0, 2, 1)), np.transpose(xy[:, 4:], (0, 2, 1)))
+    s = 0.5 * (s + np.transpose(s, (0, 2, 1)))
+    b = jacobian_knots[::substeps, 8:]  # (M, 2): B's non-zero rows, d ddq / du
+    k = r_inv * np.einsum("mi,mij->mj", b, s[:, 2:, :])
+    return TVLQRGains(times, k, s, x_ref, u_ref, time.perf_counter() - start)
+
+
+def _acceleration_jacobians(
+    dynamics: ClosedFormPinned, states: np.ndarray, inputs: np.ndarray
+) -> np.ndarray:
+    """(N, 10): per point d ddq1/dx (4), d ddq2/dx (4), d ddq1/du, d ddq2/du."""
+    jacobian = dynamics.acceleration_jacobian
+    return np.array(
+        [
+            (*row_1, *row_2, b_1, b_2)
+            for (row_1, row_2, b_1, b_2) in (
+                jacobian(*x, u) for x, u in zip(states.tolist(), inputs.tolist(), strict=True)
+            )
+        ]
+    )
+
+
+def _hamiltonians(jacobians: np.ndarray, q: np.ndarray, r_inv: float) -> np.ndarray:
+    """(N, 8, 8): H = [[-A, B R^-1 B^T], [Q, A^T]] from ``_acceleration_jacobians`` rows."""
+    n = jacobians.shape[0]
+    a = np.zeros((n, 4, 4))
+    a[:, 0, 2] = a[:, 1, 3] = 1.0
+    a[:, 2:, :] = jacobians[:, :8].reshape(n, 2, 4)
+    b = np.zeros((n, 4))
+    b[:, 2:] = jacobians[:, 8:]
+    h = np.zeros((n, 8, 8))
+    h[:, :4, :4] = -a
+    h[:, :4, 4:] = r_inv * b[:, :, None] * b[:, None, :]
+    h[:, 4:, :4] = q
+    h[:, 4:, 4:] = np.transpose(a, (0, 2, 1))
+    return h
+
+
+def _rk4_step_matrices(knots: np.ndarray, middles: np.ndarray, dt: np.ndarray) -> np.ndarray:
+    """(N, 8, 8): the RK4 step of the linear system from knot k+1 back to knot k."""
+    eye = np.eye(8)
+    dt = dt[:, None, None]
+    start, middle, end = knots[1:], middles, knots[:-1]
+    k2 = middle @ (eye + 0.5 * dt * start)
+    k3 = middle @ (eye + 0.5 * dt * k2)
+    k4 = end @ (eye + dt * k3)
+    return eye + dt / 6.0 * (start + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def _sweep(steps: np.ndarray, s_final: np.ndarray, renormalise_steps: int) -> np.ndarray:
+    """(N + 1, 8, 4): [X; Y] at every knot from [I; S(T)], rescaled to [I; Y X^-1] every
+    ``renormalise_steps`` steps (S = Y X^-1 is unchanged by it)."""
+    n = steps.shape[0]
+    xy = np.empty((n + 1, 8, 4))
+    xy[n, :4], xy[n, 4:] = np.eye(4), s_final
+    current = xy[n]
+    for i, k in enumerate(range(n - 1, -1, -1), start=1):
+        np.matmul(steps[k], current, out=xy[k])
+        current = xy[k]
+        if i % renormalise_steps == 0:
+            s = np.linalg.solve(current[:4].T, current[4:].T)
+            current = np.concatenate([np.eye(4), 0.5 * (s + s.T)])
+    return xy
 
 
 _GAIN_CACHE: weakref.WeakKeyDictionary[PinnedModel, OrderedDict[tuple, TVLQRGains]] = (
@@ -126,7 +186,7 @@ def cached_gains(
         return gains
     start = time.perf_counter()
     file_key = gain_store.schedule_key(
-        "tvlqr-gains-2",  # bump when compute_gains changes what it computes
+        "tvlqr-gains-3",  # bump when compute_gains changes what it computes
         gain_store.model_digest(model),
         digest,
         repr((weights.q_diag, weights.qf_diag, weights.r)),
