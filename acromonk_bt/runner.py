@@ -33,7 +33,9 @@ log = logging.getLogger(__name__)
 
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
-_status_code = STATUS_CODE.__getitem__
+# looked up by the members' ids (they are singletons): an Enum hashes in Python, ~0.4 us a
+# node, an int in C
+_status_code = {id(status): code for status, code in STATUS_CODE.items()}.__getitem__
 _node_status = operator.attrgetter("status")
 
 
@@ -99,7 +101,7 @@ class TickLog:
         self.bar[k] = bb[keys.BAR]
         self.swing[k] = bb[keys.ACTIVE_SWING]
         self.recoveries[k] = bb[keys.RECOVERIES]
-        self.node_status[k] = list(map(_status_code, map(_node_status, self.nodes)))
+        self.node_status[k] = list(map(_status_code, map(id, map(_node_status, self.nodes))))
         self.n = k + 1
 
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:

@@ -245,7 +245,8 @@ class ImuEncoderEkf:
 
     def _correct(self, frame: SensorFrame, support: Support) -> None:
         """The measurements one at a time (R is diagonal, so this is the batch update): for
-        each, the gain k = P h / s and the Joseph form P - k (Ph)^T - (Ph) k^T + s k k^T."""
+        each, the gain k = P h / s and the Joseph form P - k (Ph)^T - (Ph) k^T + s k k^T,
+        written out on the 16 entries of P (kept symmetric)."""
         sign = motor_sign(support)
         elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
         encoder = math.isfinite(elbow_pos) and math.isfinite(elbow_vel)
@@ -257,26 +258,40 @@ class ImuEncoderEkf:
         z = [elbow_pos, elbow_vel] if encoder else []
         if imu:
             z += self._imu.link_2_angle(frame)
-        x, P = self._x.tolist(), self._P.tolist()
+        x0, x1, x2, x3 = self._x.tolist()
+        p = self._P.ravel().tolist()
         for m, z_j in zip(self._measurements[support, encoder, imu], z, strict=True):
             if len(m.indices) == 1:
                 (i,) = m.indices
-                ph = [row[i] for row in P]
-                predicted, s = x[i], ph[i]
+                h0, h1, h2, h3 = p[i], p[4 + i], p[8 + i], p[12 + i]
+                predicted = (x0, x1, x2, x3)[i]
+                s = (h0, h1, h2, h3)[i]
             else:
                 i, j = m.indices
-                ph = [row[i] + row[j] for row in P]
-                predicted, s = x[i] + x[j], ph[i] + ph[j]
+                h0, h1, h2, h3 = (
+                    p[i] + p[j],
+                    p[4 + i] + p[4 + j],
+                    p[8 + i] + p[8 + j],
+                    p[12 + i] + p[12 + j],
+                )
+                ph = (h0, h1, h2, h3)
+                predicted = (x0, x1, x2, x3)[i] + (x0, x1, x2, x3)[j]
+                s = ph[i] + ph[j]
             s += m.variance
             y = z_j - (predicted + m.offset)
             if m.angle:
                 y = wrap_angle(y)
-            k = [p / s for p in ph]
-            x = [xa + ka * y for xa, ka in zip(x, k, strict=True)]
-            for a in range(4):
-                row, ka, pa = P[a], k[a], ph[a]
-                for b in range(a, 4):
-                    value = row[b] - ka * ph[b] - pa * k[b] + s * ka * k[b]
-                    row[b] = P[b][a] = value
-        x[0] = wrap_angle(x[0])
-        self._x, self._P = np.array(x), np.array(P)
+            k0, k1, k2, k3 = h0 / s, h1 / s, h2 / s, h3 / s
+            x0, x1, x2, x3 = x0 + k0 * y, x1 + k1 * y, x2 + k2 * y, x3 + k3 * y
+            p[0] = p[0] - k0 * h0 - h0 * k0 + s * k0 * k0
+            p[1] = p[4] = p[1] - k0 * h1 - h0 * k1 + s * k0 * k1
+            p[2] = p[8] = p[2] - k0 * h2 - h0 * k2 + s * k0 * k2
+            p[3] = p[12] = p[3] - k0 * h3 - h0 * k3 + s * k0 * k3
+            p[5] = p[5] - k1 * h1 - h1 * k1 + s * k1 * k1
+            p[6] = p[9] = p[6] - k1 * h2 - h1 * k2 + s * k1 * k2
+            p[7] = p[13] = p[7] - k1 * h3 - h1 * k3 + s * k1 * k3
+            p[10] = p[10] - k2 * h2 - h2 * k2 + s * k2 * k2
+            p[11] = p[14] = p[11] - k2 * h3 - h2 * k3 + s * k2 * k3
+            p[15] = p[15] - k3 * h3 - h3 * k3 + s * k3 * k3
+        self._x = np.array([wrap_angle(x0), x1, x2, x3])
+        self._P = np.array(p).reshape(4, 4)

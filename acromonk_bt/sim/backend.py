@@ -108,17 +108,25 @@ class SimBackend:
         self._scratch = self.scene.new_data()
         self._latency_steps = round(cfg.actuator.latency_s / physics_dt)
         self._commands: deque[float] = deque()
+        self._torque_noise_nm = cfg.actuator.torque_noise_std_nm
         self._sensors = SensorSuite(
             self.model,
             cfg.sensors,
             self.scene.qpos_adr[ELBOW_JOINT],
             self.scene.dof_adr[ELBOW_JOINT],
             self.scene.actuator,
+            owns_rng=self._torque_noise_nm == 0.0,  # else the torque noise draws in between
         )
         self._rng = np.random.default_rng(cfg.seed)
         self._torque_nm = 0.0
         self._support = Support.HOOK_1
-        self._seated: dict[Support, int | None] = {hook: None for hook in HOOKS}
+        # what a control period touches, looked up once (MjData's arrays stay where they are)
+        self._ctrl, self._qvel = self.data.ctrl, self.data.qvel
+        self._qfrc_applied = self.data.qfrc_applied
+        self._pitch_dof, self._elbow_dof = (
+            self.scene.dof_adr["pitch"],
+            self.scene.dof_adr[ELBOW_JOINT],
+        )
         self._frame: SensorFrame | None = None
         self._closed = False
 
@@ -165,16 +173,15 @@ class SimBackend:
             raise RuntimeError("call reset() before step()")
         m, d = self.model, self.data
         command = self._torque_nm
-        noise = self.config.actuator.torque_noise_std_nm
-        if noise > 0.0:
-            command += float(self._rng.normal(0.0, noise))
+        if self._torque_noise_nm > 0.0:
+            command += float(self._rng.normal(0.0, self._torque_noise_nm))
         if self._latency_steps == 0:
-            d.ctrl[self.scene.actuator] = command
+            self._ctrl[self.scene.actuator] = command
             mujoco.mj_step(m, d, self.substeps)
         else:
             for _ in range(self.substeps):
                 self._commands.append(command)
-                d.ctrl[self.scene.actuator] = self._commands.popleft()
+                self._ctrl[self.scene.actuator] = self._commands.popleft()
                 mujoco.mj_step(m, d)
         self._update_contacts()
         self._frame = self._sensors.read(d, self._rng)
@@ -260,19 +267,24 @@ class SimBackend:
 
         The damping torque on a seated hook is ``-c * omega_hook`` (the bar does not move),
         computed from the velocities now and held for one control period: hook_1's absolute
-        rate is the pitch rate, hook_2's is pitch + elbow.
+        rate is the pitch rate, hook_2's is pitch + elbow. Only these two joints ever get an
+        applied torque.
         """
-        scene, d = self.scene, self.data
-        self._seated = {hook: scene.seated_bar(d, hook) for hook in HOOKS}
-        c = scene.hook_bar_damping_nms_rad
-        pitch, elbow = scene.dof_adr["pitch"], scene.dof_adr[ELBOW_JOINT]
-        d.qfrc_applied[:] = 0.0
-        if self._seated[Support.HOOK_1] is not None:
-            d.qfrc_applied[pitch] -= c * d.qvel[pitch]
-        if self._seated[Support.HOOK_2] is not None:
-            torque = -c * (d.qvel[pitch] + d.qvel[elbow])
-            d.qfrc_applied[pitch] += torque
-            d.qfrc_applied[elbow] += torque
-        other = self._support.other
-        if self._seated[self._support] is None and self._seated[other] is not None:
-            self._support = other
+        seated_bar, d = self.scene.seated_bar, self.data
+        seated_1 = seated_bar(d, Support.HOOK_1) is not None
+        seated_2 = seated_bar(d, Support.HOOK_2) is not None
+        c, qvel = self.scene.hook_bar_damping_nms_rad, self._qvel
+        pitch, elbow = self._pitch_dof, self._elbow_dof
+        pitch_nm = elbow_nm = 0.0
+        if seated_1:
+            pitch_nm -= c * qvel[pitch]
+        if seated_2:
+            torque = -c * (qvel[pitch] + qvel[elbow])
+            pitch_nm += torque
+            elbow_nm += torque
+        self._qfrc_applied[pitch], self._qfrc_applied[elbow] = pitch_nm, elbow_nm
+        if self._support is Support.HOOK_1:
+            if seated_2 and not seated_1:
+                self._support = Support.HOOK_2
+        elif seated_1 and not seated_2:
+            self._support = Support.HOOK_1

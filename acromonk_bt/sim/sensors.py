@@ -108,13 +108,19 @@ class _Channel:
         return [bias + std * v for v in z]
 
 
+# ticks of noise drawn with one ``standard_normal`` call when the suite owns the stream
+_BLOCK_TICKS = 300
+
+
 class SensorSuite:
     """Turns the MuJoCo state into a ``SensorFrame``; holds the per-channel sample state.
 
     A tick's noise comes from one ``standard_normal`` call for all the channels due, in
     channel order: the same stream, value for value, as one ``normal(0, std)`` call per
     channel (Generator draws one variate after the other either way), at a fifth of the
-    cost.
+    cost. When every channel samples every tick and nothing else draws from ``rng``
+    (``owns_rng``), the noise of ``_BLOCK_TICKS`` ticks is drawn at once: still the same
+    stream, value for value.
     """
 
     def __init__(
@@ -124,6 +130,7 @@ class SensorSuite:
         elbow_qpos: int,
         elbow_dof: int,
         actuator: int,
+        owns_rng: bool = False,
     ) -> None:
         self.config = config
         self._elbow_qpos, self._elbow_dof, self._actuator = elbow_qpos, elbow_dof, actuator
@@ -149,10 +156,18 @@ class SensorSuite:
         self._drawn = np.flatnonzero(std > 0.0)
         self._drawn_bias, self._drawn_std = self._bias[self._drawn], std[self._drawn]
         self._turns = not self._channels["attitude"].ideal
+        gyro, accel = self._adr["imu_gyro"], self._adr["imu_accel"]
+        self._imu_contiguous = accel == gyro + 3  # one slice, one add for both
+        self._block_ticks = _BLOCK_TICKS if owns_rng else 1
+        self._errors = np.empty((0, self._bias.size))  # per tick: bias + std * z
+        self._error_rows: list[list[float]] = []
+        self._next = 0
 
     def reset(self) -> None:
+        """Forget every held sample and any noise drawn ahead (the stream is reseeded)."""
         for channel in self._channels.values():
             channel.reset()
+        self._error_rows, self._next = [], 0
 
     def read(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
         """Sample every channel that is due at ``data.time``.
@@ -202,36 +217,39 @@ class SensorSuite:
             imu_attitude_wxyz=np.array(attitude),
         )
 
+    def _draw(self, rng: np.random.Generator) -> None:
+        """The next ``_block_ticks`` ticks of channel errors, bias + std * z, in one call."""
+        errors = np.tile(self._bias, (self._block_ticks, 1))
+        if self._drawn.size:
+            z = rng.standard_normal((self._block_ticks, self._drawn.size))
+            errors[:, self._drawn] = self._drawn_bias + self._drawn_std * z
+        self._errors, self._error_rows, self._next = errors, errors.tolist(), 0
+
     def _read_every_tick(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
-        """``read`` when no channel holds samples: the same values, in one vector."""
+        """``read`` when no channel holds samples: truth + (bias + std * z) per value, the
+        same values as one vector would give."""
+        k = self._next
+        if k == len(self._error_rows):
+            self._draw(rng)
+            k = 0
+        self._next = k + 1
+        error, errors = self._error_rows[k], self._errors[k]
         sd = data.sensordata
         g, a, q = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
-        truth = np.array(
-            (
-                data.qpos[self._elbow_qpos],
-                data.qvel[self._elbow_dof],
-                data.actuator_force[self._actuator],
-                *sd[g : g + 3],
-                *sd[a : a + 3],
-                0.0,
-            )
-        )
-        error = self._bias.copy()
-        if self._drawn.size:
-            error[self._drawn] = self._drawn_bias + self._drawn_std * rng.standard_normal(
-                self._drawn.size
-            )
-        values = truth + error
+        if self._imu_contiguous:
+            imu = sd[g : g + 6] + errors[3:9]
+            gyro, accel = imu[:3], imu[3:]
+        else:
+            gyro, accel = sd[g : g + 3] + errors[3:6], sd[a : a + 3] + errors[6:9]
         quat = sd[q : q + 4].tolist()
         if self._turns:
-            quat = _rotate_about_x(quat, float(error[9]))
-        pos, vel, torque = values[:3].tolist()
+            quat = _rotate_about_x(quat, error[9])
         return SensorFrame(
             time_s=float(data.time),
-            elbow_pos_rad=pos,
-            elbow_vel_rad_s=vel,
-            elbow_torque_nm=torque,
-            imu_gyro_rad_s=values[3:6],
-            imu_accel_m_s2=values[6:9],
+            elbow_pos_rad=float(data.qpos[self._elbow_qpos]) + error[0],
+            elbow_vel_rad_s=float(data.qvel[self._elbow_dof]) + error[1],
+            elbow_torque_nm=float(data.actuator_force[self._actuator]) + error[2],
+            imu_gyro_rad_s=gyro,
+            imu_accel_m_s2=accel,
             imu_attitude_wxyz=np.array(quat),
         )
