@@ -27,11 +27,40 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_startup import BASELINE, export  # noqa: E402 (the benchmarks folder, not a package)
+from bench_startup import (  # noqa: E402 (the benchmarks folder, not a package)
+    BASELINE,
+    _children_cpu_s,
+    export,
+)
 
 TARGET_RATIO = 0.8  # issue 17: SimBackend >= 0.8 x raw mj_step
 TARGET_RUN_WALL_S = 3.0  # issue 17: forward_5x in <= 3 s (31 s of mission)
+FULL_MISSION_S = 30.9  # forward_5x's 31 s when the issue was filed
+TARGET_REAL_TIME = 10.0  # issue 17: >= 10x real time if the mission is shortened
 BLOCK_TICKS = 300  # one simulated second at 300 Hz
+
+# ``acromonk run`` in a child that also reports when its mission loop started (the first
+# tick) and ended (Runner.run returned), so the loop's own real-time factor is separate
+# from start-up and from writing the figures
+_TIMED_RUN = """
+import sys, time
+start = time.perf_counter()
+from acromonk_bt import runner
+marks = {}
+tick, run = runner.Runner.tick, runner.Runner.run
+def timed_tick(self, frame, u_prev_nm):
+    marks.setdefault("first", time.perf_counter())
+    return tick(self, frame, u_prev_nm)
+def timed_run(self, seed=None):
+    result = run(self, seed)
+    marks["loop_end"] = time.perf_counter()
+    return result
+runner.Runner.tick, runner.Runner.run = timed_tick, timed_run
+from acromonk_bt.cli import main
+code = main(sys.argv[1:])
+print(f"LOOP {marks['first'] - start:.4f} {marks['loop_end'] - marks['first']:.4f}")
+sys.exit(code)
+"""
 
 
 def _swing_torque(t: float, elbow_rad: float, elbow_rad_s: float) -> float:
@@ -109,14 +138,20 @@ def run_worker(tree: Path, seconds: float) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def run_mission(tree: Path, cache: Path, runs: Path) -> tuple[float, float]:
-    """(wall s, simulated s) of ``acromonk run --no-record --seed 7`` in ``tree``."""
+def run_mission(tree: Path, cache: Path, runs: Path) -> dict[str, float]:
+    """``acromonk run --no-record --seed 7`` in ``tree``: wall s of the whole command, its
+    CPU s, the simulated s, and the wall s to the first tick and of the mission loop.
+
+    ``cache`` is the run's XDG_CACHE_HOME (TVLQR gains) and, under it, matplotlib's (its
+    font list: a fresh one costs matplotlib seconds at the first figure)."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env.update(XDG_CACHE_HOME=str(cache), MPLBACKEND="Agg")
-    start = time.perf_counter()
+    env.update(XDG_CACHE_HOME=str(cache), MPLCONFIGDIR=str(cache / "matplotlib"))
+    env["MPLBACKEND"] = "Agg"
     command = ["run", "--no-record", "--seed", "7", "--runs-dir", str(runs)]
+    cpu = _children_cpu_s()
+    start = time.perf_counter()
     out = subprocess.run(
-        [sys.executable, "-m", "acromonk_bt.cli", *command],
+        [sys.executable, "-c", _TIMED_RUN, *command],
         cwd=tree,
         env=env,
         capture_output=True,
@@ -124,9 +159,17 @@ def run_mission(tree: Path, cache: Path, runs: Path) -> tuple[float, float]:
     )
     wall_s = time.perf_counter() - start
     total = [line for line in out.stdout.splitlines() if line.split()[:1] == ["total"]]
-    if out.returncode != 0 or not total:
+    loop = [line for line in out.stdout.splitlines() if line.startswith("LOOP ")]
+    if out.returncode != 0 or not total or not loop:
         raise RuntimeError(f"acromonk run failed in {tree}: {out.stderr.strip()[-500:]}")
-    return wall_s, float(total[-1].split()[-1])
+    first_s, loop_s = (float(v) for v in loop[-1].split()[1:])
+    return {
+        "wall": wall_s,
+        "cpu": _children_cpu_s() - cpu,
+        "simulated": float(total[-1].split()[-1]),
+        "first_tick": first_s,
+        "loop": loop_s,
+    }
 
 
 def trees(before: Path) -> dict[str, Path]:
@@ -148,8 +191,12 @@ def main() -> int:
         before = export(args.baseline, tmp_path / "before")
         runs = tmp_path / "runs"
         runs.mkdir()
+        # a machine that has run a mission before: gains and matplotlib's font list cached
+        # (a first run's start-up is bench_startup.py's cold figure)
+        for code, tree in trees(before).items():
+            run_mission(tree, tmp_path / f"cache-{code}", runs)
         sims = {code: run_worker(tree, args.seconds) for code, tree in trees(before).items()}
-        missions: dict[str, list[tuple[float, float]]] = {"before": [], "after": []}
+        missions: dict[str, list[dict[str, float]]] = {"before": [], "after": []}
         for _ in range(args.runs):
             for code, tree in trees(before).items():
                 missions[code].append(run_mission(tree, tmp_path / f"cache-{code}", runs))
@@ -179,20 +226,35 @@ def main() -> int:
         f"{'OK' if worst >= TARGET_RATIO else 'BELOW TARGET'} (worst {worst:.2f})"
     )
     print()
-    print(f"acromonk run --no-record --seed 7 (forward_5x, PD, EKF), median of {args.runs}")
-    for code in ("before", "after"):
-        wall = statistics.median(w for w, _ in missions[code])
-        simulated = missions[code][0][1]
-        print(
-            f"  {code:<6}  {wall:6.2f} s wall for {simulated:.1f} s of mission: "
-            f"{simulated / wall:5.1f}x real time"
-        )
-    wall_after = statistics.median(w for w, _ in missions["after"])
-    simulated = missions["after"][0][1]
-    ok_run = wall_after <= TARGET_RUN_WALL_S or simulated / wall_after >= 10.0
     print(
-        f"target: <= {TARGET_RUN_WALL_S:g} s (>= 10x real time) -> "
-        f"{'OK' if ok_run else 'ABOVE TARGET'}"
+        f"acromonk run --no-record --seed 7 (forward_5x, PD, EKF), median of {args.runs}; "
+        "the loop is first tick to the mission's end (no start-up, no figures)"
+    )
+    header = ("code", "mission s", "wall s", "CPU s", "x real time", "first tick s")
+    header += ("loop s", "loop x real time")
+    widths = (6, 9, 6, 5, 11, 12, 6, 16)
+    print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
+    print("  ".join("-" * w for w in widths))
+    med = {
+        code: {k: statistics.median(r[k] for r in missions[code]) for k in missions[code][0]}
+        for code in ("before", "after")
+    }
+    for code in ("before", "after"):
+        r = med[code]
+        cells = (code, f"{r['simulated']:.1f}", f"{r['wall']:.2f}", f"{r['cpu']:.2f}")
+        cells += (f"{r['simulated'] / r['wall']:.1f}", f"{r['first_tick']:.2f}")
+        cells += (f"{r['loop']:.2f}", f"{r['simulated'] / r['loop']:.1f}")
+        print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
+    after = med["after"]
+    if after["simulated"] >= FULL_MISSION_S:
+        ok_run = after["wall"] <= TARGET_RUN_WALL_S
+    else:
+        ok_run = after["simulated"] / after["wall"] >= TARGET_REAL_TIME
+    print(
+        f"target: the whole command in <= {TARGET_RUN_WALL_S:g} s for 31 s of mission "
+        f"(>= {TARGET_REAL_TIME:g}x real time for a shorter one) -> "
+        f"{'OK' if ok_run else 'ABOVE TARGET'} ({after['simulated'] / after['wall']:.1f}x; "
+        f"the loop alone {after['simulated'] / after['loop']:.1f}x)"
     )
     return 0 if worst >= TARGET_RATIO and ok_run else 1
 
