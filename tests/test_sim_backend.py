@@ -11,7 +11,7 @@ from acromonk_bt.backend import Backend, FixedPoint, InitialCondition, SensorFra
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
-from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
+from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig, SensorSuite
 
 HANG = InitialCondition(fixed_point=FixedPoint.Z, support_bar=2)
 
@@ -203,3 +203,51 @@ def test_noise_is_one_normal_draw_per_noisy_value_in_channel_order() -> None:
             backend.apply(math.sin(0.1 * k))
             backend.step()
         check(noisy.read(), ideal.read())
+
+
+def test_noise_drawn_ahead_in_blocks_is_the_per_tick_stream() -> None:
+    """The backend's sensors draw 300 ticks of noise per call (nothing else uses its
+    generator); a suite drawing one tick at a time from the same seed, reading the same
+    state, gives the same frames, bit for bit, across block boundaries and a reset."""
+    backend = SimBackend(SimConfig(seed=3))
+    scene = backend.scene
+    per_tick = SensorSuite(
+        backend.model,
+        backend.config.sensors,
+        scene.qpos_adr["elbow"],
+        scene.dof_adr["elbow"],
+        scene.actuator,
+    )
+    start = InitialCondition(fixed_point=None, support_bar=2, x=(0.4, 0.3, 0.0, 0.0))
+    for seed in (3, 8):
+        rng = np.random.default_rng(seed)
+        per_tick.reset()
+        frames = [(backend.reset(start, seed), per_tick.read(backend.data, rng))]
+        for k in range(700):
+            backend.apply(math.sin(0.02 * k))
+            backend.step()
+            frames.append((backend.read(), per_tick.read(backend.data, rng)))
+        for got, expected in frames:
+            assert got.elbow_pos_rad == expected.elbow_pos_rad
+            assert got.elbow_vel_rad_s == expected.elbow_vel_rad_s
+            assert got.elbow_torque_nm == expected.elbow_torque_nm
+            np.testing.assert_array_equal(got.imu_gyro_rad_s, expected.imu_gyro_rad_s)
+            np.testing.assert_array_equal(got.imu_accel_m_s2, expected.imu_accel_m_s2)
+            np.testing.assert_array_equal(got.imu_attitude_wxyz, expected.imu_attitude_wxyz)
+
+
+def test_torque_noise_shares_the_generator_tick_by_tick() -> None:
+    """With torque noise the generator serves the sensors and the actuator in turn, one tick
+    at a time: the reset's 10 sensor values, then per step the torque's, then 10 more."""
+    config = SimConfig(actuator=ActuatorConfig(torque_noise_std_nm=0.1), seed=5)
+    backend = SimBackend(config)
+    backend.reset(HANG)
+    rng = np.random.default_rng(5)
+    rng.standard_normal(10)  # the reset's frame (realistic_sensors: 10 noisy values)
+    for k in range(400):
+        command = math.sin(0.02 * k)
+        backend.apply(command)
+        backend.step()
+        noise = 0.0 + 0.1 * rng.standard_normal()
+        assert backend.data.ctrl[backend.scene.actuator] == command + noise
+        rng.standard_normal(10)
