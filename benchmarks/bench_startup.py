@@ -7,7 +7,7 @@ exported with ``git archive`` into a temporary folder (no worktree, nothing chec
 here) and run with the same interpreter; "after" is this checkout. Each command runs in a
 fresh process from its tree's root, so that tree's ``acromonk_bt`` is the one imported.
 The first tick is timed from just before the process is started to the first call of
-``Runner.tick`` (the child reports it and exits). "after" is measured with an empty TVLQR
+``Runner.tick`` (the child reports it and exits). Both trees are measured with an empty TVLQR
 gain cache (a first run on a machine: the recovery plans' gains are solved) and with the
 cache the previous run left (every later run); the cache is a temporary XDG_CACHE_HOME.
 
@@ -114,8 +114,9 @@ def main() -> int:
     parser.add_argument("--baseline", default=BASELINE, help=f"before (default {BASELINE})")
     parser.add_argument("--repeats", type=int, default=3, help="runs per figure (median)")
     args = parser.parse_args()
+    names = ("help before", "help after", "tick before", "tick before warm")
     samples: dict[str, list[tuple[float, float]]] = {
-        k: [] for k in ("help before", "help after", "tick before", "tick cold", "tick warm")
+        k: [] for k in (*names, "tick cold", "tick warm")
     }
     python_s = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -128,7 +129,9 @@ def main() -> int:
             cold = tmp_path / f"cold{i}"
             samples["help before"].append(help_time(before, tmp_path / "before-cache"))
             samples["help after"].append(help_time(ROOT, cold))
-            samples["tick before"].append(first_tick_time(before, tmp_path / "b-cache", runs))
+            before_cold = tmp_path / f"before-cold{i}"  # a baseline with a gain cache: both
+            samples["tick before"].append(first_tick_time(before, before_cold, runs))
+            samples["tick before warm"].append(first_tick_time(before, before_cold, runs))
             samples["tick cold"].append(first_tick_time(ROOT, cold, runs))
             samples["tick warm"].append(first_tick_time(ROOT, cold, runs))  # cold's cache
     med = {k: statistics.median(w for w, _ in v) for k, v in samples.items()}
@@ -139,29 +142,41 @@ def main() -> int:
         f"{os.cpu_count()} CPUs; `python -c pass` takes {statistics.median(python_s):.2f} s"
     )
     rows = [
-        ("acromonk --help", "help before", "help after", None, TARGET_HELP_S),
-        ("acromonk run: first tick", "tick before", "tick cold", "tick warm", TARGET_FIRST_TICK_S),
+        ("acromonk --help", "help before", None, "help after", None, TARGET_HELP_S),
+        (
+            "acromonk run: first tick",
+            "tick before",
+            "tick before warm",
+            "tick cold",
+            "tick warm",
+            TARGET_FIRST_TICK_S,
+        ),
     ]
-    print("wall s (CPU s of the process, which the machine's load hardly changes)")
-    header = ("figure", "before", "after", "after, gains cached", "target s")
-    widths = (24, 13, 13, 19, 8)
+    print(
+        "wall s (CPU s of the process); 'first run' has an empty gain cache, 'cached' the one "
+        "the first run left (a baseline without a cache solves every time)"
+    )
+    header = ("figure", "before, first run", "before, cached", "after, first run")
+    header += ("after, cached", "target s")
+    widths = (24, 17, 14, 16, 13, 8)
     print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
     print("  ".join("-" * w for w in widths))
 
     def cell(key: str | None) -> str:
         return "-" if key is None else f"{med[key]:.2f} ({cpu[key]:.2f})"
 
-    for name, old, new, warm, target in rows:
-        cells = (name, cell(old), cell(new), cell(warm), f"{target:.1f}")
+    for name, old, old_warm, new, warm, target in rows:
+        cells = (name, cell(old), cell(old_warm), cell(new), cell(warm), f"{target:.1f}")
         print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
     ok_help = med["help after"] <= TARGET_HELP_S
     ok_tick = med["tick warm"] <= TARGET_FIRST_TICK_S
+    ok_cold = med["tick cold"] <= TARGET_FIRST_TICK_S
     print(
         f"--help {'OK' if ok_help else 'ABOVE TARGET'}; first tick with the gains cached "
         f"{'OK' if ok_tick else 'ABOVE TARGET'}, on a first run (cold cache) "
-        f"{'OK' if med['tick cold'] <= TARGET_FIRST_TICK_S else 'ABOVE TARGET'}"
+        f"{'OK' if ok_cold else 'ABOVE TARGET'}"
     )
-    return 0 if ok_help and ok_tick else 1
+    return 0 if ok_help and ok_tick and ok_cold else 1
 
 
 if __name__ == "__main__":
