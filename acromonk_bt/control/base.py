@@ -79,7 +79,7 @@ class Controller(ABC):
         x = np.asarray(x, dtype=float)
         if x.shape != (4,):
             raise ValueError(f"state must be [q1, q2, dq1, dq2], got shape {x.shape}")
-        if not (math.isfinite(t_s) and np.isfinite(x).all()):
+        if not (math.isfinite(t_s) and all(map(math.isfinite, x.tolist()))):
             return self._fault(f"non-finite input t={t_s}, x={x.tolist()}")
         tau = float(self._compute(t_s, x))
         if not math.isfinite(tau):

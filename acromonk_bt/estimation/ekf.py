@@ -169,17 +169,24 @@ class ImuEncoderEkf:
         self.noise = noise if noise is not None else EkfNoise()
         self.max_step_s = float(max_step_s)
         self._imu = ImuPassThrough(self.robot)
-        self._dynamics = {s: ClosedFormPinned(self.robot.pinned(s)) for s in Support}
         n = self.noise
-        self._measurements = {
-            (s, encoder, imu): _measurements(s, encoder, imu, n)
+        # per support: its dynamics, its measurements by available sensors, the motor sign
+        # (looked up once per switch: an Enum key hashes in Python, ~0.3 us a lookup)
+        self._per_support = {
+            s: (
+                ClosedFormPinned(self.robot.pinned(s)),
+                {
+                    (encoder, imu): _measurements(s, encoder, imu, n)
+                    for encoder in (False, True)
+                    for imu in (False, True)
+                    if encoder or imu
+                },
+                motor_sign(s),
+            )
             for s in Support
-            for encoder in (False, True)
-            for imu in (False, True)
-            if encoder or imu
         }
         self._q_step = (math.nan, np.zeros((4, 4)))  # (h, Q(h)): the step rarely changes
-        self._support = Support.HOOK_1
+        self._use(Support.HOOK_1)
         self._x = np.zeros(4)
         self._P = np.eye(4)
         self._time_s = 0.0
@@ -199,7 +206,7 @@ class ImuEncoderEkf:
         if not np.all(np.isfinite(x0)):
             raise ValueError("the EKF needs a first frame with finite IMU and encoder values")
         n = self.noise
-        self._support = support
+        self._use(support)
         self._x = np.asarray(x0, dtype=float)
         self._P = np.diag([n.initial_angle_rad**2] * 2 + [n.initial_rate_rad_s**2] * 2)
         self._time_s = float(frame.time_s)
@@ -210,14 +217,19 @@ class ImuEncoderEkf:
         if support is not self._support:
             support = Support(support)
             if support is not self._support:
-                self._x, self._support = switch_support(self._x, self._support)
+                self._x, new_support = switch_support(self._x, self._support)
+                self._use(new_support)
                 self._P = SWITCH_JACOBIAN @ self._P @ SWITCH_JACOBIAN.T
         time_s = float(frame.time_s)
         self._predict(time_s - self._time_s, float(torque_nm))
         self._time_s = time_s
         if frame.valid:
-            self._correct(frame, self._support)
+            self._correct(frame)
         return self._x.copy()
+
+    def _use(self, support: Support) -> None:
+        self._support = support
+        self._dynamics_now, self._measurement_sets, self._sign = self._per_support[support]
 
     def _process_noise(self, h: float) -> np.ndarray:
         if h != self._q_step[0]:
@@ -233,7 +245,7 @@ class ImuEncoderEkf:
             return
         pieces = max(1, math.ceil(dt_s / self.max_step_s - 1e-9))
         h = dt_s / pieces
-        dynamics = self._dynamics[self._support]
+        dynamics = self._dynamics_now
         Q = self._process_noise(h)
         x, P = self._x.tolist(), self._P
         for _ in range(pieces):
@@ -243,15 +255,15 @@ class ImuEncoderEkf:
             P = F @ P @ F.T + Q
         self._x, self._P = np.array(x), P
 
-    def _correct(self, frame: SensorFrame, support: Support) -> None:
+    def _correct(self, frame: SensorFrame) -> None:
         """The measurements one at a time (R is diagonal, so this is the batch update): for
         each, the gain k = P h / s and the Joseph form P - k (Ph)^T - (Ph) k^T + s k k^T,
         written out on the 16 entries of P (kept symmetric)."""
-        sign = motor_sign(support)
+        sign = self._sign
         elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
         encoder = math.isfinite(elbow_pos) and math.isfinite(elbow_vel)
-        imu = bool(
-            np.isfinite(frame.imu_attitude_wxyz).all() and np.isfinite(frame.imu_gyro_rad_s).all()
+        imu = all(map(math.isfinite, frame.imu_attitude_wxyz)) and all(
+            map(math.isfinite, frame.imu_gyro_rad_s)
         )
         if not (encoder or imu):
             return
@@ -260,7 +272,7 @@ class ImuEncoderEkf:
             z += self._imu.link_2_angle(frame)
         x0, x1, x2, x3 = self._x.tolist()
         p = self._P.ravel().tolist()
-        for m, z_j in zip(self._measurements[support, encoder, imu], z, strict=True):
+        for m, z_j in zip(self._measurement_sets[encoder, imu], z, strict=True):
             if len(m.indices) == 1:
                 (i,) = m.indices
                 h0, h1, h2, h3 = p[i], p[4 + i], p[8 + i], p[12 + i]
