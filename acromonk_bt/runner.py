@@ -33,10 +33,10 @@ log = logging.getLogger(__name__)
 
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
-# looked up by the members' ids (they are singletons): an Enum hashes in Python, ~0.4 us a
-# node, an int in C
-_status_code = {id(status): code for status, code in STATUS_CODE.items()}.__getitem__
-_node_status = operator.attrgetter("status")
+# looked up by the members' values (strings): an Enum member hashes in Python, ~0.4 us a
+# node, a string in C
+_status_code = {status._value_: code for status, code in STATUS_CODE.items()}.__getitem__
+_node_status_value = operator.attrgetter("status._value_")
 
 
 class Outcome(str, Enum):
@@ -62,15 +62,23 @@ class TickLog:
         self.capacity = capacity
         self.n = 0
         self.nodes = tuple(nodes)
-        self.node_status = np.zeros((capacity, len(self.nodes)), dtype=np.int8)
-        self.time_s = np.zeros(capacity)
-        self.x = np.zeros((capacity, 4))
-        self.x_des = np.full((capacity, 4), math.nan)
-        self.u_des_nm = np.full(capacity, math.nan)
-        self.u_req_nm = np.zeros(capacity)
-        self.u_cmd_nm = np.zeros(capacity)
-        self.elbow_torque_nm = np.zeros(capacity)
-        self.elbow_vel_rad_s = np.zeros(capacity)
+        # a tick's floats are one row of ``_floats`` (one assignment in ``append``) and its
+        # node codes one slice of ``_codes``; the named arrays are views of them
+        self._floats = np.zeros((capacity, 14))
+        self.time_s = self._floats[:, 0]
+        self.x = self._floats[:, 1:5]
+        self.x_des = self._floats[:, 5:9]
+        self.u_des_nm = self._floats[:, 9]
+        self.u_req_nm = self._floats[:, 10]
+        self.u_cmd_nm = self._floats[:, 11]
+        self.elbow_torque_nm = self._floats[:, 12]
+        self.elbow_vel_rad_s = self._floats[:, 13]
+        self.x_des[:] = math.nan
+        self.u_des_nm[:] = math.nan
+        self._codes = bytearray(capacity * len(self.nodes))
+        self.node_status = np.frombuffer(self._codes, dtype=np.int8).reshape(
+            capacity, len(self.nodes)
+        )
         self.support = np.zeros(capacity, dtype=np.int8)  # 1: hook_1, 2: hook_2
         self.bar = np.zeros(capacity, dtype=np.int16)
         self.swing = np.full(capacity, -1, dtype=np.int32)  # index into the swing records
@@ -89,19 +97,24 @@ class TickLog:
         if k >= self.capacity:
             return
         sign = motor_sign(support)
-        self.time_s[k] = frame.time_s
-        self.x[k] = x
-        self.x_des[k] = bb[keys.DESIRED_X]
-        self.u_des_nm[k] = bb[keys.DESIRED_U_NM]
-        self.u_req_nm[k] = bb[keys.TORQUE_NM]
-        self.u_cmd_nm[k] = u_cmd_nm
-        self.elbow_torque_nm[k] = sign * frame.elbow_torque_nm
-        self.elbow_vel_rad_s[k] = sign * frame.elbow_vel_rad_s
+        self._floats[k] = (  # in the order of the views in __init__
+            frame.time_s,
+            *x.tolist(),
+            *bb[keys.DESIRED_X].tolist(),
+            bb[keys.DESIRED_U_NM],
+            bb[keys.TORQUE_NM],
+            u_cmd_nm,
+            sign * frame.elbow_torque_nm,
+            sign * frame.elbow_vel_rad_s,
+        )
         self.support[k] = 1 if support is Support.HOOK_1 else 2
         self.bar[k] = bb[keys.BAR]
         self.swing[k] = bb[keys.ACTIVE_SWING]
         self.recoveries[k] = bb[keys.RECOVERIES]
-        self.node_status[k] = list(map(_status_code, map(id, map(_node_status, self.nodes))))
+        width = len(self.nodes)
+        self._codes[k * width : (k + 1) * width] = bytes(
+            map(_status_code, map(_node_status_value, self.nodes))
+        )
         self.n = k + 1
 
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:
