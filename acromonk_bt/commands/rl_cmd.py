@@ -1,5 +1,5 @@
-"""``acromonk rl train|export``: the PPO BF policy (needs the ``[rl]`` extra, imported only
-when these commands run)."""
+"""``acromonk rl train|export|evaluate|plot``: the PPO BF policy. train and export need the
+``[rl]`` extra, imported only when they run; evaluate and plot are numpy (and matplotlib)."""
 
 from __future__ import annotations
 
@@ -14,8 +14,6 @@ from types import ModuleType
 import numpy as np
 
 from acromonk_bt.commands.common import print_table
-from acromonk_bt.control.plans import load_plan
-from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
@@ -68,23 +66,104 @@ def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the 
     return env.BFEnvConfig(swing=swing, end_at_target=not args.hold_target, episode_s=episode_s)
 
 
+# ``--recipe``: the settings of a documented run, each still overridable by its own flag.
+# "paper": Table III as printed and SB3's defaults. "landing": the changes docs/rl.md
+# measures (a landing pay-off, potential-based shaping of the per-state rewards, an
+# elbow-work charge, decisions at ~83 Hz, a start-state curriculum that fades out).
+RECIPES: dict[str, dict[str, object]] = {
+    "paper": {},
+    "landing": {
+        "landing_reward": 300.0,
+        "shaping": "potential",
+        "energy_weight": 1.0,
+        "action_repeat": 3,
+        "arrival_starts": 0.3,
+        "arrival_anneal": 0.5,
+    },
+}
+TRAIN_DEFAULTS: dict[str, object] = {
+    "landing_reward": 0.0,
+    "shaping": "table3",
+    "energy_weight": 0.0,
+    "action_repeat": 1,
+    "arrival_starts": 0.0,
+    "arrival_anneal": 0.0,
+}
+
+
 def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     rl = sub.add_parser("rl", help=help_text)
     rl_sub = rl.add_subparsers(dest="rl_command", metavar="SUBCOMMAND", required=True)
-    train = rl_sub.add_parser("train", help="PPO on AcroMonkBF-v0 (SB3 defaults, seeded)")
+    train = rl_sub.add_parser(
+        "train", help="PPO on AcroMonkBF-v0 over worker processes, seeded, with a learning curve"
+    )
     train.add_argument("--out", type=Path, required=True, metavar="DIR", help="run directory")
-    train.add_argument("--steps", type=int, default=2_000_000, help="total environment steps")
+    train.add_argument(
+        "--recipe",
+        choices=sorted(RECIPES),
+        default="paper",
+        help="paper: Table III and SB3 defaults; landing: the changes of docs/rl.md (default "
+        "paper; the flags below override a recipe's values)",
+    )
+    train.add_argument("--steps", type=int, default=2_000_000, help="PPO steps (decisions)")
     train.add_argument("--seed", type=int, default=0)
-    train.add_argument("--eval-every", type=int, default=20_000, metavar="STEPS")
-    train.add_argument("--eval-episodes", type=int, default=20)
-    train.add_argument("--checkpoint-every", type=int, default=50_000, metavar="STEPS")
+    train.add_argument("--envs", type=int, default=2, help="worker processes (default 2)")
+    train.add_argument(
+        "--eval-every",
+        type=int,
+        default=50_000,
+        metavar="STEPS",
+        help="checkpoint, numpy export and landing trials this often (default 50000)",
+    )
+    train.add_argument(
+        "--eval-trials", type=int, default=20, help="landing trials per evaluation (default 20)"
+    )
+    train.add_argument("--gamma", type=float, default=0.99, help="discount (SB3: 0.99)")
+    train.add_argument(
+        "--budget-min",
+        type=float,
+        default=None,
+        metavar="MIN",
+        help="stop after this much wall time (then the last evaluation), whatever --steps says",
+    )
     train.add_argument("--resume", type=Path, metavar="ZIP", help="continue from a checkpoint")
     train.add_argument(
         "--arrival-starts",
         type=float,
-        default=0.0,
+        default=None,
         metavar="P",
-        help="probability of starting an episode above the target bar instead of after BR",
+        help="probability of starting an episode above the target bar instead of after BR "
+        "(a start-state curriculum; default 0)",
+    )
+    train.add_argument(
+        "--arrival-anneal",
+        type=float,
+        default=None,
+        metavar="FRACTION",
+        help="--arrival-starts falls linearly to 0 at this fraction of the run (default 0: "
+        "held all run)",
+    )
+    train.add_argument(
+        "--shaping",
+        choices=["table3", "potential"],
+        default=None,
+        help="table3: r_tb+ and r_tc paid every step as printed; potential: paid as their "
+        "change from step to step (default table3)",
+    )
+    train.add_argument(
+        "--energy-weight",
+        type=float,
+        default=None,
+        metavar="PER_J",
+        help="charge the elbow's mechanical work |u dq2| this much per J (not in the paper; "
+        "default 0)",
+    )
+    train.add_argument(
+        "--action-repeat",
+        type=int,
+        default=None,
+        metavar="TICKS",
+        help="250 Hz ticks per policy decision, torque held (paper: 1; 3 is ~83 Hz)",
     )
     train.add_argument(
         "--warm-start",
@@ -109,7 +188,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     train.add_argument(
         "--landing-reward",
         type=float,
-        default=0.0,
+        default=None,
         help="pay this when the catch at q_F seats the hook (not in the paper; default 0)",
     )
     _add_env_options(train)
@@ -139,29 +218,78 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     evaluate.add_argument("--rate", type=float, default=DEFAULT_POLICY_RATE_HZ, help="policy Hz")
     evaluate.add_argument("--sim-rate", type=float, default=250.0, help="control tick Hz")
     evaluate.add_argument("--torque-scale", type=float, help="default: the support's own")
-    evaluate.add_argument("--start-noise", type=float, default=0.0, help="times sigma_BR0")
+    evaluate.add_argument(
+        "--start-noise", type=float, default=1.0, help="times sigma_BR0 (default 1, the issue's)"
+    )
+    evaluate.add_argument(
+        "--against",
+        choices=["tvlqr", "pd", "none"],
+        default="tvlqr",
+        help="a plan tracker flown on the same trials, for comparison (default tvlqr)",
+    )
     evaluate.set_defaults(func=run_evaluate)
+    audit = rl_sub.add_parser(
+        "audit", help="what each change to the Table III reward pays for fixed behaviours"
+    )
+    audit.add_argument(
+        "policies",
+        type=Path,
+        nargs="*",
+        metavar="NPZ",
+        help="policies to fly beside TVLQR and no torque (e.g. one that parks the hook)",
+    )
+    audit.add_argument("--trials", type=int, default=10)
+    audit.add_argument("--first-seed", type=int, default=0)
+    audit.add_argument("--episode-s", type=float, default=5.0, help="default 5 (TVLQR's plan)")
+    audit.add_argument("--support", choices=[s.value for s in Support], default="hook_1")
+    audit.add_argument("--rate", type=float, default=DEFAULT_POLICY_RATE_HZ, help="policy Hz")
+    audit.set_defaults(func=run_audit)
+    plot = rl_sub.add_parser("plot", help="plot a training run's learning curve (curve.csv)")
+    plot.add_argument("curve", type=Path, metavar="CSV", help="RUN/curve.csv")
+    plot.add_argument("--out", type=Path, required=True, metavar="PNG")
+    plot.add_argument("--title", default="")
+    plot.set_defaults(func=run_plot)
+
+
+def _recipe_value(args: argparse.Namespace, name: str) -> object:
+    """A flag's value if given, else the recipe's, else the paper's default."""
+    given = getattr(args, name)
+    if given is not None:
+        return given
+    return RECIPES[args.recipe].get(name, TRAIN_DEFAULTS[name])
 
 
 def run_train(args: argparse.Namespace) -> int:
     train = _rl_module("train")
     logging.getLogger("acromonk_bt.rl").setLevel(logging.INFO)
+    values = {name: _recipe_value(args, name) for name in TRAIN_DEFAULTS}
     config = train.TrainConfig(
         total_timesteps=args.steps,
         seed=args.seed,
+        n_envs=args.envs,
         eval_every_steps=args.eval_every,
-        eval_episodes=args.eval_episodes,
-        checkpoint_every_steps=args.checkpoint_every,
+        eval_trials=args.eval_trials,
+        gamma=args.gamma,
+        arrival_anneal_fraction=float(values["arrival_anneal"]),
+        max_wall_s=None if args.budget_min is None else 60.0 * args.budget_min,
     )
     env_config = _env_config(args)
     if not args.start_noise >= 0.0:
         raise UsageError("rl train", f"--start-noise {args.start_noise}", "use >= 0")
+    arrival = float(values["arrival_starts"])
+    if not 0.0 <= arrival <= 1.0:
+        raise UsageError("rl train", f"--arrival-starts {arrival}", "use a probability, 0..1")
     swing = replace(
-        env_config.swing,
-        arrival_start_probability=args.arrival_starts,
-        start_noise_scale=args.start_noise,
+        env_config.swing, arrival_start_probability=arrival, start_noise_scale=args.start_noise
     )
-    env_config = replace(env_config, swing=swing, landing_reward=args.landing_reward)
+    env_config = replace(
+        env_config,
+        swing=swing,
+        landing_reward=float(values["landing_reward"]),
+        shaping=str(values["shaping"]),
+        energy_weight_per_j=float(values["energy_weight"]),
+        action_repeat=int(values["action_repeat"]),
+    )
     clone = None
     if args.warm_start:
         clone = _rl_module("clone").CloneConfig(
@@ -175,8 +303,9 @@ def run_train(args: argparse.Namespace) -> int:
             raise UsageError("rl train", "--warm-start with --resume", "use one of them")
     if args.fine_tune and args.resume is None:
         raise UsageError("rl train", "--fine-tune without --resume", "give the clone's .zip")
-    train.train(config, args.out, env_config, args.resume, clone, args.fine_tune)
-    print(f"trained {args.steps} steps, seed {args.seed}: {args.out}")
+    model = train.train(config, args.out, env_config, args.resume, clone, args.fine_tune)
+    print(f"trained to {model.num_timesteps} steps, seed {args.seed}, recipe {args.recipe}")
+    print(f"learning curve: {args.out / 'curve.csv'}; best policy: {args.out / 'best.npz'}")
     return 0
 
 
@@ -206,40 +335,77 @@ def run_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _summary_row(
+    name: str, support: Support, rate: str, scale: str, summary, reference
+) -> list[str]:
+    """One table row; energy also as a fraction of ``reference``'s (the tracker's)."""
+    energy = summary.energy_landed_j
+    ratio = "-"
+    if reference is not None and summary.landed and reference.landed:
+        ratio = f"{energy / reference.energy_landed_j:.2f}"
+    return [
+        name,
+        support.value,
+        rate,
+        scale,
+        str(summary.trials),
+        str(summary.landed),
+        str(summary.support_seated),
+        str(summary.collided),
+        f"{summary.swing_s_landed:.2f}" if summary.landed else "-",
+        f"{energy:.3f}" if summary.landed else "-",
+        ratio,
+    ]
+
+
 def run_evaluate(args: argparse.Namespace) -> int:
     """Numpy only: works without the extra."""
     from acromonk_bt.rl.episode import BFSwing, SwingConfig
-    from acromonk_bt.rl.landing import landing_trials
+    from acromonk_bt.rl.landing import (
+        PLAN_TRACKER_MAX_SWING_S,
+        LandingSummary,
+        landing_trials,
+        plan_tracker,
+    )
 
     if args.trials < 1:
         raise UsageError("rl evaluate", f"--trials {args.trials}", "use >= 1")
+    if not args.start_noise >= 0.0:
+        raise UsageError("rl evaluate", f"--start-noise {args.start_noise}", "use >= 0")
+    if args.max_swing_s is not None and not args.max_swing_s > 0.0:
+        raise UsageError("rl evaluate", f"--max-swing-s {args.max_swing_s}", "use a positive time")
     support = Support(args.support)
     swing = BFSwing(
         SwingConfig(
             support=support, control_rate_hz=args.sim_rate, start_noise_scale=args.start_noise
         )
     )
-    plan = None
-    if args.controller == "rl":
-        controller = make_rl_policy(
-            support, path=args.policy, rate_hz=args.rate, torque_scale=args.torque_scale
+    seeds = range(args.first_seed, args.first_seed + args.trials)
+
+    def tracker_row(name: str) -> tuple[list[str], LandingSummary]:
+        controller, plan = plan_tracker(name, swing)
+        max_swing_s = args.max_swing_s or PLAN_TRACKER_MAX_SWING_S
+        summary = LandingSummary.of(
+            landing_trials(controller, swing, seeds, max_swing_s=max_swing_s, plan=plan)
         )
-        horizon_s, rate = controller.horizon_s, f"{args.rate:g}"
-        scale = f"{controller.torque_scale:g}"
-    else:
+        return _summary_row(name, support, f"{args.sim_rate:g}", "-", summary, None), summary
+
+    if args.controller != "rl":
         if args.policy is not None:
             raise UsageError("rl evaluate", f"a policy file with --controller {args.controller}")
-        robot = swing.backend.scene.robot
-        controller = make_controller(args.controller, robot, support)
-        plan = load_plan("BF", support)
-        horizon_s, rate, scale = WARM_START_EPISODE_S, f"{args.sim_rate:g}", "-"
-    seeds = range(args.first_seed, args.first_seed + args.trials)
-    max_swing_s = horizon_s if args.max_swing_s is None else args.max_swing_s
-    if not max_swing_s > 0.0:
-        raise UsageError("rl evaluate", f"--max-swing-s {max_swing_s}", "use a positive time")
-    results = landing_trials(controller, swing, seeds, max_swing_s=max_swing_s, plan=plan)
-    landed = [r for r in results if r.landed]
-    energy_landed = f"{np.mean([r.energy_j for r in landed]):.3f}" if landed else "-"
+        rows = [tracker_row(args.controller)[0]]
+    else:
+        policy = make_rl_policy(
+            support, path=args.policy, rate_hz=args.rate, torque_scale=args.torque_scale
+        )
+        max_swing_s = args.max_swing_s or policy.horizon_s
+        reference_row, reference = (None, None)
+        if args.against != "none":
+            reference_row, reference = tracker_row(args.against)
+        summary = LandingSummary.of(landing_trials(policy, swing, seeds, max_swing_s=max_swing_s))
+        scale = f"{policy.torque_scale:g}"
+        rows = [_summary_row("rl", support, f"{args.rate:g}", scale, summary, reference)]
+        rows += [reference_row] if reference_row else []
     print_table(
         [
             "controller",
@@ -250,24 +416,58 @@ def run_evaluate(args: argparse.Namespace) -> int:
             "landed",
             "landed, support seated",
             "collided",
-            "closest |q-q_F| rad",
-            "energy J",
+            "swing s (landed)",
             "energy J (landed)",
+            f"energy / {args.against}" if args.against != "none" else "energy ratio",
         ],
-        [
-            [
-                args.controller,
-                support.value,
-                rate,
-                scale,
-                str(len(results)),
-                str(len(landed)),
-                str(sum(r.support_seated for r in landed)),
-                str(sum(r.collided for r in results)),
-                f"{np.median([r.closest_rad for r in results]):.3f} (median)",
-                f"{np.mean([r.energy_j for r in results]):.3f} (mean)",
-                energy_landed,
-            ]
-        ],
+        rows,
     )
+    return 0
+
+
+def run_plot(args: argparse.Namespace) -> int:
+    """The learning curve of a run (numpy and matplotlib)."""
+    from acromonk_bt.rl.curve import plot_curve, read_curve
+
+    rows = read_curve(args.curve)
+    plot_curve(rows, args.out, args.title)
+    print(f"{len(rows)} evaluations, {rows[-1].steps} steps: {args.out}")
+    return 0
+
+
+def run_audit(args: argparse.Namespace) -> int:
+    """Needs gymnasium (the env); the policies fly as numpy."""
+    audit = _rl_module("audit")
+    from acromonk_bt.rl.episode import SwingConfig
+    from acromonk_bt.rl.landing import plan_tracker
+
+    if args.trials < 1:
+        raise UsageError("rl audit", f"--trials {args.trials}", "use >= 1")
+    if not args.episode_s > 0.0:
+        raise UsageError("rl audit", f"--episode-s {args.episode_s}", "use a positive length")
+    support = Support(args.support)
+    env_config = _rl_module("env").BFEnvConfig(swing=SwingConfig(support=support))
+    behaviours = {"passive": (audit.Passive(), None)}
+    swing = _rl_module("env").AcroMonkBFEnv(env_config).swing
+    behaviours["tvlqr"] = plan_tracker("tvlqr", swing)
+    for path in args.policies:
+        behaviours[path.stem] = (make_rl_policy(support, path=path, rate_hz=args.rate), None)
+    seeds = range(args.first_seed, args.first_seed + args.trials)
+    records = audit.audit(behaviours, seeds, args.episode_s, env_config)
+    header = ["behaviour", "landed", "reached q_F", "collided", "s", "|work| J"]
+    header += [f"return: {name}" for name in audit.VARIANTS]
+    rows = []
+    for name, runs in records.items():
+        row = [
+            name,
+            f"{sum(r.landed for r in runs)}/{len(runs)}",
+            str(sum(r.reached for r in runs)),
+            str(sum(r.collided for r in runs)),
+            f"{np.mean([r.swing_s for r in runs]):.2f}",
+            f"{np.mean([r.abs_work_j for r in runs]):.2f}",
+        ]
+        for variant in audit.VARIANTS.values():
+            row.append(f"{np.mean([r.variant_return(*variant) for r in runs]):.1f}")
+        rows.append(row)
+    print_table(header, rows)
     return 0

@@ -4,16 +4,24 @@ Sec. III-C2). Needs the ``[rl]`` extra; nothing outside ``acromonk_bt.rl`` impor
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
+from acromonk_bt.errors import UsageError
 from acromonk_bt.rl.episode import BFSwing, SwingConfig
 from acromonk_bt.rl.landing import catch
-from acromonk_bt.rl.reward import RewardConfig, reward_terms
+from acromonk_bt.rl.reward import (
+    SHAPINGS,
+    RewardConfig,
+    elbow_work_penalty,
+    potential_differences,
+    reward_terms,
+    state_rewards,
+)
 
 ENV_ID = "AcroMonkBF-v0"
 OBS_VEL_BOUND_RAD_S = 30.0
@@ -37,6 +45,28 @@ class BFEnvConfig:
     # Not in the paper: at q_F (with end_at_target) fly the paper's catch in the sim and pay
     # this if the hook is then seated (the mission's success, which Table III never pays).
     landing_reward: float = 0.0
+    # Not in the paper: "potential" pays r_tb+ and r_tc as their change from step to step
+    # (reward.potential_differences), so hovering by the bar stops paying; "table3" as printed.
+    shaping: str = "table3"
+    # with "potential": r_tb+ and r_tc (at most 3 + 0.2 per state) times this, so that
+    # getting to the bar still pays about as much as the landing (a few tens)
+    potential_scale: float = 10.0
+    # Not in the paper: the elbow's mechanical work |u dq2| costs this per J, every step.
+    energy_weight_per_j: float = 0.0
+    # Control ticks per policy decision, the torque held in between (paper: 1, a decision
+    # at 250 Hz; 3 is ~83 Hz, about the robot's 80 Hz policy rate). Rewards are summed
+    # over the held ticks, and a collision or q_F inside them ends the step there.
+    action_repeat: int = 1
+
+    def __post_init__(self) -> None:
+        if self.shaping not in SHAPINGS:
+            raise UsageError("rl env", f"shaping {self.shaping!r}", f"one of {', '.join(SHAPINGS)}")
+        if self.action_repeat < 1:
+            raise UsageError("rl env", f"action repeat {self.action_repeat}", "use >= 1 tick")
+        if not min(self.energy_weight_per_j, self.landing_reward, self.potential_scale) >= 0.0:
+            raise UsageError(
+                "rl env", "energy weight, landing reward and potential scale must be >= 0"
+            )
 
 
 class AcroMonkBFEnv(gym.Env):
@@ -57,11 +87,14 @@ class AcroMonkBFEnv(gym.Env):
     (times 3 N m; pinned-model sign). Requests beyond [-1, 1] are saturated, and r_u
     charges them.
 
+    One step holds the torque for ``action_repeat`` control ticks (250 Hz each).
     Episodes end (terminated) on a collision, when the support hook leaves its bar, or
     (``end_at_target``, the paper's setting) when ||q - q_F|| < Δq; they are truncated
     after ``episode_s``. ``info`` carries the
-    reward terms, ``collision``, ``reached`` and ``is_success`` (= reached); with a
-    ``landing_reward``, also ``landed`` (the catch seated the hook; the term ``r_landed``).
+    reward terms (summed over the step's ticks; ``r_energy`` with an energy weight),
+    ``collision``, ``reached``, ``elbow_work_j`` (signed, the step's), and ``is_success``
+    (= reached); with a ``landing_reward``, also ``landed`` (the catch seated the hook; the
+    term ``r_landed``).
     """
 
     metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 - gymnasium's convention
@@ -76,6 +109,7 @@ class AcroMonkBFEnv(gym.Env):
         self._steps_per_episode = round(self.config.episode_s * self.config.swing.control_rate_hz)
         self._steps = 0
         self._u_prev_nm = 0.0
+        self._state_rewards: dict[str, float] = {}
 
     def _observe(self, x: np.ndarray) -> np.ndarray:
         noisy = x + self.np_random.normal(0.0, self.config.obs_noise_std, size=4)
@@ -89,39 +123,79 @@ class AcroMonkBFEnv(gym.Env):
         x = self.swing.start(self.np_random)
         self._steps = 0
         self._u_prev_nm = 0.0
+        self._state_rewards = self._state_rewards_at(x)
         return self._observe(x), {"x": x}
 
-    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        u_requested = float(np.asarray(action, dtype=float).reshape(-1)[0]) * self.torque_limit_nm
-        u = min(max(u_requested, -self.torque_limit_nm), self.torque_limit_nm)
+    def set_arrival_start_probability(self, probability: float) -> None:
+        """The start-state curriculum's knob: how often ``reset`` starts above the target
+        bar instead of after the release (``SwingConfig.arrival_start_probability``)."""
+        self.swing.config = replace(self.swing.config, arrival_start_probability=probability)
+
+    def _state_rewards_at(self, x: np.ndarray) -> dict[str, float]:
+        """The (scaled) potential of the start, which potential shaping does not pay."""
+        p = self.swing.swing_groove(x[:2])
+        terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
+        return {key: self.config.potential_scale * value for key, value in terms.items()}
+
+    def _tick(self, u_requested_nm: float, u_prev_nm: float) -> tuple[dict[str, float], bool]:
+        """One control tick at the held torque: its reward terms and whether it collided."""
+        cfg = self.config
+        u = min(max(u_requested_nm, -self.torque_limit_nm), self.torque_limit_nm)
+        elbow_before_rad = self.swing.state()[1]
         self.swing.step(u)
         self._steps += 1
         x = self.swing.state()
         collided = self.swing.collided() or self.swing.support_lost()
+        p = self.swing.swing_groove(x[:2])
         terms = reward_terms(
-            self.swing.swing_groove(x[:2]),
-            x[:2],
-            x[3],
-            u_requested,
-            self._u_prev_nm,
-            collided,
-            self.swing.geometry,
-            self.config.reward,
+            p, x[:2], x[3], u_requested_nm, u_prev_nm, collided, self.swing.geometry, cfg.reward
         )
+        if cfg.shaping == "potential":
+            now = {key: cfg.potential_scale * terms[key] for key in self._state_rewards}
+            terms = potential_differences({**terms, **now}, self._state_rewards)
+            self._state_rewards = now
+        elbow_work_j = u * (x[1] - elbow_before_rad)
+        terms["elbow_work_j"] = elbow_work_j  # bookkeeping, popped before the sum
+        if cfg.energy_weight_per_j > 0.0:
+            terms["r_energy"] = elbow_work_penalty(
+                u, x[1] - elbow_before_rad, cfg.energy_weight_per_j
+            )
+        return terms, collided
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        cfg = self.config
+        u_requested = float(np.asarray(action, dtype=float).reshape(-1)[0]) * self.torque_limit_nm
+        totals: dict[str, float] = {}
+        collided = reached = False
+        for tick in range(cfg.action_repeat):
+            u_prev = self._u_prev_nm if tick == 0 else u_requested  # r_udot: once per change
+            terms, collided = self._tick(u_requested, u_prev)
+            for key, value in terms.items():
+                totals[key] = totals.get(key, 0.0) + value
+            reached = terms["r_tar"] > 0.0
+            if collided or reached or self._steps >= self._steps_per_episode:
+                break
         self._u_prev_nm = u_requested
-        reached = terms["r_tar"] > 0.0
-        terminated = collided or (reached and self.config.end_at_target)
+        x = self.swing.state()
+        terminated = collided or (reached and cfg.end_at_target)
         landed = False
-        if reached and self.config.end_at_target and self.config.landing_reward > 0.0:
+        if reached and cfg.end_at_target and cfg.landing_reward > 0.0:
             landed = catch(self.swing)
-            terms["r_landed"] = self.config.landing_reward if landed else 0.0
+            totals["r_landed"] = cfg.landing_reward if landed else 0.0
         truncated = not terminated and self._steps >= self._steps_per_episode
-        info = {"terms": terms, "collision": collided, "reached": reached, "x": x}
-        if self.config.landing_reward > 0.0:
+        elbow_work_j = totals.pop("elbow_work_j")
+        info = {
+            "terms": totals,
+            "collision": collided,
+            "reached": reached,
+            "x": x,
+            "elbow_work_j": elbow_work_j,
+        }
+        if cfg.landing_reward > 0.0:
             info["landed"] = landed
         if terminated or truncated:
             info["is_success"] = reached
-        return self._observe(x), float(sum(terms.values())), terminated, truncated, info
+        return self._observe(x), float(sum(totals.values())), terminated, truncated, info
 
 
 def register() -> None:

@@ -12,12 +12,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from acromonk_bt.control.base import Controller
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
 from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
 from acromonk_bt.trajectory import Trajectory
 
 CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
+PLAN_TRACKER_MAX_SWING_S = 5.0  # the shipped BF plans take 4.37 s, then their hold
 
 
 @dataclass(frozen=True)
@@ -87,3 +90,37 @@ def landing_trials(
 ) -> list[LandingResult]:
     """``landing_trial`` for each seed."""
     return [landing_trial(controller, swing, s, obs_noise_std, max_swing_s, plan) for s in seeds]
+
+
+def plan_tracker(name: str, swing: BFSwing) -> tuple[Controller, Trajectory]:
+    """A plan tracker ("tvlqr", "pd") for ``swing``'s support and the shipped BF plan."""
+    support = swing.config.support
+    return make_controller(name, swing.backend.scene.robot, support), load_plan("BF", support)
+
+
+@dataclass(frozen=True)
+class LandingSummary:
+    """What a set of trials did: counts, and the means over the landed swings."""
+
+    trials: int
+    landed: int
+    support_seated: int  # of the landed
+    collided: int
+    energy_landed_j: float  # Table IV's energy per landed swing (nan: none landed)
+    swing_s_landed: float  # swing time to q_F (or the limit), mean over the landed
+    energy_all_j: float
+    closest_median_rad: float
+
+    @classmethod
+    def of(cls, results: list[LandingResult]) -> LandingSummary:
+        landed = [r for r in results if r.landed]
+        return cls(
+            trials=len(results),
+            landed=len(landed),
+            support_seated=sum(r.support_seated for r in landed),
+            collided=sum(r.collided for r in results),
+            energy_landed_j=float(np.mean([r.energy_j for r in landed])) if landed else np.nan,
+            swing_s_landed=float(np.mean([r.swing_s for r in landed])) if landed else np.nan,
+            energy_all_j=float(np.mean([r.energy_j for r in results])),
+            closest_median_rad=float(np.median([r.closest_rad for r in results])),
+        )

@@ -11,10 +11,16 @@ contradict their own (+)/(-) labels, and the labels win here:
 
 ``<d, n>`` in h is the scalar product of the vector ``p - p_bar`` with the separatrix
 normal ``n``, as printed ([1.7, -1] below the target bar, [-1.7, 1] above it).
+
+Two changes that are not in the paper, each off by default (docs/rl.md measures them):
+``potential_differences`` pays Table III's two per-state rewards (r_tb+, r_tc) as the change
+of their value from one step to the next (potential-based shaping: hovering near the bar
+pays nothing), and ``elbow_work_penalty`` charges the elbow's mechanical work.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,6 +33,10 @@ R_BAR_M = 0.01
 BELOW_NORMAL = (1.7, -1.0)  # r_tb-: target bar approached from below (in front of the line)
 ABOVE_NORMAL = (-1.7, 1.0)  # r_tb+: target bar approached from above (behind the line)
 TARGET_TOLERANCE_RAD = 0.05  # Δq: episodes end this close to q_F
+# Table III's rewards that pay for being in a state (not for an event): paid every step as
+# printed, they make resting the hook against the target bar worth more than landing it
+POTENTIAL_TERMS = ("r_tb_above", "r_tc")
+SHAPINGS = ("table3", "potential")
 
 
 def heaviside(value: float) -> float:
@@ -36,14 +46,14 @@ def heaviside(value: float) -> float:
 
 def g(p: np.ndarray, p_bar: np.ndarray, d_max: float) -> float:
     """H(d_max - d) (d / d_max - 1)^2 with d = ||p - p_bar||: 1 at the bar, 0 beyond d_max."""
-    d = float(np.hypot(*(np.asarray(p) - np.asarray(p_bar))))
+    d = math.hypot(float(p[0]) - float(p_bar[0]), float(p[1]) - float(p_bar[1]))
     return heaviside(d_max - d) * (d / d_max - 1.0) ** 2
 
 
 def h(p: np.ndarray, p_bar: np.ndarray, d_max: float, n: tuple[float, float]) -> float:
     """g on the side of the line through ``p_bar`` that ``n`` points to, 0 on the other."""
-    offset = np.asarray(p) - np.asarray(p_bar)
-    return heaviside(float(offset @ np.asarray(n))) * g(p, p_bar, d_max)
+    side = (float(p[0]) - float(p_bar[0])) * n[0] + (float(p[1]) - float(p_bar[1])) * n[1]
+    return g(p, p_bar, d_max) if side > 0.0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -107,11 +117,39 @@ def reward_terms(
         "r_sb": -g(p, geometry.p_back_m, 10 * r),
         "r_cb": -g(p, np.zeros(2), 17 * r),
         "r_tb_below": -5.0 * h(p, front, 15 * r, BELOW_NORMAL),
-        "r_tb_above": sum(h(p, front, k * r, ABOVE_NORMAL) for k in (30, 15, 10)),
-        "r_tc": c.config_weight * float(np.exp(-0.5 * float(q_error @ q_error))),
+        **state_rewards(p, q, geometry, c),
         "r_u": -heaviside(over_u) * over_u**2,
         "r_vel": -heaviside(over_v) * float(over_v) ** 2,
         "r_udot": -c.smooth_weight * abs(u_requested_nm - u_prev_nm),
         "r_tar": c.target_reward
         * heaviside(c.target_tolerance_rad - float(np.linalg.norm(q_error))),
     }
+
+
+def state_rewards(
+    p: np.ndarray, q: np.ndarray, geometry: BFGeometry, config: RewardConfig | None = None
+) -> dict[str, float]:
+    """Table III's ``POTENTIAL_TERMS`` in a state: r_tb+ (the groove near the target bar,
+    above the separatrix) and r_tc (the configuration near q_F)."""
+    c = config if config is not None else RewardConfig()
+    q_error = np.asarray(q, dtype=float) - geometry.q_target_rad
+    front, r = geometry.p_front_m, c.r_bar_m
+    return {
+        "r_tb_above": sum(h(p, front, k * r, ABOVE_NORMAL) for k in (30, 15, 10)),
+        "r_tc": c.config_weight * float(np.exp(-0.5 * float(q_error @ q_error))),
+    }
+
+
+def potential_differences(terms: dict[str, float], previous: dict[str, float]) -> dict[str, float]:
+    """``terms`` with each of ``POTENTIAL_TERMS`` replaced by its change since ``previous``
+    (``state_rewards`` of the step before, or of the start).
+
+    Summed over an episode the shaped terms telescope to their value at the last step minus
+    at the start: getting to the bar pays as much as before, staying there pays nothing."""
+    return {**terms, **{key: terms[key] - previous[key] for key in POTENTIAL_TERMS}}
+
+
+def elbow_work_penalty(u_nm: float, elbow_step_rad: float, weight_per_j: float) -> float:
+    """-weight * |u * dq2|: the elbow's mechanical work in one step, J, charged both ways
+    (Table IV's energy is its signed sum over the swing)."""
+    return -weight_per_j * abs(u_nm * elbow_step_rad)
