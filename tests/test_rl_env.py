@@ -104,3 +104,71 @@ def test_the_landing_reward_flies_the_catch_at_q_f_and_pays_a_seated_hook() -> N
     plain.swing.backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=2))
     _, _, _, _, info = plain.step(np.zeros(1, np.float32))
     assert "r_landed" not in info["terms"] and "landed" not in info
+
+
+def test_action_repeat_holds_the_torque_and_sums_the_ticks_rewards() -> None:
+    """3 ticks per decision (~83 Hz, about the robot's 80 Hz policy): the same swing as
+    three 250 Hz steps at that torque, and the episode still ends after 2 s of ticks."""
+    held = AcroMonkBFEnv(BFEnvConfig(action_repeat=3))
+    ticks = AcroMonkBFEnv(BFEnvConfig())
+    held.reset(seed=5)
+    ticks.reset(seed=5)
+    action = np.array([0.3], np.float32)
+    t0_s = held.swing.time_s
+    _, reward, _, _, info = held.step(action)
+    assert held.swing.time_s - t0_s == pytest.approx(3 / 250.0)
+    total, work_j = 0.0, 0.0
+    for _ in range(3):
+        _, r, _, _, tick_info = ticks.step(action)
+        total, work_j = total + r, work_j + tick_info["elbow_work_j"]
+    np.testing.assert_allclose(info["x"], tick_info["x"], atol=1e-12)
+    assert reward == pytest.approx(total)
+    assert info["elbow_work_j"] == pytest.approx(work_j)
+    steps = 1
+    while True:
+        _, _, terminated, truncated, _ = held.step(np.zeros(1, np.float32))
+        steps += 1
+        if terminated or truncated:
+            break
+    if truncated:
+        assert steps == 167  # ceil(500 ticks / 3)
+
+
+def test_potential_shaping_pays_the_change_of_table3s_state_rewards() -> None:
+    """Over an episode the shaped r_tb+ and r_tc add up to their (scaled) value at the end
+    minus at the start; the energy term charges |u dq2| per J (both not in the paper)."""
+    env = AcroMonkBFEnv(BFEnvConfig(shaping="potential", energy_weight_per_j=2.0))
+    _, info = env.reset(seed=2)
+    start = env.potential_terms(info["x"])
+    shaped = dict.fromkeys(start, 0.0)
+    for _ in range(200):
+        _, _, terminated, truncated, info = env.step(np.array([0.5], np.float32))
+        for key in shaped:
+            shaped[key] += info["terms"][key]
+        assert info["terms"]["r_energy"] == pytest.approx(-2.0 * abs(info["elbow_work_j"]))
+        if terminated or truncated:
+            break
+    end = env.potential_terms(info["x"])
+    for key in shaped:
+        assert shaped[key] == pytest.approx(end[key] - start[key], abs=1e-9)
+
+
+def test_the_start_curriculum_knob_switches_starts_to_arrivals_above_the_target_bar() -> None:
+    env = AcroMonkBFEnv()
+    env.set_arrival_start_probability(1.0)
+    _, info = env.reset(seed=0)
+    groove = env.swing.swing_groove(info["x"][:2])
+    assert np.linalg.norm(groove - env.swing.geometry.p_front_m) < 0.08  # by the front bar
+    env.set_arrival_start_probability(0.0)
+    _, info = env.reset(seed=0)
+    assert -0.7 < info["x"][0] < -0.4  # the release again
+
+
+@pytest.mark.parametrize(
+    "bad", [{"shaping": "dense"}, {"action_repeat": 0}, {"energy_weight_per_j": -1.0}]
+)
+def test_bad_env_settings_are_usage_errors(bad: dict) -> None:
+    from acromonk_bt.errors import UsageError
+
+    with pytest.raises(UsageError):
+        BFEnvConfig(**bad)

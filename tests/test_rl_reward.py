@@ -7,7 +7,16 @@ import pytest
 
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.rl.reward import BFGeometry, g, h, reward_terms
+from acromonk_bt.rl.reward import (
+    POTENTIAL_TERMS,
+    BFGeometry,
+    elbow_work_penalty,
+    g,
+    h,
+    potential_differences,
+    reward_terms,
+    state_rewards,
+)
 
 Q_F = np.array([0.6, 2.0])
 GEOMETRY = BFGeometry(
@@ -85,3 +94,43 @@ def test_geometry_puts_the_swing_groove_on_the_target_bar() -> None:
     groove = pinned.frame_position(Support.HOOK_2.value, geometry.q_target_rad)
     np.testing.assert_allclose(groove, [0.34, 0.0], atol=1e-6)
     assert geometry.q_target_rad[0] > 0.0 and geometry.q_target_rad[1] > 0.0
+
+
+def test_potential_differences_pay_the_change_so_a_path_pays_its_ends_only() -> None:
+    """Potential shaping (not in the paper): along any path the shaped r_tb+ and r_tc sum
+    to their value at the end minus at the start, so parking by the bar pays nothing more
+    than arriving there once; the other terms pass through unchanged."""
+    path = [np.array([0.14 + k * 0.17 / 24, 0.0]) for k in range(25)]
+    path += [path[-1]] * 50  # then it parks, the groove 3 cm behind the bar's centre
+    q_path = [np.array([0.0, 0.08 * k]) for k in range(len(path))]
+    previous = state_rewards(path[0], q_path[0], GEOMETRY)
+    shaped_sum = dict.fromkeys(POTENTIAL_TERMS, 0.0)
+    for p, q in zip(path[1:], q_path[1:], strict=True):
+        terms = _terms(p, q)
+        shaped = potential_differences(terms, previous)
+        assert {k: v for k, v in shaped.items() if k not in POTENTIAL_TERMS} == {
+            k: v for k, v in terms.items() if k not in POTENTIAL_TERMS
+        }
+        for key in POTENTIAL_TERMS:
+            shaped_sum[key] += shaped[key]
+        previous = state_rewards(p, q, GEOMETRY)
+    end = state_rewards(path[-1], q_path[-1], GEOMETRY)
+    start = state_rewards(path[0], q_path[0], GEOMETRY)
+    for key in POTENTIAL_TERMS:
+        assert shaped_sum[key] == pytest.approx(end[key] - start[key], abs=1e-12)
+    # as printed, the 50 parked steps alone pay 50 times the parked state's r_tb+ (> 1 each)
+    assert end["r_tb_above"] > 1.0
+
+
+def test_state_rewards_are_table3s_per_state_terms() -> None:
+    for p, q in (([0.33, 0.02], [0.6, 2.0]), ([0.0, -0.3], [0.0, 0.0])):
+        terms = _terms(p, q)
+        state = state_rewards(np.asarray(p), np.asarray(q), GEOMETRY)
+        assert state == {key: terms[key] for key in POTENTIAL_TERMS}
+
+
+def test_elbow_work_penalty_charges_work_both_ways_per_joule() -> None:
+    # 2 N m over 0.01 rad is 0.02 J of work, whichever way the elbow turns
+    assert elbow_work_penalty(2.0, 0.01, 3.0) == pytest.approx(-0.06)
+    assert elbow_work_penalty(2.0, -0.01, 3.0) == pytest.approx(-0.06)
+    assert elbow_work_penalty(-2.0, 0.01, 0.0) == 0.0

@@ -1,38 +1,63 @@
-"""Smoke test: a few thousand PPO steps, then the export runs without torch (needs [rl])."""
+"""The training pipeline end to end on a tiny budget: worker processes, a checkpoint and its
+numpy export at every evaluation, the curve beside TVLQR, the best copy, the budget in
+run.json (needs the [rl] extra: skipped without torch)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-pytest.importorskip("torch")
-pytest.importorskip("gymnasium")
-sb3 = pytest.importorskip("stable_baselines3")
+pytest.importorskip("torch", reason="rl train needs the [rl] extra (make rl)")
+pytest.importorskip("gymnasium", reason="rl train needs the [rl] extra (make rl)")
+sb3 = pytest.importorskip("stable_baselines3", reason="rl train needs the [rl] extra (make rl)")
 
 from acromonk_bt.cli import main  # noqa: E402
 from acromonk_bt.control.rl_policy import NumpyPolicy  # noqa: E402
+from acromonk_bt.rl.curve import best_row, read_curve  # noqa: E402
+from acromonk_bt.rl.train import TrainConfig, train  # noqa: E402
 
 
-@pytest.mark.slow
-def test_train_a_few_thousand_steps_then_export(tmp_path: Path, capsys) -> None:
+def test_two_workers_train_evaluate_checkpoint_and_export(tmp_path: Path, capsys) -> None:
     run = tmp_path / "run"
-    args = ["rl", "train", "--out", str(run), "--steps", "4096", "--seed", "3"]
-    args += ["--eval-every", "2048", "--eval-episodes", "2", "--checkpoint-every", "2048"]
+    args = ["rl", "train", "--recipe", "landing", "--out", str(run), "--steps", "512"]
+    args += ["--seed", "3", "--envs", "2", "--eval-every", "256", "--eval-trials", "1"]
+    args += ["--n-steps", "128"]
     assert main(args) == 0
-    for name in ("final.zip", "best_model.zip", "run.json", "evaluations.npz"):
-        assert (run / name).is_file(), name
-    assert len(list((run / "checkpoints").glob("ppo_*_steps.zip"))) == 2
-    out = tmp_path / "policy.npz"
-    assert main(["rl", "export", str(run / "final.zip"), "--out", str(out), "--note", "smoke"]) == 0
-    policy = NumpyPolicy.load(out)
-    assert policy.meta["num_timesteps"] == 4096 and policy.meta["seed"] == 3
-    assert policy.meta["note"] == "smoke" and policy.layer_sizes == (4, 64, 64, 1)
+    rows = read_curve(run / "curve.csv")
+    assert [r.steps for r in rows] == [0, 256, 512]
+    assert all(r.tvlqr_landed == 1 for r in rows)  # TVLQR lands its one trial, every row
+    assert all(r.steps_per_s > 0 for r in rows[1:])
+    for row in rows:  # every evaluation keeps its checkpoint and its numpy export
+        assert (run / row.checkpoint).is_file()
+        policy = NumpyPolicy.load((run / row.checkpoint).with_suffix(".npz"))
+        assert policy.meta["num_timesteps"] == row.steps and policy.meta["seed"] == 3
+    best = best_row(rows)
+    assert (run / "best.npz").read_bytes() == (run / best.checkpoint).with_suffix(
+        ".npz"
+    ).read_bytes()
+    meta = json.loads((run / "run.json").read_text(encoding="utf-8"))
+    assert meta["env"]["shaping"] == "potential" and meta["env"]["action_repeat"] == 3
+    assert meta["budget"]["steps"] == 512 and meta["budget"]["n_envs"] == 2
+    # the numpy export is the SB3 actor's mean action
     model = sb3.PPO.load(run / "final.zip", device="cpu")
-    obs = np.random.default_rng(2).normal(0.0, 1.5, (100, 4)).astype(np.float32)
+    final = NumpyPolicy.load(run / "final.npz")
+    obs = np.random.default_rng(2).normal(0.0, 1.5, (50, 4)).astype(np.float32)
     expected, _ = model.predict(obs, deterministic=True)
-    np.testing.assert_allclose([policy.action(o) for o in obs], expected[:, 0], atol=1e-5)
+    np.testing.assert_allclose([final.action(o) for o in obs], expected[:, 0], atol=1e-5)
+
+
+def test_one_seed_one_command_gives_the_same_policy(tmp_path: Path) -> None:
+    config = TrainConfig(
+        total_timesteps=256, seed=7, n_envs=1, eval_every_steps=256, eval_trials=1, n_steps=128
+    )
+    for name in ("a", "b"):
+        train(config, tmp_path / name)
+    a, b = (NumpyPolicy.load(tmp_path / name / "final.npz") for name in ("a", "b"))
+    for wa, wb in zip(a.weights, b.weights, strict=True):
+        np.testing.assert_array_equal(wa, wb)
 
 
 def test_bad_checkpoint_is_a_usage_error(tmp_path: Path, capsys) -> None:

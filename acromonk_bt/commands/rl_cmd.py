@@ -119,6 +119,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "--eval-trials", type=int, default=20, help="landing trials per evaluation (default 20)"
     )
     train.add_argument("--gamma", type=float, default=0.99, help="discount (SB3: 0.99)")
+    train.add_argument("--n-steps", type=int, default=2048, help="PPO rollout per env (SB3: 2048)")
     train.add_argument(
         "--budget-min",
         type=float,
@@ -270,6 +271,7 @@ def run_train(args: argparse.Namespace) -> int:
         eval_every_steps=args.eval_every,
         eval_trials=args.eval_trials,
         gamma=args.gamma,
+        n_steps=args.n_steps,
         arrival_anneal_fraction=float(values["arrival_anneal"]),
         max_wall_s=None if args.budget_min is None else 60.0 * args.budget_min,
     )

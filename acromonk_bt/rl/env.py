@@ -123,7 +123,7 @@ class AcroMonkBFEnv(gym.Env):
         x = self.swing.start(self.np_random)
         self._steps = 0
         self._u_prev_nm = 0.0
-        self._state_rewards = self._state_rewards_at(x)
+        self._state_rewards = self.potential_terms(x)
         return self._observe(x), {"x": x}
 
     def set_arrival_start_probability(self, probability: float) -> None:
@@ -131,8 +131,9 @@ class AcroMonkBFEnv(gym.Env):
         bar instead of after the release (``SwingConfig.arrival_start_probability``)."""
         self.swing.config = replace(self.swing.config, arrival_start_probability=probability)
 
-    def _state_rewards_at(self, x: np.ndarray) -> dict[str, float]:
-        """The (scaled) potential of the start, which potential shaping does not pay."""
+    def potential_terms(self, x: np.ndarray) -> dict[str, float]:
+        """Table III's per-state rewards in ``x``, times ``potential_scale``: what potential
+        shaping pays the change of."""
         p = self.swing.swing_groove(x[:2])
         terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
         return {key: self.config.potential_scale * value for key, value in terms.items()}
