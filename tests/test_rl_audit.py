@@ -8,9 +8,11 @@ import pytest
 
 pytest.importorskip("gymnasium", reason="the env needs the [rl] extra (make rl)")
 
-from acromonk_bt.rl.audit import VARIANTS, Passive, audit, record_episode  # noqa: E402
-from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig  # noqa: E402
-from acromonk_bt.rl.landing import plan_tracker  # noqa: E402
+from acromonk_bt.control.base import Controller
+from acromonk_bt.rl.audit import VARIANTS, Passive, audit, record_episode
+from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
+from acromonk_bt.rl.landing import plan_tracker
+from acromonk_bt.rl.reward import RewardConfig
 
 
 def _env_return(env: AcroMonkBFEnv, controller, plan, seed: int) -> tuple[float, dict]:
@@ -33,19 +35,47 @@ def test_variant_returns_match_the_env_flown_with_that_variant() -> None:
     record = record_episode(tvlqr, plan, env, seed=4)
     assert record.landed and record.reached and not record.collided
     assert 4.0 < record.swing_s < 4.8 and 2.5 < record.abs_work_j < 5.0
-    landing, scale, energy = VARIANTS["+ energy 1/J"]
-    variant = BFEnvConfig(
-        episode_s=5.0,
-        landing_reward=landing,
-        shaping="potential",
-        potential_scale=scale,
-        energy_weight_per_j=energy,
-    )
-    total, info = _env_return(AcroMonkBFEnv(variant), tvlqr, plan, seed=4)
+    recipe = VARIANTS["+ collision 1/tick left"]
+    total, info = _env_return(AcroMonkBFEnv(_env_config(recipe)), tvlqr, plan, seed=4)
     assert info["landed"]
-    assert record.variant_return(landing, scale, energy) == pytest.approx(total, rel=1e-9)
+    assert record.variant_return(recipe) == pytest.approx(total, rel=1e-9)
     paper, _ = _env_return(AcroMonkBFEnv(BFEnvConfig(episode_s=5.0)), tvlqr, plan, seed=4)
-    assert record.variant_return(*VARIANTS["table3"]) == pytest.approx(paper, rel=1e-9)
+    assert record.variant_return(VARIANTS["table3"]) == pytest.approx(paper, rel=1e-9)
+
+
+def test_a_collision_is_charged_the_ticks_it_saves() -> None:
+    """Pushing the hook back into the back bar ends the episode at once: Table III charges
+    it 20 (less than 2 s of doing nothing), the recipe the ticks left as well."""
+    env = AcroMonkBFEnv(BFEnvConfig(landing_reward=1.0))
+    record = record_episode(Constant(-3.0), None, env, seed=1)
+    assert record.collided and record.swing_s < 0.1
+    recipe = VARIANTS["+ collision 1/tick left"]
+    total, info = _env_return(AcroMonkBFEnv(_env_config(recipe, 2.0)), Constant(-3.0), None, 1)
+    assert info["collision"] and record.variant_return(recipe) == pytest.approx(total)
+    assert total < -20.0 - 0.9 * 500  # at least 450 of the 500 ticks were left
+
+
+def _env_config(variant, episode_s: float = 5.0) -> BFEnvConfig:
+    return BFEnvConfig(
+        episode_s=episode_s,
+        landing_reward=variant.landing_reward,
+        shaping="potential",
+        potential_scale=variant.potential_scale,
+        energy_weight_per_j=variant.energy_weight_per_j,
+        collision_per_tick_left=variant.collision_per_tick_left,
+        reward=RewardConfig(elbow_vel_penalty_cap=variant.elbow_vel_penalty_cap),
+    )
+
+
+class Constant(Controller):
+    requires_trajectory = False
+
+    def __init__(self, torque_nm: float) -> None:
+        super().__init__()
+        self.torque_nm = torque_nm
+
+    def _compute(self, t_s: float, x: np.ndarray) -> float:
+        return self.torque_nm
 
 
 def test_no_torque_never_lands_and_pays_nothing_for_work() -> None:

@@ -10,6 +10,7 @@ from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.rl.reward import (
     POTENTIAL_TERMS,
     BFGeometry,
+    RewardConfig,
     elbow_work_penalty,
     g,
     h,
@@ -134,3 +135,15 @@ def test_elbow_work_penalty_charges_work_both_ways_per_joule() -> None:
     assert elbow_work_penalty(2.0, 0.01, 3.0) == pytest.approx(-0.06)
     assert elbow_work_penalty(2.0, -0.01, 3.0) == pytest.approx(-0.06)
     assert elbow_work_penalty(-2.0, 0.01, 0.0) == 0.0
+
+
+def test_the_elbow_rate_penalty_cap_bounds_r_vel_per_step() -> None:
+    """As printed, r_vel is (|dq2| - 6)^2 a step: 196 at 20 rad/s; capped, at most the cap."""
+    assert _terms([0.0, -0.3], dq2=20.0)["r_vel"] == pytest.approx(-196.0)
+    capped = RewardConfig(elbow_vel_penalty_cap=1.0)
+    terms = reward_terms(
+        np.array([0.0, -0.3]), np.zeros(2), -20.0, 0.0, 0.0, False, GEOMETRY, capped
+    )
+    assert terms["r_vel"] == -1.0
+    terms = reward_terms(np.array([0.0, -0.3]), np.zeros(2), 6.5, 0.0, 0.0, False, GEOMETRY, capped)
+    assert terms["r_vel"] == pytest.approx(-0.25)  # under the cap: as printed

@@ -69,7 +69,8 @@ def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the 
 # ``--recipe``: the settings of a documented run, each still overridable by its own flag.
 # "paper": Table III as printed and SB3's defaults. "landing": the changes docs/rl.md
 # measures (a landing pay-off, potential-based shaping of the per-state rewards, an
-# elbow-work charge, decisions at ~83 Hz, a start-state curriculum that fades out).
+# elbow-work charge, r_vel capped per step, a collision charged for the time it saves,
+# decisions at ~83 Hz, a start-state curriculum that fades out).
 RECIPES: dict[str, dict[str, object]] = {
     "paper": {},
     "landing": {
@@ -79,6 +80,8 @@ RECIPES: dict[str, dict[str, object]] = {
         "action_repeat": 3,
         "arrival_starts": 0.3,
         "arrival_anneal": 0.5,
+        "vel_penalty_cap": 1.0,
+        "collision_per_tick_left": 1.0,
     },
 }
 TRAIN_DEFAULTS: dict[str, object] = {
@@ -88,6 +91,8 @@ TRAIN_DEFAULTS: dict[str, object] = {
     "action_repeat": 1,
     "arrival_starts": 0.0,
     "arrival_anneal": 0.0,
+    "vel_penalty_cap": None,
+    "collision_per_tick_left": 0.0,
 }
 
 
@@ -158,6 +163,20 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         metavar="PER_J",
         help="charge the elbow's mechanical work |u dq2| this much per J (not in the paper; "
         "default 0)",
+    )
+    train.add_argument(
+        "--vel-penalty-cap",
+        type=float,
+        default=None,
+        metavar="R",
+        help="r_vel (the elbow-rate penalty) at most R per tick (not in the paper; default none)",
+    )
+    train.add_argument(
+        "--collision-per-tick-left",
+        type=float,
+        default=None,
+        metavar="R",
+        help="a collision also costs R per tick the episode had left (not in the paper; default 0)",
     )
     train.add_argument(
         "--action-repeat",
@@ -291,6 +310,8 @@ def run_train(args: argparse.Namespace) -> int:
         shaping=str(values["shaping"]),
         energy_weight_per_j=float(values["energy_weight"]),
         action_repeat=int(values["action_repeat"]),
+        collision_per_tick_left=float(values["collision_per_tick_left"]),
+        reward=replace(env_config.reward, elbow_vel_penalty_cap=values["vel_penalty_cap"]),
     )
     clone = None
     if args.warm_start:
@@ -324,7 +345,8 @@ def _trained_env(checkpoint: Path) -> dict | None:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    """The support and episode length default to the training run's (its run.json)."""
+    """The support, episode length and reward settings default to the training run's (its
+    run.json)."""
     export = _rl_module("export")
     trained = _trained_env(args.checkpoint)
     if trained is not None:
@@ -332,7 +354,11 @@ def run_export(args: argparse.Namespace) -> int:
             args.episode_s = float(trained["episode_s"])
         if args.env_support is None:
             args.env_support = trained["swing"]["support"]
-    policy = export.export_checkpoint(args.checkpoint, args.out, args.note, _env_config(args))
+    env_config = _env_config(args)
+    if trained is not None:  # what the policy was trained with goes into its meta
+        kept = ("action_repeat", "shaping", "landing_reward", "energy_weight_per_j")
+        env_config = replace(env_config, **{k: trained[k] for k in kept if k in trained})
+    policy = export.export_checkpoint(args.checkpoint, args.out, args.note, env_config)
     print(f"exported {args.checkpoint} -> {args.out} (layers {policy.layer_sizes})")
     return 0
 
@@ -469,7 +495,7 @@ def run_audit(args: argparse.Namespace) -> int:
             f"{np.mean([r.abs_work_j for r in runs]):.2f}",
         ]
         for variant in audit.VARIANTS.values():
-            row.append(f"{np.mean([r.variant_return(*variant) for r in runs]):.1f}")
+            row.append(f"{np.mean([r.variant_return(variant) for r in runs]):.1f}")
         rows.append(row)
     print_table(header, rows)
     return 0

@@ -18,13 +18,26 @@ from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 from acromonk_bt.rl.reward import POTENTIAL_TERMS, state_rewards
 from acromonk_bt.trajectory import Trajectory
 
-# name -> (landing pay-off, potential scale or None for Table III's per-step terms, energy
-# weight per J); each row adds one change to the one before, as the "landing" recipe does
-VARIANTS: dict[str, tuple[float, float | None, float]] = {
-    "table3": (0.0, None, 0.0),
-    "+ landing 300": (300.0, None, 0.0),
-    "+ potential x10": (300.0, 10.0, 0.0),
-    "+ energy 1/J": (300.0, 10.0, 1.0),
+
+@dataclass(frozen=True)
+class Variant:
+    """One reward: Table III plus the changes set here (0 / None: as printed)."""
+
+    landing_reward: float = 0.0
+    potential_scale: float | None = None  # None: r_tb+ and r_tc paid per step as printed
+    energy_weight_per_j: float = 0.0
+    elbow_vel_penalty_cap: float | None = None
+    collision_per_tick_left: float = 0.0
+
+
+# each row adds one change to the one before; the last is the "landing" recipe's reward
+VARIANTS: dict[str, Variant] = {
+    "table3": Variant(),
+    "+ landing 300": Variant(300.0),
+    "+ potential x10": Variant(300.0, 10.0),
+    "+ energy 1/J": Variant(300.0, 10.0, 1.0),
+    "+ r_vel cap 1": Variant(300.0, 10.0, 1.0, 1.0),
+    "+ collision 1/tick left": Variant(300.0, 10.0, 1.0, 1.0, 1.0),
 }
 
 
@@ -33,22 +46,27 @@ class EpisodeRecord:
     """One episode flown with the paper's reward, everything a variant needs."""
 
     terms: dict[str, float]  # Table III's terms summed over the episode
+    r_vel_ticks: np.ndarray  # r_vel at each tick, to cap
     potential_start: float  # sum of the POTENTIAL_TERMS at the start and the last state
     potential_end: float
     abs_work_j: float  # sum of |u dq2|
+    ticks_left: int  # of the episode's length, when it ended
     reached: bool
     landed: bool
     collided: bool
     swing_s: float
 
-    def variant_return(
-        self, landing_reward: float, potential_scale: float | None, energy_weight_per_j: float
-    ) -> float:
+    def variant_return(self, variant: Variant) -> float:
         total = sum(v for k, v in self.terms.items() if k != "r_landed")
-        if potential_scale is not None:
+        if variant.potential_scale is not None:
             total -= sum(self.terms[k] for k in POTENTIAL_TERMS)
-            total += potential_scale * (self.potential_end - self.potential_start)
-        return total + landing_reward * self.landed - energy_weight_per_j * self.abs_work_j
+            total += variant.potential_scale * (self.potential_end - self.potential_start)
+        if variant.elbow_vel_penalty_cap is not None:
+            total -= self.terms["r_vel"]
+            total += float(np.maximum(self.r_vel_ticks, -variant.elbow_vel_penalty_cap).sum())
+        total += variant.landing_reward * self.landed
+        total -= variant.energy_weight_per_j * self.abs_work_j
+        return total - variant.collision_per_tick_left * self.ticks_left * self.collided
 
 
 class Passive(Controller):
@@ -80,7 +98,7 @@ def record_episode(
     start = _potential(env, info["x"])
     period_s = 1.0 / cfg.swing.control_rate_hz
     terms: dict[str, float] = {}
-    abs_work_j, t_s = 0.0, 0.0
+    abs_work_j, t_s, r_vel_ticks = 0.0, 0.0, []
     while True:
         u_nm = controller.torque(t_s, np.asarray(obs, dtype=float))
         obs, _, terminated, truncated, info = env.step(
@@ -90,13 +108,16 @@ def record_episode(
         for key, value in info["terms"].items():
             terms[key] = terms.get(key, 0.0) + value
         abs_work_j += abs(info["elbow_work_j"])
+        r_vel_ticks.append(info["terms"]["r_vel"])
         if terminated or truncated:
             break
     return EpisodeRecord(
         terms,
+        np.array(r_vel_ticks),
         start,
         _potential(env, info["x"]),
         abs_work_j,
+        round(env.config.episode_s * cfg.swing.control_rate_hz) - round(t_s / period_s),
         reached=bool(info["reached"]),
         landed=bool(info.get("landed", False)),
         collided=bool(info["collision"]),

@@ -57,15 +57,27 @@ class BFEnvConfig:
     # at 250 Hz; 3 is ~83 Hz, about the robot's 80 Hz policy rate). Rewards are summed
     # over the held ticks, and a collision or q_F inside them ends the step there.
     action_repeat: int = 1
+    # Not in the paper: a collision (or losing the support) also costs this per control
+    # tick the episode had left, so ending it early never beats flying on (Table III's
+    # flat -20 is less than 2 s of the passive swing's r_vel, -142: policies learned to
+    # push the hook into the back bar at once).
+    collision_per_tick_left: float = 0.0
 
     def __post_init__(self) -> None:
         if self.shaping not in SHAPINGS:
             raise UsageError("rl env", f"shaping {self.shaping!r}", f"one of {', '.join(SHAPINGS)}")
         if self.action_repeat < 1:
             raise UsageError("rl env", f"action repeat {self.action_repeat}", "use >= 1 tick")
-        if not min(self.energy_weight_per_j, self.landing_reward, self.potential_scale) >= 0.0:
+        weights = (
+            self.energy_weight_per_j,
+            self.landing_reward,
+            self.potential_scale,
+            self.collision_per_tick_left,
+        )
+        if not min(weights) >= 0.0:
             raise UsageError(
-                "rl env", "energy weight, landing reward and potential scale must be >= 0"
+                "rl env",
+                "energy weight, landing reward, potential scale and collision charge must be >= 0",
             )
 
 
@@ -178,6 +190,9 @@ class AcroMonkBFEnv(gym.Env):
                 break
         self._u_prev_nm = u_requested
         x = self.swing.state()
+        if collided and cfg.collision_per_tick_left > 0.0:
+            ticks_left = max(self._steps_per_episode - self._steps, 0)
+            totals["r_c_time_left"] = -cfg.collision_per_tick_left * ticks_left
         terminated = collided or (reached and cfg.end_at_target)
         landed = False
         if reached and cfg.end_at_target and cfg.landing_reward > 0.0:

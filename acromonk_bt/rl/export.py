@@ -33,6 +33,12 @@ def policy_from_model(
     meta = {
         "torque_limit_nm": env_config.reward.torque_limit_nm,
         "trained_control_rate_hz": swing.control_rate_hz,
+        "trained_decision_rate_hz": swing.control_rate_hz / env_config.action_repeat,
+        "reward": {
+            "shaping": env_config.shaping,
+            "landing_reward": env_config.landing_reward,
+            "energy_weight_per_j": env_config.energy_weight_per_j,
+        },
         "support": swing.support.value,
         "q_target_rad": geometry.q_target_rad.tolist(),
         "target_tolerance_rad": env_config.reward.target_tolerance_rad,

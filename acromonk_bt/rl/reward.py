@@ -12,10 +12,11 @@ contradict their own (+)/(-) labels, and the labels win here:
 ``<d, n>`` in h is the scalar product of the vector ``p - p_bar`` with the separatrix
 normal ``n``, as printed ([1.7, -1] below the target bar, [-1.7, 1] above it).
 
-Two changes that are not in the paper, each off by default (docs/rl.md measures them):
+Changes that are not in the paper, each off by default (docs/rl.md measures them):
 ``potential_differences`` pays Table III's two per-state rewards (r_tb+, r_tc) as the change
 of their value from one step to the next (potential-based shaping: hovering near the bar
-pays nothing), and ``elbow_work_penalty`` charges the elbow's mechanical work.
+pays nothing), ``elbow_work_penalty`` charges the elbow's mechanical work, and
+``RewardConfig.elbow_vel_penalty_cap`` bounds r_vel per step.
 """
 
 from __future__ import annotations
@@ -68,6 +69,10 @@ class RewardConfig:
     target_reward: float = 30.0
     target_tolerance_rad: float = TARGET_TOLERANCE_RAD
     config_weight: float = 0.2
+    # Not in the paper (None: as printed, unbounded): r_vel per step at most this. Squared
+    # and paid at 250 Hz, an elbow spun to 20 rad/s costs 196 a tick, and ending the episode
+    # in a collision (-20) becomes the cheapest thing a young policy can do.
+    elbow_vel_penalty_cap: float | None = None
 
 
 @dataclass(frozen=True)
@@ -119,11 +124,15 @@ def reward_terms(
         "r_tb_below": -5.0 * h(p, front, 15 * r, BELOW_NORMAL),
         **state_rewards(p, q, geometry, c),
         "r_u": -heaviside(over_u) * over_u**2,
-        "r_vel": -heaviside(over_v) * float(over_v) ** 2,
+        "r_vel": -_capped(heaviside(over_v) * float(over_v) ** 2, c.elbow_vel_penalty_cap),
         "r_udot": -c.smooth_weight * abs(u_requested_nm - u_prev_nm),
         "r_tar": c.target_reward
         * heaviside(c.target_tolerance_rad - float(np.linalg.norm(q_error))),
     }
+
+
+def _capped(penalty: float, cap: float | None) -> float:
+    return penalty if cap is None else min(penalty, cap)
 
 
 def state_rewards(
