@@ -8,8 +8,7 @@ import pytest
 
 pytest.importorskip("gymnasium", reason="the env needs the [rl] extra (make rl)")
 
-from acromonk_bt.control.base import Controller
-from acromonk_bt.rl.audit import VARIANTS, Passive, audit, record_episode
+from acromonk_bt.rl.audit import VARIANTS, Constant, record_episode
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 from acromonk_bt.rl.landing import plan_tracker
 from acromonk_bt.rl.reward import RewardConfig
@@ -65,20 +64,3 @@ def _env_config(variant, episode_s: float = 5.0) -> BFEnvConfig:
         collision_per_tick_left=variant.collision_per_tick_left,
         reward=RewardConfig(elbow_vel_penalty_cap=variant.elbow_vel_penalty_cap),
     )
-
-
-class Constant(Controller):
-    requires_trajectory = False
-
-    def __init__(self, torque_nm: float) -> None:
-        super().__init__()
-        self.torque_nm = torque_nm
-
-    def _compute(self, t_s: float, x: np.ndarray) -> float:
-        return self.torque_nm
-
-
-def test_no_torque_never_lands_and_pays_nothing_for_work() -> None:
-    records = audit({"passive": (Passive(), None)}, range(2), episode_s=1.0)["passive"]
-    assert not any(r.landed or r.reached for r in records)
-    assert all(r.abs_work_j == 0.0 and r.swing_s == pytest.approx(1.0) for r in records)

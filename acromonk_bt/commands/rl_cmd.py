@@ -256,7 +256,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         type=Path,
         nargs="*",
         metavar="NPZ",
-        help="policies to fly beside TVLQR and no torque (e.g. one that parks the hook)",
+        help="policies to fly beside TVLQR, no torque and -3 N m (e.g. one that parks the hook)",
     )
     audit.add_argument("--trials", type=int, default=10)
     audit.add_argument("--first-seed", type=int, default=0)
@@ -475,9 +475,12 @@ def run_audit(args: argparse.Namespace) -> int:
         raise UsageError("rl audit", f"--episode-s {args.episode_s}", "use a positive length")
     support = Support(args.support)
     env_config = _rl_module("env").BFEnvConfig(swing=SwingConfig(support=support))
-    behaviours = {"passive": (audit.Passive(), None)}
     swing = _rl_module("env").AcroMonkBFEnv(env_config).swing
-    behaviours["tvlqr"] = plan_tracker("tvlqr", swing)
+    behaviours = {
+        "tvlqr": plan_tracker("tvlqr", swing),
+        "no torque": (audit.Constant(0.0), None),
+        "-3 N m": (audit.Constant(-3.0), None),
+    }
     for path in args.policies:
         behaviours[path.stem] = (make_rl_policy(support, path=path, rate_hz=args.rate), None)
     seeds = range(args.first_seed, args.first_seed + args.trials)

@@ -1,5 +1,5 @@
 """What each change to the Table III reward pays for fixed behaviours (a swing that lands,
-a swing that parks the hook behind the bar, no torque at all), measured in the env.
+a swing that parks the hook behind the bar, no torque, a collision at once), in the env.
 
 A reward is right for PPO when the behaviour it should learn earns the most. One rollout
 per seed records every term, the start's and the end's per-state rewards, the elbow work
@@ -69,13 +69,18 @@ class EpisodeRecord:
         return total - variant.collision_per_tick_left * self.ticks_left * self.collided
 
 
-class Passive(Controller):
-    """No torque at all: the swing the release alone gives."""
+class Constant(Controller):
+    """A constant torque: 0 is the swing the release alone gives; -3 N m drives the swing
+    hook back into the back bar at once (a collision)."""
 
     requires_trajectory = False
 
+    def __init__(self, torque_nm: float) -> None:
+        super().__init__()
+        self.torque_nm = torque_nm
+
     def _compute(self, t_s: float, x: np.ndarray) -> float:
-        return 0.0
+        return self.torque_nm
 
 
 def _potential(env: AcroMonkBFEnv, x: np.ndarray) -> float:
