@@ -34,7 +34,7 @@ def test_variant_returns_match_the_env_flown_with_that_variant() -> None:
     record = record_episode(tvlqr, plan, env, seed=4)
     assert record.landed and record.reached and not record.collided
     assert 4.0 < record.swing_s < 4.8 and 2.5 < record.abs_work_j < 5.0
-    recipe = VARIANTS["+ collision 1/tick left"]
+    recipe = VARIANTS["+ distance potential 30/m"]  # every change at once
     total, info = _env_return(AcroMonkBFEnv(_env_config(recipe)), tvlqr, plan, seed=4)
     assert info["landed"]
     assert record.variant_return(recipe) == pytest.approx(total, rel=1e-9)
@@ -62,5 +62,6 @@ def _env_config(variant, episode_s: float = 5.0) -> BFEnvConfig:
         potential_scale=variant.potential_scale,
         energy_weight_per_j=variant.energy_weight_per_j,
         collision_per_tick_left=variant.collision_per_tick_left,
+        distance_potential_per_m=variant.distance_potential_per_m,
         reward=RewardConfig(elbow_vel_penalty_cap=variant.elbow_vel_penalty_cap),
     )

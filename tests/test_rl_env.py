@@ -137,9 +137,13 @@ def test_action_repeat_holds_the_torque_and_sums_the_ticks_rewards() -> None:
 def test_potential_shaping_pays_the_change_of_table3s_state_rewards() -> None:
     """Over an episode the shaped r_tb+ and r_tc add up to their (scaled) value at the end
     minus at the start; the energy term charges |u dq2| per J (both not in the paper)."""
-    env = AcroMonkBFEnv(BFEnvConfig(shaping="potential", energy_weight_per_j=2.0))
+    config = BFEnvConfig(
+        shaping="potential", energy_weight_per_j=2.0, distance_potential_per_m=30.0
+    )
+    env = AcroMonkBFEnv(config)
     _, info = env.reset(seed=2)
     start = env.potential_terms(info["x"])
+    assert set(start) == {"r_tb_above", "r_tc", "r_distance"}
     shaped = dict.fromkeys(start, 0.0)
     for _ in range(200):
         _, _, terminated, truncated, info = env.step(np.array([0.5], np.float32))
@@ -165,7 +169,13 @@ def test_the_start_curriculum_knob_switches_starts_to_arrivals_above_the_target_
 
 
 @pytest.mark.parametrize(
-    "bad", [{"shaping": "dense"}, {"action_repeat": 0}, {"energy_weight_per_j": -1.0}]
+    "bad",
+    [
+        {"shaping": "dense"},
+        {"action_repeat": 0},
+        {"energy_weight_per_j": -1.0},
+        {"distance_potential_per_m": 30.0},  # only as a potential
+    ],
 )
 def test_bad_env_settings_are_usage_errors(bad: dict) -> None:
     from acromonk_bt.errors import UsageError

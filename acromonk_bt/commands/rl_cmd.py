@@ -93,6 +93,7 @@ TRAIN_DEFAULTS: dict[str, object] = {
     "arrival_anneal": 0.0,
     "vel_penalty_cap": None,
     "collision_per_tick_left": 0.0,
+    "distance_potential": 0.0,
 }
 
 
@@ -177,6 +178,14 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         default=None,
         metavar="R",
         help="a collision also costs R per tick the episode had left (not in the paper; default 0)",
+    )
+    train.add_argument(
+        "--distance-potential",
+        type=float,
+        default=None,
+        metavar="PER_M",
+        help="with --shaping potential: also -PER_M x the swing groove's distance to the "
+        "target bar (not in the paper; default 0)",
     )
     train.add_argument(
         "--action-repeat",
@@ -311,6 +320,7 @@ def run_train(args: argparse.Namespace) -> int:
         energy_weight_per_j=float(values["energy_weight"]),
         action_repeat=int(values["action_repeat"]),
         collision_per_tick_left=float(values["collision_per_tick_left"]),
+        distance_potential_per_m=float(values["distance_potential"]),
         reward=replace(env_config.reward, elbow_vel_penalty_cap=values["vel_penalty_cap"]),
     )
     clone = None
@@ -380,6 +390,7 @@ def _summary_row(
         str(summary.landed),
         str(summary.support_seated),
         str(summary.collided),
+        f"{summary.closest_median_rad:.3f}",
         f"{summary.swing_s_landed:.2f}" if summary.landed else "-",
         f"{energy:.3f}" if summary.landed else "-",
         ratio,
@@ -444,6 +455,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
             "landed",
             "landed, support seated",
             "collided",
+            "closest |q-q_F| rad (median)",
             "swing s (landed)",
             "energy J (landed)",
             f"energy / {args.against}" if args.against != "none" else "energy ratio",

@@ -28,9 +28,11 @@ class Variant:
     energy_weight_per_j: float = 0.0
     elbow_vel_penalty_cap: float | None = None
     collision_per_tick_left: float = 0.0
+    distance_potential_per_m: float = 0.0
 
 
-# each row adds one change to the one before; the last is the "landing" recipe's reward
+# each row adds one change to the one before; "+ collision 1/tick left" is the "landing"
+# recipe's reward, the last row the change proposed after its budgeted run
 VARIANTS: dict[str, Variant] = {
     "table3": Variant(),
     "+ landing 300": Variant(300.0),
@@ -38,6 +40,7 @@ VARIANTS: dict[str, Variant] = {
     "+ energy 1/J": Variant(300.0, 10.0, 1.0),
     "+ r_vel cap 1": Variant(300.0, 10.0, 1.0, 1.0),
     "+ collision 1/tick left": Variant(300.0, 10.0, 1.0, 1.0, 1.0),
+    "+ distance potential 30/m": Variant(300.0, 10.0, 1.0, 1.0, 1.0, 30.0),
 }
 
 
@@ -49,6 +52,8 @@ class EpisodeRecord:
     r_vel_ticks: np.ndarray  # r_vel at each tick, to cap
     potential_start: float  # sum of the POTENTIAL_TERMS at the start and the last state
     potential_end: float
+    distance_start_m: float  # the swing groove's distance to the target bar
+    distance_end_m: float
     abs_work_j: float  # sum of |u dq2|
     ticks_left: int  # of the episode's length, when it ended
     reached: bool
@@ -66,6 +71,7 @@ class EpisodeRecord:
             total += float(np.maximum(self.r_vel_ticks, -variant.elbow_vel_penalty_cap).sum())
         total += variant.landing_reward * self.landed
         total -= variant.energy_weight_per_j * self.abs_work_j
+        total -= variant.distance_potential_per_m * (self.distance_end_m - self.distance_start_m)
         return total - variant.collision_per_tick_left * self.ticks_left * self.collided
 
 
@@ -89,6 +95,11 @@ def _potential(env: AcroMonkBFEnv, x: np.ndarray) -> float:
     return sum(state_rewards(p, x[:2], env.swing.geometry, env.config.reward).values())
 
 
+def _distance_m(env: AcroMonkBFEnv, x: np.ndarray) -> float:
+    """The swing groove's distance to the target bar in the pinned state ``x``."""
+    return float(np.hypot(*(env.swing.swing_groove(x[:2]) - env.swing.geometry.p_front_m)))
+
+
 def record_episode(
     controller: Controller, plan: Trajectory | None, env: AcroMonkBFEnv, seed: int
 ) -> EpisodeRecord:
@@ -100,7 +111,7 @@ def record_episode(
         raise ValueError("record_episode needs table3 shaping, 1 tick a step, a landing reward")
     obs, info = env.reset(seed=seed)
     controller.reset(plan)
-    start = _potential(env, info["x"])
+    start, distance_start_m = _potential(env, info["x"]), _distance_m(env, info["x"])
     period_s = 1.0 / cfg.swing.control_rate_hz
     terms: dict[str, float] = {}
     abs_work_j, t_s, r_vel_ticks = 0.0, 0.0, []
@@ -121,6 +132,8 @@ def record_episode(
         np.array(r_vel_ticks),
         start,
         _potential(env, info["x"]),
+        distance_start_m,
+        _distance_m(env, info["x"]),
         abs_work_j,
         round(env.config.episode_s * cfg.swing.control_rate_hz) - round(t_s / period_s),
         reached=bool(info["reached"]),

@@ -24,6 +24,7 @@ from acromonk_bt.rl.reward import (
 )
 
 ENV_ID = "AcroMonkBF-v0"
+DISTANCE_TERM = "r_distance"  # the distance potential's term (distance_potential_per_m)
 OBS_VEL_BOUND_RAD_S = 30.0
 
 
@@ -51,6 +52,10 @@ class BFEnvConfig:
     # with "potential": r_tb+ and r_tc (at most 3 + 0.2 per state) times this, so that
     # getting to the bar still pays about as much as the landing (a few tens)
     potential_scale: float = 10.0
+    # Not in the paper, with "potential": also -this x the groove's distance to the target
+    # bar (m) as a potential. Table III's rings reach 30 cm from the bar; the release leaves
+    # the groove 0.68 m from it, where nothing but r_tc (0.003 at 3.4 rad) points the way.
+    distance_potential_per_m: float = 0.0
     # Not in the paper: the elbow's mechanical work |u dq2| costs this per J, every step.
     energy_weight_per_j: float = 0.0
     # Control ticks per policy decision, the torque held in between (paper: 1, a decision
@@ -66,6 +71,8 @@ class BFEnvConfig:
     def __post_init__(self) -> None:
         if self.shaping not in SHAPINGS:
             raise UsageError("rl env", f"shaping {self.shaping!r}", f"one of {', '.join(SHAPINGS)}")
+        if self.distance_potential_per_m > 0.0 and self.shaping != "potential":
+            raise UsageError("rl env", "a distance potential", "needs shaping 'potential'")
         if self.action_repeat < 1:
             raise UsageError("rl env", f"action repeat {self.action_repeat}", "use >= 1 tick")
         weights = (
@@ -73,6 +80,7 @@ class BFEnvConfig:
             self.landing_reward,
             self.potential_scale,
             self.collision_per_tick_left,
+            self.distance_potential_per_m,
         )
         if not min(weights) >= 0.0:
             raise UsageError(
@@ -148,7 +156,11 @@ class AcroMonkBFEnv(gym.Env):
         shaping pays the change of."""
         p = self.swing.swing_groove(x[:2])
         terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
-        return {key: self.config.potential_scale * value for key, value in terms.items()}
+        scaled = {key: self.config.potential_scale * value for key, value in terms.items()}
+        if self.config.distance_potential_per_m > 0.0:
+            distance_m = float(np.hypot(*(p - self.swing.geometry.p_front_m)))
+            scaled[DISTANCE_TERM] = -self.config.distance_potential_per_m * distance_m
+        return scaled
 
     def _tick(self, u_requested_nm: float, u_prev_nm: float) -> tuple[dict[str, float], bool]:
         """One control tick at the held torque: its reward terms and whether it collided."""
@@ -164,8 +176,8 @@ class AcroMonkBFEnv(gym.Env):
             p, x[:2], x[3], u_requested_nm, u_prev_nm, collided, self.swing.geometry, cfg.reward
         )
         if cfg.shaping == "potential":
-            now = {key: cfg.potential_scale * terms[key] for key in self._state_rewards}
-            terms = potential_differences({**terms, **now}, self._state_rewards)
+            now = self.potential_terms(x)
+            terms = {**terms, **potential_differences(now, self._state_rewards)}
             self._state_rewards = now
         elbow_work_j = u * (x[1] - elbow_before_rad)
         terms["elbow_work_j"] = elbow_work_j  # bookkeeping, popped before the sum

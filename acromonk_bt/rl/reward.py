@@ -150,12 +150,12 @@ def state_rewards(
 
 
 def potential_differences(terms: dict[str, float], previous: dict[str, float]) -> dict[str, float]:
-    """``terms`` with each of ``POTENTIAL_TERMS`` replaced by its change since ``previous``
-    (``state_rewards`` of the step before, or of the start).
+    """Each of ``previous``'s terms (``state_rewards`` of the step before, or of the start)
+    replaced by its change since then; the other terms as they are.
 
     Summed over an episode the shaped terms telescope to their value at the last step minus
     at the start: getting to the bar pays as much as before, staying there pays nothing."""
-    return {**terms, **{key: terms[key] - previous[key] for key in POTENTIAL_TERMS}}
+    return {**terms, **{key: terms[key] - previous[key] for key in previous}}
 
 
 def elbow_work_penalty(u_nm: float, elbow_step_rad: float, weight_per_j: float) -> float:

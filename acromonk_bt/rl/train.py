@@ -68,7 +68,7 @@ class TrainConfig:
     batch_size: int = 64
     learning_rate: float = 3e-4
     # start-state curriculum: the env's arrival-start probability falls linearly to 0 at this
-    # fraction of the run (0: held all run)
+    # fraction of the run's steps or of its budget, whichever comes first (0: held all run)
     arrival_anneal_fraction: float = 0.0
     # fine-tuning a warm start (SB3's defaults: std 1, i.e. 3 N m of exploration noise,
     # learning rate 3e-4, clip 0.2)
@@ -161,14 +161,19 @@ class _Clock:
 
 
 class _Curriculum(BaseCallback):
-    """Lowers the envs' arrival-start probability linearly to 0 at ``anneal_steps``."""
+    """Lowers the envs' arrival-start probability linearly to 0 at ``fraction`` of the run:
+    of its steps, or of its wall-time budget if that comes first."""
 
-    def __init__(self, start_probability: float, anneal_steps: int) -> None:
+    def __init__(self, start_probability: float, fraction: float, config: TrainConfig) -> None:
         super().__init__()
-        self.start_probability, self.anneal_steps = start_probability, anneal_steps
+        self.start_probability, self.fraction, self.config = start_probability, fraction, config
+        self.clock: _Clock | None = None
 
     def _on_rollout_start(self) -> None:
-        left = max(0.0, 1.0 - self.num_timesteps / self.anneal_steps)
+        done = self.num_timesteps / max(self.config.total_timesteps, 1)
+        if self.config.max_wall_s is not None and self.clock is not None:
+            done = max(done, self.clock.wall_s() / self.config.max_wall_s)
+        left = max(0.0, 1.0 - done / self.fraction)
         self.training_env.env_method("set_arrival_start_probability", self.start_probability * left)
 
     def _on_step(self) -> bool:
@@ -352,8 +357,9 @@ def _train(
     callbacks: list[BaseCallback] = [evaluation, progress]
     arrival = env_config.swing.arrival_start_probability
     if arrival > 0.0 and config.arrival_anneal_fraction > 0.0:
-        anneal_steps = max(round(config.arrival_anneal_fraction * config.total_timesteps), 1)
-        callbacks.append(_Curriculum(arrival, anneal_steps))
+        curriculum = _Curriculum(arrival, config.arrival_anneal_fraction, config)
+        curriculum.clock = clock
+        callbacks.append(curriculum)
     model.learn(
         config.total_timesteps,
         callback=CallbackList(callbacks),
