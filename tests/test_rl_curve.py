@@ -49,6 +49,8 @@ def test_best_is_most_landings_then_least_work_per_landing() -> None:
     # 12 landings twice: the cheaper one; 9 landings at 1.2 J does not beat 12
     assert best_row(ROWS) is ROWS[2]
     assert best_row(ROWS[:1]) is ROWS[0]  # nothing landed yet: still a row
+    none_landed = [CurveRow.of(n, 1.0, 1.0, "c", _summary(0, 0.0), TVLQR) for n in (0, 5, 9)]
+    assert best_row(none_landed) is none_landed[-1]  # then the most trained one
 
 
 def test_plot_writes_a_png_and_the_command_says_what_it_plotted(tmp_path: Path, capsys) -> None:

@@ -9,7 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from acromonk_bt.control.rl_policy import NumpyPolicy, RLPolicy, make_rl_policy, shipped_policy
+from acromonk_bt.control.rl_policy import (
+    HOOK_2_TORQUE_SCALE,
+    NumpyPolicy,
+    RLPolicy,
+    make_rl_policy,
+    shipped_policy,
+)
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 
@@ -111,17 +117,18 @@ def test_rejects_bad_rate_and_scale() -> None:
         RLPolicy(_policy(), torque_scale=-1.0)
 
 
-@pytest.mark.parametrize("support", list(Support), ids=lambda s: s.value)
-def test_each_support_has_its_own_shipped_policy_that_says_what_it_was_trained_for(
-    support: Support,
-) -> None:
-    policy = NumpyPolicy.load(shipped_policy(support))
-    assert policy.layer_sizes[0] == 4 and policy.layer_sizes[-1] == 1
-    assert policy.meta["support"] == support.value and policy.meta["seed"] == 0
+def test_the_shipped_policy_says_what_it_was_trained_for() -> None:
+    """One PPO policy (hook_1; the budget trained one arm): hook_2 flies it too, at
+    HOOK_2_TORQUE_SCALE, until it has its own file."""
+    policy = NumpyPolicy.load(shipped_policy(Support.HOOK_1))
+    assert policy.layer_sizes == (4, 64, 64, 1)
+    assert policy.meta["support"] == "hook_1" and policy.meta["seed"] == 0
     assert policy.meta["trained_control_rate_hz"] == 250.0
-    # trained on 5 s episodes (the cloned plan takes 4.37 s): the swing node flies it as long
-    assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 5.0
-    assert make_rl_policy(support).torque_scale == 1.0
+    assert policy.meta["trained_decision_rate_hz"] == pytest.approx(250.0 / 3)
+    assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 2.0
+    assert shipped_policy(Support.HOOK_2) == shipped_policy(Support.HOOK_1)
+    assert make_rl_policy(Support.HOOK_1).torque_scale == 1.0
+    assert make_rl_policy(Support.HOOK_2).torque_scale == HOOK_2_TORQUE_SCALE
 
 
 def test_numpy_equals_the_torch_policys_deterministic_action() -> None:

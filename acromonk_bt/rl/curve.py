@@ -93,11 +93,12 @@ def read_curve(path: Path) -> list[CurveRow]:
 
 
 def best_row(rows: list[CurveRow]) -> CurveRow:
-    """The evaluation that landed most often, then with the least elbow work per landing."""
+    """The evaluation that landed most often, then with the least elbow work per landing,
+    then the latest (with no landings at all: the most trained policy, not the first)."""
 
-    def key(row: CurveRow) -> tuple[int, float]:
+    def key(row: CurveRow) -> tuple[int, float, int]:
         energy = row.energy_landed_j
-        return row.landed, -(energy if math.isfinite(energy) else math.inf)
+        return row.landed, -(energy if math.isfinite(energy) else math.inf), row.steps
 
     return max(rows, key=key)
 
