@@ -51,7 +51,7 @@ def test_two_workers_train_evaluate_checkpoint_and_export(tmp_path: Path, capsys
 
 def test_one_seed_one_command_gives_the_same_policy(tmp_path: Path) -> None:
     config = TrainConfig(
-        total_timesteps=256, seed=7, n_envs=1, eval_every_steps=256, eval_trials=1, n_steps=128
+        total_timesteps=256, seed=7, n_envs=2, eval_every_steps=256, eval_trials=1, n_steps=64
     )
     for name in ("a", "b"):
         train(config, tmp_path / name)
