@@ -64,7 +64,7 @@ def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_the_clone_baseline_lands_the_swing_hook_on_the_front_bar(support: Support) -> None:
     """The baseline on the scene of today: hook_1's clone landed 99 of 100 when it shipped,
-    84 now (the scene has changed since; docs/rl.md)."""
+    84 now (the scene has changed since; docs/rl.md); hook_2's 99 then and now."""
     results = _trials(support, range(100), path=_clone(support))
     landed = sum(r.landed for r in results)
     print(f"{support.value}: {landed}/100 landed")
