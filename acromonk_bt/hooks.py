@@ -1,7 +1,12 @@
-"""The passive double-grooved hook (paper Sec. II-A) as a chain of capsules.
+"""The passive hook (paper Sec. II-A) as capsules: fitted to the authors' meshes, or shaped
+by hand.
 
 Part of the robot's geometry, shared by the MuJoCo scene (its collision shapes), the
-planner (the shell kept off the bars) and the drawings.
+planner (the shell kept off the bars) and the drawings. The robot's hooks are
+``MeshHooks``, read from ``models/hooks.yaml`` (written by ``acromonk model hooks --write``
+from the authors' STL files, ``sim/hook_profile.py``); ``HookGeometry`` is the hand-made
+capsule chain the scene used before, kept as a comparison. Both give ``capsules`` and a
+planner ``shell_df`` in the same frame.
 
 Geometry lives in a *canonical hook frame* (d, f), centred on the groove: ``d`` points
 along the arm away from the hook (downwards when the arm hangs straight), ``f`` is ``d``
@@ -15,12 +20,33 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
+import yaml
+
+from acromonk_bt.errors import UsageError
+from acromonk_bt.resources import resource_path
 
 # Where the hook's leg meets the arm's line, along the arm: just past the hook's 35 mm
 # overall radius, so the leg is short and the arm capsule never reaches the groove.
 ARM_ATTACH_D_M = 0.06
+# The planner's shell: points inside the hook, every surface point within this of one.
+SHELL_RADIUS_M = 0.004
+HOOK_NAMES = ("hook_1", "hook_2")
+
+
+@dataclass(frozen=True)
+class HookCapsule:
+    """One collision capsule in the canonical frame: segment ends (d, f), radius, metres.
+    ``groove``: part of the bearing surface a seated bar rests on (low friction, see
+    ``sim.scene.ContactParameters.groove_friction``)."""
+
+    a_df: tuple[float, float]
+    b_df: tuple[float, float]
+    radius_m: float
+    groove: bool
 
 
 @dataclass(frozen=True)
@@ -100,3 +126,107 @@ class HookGeometry:
         s = np.linspace(0.0, 1.0, points_per_segment, endpoint=False)[:, None]
         inner = [a + s * (b - a) for a, b in itertools.pairwise(line)]
         return np.vstack([*inner, line[-1:]])
+
+    def capsules(self, hook: str, bar_radius_m: float, elbow_f_m: float) -> list[HookCapsule]:
+        """The chain as capsules (the same for both hooks); the arc between the tip and the
+        shaft-side wall is the groove."""
+        line = self.centreline_df(bar_radius_m, [ARM_ATTACH_D_M, elbow_f_m])
+        return [
+            HookCapsule(tuple(a), tuple(b), self.capsule_radius_m, 0 < i < self.n_arc_capsules - 1)
+            for i, (a, b) in enumerate(itertools.pairwise(line))
+        ]
+
+    def shell_df(self, hook: str, bar_radius_m: float, elbow_f_m: float) -> np.ndarray:
+        """The planner's shell points (see ``SHELL_RADIUS_M``, the capsules' radius)."""
+        if not math.isclose(self.capsule_radius_m, SHELL_RADIUS_M):
+            raise ValueError("the planner's shell assumes capsules of SHELL_RADIUS_M")
+        return self.outline_df(bar_radius_m, elbow_f_m)
+
+
+@dataclass(frozen=True)
+class MeshHook:
+    """One hook fitted to its mesh: capsules, the planner's shell points (every point of
+    the capsules' surface within ``SHELL_RADIUS_M`` of one, to the sampling's 0.3 mm),
+    and the fit as measured when the file was made."""
+
+    capsules: tuple[HookCapsule, ...]
+    shell_points_df: tuple[tuple[float, float], ...]
+    groove_radius_m: float
+    fit_error_groove_tip_m: float
+    fit_error_outline_m: float
+
+
+@dataclass(frozen=True)
+class MeshHooks:
+    """The robot's two hooks from ``models/hooks.yaml`` and where they came from."""
+
+    hooks: tuple[tuple[str, MeshHook], ...]  # (hook name, hook), hook_1 first
+    bar_radius_m: float  # the stick mesh's
+    provenance: str
+    path: Path
+
+    def hook(self, name: str) -> MeshHook:
+        return dict(self.hooks)[name]
+
+    def capsules(self, hook: str, bar_radius_m: float, elbow_f_m: float) -> list[HookCapsule]:
+        """The fitted capsules (the mesh fixes them: bar radius and arm offset unused)."""
+        return list(self.hook(hook).capsules)
+
+    def shell_df(self, hook: str, bar_radius_m: float, elbow_f_m: float) -> np.ndarray:
+        return np.asarray(self.hook(hook).shell_points_df, dtype=float)
+
+
+def default_hooks_path() -> Path:
+    """The shipped hook file."""
+    return resource_path("models", "hooks.yaml")
+
+
+@lru_cache(maxsize=8)
+def load_mesh_hooks(path: Path | None = None) -> MeshHooks:
+    """Read a hook file (the shipped one by default); one line naming the key if it is bad."""
+    path = Path(path) if path is not None else default_hooks_path()
+    hint = "write one with 'acromonk model hooks MESH_DIR --write PATH'"
+    try:
+        document = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise UsageError(str(path), f"cannot read ({exc.strerror})", hint) from None
+    except yaml.YAMLError as exc:
+        raise UsageError(str(path), f"not YAML ({exc.__class__.__name__})", hint) from None
+    if not isinstance(document, dict) or not isinstance(document.get("hooks"), dict):
+        raise UsageError(str(path), "no 'hooks' mapping", hint)
+    hooks = []
+    for name in HOOK_NAMES:
+        entry = document["hooks"].get(name)
+        if not isinstance(entry, dict):
+            raise UsageError(str(path), f"no hooks.{name} mapping", hint)
+        try:
+            capsules = tuple(
+                HookCapsule((float(da), float(fa)), (float(db), float(fb)), float(r), bool(g))
+                for da, fa, db, fb, r, g in entry["capsules"]
+            )
+            shell = tuple((float(d), float(f)) for d, f in entry["shell_points"])
+            hook = MeshHook(
+                capsules,
+                shell,
+                float(entry["groove_radius_m"]),
+                float(entry["fit_error_groove_tip_m"]),
+                float(entry["fit_error_outline_m"]),
+            )
+        except KeyError as exc:
+            raise UsageError(str(path), f"hooks.{name} has no key {exc.args[0]}", hint) from None
+        except (TypeError, ValueError):
+            raise UsageError(
+                str(path),
+                f"hooks.{name}: capsules are [d_a, f_a, d_b, f_b, radius, groove], "
+                "shell_points [d, f], the rest numbers",
+                hint,
+            ) from None
+        if not capsules or not shell or any(c.radius_m <= 0.0 for c in capsules):
+            raise UsageError(str(path), f"hooks.{name} has no capsules, no shell or a radius <= 0")
+        hooks.append((name, hook))
+    try:
+        bar = float(document["bar_radius_m"])
+        provenance = str(document["provenance"])
+    except (KeyError, TypeError, ValueError):
+        raise UsageError(str(path), "needs bar_radius_m (a number) and provenance", hint) from None
+    return MeshHooks(tuple(hooks), bar, provenance, path)

@@ -3,14 +3,15 @@
 The URDF gives masses, lengths and the authors' two viscous dampings; the qdd100's rotor
 inertia seen at the output (armature) and its Coulomb friction are not in it. They live in
 one file, ``models/identified.yaml``, read by ``load_identified``; ``acromonk sysid --write``
-produces such a file. ``JointParameters.urdf()`` is what the scene simulates when it is given
-none: the URDF's dampings, no armature, no Coulomb friction.
+produces such a file. The scene simulates the shipped file by default (``shipped_joints``);
+``JointParameters.urdf()`` is the URDF's dampings alone, no armature, no Coulomb friction.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import lru_cache
 from pathlib import Path
 
 import yaml
@@ -50,7 +51,7 @@ class JointParameters:
 
     @classmethod
     def urdf(cls) -> JointParameters:
-        """The URDF's viscous dampings alone: what the scene simulates by default."""
+        """The URDF's viscous dampings alone (the scene before identification)."""
         return cls()
 
     def as_dict(self) -> dict[str, float]:
@@ -70,6 +71,12 @@ class Identified:
 def default_identified_path() -> Path:
     """The shipped identified-parameter file."""
     return resource_path("models", "identified.yaml")
+
+
+@lru_cache(maxsize=1)
+def shipped_joints() -> JointParameters:
+    """The shipped file's joint parameters: what the scene simulates by default."""
+    return load_identified().joints
 
 
 def load_identified(path: str | Path | None = None) -> Identified:

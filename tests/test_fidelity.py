@@ -46,9 +46,9 @@ def _rest(fixed_point: FixedPoint) -> np.ndarray:
 
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: B (-0.507, -2.001) against the robot's (-0.533, -1.975), F (0.634, "
-    "2.001) against (0.568, 2.035); a +0.03 rad elbow-encoder zero in the logs would explain "
-    "most of it (docs/fidelity.md)",
+    reason="measured (mesh hooks): B (-0.509, -1.995) against the robot's (-0.533, -1.975), "
+    "F (0.637, 1.995) against (0.568, 2.035); a +0.03 rad elbow-encoder zero in the logs "
+    "would explain most of it (docs/fidelity.md)",
 )
 def test_resting_poses_are_the_robot_s(upstream_dir):
     """In B (both hooks on bars, the swing hook behind) and F (ahead), at rest: the pose is

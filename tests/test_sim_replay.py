@@ -16,7 +16,8 @@ from scipy.integrate import solve_ivp
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.sim.backend import SimBackend
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
 from acromonk_bt.trajectory import Trajectory
 
 
@@ -34,7 +35,8 @@ def _rollout(model: RobotModel, plan: Trajectory, x0: np.ndarray, t0_s: float = 
 
 def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     plan = Trajectory.from_upstream_csv(upstream_dir / "trajectories" / "BF_traj.csv")
-    backend = SimBackend()
+    # the URDF's joints, as the pinned model it is compared with below
+    backend = SimBackend(SimConfig(scene=SceneConfig(joints=None)))
     backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2))
     for _ in range(60):
         backend.step()

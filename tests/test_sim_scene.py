@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.hooks import HookGeometry
+from acromonk_bt.hooks import HookGeometry, load_mesh_hooks
+from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
 from acromonk_bt.sim.scene import SOLVER_TOLERANCE, AddedMass, Obstacle, Scene, SceneConfig
@@ -25,9 +26,45 @@ def test_masses_and_inertias_come_from_the_urdf(scene: Scene) -> None:
     robot_mass = sum(m.body_mass[m.body(name).id] for name in ("hook_1", "link_2", "hook_2", "imu"))
     assert robot_mass == pytest.approx(scene.robot.total_mass_kg, rel=1e-12)
     assert m.body_mass[m.body("hook_1").id] == pytest.approx(1.0419)
-    assert m.dof_damping[scene.dof_adr["elbow"]] == pytest.approx(0.06)
-    assert scene.hook_bar_damping_nms_rad == pytest.approx(0.044)
     assert m.actuator_ctrlrange[scene.actuator].tolist() == [-16.0, 16.0]
+
+
+def test_the_joints_are_the_identified_ones_by_default_and_the_urdf_s_on_request(
+    scene: Scene,
+) -> None:
+    """models/identified.yaml's losses, armature and torque scale; joints=None: the URDF's
+    dampings alone."""
+    joints = load_identified().joints
+    m, elbow = scene.model, scene.dof_adr["elbow"]
+    assert m.dof_damping[elbow] == pytest.approx(joints.elbow_viscous_nms_rad)
+    assert m.dof_armature[elbow] == pytest.approx(joints.elbow_armature_kg_m2)
+    assert m.dof_frictionloss[elbow] == pytest.approx(joints.elbow_coulomb_nm)
+    assert m.actuator_gear[scene.actuator][0] == pytest.approx(joints.elbow_torque_scale)
+    assert scene.hook_bar_damping_nms_rad == pytest.approx(joints.hook_bar_viscous_nms_rad)
+    urdf = Scene(SceneConfig(joints=None))
+    assert urdf.model.dof_damping[elbow] == pytest.approx(0.06)
+    assert urdf.model.dof_armature[elbow] == 0.0
+    assert urdf.model.actuator_gear[urdf.actuator][0] == 1.0
+    assert urdf.hook_bar_damping_nms_rad == pytest.approx(0.044)
+
+
+def test_the_hooks_are_the_shipped_mesh_capsules(scene: Scene) -> None:
+    """Every capsule of models/hooks.yaml in its hook body (hook_2's turned by pi), the
+    groove's with the groove friction; the hand-made chain on request."""
+    shipped = load_mesh_hooks()
+    m = scene.model
+    for hook, sign in ((Support.HOOK_1, 1.0), (Support.HOOK_2, -1.0)):
+        capsules = shipped.hook(hook.value).capsules
+        geoms = [m.geom(f"{hook.value}_hook_{i}") for i in range(len(capsules))]
+        assert len(scene.hook_geoms[hook]) == len(capsules) + 1  # and the arm
+        for capsule, geom in zip(capsules, geoms, strict=True):
+            assert geom.size[0] == pytest.approx(capsule.radius_m)
+            centre = sign * (np.asarray(capsule.a_df) + np.asarray(capsule.b_df)) / 2.0
+            np.testing.assert_allclose(geom.pos[1:], centre, atol=1e-9)
+            groove = scene.config.contact.groove_friction
+            assert (geom.friction[0] == pytest.approx(groove)) == capsule.groove
+    hand_made = Scene(SceneConfig(hook=HookGeometry()))
+    assert len(hand_made.hook_geoms[Support.HOOK_1]) == HookGeometry().n_arc_capsules + 3
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])

@@ -57,7 +57,8 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "--scene-params",
         type=Path,
         metavar="YAML",
-        help="plant joint parameters from 'acromonk sysid --write' (default: the URDF's)",
+        help="plant joint parameters from 'acromonk sysid --write' "
+        "(default: models/identified.yaml)",
     )
     parser.add_argument("--list", action="store_true", help="list the scenarios and exit")
     parser.set_defaults(func=run)
@@ -132,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
         f"executor {args.executor}; {len(outcome.rows)} of {outcome.total} trials ran"
         + (" (interrupted)" if outcome.interrupted else "")
         + f"; seeds {args.seed}..{args.seed + args.trials - 1}; plant joint parameters "
-        + (f"from {args.scene_params}" if identified else "the URDF's")
+        + (f"from {args.scene_params}" if identified else "the shipped models/identified.yaml")
         + ".",
         "",
         "Command: `acromonk " + " ".join(sys.argv[1:]) + "`",

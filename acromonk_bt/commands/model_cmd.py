@@ -25,11 +25,16 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         help="slice the hook meshes in the swing plane and fit capsule chains to them",
         description="Read the authors' hook meshes (hook_1.STL, hook_2_*.STL) from MESH_DIR, "
         "take each hook's profile in the swing plane, fill it with capsules and print the fit "
-        "error; --out writes a PNG per hook (profile over the fitted and the hand-made capsules).",
+        "error; --write stores them as the scene's hook file (models/hooks.yaml is this "
+        "command's output); --out writes a PNG per hook (profile over the fitted and the "
+        "hand-made capsules).",
     )
     hooks.add_argument("mesh_dir", type=Path, metavar="MESH_DIR", help="upstream/models/meshes")
-    hooks.add_argument("--surface-radius-mm", type=float, default=0.5, help="outline capsules")
-    hooks.add_argument("--core-radius-mm", type=float, default=3.0, help="filling capsules")
+    hooks.add_argument(
+        "--surface-radius-mm", type=float, default=0.8, help="outline capsules near the groove"
+    )
+    hooks.add_argument("--core-radius-mm", type=float, default=5.0, help="wall capsules")
+    hooks.add_argument("--write", type=Path, metavar="YAML", help="write the hook file here")
     hooks.add_argument("--out", type=Path, metavar="DIR", help="write hook_<n>_profile.png here")
     hooks.set_defaults(func=run_hooks)
 
@@ -102,40 +107,51 @@ def run_hooks(args: argparse.Namespace) -> int:
         raise UsageError("--surface-radius-mm", "must be > 0 and at most --core-radius-mm")
     if args.out is not None and not args.out.is_dir():
         raise UsageError(f"--out {args.out}", "the folder does not exist", "create it first")
+    if args.write is not None and not args.write.parent.is_dir():
+        raise UsageError(f"--write {args.write}", "the folder does not exist", "create it first")
     bar_m = hp.bar_radius_m(args.mesh_dir)
-    rows = []
-    for hook in (Support.HOOK_1, Support.HOOK_2):
-        profile = hp.hook_profile(args.mesh_dir, hook)
-        capsules = hp.capsule_cover(
-            profile, args.surface_radius_mm * 1e-3, args.core_radius_mm * 1e-3
+    fitted = {
+        hook: hp.fit_hook(
+            args.mesh_dir, hook, args.surface_radius_mm * 1e-3, args.core_radius_mm * 1e-3
         )
-        groove_tip = hp.fit_error_m(profile, capsules, hp.GROOVE_TIP_RADIUS_M)
-        rows.append(
-            [
-                hook.value,
-                str(len(capsules)),
-                f"{hp.fit_error_m(profile, capsules) * 1e3:.2f}",
-                f"{groove_tip * 1e3:.2f}",
-                f"{hp.groove_radius_m(profile) * 1e3:.2f}",
-            ]
-        )
-        if args.out is not None:
-            _write_hook_png(args.out / f"{hook.value}_profile.png", hook, profile, capsules, bar_m)
+        for hook in (Support.HOOK_1, Support.HOOK_2)
+    }
+    rows = [
+        [
+            hook.value,
+            str(len(f.capsules)),
+            str(sum(f.groove)),
+            f"{f.fit_error_outline_m * 1e3:.2f}",
+            f"{f.fit_error_groove_tip_m * 1e3:.2f}",
+            f"{f.groove_radius_m * 1e3:.2f}",
+        ]
+        for hook, f in fitted.items()
+    ]
+    if args.out is not None:
+        for hook, f in fitted.items():
+            _write_hook_png(args.out / f"{hook.value}_profile.png", hook, f, bar_m)
+    if args.write is not None:
+        command = f"acromonk model hooks MESH_DIR --surface-radius-mm {args.surface_radius_mm:g} "
+        command += f"--core-radius-mm {args.core_radius_mm:g} --write {args.write.name}"
+        hp.write_hook_file(args.write, args.mesh_dir, fitted, command)
     print(f"bar radius (stick mesh) {bar_m * 1e3:.2f} mm")
     print_table(
         [
             "hook",
             "capsules",
+            "of them groove",
             "fit error, whole outline mm",
             f"fit error, groove and tip (< {hp.GROOVE_TIP_RADIUS_M * 1e3:.0f} mm) mm",
             "groove radius mm",
         ],
         rows,
     )
+    if args.write is not None:
+        print(f"wrote {args.write}")
     return 0
 
 
-def _write_hook_png(path: Path, hook: Support, profile, capsules, bar_m: float) -> None:
+def _write_hook_png(path: Path, hook: Support, fitted, bar_m: float) -> None:
     from acromonk_bt.hooks import ARM_ATTACH_D_M, HookGeometry
     from acromonk_bt.viz.fidelity import hook_profile_figure
     from acromonk_bt.viz.figures import save_figure
@@ -145,10 +161,12 @@ def _write_hook_png(path: Path, hook: Support, profile, capsules, bar_m: float) 
     elbow_f = float(elbow_yz[0])  # hook_1 hanging straight: f is world y
     line = geometry.centreline_df(bar_m, np.array([ARM_ATTACH_D_M, elbow_f]))
     hand_made = [(np.array([a, b]), geometry.capsule_radius_m) for a, b in itertools.pairwise(line)]
-    fitted = [(np.array([c.a, c.b]), c.radius_m) for c in capsules]
+    capsules = [(np.array([c.a, c.b]), c.radius_m) for c in fitted.capsules]
     title = (
-        f"{hook.value}: mesh profile in the swing plane (canonical hook frame) over "
-        f"{len(capsules)} fitted capsules and the scene's {len(hand_made)} hand-made ones"
+        f"{hook.value}: mesh profile in the swing plane (canonical hook frame) over the "
+        f"scene's {len(capsules)} fitted capsules and the {len(hand_made)} hand-made ones "
+        "it used before"
     )
-    outline = np.asarray(profile.exterior.coords)
-    save_figure(hook_profile_figure(outline, fitted, hand_made, bar_m, title), path, dpi=90)
+    outline = np.asarray(fitted.profile.exterior.coords)
+    figure = hook_profile_figure(outline, capsules, hand_made, bar_m, title, fitted.shell)
+    save_figure(figure, path, dpi=90)

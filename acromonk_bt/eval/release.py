@@ -63,9 +63,10 @@ def release_state(
     """Mean ground-truth pinned state [q1, q2, dq1, dq2] when the release succeeds, over
     ``seeds``.
 
-    Raises ``UsageError`` when the release fails to lift the hook for some seed, or (FR)
-    leaves the support hook off its bar (at the hand-over it may still be sliding back
-    into its groove: touching it is enough).
+    Raises ``UsageError`` when the release fails to lift the hook for some seed, or leaves
+    the support hook off its bar: neither seated (groove within the seat tolerance of the
+    bar's centre) nor touching it (at the hand-over it may be rocking in its groove, a
+    fraction of a millimetre off the bar, or sliding back into it).
     """
     if kind not in _START:
         raise UsageError(_WHERE, f"release kind {kind!r}", "use BR or FR")
@@ -78,7 +79,9 @@ def release_state(
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
-        if not result.success or 1 not in truth.touching_bars[Support(support)]:
+        hook = Support(support)
+        on_bar = truth.seated_bar[hook] == 1 or 1 in truth.touching_bars[hook]
+        if not result.success or not on_bar:
             problem = result.message if not result.success else "the support hook is off its bar"
             raise UsageError(
                 _WHERE,

@@ -30,7 +30,7 @@ from acromonk_bt.eval.scenarios import (
     BOX_SIZE_M,
     Scenario,
 )
-from acromonk_bt.identified import JointParameters
+from acromonk_bt.identified import JointParameters, shipped_joints
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
@@ -166,9 +166,9 @@ def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mi
 
 
 def plant_damping(s: Scenario, identified: JointParameters | None) -> JointParameters:
-    """The damping the plant simulates: identified (or the URDF's), over (1 + e) when the
-    controller's damping is off by e."""
-    base = identified if identified is not None else JointParameters.urdf()
+    """The damping the plant simulates: ``identified`` (or the shipped identified file's),
+    over (1 + e) when the controller's damping is off by e."""
+    base = identified if identified is not None else shipped_joints()
     if s.model_error is None or s.model_error[0] != "damping":
         return base
     scale = 1.0 / (1.0 + s.model_error[1])

@@ -16,7 +16,7 @@ import casadi as cs
 import numpy as np
 
 from acromonk_bt.hook_shell import shell_rest_yz
-from acromonk_bt.hooks import HookGeometry
+from acromonk_bt.hooks import SHELL_RADIUS_M
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import TrajoptConfig
@@ -259,7 +259,7 @@ class SwingProblem:
         shell = hook_outline_function(self.dynamics.swing_hook_yz, self.outline_rest_yz)
         points = np.asarray(shell(np.asarray(q, dtype=float)[:2])).T
         gaps = [np.min(np.linalg.norm(points - bar, axis=1)) for bar in self.bars_yz]
-        return np.asarray(gaps) - self.bar_radius_m - HookGeometry().capsule_radius_m
+        return np.asarray(gaps) - self.bar_radius_m - SHELL_RADIUS_M
 
     def _shell_radii_m(self) -> list[float]:
         """Per bar, the least distance from a shell point (a capsule centre) to its centre.
@@ -270,7 +270,7 @@ class SwingProblem:
         c = self.config
         ends = np.minimum(self.shell_clearance_m(c.x0), self.shell_clearance_m(c.xf))
         gaps = np.minimum(c.hook_clearance_m or 0.0, np.maximum(ends, 0.0))
-        return [self.bar_radius_m + HookGeometry().capsule_radius_m + g for g in gaps]
+        return [self.bar_radius_m + SHELL_RADIUS_M + g for g in gaps]
 
     def set_clearance_margin(self, margin_m: float) -> None:
         """Impose ``bar_clearance_m + margin_m`` at the check points from the next solve on."""

@@ -137,7 +137,7 @@ class SimBackend:
                 f"use 0..{ladder.n_bars - 1}",
             )
         x = self._initial_state(initial, support)
-        self.scene.set_pinned_state(self.data, x, support, ladder.bar_yz(bar))
+        self.scene.seat_pinned_state(self.data, x, support, ladder.bar_yz(bar))
         self._support = support
         self._torque_nm = 0.0
         self._commands = deque([0.0] * self._latency_steps)

@@ -1,8 +1,10 @@
 """The MuJoCo scene: the robot from its URDF, floating in the vertical plane, with passive
 hooks made of capsules, a ladder of bars, a floor, and optional obstacles and added masses.
 
-Nothing about the robot's mass, inertia, lengths or damping is written here: the URDF is
-imported into an ``MjSpec`` and only hooks, bars and contact settings are added. The pinned
+Nothing about the robot's mass, inertia or lengths is written here: the URDF is imported
+into an ``MjSpec`` and only hooks, bars and contact settings are added. By default the
+hooks are the capsules fitted to the authors' meshes (``models/hooks.yaml``) and the
+joints carry the identified losses and rotor inertia (``models/identified.yaml``). The pinned
 shoulder joint of the URDF becomes a planar root (slides along y and z and a pitch hinge at
 hook_1's groove), so grasp and release come out of contact alone.
 """
@@ -10,7 +12,6 @@ hook_1's groove), so grasp and release come out of contact alone.
 from __future__ import annotations
 
 import bisect
-import itertools
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,8 +20,14 @@ import mujoco
 import numpy as np
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.hooks import ARM_ATTACH_D_M, HookGeometry
-from acromonk_bt.identified import JointParameters
+from acromonk_bt.hooks import (
+    ARM_ATTACH_D_M,
+    HookCapsule,
+    HookGeometry,
+    MeshHooks,
+    load_mesh_hooks,
+)
+from acromonk_bt.identified import JointParameters, shipped_joints
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import (
     ELBOW_JOINT,
@@ -58,8 +65,11 @@ class ContactParameters:
     # Rotational loss of a hook seated on its bar, viscous as the authors identified it
     # (paper Sec. IV-C). None: the URDF shoulder joint's damping (0.044 N m s/rad).
     hook_bar_damping_nms_rad: float | None = None
-    # A hook counts as seated when its groove centre is this close to a bar's centre.
-    seat_tolerance_m: float = 0.003
+    # A hook counts as seated when its groove centre is this close to a bar's centre: the
+    # 12 mm bar rests on the lips of the mesh's 11.3 mm groove, 1.2 mm down the arm from its
+    # centre hanging, up to 3.2 mm when a wide B pulls it onto one lip; a hook resting on a
+    # lip beside its bar is 11 mm or more off.
+    seat_tolerance_m: float = 0.005
 
     def __post_init__(self) -> None:
         if not 0.0 < self.friction < 2.0:
@@ -103,7 +113,8 @@ class SceneConfig:
     """Everything that makes one scene; the robot itself comes from ``urdf_path``."""
 
     ladder: Ladder = field(default_factory=Ladder.uniform)
-    hook: HookGeometry = field(default_factory=HookGeometry)
+    # The robot's hooks fitted to its meshes; a HookGeometry builds the hand-made chain.
+    hook: MeshHooks | HookGeometry = field(default_factory=load_mesh_hooks)
     contact: ContactParameters = field(default_factory=ContactParameters)
     urdf_path: Path | None = None  # None: the measured robot
     timestep_s: float = 0.001  # the prototype's 1 ms; implicitfast is stable there
@@ -112,10 +123,11 @@ class SceneConfig:
     added_masses: tuple[AddedMass, ...] = ()
     arm_radius_m: float = 0.006  # arms as thin capsules: they may touch bars, not each other
     bar_length_m: float = 0.2
-    # Joint losses and the elbow's armature (``acromonk_bt.identified``). None: the URDF's
-    # dampings, no armature, no Coulomb friction. A contact hook_bar_damping_nms_rad, when
-    # given, still decides the seated hook's damping.
-    joints: JointParameters | None = None
+    # Joint losses, the elbow's armature and torque scale (``acromonk_bt.identified``): the
+    # shipped identified ones by default. None: the URDF's dampings, no armature, no Coulomb
+    # friction, exact torque. A contact hook_bar_damping_nms_rad, when given, still decides
+    # the seated hook's damping.
+    joints: JointParameters | None = field(default_factory=shipped_joints)
 
     def __post_init__(self) -> None:
         if not 0.0 < self.timestep_s <= 0.002:
@@ -125,6 +137,29 @@ class SceneConfig:
         for mass in self.added_masses:
             if mass.mass_kg <= 0.0:
                 raise UsageError("scene", f"added mass {mass.mass_kg} kg is not positive")
+
+
+def _seat_d_m(capsules: list[HookCapsule], bar_radius_m: float) -> float:
+    """How far down the arm (canonical d) from the groove centre a bar's centre rests when
+    the hook hangs on it: 0 if the bar fits the groove, else where it first touches no
+    capsule's inside (bisection to 1 um)."""
+    a = np.array([c.a_df for c in capsules])
+    b = np.array([c.b_df for c in capsules])
+    r = np.array([c.radius_m for c in capsules])
+
+    def sinks(d_m: float) -> bool:
+        p = np.array([d_m, 0.0])
+        ab = b - a
+        t = np.clip(np.sum((p - a) * ab, axis=1) / np.maximum(np.sum(ab * ab, axis=1), 1e-18), 0, 1)
+        gap = np.linalg.norm(a + t[:, None] * ab - p, axis=1) - r - bar_radius_m
+        return bool(np.any(gap < 0.0))
+
+    if not sinks(0.0):
+        return 0.0
+    low, high = 0.0, 0.01
+    while high - low > 1e-6:
+        low, high = ((low + high) / 2, high) if sinks((low + high) / 2) else (low, (low + high) / 2)
+    return high
 
 
 def _canonical_to_body(hook: Support) -> np.ndarray:
@@ -233,6 +268,14 @@ class Scene:
         }
         self.actuator = m.actuator(ELBOW_JOINT).id
         self.elbow_effort_limit_nm = self.robot.elbow_effort_limit_nm
+        elbow_f_m = float(self._elbow_df(self.spec)[1])
+        self.seat_d_m = {
+            hook: _seat_d_m(
+                self.config.hook.capsules(hook.value, self.ladder.radius_m, elbow_f_m),
+                self.ladder.radius_m,
+            )
+            for hook in HOOKS
+        }
 
     # building -----------------------------------------------------------------------------
     def _build_spec(self) -> tuple[mujoco.MjSpec, float]:
@@ -269,20 +312,18 @@ class Scene:
         for hook in HOOKS:
             body = spec.body(hook.value)
             to_body = _canonical_to_body(hook)
-            line = cfg.hook.centreline_df(self.ladder.radius_m, [ARM_ATTACH_D_M, elbow_df[1]])
-            n_arc = cfg.hook.n_arc_capsules
-            for i, (a, b) in enumerate(itertools.pairwise(line)):
-                in_groove = 0 < i < n_arc - 1  # between the tip and the shaft-side wall
-                ya, za = to_body @ a
-                yb, zb = to_body @ b
+            capsules = cfg.hook.capsules(hook.value, self.ladder.radius_m, float(elbow_df[1]))
+            for i, capsule in enumerate(capsules):
+                ya, za = to_body @ np.asarray(capsule.a_df)
+                yb, zb = to_body @ np.asarray(capsule.b_df)
                 geom = body.add_geom(
                     name=f"{hook.value}_hook_{i}",
                     type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                     fromto=[0, ya, za, 0, yb, zb],
-                    size=[cfg.hook.capsule_radius_m, 0, 0],
+                    size=[capsule.radius_m, 0, 0],
                     rgba=[0.9, 0.9, 0.9, 1],
                 )
-                surface = cfg.contact.groove_friction if in_groove else friction
+                surface = cfg.contact.groove_friction if capsule.groove else friction
                 _collide(geom, ROBOT_GROUP, surface, solref)
             ya, za = to_body @ np.array([ARM_ATTACH_D_M, elbow_df[1]])
             yb, zb = to_body @ elbow_df
@@ -443,6 +484,20 @@ class Scene:
         data.qvel[v["y"]], data.qvel[v["z"]] = offset_vel
         data.qvel[v["pitch"]], data.qvel[v[ELBOW_JOINT]] = x1[2], x1[3]
         mujoco.mj_forward(self.model, data)
+
+    def seat_pinned_state(
+        self, data: mujoco.MjData, x: np.ndarray, support: Support, bar_yz: np.ndarray
+    ) -> None:
+        """As ``set_pinned_state``, with ``support``'s hook resting on the bar centred at
+        ``bar_yz``: its groove ``seat_d_m`` up the arm from the bar's centre, so that the
+        bar touches the hook without sinking into it (the mesh's groove, 11.3 mm, is under
+        the 12 mm bar: the bar rests on its lips)."""
+        self.set_pinned_state(data, x, support, bar_yz)
+        seat = self.seat_d_m[support]
+        if seat > 0.0:
+            axis_y = data.xmat[self.hook_body[support]].reshape(3, 3)[1:, 1]
+            down_arm = axis_y if support is Support.HOOK_1 else -axis_y
+            self.set_pinned_state(data, x, support, np.asarray(bar_yz) - seat * down_arm)
 
     def groove_yz(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
         """World (y, z) of a hook's groove centre, m (valid after a step or forward)."""

@@ -42,8 +42,10 @@ def hook_profile_figure(
     hand_made: Sequence[tuple[np.ndarray, float]],
     bar_radius_m: float,
     title: str,
+    shell_df: np.ndarray | None = None,
 ) -> Figure:
-    """The mesh profile (d, f) over the fitted capsules and the hand-made ones, in mm.
+    """The mesh profile (d, f) over the fitted capsules and the hand-made ones, in mm, with
+    the planner's shell points (``shell_df``) over the fitted ones.
 
     ``capsules`` and ``hand_made`` are (2x2 segment ends, radius) pairs.
     """
@@ -53,10 +55,12 @@ def hook_profile_figure(
     circle = np.linspace(0.0, 2.0 * np.pi, 200)
     for a, chain, name in (
         (axes[0], capsules, "capsules fitted to the mesh"),
-        (axes[1], hand_made, "hand-made capsules (scene now)"),
+        (axes[1], hand_made, "hand-made capsules (the scene before)"),
     ):
         for ends, radius in chain:
             _draw_capsule(a, ends * 1e3, radius * 1e3)
+        if shell_df is not None and a is axes[0]:
+            a.plot(shell_df[:, 1] * 1e3, -shell_df[:, 0] * 1e3, "r.", ms=2, label="planner shell")
         a.plot(profile_df[:, 1] * 1e3, -profile_df[:, 0] * 1e3, "k-", lw=1.2, label="mesh profile")
         a.plot(
             bar_radius_m * 1e3 * np.cos(circle),
