@@ -14,6 +14,7 @@ from dataclasses import dataclass, fields
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from acromonk_bt.atomic import atomic_write
@@ -59,13 +60,51 @@ class JointParameters:
 
 
 @dataclass(frozen=True)
+class SensorParameters:
+    """How the robot's logged state differs from its true one.
+
+    The elbow encoder's zero: logged q2 = true q2 + ``elbow_encoder_offset_rad``; the
+    logged q1 is the IMU's absolute angle of link 2 less the logged q2, so it is the true
+    q1 less the offset (the rates are unchanged).
+    """
+
+    elbow_encoder_offset_rad: float = 0.0
+
+    def __post_init__(self) -> None:
+        value = self.elbow_encoder_offset_rad
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and abs(value) < 0.5):
+            raise UsageError(
+                "sensor parameters", f"elbow_encoder_offset_rad = {value!r}", "|x| < 0.5"
+            )
+
+    def logged(self, x_true: np.ndarray) -> np.ndarray:
+        """The state the robot would log, from true states (..., 4) or poses (..., 2)."""
+        shift = np.array([-1.0, 1.0]) * self.elbow_encoder_offset_rad
+        x = np.array(x_true, dtype=float)
+        x[..., :2] += shift
+        return x
+
+    def true(self, x_logged: np.ndarray) -> np.ndarray:
+        """The true state behind logged states (..., 4) or poses (..., 2)."""
+        shift = np.array([1.0, -1.0]) * self.elbow_encoder_offset_rad
+        x = np.array(x_logged, dtype=float)
+        x[..., :2] += shift
+        return x
+
+    def as_dict(self) -> dict[str, float]:
+        return {f.name: float(getattr(self, f.name)) for f in fields(self)}
+
+
+@dataclass(frozen=True)
 class Identified:
     """Joint parameters read from a file, with each one's source (fitted from which logs,
-    datasheet, measured) and the file they came from."""
+    datasheet, measured) and the file they came from; and the sensors' (none: exact)."""
 
     joints: JointParameters
     sources: dict[str, str]
     path: Path
+    sensors: SensorParameters = SensorParameters()
+    sensor_sources: dict[str, str] | None = None
 
 
 def default_identified_path() -> Path:
@@ -116,17 +155,54 @@ def load_identified(path: str | Path | None = None) -> Identified:
         joints = JointParameters(**values)
     except UsageError as exc:
         raise UsageError(str(path), exc.problem, exc.hint) from None
-    return Identified(joints, sources, path)
+    sensors, sensor_sources = _section(path, document, "sensors", SensorParameters, hint)
+    return Identified(joints, sources, path, sensors, sensor_sources)
 
 
-def write_identified(path: str | Path, joints: JointParameters, sources: dict[str, str]) -> None:
-    """Store ``joints`` with a source per value, atomically (read back by ``load_identified``)."""
-    document = {
+def _section(path: Path, document: dict, key: str, kind: type, hint: str):
+    """An optional ``{name: {value, source}}`` section as ``kind`` and its sources."""
+    entries = document.get(key, {})
+    if not isinstance(entries, dict):
+        raise UsageError(str(path), f"'{key}' must be a mapping", hint)
+    known = {f.name for f in fields(kind)}
+    unknown = sorted(set(entries) - known)
+    if unknown:
+        raise UsageError(str(path), f"unknown key {key}.{unknown[0]}", f"one of {sorted(known)}")
+    values, sources = {}, {}
+    for name, entry in entries.items():
+        if not isinstance(entry, dict) or set(entry) != {"value", "source"}:
+            raise UsageError(str(path), f"{key}.{name} must be {{value: ..., source: ...}}", hint)
+        if isinstance(entry["value"], bool) or not isinstance(entry["value"], (int, float)):
+            raise UsageError(str(path), f"{key}.{name}.value {entry['value']!r} is not a number")
+        values[name], sources[name] = float(entry["value"]), str(entry["source"])
+    try:
+        return kind(**values), sources
+    except UsageError as exc:
+        raise UsageError(str(path), exc.problem, exc.hint) from None
+
+
+def write_identified(
+    path: str | Path,
+    joints: JointParameters,
+    sources: dict[str, str],
+    sensors: SensorParameters | None = None,
+    sensor_sources: dict[str, str] | None = None,
+) -> None:
+    """Store ``joints`` (and ``sensors``) with a source per value, atomically (read back by
+    ``load_identified``)."""
+    document: dict = {
         "joints": {
             name: {"value": value, "source": sources[name]}
             for name, value in joints.as_dict().items()
         }
     }
+    if sensors is not None:
+        document["sensors"] = {
+            name: {"value": value, "source": (sensor_sources or {}).get(name, "")}
+            for name, value in sensors.as_dict().items()
+        }
     with atomic_write(Path(path)) as handle:
-        handle.write("# Joint parameters: armature, viscous and Coulomb friction (SI units)\n")
+        handle.write(
+            "# Joint parameters: armature, viscous and Coulomb friction (SI units); sensors\n"
+        )
         yaml.safe_dump(document, handle, sort_keys=False, width=100)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.release import release_state
 from acromonk_bt.eval.scenarios import SIGMA_BR0
@@ -44,21 +45,29 @@ def _rest(fixed_point: FixedPoint) -> np.ndarray:
     return backend.pinned_state(Support.HOOK_1)
 
 
+def test_the_b_resting_pose_is_the_robot_s(upstream_dir):
+    """Test 5 in B (both hooks on bars, the swing hook behind), at rest: the scene's pose
+    as the robot would log it (its elbow encoder's zero, models/identified.yaml's
+    ``sensors``) within 0.01 rad of both BF logs' first samples. Measured: (-0.534, -1.970)
+    against (-0.533, -1.975) and (-0.538, -1.968)."""
+    sensors = load_identified().sensors
+    scene = sensors.logged(_rest(FixedPoint.B)[:2])
+    for name in ("BF_pd_5x", "BF_tvlqr_1x"):
+        robot = read_log(upstream_dir / "hardware" / f"{name}.csv").x[0, :2]
+        assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD), name
+
+
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (mesh hooks): B (-0.509, -1.995) against the robot's (-0.533, -1.975), "
-    "F (0.637, 1.995) against (0.568, 2.035); a +0.03 rad elbow-encoder zero in the logs "
-    "would explain most of it (docs/fidelity.md)",
+    reason="measured: F (0.612, 2.020) as logged with the encoder offset against the robot's "
+    "(0.568, 2.035) in FB_pd_1x_: +0.044 / -0.015 rad; that log's F pose would need an offset "
+    "of 0.040 (q2) and 0.069 (q1), not one offset (docs/fidelity.md)",
 )
-def test_resting_poses_are_the_robot_s(upstream_dir):
-    """In B (both hooks on bars, the swing hook behind) and F (ahead), at rest: the pose is
-    the closed chain's kinematics, set by the arms and where each bar seats in its groove."""
-    logged = {
-        FixedPoint.B: read_log(upstream_dir / "hardware" / "BF_pd_5x.csv").x[0, :2],
-        FixedPoint.F: read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2],
-    }
-    for fixed_point, robot in logged.items():
-        assert _rest(fixed_point)[:2] == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
+def test_the_f_resting_pose_is_the_robot_s(upstream_dir):
+    """Test 5 in F (the swing hook ahead), as in B above."""
+    scene = load_identified().sensors.logged(_rest(FixedPoint.F)[:2])
+    robot = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2]
+    assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
 
 
 @pytest.mark.slow
@@ -81,10 +90,37 @@ def test_the_identified_model_replays_every_first_swing(upstream_dir):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: (-0.524, -1.963, -0.487, 1.741), +2.1 / -0.5 / +0.2 / +2.8 sigma_BR0 "
-    "from the robot's mean: the release ends too early and too fast",
+    reason="measured (mesh hooks, identified joints, 5 seeds): (-0.524, -1.964, -0.399, 1.650), "
+    "logged as (-0.549, -1.939, ...): +1.2 / +0.3 / +1.3 / +2.0 sigma_BR0 from the robot's mean; "
+    "contact friction 0.4-1.0 and softness 5-10 ms leave q1 at +1.2 (docs/fidelity.md)",
 )
 def test_br_from_rest_leaves_the_robot_s_state():
-    """BR from rest in B, as the mission flies it: within 1 sigma_BR0 per component."""
-    state = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(3))
-    assert np.all(np.abs(state - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
+    """Test 2: BR from rest in B, as the mission flies it, as the robot would log it (its
+    encoder's zero): within 1 sigma_BR0 of the robot's mean per component."""
+    state = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(5))
+    logged = load_identified().sensors.logged(state)
+    assert np.all(np.abs(logged - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
+
+
+def test_the_authors_controllers_are_their_files(upstream_dir):
+    """Test 3 flies the authors' PD and TVLQR as their hyperparameter files give them."""
+    gains = authors_pd_gains(upstream_dir)
+    assert (gains.kp_nm_rad, gains.kd_nms_rad) == (100.0, 2.0)
+    weights = authors_tvlqr_weights(upstream_dir)
+    assert weights.q_diag == (0.01, 5.0, 0.01, 0.1)
+    assert weights.qf_diag == (0.04, 20.0, 0.04, 0.4)
+    assert weights.r == 5.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (benchmarks/bench_authors_bf.py, docs/fidelity.md): the swing falls short, "
+    "the groove's nearest approach to bar 2 is ~5-6 cm; 0 of 100 land with either controller",
+)
+def test_the_authors_bf_plan_lands_from_the_scene_s_release(upstream_dir):
+    """Test 3, small: two trials per controller (the benchmark flies 100) from the scene's
+    release + N(0, sigma_BR0), with sensor noise; all land."""
+    landings = fly_authors_bf(upstream_dir, seeds=range(2), release_seeds=range(2))
+    assert all(landing.landed for landing in landings), [
+        (landing.controller, landing.message) for landing in landings
+    ]

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from acromonk_bt.cli import main
 from acromonk_bt.errors import UsageError
-from acromonk_bt.identified import JointParameters, load_identified, write_identified
+from acromonk_bt.identified import (
+    JointParameters,
+    SensorParameters,
+    load_identified,
+    write_identified,
+)
 
 
 def test_the_shipped_file_loads_and_names_where_each_value_comes_from():
@@ -24,6 +30,23 @@ def test_written_parameters_read_back(tmp_path):
     write_identified(tmp_path / "p.yaml", joints, sources)
     back = load_identified(tmp_path / "p.yaml")
     assert back.joints == joints and back.sources == sources
+
+
+def test_the_encoder_zero_maps_true_states_to_logged_ones_and_back(tmp_path):
+    """logged q2 = true q2 + offset, logged q1 = true q1 - offset (q1 is the IMU's link-2
+    angle less the logged q2), rates unchanged; written and read back with its source."""
+    sensors = SensorParameters(elbow_encoder_offset_rad=0.025)
+    x = np.array([[-0.5, -2.0, 0.3, 1.4]])
+    np.testing.assert_allclose(sensors.logged(x), [[-0.525, -1.975, 0.3, 1.4]])
+    np.testing.assert_allclose(sensors.true(sensors.logged(x)), x)
+    joints = JointParameters()
+    sources = {name: "URDF" for name in joints.as_dict()}
+    write_identified(
+        tmp_path / "p.yaml", joints, sources, sensors, {"elbow_encoder_offset_rad": "B"}
+    )
+    back = load_identified(tmp_path / "p.yaml")
+    assert back.sensors == sensors and back.sensor_sources == {"elbow_encoder_offset_rad": "B"}
+    assert load_identified().sensors.elbow_encoder_offset_rad == pytest.approx(0.025, abs=0.005)
 
 
 def test_a_missing_key_keeps_the_urdf_value_and_says_so(tmp_path):
@@ -45,6 +68,11 @@ def test_a_missing_key_keeps_the_urdf_value_and_says_so(tmp_path):
         ("joints:\n  elbow_coulomb_nm: {value: fast, source: x}\n", "is not a number"),
         ("joints:\n  elbow_coulomb_nm: {value: -0.1, source: x}\n", "elbow_coulomb_nm = -0.1"),
         ("- a list\n", "no 'joints' mapping"),
+        ("joints: {}\nsensors:\n  imu_offset: {value: 1, source: x}\n", "unknown key sensors.imu"),
+        (
+            "joints: {}\nsensors:\n  elbow_encoder_offset_rad: {value: 2, source: x}\n",
+            "elbow_encoder_offset_rad = 2.0",
+        ),
     ],
 )
 def test_bad_files_are_one_line_errors_naming_the_key(tmp_path, text, message):

@@ -79,7 +79,11 @@ def run(args: argparse.Namespace) -> int:
     )
     everything = fit_on + held_out
     if args.write is not None:
-        write_identified(args.write, result.after, _sources(result))
+        # the sensors are not fitted here: kept as the start file (or the shipped one) has them
+        kept = load_identified(args.start)
+        write_identified(
+            args.write, result.after, _sources(result), kept.sensors, kept.sensor_sources
+        )
     if args.plots is not None:
         _write_plots(args.plots, everything, result)
     scene_rms = {r.name: _scene_rms(r, result.after) for r in everything} if args.scene else {}

@@ -10,6 +10,8 @@ over) is averaged over seeds.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
@@ -59,9 +61,10 @@ def release_state(
     pause_s: float = 1.0,
     seeds: range = range(5),
     kind: str = "BR",
+    scene: SceneConfig | None = None,
 ) -> np.ndarray:
     """Mean ground-truth pinned state [q1, q2, dq1, dq2] when the release succeeds, over
-    ``seeds``.
+    ``seeds``, in ``scene`` (the default scene's; its ladder is replaced by the gaps').
 
     Raises ``UsageError`` when the release fails to lift the hook for some seed, or leaves
     the support hook off its bar: neither seated (groove within the seat tolerance of the
@@ -75,7 +78,8 @@ def release_state(
     _, left_bar = _START[kind]
     states = []
     for seed in seeds:
-        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=seed))
+        config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
+        backend = SimBackend(SimConfig(scene=config, seed=seed))
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()

@@ -1,0 +1,191 @@
+"""Issue 15's third robot test: the authors' BF plan, flown with their controllers, lands.
+
+The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow it within
+0.017 rad); the controllers are their PD (``hyperparameters_BF_pid.txt``) and TVLQR
+(``hyperparameters_BF_tvlqr.txt``, whose Q, Qf, R are read from the file). Each trial
+starts at the scene's own BR release state (``release.release_state``, the mean over
+seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
+the EKF as a mission does (swing, FC catch, at F) and counts as landed when the mission
+succeeds: the swing hook seated on the bar ahead and the support hook still on its own.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tempfile
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.backend import InitialCondition
+from acromonk_bt.behaviors.controllers import register_controller
+from acromonk_bt.control.pd import PDController, PDGains
+from acromonk_bt.control.tvlqr import TVLQRController, TVLQRWeights
+from acromonk_bt.errors import UsageError
+from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.eval.missions import code_mission, node
+from acromonk_bt.eval.release import release_state
+from acromonk_bt.eval.scenarios import SENSOR_NOISE_STD, SIGMA_BR0
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.runner import Runner
+from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
+from acromonk_bt.trajectory import Trajectory
+
+_WHERE = "authors' BF"
+PLAN = Path("trajectories") / "closed_loop" / "BF_tvlqr.csv"
+PD_FILE = Path("trajectories") / "closed_loop" / "hyperparameters_BF_pid.txt"
+TVLQR_FILE = Path("trajectories") / "closed_loop" / "hyperparameters_BF_tvlqr.txt"
+CONTROLLERS = ("authors_pd", "authors_tvlqr")
+LADDER = Ladder.uniform(4, 0.34)
+SUPPORT_BAR = 1
+# The swing hook starts where the release left it, just off the bar behind: a start the
+# noise puts deeper into that bar than this is drawn again (the robot never starts inside).
+MAX_START_DEPTH_M = 0.0005
+
+
+def _numbers(text: str) -> list[float]:
+    return [float(v) for v in re.findall(r"[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?", text)]
+
+
+def read_hyperparameters(path: Path) -> dict[str, list[float]]:
+    """``name=[numbers ...]`` blocks of an authors' hyperparameter file (Kp, Q, R, ...)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(str(path), f"cannot read ({exc.strerror})") from None
+    blocks = re.findall(r"^([A-Za-z][\w ()]*)=(.*?)(?=^[A-Za-z][\w ()]*=|\Z)", text, re.M | re.S)
+    return {name.strip(): _numbers(value) for name, value in blocks}
+
+
+def authors_pd_gains(upstream_dir: Path) -> PDGains:
+    """Kp and Kd of their BF PD (their Ki, 1 N m/(rad s), has no counterpart in ours)."""
+    values = read_hyperparameters(upstream_dir / PD_FILE)
+    return PDGains(kp_nm_rad=values["Kp"][0], kd_nms_rad=values["Kd"][0])
+
+
+def authors_tvlqr_weights(upstream_dir: Path) -> TVLQRWeights:
+    """The diagonals of their BF Q and Qf and their R."""
+    values = read_hyperparameters(upstream_dir / TVLQR_FILE)
+    q, qf = (np.reshape(values[k], (4, 4)) for k in ("Q", "Qf"))
+    return TVLQRWeights(q_diag=tuple(np.diag(q)), qf_diag=tuple(np.diag(qf)), r=values["R"][0])
+
+
+def register_authors_controllers(upstream_dir: Path) -> None:
+    """Make ``authors_pd`` and ``authors_tvlqr`` available to swing nodes."""
+    gains, weights = authors_pd_gains(upstream_dir), authors_tvlqr_weights(upstream_dir)
+    register_controller(
+        "authors_pd", lambda robot, support, both, limit: PDController(gains, limit), ("BF",)
+    )
+    register_controller(
+        "authors_tvlqr",
+        lambda robot, support, both, limit: TVLQRController(
+            robot.pinned(Support.HOOK_1 if both else support), weights, None, limit
+        ),
+        ("BF",),
+    )
+
+
+def _mission(plan_template: str, controller: str, x0: np.ndarray):
+    steps = (
+        node(
+            "swing",
+            _WHERE,
+            behavior="BF",
+            controller=controller,
+            trajectory=plan_template,
+            plan="hook_1",
+        ),
+        node("catch", _WHERE, kind="FC"),
+        node("at_fixed_point", _WHERE, point="F"),
+    )
+    return code_mission(
+        name="authors_bf",
+        description="the authors' BF plan from the scene's release, then FC",
+        ladder=LADDER,
+        start=InitialCondition(
+            fixed_point=None, x=tuple(float(v) for v in x0), support_bar=SUPPORT_BAR
+        ),
+        max_time_s=6.0,
+        root=node("sequence", _WHERE, *steps, memory=True),
+    )
+
+
+@dataclass(frozen=True)
+class Landing:
+    """One trial: did it land, the runner's message, and how near the swing hook's groove
+    came to the target bar's centre (m, ground truth, every control period)."""
+
+    controller: str
+    seed: int
+    landed: bool
+    message: str
+    start: tuple[float, float, float, float]
+    closest_m: float
+
+
+class _Watched(SimBackend):
+    """The backend, noting the swing hook's (hook_2's) nearest approach to bar 2."""
+
+    closest_m = math.inf
+
+    def step(self) -> None:
+        super().step()
+        groove = self.scene.groove_yz(self.data, Support.HOOK_2)
+        distance = float(np.linalg.norm(groove - LADDER.bar_yz(SUPPORT_BAR + 1)))
+        self.closest_m = min(self.closest_m, distance)
+
+
+def _start(backend: SimBackend, mean: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """The release mean plus N(0, sigma_BR0), drawn again while it sinks the swing hook
+    into the bar behind."""
+    for _ in range(100):
+        x0 = mean + rng.normal(0.0, SIGMA_BR0)
+        backend.reset(InitialCondition(fixed_point=None, x=tuple(x0), support_bar=SUPPORT_BAR))
+        data = backend.data
+        if all(data.contact[i].dist > -MAX_START_DEPTH_M for i in range(data.ncon)):
+            return x0
+    raise UsageError(_WHERE, "no start off the bar behind in 100 draws")
+
+
+def fly_authors_bf(
+    upstream_dir: Path,
+    controllers: tuple[str, ...] = CONTROLLERS,
+    seeds: range = range(100),
+    scene: SceneConfig | None = None,
+    sensor_std: float = SENSOR_NOISE_STD,
+    release_seeds: range = range(5),
+) -> list[Landing]:
+    """Every (controller, seed) trial; common random numbers: each controller meets the
+    same starts and sensor noise."""
+    register_authors_controllers(upstream_dir)
+    base = scene if scene is not None else SceneConfig()
+    mean = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=release_seeds)
+    plan = Trajectory.from_upstream_csv(upstream_dir / PLAN)
+    noise = ChannelNoise(std=sensor_std)
+    sensors = SensorConfig(
+        elbow_pos_rad=noise, elbow_vel_rad_s=noise, imu_gyro_rad_s=noise, imu_attitude_rad=noise
+    )
+    results = []
+    with tempfile.TemporaryDirectory(prefix="acromonk_authors_bf_") as folder:
+        plan.to_csv(Path(folder) / "BF.hook_1.csv")
+        template = str(Path(folder) / "BF.{support}.csv")
+        for seed in seeds:
+            config = SimConfig(scene=replace(base, ladder=LADDER), sensors=sensors, seed=seed)
+            x0 = _start(SimBackend(config), mean, np.random.default_rng(seed))
+            for controller in controllers:
+                backend = _Watched(config)
+                mission = _mission(template, controller, x0)
+                estimator = ImuEncoderEkf(RobotModel(damping=True))
+                result = Runner(mission, backend, estimator, RobotModel()).run(seed=seed)
+                start = tuple(x0.tolist())
+                results.append(
+                    Landing(
+                        controller, seed, result.success, result.message, start, backend.closest_m
+                    )
+                )
+    return results

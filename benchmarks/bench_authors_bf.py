@@ -1,0 +1,72 @@
+"""Issue 15's third robot test as a campaign: the authors' BF plan, flown with their PD and
+TVLQR from the scene's release (+ N(0, sigma_BR0), sensor noise 0.025 on every channel),
+lands >= 95 of 100 trials. Prints landed / trials per controller, the groove's nearest
+approach to the target bar (median and range), and the commonest failure messages.
+
+Run: .venv/bin/python benchmarks/bench_authors_bf.py [--trials 100] [--upstream DIR]
+     [--urdf-joints] [--hand-made-hooks]
+(one process: about 1 s per trial on this machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from acromonk_bt.eval.authors_bf import CONTROLLERS, fly_authors_bf  # noqa: E402
+from acromonk_bt.hooks import HookGeometry  # noqa: E402
+from acromonk_bt.sim.scene import SceneConfig  # noqa: E402
+
+TARGET = 0.95  # issue 15: >= 95 of 100
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=100)
+    parser.add_argument(
+        "--upstream", type=Path, default=ROOT.parent.parent / "shared" / "reference" / "upstream"
+    )
+    parser.add_argument("--urdf-joints", action="store_true", help="the URDF's joints instead")
+    parser.add_argument("--hand-made-hooks", action="store_true", help="the old capsule chain")
+    args = parser.parse_args()
+    if not (args.upstream / "trajectories" / "closed_loop").is_dir():
+        print(f"{args.upstream}: no trajectories/closed_loop (give --upstream)", file=sys.stderr)
+        return 2
+    scene = SceneConfig()
+    if args.urdf_joints:
+        scene = SceneConfig(joints=None, hook=scene.hook)
+    if args.hand_made_hooks:
+        scene = SceneConfig(joints=scene.joints, hook=HookGeometry())
+    began = time.perf_counter()
+    landings = fly_authors_bf(args.upstream, seeds=range(args.trials), scene=scene)
+    wall_s = time.perf_counter() - began
+    print(
+        f"authors' BF plan, {args.trials} trials per controller, scene: "
+        f"{'URDF' if args.urdf_joints else 'identified'} joints, "
+        f"{'hand-made' if args.hand_made_hooks else 'mesh'} hooks ({wall_s:.0f} s)"
+    )
+    print(f"{'controller':15s} {'landed':>8s}  target  nearest approach mm (median, min-max)")
+    for controller in CONTROLLERS:
+        rows = [r for r in landings if r.controller == controller]
+        landed = sum(r.landed for r in rows)
+        closest = np.array([r.closest_m for r in rows]) * 1e3
+        verdict = "yes" if landed >= TARGET * len(rows) else "NO"
+        print(
+            f"{controller:15s} {landed:>4d}/{len(rows):<3d}  {verdict:6s}  "
+            f"{np.median(closest):.1f} ({closest.min():.1f}-{closest.max():.1f})"
+        )
+        for message, count in Counter(r.message for r in rows if not r.landed).most_common(2):
+            print(f"    {count} x {message[:110]}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
