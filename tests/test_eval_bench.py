@@ -26,7 +26,7 @@ from acromonk_bt.eval.trial import (
     run_trial,
     trials_of,
 )
-from acromonk_bt.identified import JointParameters
+from acromonk_bt.identified import JointParameters, load_identified
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.wrappers import DelayedReadings, Impulse
@@ -224,7 +224,8 @@ def test_identified_damping_reaches_the_plant_and_model_errors_scale_it():
     assert scaled.hook_bar_viscous_nms_rad == pytest.approx(0.064)
     assert scaled.elbow_viscous_nms_rad == pytest.approx(0.056)
     assert scaled.elbow_armature_kg_m2 == 0.006
-    assert plant_damping(SCENARIOS["nominal_bf"], None) == JointParameters(0.044, 0.06)
+    # none given: the plant is the scene's default, models/identified.yaml's joints
+    assert plant_damping(SCENARIOS["nominal_bf"], None) == load_identified().joints
     trial = Trial(short("nominal_bf", 1.0), "pd", 0)
     urdf, identified = run_trial(trial), run_trial(replace(trial, identified_damping=fitted))
     assert urdf["energy_j"] != pytest.approx(identified["energy_j"], rel=1e-6)

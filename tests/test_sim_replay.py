@@ -81,7 +81,9 @@ def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     # the plan itself is sound on the undamped model it was made for
     assert np.linalg.norm(miss_ideal) < 0.05
     # once free of the bars, the simulated flight is the damped pinned model's (the scene's
-    # contact-free dynamics are the URDF's; measured: its hook ends 4 mm from the scene's)
-    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.03), (x_sim, x_model)
+    # contact-free dynamics are the URDF's), to the seated mesh hook's own losses: its bar
+    # rests on two lips whose Coulomb friction the viscous model lacks (measured 0.054 /
+    # 0.014 rad in q1 / q2 after 1.9 s; test_sim_one_model.py; the hand-made hook: < 0.03)
+    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.08), (x_sim, x_model)
     # and, like it, short of the catch region
     assert closest_m > 0.3

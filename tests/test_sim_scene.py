@@ -210,3 +210,12 @@ def test_the_contact_solver_converges_so_releases_agree() -> None:
         assert most_iterations < scene.model.opt.iterations  # stopped converged, not capped
         ends.append(scene.pinned_state(d, Support.HOOK_1))
     np.testing.assert_allclose(ends[0], ends[1], atol=1e-9)
+
+
+def test_the_bars_are_the_stick_mesh_s() -> None:
+    """The ladder's bars are the authors' stick mesh's radius (12 mm, recorded in the hook
+    file it was fitted with), and the scene's hooks rest on them 1.19 mm down the arm."""
+    assert Ladder.uniform().radius_m == pytest.approx(load_mesh_hooks().bar_radius_m, abs=1e-6)
+    scene = Scene()
+    for hook in (Support.HOOK_1, Support.HOOK_2):
+        assert scene.seat_d_m[hook] == pytest.approx(0.00119, abs=0.0001)

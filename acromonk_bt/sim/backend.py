@@ -137,7 +137,10 @@ class SimBackend:
                 f"use 0..{ladder.n_bars - 1}",
             )
         x = self._initial_state(initial, support)
-        self.scene.seat_pinned_state(self.data, x, support, ladder.bar_yz(bar))
+        other = None  # a fixed point with both hooks on bars: seat the other hook too
+        if initial.x is None and initial.fixed_point is not FixedPoint.Z:
+            other = ladder.bar_yz(bar + (-1 if initial.fixed_point is FixedPoint.B else 1))
+        self.scene.seat_pinned_state(self.data, x, support, ladder.bar_yz(bar), other)
         self._support = support
         self._torque_nm = 0.0
         self._commands = deque([0.0] * self._latency_steps)

@@ -184,10 +184,11 @@ def groove_capsules(
     return flags
 
 
-def shell_points(capsules: list[Capsule], spacing_m: float = 0.003) -> np.ndarray:
+def shell_points(capsules: list[Capsule], spacing_m: float = 0.005) -> np.ndarray:
     """The planner's shell (m, 2): points every ``spacing_m`` along the capsules' outline
     offset inwards by ``SHELL_RADIUS_M``; discs of that radius about them make the outline
-    to spacing^2 / (8 r) (0.28 mm), but round its convex corners by up to r (sqrt 2 - 1)."""
+    to spacing^2 / (8 r) (0.8 mm: few points keep the planner's NLP small), but round its
+    convex corners by up to r (sqrt 2 - 1)."""
     inner = cover_shape(capsules).buffer(-SHELL_RADIUS_M)
     points = []
     for part in _pieces(inner):

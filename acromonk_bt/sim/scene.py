@@ -486,18 +486,42 @@ class Scene:
         mujoco.mj_forward(self.model, data)
 
     def seat_pinned_state(
-        self, data: mujoco.MjData, x: np.ndarray, support: Support, bar_yz: np.ndarray
-    ) -> None:
+        self,
+        data: mujoco.MjData,
+        x: np.ndarray,
+        support: Support,
+        bar_yz: np.ndarray,
+        other_bar_yz: np.ndarray | None = None,
+    ) -> np.ndarray:
         """As ``set_pinned_state``, with ``support``'s hook resting on the bar centred at
         ``bar_yz``: its groove ``seat_d_m`` up the arm from the bar's centre, so that the
         bar touches the hook without sinking into it (the mesh's groove, 11.3 mm, is under
-        the 12 mm bar: the bar rests on its lips)."""
+        the 12 mm bar: the bar rests on its lips). With ``other_bar_yz`` (a fixed point:
+        both hooks on bars) the joint angles are moved so that the other hook rests on that
+        bar too. Returns the state set."""
+        x = np.array(x, dtype=float)
+        pinned = self.robot.pinned(support)
+        for _ in range(1 if other_bar_yz is None else 6):
+            self._seat(data, x, support, bar_yz)
+            if other_bar_yz is None:
+                break
+            other = support.other
+            seat = self.seat_d_m[other] * self._down_arm(data, other)
+            target = np.asarray(other_bar_yz) - seat - self.groove_yz(data, support)
+            x[:2] = pinned.inverse_kinematics(target, elbow_up=True)
+        return x
+
+    def _down_arm(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
+        """World (y, z) of ``hook``'s canonical d axis (down its arm)."""
+        axis_y = data.xmat[self.hook_body[hook]].reshape(3, 3)[1:, 1]
+        return axis_y if hook is Support.HOOK_1 else -axis_y
+
+    def _seat(self, data: mujoco.MjData, x: np.ndarray, support: Support, bar_yz) -> None:
         self.set_pinned_state(data, x, support, bar_yz)
         seat = self.seat_d_m[support]
         if seat > 0.0:
-            axis_y = data.xmat[self.hook_body[support]].reshape(3, 3)[1:, 1]
-            down_arm = axis_y if support is Support.HOOK_1 else -axis_y
-            self.set_pinned_state(data, x, support, np.asarray(bar_yz) - seat * down_arm)
+            down = self._down_arm(data, support)
+            self.set_pinned_state(data, x, support, np.asarray(bar_yz) - seat * down)
 
     def groove_yz(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
         """World (y, z) of a hook's groove centre, m (valid after a step or forward)."""
