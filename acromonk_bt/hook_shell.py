@@ -2,8 +2,9 @@
 
 Shared by the planner (keeps the shell off the bars) and the swing node (ends a swing when
 the shell touches the target bar, from the estimated state): one description of the hook,
-the same one the MuJoCo scene collides (``hooks.load_mesh_hooks`` by default). Every point
-of the hook's surface is within ``hooks.SHELL_RADIUS_M`` of a shell point.
+the same one the MuJoCo scene collides (the hand-made ``hooks.HookGeometry`` by default,
+``hooks.MeshHooks`` in ``SceneConfig.mesh_scene``). Every point of the hook's surface is
+within ``hooks.SHELL_RADIUS_M`` of a shell point.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import math
 
 import numpy as np
 
-from acromonk_bt.hooks import SHELL_RADIUS_M, HookGeometry, MeshHooks, load_mesh_hooks
+from acromonk_bt.hooks import SHELL_RADIUS_M, HookGeometry, MeshHooks
 from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 
@@ -23,11 +24,11 @@ def shell_rest_yz(
 
     At q = 0 the swing arm points up from its hook, so the canonical d is +z and f (d a
     quarter turn anticlockwise) is -y; at q the hook has turned by q1 + q2. ``hook``: the
-    scene's (the shipped mesh hooks by default); the two hooks are one shape to 0.1 mm, so
+    scene's (the hand-made chain by default); the mesh hooks are one shape to 0.1 mm, so
     hook_2's shell stands for either swing hook. The arm line's offset along f is the
     elbow's y at q = 0 (both hooks are built with it, sim/scene.py).
     """
-    shape = hook if hook is not None else load_mesh_hooks()
+    shape = hook if hook is not None else HookGeometry()
     elbow_f_m = float(robot.pinned(Support.HOOK_1).joint_position(2, np.zeros(2))[0])
     df = shape.shell_df(Support.HOOK_2.value, bar_radius_m, elbow_f_m)
     return np.column_stack([-df[:, 1], df[:, 0]])

@@ -1,5 +1,6 @@
 """Issue 15's third robot test as a campaign: the authors' BF plan, flown with their PD and
-TVLQR from the scene's release (+ N(0, sigma_BR0), sensor noise 0.025 on every channel),
+TVLQR in the mesh scene (``SceneConfig.mesh_scene``; flags swap its joints or hooks back to
+the default's) from its release (+ N(0, sigma_BR0), sensor noise 0.025 on every channel),
 lands >= 95 of 100 trials. Prints landed / trials per controller, the groove's nearest
 approach to the target bar (median and range), and the commonest failure messages.
 
@@ -14,6 +15,7 @@ import argparse
 import sys
 import time
 from collections import Counter
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -40,11 +42,11 @@ def main() -> int:
     if not (args.upstream / "trajectories" / "closed_loop").is_dir():
         print(f"{args.upstream}: no trajectories/closed_loop (give --upstream)", file=sys.stderr)
         return 2
-    scene = SceneConfig()
+    scene = SceneConfig.mesh_scene()
     if args.urdf_joints:
-        scene = SceneConfig(joints=None, hook=scene.hook)
+        scene = replace(scene, joints=None)
     if args.hand_made_hooks:
-        scene = SceneConfig(joints=scene.joints, hook=HookGeometry())
+        scene = replace(scene, hook=HookGeometry(), contact=SceneConfig().contact)
     began = time.perf_counter()
     landings = fly_authors_bf(args.upstream, seeds=range(args.trials), scene=scene)
     wall_s = time.perf_counter() - began

@@ -1,5 +1,5 @@
 """Simulation speed of the mesh-fitted hooks (models/hooks.yaml, 48 capsules a hook) against
-the hand-made chain (12 capsules) they replaced, side by side in one run: SimBackend control
+the default scene's hand-made chain (12 capsules), side by side in one run: SimBackend control
 ticks per second while the robot swings with its support hook seated (a bar in contact) and
 its swing hook passing the bars, in alternating one-second blocks so that the machine's
 load falls on both alike.
@@ -19,7 +19,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from acromonk_bt.backend import InitialCondition
-from acromonk_bt.hooks import HookGeometry
+from acromonk_bt.hooks import HookGeometry, load_mesh_hooks
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
@@ -43,8 +43,8 @@ def main() -> int:
     parser.add_argument("--blocks", type=int, default=10)
     args = parser.parse_args()
     cases = {
-        "mesh hooks (default)": SceneConfig(),
-        "hand-made hooks": SceneConfig(hook=HookGeometry()),
+        "mesh hooks": SceneConfig(hook=load_mesh_hooks()),
+        "hand-made hooks (default)": SceneConfig(hook=HookGeometry()),
     }
     backends = {}
     for name, scene in cases.items():
@@ -56,12 +56,12 @@ def main() -> int:
         for name, backend in backends.items():
             walls[name].append(_block(backend, block * BLOCK_TICKS))
     geoms = {name: b.scene.model.ngeom for name, b in backends.items()}
-    print(f"{'scene':22s} {'geoms':>5s} {'ticks/s (median of blocks)':>28s}")
+    print(f"{'scene':26s} {'geoms':>5s} {'ticks/s (median of blocks)':>28s}")
     rates = {}
     for name, wall in walls.items():
         rates[name] = BLOCK_TICKS / statistics.median(wall)
-        print(f"{name:22s} {geoms[name]:5d} {rates[name]:28.0f}")
-    mesh, hand = rates["mesh hooks (default)"], rates["hand-made hooks"]
+        print(f"{name:26s} {geoms[name]:5d} {rates[name]:28.0f}")
+    mesh, hand = rates["mesh hooks"], rates["hand-made hooks (default)"]
     print(f"mesh / hand-made: {mesh / hand:.2f}x")
     return 0
 

@@ -24,7 +24,7 @@ from acromonk_bt.behaviors.validation import NodeCheck, check_swing
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
 from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
-from acromonk_bt.hooks import SHELL_RADIUS_M
+from acromonk_bt.hooks import SHELL_RADIUS_M, HookGeometry, MeshHooks
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import PinnedModel, RobotModel, Support, switch_support
 from acromonk_bt.trajectory import Trajectory
@@ -327,9 +327,11 @@ class Swing(AcromonkBehaviour):
         assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
-        self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
+        hook = kwargs.get("hook")  # the scene's hooks (None: the hand-made chain)
+        assert hook is None or isinstance(hook, (HookGeometry, MeshHooks))
+        self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m, hook)
         # no part of the shell's surface is farther than this from the groove
-        self._shell_reach_m = float(np.max(np.hypot(*self._shell_rest_yz.T))) + (SHELL_RADIUS_M)
+        self._shell_reach_m = float(np.max(np.hypot(*self._shell_rest_yz.T))) + SHELL_RADIUS_M
         for key, path in self._plan_files(ladder).items():
             support = key[1]
             plan = (

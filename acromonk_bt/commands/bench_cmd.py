@@ -24,6 +24,8 @@ from acromonk_bt.metrics import format_metric, metric_heading
 
 BENCH_CONTROLLERS = tuple(c for c in ("pd", "tvlqr", "rl") if c in CONTROLLER_KINDS)
 EXECUTORS = ("process", "serial", "ray")
+SCENES = ("default", "mesh")
+_DEFAULT_JOINTS = {"default": "the URDF's", "mesh": "models/identified.yaml"}
 _PRINTED = ("energy_j", "duration_s")  # the metrics on the console; report.md has all
 
 
@@ -57,8 +59,15 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "--scene-params",
         type=Path,
         metavar="YAML",
-        help="plant joint parameters from 'acromonk sysid --write' "
-        "(default: models/identified.yaml)",
+        help="plant joint parameters from 'acromonk sysid --write' (default: the URDF's; "
+        "models/identified.yaml with --scene mesh)",
+    )
+    parser.add_argument(
+        "--scene",
+        choices=SCENES,
+        default="default",
+        help="default: the hand-made hooks and the URDF's dampings; mesh: the hooks fitted to "
+        "the authors' meshes and models/identified.yaml (docs/fidelity.md)",
     )
     parser.add_argument("--list", action="store_true", help="list the scenarios and exit")
     parser.set_defaults(func=run)
@@ -101,7 +110,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--address", "only applies to --executor ray")
     controllers = _controllers(args.controllers)
     identified = load_identified(args.scene_params).joints if args.scene_params else None
-    trials = trials_of(scenarios, controllers, args.trials, args.seed, identified)
+    mesh = args.scene == "mesh"
+    trials = trials_of(scenarios, controllers, args.trials, args.seed, identified, mesh)
     stamp = dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     out = args.out / stamp
     try:
@@ -133,7 +143,8 @@ def run(args: argparse.Namespace) -> int:
         f"executor {args.executor}; {len(outcome.rows)} of {outcome.total} trials ran"
         + (" (interrupted)" if outcome.interrupted else "")
         + f"; seeds {args.seed}..{args.seed + args.trials - 1}; plant joint parameters "
-        + (f"from {args.scene_params}" if identified else "the shipped models/identified.yaml")
+        + (f"from {args.scene_params}" if identified else _DEFAULT_JOINTS[args.scene])
+        + ("; the mesh scene (SceneConfig.mesh_scene)" if mesh else "")
         + ".",
         "",
         "Command: `acromonk " + " ".join(sys.argv[1:]) + "`",

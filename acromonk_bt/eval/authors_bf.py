@@ -164,7 +164,7 @@ def fly_authors_bf(
     same starts and sensor noise."""
     register_authors_controllers(upstream_dir)
     base = scene if scene is not None else SceneConfig()
-    mean = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=release_seeds)
+    mean = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=release_seeds, scene=base)
     plan = Trajectory.from_upstream_csv(upstream_dir / PLAN)
     noise = ChannelNoise(std=sensor_std)
     sensors = SensorConfig(
@@ -181,7 +181,8 @@ def fly_authors_bf(
                 backend = _Watched(config)
                 mission = _mission(template, controller, x0)
                 estimator = ImuEncoderEkf(RobotModel(damping=True))
-                result = Runner(mission, backend, estimator, RobotModel()).run(seed=seed)
+                runner = Runner(mission, backend, estimator, RobotModel(), hook=base.hook)
+                result = runner.run(seed=seed)
                 start = tuple(x0.tolist())
                 results.append(
                     Landing(

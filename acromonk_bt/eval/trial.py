@@ -75,12 +75,15 @@ _STATE_MISSIONS = {
 @dataclass(frozen=True)
 class Trial:
     """One campaign entry: everything its result depends on. ``identified_damping``
-    (joint parameters from ``acromonk sysid --write``) replaces the URDF's in the plant."""
+    (joint parameters from ``acromonk sysid --write``) replaces the scene's in the plant;
+    ``mesh_scene``: ``SceneConfig.mesh_scene`` (mesh hooks, identified joints), not the
+    default scene."""
 
     scenario: Scenario
     controller: str
     seed: int
     identified_damping: JointParameters | None = None
+    mesh_scene: bool = False
 
 
 def trials_of(
@@ -89,12 +92,13 @@ def trials_of(
     n_trials: int,
     seed: int = 0,
     identified_damping: JointParameters | None = None,
+    mesh_scene: bool = False,
 ) -> list[Trial]:
     """Scenario x controller x seed; deterministic scenarios once. Seeds are shared across
     controllers (common random numbers: each controller meets the same perturbations)."""
     controllers = list(controllers)
     return [
-        Trial(s, c, seed + k, identified_damping)
+        Trial(s, c, seed + k, identified_damping, mesh_scene)
         for s in scenarios
         for c in controllers
         for k in range(n_trials if s.stochastic else 1)
@@ -165,10 +169,16 @@ def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mi
     return mission, mission.start.support_bar + (5 if s.mission == "forward_5x" else 1)
 
 
-def plant_damping(s: Scenario, identified: JointParameters | None) -> JointParameters:
-    """The damping the plant simulates: ``identified`` (or the shipped identified file's),
-    over (1 + e) when the controller's damping is off by e."""
-    base = identified if identified is not None else shipped_joints()
+def plant_damping(
+    s: Scenario, identified: JointParameters | None, mesh_scene: bool = False
+) -> JointParameters:
+    """The damping the plant simulates: ``identified`` (or the scene's: the URDF's, the
+    shipped identified file's in the mesh scene), over (1 + e) when the controller's damping
+    is off by e."""
+    if identified is not None:
+        base = identified
+    else:
+        base = shipped_joints() if mesh_scene else JointParameters.urdf()
     if s.model_error is None or s.model_error[0] != "damping":
         return base
     scale = 1.0 / (1.0 + s.model_error[1])
@@ -180,7 +190,12 @@ def plant_damping(s: Scenario, identified: JointParameters | None) -> JointParam
 
 
 def _sim_config(
-    s: Scenario, ladder: Ladder, urdf: Path | None, joints: JointParameters, seed: int
+    s: Scenario,
+    ladder: Ladder,
+    urdf: Path | None,
+    joints: JointParameters,
+    seed: int,
+    mesh_scene: bool = False,
 ) -> SimConfig:
     obstacles = ()
     if s.box:
@@ -200,8 +215,9 @@ def _sim_config(
         if s.sensor_std > 0.0
         else SensorConfig()
     )
+    make_scene = SceneConfig.mesh_scene if mesh_scene else SceneConfig
     return SimConfig(
-        scene=SceneConfig(
+        scene=make_scene(
             ladder=ladder,
             joints=joints,
             urdf_path=urdf,
@@ -271,10 +287,13 @@ def fly_trial(trial: Trial) -> dict:
     plant_urdf = None
     if s.model_error is not None and s.model_error[0] != "damping":
         plant_urdf = _scaled_urdf(s.model_error[0], 1.0 / (1.0 + s.model_error[1]))
-    damping = plant_damping(s, trial.identified_damping)
-    sim = SimBackend(_sim_config(s, mission.ladder, plant_urdf, damping, sim_seed))
+    damping = plant_damping(s, trial.identified_damping, trial.mesh_scene)
+    config = _sim_config(s, mission.ladder, plant_urdf, damping, sim_seed, trial.mesh_scene)
+    sim = SimBackend(config)
     backend = _perturbed(s, sim, rng)
-    runner = Runner(mission, backend, ImuPassThrough(nominal), nominal, max_time_s=s.max_time_s)
+    estimator = ImuPassThrough(nominal)
+    hook = config.scene.hook
+    runner = Runner(mission, backend, estimator, nominal, max_time_s=s.max_time_s, hook=hook)
     result = runner.run(seed=sim_seed)
     truth = sim.ground_truth()
     seated = target_bar in truth.seated_bar.values()

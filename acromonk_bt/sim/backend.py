@@ -15,6 +15,7 @@ import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition, SensorFrame
 from acromonk_bt.errors import UsageError
+from acromonk_bt.hooks import MeshHooks
 from acromonk_bt.model import ELBOW_JOINT, Support
 from acromonk_bt.sim.scene import HOOKS, Scene, SceneConfig
 from acromonk_bt.sim.sensors import SensorConfig, SensorSuite, realistic_sensors
@@ -137,10 +138,13 @@ class SimBackend:
                 f"use 0..{ladder.n_bars - 1}",
             )
         x = self._initial_state(initial, support)
-        other = None  # a fixed point with both hooks on bars: seat the other hook too
-        if initial.x is None and initial.fixed_point is not FixedPoint.Z:
-            other = ladder.bar_yz(bar + (-1 if initial.fixed_point is FixedPoint.B else 1))
-        self.scene.seat_pinned_state(self.data, x, support, ladder.bar_yz(bar), other)
+        if isinstance(self.scene.config.hook, MeshHooks):  # the bar rests on the groove's lips
+            other = None  # a fixed point with both hooks on bars: seat the other hook too
+            if initial.x is None and initial.fixed_point is not FixedPoint.Z:
+                other = ladder.bar_yz(bar + (-1 if initial.fixed_point is FixedPoint.B else 1))
+            self.scene.seat_pinned_state(self.data, x, support, ladder.bar_yz(bar), other)
+        else:
+            self.scene.set_pinned_state(self.data, x, support, ladder.bar_yz(bar))
         self._support = support
         self._torque_nm = 0.0
         self._commands = deque([0.0] * self._latency_steps)

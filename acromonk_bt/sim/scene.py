@@ -1,10 +1,11 @@
 """The MuJoCo scene: the robot from its URDF, floating in the vertical plane, with passive
 hooks made of capsules, a ladder of bars, a floor, and optional obstacles and added masses.
 
-Nothing about the robot's mass, inertia or lengths is written here: the URDF is imported
-into an ``MjSpec`` and only hooks, bars and contact settings are added. By default the
-hooks are the capsules fitted to the authors' meshes (``models/hooks.yaml``) and the
-joints carry the identified losses and rotor inertia (``models/identified.yaml``). The pinned
+Nothing about the robot's mass, inertia, lengths or damping is written here: the URDF is
+imported into an ``MjSpec`` and only hooks, bars and contact settings are added. By default
+the hooks are the hand-made capsule chain and the joints the URDF's dampings;
+``SceneConfig.mesh_scene`` builds the hooks fitted to the authors' meshes
+(``models/hooks.yaml``) with the identified joints (``models/identified.yaml``). The pinned
 shoulder joint of the URDF becomes a planar root (slides along y and z and a pitch hinge at
 hook_1's groove), so grasp and release come out of contact alone.
 """
@@ -42,6 +43,12 @@ HOOKS = (Support.HOOK_1, Support.HOOK_2)
 ROBOT_GROUP, WORLD_GROUP, LOOSE_GROUP = 1, 2, 3  # contype/conaffinity roles, see _collide
 
 
+# The mesh hooks' seat tolerance: the 12 mm bar rests on the lips of the mesh's 11.3 mm
+# groove, 1.2 mm down the arm from its centre hanging, up to 3.2 mm when a wide B pulls it
+# onto one lip; a hook resting on a lip beside its bar is 11 mm or more off.
+MESH_SEAT_TOLERANCE_M = 0.005
+
+
 @dataclass(frozen=True)
 class ContactParameters:
     """How hooks and arms touch bars, floor and obstacles."""
@@ -65,11 +72,9 @@ class ContactParameters:
     # Rotational loss of a hook seated on its bar, viscous as the authors identified it
     # (paper Sec. IV-C). None: the URDF shoulder joint's damping (0.044 N m s/rad).
     hook_bar_damping_nms_rad: float | None = None
-    # A hook counts as seated when its groove centre is this close to a bar's centre: the
-    # 12 mm bar rests on the lips of the mesh's 11.3 mm groove, 1.2 mm down the arm from its
-    # centre hanging, up to 3.2 mm when a wide B pulls it onto one lip; a hook resting on a
-    # lip beside its bar is 11 mm or more off.
-    seat_tolerance_m: float = 0.005
+    # A hook counts as seated when its groove centre is this close to a bar's centre (the
+    # mesh hooks need MESH_SEAT_TOLERANCE_M).
+    seat_tolerance_m: float = 0.003
 
     def __post_init__(self) -> None:
         if not 0.0 < self.friction < 2.0:
@@ -113,8 +118,9 @@ class SceneConfig:
     """Everything that makes one scene; the robot itself comes from ``urdf_path``."""
 
     ladder: Ladder = field(default_factory=Ladder.uniform)
-    # The robot's hooks fitted to its meshes; a HookGeometry builds the hand-made chain.
-    hook: MeshHooks | HookGeometry = field(default_factory=load_mesh_hooks)
+    # The hand-made capsule chain; MeshHooks (``mesh_scene``): the capsules fitted to the
+    # robot's meshes.
+    hook: MeshHooks | HookGeometry = field(default_factory=HookGeometry)
     contact: ContactParameters = field(default_factory=ContactParameters)
     urdf_path: Path | None = None  # None: the measured robot
     timestep_s: float = 0.001  # the prototype's 1 ms; implicitfast is stable there
@@ -123,11 +129,10 @@ class SceneConfig:
     added_masses: tuple[AddedMass, ...] = ()
     arm_radius_m: float = 0.006  # arms as thin capsules: they may touch bars, not each other
     bar_length_m: float = 0.2
-    # Joint losses, the elbow's armature and torque scale (``acromonk_bt.identified``): the
-    # shipped identified ones by default. None: the URDF's dampings, no armature, no Coulomb
-    # friction, exact torque. A contact hook_bar_damping_nms_rad, when given, still decides
-    # the seated hook's damping.
-    joints: JointParameters | None = field(default_factory=shipped_joints)
+    # Joint losses, the elbow's armature and torque scale (``acromonk_bt.identified``).
+    # None: the URDF's dampings, no armature, no Coulomb friction, exact torque. A contact
+    # hook_bar_damping_nms_rad, when given, still decides the seated hook's damping.
+    joints: JointParameters | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.timestep_s <= 0.002:
@@ -137,6 +142,19 @@ class SceneConfig:
         for mass in self.added_masses:
             if mass.mass_kg <= 0.0:
                 raise UsageError("scene", f"added mass {mass.mass_kg} kg is not positive")
+
+    @classmethod
+    def mesh_scene(cls, **changes: object) -> SceneConfig:
+        """The scene closest to the robot's measurements (an option, not the default: the
+        shipped plans and FR do not work in it, docs/fidelity.md): the hooks fitted to the
+        authors' meshes, the identified joints, the seat tolerance those hooks need.
+        ``changes``: any other field (ladder, obstacles, ...), or these ones overridden."""
+        fields_ = {
+            "hook": load_mesh_hooks(),
+            "joints": shipped_joints(),
+            "contact": ContactParameters(seat_tolerance_m=MESH_SEAT_TOLERANCE_M),
+        }
+        return cls(**{**fields_, **changes})
 
 
 def _seat_d_m(capsules: list[HookCapsule], bar_radius_m: float) -> float:

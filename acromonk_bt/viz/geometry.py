@@ -1,7 +1,5 @@
 """The robot as planar polylines, vectorised over ticks: arms from the planar 2-link
-kinematics, hooks as the sim's hooks (the planner's shell of the mesh-fitted capsules,
-``hooks.load_mesh_hooks``, a ring drawn ``hooks.SHELL_RADIUS_M`` thick) turned with their
-arms."""
+kinematics, hooks as the sim's hook centreline turned with their arms."""
 
 from __future__ import annotations
 
@@ -9,8 +7,10 @@ import math
 
 import numpy as np
 
-from acromonk_bt.hooks import load_mesh_hooks
+from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.model import RobotModel, Support
+
+_ARM_ATTACH_D_M = 0.06  # where the hook's leg meets the arm's line, as in sim/scene.py
 
 
 def _rotate(vectors: np.ndarray, angle_rad: np.ndarray) -> np.ndarray:
@@ -47,11 +47,13 @@ class RobotDrawing:
             Support.HOOK_1: float(np.linalg.norm(e0)),
             Support.HOOK_2: float(np.linalg.norm(a0)),
         }
-        hooks = load_mesh_hooks()
-        self._outline_df = {}
-        for hook, beta in self._beta.items():
-            ring = hooks.shell_df(hook.value, bar_radius_m, arm_m[hook] * math.sin(beta))
-            self._outline_df[hook] = np.vstack([ring, ring[:1]])  # closed
+        geometry = HookGeometry()
+        self._outline_df = {
+            hook: geometry.centreline_df(
+                bar_radius_m, [_ARM_ATTACH_D_M, arm_m[hook] * math.sin(beta)]
+            )
+            for hook, beta in self._beta.items()
+        }
 
     def joints(
         self, support: np.ndarray, x: np.ndarray, origin_yz: np.ndarray
@@ -82,8 +84,7 @@ class RobotDrawing:
         }
 
     def outline_df(self, hook: Support) -> np.ndarray:
-        """The hook's outline (m, 2) in its canonical frame (d, f), m: a closed ring whose
-        points lie ``hooks.SHELL_RADIUS_M`` inside the hook's surface."""
+        """The hook's outline (m, 2) in its canonical frame (d, f), m."""
         return self._outline_df[hook]
 
     def hook_angle(self, hook: Support, groove_yz: np.ndarray, elbow_yz: np.ndarray) -> np.ndarray:
