@@ -206,14 +206,6 @@ def _rms_errors(est: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
     )
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_ekf_in_the_loop_of_forward_5x(robot, capsys):
     """The runner with the EKF on forward_5x (TVLQR) in MuJoCo with noisy sensors: the
     mission succeeds, and over every tick (swings, releases, catches, support switches) the

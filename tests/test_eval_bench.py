@@ -22,13 +22,17 @@ from acromonk_bt.eval.trial import (
     RESULT_COLUMNS,
     Trial,
     _scaled_urdf,
+    _sim_config,
     plant_damping,
     run_trial,
     trials_of,
 )
+from acromonk_bt.hooks import load_mesh_hooks
 from acromonk_bt.identified import JointParameters, load_identified
+from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import MESH_SEAT_TOLERANCE_M
 from acromonk_bt.sim.wrappers import DelayedReadings, Impulse
 
 SCENARIOS = {s.name: s for s in default_scenarios()}
@@ -224,8 +228,22 @@ def test_identified_damping_reaches_the_plant_and_model_errors_scale_it():
     assert scaled.hook_bar_viscous_nms_rad == pytest.approx(0.064)
     assert scaled.elbow_viscous_nms_rad == pytest.approx(0.056)
     assert scaled.elbow_armature_kg_m2 == 0.006
-    # none given: the plant is the scene's default, models/identified.yaml's joints
-    assert plant_damping(SCENARIOS["nominal_bf"], None) == load_identified().joints
+    assert plant_damping(SCENARIOS["nominal_bf"], None) == JointParameters(0.044, 0.06)
     trial = Trial(short("nominal_bf", 1.0), "pd", 0)
     urdf, identified = run_trial(trial), run_trial(replace(trial, identified_damping=fitted))
     assert urdf["energy_j"] != pytest.approx(identified["energy_j"], rel=1e-6)
+
+
+def test_a_mesh_scene_trial_flies_the_mesh_hooks_with_the_identified_joints():
+    """``acromonk bench --scene mesh``: the plant is ``SceneConfig.mesh_scene`` with the
+    shipped identified joints unless --scene-params gives others."""
+    nominal = SCENARIOS["nominal_bf"]
+    assert plant_damping(nominal, None, mesh_scene=True) == load_identified().joints
+    joints = JointParameters.urdf()
+    scene = _sim_config(nominal, Ladder.uniform(), None, joints, 0, mesh_scene=True).scene
+    assert scene.hook == load_mesh_hooks() and scene.joints == joints
+    assert scene.contact.seat_tolerance_m == MESH_SEAT_TOLERANCE_M
+    trial = Trial(short("nominal_bf", 1.0), "pd", 0)
+    default, mesh = run_trial(trial), run_trial(replace(trial, mesh_scene=True))
+    assert mesh["outcome"] != "error", mesh["message"]
+    assert default["energy_j"] != pytest.approx(mesh["energy_j"], rel=1e-6)

@@ -1,4 +1,6 @@
-"""The robot's own tests of the simulator (issue 15), against the authors' robot logs.
+"""The robot's own tests of the simulator (issue 15), against the authors' robot logs, in
+the default scene and in the mesh scene (``SceneConfig.mesh_scene``: the hooks fitted to the
+authors' meshes, the identified joints).
 
 Each target the scene does not reach yet is a strict xfail at the measured figure (see
 docs/fidelity.md): it fails loudly, and must be turned into a plain test, the day it holds.
@@ -24,6 +26,7 @@ from acromonk_bt.eval.sysid import (
 from acromonk_bt.identified import load_identified
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -35,9 +38,9 @@ HELD_OUT = {"BF_tvlqr_1x": REPLAY_HELD_OUT_RAD, "ZF_pd_1x": REPLAY_HELD_OUT_RAD}
 ROBOT_BR_MEAN = np.array([-0.586, -1.947, -0.502, 1.430])
 
 
-def _rest(fixed_point: FixedPoint) -> np.ndarray:
+def _rest(fixed_point: FixedPoint, scene: SceneConfig | None = None) -> np.ndarray:
     """The scene's pose after 2 s at zero torque with both hooks on their bars."""
-    backend = SimBackend(SimConfig())
+    backend = SimBackend(SimConfig(scene=scene if scene is not None else SceneConfig()))
     backend.reset(InitialCondition(fixed_point, support_bar=1, support=Support.HOOK_1))
     for _ in range(round(2.0 / backend.control_period_s)):
         backend.apply(0.0)
@@ -45,13 +48,30 @@ def _rest(fixed_point: FixedPoint) -> np.ndarray:
     return backend.pinned_state(Support.HOOK_1)
 
 
-def test_the_b_resting_pose_is_the_robot_s(upstream_dir):
-    """Test 5 in B (both hooks on bars, the swing hook behind), at rest: the scene's pose
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: B (-0.507, -2.001) against the robot's (-0.533, -1.975), F (0.634, "
+    "2.001) against (0.568, 2.035); a +0.03 rad elbow-encoder zero in the logs would explain "
+    "most of it (docs/fidelity.md)",
+)
+def test_resting_poses_are_the_robot_s(upstream_dir):
+    """In B (both hooks on bars, the swing hook behind) and F (ahead), at rest: the pose is
+    the closed chain's kinematics, set by the arms and where each bar seats in its groove."""
+    logged = {
+        FixedPoint.B: read_log(upstream_dir / "hardware" / "BF_pd_5x.csv").x[0, :2],
+        FixedPoint.F: read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2],
+    }
+    for fixed_point, robot in logged.items():
+        assert _rest(fixed_point)[:2] == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
+
+
+def test_the_mesh_scene_s_b_resting_pose_is_the_robot_s(upstream_dir):
+    """Test 5 in B (both hooks on bars, the swing hook behind), at rest: the mesh scene's pose
     as the robot would log it (its elbow encoder's zero, models/identified.yaml's
     ``sensors``) within 0.01 rad of both BF logs' first samples. Measured: (-0.534, -1.970)
     against (-0.533, -1.975) and (-0.538, -1.968)."""
     sensors = load_identified().sensors
-    scene = sensors.logged(_rest(FixedPoint.B)[:2])
+    scene = sensors.logged(_rest(FixedPoint.B, SceneConfig.mesh_scene())[:2])
     for name in ("BF_pd_5x", "BF_tvlqr_1x"):
         robot = read_log(upstream_dir / "hardware" / f"{name}.csv").x[0, :2]
         assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD), name
@@ -63,9 +83,9 @@ def test_the_b_resting_pose_is_the_robot_s(upstream_dir):
     "(0.568, 2.035) in FB_pd_1x_: +0.044 / -0.015 rad; that log's F pose would need an offset "
     "of 0.040 (q2) and 0.069 (q1), not one offset (docs/fidelity.md)",
 )
-def test_the_f_resting_pose_is_the_robot_s(upstream_dir):
+def test_the_mesh_scene_s_f_resting_pose_is_the_robot_s(upstream_dir):
     """Test 5 in F (the swing hook ahead), as in B above."""
-    scene = load_identified().sensors.logged(_rest(FixedPoint.F)[:2])
+    scene = load_identified().sensors.logged(_rest(FixedPoint.F, SceneConfig.mesh_scene())[:2])
     robot = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2]
     assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
 
@@ -90,14 +110,28 @@ def test_the_identified_model_replays_every_first_swing(upstream_dir):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
+    reason="measured: (-0.524, -1.963, -0.487, 1.741), +2.1 / -0.5 / +0.2 / +2.8 sigma_BR0 "
+    "from the robot's mean: the release ends too early and too fast",
+)
+def test_br_from_rest_leaves_the_robot_s_state():
+    """BR from rest in B, as the mission flies it: within 1 sigma_BR0 per component."""
+    state = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(3))
+    assert np.all(np.abs(state - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
     reason="measured (mesh hooks, identified joints, 5 seeds): (-0.524, -1.964, -0.399, 1.650), "
     "logged as (-0.549, -1.939, ...): +1.2 / +0.3 / +1.3 / +2.0 sigma_BR0 from the robot's mean; "
     "contact friction 0.4-1.0 and softness 5-10 ms leave q1 at +1.2 (docs/fidelity.md)",
 )
-def test_br_from_rest_leaves_the_robot_s_state():
-    """Test 2: BR from rest in B, as the mission flies it, as the robot would log it (its
-    encoder's zero): within 1 sigma_BR0 of the robot's mean per component."""
-    state = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(5))
+def test_br_from_rest_in_the_mesh_scene_leaves_the_robot_s_state():
+    """Test 2 in the mesh scene: BR from rest in B, as the mission flies it, as the robot
+    would log it (its encoder's zero): within 1 sigma_BR0 of the robot's mean per component."""
+    state = release_state(
+        RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(5), scene=SceneConfig.mesh_scene()
+    )
     logged = load_identified().sensors.logged(state)
     assert np.all(np.abs(logged - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
 
@@ -117,10 +151,12 @@ def test_the_authors_controllers_are_their_files(upstream_dir):
     reason="measured (benchmarks/bench_authors_bf.py, docs/fidelity.md): the swing falls short, "
     "the groove's nearest approach to bar 2 is ~5-6 cm; 0 of 100 land with either controller",
 )
-def test_the_authors_bf_plan_lands_from_the_scene_s_release(upstream_dir):
+def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     """Test 3, small: two trials per controller (the benchmark flies 100) from the scene's
     release + N(0, sigma_BR0), with sensor noise; all land."""
-    landings = fly_authors_bf(upstream_dir, seeds=range(2), release_seeds=range(2))
+    landings = fly_authors_bf(
+        upstream_dir, seeds=range(2), release_seeds=range(2), scene=SceneConfig.mesh_scene()
+    )
     assert all(landing.landed for landing in landings), [
         (landing.controller, landing.message) for landing in landings
     ]

@@ -151,14 +151,6 @@ def test_a_missing_gap_plan_names_the_file_and_the_command(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and str(missing) in err
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_a_swing_across_wide_gaps_lands_with_its_own_plan(tmp_path):
     """The mission's third BR -> BF -> FC, from B on bar 3 with hook_1 (0.45 m gaps behind
     and ahead, 0.11 m wider than the shipped plans'), with TVLQR, the EKF and the scene's

@@ -88,14 +88,6 @@ def test_usage_errors(tmp_path: Path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the BF planning config was tuned for the hand-made hook's shell: with the mesh "
-        "hook's the solve fails its shell check (4.4 mm inside a bar) before it writes; the "
-        "pace branch re-makes the configs"
-    ),
-)
 def test_unwritable_output_is_a_usage_error(tmp_path: Path, capsys):
     blocker = tmp_path / "not_a_folder"
     blocker.write_text("")

@@ -40,13 +40,6 @@ def test_bf_solve_reproduces_the_committed_plan():
     assert np.max(np.abs(defects)) <= 1e-6
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the committed plans were solved with the hand-made hook's shell; the pace branch re-"
-        "makes them with the mesh hook's"
-    ),
-)
 def test_zb_hook_2_solves_from_hook_1s_plan_and_reproduces_the_committed_plan():
     """From the straight lines IPOPT stopped at its iteration limit (trajectories/ZB.yaml)."""
     config = load_config(default_config_path("ZB")).for_support("hook_2")

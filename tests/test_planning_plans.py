@@ -138,13 +138,12 @@ def test_rk4_rollout_is_reported():
 
 def test_check_plan_reports_a_hook_shell_inside_a_bar():
     """The 1 kHz shell check (what the clearance checks between knots can miss): the
-    groove 1 cm short of the bar ahead's centre puts the mesh hook's shell 4.7 mm into that
-    bar (measured; the hand-made hook's shell was 8 mm in with the groove 1 cm past it)."""
+    groove 1 cm past the bar ahead's centre puts the hook's shell 8 mm into that bar."""
     robot = RobotModel(damping=True)
     config = load_config(default_config_path("BF"))
     problem = SwingProblem(config, Support.HOOK_1, robot)
     pinned = robot.pinned(Support.HOOK_1)
-    q = pinned.inverse_kinematics(np.array([0.33, 0.0]))
+    q = pinned.inverse_kinematics(np.array([0.35, 0.0]))
     x = np.tile(np.concatenate([q, [0.0, 0.0]]), (2, 1))
     still = Trajectory(np.array([0.0, 0.1]), x, np.zeros(2), np.zeros((2, 4)))
     with np.errstate(invalid="ignore"):  # a still plan: zero residual bounds
@@ -157,5 +156,5 @@ def test_check_plan_reports_a_hook_shell_inside_a_bar():
             bar_radius_m=problem.bar_radius_m,
         )
         unchecked = check_plan(still, config, pinned, problem.bars_yz)
-    assert check.min_shell_gap_m == pytest.approx(-0.0047, abs=0.001)
+    assert check.min_shell_gap_m == pytest.approx(-0.0081, abs=0.001)
     assert unchecked.min_shell_gap_m is None

@@ -32,13 +32,6 @@ def _trials(support: Support, seeds: range, start_noise_scale: float = 0.0):
     return landing_trials(policy, swing, seeds, max_swing_s=policy.horizon_s)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped RL policies were trained on the old scene (hand-made hooks, URDF "
-        "joints); they are re-made for the mesh hooks and identified joints"
-    ),
-)
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_shipped_policy_lands_the_first_seeded_trials(support: Support) -> None:
     results = _trials(support, range(5))
@@ -50,13 +43,6 @@ def test_shipped_policy_lands_the_first_seeded_trials(support: Support) -> None:
     assert all(3.0 < r.swing_s < 5.0 for r in results if r.landed)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped RL policies were trained on the old scene (hand-made hooks, URDF "
-        "joints); they are re-made for the mesh hooks and identified joints"
-    ),
-)
 def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
     swing = BFSwing(SwingConfig(start_noise_scale=0.0))
     robot = swing.backend.scene.robot
@@ -77,13 +63,6 @@ def test_shipped_policy_lands_the_swing_hook_on_the_front_bar(support: Support) 
     assert landed >= 90
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped RL policies were trained on the old scene (hand-made hooks, URDF "
-        "joints); they are re-made for the mesh hooks and identified joints"
-    ),
-)
 def test_single_bf_mission_with_the_policy(tmp_path) -> None:
     """One BR -> BF -> FC -> switch as `acromonk run` flies it (EKF, 300 Hz ticks, the
     policy at 80 Hz): the policy's swing ends at q_F and the catch seats the hook."""
@@ -124,13 +103,6 @@ def _beside_the_groove(support: Support) -> tuple[float, float]:
     pytest.fail("no collision-free start beside the groove")
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped RL policies were trained on the old scene (hand-made hooks, URDF "
-        "joints); they are re-made for the mesh hooks and identified joints"
-    ),
-)
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
     tmp_path, support: Support

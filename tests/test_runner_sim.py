@@ -98,13 +98,6 @@ def fr_released(result, truth, support: Support) -> bool:
     )
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "issue 15 test 4, not plans: on the mesh hooks FR pushes the support hook out of its "
-        "+-60 degree groove (docs/fidelity.md, 'Test 4')"
-    ),
-)
 def test_fr_frees_the_front_hook_within_the_motor_limit(tmp_path):
     """hook_1 (the arm of the robot's log FB_pd_1x_): every start frees the front hook with
     the support hook seated, every command within the motor's 3.5 N m, and the release hands
@@ -149,14 +142,6 @@ def test_fr_campaign_within_the_motor_limit(tmp_path, support):
     assert wins >= 19
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_hook_1s_fb_plan_starts_where_fr_leaves_the_robot():
     """trajectories/FB.yaml's x0_by_support for hook_1 is FR's release state (eval.release,
     seeds 0-9): two seeds land within the release's own scatter of it (20 starts handed
@@ -210,14 +195,6 @@ def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
     assert list(tmp_path.glob(".report.json.*")) == []  # no temporary file left behind
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
 def test_single_bf_reaches_the_next_bar(tmp_path, controller, capsys):
     """The quick mission test: one BR -> BF -> FC -> switch from B on bar 1, hook_1 support."""
@@ -257,14 +234,6 @@ def test_recovery_demo_succeeds_in_nine_of_ten_seeds(tmp_path, capsys):
     assert wins >= 9
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 @pytest.mark.parametrize("support", list(Support))
 def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
     """FR -> FB (tvlqr) -> BC -> switch from F on bar 2, as backward_brachiation flies it
@@ -288,14 +257,6 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
     assert truth.seated_bar == {support: 2, support.other: 1}
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 @pytest.mark.parametrize("support", list(Support))
 def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
     """Z -> ZB (tvlqr) -> BC from 3 s at rest on bar 2: the back hook seats on bar 1 (ground
@@ -372,14 +333,6 @@ def test_there_and_back_campaign(tmp_path):
 FORWARD_BACK_FORWARD = ["BF"] * 3 + ["FB"] * 3 + ["BF"] * 2
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_path):
     """From Z on bar 1: ZF (recovery) + FC onto bar 2, then BR -> BF -> FC twice, to bar 4;
     as `acromonk run` flies it (EKF, the scene's sensor noise), checked in the ground truth."""
@@ -395,14 +348,6 @@ def test_recovery_demo_swings_up_from_z_onto_the_next_bar_and_brachiates_on(tmp_
     assert truth.seated_bar == {Support.HOOK_2: 4, Support.HOOK_1: 3}
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_a_push_that_makes_the_first_catch_miss_is_recovered_and_the_mission_ends_on_bar_3():
     """Issue 6: 0.6 N s backwards on the swing arm (link_2) 0.7 s into the first BF swing
     (it runs 1.09-5.5 s) makes FC miss; the robot hangs in Z from bar 1, settles, recovers
@@ -425,14 +370,6 @@ def test_a_push_that_makes_the_first_catch_miss_is_recovered_and_the_mission_end
     assert sim.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 2}
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason=(
-        "the shipped plans and tuned mission values were made for the old scene (hand-made "
-        "hooks, URDF joints); the pace branch re-makes them for the mesh hooks and identified"
-        " joints"
-    ),
-)
 def test_a_forward_then_a_backward_brachiation_pass_the_turn(tmp_path):
     """The shipped subtrees compose as written: forward_brachiation ends in B on bar 2,
     which backward_brachiation takes as F on bar 1 from the other hook; its FB flies from

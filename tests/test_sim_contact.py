@@ -14,10 +14,7 @@ from acromonk_bt.sim.scene import SceneConfig
 # Paper Sec. III-B: mean state at the BR -> BF switch over 20 trials, and its spread.
 X_BR0 = np.array([-0.63, -1.87, -0.63, 1.45])
 SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
-# A bar "in the groove": centres within 4 mm. The 12 mm bar rests on the lips of the mesh's
-# 11.3 mm groove, its centre 1.2 mm down the arm from the groove centre hanging, and up to
-# 3.2 mm off when a wide B (0.58 m) pulls it onto one lip (measured).
-SEATED_M = 0.004
+SEATED_M = 0.0015  # a bar "in the groove": centres within 1.5 mm (0.5 mm clearance + contact)
 
 
 def _groove_offset_m(backend: SimBackend, hook: Support, bar: int) -> float:
@@ -212,13 +209,10 @@ def _catch(backend: SimBackend, support: Support) -> None:
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
-@pytest.mark.parametrize("offset_y_m", [-0.006, 0.0, 0.006])
-def test_catch_seats_a_hook_arriving_within_6_mm(
+@pytest.mark.parametrize("offset_y_m", [-0.01, 0.0, 0.01])
+def test_catch_seats_a_hook_arriving_within_1_cm(
     backend: SimBackend, support: Support, offset_y_m: float
 ) -> None:
-    """The mesh hook's catch window along the ladder: measured -8..+7 mm from hook_1 (at +7
-    mm still settling after 0.7 s; the hand-made hooks: +-10 mm and more). The groove's
-    lips are 20 mm apart, narrower than the 24 mm bar: it goes in only from above."""
     _arrive(backend, support, offset_y_m)
     _catch(backend, support)
     gt = backend.ground_truth()
@@ -227,18 +221,46 @@ def test_catch_seats_a_hook_arriving_within_6_mm(
     assert np.all(np.abs(gt.x[2:]) < 0.01)
 
 
-@pytest.mark.parametrize("offset_y_m", [-0.01, 0.012])
-def test_a_hook_arriving_beyond_the_window_rests_on_a_lip(
-    backend: SimBackend, offset_y_m: float
+# The mesh scene (SceneConfig.mesh_scene): a bar "in the groove" within 4 mm. The 12 mm bar
+# rests on the lips of the mesh's 11.3 mm groove, its centre 1.2 mm down the arm from the
+# groove centre hanging, and up to 3.2 mm off when a wide B (0.58 m) pulls it onto one lip
+# (measured).
+MESH_SEATED_M = 0.004
+
+
+@pytest.fixture(scope="module")
+def mesh_backend() -> SimBackend:
+    return SimBackend(SimConfig(scene=SceneConfig.mesh_scene()))
+
+
+@pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
+@pytest.mark.parametrize("offset_y_m", [-0.006, 0.0, 0.006])
+def test_the_mesh_hooks_catch_a_hook_arriving_within_6_mm(
+    mesh_backend: SimBackend, support: Support, offset_y_m: float
 ) -> None:
-    """Beyond the window the hook comes to rest with a lip on top of the bar, 11-17 mm from
-    its groove, not seated (the arm hangs lower so than seated); 15 mm behind, it falls
-    off: a plan must bring the groove over the bar within the window."""
-    _arrive(backend, Support.HOOK_1, offset_y_m)
-    _catch(backend, Support.HOOK_1)
-    gt = backend.ground_truth()
+    """The mesh hook's catch window along the ladder: measured -8..+7 mm from hook_1 (at +7
+    mm still settling after 0.7 s; the hand-made hooks: +-10 mm and more). The groove's
+    lips are 20 mm apart, narrower than the 24 mm bar: it goes in only from above."""
+    _arrive(mesh_backend, support, offset_y_m)
+    _catch(mesh_backend, support)
+    gt = mesh_backend.ground_truth()
+    assert gt.seated_bar == {support: 2, support.other: 3}
+    assert _groove_offset_m(mesh_backend, support.other, 3) < MESH_SEATED_M
+    assert np.all(np.abs(gt.x[2:]) < 0.01)
+
+
+@pytest.mark.parametrize("offset_y_m", [-0.01, 0.012])
+def test_a_mesh_hook_arriving_beyond_the_window_rests_on_a_lip(
+    mesh_backend: SimBackend, offset_y_m: float
+) -> None:
+    """Beyond the window the mesh hook comes to rest with a lip on top of the bar, 11-17 mm
+    from its groove, not seated (the arm hangs lower so than seated); 15 mm behind, it
+    falls off: a plan must bring the groove over the bar within the window."""
+    _arrive(mesh_backend, Support.HOOK_1, offset_y_m)
+    _catch(mesh_backend, Support.HOOK_1)
+    gt = mesh_backend.ground_truth()
     assert gt.seated_bar == {Support.HOOK_1: 2, Support.HOOK_2: None}
-    assert 0.010 < _groove_offset_m(backend, Support.HOOK_2, 3) < 0.017
+    assert 0.010 < _groove_offset_m(mesh_backend, Support.HOOK_2, 3) < 0.017
     assert 3 in gt.touching_bars[Support.HOOK_2]
 
 

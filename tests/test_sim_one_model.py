@@ -10,12 +10,8 @@ from scipy.integrate import solve_ivp
 from acromonk_bt.backend import InitialCondition
 from acromonk_bt.model import RobotModel, Support, motor_sign
 from acromonk_bt.sim.backend import SimBackend, SimConfig
-from acromonk_bt.sim.scene import SceneConfig
 from acromonk_bt.sim.sensors import SensorConfig
 
-# The pinned model is the URDF's (no armature, the URDF's dampings, exact torque): so is
-# the plant these tests compare it with (the scene's default carries models/identified.yaml).
-URDF_PLANT = SimConfig(scene=SceneConfig(joints=None), sensors=SensorConfig())
 WINDOW_TICKS = 30  # 100 ms at 300 Hz: longer than the groove's slosh period (~45 ms)
 
 
@@ -31,7 +27,7 @@ def _windowed_errors(support: Support, n: int, seed: int) -> np.ndarray:
     """
     rng = np.random.default_rng(seed)
     model = RobotModel(damping=True)  # the scene applies the URDF's damping too
-    backend = SimBackend(URDF_PLANT)
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     x0 = (0.4, 0.0, 0.0, 0.0)
     backend.reset(InitialCondition(fixed_point=None, support_bar=2, support=support, x=x0))
     phase = rng.uniform(0, 2 * np.pi, 2)
@@ -65,7 +61,7 @@ def test_mujoco_rigid_body_dynamics_equal_pinocchio() -> None:
     """With the groove held on the bar, MuJoCo's scene is the pinned model: M(q), bias
     and damping agree to rounding at 50 random states, so do the accelerations."""
     rng = np.random.default_rng(7)
-    backend = SimBackend(URDF_PLANT)
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     scene, m, d = backend.scene, backend.model, backend.data
     model = RobotModel(damping=True)
     dofs = [scene.dof_adr["pitch"], scene.dof_adr["elbow"]]
@@ -92,17 +88,12 @@ def test_mujoco_rigid_body_dynamics_equal_pinocchio() -> None:
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_seated_swing_follows_the_pinned_model_for_2_s(support: Support) -> None:
     """Integrated over a 2 s swing (elbow range ~2 rad), the hook in its groove, MuJoCo's
-    state stays within 0.1 rad of the damped pinned model driven by the same torques.
+    state stays within 0.03 rad of the damped pinned model driven by the same torques.
 
-    Measured with the mesh hooks: 42 / 66 mrad (q1 / q2) at worst from hook_1, 22 / 34 from
-    hook_2 (the hand-made hooks: 10-17). The 12 mm bar rests on the mesh groove's two lips
-    (11.3 mm groove, contacts at +-55 degrees): their Coulomb friction acts on about twice
-    the weight, a loss the viscous pinned model lacks (groove friction 0.005: 34 / 52 mrad;
-    0.1: 60 / 94), and the pivot is the bar's centre, 1.2 mm down the arm from the URDF's
-    hook frame.
+    Measured: 10-17 mrad at worst (hook_1 and hook_2).
     """
     model = RobotModel(damping=True)
-    backend = SimBackend(URDF_PLANT)
+    backend = SimBackend(SimConfig(sensors=SensorConfig()))
     x0 = (0.4, 0.3, 0.0, 0.0)
     backend.reset(InitialCondition(fixed_point=None, support_bar=2, support=support, x=x0))
     for _ in range(60):  # let the contact settle
@@ -133,24 +124,23 @@ def test_seated_swing_follows_the_pinned_model_for_2_s(support: Support) -> None
     deviation = np.abs(solution.y.T - np.array(states))[:, :2].max(axis=0)
     print(f"{support.value}: worst |q_mujoco - q_pinned| over 2 s = {np.round(deviation, 4)} rad")
     assert np.ptp(np.array(states)[:, 1]) > 1.5  # a real swing, not a rest
-    assert np.all(deviation < 0.1)
+    assert np.all(deviation < 0.03)
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_mujoco_accelerations_match_pinned_model(support: Support) -> None:
     """The issue's check: accelerations within 5 % at 50 swing states, hook in its groove.
 
-    Not met with the mesh hooks. Measured (100 ms windows): median 7.9 % (hook_1) and 5.9 %
-    (hook_2); 13 and 22 of the 50 within 5 %, the worst 55 % and 117 % (the hand-made hooks:
-    median 2.8 % / 1.9 %, 33 / 40 within 5 %). What remains is the contact, not the model
-    (the rigid-body test above is exact): the bar rests on the groove's two lips, whose
-    Coulomb friction the pinned model lacks (see the swing test above), and the soft
-    contacts of that wedge click as the load turns. The bounds hold what is measured.
+    Measured (100 ms windows): median 2.8 % (hook_1) and 1.9 % (hook_2); 33 and 40 of the
+    50 within 5 %, the worst 24 % and 18 %. So the 5 % holds typically, not everywhere:
+    what remains is the contact, not the model (the rigid-body test above is exact): the
+    groove sloshes in its 0.5 mm clearance and clicks between the arc's capsules.
     """
     errors = _windowed_errors(support, 50, seed=3)
     print(
         f"{support.value}: relative ddq error median {np.median(errors):.4f}, "
         f"within 5 %: {int(np.sum(errors < 0.05))}/50, worst {errors.max():.3f}"
     )
-    assert np.median(errors) < 0.12
-    assert np.sum(errors < 0.05) >= 10
+    assert np.median(errors) < 0.05
+    assert np.sum(errors < 0.05) >= 30
+    assert errors.max() < 0.35

@@ -16,8 +16,7 @@ from scipy.integrate import solve_ivp
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.sim.backend import SimBackend, SimConfig
-from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.backend import SimBackend
 from acromonk_bt.trajectory import Trajectory
 
 
@@ -35,8 +34,7 @@ def _rollout(model: RobotModel, plan: Trajectory, x0: np.ndarray, t0_s: float = 
 
 def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     plan = Trajectory.from_upstream_csv(upstream_dir / "trajectories" / "BF_traj.csv")
-    # the URDF's joints, as the pinned model it is compared with below
-    backend = SimBackend(SimConfig(scene=SceneConfig(joints=None)))
+    backend = SimBackend()
     backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=2))
     for _ in range(60):
         backend.step()
@@ -81,9 +79,7 @@ def test_open_loop_bf_replay_after_back_release(upstream_dir: Path) -> None:
     # the plan itself is sound on the undamped model it was made for
     assert np.linalg.norm(miss_ideal) < 0.05
     # once free of the bars, the simulated flight is the damped pinned model's (the scene's
-    # contact-free dynamics are the URDF's), to the seated mesh hook's own losses: its bar
-    # rests on two lips whose Coulomb friction the viscous model lacks (measured 0.054 /
-    # 0.014 rad in q1 / q2 after 1.9 s; test_sim_one_model.py; the hand-made hook: < 0.03)
-    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.08), (x_sim, x_model)
+    # contact-free dynamics are the URDF's; measured: its hook ends 4 mm from the scene's)
+    assert np.all(np.abs(x_sim[:2] - x_model[:2]) < 0.03), (x_sim, x_model)
     # and, like it, short of the catch region
     assert closest_m > 0.3

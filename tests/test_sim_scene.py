@@ -26,45 +26,55 @@ def test_masses_and_inertias_come_from_the_urdf(scene: Scene) -> None:
     robot_mass = sum(m.body_mass[m.body(name).id] for name in ("hook_1", "link_2", "hook_2", "imu"))
     assert robot_mass == pytest.approx(scene.robot.total_mass_kg, rel=1e-12)
     assert m.body_mass[m.body("hook_1").id] == pytest.approx(1.0419)
+    assert m.dof_damping[scene.dof_adr["elbow"]] == pytest.approx(0.06)
+    assert scene.hook_bar_damping_nms_rad == pytest.approx(0.044)
     assert m.actuator_ctrlrange[scene.actuator].tolist() == [-16.0, 16.0]
 
 
-def test_the_joints_are_the_identified_ones_by_default_and_the_urdf_s_on_request(
-    scene: Scene,
-) -> None:
-    """models/identified.yaml's losses, armature and torque scale; joints=None: the URDF's
-    dampings alone."""
+def test_the_mesh_scene_has_the_identified_joints() -> None:
+    """``SceneConfig.mesh_scene``: models/identified.yaml's losses, armature and torque
+    scale (the default scene: the URDF's dampings alone, above)."""
     joints = load_identified().joints
+    scene = Scene(SceneConfig.mesh_scene())
     m, elbow = scene.model, scene.dof_adr["elbow"]
     assert m.dof_damping[elbow] == pytest.approx(joints.elbow_viscous_nms_rad)
     assert m.dof_armature[elbow] == pytest.approx(joints.elbow_armature_kg_m2)
     assert m.dof_frictionloss[elbow] == pytest.approx(joints.elbow_coulomb_nm)
     assert m.actuator_gear[scene.actuator][0] == pytest.approx(joints.elbow_torque_scale)
     assert scene.hook_bar_damping_nms_rad == pytest.approx(joints.hook_bar_viscous_nms_rad)
-    urdf = Scene(SceneConfig(joints=None))
-    assert urdf.model.dof_damping[elbow] == pytest.approx(0.06)
-    assert urdf.model.dof_armature[elbow] == 0.0
-    assert urdf.model.actuator_gear[urdf.actuator][0] == 1.0
-    assert urdf.hook_bar_damping_nms_rad == pytest.approx(0.044)
+    assert scene.config.contact.seat_tolerance_m == pytest.approx(0.005)
 
 
-def test_the_hooks_are_the_shipped_mesh_capsules(scene: Scene) -> None:
+def test_the_mesh_scene_s_hooks_are_the_shipped_mesh_capsules(scene: Scene) -> None:
     """Every capsule of models/hooks.yaml in its hook body (hook_2's turned by pi), the
-    groove's with the groove friction; the hand-made chain on request."""
+    groove's with the groove friction; the default scene: the hand-made chain."""
     shipped = load_mesh_hooks()
-    m = scene.model
+    mesh = Scene(SceneConfig.mesh_scene())
+    m = mesh.model
     for hook, sign in ((Support.HOOK_1, 1.0), (Support.HOOK_2, -1.0)):
         capsules = shipped.hook(hook.value).capsules
         geoms = [m.geom(f"{hook.value}_hook_{i}") for i in range(len(capsules))]
-        assert len(scene.hook_geoms[hook]) == len(capsules) + 1  # and the arm
+        assert len(mesh.hook_geoms[hook]) == len(capsules) + 1  # and the arm
         for capsule, geom in zip(capsules, geoms, strict=True):
             assert geom.size[0] == pytest.approx(capsule.radius_m)
             centre = sign * (np.asarray(capsule.a_df) + np.asarray(capsule.b_df)) / 2.0
             np.testing.assert_allclose(geom.pos[1:], centre, atol=1e-9)
-            groove = scene.config.contact.groove_friction
+            groove = mesh.config.contact.groove_friction
             assert (geom.friction[0] == pytest.approx(groove)) == capsule.groove
-    hand_made = Scene(SceneConfig(hook=HookGeometry()))
-    assert len(hand_made.hook_geoms[Support.HOOK_1]) == HookGeometry().n_arc_capsules + 3
+    assert len(scene.hook_geoms[Support.HOOK_1]) == HookGeometry().n_arc_capsules + 3
+
+
+def test_the_bars_are_the_stick_mesh_s_and_the_mesh_hooks_rest_on_their_lips(
+    scene: Scene,
+) -> None:
+    """The ladder's bars are the authors' stick mesh's radius (12 mm, recorded in the hook
+    file it was fitted with); the mesh hooks rest on them 1.19 mm down the arm (the 11.3 mm
+    groove is under the bar), the hand-made hooks' groove fits them."""
+    assert Ladder.uniform().radius_m == pytest.approx(load_mesh_hooks().bar_radius_m, abs=1e-6)
+    mesh = Scene(SceneConfig.mesh_scene())
+    for hook in (Support.HOOK_1, Support.HOOK_2):
+        assert mesh.seat_d_m[hook] == pytest.approx(0.00119, abs=0.0001)
+        assert scene.seat_d_m[hook] == 0.0
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
@@ -210,12 +220,3 @@ def test_the_contact_solver_converges_so_releases_agree() -> None:
         assert most_iterations < scene.model.opt.iterations  # stopped converged, not capped
         ends.append(scene.pinned_state(d, Support.HOOK_1))
     np.testing.assert_allclose(ends[0], ends[1], atol=1e-9)
-
-
-def test_the_bars_are_the_stick_mesh_s() -> None:
-    """The ladder's bars are the authors' stick mesh's radius (12 mm, recorded in the hook
-    file it was fitted with), and the scene's hooks rest on them 1.19 mm down the arm."""
-    assert Ladder.uniform().radius_m == pytest.approx(load_mesh_hooks().bar_radius_m, abs=1e-6)
-    scene = Scene()
-    for hook in (Support.HOOK_1, Support.HOOK_2):
-        assert scene.seat_d_m[hook] == pytest.approx(0.00119, abs=0.0001)

@@ -39,10 +39,8 @@ def test_closed_form_joints_match_pinocchio(model, support):
 
 
 @pytest.mark.parametrize("support", list(Support))
-def test_hook_outlines_lie_inside_the_sim_capsules(model, support):
-    """Every drawn point of each hook lies inside one of the scene's capsules of that hook
-    (the outline is the planner's shell, 4 mm inside the surface), and the outline spans
-    the hook: out to its 60-70 mm from the groove."""
+def test_hook_outlines_lie_on_the_sim_capsules(model, support):
+    """Each outline segment's midpoint is the centre of the scene's capsule for it."""
     backend = SimBackend(SimConfig())
     backend.reset(InitialCondition(fixed_point=FixedPoint.B, support_bar=1, support=support))
     truth = backend.ground_truth()
@@ -57,15 +55,11 @@ def test_hook_outlines_lie_inside_the_sim_capsules(model, support):
         angle = drawing.hook_angle(hook, groove, joints["elbow"])
         df = drawing.outline_df(hook)
         outline = groove + _rotate(df, np.full(len(df), angle[0]))
-        depth = np.full(len(outline), np.inf)  # distance to the nearest capsule's surface
-        for g in scene.hook_geoms[hook]:
-            if scene.model.geom(g).name.endswith("_arm"):
-                continue
-            centre = data.geom_xpos[g][1:3]
-            axis = data.geom_xmat[g].reshape(3, 3)[1:, 2]
-            radius, half = scene.model.geom_size[g][:2]
-            t = np.clip((outline - centre) @ axis, -half, half)
-            gap = np.linalg.norm(outline - centre - t[:, None] * axis, axis=1) - radius
-            depth = np.minimum(depth, gap)
-        assert np.all(depth < 0.0)
-        assert 0.06 < np.max(np.linalg.norm(df, axis=1)) < 0.08
+        middles = 0.5 * (outline[1:] + outline[:-1])
+        centres = np.array(
+            [
+                data.geom_xpos[scene.model.geom(f"{hook.value}_hook_{i}").id][1:3]
+                for i in range(len(middles))
+            ]
+        )
+        np.testing.assert_allclose(middles, centres, atol=1e-6)
