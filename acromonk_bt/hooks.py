@@ -2,11 +2,12 @@
 by hand.
 
 Part of the robot's geometry, shared by the MuJoCo scene (its collision shapes), the
-planner (the shell kept off the bars) and the drawings. The robot's hooks are
-``MeshHooks``, read from ``models/hooks.yaml`` (written by ``acromonk model hooks --write``
-from the authors' STL files, ``sim/hook_profile.py``); ``HookGeometry`` is the hand-made
-capsule chain the scene used before, kept as a comparison. Both give ``capsules`` and a
-planner ``shell_df`` in the same frame.
+planner (the shell kept off the bars) and the drawings. ``HookGeometry`` is the hand-made
+capsule chain, the default scene's; ``MeshHooks`` are the robot's hooks fitted to its
+meshes, read from ``models/hooks.yaml`` (written by ``acromonk model hooks --write`` from
+the authors' STL files, ``sim/hook_profile.py``), the mesh scene's
+(``sim.scene.SceneConfig.mesh_scene``). Both give ``capsules`` and a planner ``shell_df``
+in the same frame.
 
 Geometry lives in a *canonical hook frame* (d, f), centred on the groove: ``d`` points
 along the arm away from the hook (downwards when the arm hangs straight), ``f`` is ``d``

@@ -3,8 +3,9 @@
 The URDF gives masses, lengths and the authors' two viscous dampings; the qdd100's rotor
 inertia seen at the output (armature) and its Coulomb friction are not in it. They live in
 one file, ``models/identified.yaml``, read by ``load_identified``; ``acromonk sysid --write``
-produces such a file. The scene simulates the shipped file by default (``shipped_joints``);
-``JointParameters.urdf()`` is the URDF's dampings alone, no armature, no Coulomb friction.
+produces such a file. ``JointParameters.urdf()`` is what the scene simulates when it is given
+none: the URDF's dampings, no armature, no Coulomb friction; the mesh scene
+(``sim.scene.SceneConfig.mesh_scene``) simulates the shipped file (``shipped_joints``).
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ class JointParameters:
 
     @classmethod
     def urdf(cls) -> JointParameters:
-        """The URDF's viscous dampings alone (the scene before identification)."""
+        """The URDF's viscous dampings alone: what the scene simulates by default."""
         return cls()
 
     def as_dict(self) -> dict[str, float]:
@@ -114,7 +115,7 @@ def default_identified_path() -> Path:
 
 @lru_cache(maxsize=1)
 def shipped_joints() -> JointParameters:
-    """The shipped file's joint parameters: what the scene simulates by default."""
+    """The shipped file's joint parameters: what the mesh scene simulates."""
     return load_identified().joints
 
 

@@ -322,3 +322,25 @@ def test_the_swing_skips_the_shell_only_where_it_cannot_touch_the_bar():
             bound = np.hypot(*(groove - bar_yz)) - swing._shell_reach_m - ladder.radius_m
             gap = shell_gap_m(pinned, q, swing._shell_rest_yz, bar_yz, ladder.radius_m)
             assert bound <= gap + 1e-12
+
+
+def test_the_swing_s_shell_is_the_hooks_it_is_given():
+    """The swing node's touch check uses the shell of the hooks the Runner gives it (the
+    scene's): the hand-made chain's by default, the mesh hooks' in the mesh scene (the
+    planner's shell function, ``hook_shell.shell_rest_yz``, either way)."""
+    from acromonk_bt.behaviors.actions import Swing
+    from acromonk_bt.hook_shell import shell_rest_yz
+    from acromonk_bt.hooks import HookGeometry, load_mesh_hooks
+
+    robot, ladder = RobotModel(), Ladder.uniform(7, 0.34)
+    for hook in (None, HookGeometry(), load_mesh_hooks()):
+        swing = Swing("BF", "BF")
+        swing.setup(model=robot, ladder=ladder, hook=hook)
+        want = shell_rest_yz(robot, ladder.radius_m, hook if hook is not None else HookGeometry())
+        np.testing.assert_array_equal(swing._shell_rest_yz, want)
+    default = shell_rest_yz(robot, ladder.radius_m)
+    mesh = shell_rest_yz(robot, ladder.radius_m, load_mesh_hooks())
+    # the hand-made chain's 37 points, the mesh outline's 58 (every 5 mm); the mesh hook
+    # curls back behind the groove: it reaches farther (measured 69.7 mm against 63.2)
+    assert (len(default), len(mesh)) == (37, 58)
+    assert np.max(np.hypot(*mesh.T)) > np.max(np.hypot(*default.T)) + 0.005

@@ -164,8 +164,8 @@ def _write_hook_png(path: Path, hook: Support, fitted, bar_m: float) -> None:
     capsules = [(np.array([c.a, c.b]), c.radius_m) for c in fitted.capsules]
     title = (
         f"{hook.value}: mesh profile in the swing plane (canonical hook frame) over the "
-        f"scene's {len(capsules)} fitted capsules and the {len(hand_made)} hand-made ones "
-        "it used before"
+        f"mesh scene's {len(capsules)} fitted capsules and the default scene's "
+        f"{len(hand_made)} hand-made ones"
     )
     outline = np.asarray(fitted.profile.exterior.coords)
     figure = hook_profile_figure(outline, capsules, hand_made, bar_m, title, fitted.shell)

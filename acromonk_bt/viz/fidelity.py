@@ -55,7 +55,7 @@ def hook_profile_figure(
     circle = np.linspace(0.0, 2.0 * np.pi, 200)
     for a, chain, name in (
         (axes[0], capsules, "capsules fitted to the mesh"),
-        (axes[1], hand_made, "hand-made capsules (the scene before)"),
+        (axes[1], hand_made, "hand-made capsules (the default scene)"),
     ):
         for ends, radius in chain:
             _draw_capsule(a, ends * 1e3, radius * 1e3)
