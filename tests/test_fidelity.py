@@ -1,4 +1,6 @@
-"""The robot's own tests of the simulator (issue 15), against the authors' robot logs.
+"""The robot's own tests of the simulator (issue 15), against the authors' robot logs, in
+the default scene and in the mesh scene (``SceneConfig.mesh_scene``: the hooks fitted to the
+authors' meshes, the identified joints).
 
 Each target the scene does not reach yet is a strict xfail at the measured figure (see
 docs/fidelity.md): it fails loudly, and must be turned into a plain test, the day it holds.
@@ -10,6 +12,7 @@ import numpy as np
 import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.release import release_state
 from acromonk_bt.eval.scenarios import SIGMA_BR0
@@ -23,6 +26,7 @@ from acromonk_bt.eval.sysid import (
 from acromonk_bt.identified import load_identified
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -34,9 +38,9 @@ HELD_OUT = {"BF_tvlqr_1x": REPLAY_HELD_OUT_RAD, "ZF_pd_1x": REPLAY_HELD_OUT_RAD}
 ROBOT_BR_MEAN = np.array([-0.586, -1.947, -0.502, 1.430])
 
 
-def _rest(fixed_point: FixedPoint) -> np.ndarray:
+def _rest(fixed_point: FixedPoint, scene: SceneConfig | None = None) -> np.ndarray:
     """The scene's pose after 2 s at zero torque with both hooks on their bars."""
-    backend = SimBackend(SimConfig())
+    backend = SimBackend(SimConfig(scene=scene if scene is not None else SceneConfig()))
     backend.reset(InitialCondition(fixed_point, support_bar=1, support=Support.HOOK_1))
     for _ in range(round(2.0 / backend.control_period_s)):
         backend.apply(0.0)
@@ -59,6 +63,31 @@ def test_resting_poses_are_the_robot_s(upstream_dir):
     }
     for fixed_point, robot in logged.items():
         assert _rest(fixed_point)[:2] == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
+
+
+def test_the_mesh_scene_s_b_resting_pose_is_the_robot_s(upstream_dir):
+    """Test 5 in B (both hooks on bars, the swing hook behind), at rest: the mesh scene's pose
+    as the robot would log it (its elbow encoder's zero, models/identified.yaml's
+    ``sensors``) within 0.01 rad of both BF logs' first samples. Measured: (-0.534, -1.970)
+    against (-0.533, -1.975) and (-0.538, -1.968)."""
+    sensors = load_identified().sensors
+    scene = sensors.logged(_rest(FixedPoint.B, SceneConfig.mesh_scene())[:2])
+    for name in ("BF_pd_5x", "BF_tvlqr_1x"):
+        robot = read_log(upstream_dir / "hardware" / f"{name}.csv").x[0, :2]
+        assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD), name
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: F (0.612, 2.020) as logged with the encoder offset against the robot's "
+    "(0.568, 2.035) in FB_pd_1x_: +0.044 / -0.015 rad; that log's F pose would need an offset "
+    "of 0.040 (q2) and 0.069 (q1), not one offset (docs/fidelity.md)",
+)
+def test_the_mesh_scene_s_f_resting_pose_is_the_robot_s(upstream_dir):
+    """Test 5 in F (the swing hook ahead), as in B above."""
+    scene = load_identified().sensors.logged(_rest(FixedPoint.F, SceneConfig.mesh_scene())[:2])
+    robot = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv").x[0, :2]
+    assert scene == pytest.approx(robot, abs=REST_TOLERANCE_RAD)
 
 
 @pytest.mark.slow
@@ -88,3 +117,46 @@ def test_br_from_rest_leaves_the_robot_s_state():
     """BR from rest in B, as the mission flies it: within 1 sigma_BR0 per component."""
     state = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(3))
     assert np.all(np.abs(state - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (mesh hooks, identified joints, 5 seeds): (-0.524, -1.964, -0.399, 1.650), "
+    "logged as (-0.549, -1.939, ...): +1.2 / +0.3 / +1.3 / +2.0 sigma_BR0 from the robot's mean; "
+    "contact friction 0.4-1.0 and softness 5-10 ms leave q1 at +1.2 (docs/fidelity.md)",
+)
+def test_br_from_rest_in_the_mesh_scene_leaves_the_robot_s_state():
+    """Test 2 in the mesh scene: BR from rest in B, as the mission flies it, as the robot
+    would log it (its encoder's zero): within 1 sigma_BR0 of the robot's mean per component."""
+    state = release_state(
+        RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=range(5), scene=SceneConfig.mesh_scene()
+    )
+    logged = load_identified().sensors.logged(state)
+    assert np.all(np.abs(logged - ROBOT_BR_MEAN) <= np.array(SIGMA_BR0))
+
+
+def test_the_authors_controllers_are_their_files(upstream_dir):
+    """Test 3 flies the authors' PD and TVLQR as their hyperparameter files give them."""
+    gains = authors_pd_gains(upstream_dir)
+    assert (gains.kp_nm_rad, gains.kd_nms_rad) == (100.0, 2.0)
+    weights = authors_tvlqr_weights(upstream_dir)
+    assert weights.q_diag == (0.01, 5.0, 0.01, 0.1)
+    assert weights.qf_diag == (0.04, 20.0, 0.04, 0.4)
+    assert weights.r == 5.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (benchmarks/bench_authors_bf.py, docs/fidelity.md): the swing falls short, "
+    "the groove's nearest approach to bar 2 is ~5-6 cm; 0 of 100 land with either controller",
+)
+def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
+    """Test 3, small: two trials per controller (the benchmark flies 100) from the scene's
+    release + N(0, sigma_BR0), with sensor noise; all land."""
+    landings = fly_authors_bf(
+        upstream_dir, seeds=range(2), release_seeds=range(2), scene=SceneConfig.mesh_scene()
+    )
+    assert all(landing.landed for landing in landings), [
+        (landing.controller, landing.message) for landing in landings
+    ]

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.hooks import HookGeometry
+from acromonk_bt.hooks import HookGeometry, load_mesh_hooks
+from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
 from acromonk_bt.sim.scene import SOLVER_TOLERANCE, AddedMass, Obstacle, Scene, SceneConfig
@@ -28,6 +29,52 @@ def test_masses_and_inertias_come_from_the_urdf(scene: Scene) -> None:
     assert m.dof_damping[scene.dof_adr["elbow"]] == pytest.approx(0.06)
     assert scene.hook_bar_damping_nms_rad == pytest.approx(0.044)
     assert m.actuator_ctrlrange[scene.actuator].tolist() == [-16.0, 16.0]
+
+
+def test_the_mesh_scene_has_the_identified_joints() -> None:
+    """``SceneConfig.mesh_scene``: models/identified.yaml's losses, armature and torque
+    scale (the default scene: the URDF's dampings alone, above)."""
+    joints = load_identified().joints
+    scene = Scene(SceneConfig.mesh_scene())
+    m, elbow = scene.model, scene.dof_adr["elbow"]
+    assert m.dof_damping[elbow] == pytest.approx(joints.elbow_viscous_nms_rad)
+    assert m.dof_armature[elbow] == pytest.approx(joints.elbow_armature_kg_m2)
+    assert m.dof_frictionloss[elbow] == pytest.approx(joints.elbow_coulomb_nm)
+    assert m.actuator_gear[scene.actuator][0] == pytest.approx(joints.elbow_torque_scale)
+    assert scene.hook_bar_damping_nms_rad == pytest.approx(joints.hook_bar_viscous_nms_rad)
+    assert scene.config.contact.seat_tolerance_m == pytest.approx(0.005)
+
+
+def test_the_mesh_scene_s_hooks_are_the_shipped_mesh_capsules(scene: Scene) -> None:
+    """Every capsule of models/hooks.yaml in its hook body (hook_2's turned by pi), the
+    groove's with the groove friction; the default scene: the hand-made chain."""
+    shipped = load_mesh_hooks()
+    mesh = Scene(SceneConfig.mesh_scene())
+    m = mesh.model
+    for hook, sign in ((Support.HOOK_1, 1.0), (Support.HOOK_2, -1.0)):
+        capsules = shipped.hook(hook.value).capsules
+        geoms = [m.geom(f"{hook.value}_hook_{i}") for i in range(len(capsules))]
+        assert len(mesh.hook_geoms[hook]) == len(capsules) + 1  # and the arm
+        for capsule, geom in zip(capsules, geoms, strict=True):
+            assert geom.size[0] == pytest.approx(capsule.radius_m)
+            centre = sign * (np.asarray(capsule.a_df) + np.asarray(capsule.b_df)) / 2.0
+            np.testing.assert_allclose(geom.pos[1:], centre, atol=1e-9)
+            groove = mesh.config.contact.groove_friction
+            assert (geom.friction[0] == pytest.approx(groove)) == capsule.groove
+    assert len(scene.hook_geoms[Support.HOOK_1]) == HookGeometry().n_arc_capsules + 3
+
+
+def test_the_bars_are_the_stick_mesh_s_and_the_mesh_hooks_rest_on_their_lips(
+    scene: Scene,
+) -> None:
+    """The ladder's bars are the authors' stick mesh's radius (12 mm, recorded in the hook
+    file it was fitted with); the mesh hooks rest on them 1.19 mm down the arm (the 11.3 mm
+    groove is under the bar), the hand-made hooks' groove fits them."""
+    assert Ladder.uniform().radius_m == pytest.approx(load_mesh_hooks().bar_radius_m, abs=1e-6)
+    mesh = Scene(SceneConfig.mesh_scene())
+    for hook in (Support.HOOK_1, Support.HOOK_2):
+        assert mesh.seat_d_m[hook] == pytest.approx(0.00119, abs=0.0001)
+        assert scene.seat_d_m[hook] == 0.0
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])

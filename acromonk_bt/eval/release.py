@@ -10,6 +10,8 @@ over) is averaged over seeds.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
@@ -59,13 +61,15 @@ def release_state(
     pause_s: float = 1.0,
     seeds: range = range(5),
     kind: str = "BR",
+    scene: SceneConfig | None = None,
 ) -> np.ndarray:
     """Mean ground-truth pinned state [q1, q2, dq1, dq2] when the release succeeds, over
-    ``seeds``.
+    ``seeds``, in ``scene`` (the default scene's; its ladder is replaced by the gaps').
 
-    Raises ``UsageError`` when the release fails to lift the hook for some seed, or (FR)
-    leaves the support hook off its bar (at the hand-over it may still be sliding back
-    into its groove: touching it is enough).
+    Raises ``UsageError`` when the release fails to lift the hook for some seed, or leaves
+    the support hook off its bar: neither seated (groove within the seat tolerance of the
+    bar's centre) nor touching it (at the hand-over it may be rocking in its groove, a
+    fraction of a millimetre off the bar, or sliding back into it).
     """
     if kind not in _START:
         raise UsageError(_WHERE, f"release kind {kind!r}", "use BR or FR")
@@ -74,11 +78,14 @@ def release_state(
     _, left_bar = _START[kind]
     states = []
     for seed in seeds:
-        backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=seed))
+        config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
+        backend = SimBackend(SimConfig(scene=config, seed=seed))
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
-        result = Runner(mission, backend, estimator, model).run(seed=seed)
+        result = Runner(mission, backend, estimator, model, hook=config.hook).run(seed=seed)
         truth = backend.ground_truth()
-        if not result.success or 1 not in truth.touching_bars[Support(support)]:
+        hook = Support(support)
+        on_bar = truth.seated_bar[hook] == 1 or 1 in truth.touching_bars[hook]
+        if not result.success or not on_bar:
             problem = result.message if not result.success else "the support hook is off its bar"
             raise UsageError(
                 _WHERE,
