@@ -83,7 +83,11 @@ class BackendStop(RuntimeError):  # noqa: N818 (a stop, not an error of the code
 
 
 class Backend(Protocol):
-    """A robot the runner can drive at its control rate."""
+    """A robot the runner can drive at its control rate.
+
+    A backend whose torque takes effect later than the reading it was computed from says so
+    in ``actuation_delay_s`` (s; absent: 0): the runner hands it to the controllers.
+    """
 
     control_period_s: float
 

@@ -227,8 +227,14 @@ class Runner:
 
     def setup(self) -> None:
         """Load plans and build controllers (file I/O and gain solves), before the clock runs."""
+        delay_s = float(getattr(self.backend, "actuation_delay_s", 0.0))
         for node in self.tree.iterate():
-            node.setup(model=self.model, ladder=self.ladder)
+            node.setup(
+                model=self.model,
+                ladder=self.ladder,
+                control_period_s=self.period_s,
+                actuation_delay_s=delay_s,
+            )
         self._setup_done = True
 
     def _initialise_blackboard(self) -> None:

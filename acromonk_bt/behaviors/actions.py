@@ -23,6 +23,7 @@ from acromonk_bt.behaviors.params import ANGLE, DURATION, PAUSE, RATE, Param
 from acromonk_bt.behaviors.validation import NodeCheck, check_swing
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
 from acromonk_bt.control.plans import gap_plan_paths, gap_plans_folder, load_plan, plan_support
+from acromonk_bt.control.rollout import DEFAULT_CONTROL_RATE_HZ
 from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.hooks import HookGeometry
 from acromonk_bt.ladder import Ladder
@@ -322,9 +323,14 @@ class Swing(AcromonkBehaviour):
         }
 
     def setup(self, **kwargs: object) -> None:
-        """Load every plan and build its controllers (file I/O, gain solves)."""
+        """Load every plan and build its controllers (file I/O, gain solves), for the
+        backend's control period and actuation delay (the runner's; default 300 Hz, none)."""
         model, ladder = kwargs["model"], kwargs["ladder"]
         assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
+        period_s = kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
+        delay_s = kwargs.get("actuation_delay_s", 0.0)
+        assert isinstance(period_s, float) and isinstance(delay_s, float)
+        timing = {"control_period_s": period_s, "actuation_delay_s": delay_s}
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
         self._shell_rest_yz = shell_rest_yz(model, ladder.radius_m)
@@ -345,6 +351,7 @@ class Swing(AcromonkBehaviour):
                 support,
                 self.hook_1_plan_for_both,
                 self.torque_limit_nm,
+                **timing,
             )
             controller.reset(plan)  # any per-plan solve (TVLQR gains) happens here, once
             self._plans[key] = plan
@@ -352,7 +359,7 @@ class Swing(AcromonkBehaviour):
             self._pinned[support] = model.pinned(support)
             if self.hold_s > 0.0:
                 hold = make_controller(
-                    "pd", model, support, self.hook_1_plan_for_both, self.torque_limit_nm
+                    "pd", model, support, self.hook_1_plan_for_both, self.torque_limit_nm, **timing
                 )
                 hold.reset(plan)
                 self._holds[key] = hold

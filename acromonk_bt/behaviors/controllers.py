@@ -45,10 +45,19 @@ def make_controller(
     support: Support,
     use_hook_1_plan_for_both: bool,
     torque_limit_nm: float,
+    control_period_s: float = 1.0 / registry.DEFAULT_CONTROL_RATE_HZ,
+    actuation_delay_s: float = 0.0,
 ) -> Controller:
-    """Build controller ``name`` for swings hanging from ``support``."""
+    """Build controller ``name`` for swings hanging from ``support``, ticked every
+    ``control_period_s``, its torque taking effect ``actuation_delay_s`` after the reading."""
     if name in _EXTRA:
         return _EXTRA[name](robot, support, use_hook_1_plan_for_both, torque_limit_nm)
     return registry.make_controller(
-        name, robot, support, use_hook_1_plan_for_both, torque_limit_nm=torque_limit_nm
+        name,
+        robot,
+        support,
+        use_hook_1_plan_for_both,
+        torque_limit_nm=torque_limit_nm,
+        control_rate_hz=1.0 / control_period_s,
+        actuation_delay_s=actuation_delay_s,
     )

@@ -29,9 +29,13 @@ CONTROLLER_KINDS = ("pd", "tvlqr", "feedforward", "rl")
 
 
 def pd_gains_for(
-    robot: RobotModel, support: Support, control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ
+    robot: RobotModel,
+    support: Support,
+    control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ,
+    actuation_delay_s: float = 0.0,
 ) -> PDGains:
-    """The paper's gains, with Kd lowered where the elbow needs it to stay stable.
+    """The paper's gains, with Kd lowered where the elbow needs it to stay stable, and Kp
+    where the torque takes effect late (``DELAYED_KP_NM_RAD``).
 
     The bound is Kd T b <= 2 * KD_MARGIN for the elbow's mobility b. Pinned, hanging from
     hook_2 (the motor arm swings, its mass at the elbow) b peaks at 473 /(kg m^2), hook_1
@@ -41,6 +45,8 @@ def pd_gains_for(
     (chatter at the 3 N m limit), 1.5 -> 1.27, 1.0 -> 0.40, 0.75 -> 0.30, 0.5 -> 0.29.
     """
     gains = PDGains()
+    if actuation_delay_s > 0.0 and gains.kp_nm_rad > DELAYED_KP_NM_RAD:
+        gains = replace(gains, kp_nm_rad=DELAYED_KP_NM_RAD)
     period_s = 1.0 / control_rate_hz
     floating = 2.0 * KD_MARGIN / (period_s * _floating_mobility(robot.urdf_path))
     limit = min(kd_limit_nms_rad(robot.pinned(support), period_s), floating)
@@ -54,6 +60,16 @@ def pd_gains_for(
         limit,
     )
     return replace(gains, kd_nms_rad=limit)
+
+
+# Kp for a delayed torque (the hardware loop: one control period). The PD then acts on the
+# state predicted with the pinned model (control/pd.py), exact for a pinned hook; a hook
+# that slides in its groove has up to 4.7x the pinned elbow mobility from hook_1 (800 vs
+# 171 /(kg m^2)), and the prediction's error grows with Kp. Measured in the scene,
+# forward_5x with one period of latency, seeds 0-9: Kp 100 chatters at the 3 N m limit in
+# the hook_1 swings (energy up to 22.0 J against 15.7 J undelayed, RMS torque error up to
+# 0.46 N m); Kp 50: 15.8 J, 0.14 N m, RMS elbow error 1.8 mrad (undelayed Kp 100: 1.2).
+DELAYED_KP_NM_RAD = 50.0
 
 
 @functools.lru_cache(maxsize=4)
@@ -82,17 +98,30 @@ def make_controller(
     tvlqr_weights: TVLQRWeights | None = None,
     closest_point_window_s: float | None = None,
     control_rate_hz: float = DEFAULT_CONTROL_RATE_HZ,
+    actuation_delay_s: float = 0.0,
 ) -> Controller:
     """A controller for swings hanging from ``support``, ticked at ``control_rate_hz``.
 
-    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support. TVLQR uses
+    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support; with an
+    ``actuation_delay_s`` it acts on the state predicted for when its torque takes effect.
+    TVLQR uses
     ``tvlqr_weights`` as given, else ``SCENE_TVLQR_WEIGHTS``, and linearizes the
     model of the support whose plan it tracks: ``support``'s own, or hook_1's under the
     authors' approach (one plan and one gain schedule for both arms).
     """
     if kind == "pd":
-        gains = pd_gains if pd_gains is not None else pd_gains_for(robot, support, control_rate_hz)
-        return PDController(gains, torque_limit_nm)
+        gains = (
+            pd_gains
+            if pd_gains is not None
+            else pd_gains_for(robot, support, control_rate_hz, actuation_delay_s)
+        )
+        return PDController(
+            gains,
+            torque_limit_nm,
+            model=robot.pinned(support),
+            actuation_delay_s=actuation_delay_s,
+            control_period_s=1.0 / control_rate_hz,
+        )
     if kind == "tvlqr":
         model = robot.pinned(plan_support(support, use_hook_1_plan_for_both))
         weights = tvlqr_weights if tvlqr_weights is not None else SCENE_TVLQR_WEIGHTS

@@ -146,6 +146,9 @@ class HwBackend:
     ) -> None:
         self.config = config
         self.control_period_s = config.control.period_s
+        # the torque computed from a reply goes out with the next tick's frame (one CAN
+        # cycle per tick, as the authors' loop): it takes effect one period after the reading
+        self.actuation_delay_s = self.control_period_s
         self.convention = MotorConvention(config.motor.direction)
         self.robot = model if model is not None else RobotModel()
         self.ladder = ladder if ladder is not None else default_ladder(config)

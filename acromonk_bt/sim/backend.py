@@ -107,6 +107,8 @@ class SimBackend:
         self.data = self.scene.new_data()
         self._scratch = self.scene.new_data()
         self._latency_steps = round(cfg.actuator.latency_s / physics_dt)
+        # from a reading to the torque computed from it taking effect (controllers predict)
+        self.actuation_delay_s = self._latency_steps * physics_dt
         self._commands: deque[float] = deque()
         self._sensors = SensorSuite(
             self.model,
