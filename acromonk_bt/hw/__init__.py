@@ -30,6 +30,13 @@ __all__ = [
 ]
 
 
+def plant_priority(loop_priority: int) -> int:
+    """The virtual plant's SCHED_FIFO priority: one below the loop's, so that the plant's
+    physics never holds off a tick (a robot costs its controller nothing) and still runs
+    ahead of the machine's other work; 0 (normal scheduling) when the loop's is 0 or 1."""
+    return loop_priority - 1 if loop_priority > 1 else 0
+
+
 def plant_spec(
     config: HwConfig, model: RobotModel | None = None, ladder: Ladder | None = None
 ) -> PlantSpec:
@@ -43,7 +50,7 @@ def plant_spec(
         urdf_path=model.urdf_path if model is not None else None,
         elbow_vel_noise_rad_s=config.motor.velocity_noise_rad_s,
         gyro_noise_rad_s=config.imu.gyro_noise_rad_s,
-        realtime_priority=config.control.realtime_priority,
+        realtime_priority=plant_priority(config.control.realtime_priority),
     )
 
 

@@ -51,7 +51,7 @@ from acromonk_bt.hw.safety import (
     check_torque_request,
     gravity_angle_rad,
 )
-from acromonk_bt.hw.scheduling import back_to_normal, raise_to_realtime
+from acromonk_bt.hw.scheduling import back_to_normal, process_thread_ids, raise_to_realtime
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import IMU_FRAME, RobotModel, motor_sign, wrap_angle
 
@@ -153,7 +153,11 @@ class HwBackend:
         self.robot = model if model is not None else RobotModel()
         self.ladder = ladder if ladder is not None else default_ladder(config)
         self._loop = asyncio.new_event_loop()
+        threads_before = process_thread_ids()
         self._transport = transport if transport is not None else make_transport(config)
+        # the transport's native threads (a pi3hat router's), raised with the loop
+        self._transport_threads = tuple(process_thread_ids() - threads_before)
+        self._realtime_threads: tuple[int, ...] = ()
         self._imu = imu if imu is not None else make_imu(config)
         self._r_imu_board = mounting_rotation(config.imu.mounting_rpy_deg)
         self._controller = moteus.Controller(
@@ -183,8 +187,6 @@ class HwBackend:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         """Stop the motor, check the robot hangs still where the first node expects it."""
         self._install_signal_handlers()
-        if not self._realtime:
-            self._realtime = raise_to_realtime(self.config.control.realtime_priority, "hw loop")
         # Everything allocated so far leaves the garbage collector's view: a full collection
         # over a large heap stalls a tick by tens of ms; the run's own garbage stays collected.
         gc.freeze()
@@ -200,6 +202,11 @@ class HwBackend:
         self._torque_request_nm = self._torque_sent_nm = 0.0
         self._start_s = time.monotonic()
         frames, values = self._wait_for_rest()
+        if not self._realtime:  # after the first cycles: python-can's receive thread runs
+            self._realtime_threads = self._loop_thread_ids()
+            self._realtime = raise_to_realtime(
+                self.config.control.realtime_priority, "hw loop", self._realtime_threads
+            )
         frame = frames[-1]
         self._guard(lambda: self._check_pose(initial, frame))
         self._frame = frame
@@ -363,7 +370,7 @@ class HwBackend:
             self._log.close()
             self._restore_signal_handlers()
             if self._realtime:
-                back_to_normal()
+                back_to_normal(self._realtime_threads)
             if self._switch_interval_s is not None:
                 sys.setswitchinterval(self._switch_interval_s)
             gc.unfreeze()
@@ -482,6 +489,15 @@ class HwBackend:
             log.warning("stop command sent, no reply within %.2f s", _STOP_TIMEOUT_S)
         except Exception as exc:  # the watchdog still stops the motor
             log.error("could not send the stop command: %s", exc)
+
+    def _loop_thread_ids(self) -> tuple[int, ...]:
+        """The threads raised with the loop: every Python thread (they share the GIL: one
+        at normal priority, preempted by other work while holding it, stalls the loop for
+        as long) and the transport's native threads. Not the process's other native
+        threads (a recording's encoders): under SCHED_FIFO at the loop's priority they
+        would hold it off a core, and they never hold the GIL."""
+        python = (t.native_id for t in threading.enumerate() if t.native_id is not None)
+        return tuple(dict.fromkeys((*python, *self._transport_threads)))
 
     def _shorten_receive_polls(self) -> None:
         """python-can's receive thread polls the bus with a 1 s timeout, so closing it waits

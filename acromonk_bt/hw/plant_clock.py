@@ -62,10 +62,11 @@ class PlantDriver(Protocol):
 class PlantSpec:
     """What the plant process builds: ``kind`` ``pinned`` or ``mujoco`` on ``ladder``.
 
-    It runs at the loop's real-time priority, if any. The MuJoCo scene's encoder-rate and gyro
-    noise are the figures the hardware config gives
-    for the robot's sensors (its other channels as ``realistic_sensors``), so the pre-start
-    check's bound and the virtual robot agree. The pinned model has ideal sensors.
+    It runs under SCHED_FIFO at ``realtime_priority`` (0: normal scheduling; from a config,
+    one below the loop's: ``acromonk_bt.hw.plant_priority``). The MuJoCo scene's encoder-rate
+    and gyro noise are the figures the hardware config gives for the robot's sensors (its
+    other channels as ``realistic_sensors``), so the pre-start check's bound and the virtual
+    robot agree. The pinned model has ideal sensors.
     """
 
     kind: str
@@ -74,7 +75,7 @@ class PlantSpec:
     urdf_path: Path | None = None
     elbow_vel_noise_rad_s: float = 0.05
     gyro_noise_rad_s: float = 0.03
-    realtime_priority: int = 0  # SCHED_FIFO for the plant process, as for the loop
+    realtime_priority: int = 0
 
     @property
     def held_until_commanded(self) -> bool:

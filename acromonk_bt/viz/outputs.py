@@ -94,6 +94,7 @@ class RunOutputs:
     stream: rr.RecordingStream | None
     recording: Path | None
     timeline: str = "sim_time"
+    live: bool = False  # a viewer watches the run as it happens
 
     @classmethod
     def create(
@@ -106,7 +107,7 @@ class RunOutputs:
         folder = new_run_folder(runs_dir)
         timeline = "sim_time" if simulated else "time"
         if not (record or spawn):
-            return cls(folder, None, None, timeline)
+            return cls(folder, None, None, timeline, spawn)
         import rerun as rr  # ~1 s to import: only for a run that records or streams
 
         from acromonk_bt.viz.blueprint import run_blueprint
@@ -122,10 +123,16 @@ class RunOutputs:
             stream.set_sinks(*sinks, default_blueprint=blueprint)
         else:
             stream.save(recording, default_blueprint=blueprint)
-        return cls(folder, stream, recording, timeline)
+        return cls(folder, stream, recording, timeline, spawn)
 
     def recorder(self, backend: object) -> Recorder | None:
-        """The runner's recorder; with simulation truth when ``backend`` is the sim."""
+        """The runner's recorder; with simulation truth when ``backend`` is the sim.
+
+        On hardware with no live viewer the ticks are sent after the run: rerun's encoding
+        holds the GIL the control loop's threads share, for milliseconds at a time (measured
+        on the virtual robot beside two CPU burners: ticks up to 24 ms late while it
+        streamed every 0.25 s, under 1 ms without it).
+        """
         if self.stream is None:
             return None
         from acromonk_bt.sim.backend import SimBackend
@@ -133,7 +140,9 @@ class RunOutputs:
         from acromonk_bt.viz.truth import SimTruth
 
         truth = SimTruth(backend) if isinstance(backend, SimBackend) else None
-        return Recorder(self.stream, timeline=self.timeline, truth=truth)
+        simulated = self.timeline == "sim_time"
+        flush_period_s = 0.25 if simulated or self.live else None
+        return Recorder(self.stream, self.timeline, truth, flush_period_s)
 
     def finish(self, result: RunResult, title: str) -> None:
         """Close the stream, write ``joints.png`` and say where everything is."""

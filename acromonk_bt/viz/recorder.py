@@ -99,7 +99,9 @@ class Recorder:
         stream: a ``rr.RecordingStream`` of its own (not the global one).
         timeline: name of the backend clock's timeline (``sim_time``; ``time`` on hardware).
         truth: per-tick simulation truth, drawn and compared with the estimate.
-        flush_period_s: how often the worker thread sends the ticks logged so far (wall s).
+        flush_period_s: how often the worker thread sends the ticks logged so far (wall s);
+            None: no worker, everything is sent by ``finish`` (a hardware loop's deadline:
+            rerun's encoding holds the GIL the loop's threads share for milliseconds).
     """
 
     def __init__(
@@ -107,7 +109,7 @@ class Recorder:
         stream: rr.RecordingStream,
         timeline: str = "sim_time",
         truth: SimTruth | None = None,
-        flush_period_s: float = 0.25,
+        flush_period_s: float | None = 0.25,
     ) -> None:
         self.stream = stream
         self.timeline = timeline
@@ -134,8 +136,9 @@ class Recorder:
             self.truth.allocate(log_.capacity)
         self._log_static(log_, ladder.radius_m)
         self._stop.clear()
-        self._thread = threading.Thread(target=self._worker, name="rerun-recorder", daemon=True)
-        self._thread.start()
+        if self.flush_period_s is not None:
+            self._thread = threading.Thread(target=self._worker, name="rerun-recorder", daemon=True)
+            self._thread.start()
 
     def on_tick(self, log_: TickLog) -> None:
         if self.truth is not None:
