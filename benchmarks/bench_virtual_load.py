@@ -1,14 +1,17 @@
-"""The virtual robot flies forward_5x in real time, idle and beside CPU-bound processes.
+"""The virtual robot flies shipped missions in real time, idle and beside CPU-bound processes.
 
-Each mission is ``acromonk run --backend hw --hw-config configs/virtual.yaml --seed S``, as a
-user types it (a process of its own, recording on), once on the machine as it is and once
-with ``--burners`` processes spinning on the CPU beside it (started here, stopped after).
-The table gives, per seed and condition, whether the mission completed, its ticks, the
-ticks whose command went out later than the robot's 2 ms deadline margin (configs/robot.yaml;
-the virtual config stops at 20 ms) and the latest one, from the backend's tick log.
+Each flight is ``acromonk run --backend hw --hw-config configs/virtual.yaml --tree T --seed S
+[--controller C]``, as a user types it (a process of its own, recording on), once on the
+machine as it is ("idle") and once with ``--burners`` processes spinning on the CPU beside
+it ("loaded", started and stopped here). Per flight: whether the mission completed, the
+largest commanded torque, the ticks that started later than the robot's 2 ms deadline
+margin (configs/robot.yaml; the virtual config stops at its own margin), the latest tick
+start and CAN cycle, from the backend's tick log, and the machine's 1-minute load average
+when the flight ended (on a shared machine "idle" is only as idle as the others let it be).
 
-Run: ``.venv/bin/python benchmarks/bench_virtual_load.py [--seeds 0-9] [--controller tvlqr]``
-(about 45 s per mission: 31 s of mission in real time plus start-up).
+Run: ``.venv/bin/python benchmarks/bench_virtual_load.py`` (forward_5x, pd and tvlqr, seeds
+0-9, idle and loaded: about 30 min); ``--trees single_bf,backward_3x --controllers pd
+--seeds 0-2 --conditions idle`` for others.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
+import os
 import signal
 import subprocess
 import sys
@@ -32,13 +37,18 @@ BURNER = "while True:\n    pass\n"
 
 @dataclass(frozen=True)
 class Flight:
-    seed: int
+    tree: str
+    controller: str
     condition: str
+    seed: int
     exit_code: int
     bars_advanced: int
     ticks: int
+    max_torque_nm: float
     late_ticks: int
     max_late_s: float
+    max_cycle_s: float
+    load_1min: float
     stop: str
 
 
@@ -51,12 +61,22 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
+def _column(rows: list[dict[str, str]], key: str) -> list[float]:
+    return [float(r[key]) for r in rows if r.get(key) and int(r["tick"]) > 0]
+
+
 def fly(
-    seed: int, condition: str, config: Path, folder: Path, record: bool, controller: str | None
+    tree: str,
+    controller: str,
+    condition: str,
+    seed: int,
+    config: Path,
+    folder: Path,
+    record: bool,
 ) -> Flight:
-    """One mission through the CLI; its outcome and the tick log's lateness."""
-    log_path = folder / f"hw_{condition}_{seed}.csv"
-    json_path = folder / f"run_{condition}_{seed}.json"
+    """One mission through the CLI; its outcome and the tick log's torques and lateness."""
+    stem = f"{tree}_{controller}_{condition}_{seed}"
+    log_path, json_path = folder / f"hw_{stem}.csv", folder / f"run_{stem}.json"
     command = [
         sys.executable,
         "-m",
@@ -66,6 +86,8 @@ def fly(
         "hw",
         "--hw-config",
         str(config),
+        "--tree",
+        str(ROOT / "trees" / f"{tree}.yaml"),
         "--seed",
         str(seed),
         "--hw-log",
@@ -77,26 +99,33 @@ def fly(
     ]
     if not record:
         command.append("--no-record")
-    if controller is not None:
+    if controller != "mission":
         command += ["--controller", controller]
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    load_1min = os.getloadavg()[0]
     report = json.loads(json_path.read_text()) if json_path.exists() else {}
     rows: list[dict[str, str]] = []
     if log_path.exists():
         with log_path.open(newline="") as f:
             rows = list(csv.DictReader(f))
-    late = [float(r["late_s"]) for r in rows if r["late_s"] and int(r["tick"]) > 0]
+    late = _column(rows, "late_s")
+    torques = _column(rows, "torque_request_nm") + _column(rows, "torque_sent_nm")
     events = [r["event"] for r in rows if r["event"] not in ("", "reset", "closed")]
     stderr = done.stderr.strip().splitlines()
     stop = events[-1] if events else (stderr[-1] if done.returncode not in (0, 1) else "")
     return Flight(
-        seed=seed,
+        tree=tree,
+        controller=controller,
         condition=condition,
+        seed=seed,
         exit_code=done.returncode,
         bars_advanced=int(report.get("bars_advanced", 0)),
         ticks=len(late),
+        max_torque_nm=max(map(abs, torques), default=math.nan),
         late_ticks=sum(v > ROBOT_MARGIN_S for v in late),
-        max_late_s=max(late, default=float("nan")),
+        max_late_s=max(late, default=math.nan),
+        max_cycle_s=max(_column(rows, "cycle_s"), default=math.nan),
+        load_1min=load_1min,
         stop=stop,
     )
 
@@ -112,69 +141,136 @@ def stop_burners(burners: list[subprocess.Popen]) -> None:
         burner.wait()
 
 
+def _ms(value_s: float) -> str:
+    return f"{value_s * 1e3:.2f}"
+
+
+def print_flights(flights: list[Flight]) -> None:
+    print_table(
+        [
+            "tree",
+            "controller",
+            "condition",
+            "seed",
+            "success",
+            "bars",
+            "max |tau| N m",
+            f"ticks late > {ROBOT_MARGIN_S * 1e3:.0f} ms",
+            "max late ms",
+            "max cycle ms",
+            "load 1 min",
+            "stop",
+        ],
+        [
+            [
+                f.tree,
+                f.controller,
+                f.condition,
+                str(f.seed),
+                "yes" if f.exit_code == 0 else "no",
+                str(f.bars_advanced),
+                f"{f.max_torque_nm:.2f}",
+                f"{f.late_ticks}/{f.ticks}",
+                _ms(f.max_late_s),
+                _ms(f.max_cycle_s),
+                f"{f.load_1min:.2f}",
+                f.stop,
+            ]
+            for f in flights
+        ],
+    )
+
+
+def print_summary(flights: list[Flight]) -> None:
+    groups: dict[tuple[str, str, str], list[Flight]] = {}
+    for f in flights:
+        groups.setdefault((f.tree, f.controller, f.condition), []).append(f)
+    rows = []
+    for (tree, controller, condition), group in groups.items():
+        loads = [f.load_1min for f in group]
+        rows.append(
+            [
+                tree,
+                controller,
+                condition,
+                f"{sum(f.exit_code == 0 for f in group)}/{len(group)}",
+                f"{max(f.max_torque_nm for f in group):.2f}",
+                _ms(max(f.max_late_s for f in group)),
+                _ms(max(f.max_cycle_s for f in group)),
+                f"{min(loads):.2f}-{max(loads):.2f}",
+            ]
+        )
+    print_table(
+        [
+            "tree",
+            "controller",
+            "condition",
+            "completed",
+            "max |tau| N m",
+            "max late ms",
+            "max cycle ms",
+            "load 1 min",
+        ],
+        rows,
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=parse_seeds, default=parse_seeds("0-1"), help="0-1")
+    parser.add_argument("--trees", default="forward_5x", help="shipped missions (forward_5x)")
+    parser.add_argument(
+        "--controllers", default="pd,tvlqr", help="pd, tvlqr or 'mission' (pd,tvlqr)"
+    )
+    parser.add_argument("--seeds", type=parse_seeds, default=parse_seeds("0-9"), help="0-9")
     parser.add_argument("--burners", type=int, default=2, help="CPU-bound processes (2)")
     parser.add_argument(
         "--conditions", default="idle,loaded", help="idle, loaded or both (idle,loaded)"
     )
     parser.add_argument("--config", type=Path, default=ROOT / "configs" / "virtual.yaml")
     parser.add_argument("--no-record", action="store_true", help="fly without recordings")
-    parser.add_argument("--controller", help="pd or tvlqr (default: the mission's, pd)")
+    parser.add_argument("--keep", type=Path, help="keep the tick logs and reports here")
     args = parser.parse_args()
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # the burners stop in `finally`
+    trees = [t.strip() for t in args.trees.split(",")]
+    controllers = [c.strip() for c in args.controllers.split(",")]
     conditions = [c.strip() for c in args.conditions.split(",")]
     flights: list[Flight] = []
     with tempfile.TemporaryDirectory() as tmp:
+        folder = args.keep if args.keep is not None else Path(tmp)
+        folder.mkdir(parents=True, exist_ok=True)
         for condition in conditions:
             burners = burning(args.burners) if condition == "loaded" else []
             try:
-                for seed in args.seeds:
-                    flight = fly(
-                        seed, condition, args.config, Path(tmp), not args.no_record, args.controller
-                    )
-                    flights.append(flight)
-                    print(
-                        f"{condition} seed {seed}: exit {flight.exit_code}, "
-                        f"{flight.bars_advanced} bars {flight.stop}",
-                        flush=True,
-                    )
+                for tree in trees:
+                    for controller in controllers:
+                        for seed in args.seeds:
+                            flight = fly(
+                                tree,
+                                controller,
+                                condition,
+                                seed,
+                                args.config,
+                                folder,
+                                not args.no_record,
+                            )
+                            flights.append(flight)
+                            print(
+                                f"{tree} {controller} {condition} seed {seed}: exit "
+                                f"{flight.exit_code}, {flight.bars_advanced} bars, load "
+                                f"{flight.load_1min:.2f} {flight.stop}",
+                                flush=True,
+                            )
             finally:
                 stop_burners(burners)
     print()
     print(
-        f"forward_5x ({args.controller or 'its controller'}) over the virtual moteus "
-        f"({args.config.name}), loaded = {args.burners} CPU-bound processes beside it"
+        f"Shipped missions over the virtual moteus ({args.config.name}), recording "
+        f"{'off' if args.no_record else 'on'}; loaded = {args.burners} CPU-bound processes "
+        f"beside it; load 1 min = the machine's load average as each flight ended"
     )
-    print_table(
-        [
-            "condition",
-            "seed",
-            "success",
-            "bars",
-            "ticks",
-            f"late > {ROBOT_MARGIN_S * 1e3:.0f} ms",
-            "max late (ms)",
-            "stop",
-        ],
-        [
-            [
-                f.condition,
-                str(f.seed),
-                "yes" if f.exit_code == 0 else "no",
-                str(f.bars_advanced),
-                str(f.ticks),
-                str(f.late_ticks),
-                f"{f.max_late_s * 1e3:.2f}",
-                f.stop,
-            ]
-            for f in flights
-        ],
-    )
-    for condition in conditions:
-        mine = [f for f in flights if f.condition == condition]
-        print(f"{condition}: {sum(f.exit_code == 0 for f in mine)}/{len(mine)} completed")
+    print_flights(flights)
+    print()
+    print_summary(flights)
 
 
 if __name__ == "__main__":
