@@ -26,8 +26,9 @@ control:
   # the virtual device's thread up to a few ms late (benchmarks/bench_can.py), so the
   # virtual bus tolerates 20 ms; the fault tests check the monitor itself.
   deadline_margin_s: 0.02
-  # SCHED_FIFO for the loop and the plant where permitted (root, CAP_SYS_NICE, ulimit -r):
-  # on a machine busy with other work, normal scheduling delays the loop by tens of ms
+  # SCHED_FIFO for the loop and (at 9) the plant where permitted (root, CAP_SYS_NICE,
+  # ulimit -r): on a machine busy with other work, normal scheduling delays the loop by
+  # tens of ms
   realtime_priority: 10
 start:
   rest_window_s: 0.2           # the pre-start rates: RMS over this window against the limit
