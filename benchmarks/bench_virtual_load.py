@@ -8,6 +8,8 @@ largest commanded torque, the ticks that started later than the robot's 2 ms dea
 margin (configs/robot.yaml; the virtual config stops at its own margin), the latest tick
 start and CAN cycle, from the backend's tick log, and the machine's 1-minute load average
 when the flight ended (on a shared machine "idle" is only as idle as the others let it be).
+Beside the flights a thread that only sleeps to 300 Hz ticks under SCHED_FIFO measures the
+machine's own stalls (a virtual machine's host can stop it too): the loop cannot beat those.
 
 Run: ``.venv/bin/python benchmarks/bench_virtual_load.py`` (forward_5x, pd and tvlqr, seeds
 0-9, idle and loaded: about 30 min); ``--trees single_bf,backward_3x --controllers pd
@@ -25,6 +27,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,6 +36,24 @@ from acromonk_bt.commands.common import print_table
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT_MARGIN_S = 0.002  # configs/robot.yaml's deadline margin
 BURNER = "while True:\n    pass\n"
+# The machine's own stalls: a thread that only sleeps to 300 Hz ticks under SCHED_FIFO (where
+# permitted) and prints its latest wake-up when stopped. What it sees, the loop cannot beat.
+SLEEPER = """
+import json, os, signal, sys, time
+try:
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+except (AttributeError, PermissionError):
+    pass
+late = []
+signal.signal(signal.SIGTERM, lambda *_: (print(json.dumps(late)), sys.exit(0)))
+period, tick = 1.0 / 300.0, time.monotonic()
+while True:
+    tick += period
+    time.sleep(max(0.0, tick - time.monotonic()))
+    behind = time.monotonic() - tick
+    if behind > 0.002:
+        late.append(behind)
+"""
 
 
 @dataclass(frozen=True)
@@ -128,6 +149,27 @@ def fly(
         load_1min=load_1min,
         stop=stop,
     )
+
+
+@dataclass(frozen=True)
+class Stalls:
+    """What the sleeper saw during one condition: wake-ups later than 2 ms, the latest."""
+
+    condition: str
+    late_wakeups: int
+    max_late_s: float
+    duration_s: float
+
+
+def start_sleeper() -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-c", SLEEPER], stdout=subprocess.PIPE, text=True)
+
+
+def stop_sleeper(sleeper: subprocess.Popen, condition: str, started_s: float) -> Stalls:
+    sleeper.terminate()
+    out, _ = sleeper.communicate(timeout=10)
+    late = json.loads(out or "[]")
+    return Stalls(condition, len(late), max(late, default=0.0), time.monotonic() - started_s)
 
 
 def burning(count: int) -> list[subprocess.Popen]:
@@ -235,11 +277,13 @@ def main() -> None:
     controllers = [c.strip() for c in args.controllers.split(",")]
     conditions = [c.strip() for c in args.conditions.split(",")]
     flights: list[Flight] = []
+    stalls: list[Stalls] = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = args.keep if args.keep is not None else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
         for condition in conditions:
             burners = burning(args.burners) if condition == "loaded" else []
+            sleeper, started_s = start_sleeper(), time.monotonic()
             try:
                 for tree in trees:
                     for controller in controllers:
@@ -261,6 +305,7 @@ def main() -> None:
                                 flush=True,
                             )
             finally:
+                stalls.append(stop_sleeper(sleeper, condition, started_s))
                 stop_burners(burners)
     print()
     print(
@@ -271,6 +316,16 @@ def main() -> None:
     print_flights(flights)
     print()
     print_summary(flights)
+    print()
+    print("The machine's own stalls: a SCHED_FIFO thread that only sleeps to 300 Hz ticks,")
+    print("beside the flights (what it sees is the host's, not the loop's)")
+    print_table(
+        ["condition", "minutes", "wake-ups > 2 ms late", "latest ms"],
+        [
+            [s.condition, f"{s.duration_s / 60:.1f}", str(s.late_wakeups), _ms(s.max_late_s)]
+            for s in stalls
+        ],
+    )
 
 
 if __name__ == "__main__":
