@@ -32,6 +32,10 @@ control:
   realtime_priority: 10
 start:
   rest_window_s: 0.2           # the pre-start rates: RMS over this window against the limit
+  # placed at Z (arms straight down) the scene's robot swings about its equilibrium (the
+  # free elbow sags to -0.085 rad) for ~9 s before the window's RMS is at rest: a robot just
+  # hung on its bar is waited for, as an operator would (B and F are at rest at once)
+  rest_timeout_s: 15.0
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
 estop:
