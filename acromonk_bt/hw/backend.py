@@ -157,7 +157,6 @@ class HwBackend:
         self._transport = transport if transport is not None else make_transport(config)
         # the transport's native threads (a pi3hat router's), raised with the loop
         self._transport_threads = tuple(process_thread_ids() - threads_before)
-        self._realtime_threads: tuple[int, ...] = ()
         self._imu = imu if imu is not None else make_imu(config)
         self._r_imu_board = mounting_rotation(config.imu.mounting_rpy_deg)
         self._controller = moteus.Controller(
@@ -187,6 +186,10 @@ class HwBackend:
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         """Stop the motor, check the robot hangs still where the first node expects it."""
         self._install_signal_handlers()
+        if not self._realtime:  # threads started from here on (python-can's) inherit it
+            self._realtime = raise_to_realtime(
+                self.config.control.realtime_priority, "hw loop", self._loop_thread_ids()
+            )
         # Everything allocated so far leaves the garbage collector's view: a full collection
         # over a large heap stalls a tick by tens of ms; the run's own garbage stays collected.
         gc.freeze()
@@ -202,11 +205,6 @@ class HwBackend:
         self._torque_request_nm = self._torque_sent_nm = 0.0
         self._start_s = time.monotonic()
         frames, values = self._wait_for_rest()
-        if not self._realtime:  # after the first cycles: python-can's receive thread runs
-            self._realtime_threads = self._loop_thread_ids()
-            self._realtime = raise_to_realtime(
-                self.config.control.realtime_priority, "hw loop", self._realtime_threads
-            )
         frame = frames[-1]
         self._guard(lambda: self._check_pose(initial, frame))
         self._frame = frame
@@ -370,7 +368,7 @@ class HwBackend:
             self._log.close()
             self._restore_signal_handlers()
             if self._realtime:
-                back_to_normal(self._realtime_threads)
+                back_to_normal(self._loop_thread_ids())
             if self._switch_interval_s is not None:
                 sys.setswitchinterval(self._switch_interval_s)
             gc.unfreeze()
