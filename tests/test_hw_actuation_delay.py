@@ -1,7 +1,8 @@
-"""PD when its torque takes effect one control period after the reading (the hardware loop).
+"""PD and TVLQR when their torque takes effect one control period after the reading.
 
-The hardware backend sends each torque with the next tick's frame, so the elbow loop runs
-with one period of delay; PD then acts on the state predicted for when its torque lands.
+The hardware backend sends each torque with the next tick's frame, so the loop runs with
+one period of delay; the controllers then act on the state predicted for when their torque
+lands (``Controller.compensate_delay``).
 """
 
 from __future__ import annotations
@@ -65,7 +66,8 @@ def test_one_period_of_delay_breaks_the_paper_pd_and_the_prediction_restores_it(
     # a limit cycle at the torque limit to the plan's end instead of tracking: tens of mrad
     # off (the plan's own torque is 0.3 N m)
     assert np.abs(us[-100:]).max() == 3.0 and np.abs(xs[-100:, 1] - ref[-100:, 1]).max() > 0.02
-    predicting = PDController(gains, torque_limit_nm=3.0, model=model, actuation_delay_s=PERIOD_S)
+    predicting = PDController(gains, torque_limit_nm=3.0)
+    predicting.compensate_delay(model, PERIOD_S, PERIOD_S)
     xs, us = delayed_rollout(predicting, model, plan, x0)
     # a 0.05 rad start error closed within 0.2 s, then on the plan to a few mrad (Kp = 100)
     late = slice(round(0.2 / PERIOD_S), None)
@@ -79,17 +81,13 @@ def test_the_prediction_integrates_the_torques_already_sent_in_order(robot):
     newer for a whole one; the reference is read at the time the new torque lands."""
     model = robot.pinned(Support.HOOK_1)
     plan = feasible_plan(model, X_BR0, duration_s=1.0)
-    controller = PDController(
-        PDGains(kp_nm_rad=10.0, kd_nms_rad=0.1),
-        torque_limit_nm=3.0,
-        model=model,
-        actuation_delay_s=1.5 * PERIOD_S,
-    )
+    controller = PDController(PDGains(kp_nm_rad=10.0, kd_nms_rad=0.1), torque_limit_nm=3.0)
+    controller.compensate_delay(model, 1.5 * PERIOD_S, PERIOD_S)
     controller.reset(plan)
     x = plan.x0
     u_old = controller.torque(0.0, x)
     u_new = controller.torque(PERIOD_S, x)
-    predicted = controller.predicted_state(x)
+    predicted = controller.delay.predicted(x)
     expected = rk4_step(model, rk4_step(model, x, u_old, 0.5 * PERIOD_S), u_new, PERIOD_S)
     np.testing.assert_allclose(predicted, expected, rtol=0, atol=1e-12)
     t_s = 2 * PERIOD_S
@@ -102,7 +100,7 @@ def test_the_prediction_integrates_the_torques_already_sent_in_order(robot):
 
 def test_without_a_delay_the_law_is_the_papers():
     controller = make_controller("pd", RobotModel(), Support.HOOK_1)
-    assert controller.actuation_delay_s == 0.0 and controller.gains.kp_nm_rad == 100.0
+    assert controller.delay is None and controller.gains.kp_nm_rad == 100.0
     plan = load_plan("BF", Support.HOOK_1)
     controller.reset(plan)
     x = plan.state(0.5) + np.array([0.0, 0.01, 0.0, 0.0])
@@ -146,3 +144,21 @@ def test_a_bf_in_the_scene_with_one_period_of_latency_lands_without_chatter():
     # undelayed, the BF's RMS torque error is 0.15 N m; one period late without the
     # prediction 0.26-0.28 N m (seeds 0-2), the elbow ringing about the plan
     assert result.swing_metrics[0].rms_torque_nm < 0.2
+
+
+def test_a_compensated_tvlqr_one_period_late_flies_the_undelayed_swing(robot):
+    """On the exact model the prediction gives back the undelayed loop: the delayed run
+    follows the undelayed one to within the prediction's one RK4 step per period."""
+    from acromonk_bt.control.tvlqr import TVLQRController
+
+    model = robot.pinned(Support.HOOK_1)
+    plan = feasible_plan(model, X_BR0, duration_s=1.0)
+    x0 = plan.x0 + np.array([0.02, 0.05, 0.0, 0.0])
+    undelayed, _ = delayed_rollout(TVLQRController(model), model, plan, x0, delay_ticks=0)
+    compensated = TVLQRController(model)
+    compensated.compensate_delay(model, PERIOD_S, PERIOD_S)
+    delayed, _ = delayed_rollout(compensated, model, plan, x0)
+    # shifted by the period the torques arrive late: state k of the delayed run is state k
+    # of the undelayed one, the first period (no torque yet) aside: 0.7 mrad measured;
+    # uncompensated, the same delay puts it 4.8 mrad off
+    assert np.abs(delayed[1:, :2] - undelayed[1:, :2]).max() < 2e-3

@@ -14,11 +14,15 @@ from __future__ import annotations
 import logging
 import math
 from abc import ABC, abstractmethod
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from acromonk_bt.trajectory import InvalidTrajectoryError, Trajectory
+
+if TYPE_CHECKING:
+    from acromonk_bt.control.delay import ActuationDelay
+    from acromonk_bt.model import PinnedModel
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +52,14 @@ class Controller(ABC):
         self._ready = False
         self._prepared_for: Trajectory | None = None
         self._prepared = False
+        self.delay: ActuationDelay | None = None
+
+    def compensate_delay(self, model: PinnedModel, delay_s: float, period_s: float) -> None:
+        """Act on the state predicted with ``model`` for when the torque takes effect,
+        ``delay_s`` after the reading (``control.delay``), against the plan at that time."""
+        from acromonk_bt.control.delay import ActuationDelay  # it steps the model (rollout)
+
+        self.delay = ActuationDelay(model, delay_s, period_s)
 
     def reset(self, trajectory: Trajectory | None) -> None:
         """Start a swing along ``trajectory`` (None for controllers that need no plan).
@@ -69,6 +81,8 @@ class Controller(ABC):
             self._prepared_for, self._prepared = trajectory, True
         self.trajectory = trajectory
         self.last_fault = None
+        if self.delay is not None:
+            self.delay.reset()
         self._on_reset(trajectory)
         self._ready = True
 
@@ -80,11 +94,18 @@ class Controller(ABC):
         if x.shape != (4,):
             raise ValueError(f"state must be [q1, q2, dq1, dq2], got shape {x.shape}")
         if not (math.isfinite(t_s) and np.isfinite(x).all()):
-            return self._fault(f"non-finite input t={t_s}, x={x.tolist()}")
+            return self._sent(self._fault(f"non-finite input t={t_s}, x={x.tolist()}"))
+        if self.delay is not None:
+            x, t_s = self.delay.predicted(x), t_s + self.delay.delay_s
         tau = float(self._compute(t_s, x))
         if not math.isfinite(tau):
-            return self._fault(f"{type(self).__name__} computed {tau} at t={t_s:.4f} s")
-        return min(max(tau, -self.torque_limit_nm), self.torque_limit_nm)
+            return self._sent(self._fault(f"{type(self).__name__} computed {tau} at t={t_s:.4f} s"))
+        return self._sent(min(max(tau, -self.torque_limit_nm), self.torque_limit_nm))
+
+    def _sent(self, torque_nm: float) -> float:
+        if self.delay is not None:
+            self.delay.sent(torque_nm)
+        return torque_nm
 
     @property
     def finished(self) -> bool:

@@ -12,16 +12,13 @@ A torque that takes effect ``actuation_delay_s`` after the reading it was comput
 (the hardware loop sends it at the next tick: one control period) breaks that loop: with
 the paper's Kp, no Kd keeps the sampled elbow stable (the delay adds a pole at 0 and the
 phase lag of ``Kp`` alone at ``sqrt(Kp b)`` is ~40 deg). The controller then acts on the
-state predicted at the time its torque takes effect, integrated with the support's model
-under the torques already sent, against the plan at that time: for an exact model the
-loop is the undelayed one again.
+state predicted for the time its torque takes effect (``Controller.compensate_delay``).
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,7 +26,6 @@ import numpy as np
 import pinocchio as pin
 
 from acromonk_bt.control.base import DEFAULT_TORQUE_LIMIT_NM, Controller
-from acromonk_bt.control.rollout import DEFAULT_CONTROL_RATE_HZ, rk4_step
 from acromonk_bt.control.schedule import DEFAULT_SCHEDULE_PERIOD_S, Schedule, sampled_plan
 from acromonk_bt.model import PinnedModel
 from acromonk_bt.trajectory import Trajectory
@@ -87,73 +83,24 @@ def kd_limit_nms_rad(model: PinnedModel, period_s: float, margin: float = KD_MAR
 
 
 class PDController(Controller):
-    """Elbow PD along the plan; the shoulder is left to the swing's passive dynamics.
-
-    Args:
-        gains: Kp, Kd (the paper's by default).
-        torque_limit_nm: saturation of the returned torque.
-        schedule_period_s: the plan's sampling grid.
-        model: the pinned model of the support, for the prediction; needed when
-            ``actuation_delay_s`` > 0.
-        actuation_delay_s: from the reading to the torque taking effect, s; 0: at once.
-        control_period_s: how long each returned torque is held (the backend's period).
-    """
+    """Elbow PD along the plan; the shoulder is left to the swing's passive dynamics."""
 
     def __init__(
         self,
         gains: PDGains | None = None,
         torque_limit_nm: float = DEFAULT_TORQUE_LIMIT_NM,
         schedule_period_s: float = DEFAULT_SCHEDULE_PERIOD_S,
-        model: PinnedModel | None = None,
-        actuation_delay_s: float = 0.0,
-        control_period_s: float = 1.0 / DEFAULT_CONTROL_RATE_HZ,
     ) -> None:
         super().__init__(torque_limit_nm)
-        if not (math.isfinite(actuation_delay_s) and actuation_delay_s >= 0.0):
-            raise ValueError(f"actuation_delay_s = {actuation_delay_s}: must be finite and >= 0")
-        if not (math.isfinite(control_period_s) and control_period_s > 0.0):
-            raise ValueError(f"control_period_s = {control_period_s}: must be positive")
-        if actuation_delay_s > 0.0 and model is None:
-            raise ValueError("a PD controller with an actuation delay needs the support's model")
         self.gains = gains if gains is not None else PDGains()
         self.schedule_period_s = schedule_period_s
-        self.model = model
-        self.actuation_delay_s = float(actuation_delay_s)
-        self.control_period_s = float(control_period_s)
         self._schedule: Schedule | None = None
-        # the torques sent but not yet in effect, oldest first (the one in effect now first)
-        self._in_flight_nm: deque[float] = deque(
-            maxlen=math.ceil(actuation_delay_s / control_period_s - 1e-9)
-        )
 
     def _prepare(self, trajectory: Trajectory | None) -> None:
         times, states, inputs = sampled_plan(trajectory, self.schedule_period_s)
         self._schedule = Schedule(times, np.column_stack([states[:, 1], states[:, 3], inputs]))
 
-    def _on_reset(self, trajectory: Trajectory | None) -> None:
-        # what the previous node sent is unknown here: taken as none (one period's error)
-        self._in_flight_nm.extend([0.0] * (self._in_flight_nm.maxlen or 0))
-
-    def torque(self, t_s: float, x: np.ndarray) -> float:
-        tau = super().torque(t_s, x)
-        if self._in_flight_nm.maxlen:
-            self._in_flight_nm.append(tau)
-        return tau
-
-    def predicted_state(self, x: np.ndarray) -> np.ndarray:
-        """``x`` carried ``actuation_delay_s`` ahead under the torques already sent."""
-        # the oldest is in effect for what is left of the delay beyond the newer ones' periods
-        period_s, n = self.control_period_s, len(self._in_flight_nm)
-        dt_s = self.actuation_delay_s - (n - 1) * period_s
-        for u_nm in self._in_flight_nm:
-            x = rk4_step(self.model, x, u_nm, dt_s)
-            dt_s = period_s
-        return x
-
     def _compute(self, t_s: float, x: np.ndarray) -> float:
-        if self.actuation_delay_s > 0.0:
-            x = self.predicted_state(x)
-            t_s += self.actuation_delay_s
         q2_ref, dq2_ref, u_ref = self._schedule.at(t_s)
         g = self.gains
         return g.kp_nm_rad * (q2_ref - x[1]) + g.kd_nms_rad * (dq2_ref - x[3]) + u_ref

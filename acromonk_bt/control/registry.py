@@ -102,12 +102,12 @@ def make_controller(
 ) -> Controller:
     """A controller for swings hanging from ``support``, ticked at ``control_rate_hz``.
 
-    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support; with an
-    ``actuation_delay_s`` it acts on the state predicted for when its torque takes effect.
-    TVLQR uses
+    PD uses ``pd_gains`` as given, else ``pd_gains_for`` the support. TVLQR uses
     ``tvlqr_weights`` as given, else ``SCENE_TVLQR_WEIGHTS``, and linearizes the
     model of the support whose plan it tracks: ``support``'s own, or hook_1's under the
-    authors' approach (one plan and one gain schedule for both arms).
+    authors' approach (one plan and one gain schedule for both arms). With an
+    ``actuation_delay_s`` both act on the state predicted, with the model of the support
+    that holds, for when their torque takes effect (``Controller.compensate_delay``).
     """
     if kind == "pd":
         gains = (
@@ -115,17 +115,14 @@ def make_controller(
             if pd_gains is not None
             else pd_gains_for(robot, support, control_rate_hz, actuation_delay_s)
         )
-        return PDController(
-            gains,
-            torque_limit_nm,
-            model=robot.pinned(support),
-            actuation_delay_s=actuation_delay_s,
-            control_period_s=1.0 / control_rate_hz,
+        return _delayed(
+            PDController(gains, torque_limit_nm), robot, support, control_rate_hz, actuation_delay_s
         )
     if kind == "tvlqr":
         model = robot.pinned(plan_support(support, use_hook_1_plan_for_both))
         weights = tvlqr_weights if tvlqr_weights is not None else SCENE_TVLQR_WEIGHTS
-        return TVLQRController(model, weights, closest_point_window_s, torque_limit_nm)
+        tvlqr = TVLQRController(model, weights, closest_point_window_s, torque_limit_nm)
+        return _delayed(tvlqr, robot, support, control_rate_hz, actuation_delay_s)
     if kind == "feedforward":
         return FeedforwardController(torque_limit_nm)
     if kind == "rl":
@@ -133,3 +130,15 @@ def make_controller(
     raise UsageError(
         "controller", f"unknown kind {kind!r}", "one of " + ", ".join(CONTROLLER_KINDS)
     )
+
+
+def _delayed(
+    controller: Controller,
+    robot: RobotModel,
+    support: Support,
+    control_rate_hz: float,
+    actuation_delay_s: float,
+) -> Controller:
+    if actuation_delay_s > 0.0:
+        controller.compensate_delay(robot.pinned(support), actuation_delay_s, 1.0 / control_rate_hz)
+    return controller
