@@ -223,6 +223,11 @@ def print_flights(flights: list[Flight]) -> None:
     )
 
 
+def _finite_max(values) -> float:
+    """The largest finite value (a flight stopped before its first tick has none)."""
+    return max((v for v in values if math.isfinite(v)), default=math.nan)
+
+
 def print_summary(flights: list[Flight]) -> None:
     groups: dict[tuple[str, str, str], list[Flight]] = {}
     for f in flights:
@@ -236,9 +241,9 @@ def print_summary(flights: list[Flight]) -> None:
                 controller,
                 condition,
                 f"{sum(f.exit_code == 0 for f in group)}/{len(group)}",
-                f"{max(f.max_torque_nm for f in group):.2f}",
-                _ms(max(f.max_late_s for f in group)),
-                _ms(max(f.max_cycle_s for f in group)),
+                f"{_finite_max(f.max_torque_nm for f in group):.2f}",
+                _ms(_finite_max(f.max_late_s for f in group)),
+                _ms(_finite_max(f.max_cycle_s for f in group)),
                 f"{min(loads):.2f}-{max(loads):.2f}",
             ]
         )
