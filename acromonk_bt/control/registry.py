@@ -63,7 +63,7 @@ def pd_gains_for(
 
 
 # Kp for a delayed torque (the hardware loop: one control period). The PD then acts on the
-# state predicted with the pinned model (control/pd.py), exact for a pinned hook; a hook
+# state predicted with the pinned model (control/delay.py), exact for a pinned hook; a hook
 # that slides in its groove has up to 4.7x the pinned elbow mobility from hook_1 (800 vs
 # 171 /(kg m^2)), and the prediction's error grows with Kp. Measured in the scene,
 # forward_5x with one period of latency, seeds 0-9: Kp 100 chatters at the 3 N m limit in
