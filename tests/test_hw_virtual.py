@@ -204,11 +204,12 @@ def test_prestart_without_imu(rig):
     backend.close()
 
 
-def _shipped_virtual(**control: float) -> HwConfig:
+def _shipped_virtual(start: dict | None = None, **control: float) -> HwConfig:
     """configs/virtual.yaml (the MuJoCo plant, its sensor noise, 300 Hz) on a fresh channel."""
     raw = yaml.safe_load(VIRTUAL_YAML.read_text())
     raw["bus"]["channel"] = _channel()
     raw["control"].update(control)
+    raw["start"].update(start or {})
     if "deadline_margin_s" in control:  # the watchdog must outlast a period plus the margin
         raw["motor"]["watchdog_timeout_s"] = 2.0 * control["deadline_margin_s"]
     return parse_hw_config(raw, where=str(VIRTUAL_YAML))
@@ -238,8 +239,10 @@ def test_the_virtual_robot_at_rest_starts_on_every_seed():
 
 def test_a_robot_swinging_on_its_bar_is_refused():
     """Released 0.2 rad from rest on its bar, the scene's robot swings through the window
-    (the plant runs on its own clock from the reset): refused, the motor never commanded."""
-    config = _shipped_virtual()
+    (the plant runs on its own clock from the reset): refused, the motor never commanded.
+    The default 1 s of waiting: virtual.yaml waits 15 s, within which the scene's swing
+    dies out (as a robot hung on its bar by hand settles) and the start is allowed."""
+    config = _shipped_virtual(start={"rest_timeout_s": 1.0})
     swinging = InitialCondition(fixed_point=None, x=(0.2, 0.0, 0.0, 0.0))
     backend, device = open_virtual(config, ladder=FORWARD_LADDER)
     try:
