@@ -26,11 +26,16 @@ control:
   # the virtual device's thread up to a few ms late (benchmarks/bench_can.py), so the
   # virtual bus tolerates 20 ms; the fault tests check the monitor itself.
   deadline_margin_s: 0.02
-  # SCHED_FIFO for the loop and the plant where permitted (root, CAP_SYS_NICE, ulimit -r):
-  # on a machine busy with other work, normal scheduling delays the loop by tens of ms
+  # SCHED_FIFO for the loop and (at 9) the plant where permitted (root, CAP_SYS_NICE,
+  # ulimit -r): on a machine busy with other work, normal scheduling delays the loop by
+  # tens of ms
   realtime_priority: 10
 start:
   rest_window_s: 0.2           # the pre-start rates: RMS over this window against the limit
+  # placed at Z (arms straight down) the scene's robot swings about its equilibrium (the
+  # free elbow sags to -0.085 rad) for ~9 s before the window's RMS is at rest: a robot just
+  # hung on its bar is waited for, as an operator would (B and F are at rest at once)
+  rest_timeout_s: 15.0
   pose_tolerance_rad: 0.35
   ladder_spacing_m: 0.34
 estop:

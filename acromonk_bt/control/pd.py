@@ -7,6 +7,12 @@ is the stabilizing form.
 Sampled at period T with the torque held, PD on an elbow of mobility b = (M^-1)_22 is stable
 only for Kp T / 2 < Kd < 2 / (T b) (Jury test of the sampled double integrator); beyond it
 the elbow chatters at the torque limit. ``kd_limit_nms_rad`` gives the bound for a model.
+
+A torque that takes effect ``actuation_delay_s`` after the reading it was computed from
+(the hardware loop sends it at the next tick: one control period) breaks that loop: with
+the paper's Kp, no Kd keeps the sampled elbow stable (the delay adds a pole at 0 and the
+phase lag of ``Kp`` alone at ``sqrt(Kp b)`` is ~40 deg). The controller then acts on the
+state predicted for the time its torque takes effect (``Controller.compensate_delay``).
 """
 
 from __future__ import annotations

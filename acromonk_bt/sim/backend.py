@@ -108,6 +108,8 @@ class SimBackend:
         self.data = self.scene.new_data()
         self._scratch = self.scene.new_data()
         self._latency_steps = round(cfg.actuator.latency_s / physics_dt)
+        # from a reading to the torque computed from it taking effect (controllers predict)
+        self.actuation_delay_s = self._latency_steps * physics_dt
         self._commands: deque[float] = deque()
         self._torque_noise_nm = cfg.actuator.torque_noise_std_nm
         self._sensors = SensorSuite(
