@@ -49,6 +49,18 @@ def test_defaults_fill_in_and_replace_checks(tmp_path: Path):
         c.replace(ladder_spacing_m=-1.0)
 
 
+def test_duration_bounds_scale_the_time_step_with_the_knots(tmp_path: Path):
+    """With min/max_duration_s the interval bounds are those over n_knots - 1: 40 knots
+    allow the same durations as 20 (the authors' per-interval 0.1 s gave T >= 3.9 s)."""
+    path = tmp_path / "bf.yaml"
+    path.write_text(GOOD + "min_duration_s: 0.5\nmax_duration_s: 8.0\n")
+    for n in (20, 40, 61):
+        lo, hi = load_config(path).replace(n_knots=n).time_step_bounds_s()
+        assert (lo * (n - 1), hi * (n - 1)) == pytest.approx((0.5, 8.0))
+    path.write_text(GOOD)
+    assert load_config(path).time_step_bounds_s() == (0.1, 0.8)  # the authors' intervals
+
+
 @pytest.mark.parametrize(
     ("text", "expected"),
     [
@@ -65,6 +77,8 @@ def test_defaults_fill_in_and_replace_checks(tmp_path: Path):
         (GOOD.replace("1.456502]", "1.456502, 0]"), "key 'x0'.*not a list of 4"),
         (GOOD + "state_limit: [0.5, 2.9, 10, 10]\n", r"key 'x0'\[0\] = -0.631562 is outside"),
         (GOOD + "max_time_step_s: 0.05\n", "max_time_step_s"),
+        (GOOD + "min_duration_s: 0\n", "key 'min_duration_s' = 0.0 must be positive"),
+        (GOOD + "min_duration_s: 4\nmax_duration_s: 3\n", "time-step bounds cross"),
         (
             GOOD + "initial_guess_plan_by_support: {hook_3: BF.hook_1.yaml}\n",
             "key 'initial_guess_plan_by_support'",

@@ -3,7 +3,10 @@
 As Drake's DirectCollocation: N knots with states and inputs, equal free time steps h,
 cubic Hermite state (knot slopes f(x_k, u_k)), first-order-hold input, the dynamics
 enforced at each segment's midpoint, the running cost by the trapezoid rule over the
-knots. Limits and bar clearance hold at knots and midpoints.
+knots. The state limits hold on the whole spline (the Bezier hull of each cubic), the
+input's at the knots (linear between them); the groove's bar clearance and the hook
+shell's hold at the knots, at fixed fractions of each segment and at the poses the planner
+adds where the 1 kHz samples dip (``shell_dips``, ``with_shell_points``).
 """
 
 from __future__ import annotations
@@ -149,7 +152,7 @@ def straight_line_guess(config: TrajoptConfig, duration_s: float) -> InitialGues
     n = config.n_knots
     s = np.linspace(0.0, 1.0, n)[:, None]
     x = (1.0 - s) * np.asarray(config.x0) + s * np.asarray(config.xf)
-    h = np.clip(duration_s / (n - 1), config.min_time_step_s, config.max_time_step_s)
+    h = np.clip(duration_s / (n - 1), *config.time_step_bounds_s())
     return InitialGuess(float(h), x, np.zeros(n))
 
 
@@ -162,11 +165,16 @@ class SwingProblem:
         support: Support = Support.HOOK_1,
         robot: RobotModel | None = None,
         dynamics: SymbolicDynamics | None = None,
+        shell_points: tuple[tuple[int, float], ...] = (),
     ) -> None:
         self.support = Support(support)
         self.config = config = config.for_support(self.support)
         robot = robot if robot is not None else RobotModel(damping=config.damping)
+        self.robot = robot
         self.dynamics = dynamics if dynamics is not None else symbolic_dynamics(robot, support)
+        # (segment, fraction) poses where the shell's clearance is also imposed: added by
+        # the planner where the 1 kHz samples dip between the evenly spaced checks
+        self.shell_points = tuple(shell_points)
         self.bars_yz = bar_positions_yz(config, robot.reach_m)
         self.bar_radius_m = Ladder((0.0, config.ladder_spacing_m)).radius_m
         self.outline_rest_yz = shell_rest_yz(robot, self.bar_radius_m)
@@ -204,6 +212,14 @@ class SwingProblem:
             )
             pts = shell.map(poses.shape[1])(poses)
             outline = [cs.sum1((pts - cs.DM(bar).reshape((2, 1))) ** 2).T for bar in self.bars_yz]
+            # the added poses last, each with both bars, so that a problem with more of them
+            # extends this one's constraint vector (polish pads the multipliers)
+            for k, frac in self.shell_points:
+                pose = _hermite(frac, X[:, k], F[:, k], X[:, k + 1], F[:, k + 1], h)[:2]
+                pts = shell(pose)
+                outline += [
+                    cs.sum1((pts - cs.DM(bar).reshape((2, 1))) ** 2).T for bar in self.bars_yz
+                ]
         g = cs.vertcat(
             cs.vec(defect),
             cs.vec(hull),
@@ -221,8 +237,9 @@ class SwingProblem:
         n_outline = sum(o.numel() for o in outline)
         self._n_defect = n_defect
         self._clearance = slice(n_defect + n_hull, n_defect + n_hull + n_knot_clear + n_inner_clear)
-        radii = self._shell_radii_m() if outline else []
+        radii = self._shell_radii_m() * (1 + len(self.shell_points)) if outline else []
         shell_lb = [np.full(o.numel(), r**2) for o, r in zip(outline, radii, strict=True)]
+        self._n_g = int(g.numel())
         self._lbg = np.concatenate(
             [
                 np.zeros(n_defect),
@@ -251,8 +268,9 @@ class SwingProblem:
         lbU, ubU = np.full(n, -c.torque_limit_nm), np.full(n, c.torque_limit_nm)
         if c.zero_initial_torque:
             lbU[0] = ubU[0] = 0.0
-        self._lbw = np.concatenate([[c.min_time_step_s], lbX.ravel(), lbU])
-        self._ubw = np.concatenate([[c.max_time_step_s], ubX.ravel(), ubU])
+        h_lo, h_hi = c.time_step_bounds_s()
+        self._lbw = np.concatenate([[h_lo], lbX.ravel(), lbU])
+        self._ubw = np.concatenate([[h_hi], ubX.ravel(), ubU])
 
     def shell_clearance_m(self, q: np.ndarray) -> np.ndarray:
         """Gap (m) between the swing hook's shell and each bar's surface at ``q``, per bar."""
@@ -271,6 +289,49 @@ class SwingProblem:
         ends = np.minimum(self.shell_clearance_m(c.x0), self.shell_clearance_m(c.xf))
         gaps = np.minimum(c.hook_clearance_m or 0.0, np.maximum(ends, 0.0))
         return [self.bar_radius_m + SHELL_RADIUS_M + g for g in gaps]
+
+    def required_shell_gap_m(self) -> np.ndarray:
+        """Per bar, the gap the shell keeps from the bar's surface at the checks (m)."""
+        return (
+            np.asarray(self._shell_radii_m()) - self.bar_radius_m - HookGeometry().capsule_radius_m
+        )
+
+    def shell_gaps_m(self, solution: CollocationSolution, rate_hz: float) -> tuple:
+        """Sample times (s) and the shell's gap to each bar's surface there, (M, 2) m."""
+        samples = solution.trajectory().resampled(rate_hz)
+        shell = hook_outline_function(self.dynamics.swing_hook_yz, self.outline_rest_yz)
+        points = np.asarray(shell.map(len(samples.time_s))(samples.x[:, :2].T))
+        m = self.outline_rest_yz.shape[0]
+        yz = points.reshape(2, len(samples.time_s), m)
+        gaps = [np.min(np.hypot(yz[0] - bar[0], yz[1] - bar[1]), axis=1) for bar in self.bars_yz]
+        surface = self.bar_radius_m + HookGeometry().capsule_radius_m
+        return samples.time_s, np.column_stack(gaps) - surface
+
+    def shell_dips(
+        self, solution: CollocationSolution, rate_hz: float, tolerance_m: float
+    ) -> tuple[tuple[int, float], ...]:
+        """Per segment where the sampled shell comes more than ``tolerance_m`` closer to a
+        bar than the checks allow, the (segment, fraction) of its deepest sample."""
+        if self.config.hook_clearance_m is None:
+            return ()
+        time_s, gaps = self.shell_gaps_m(solution, rate_hz)
+        shortfall = np.max(self.required_shell_gap_m() - gaps, axis=1)
+        h = float(solution.time_s[1] - solution.time_s[0])
+        segment = np.minimum((time_s / h).astype(int), self.config.n_knots - 2)
+        dips = []
+        for k in np.unique(segment[shortfall > tolerance_m]):
+            inside = np.flatnonzero(segment == k)
+            worst = inside[np.argmax(shortfall[inside])]
+            dips.append((int(k), float(np.clip(time_s[worst] / h - k, 0.0, 1.0))))
+        return tuple(dips)
+
+    def with_shell_points(self, points: tuple[tuple[int, float], ...]) -> SwingProblem:
+        """This problem with the shell's clearance also imposed at ``points``."""
+        problem = SwingProblem(
+            self.config, self.support, self.robot, self.dynamics, self.shell_points + points
+        )
+        problem.set_clearance_margin(self.clearance_margin_m)
+        return problem
 
     def set_clearance_margin(self, margin_m: float) -> None:
         """Impose ``bar_clearance_m + margin_m`` at the check points from the next solve on."""
@@ -310,6 +371,7 @@ class SwingProblem:
         if start.warm_start is None:
             raise ValueError("polish() needs a solution of this problem")
         w0, lam_x, lam_g = start.warm_start
+        lam_g = np.concatenate([lam_g, np.zeros(self._n_g - lam_g.size)])  # added shell poses
         args = {"x0": w0, "lam_x0": lam_x, "lam_g0": lam_g, "lbx": self._lbw, "ubx": self._ubw}
         return self._run(self._warm, args, self._lbg, self._ubg)
 

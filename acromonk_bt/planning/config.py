@@ -38,8 +38,13 @@ class TrajoptConfig:
     )
     torque_limit_nm: float = 3.0
     n_knots: int = 20
+    # Bounds of each knot interval (the authors': at 20 knots T >= 1.9 s) ...
     min_time_step_s: float = 0.1
     max_time_step_s: float = 0.8
+    # ... or of the whole duration, when set: the interval bounds are then these over
+    # n_knots - 1, so that the knot count chooses the resolution and never the duration.
+    min_duration_s: float | None = None
+    max_duration_s: float | None = None
     zero_initial_torque: bool = True
     # Hold T at each guess's duration in the first stage: with W = 0 a free T runs to its
     # lower bound from any straight line, held durations reach other (cheaper) swings.
@@ -64,6 +69,15 @@ class TrajoptConfig:
     initial_guess_plan_by_support: dict[str, str] | None = None
     # Poses between two knots where the shell's clearance is imposed (evenly spaced).
     hook_checks_per_segment: int = 3
+
+    def time_step_bounds_s(self) -> tuple[float, float]:
+        """(lower, upper) bound of each knot interval h, s."""
+        lo, hi = self.min_time_step_s, self.max_time_step_s
+        if self.min_duration_s is not None:
+            lo = self.min_duration_s / (self.n_knots - 1)
+        if self.max_duration_s is not None:
+            hi = self.max_duration_s / (self.n_knots - 1)
+        return lo, hi
 
     def for_support(self, support: str) -> TrajoptConfig:
         """This config with x0 and xf for hanging from ``support`` (its x0_by_support and
@@ -179,7 +193,7 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             values[key] = _per_support(where, key, value)
         elif key == "initial_guess_plan_by_support":
             values[key] = _guess_plans(where, key, value)
-        elif key in ("hook_clearance_m", "spacing_behind_m"):
+        elif key in ("hook_clearance_m", "spacing_behind_m", "min_duration_s", "max_duration_s"):
             values[key] = None if value is None else _number(where, key, value)
         elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
             if not isinstance(value, bool):
@@ -220,6 +234,17 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
         raise UsageError(
             where,
             f"key 'max_time_step_s' = {c.max_time_step_s} < min_time_step_s = {c.min_time_step_s}",
+        )
+    for key in ("min_duration_s", "max_duration_s"):
+        value = getattr(c, key)
+        if value is not None and value <= 0.0:
+            raise UsageError(where, f"key '{key}' = {value} must be positive")
+    lo, hi = c.time_step_bounds_s()
+    if hi < lo:
+        raise UsageError(
+            where,
+            f"the time-step bounds cross: {lo:.4g} s > {hi:.4g} s",
+            "check min_duration_s/max_duration_s (or min/max_time_step_s)",
         )
     if c.spacing_behind_m is not None and c.spacing_behind_m <= 0.0:
         raise UsageError(where, f"key 'spacing_behind_m' = {c.spacing_behind_m} must be positive")

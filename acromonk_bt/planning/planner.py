@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,10 +22,16 @@ from acromonk_bt.planning.store import knot_splines, read_sidecar
 from acromonk_bt.planning.verify import SAMPLE_RATE_HZ, PlanCheck, check_plan
 from acromonk_bt.resources import resource_path
 
-# The hook can cut a bar's circle between two clearance checks: raise the clearance at the
-# checks by the shortfall seen on the 1 kHz samples (plus a step) and re-solve, a few times.
-_CLEARANCE_ROUNDS = 4
+log = logging.getLogger(__name__)
+
+# The hook can cut a bar's circle between two clearance checks, and its shell can dip
+# between the shell's checks: per round, raise the groove's clearance at the checks by the
+# shortfall seen on the 1 kHz samples (plus a step), add a shell check at the deepest
+# sample of each segment that dips more than _SHELL_TOLERANCE_M under hook_clearance_m,
+# and re-solve from the last solution, until the samples keep both.
+_CLEARANCE_ROUNDS = 8
 _CLEARANCE_STEP_M = 2e-4
+_SHELL_TOLERANCE_M = 5e-4
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,7 +81,7 @@ def plan_guess(config: TrajoptConfig, meta: dict[str, Any]) -> InitialGuess:
     u_nm = np.array([plan.input(t) for t in time_s])
     if config.zero_initial_torque:
         u_nm[0] = 0.0
-    h = np.clip(plan.duration_s / (n - 1), config.min_time_step_s, config.max_time_step_s)
+    h = np.clip(plan.duration_s / (n - 1), *config.time_step_bounds_s())
     return InitialGuess(float(h), x, u_nm)
 
 
@@ -122,14 +129,22 @@ def optimize(
 def _clear_the_bars(
     problem: SwingProblem, final: CollocationSolution, runs: list[CollocationSolution]
 ) -> CollocationSolution:
-    """Raise the clearance until ``final``'s 1 kHz samples keep it, re-solving; time and
-    iterations are the totals over ``runs`` (all IPOPT calls) and these re-solves."""
+    """Refine and re-solve until ``final``'s 1 kHz samples keep the groove's clearance and
+    the shell's; time and iterations are the totals over ``runs`` (all IPOPT calls) and
+    these re-solves."""
     c = problem.config
     for _ in range(_CLEARANCE_ROUNDS):
-        gap_m = c.bar_clearance_m - problem.min_bar_distance_m(final, SAMPLE_RATE_HZ)
-        if not final.success or gap_m < 0.0:
+        if not final.success:
             break
-        problem.set_clearance_margin(problem.clearance_margin_m + gap_m + _CLEARANCE_STEP_M)
+        gap_m = c.bar_clearance_m - problem.min_bar_distance_m(final, SAMPLE_RATE_HZ)
+        dips = problem.shell_dips(final, SAMPLE_RATE_HZ, _SHELL_TOLERANCE_M)
+        if gap_m < 0.0 and not dips:
+            break
+        if dips:
+            log.info("%s: shell checks added at %d dips", c.behavior, len(dips))
+            problem = problem.with_shell_points(dips)
+        if gap_m >= 0.0:
+            problem.set_clearance_margin(problem.clearance_margin_m + gap_m + _CLEARANCE_STEP_M)
         runs.append(problem.polish(final))
         if not runs[-1].success:
             break
