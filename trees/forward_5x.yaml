@@ -7,13 +7,12 @@ version: 1
 name: forward_5x
 description: Five forward brachiations, support bar 1 -> 6, with recovery.
 include: [lib/brachiation.yaml]
-# pause_s: 1 s at rest in B before each BR. The BF plans start at the release state the
-# scene measures from rest; straight after a catch and support switch the robot still rocks,
-# the release comes out different and the next swing may miss (measured: without the pause
-# 8/10 seeds with pd and 7/10 with tvlqr complete the mission, with it 10/10 and 10/10).
-# reseat_s: 0.5 s closing the elbow after each support switch re-seats an old support hook a
-# landing left beside its groove (trees/lib/brachiation.yaml, docs/rl.md).
-params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
+# BR straight after each catch and support switch, as the robot flies it (paper Sec. V;
+# issue 16): no pause and no re-seat step. Measured on the 4.4 s BF plans (acromonk run
+# --tree trees/forward_5x.yaml --controller pd|tvlqr --seed 0..9): without either, pd and
+# tvlqr 10/10 (23.5 s), as with pause 1 s + re-seat 0.5 s (31.0 s); pause 0.1/0.3/1.0 s
+# without the re-seat 5/5 each (seeds 0-4, 24.0/25.0/28.5 s).
+params: {controller: pd, recovery_controller: tvlqr}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -28,6 +27,4 @@ root:
             forward_brachiation:
               controller: $controller
               recovery_controller: $recovery_controller
-              pause_s: $pause_s
-              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}
