@@ -11,7 +11,8 @@ include: [lib/brachiation.yaml]
 # issue 16): no pause and no re-seat step. Measured on the 4.4 s BF plans (acromonk run
 # --tree trees/forward_5x.yaml --controller pd|tvlqr --seed 0..9): without either, pd and
 # tvlqr 10/10 (23.5 s), as with pause 1 s + re-seat 0.5 s (31.0 s); pause 0.1/0.3/1.0 s
-# without the re-seat 5/5 each (seeds 0-4, 24.0/25.0/28.5 s).
+# without the re-seat 5/5 each (seeds 0-4, 24.0/25.0/28.5 s). Without the rest a BF can
+# start off its plan (pd seed 3: the 4th BF's elbow 1.9 rad/s slow, 3.0 N m at its start).
 params: {controller: pd, recovery_controller: tvlqr}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
