@@ -1,5 +1,5 @@
-"""A quick solve reproducing a committed plan (ZB hook_2 from hook_1's plan: 8 s); BF (its
-40-knot, 1.9 s plans take 200-450 IPOPT iterations, ~3 min) and the rest are slow tests."""
+"""Two quick solves reproducing the committed plans (BF hook_2: 6 s, hook_1 takes 20 s; ZB
+hook_2 from hook_1's plan: 8 s); the rest is in slow tests."""
 
 from __future__ import annotations
 
@@ -7,11 +7,7 @@ import numpy as np
 import pytest
 
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.planning.collocation import (
-    CollocationSolution,
-    SwingProblem,
-    straight_line_guess,
-)
+from acromonk_bt.planning.collocation import SwingProblem, straight_line_guess
 from acromonk_bt.planning.config import (
     BEHAVIORS,
     authors_config_path,
@@ -19,12 +15,11 @@ from acromonk_bt.planning.config import (
     load_config,
 )
 from acromonk_bt.planning.planner import plan_guess, plan_swing
-from acromonk_bt.planning.store import knot_splines, read_sidecar
+from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.planning.verify import residual_bound
 from acromonk_bt.resources import resource_path
 
 
-@pytest.mark.slow
 def test_bf_solve_reproduces_the_committed_plan():
     config = load_config(default_config_path("BF"))
     result = plan_swing(config, Support.HOOK_2)
@@ -90,45 +85,3 @@ def test_residual_shrinks_like_h_cubed():
         residual, _ = residual_bound(sol.trajectory(), pinned)
         worst.append(np.max(residual, axis=0))
     assert np.all(worst[1] < worst[0] / 4.0)
-
-
-def test_shell_checks_are_added_where_the_samples_dip():
-    """shell_dips names, per segment whose 1 kHz samples come closer to a bar than the
-    checks allow, the deepest sample; with_shell_points imposes the clearance there too,
-    its rows appended (both bars per pose) so that a solution's multipliers still fit."""
-    meta = read_sidecar(resource_path("trajectories", "BF.hook_1.yaml"))
-    plan = knot_splines(meta)
-    # a 40 mm shell clearance: far more than the plan keeps near the two bars
-    config = load_config(default_config_path("BF")).replace(
-        n_knots=len(plan.time_s), hook_clearance_m=0.04
-    )
-    problem = SwingProblem(config.replace(x0=list(plan.x0), xf=list(plan.xf)), Support.HOOK_1)
-    solution = CollocationSolution(
-        config=problem.config,
-        support=Support.HOOK_1,
-        time_s=plan.time_s,
-        x=plan.x,
-        u_nm=plan.u_nm,
-        xdot=plan.xdot,
-        status="Solve_Succeeded",
-        success=True,
-        iterations=0,
-        solve_time_s=0.0,
-        cost=0.0,
-        max_defect=0.0,
-    )
-    required = problem.required_shell_gap_m()
-    time_s, gaps = problem.shell_gaps_m(solution, 1000.0)
-    dips = problem.shell_dips(solution, 1000.0, 5e-4)
-    assert dips, "a 40 mm clearance is not kept by a plan made for 5 mm"
-    h = plan.time_s[1] - plan.time_s[0]
-    for k, frac in dips:
-        assert 0 <= k < len(plan.time_s) - 1 and 0.0 <= frac <= 1.0
-        in_segment = (time_s >= k * h) & (time_s <= (k + 1) * h)
-        worst = np.max(required - gaps[in_segment], axis=1)
-        assert worst.max() > 5e-4
-        t_dip = (k + frac) * h
-        assert abs(time_s[in_segment][np.argmax(worst)] - t_dip) < 1e-9
-    refined = problem.with_shell_points(dips)
-    rows_per_pose = 2 * len(problem.outline_rest_yz)  # every shell point, both bars
-    assert refined._n_g == problem._n_g + rows_per_pose * len(dips)

@@ -43,9 +43,6 @@ _WARM_OPTIONS = {
     "ipopt.warm_start_bound_push": 1e-9,
     "ipopt.warm_start_mult_bound_push": 1e-9,
     "ipopt.warm_start_slack_bound_push": 1e-9,
-    # from a relaxed solution whose shell cuts a bar the full problem of a fast (1.9 s,
-    # 40-knot) BF needed 300-600 iterations
-    "ipopt.max_iter": 600,
 }
 
 
@@ -223,15 +220,11 @@ class SwingProblem:
                 outline += [
                     cs.sum1((pts - cs.DM(bar).reshape((2, 1))) ** 2).T for bar in self.bars_yz
                 ]
-        # the relaxed problem's rows (dynamics, groove) first: its multipliers warm-start this
-        groove = cs.vertcat(
-            *(cs.vec(d[:, :n]) for d in bars),  # clearance at the knots
-            *(cs.vec(d[:, n:]) for d in bars),  # ... and between them
-        )
         g = cs.vertcat(
             cs.vec(defect),
-            groove,
             cs.vec(hull),
+            *(cs.vec(d[:, :n]) for d in bars),  # clearance at the knots
+            *(cs.vec(d[:, n:]) for d in bars),  # ... and between them
             *outline,  # the hook's shell off both bars
         )
         nlp = {"x": w, "f": cost, "g": g}
@@ -239,46 +232,36 @@ class SwingProblem:
         self._warm = cs.nlpsol("swing_warm", "ipopt", nlp, {**_IPOPT_OPTIONS, **_WARM_OPTIONS})
 
         x_lim = np.asarray(c.state_limit)
-        n_defect = defect.numel()
+        n_defect, n_hull = defect.numel(), hull.numel()
         n_knot_clear, n_inner_clear = 2 * n, 2 * inner.shape[1]
         n_outline = sum(o.numel() for o in outline)
         self._n_defect = n_defect
-        self._clearance = slice(n_defect, n_defect + n_knot_clear + n_inner_clear)
+        self._clearance = slice(n_defect + n_hull, n_defect + n_hull + n_knot_clear + n_inner_clear)
         radii = self._shell_radii_m() * (1 + len(self.shell_points)) if outline else []
         shell_lb = [np.full(o.numel(), r**2) for o, r in zip(outline, radii, strict=True)]
         self._n_g = int(g.numel())
         self._lbg = np.concatenate(
             [
                 np.zeros(n_defect),
-                np.zeros(n_knot_clear + n_inner_clear),
                 np.tile(-x_lim, hull.shape[1]),
+                np.zeros(n_knot_clear + n_inner_clear),
                 *shell_lb,
             ]
         )
         self._ubg = np.concatenate(
             [
                 np.zeros(n_defect),
-                np.full(n_knot_clear + n_inner_clear, np.inf),
                 np.tile(x_lim, hull.shape[1]),
-                np.full(n_outline, np.inf),
+                np.full(n_knot_clear + n_inner_clear + n_outline, np.inf),
             ]
         )
         self.set_clearance_margin(0.0)
-        # The relaxed problem: limits at the knots only, the groove's clearance, not the
-        # shell's (converges in a fraction of the iterations from a straight line). The
-        # groove's clearance makes its path go round the bars, not through them: from a
-        # path through a bar the shell's checks (~10^4 rows) were found infeasible. Its
-        # NLP leaves the shell out (its rows would be evaluated even unbounded).
-        self._relaxed = cs.nlpsol(
-            "swing_relaxed",
-            "ipopt",
-            {"x": w, "f": cost, "g": cs.vertcat(cs.vec(defect), groove)},
-            _IPOPT_OPTIONS,
-        )
-        self._relaxed_lbg = np.concatenate(
-            [np.zeros(n_defect), np.full(groove.numel(), c.bar_clearance_m**2)]
-        )
-        self._relaxed_ubg = np.concatenate([np.zeros(n_defect), np.full(groove.numel(), np.inf)])
+        # The relaxed problem: limits at the knots only, no clearance (converges in a
+        # fraction of the iterations from a straight line, which may pass through a bar).
+        self._relaxed_lbg = self._lbg.copy()
+        self._relaxed_ubg = self._ubg.copy()
+        self._relaxed_lbg[n_defect:] = -np.inf
+        self._relaxed_ubg[n_defect:] = np.inf
         lbX, ubX = np.tile(-x_lim, (n, 1)), np.tile(x_lim, (n, 1))
         lbX[0] = ubX[0] = c.x0
         lbX[-1] = ubX[-1] = c.xf
@@ -378,7 +361,7 @@ class SwingProblem:
             lbw[0] = ubw[0] = np.clip(guess.time_step_s, lbw[0], ubw[0])
         args = {"x0": w0, "lbx": lbw, "ubx": ubw}
         if relaxed:
-            return self._run(self._relaxed, args, self._relaxed_lbg, self._relaxed_ubg)
+            return self._run(self._cold, args, self._relaxed_lbg, self._relaxed_ubg)
         return self._run(self._cold, args, self._lbg, self._ubg)
 
     def polish(self, start: CollocationSolution) -> CollocationSolution:
