@@ -171,7 +171,11 @@ def test_bench_cli_writes_results_report_and_plots(tmp_path, capsys):
 
 def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
     command = [sys.executable, "-m", "acromonk_bt.cli", "bench", "--out", str(tmp_path)]
-    command += ["--trials", "8", "--scenarios", "sensor_noise", "--controllers", "pd,tvlqr"]
+    # 200 trials, minutes of work: the interrupt always lands mid-campaign (16 trials once
+    # finished before it on a quiet machine, and the test then saw exit 0)
+    total = 200
+    command += ["--trials", str(total // 2), "--scenarios", "sensor_noise"]
+    command += ["--controllers", "pd,tvlqr"]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     process = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
@@ -190,9 +194,9 @@ def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
     assert process.returncode == 130, err
     with results.open(encoding="utf-8") as handle:
         kept = list(csv.DictReader(handle))
-    assert 1 <= len(kept) < 16
-    assert f"interrupted: {len(kept)} of 16 trials ran" in out
-    assert f"{len(kept)} of 16 trials ran (interrupted)" in (
+    assert 1 <= len(kept) < total
+    assert f"interrupted: {len(kept)} of {total} trials ran" in out
+    assert f"{len(kept)} of {total} trials ran (interrupted)" in (
         results.parent / "report.md"
     ).read_text(encoding="utf-8")
 
