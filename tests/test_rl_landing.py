@@ -118,8 +118,7 @@ def _beside_the_groove(support: Support) -> tuple[float, float]:
 def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
     tmp_path, support: Support
 ) -> None:
-    """forward_brachiation's re-seat step (-1.5 N m for reseat_s after the support switch;
-    there_and_back flies it, forward_5x no longer does), flown as
+    """forward_5x's re-seat step (-1.5 N m for reseat_s after the support switch), flown as
     `acromonk run` flies it (EKF, the scene's sensor noise), from a landing that left the old
     support hook resting on its bar beside the groove, the elbow open: it slides the hook
     back in and closes the elbow onto B; without it, the hook stays out."""

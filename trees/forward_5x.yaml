@@ -7,13 +7,17 @@ version: 1
 name: forward_5x
 description: Five forward brachiations, support bar 1 -> 6, with recovery.
 include: [lib/brachiation.yaml]
-# BR straight after each catch and support switch, as the robot flies it (paper Sec. V;
-# issue 16): no pause and no re-seat step. Measured on the 4.4 s BF plans (acromonk run
-# --tree trees/forward_5x.yaml --controller pd|tvlqr --seed 0..9): without either, pd and
-# tvlqr 10/10 (23.5 s), as with pause 1 s + re-seat 0.5 s (31.0 s); pause 0.1/0.3/1.0 s
-# without the re-seat 5/5 each (seeds 0-4, 24.0/25.0/28.5 s). Without the rest a BF can
-# start off its plan (pd seed 3: the 4th BF's elbow 1.9 rad/s slow, 3.0 N m at its start).
-params: {controller: pd, recovery_controller: tvlqr}
+# pause_s: 1 s at rest in B before each BR; reseat_s: 0.5 s closing the elbow after each
+# support switch, which re-seats an old support hook a landing left beside its groove
+# (trees/lib/brachiation.yaml, docs/rl.md). The BF plans start at the release state the
+# scene measures from rest; straight after a catch the robot still rocks. Issue 16 asks for
+# BR straight after each catch. Measured without either step: in the undelayed simulation
+# pd and tvlqr 10/10 (23.5 s; acromonk run --seed 0..9), but on the virtual robot, whose
+# torque lands one period after its reading, tvlqr 2/10 idle (benchmarks/
+# bench_virtual_load.py: 8 stops at elbow rates 20.4-26.5 rad/s, in the 4th BF or earlier).
+# With both steps the virtual robot flies 10/10 (configs/README.md), so they stay until a
+# release from a rocking robot is planned for.
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -28,4 +32,6 @@ root:
             forward_brachiation:
               controller: $controller
               recovery_controller: $recovery_controller
+              pause_s: $pause_s
+              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}
