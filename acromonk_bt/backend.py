@@ -86,7 +86,9 @@ class Backend(Protocol):
     """A robot the runner can drive at its control rate.
 
     A backend whose torque takes effect later than the reading it was computed from says so
-    in ``actuation_delay_s`` (s; absent: 0): the runner hands it to the controllers.
+    in ``actuation_delay_s`` (s; absent: 0): the runner hands it to the controllers. A
+    simulated one names its hooks in ``hook_geometry`` (absent: the hand-made chain), which
+    the swing nodes' bar-clearance shell then describes.
     """
 
     control_period_s: float

@@ -25,7 +25,6 @@ from acromonk_bt.backend import Backend, BackendStop, SensorFrame
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.estimation import Estimator
-from acromonk_bt.hooks import HookGeometry, MeshHooks
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.metrics import Metrics, compute_metrics
 from acromonk_bt.model import RobotModel, Support, motor_sign
@@ -202,8 +201,6 @@ class Runner:
             mission's ``motor_limit_nm`` by default (3.5 N m, the hardware configs' limit),
             the one limit of every backend, and never above it.
         recorder: observes every tick (None: nothing beyond the TickLog).
-        hook: the hooks the swing nodes' shell describes: the scene's (None: the hand-made
-            chain, the default scene's).
 
     py_trees keeps one blackboard per process: a new Runner clears it, so run missions one
     after another, not interleaved.
@@ -219,10 +216,8 @@ class Runner:
         max_time_s: float | None = None,
         safety_limit_nm: float | None = None,
         recorder: TickRecorder | None = None,
-        hook: HookGeometry | MeshHooks | None = None,
     ) -> None:
         self.mission = mission
-        self.hook = hook
         self.backend = backend
         self.estimator = estimator
         self.model = model
@@ -248,11 +243,12 @@ class Runner:
     def setup(self) -> None:
         """Load plans and build controllers (file I/O and gain solves), before the clock runs."""
         delay_s = float(getattr(self.backend, "actuation_delay_s", 0.0))
+        hook = getattr(self.backend, "hook_geometry", None)
         for node in self.tree.iterate():
             node.setup(
                 model=self.model,
                 ladder=self.ladder,
-                hook=self.hook,
+                hook=hook,
                 control_period_s=self.period_s,
                 actuation_delay_s=delay_s,
             )

@@ -56,3 +56,19 @@ def test_an_impulse_needs_a_simulated_robot_and_a_delay_a_count_of_ticks():
         Impulse(BackendWrapper(Robot()), 0.0, (1.0, 0.0))
     with pytest.raises(ValueError, match="ticks"):
         DelayedReadings(SimBackend(), -1)
+
+
+def test_a_wrapper_declares_what_it_wraps_delay_and_hooks():
+    # the runner reads the actuation delay (for the controllers' prediction) and the hooks
+    # (for the swing nodes' bar-clearance shell) off the backend it is given: a perturbation
+    # wrapped round a delayed mesh-hook scene must not hide them
+    from acromonk_bt.sim.backend import ActuatorConfig
+    from acromonk_bt.sim.scene import SceneConfig
+
+    config = SimConfig(scene=SceneConfig.mesh_scene(), actuator=ActuatorConfig(latency_s=0.0033))
+    inner = SimBackend(config)
+    wrapped = Impulse(DelayedReadings(inner, 1), at_s=1.0, force_yz_n=(0.0, 1.0))
+    assert inner.actuation_delay_s > 0.003 - 1e-9  # 0.0033 s rounded to the 0.83 ms substep
+    assert wrapped.actuation_delay_s == inner.actuation_delay_s
+    assert wrapped.hook_geometry is inner.hook_geometry is config.scene.hook
+    assert BackendWrapper(SimBackend()).hook_geometry == SceneConfig().hook

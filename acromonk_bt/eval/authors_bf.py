@@ -181,7 +181,7 @@ def fly_authors_bf(
                 backend = _Watched(config)
                 mission = _mission(template, controller, x0)
                 estimator = ImuEncoderEkf(RobotModel(damping=True))
-                runner = Runner(mission, backend, estimator, RobotModel(), hook=base.hook)
+                runner = Runner(mission, backend, estimator, RobotModel())
                 result = runner.run(seed=seed)
                 start = tuple(x0.tolist())
                 results.append(

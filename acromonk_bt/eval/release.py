@@ -81,7 +81,7 @@ def release_state(
         config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
         backend = SimBackend(SimConfig(scene=config, seed=seed))
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
-        result = Runner(mission, backend, estimator, model, hook=config.hook).run(seed=seed)
+        result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
         hook = Support(support)
         on_bar = truth.seated_bar[hook] == 1 or 1 in truth.touching_bars[hook]

@@ -292,8 +292,7 @@ def fly_trial(trial: Trial) -> dict:
     sim = SimBackend(config)
     backend = _perturbed(s, sim, rng)
     estimator = ImuPassThrough(nominal)
-    hook = config.scene.hook
-    runner = Runner(mission, backend, estimator, nominal, max_time_s=s.max_time_s, hook=hook)
+    runner = Runner(mission, backend, estimator, nominal, max_time_s=s.max_time_s)
     result = runner.run(seed=sim_seed)
     truth = sim.ground_truth()
     seated = target_bar in truth.seated_bar.values()

@@ -110,6 +110,7 @@ class SimBackend:
         self._latency_steps = round(cfg.actuator.latency_s / physics_dt)
         # from a reading to the torque computed from it taking effect (controllers predict)
         self.actuation_delay_s = self._latency_steps * physics_dt
+        self.hook_geometry = cfg.scene.hook  # the swing nodes' shell describes these hooks
         self._commands: deque[float] = deque()
         self._torque_noise_nm = cfg.actuator.torque_noise_std_nm
         self._sensors = SensorSuite(

@@ -25,6 +25,9 @@ class BackendWrapper:
     def __init__(self, backend: Backend) -> None:
         self.backend = backend
         self.control_period_s = backend.control_period_s
+        # what the runner reads off a backend: the wrapped one's, unchanged
+        self.actuation_delay_s = float(getattr(backend, "actuation_delay_s", 0.0))
+        self.hook_geometry = getattr(backend, "hook_geometry", None)
 
     @property
     def unwrapped(self) -> Backend:
