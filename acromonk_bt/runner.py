@@ -26,7 +26,7 @@ from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.estimation import Estimator
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.metrics import Metrics, compute_metrics
+from acromonk_bt.metrics import JointErrors, Metrics, compute_metrics, joint_errors
 from acromonk_bt.model import RobotModel, Support, motor_sign
 
 log = logging.getLogger(__name__)
@@ -130,6 +130,12 @@ class TickLog:
             self.u_des_nm[:n],
             None if mask is None else mask[:n],
         )
+
+    def joint_errors(self) -> JointErrors:
+        """The paper's Table IV "Average RMS Error" of the run: both joints against the plan,
+        the measured torque against the command (as ``acromonk metrics`` on a robot log)."""
+        n = self.n
+        return joint_errors(self.x[:n], self.x_des[:n], self.elbow_torque_nm[:n], self.u_cmd_nm[:n])
 
 
 @dataclass

@@ -29,15 +29,20 @@ _WHERE = "release state"
 # where each release starts, and the bar its swing hook leaves (support bar 1)
 _START = {"BR": (FixedPoint.B, 0), "FR": (FixedPoint.F, 2)}
 FR_RETRIES = 4  # trees/lib/brachiation.yaml: a jammed FR is tried again
+BR_JAMMED_TORQUE_NM = 3.0  # trees/lib/brachiation.yaml: a BR that did not lift, tried harder
 
 
 def release_mission(ladder: Ladder, support: Support, pause_s: float, kind: str = "BR") -> Mission:
     """From rest in B (BR) or F (FR) on bar 1: wait ``pause_s`` (the missions' ``pause_s``),
-    then the release."""
+    then the release, tried again as the missions' trees try it (FR retried, BR once more
+    harder)."""
     point, _ = _START[kind]
     release = node("release", _WHERE, kind=kind)
     if kind == "FR":
         release = node("retry", _WHERE, release, num_failures=FR_RETRIES)
+    else:
+        harder = node("release", _WHERE, kind=kind, torque_nm=BR_JAMMED_TORQUE_NM)
+        release = node("selector", _WHERE, release, harder, memory=True)
     steps = (
         node("at_fixed_point", _WHERE, point=point.value),
         node("idle", _WHERE, duration_s=pause_s),

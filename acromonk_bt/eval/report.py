@@ -11,7 +11,13 @@ from pathlib import Path
 import numpy as np
 
 from acromonk_bt.atomic import atomic_write
-from acromonk_bt.eval.scenarios import PAPER_SUCCESS, PAPER_TABLE_IV, Scenario
+from acromonk_bt.eval.scenarios import (
+    PAPER_SUCCESS,
+    TABLE_IV_SCENARIOS,
+    Scenario,
+    paper_value,
+)
+from acromonk_bt.eval.trial import PAPER_RMS_KEYS
 from acromonk_bt.metrics import format_metric, metric_heading
 
 NOMINAL = "nominal_bf"
@@ -26,11 +32,23 @@ _METRICS = (
     "rms_vel_rad_s",
     "rms_torque_nm",
 )
+# Table IV's rows: (key, label); the tracking errors as the paper defines them
+_TABLE_IV_ROWS = (
+    ("max_torque_nm", "max abs torque N m (mean; max)"),
+    ("paper_rms_pos_rad", "average RMS error, pos rad"),
+    ("paper_rms_vel_rad_s", "average RMS error, vel rad/s"),
+    ("paper_rms_torque_nm", "RMS torque error (measured - commanded) N m"),
+    ("energy_j", "energy J"),
+    ("duration_s", "duration s"),
+    ("success", "success"),
+)
+_TABLE_IV_COLUMNS = (("5x", "5x brachiation"), ("single", "single swing"))
 
 
 @dataclass(frozen=True)
 class Cell:
-    """One scenario x controller: trial count, successes, metric means over all trials."""
+    """One scenario x controller: trial count, successes, metric means over all trials (and
+    the largest |tau| of any trial)."""
 
     scenario: str
     controller: str
@@ -38,6 +56,7 @@ class Cell:
     successes: int
     means: dict[str, float]
     outcomes: dict[str, int]
+    max_torque_nm: float = math.nan
 
     @property
     def success_rate(self) -> float:
@@ -47,6 +66,11 @@ class Cell:
 def _mean(values: list[float]) -> float:
     finite = [v for v in values if v is not None and math.isfinite(v)]
     return float(np.mean(finite)) if finite else math.nan
+
+
+def _max(values: list[float]) -> float:
+    finite = [v for v in values if v is not None and math.isfinite(v)]
+    return float(np.max(finite)) if finite else math.nan
 
 
 def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: Sequence[str]):
@@ -66,16 +90,68 @@ def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: 
                     controller=c,
                     trials=len(mine),
                     successes=sum(bool(r["success"]) for r in mine),
-                    means={k: _mean([r[k] for r in mine]) for k in _METRICS},
+                    means={k: _mean([r.get(k) for r in mine]) for k in _METRICS + PAPER_RMS_KEYS},
                     outcomes=outcomes,
+                    max_torque_nm=_max([r["max_torque_nm"] for r in mine]),
                 )
             )
     return cells
 
 
 def _paper(scenario: str, controller: str, key: str) -> str:
-    value = PAPER_TABLE_IV.get(scenario, {}).get(controller, {}).get(key)
+    value = paper_value(scenario, controller, key)
     return "" if value is None else f" ({value:g})"
+
+
+def _sim_value(cell: Cell | None, key: str) -> str:
+    if cell is None:
+        return "not run"
+    if key == "success":
+        return f"{cell.successes}/{cell.trials}"
+    if key == "max_torque_nm":
+        return f"{format_metric(cell.means[key])}; {format_metric(cell.max_torque_nm)}"
+    return format_metric(cell.means[key])
+
+
+def table_iv(cells: Sequence[Cell]) -> list[str]:
+    """The paper's Table IV, robot against simulation, per controller that ran either column
+    (``TABLE_IV_SCENARIOS``); empty when neither ran."""
+    by_key = {(c.scenario, c.controller): c for c in cells}
+    columns = {k: TABLE_IV_SCENARIOS[k] for k, _ in _TABLE_IV_COLUMNS}
+    controllers = [
+        c
+        for c in dict.fromkeys(c.controller for c in cells)
+        if any((s, c) in by_key for s in columns.values())
+    ]
+    if not controllers:
+        return []
+    heading = ["metric", "column"] + [
+        f"{c} {side}" for c in controllers for side in ("robot", "sim")
+    ]
+    lines = [
+        "## Table IV: the robot (paper) against the simulation",
+        "",
+        f"5x brachiation: `{columns['5x']}`; single swing: `{columns['single']}`. Robot "
+        "values as the paper gives them (its max torque and tracking errors are of the 5x "
+        "run); simulation values are means over the cell's trials (failed ones included). "
+        "The tracking errors are the paper's: position and velocity averaged over both "
+        "joints against the plan, torque measured against commanded.",
+        "",
+        "| " + " | ".join(heading) + " |",
+        "|" + "---|" * len(heading),
+    ]
+    for key, label in _TABLE_IV_ROWS:
+        for column, column_label in _TABLE_IV_COLUMNS:
+            scenario = columns[column]
+            row = [label.replace("|", "\\|"), column_label]
+            for controller in controllers:
+                robot = paper_value(scenario, controller, key)
+                row.append(
+                    "-" if robot is None else f"{robot:g}" if isinstance(robot, float) else robot
+                )
+                row.append(_sim_value(by_key.get((scenario, controller)), key))
+            lines.append("| " + " | ".join(row) + " |")
+    return lines
 
 
 def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Sequence[str]) -> str:
@@ -111,6 +187,9 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
         ]
         row.append(outcomes)
         lines.append("| " + " | ".join(row) + " |")
+    iv = table_iv(cells)
+    if iv:
+        lines += ["", *iv]
     lines += ["", "## Scenarios", ""]
     for s in scenarios:
         if any(c.scenario == s.name for c in cells):

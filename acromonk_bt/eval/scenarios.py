@@ -18,6 +18,7 @@ ADDED_MASS_KG = 0.2
 ADDED_MASS_DISTANCE_M = 0.157  # mid swing arm: the paper does not say where the weight sat
 MODEL_PARAMETERS = ("arm_1_mass", "arm_2_mass", "damping")
 MISSIONS = ("single_bf", "forward_5x", "bf_from_br0", "fb_from_fr0")
+STATE_MISSIONS = ("bf_from_br0", "fb_from_fr0")  # built in code: no file, no own timeout
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,8 @@ class Scenario:
     ``level`` is the perturbation size in ``unit`` for the plots of its ``family``.
     ``model_error`` = (parameter, e): the controller's value is the plant's times (1 + e).
     ``stochastic`` False: every seed gives the same trial, so a campaign runs it once.
+    ``max_time_s`` None: the mission file's own timeout (a tree that slows down must not
+    turn into a bench timeout; a copied limit went stale when forward_5x grew to 31 s).
     """
 
     name: str
@@ -35,7 +38,7 @@ class Scenario:
     level: float = 0.0
     unit: str = ""
     stochastic: bool = False
-    max_time_s: float = 8.0
+    max_time_s: float | None = 8.0
     initial_sigma: tuple[float, float, float, float] | None = None
     sensor_std: float = 0.0
     added_mass_kg: float = 0.0
@@ -53,6 +56,8 @@ class Scenario:
             raise ValueError(f"scenario {self.name}: unknown mission {self.mission!r}")
         if self.model_error is not None and self.model_error[0] not in MODEL_PARAMETERS:
             raise ValueError(f"scenario {self.name}: unknown model parameter")
+        if self.max_time_s is None and self.mission in STATE_MISSIONS:
+            raise ValueError(f"scenario {self.name}: {self.mission} needs a max_time_s")
 
 
 # The paper's numbers for comparison, per scenario and controller (success counts, Sec. V).
@@ -62,19 +67,48 @@ PAPER_SUCCESS = {
     "box": {"pd": "5/5", "tvlqr": "4/5", "rl": "1/5"},
     "added_mass_200g": {"pd": "5/5", "tvlqr": "0/5", "rl": "0/5"},
 }
-# Table IV (robot, 5x and single swing): energy J, duration s, max |tau| N m, avg RMS errors.
+# Table IV (robot), per column and controller: the 5x run's max |tau| and "Average RMS
+# Error" (metrics.JointErrors: the paper_rms_* keys of a trial row), energy J, duration s
+# and success of the 5x run and of a single swing (5 trials, Sec. V).
 PAPER_TABLE_IV = {
-    "nominal_5x": {
-        "pd": {"energy_j": 8.939, "duration_s": 11.322, "max_torque_nm": 3.506},
-        "tvlqr": {"energy_j": 8.640, "duration_s": 12.592, "max_torque_nm": 3.231},
-        "rl": {"energy_j": 6.995, "duration_s": 15.310, "max_torque_nm": 3.55},
+    "5x": {
+        "pd": {
+            "max_torque_nm": 3.506,
+            "paper_rms_pos_rad": 0.119,
+            "paper_rms_vel_rad_s": 0.682,
+            "paper_rms_torque_nm": 0.709,
+            "energy_j": 8.939,
+            "duration_s": 11.322,
+            "success": "100 %",
+        },
+        "tvlqr": {
+            "max_torque_nm": 3.231,
+            "paper_rms_pos_rad": 0.163,
+            "paper_rms_vel_rad_s": 0.952,
+            "paper_rms_torque_nm": 0.430,
+            "energy_j": 8.640,
+            "duration_s": 12.592,
+            "success": "100 %",
+        },
+        "rl": {"max_torque_nm": 3.55, "energy_j": 6.995, "duration_s": 15.310, "success": "10 %"},
     },
-    "nominal_bf": {
-        "pd": {"energy_j": 1.645, "duration_s": 1.944},
-        "tvlqr": {"energy_j": 1.556, "duration_s": 1.944},
-        "rl": {"energy_j": 1.167, "duration_s": 1.894},
+    "single": {
+        "pd": {"energy_j": 1.645, "duration_s": 1.944, "success": "100 %"},
+        "tvlqr": {"energy_j": 1.556, "duration_s": 1.944, "success": "100 %"},
+        "rl": {"energy_j": 1.167, "duration_s": 1.894, "success": "100 %"},
     },
 }
+# The campaign's scenario of each Table IV column. The single swing is issue 16's: BF from
+# the scene's release state (the plan's x0, BF.yaml x0_by_support) with sigma_BR0 noise.
+TABLE_IV_SCENARIOS = {"single": "initial_noise_br0", "5x": "nominal_5x"}
+# Scenarios whose report rows show the robot's values of a column beside their own.
+PAPER_COLUMN_OF = {"nominal_bf": "single", **{v: k for k, v in TABLE_IV_SCENARIOS.items()}}
+
+
+def paper_value(scenario: str, controller: str, key: str) -> float | str | None:
+    """The robot's Table IV value of ``key`` for ``scenario``'s column, if the paper has one."""
+    column = PAPER_COLUMN_OF.get(scenario)
+    return PAPER_TABLE_IV.get(column, {}).get(controller, {}).get(key) if column else None
 
 
 def _sweep(
@@ -101,7 +135,7 @@ def default_scenarios() -> list[Scenario]:
             "nominal_5x",
             "nominal",
             mission="forward_5x",
-            max_time_s=30.0,
+            max_time_s=None,
             description="five forward brachiations (Table IV)",
         ),
         Scenario(

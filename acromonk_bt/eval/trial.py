@@ -48,6 +48,9 @@ from acromonk_bt.sim.wrappers import (
 
 log = logging.getLogger(__name__)
 
+# Table IV's "Average RMS Error" (metrics.JointErrors): position and velocity averaged over
+# both joints, torque measured against commanded; the elbow-only RMS keys are METRIC_KEYS'.
+PAPER_RMS_KEYS = ("paper_rms_pos_rad", "paper_rms_vel_rad_s", "paper_rms_torque_nm")
 RESULT_COLUMNS = (
     "scenario",
     "family",
@@ -60,6 +63,7 @@ RESULT_COLUMNS = (
     "recoveries",
     "swings",
     *METRIC_KEYS,
+    *PAPER_RMS_KEYS,
     "wall_s",
     "message",
 )
@@ -297,6 +301,15 @@ def fly_trial(trial: Trial) -> dict:
     truth = sim.ground_truth()
     seated = target_bar in truth.seated_bar.values()
     totals = result.totals.as_dict() if result.totals else dict.fromkeys(METRIC_KEYS)
+    errors = result.log.joint_errors().as_dict()
+    paper_rms = {
+        paper: errors[key]
+        for paper, key in (
+            ("paper_rms_pos_rad", "rms_pos_rad"),
+            ("paper_rms_vel_rad_s", "rms_vel_rad_s"),
+            ("paper_rms_torque_nm", "rms_torque_nm"),
+        )
+    }
     return {
         "scenario": s.name,
         "family": s.family,
@@ -309,6 +322,7 @@ def fly_trial(trial: Trial) -> dict:
         "recoveries": result.recoveries,
         "swings": len(result.swings),
         **totals,
+        **paper_rms,
         "wall_s": time.perf_counter() - began,
         "message": result.message
         if seated or not result.success

@@ -187,7 +187,16 @@ subtrees:
                     children:
                       - at_fixed_point: {point: B}
                       - idle: {duration_s: $pause_s}
-                      - release: {kind: BR}
+                      # where the bar behind jams the hook (0.22 m: the elbow stalls at
+                      # +2.5 N m, q2 -2.41 rad) BR is tried once more at +3.0 N m; at the
+                      # gaps where +2.5 N m lifts it the second try never runs
+                      # (acromonk_bt/eval/release.py flies the same, for the plans' x0)
+                      - selector:
+                          name: BR, harder if the hook jams
+                          memory: true
+                          children:
+                            - release: {kind: BR}
+                            - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
                       # hold_s: the BF plans end with the hook above the bar ahead, coming
                       # down on the support arm's arc; holding the final elbow angle until
                       # the hook touches the bar lands it whether the (unactuated) support
