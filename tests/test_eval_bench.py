@@ -156,6 +156,48 @@ def test_report_counts_successes_and_plots_sweeps(tmp_path):
     assert [p.name for p in plot_success(cells, scenarios, tmp_path)] == ["success_delay.png"]
 
 
+def test_table_iv_puts_the_robot_beside_the_simulation_per_controller():
+    """The Table IV section: the paper's values beside the campaign's, per controller, for
+    the 5x run (nominal_5x) and the single swing (the sigma_BR0 trials)."""
+    scenarios = [SCENARIOS["nominal_5x"], SCENARIOS["initial_noise_br0"]]
+    base = dict.fromkeys(RESULT_COLUMNS, 0.5)
+    rows = [
+        {**base, "scenario": "nominal_5x", "controller": c, "success": True, "outcome": "success"}
+        for c in ("pd", "tvlqr")
+    ]
+    rows += [
+        {
+            **base,
+            "scenario": "initial_noise_br0",
+            "controller": "pd",
+            "seed": k,
+            "success": k > 0,
+            "outcome": "success",
+            "max_torque_nm": 1.0 + k,
+        }
+        for k in range(3)
+    ]
+    text = markdown(summarize(rows, scenarios, ["pd", "tvlqr"]), scenarios, ["# test"])
+    table = text[text.index("## Table IV") :]
+    assert "| metric | column | pd robot | pd sim | tvlqr robot | tvlqr sim |" in table
+    assert (
+        "| average RMS error, pos rad | 5x brachiation | 0.119 | 0.500 | 0.163 | 0.500 |" in table
+    )
+    assert "| energy J | single swing | 1.645 | 0.500 | 1.556 | not run |" in table
+    assert "| success | single swing | 100 % | 2/3 | 100 % | not run |" in table
+    assert "| max abs torque N m (mean; max) | single swing | - | 2.000; 3.000 |" in table
+
+
+def test_the_5x_scenario_flies_forward_5x_to_its_end():
+    """nominal_5x under forward_5x's own timeout: five catches, the support seated on bar 6
+    (the bench's former 30 s limit cut the 31 s mission after four), within the motor's
+    3.5 N m; Table IV's tracking errors are in the row."""
+    row = run_trial(Trial(SCENARIOS["nominal_5x"], "pd", 0))
+    assert row["success"], row["message"]
+    assert row["bars_advanced"] == 5 and row["max_torque_nm"] <= 3.5
+    assert 0.0 < row["paper_rms_pos_rad"] < 0.5  # tracked: errors of a plan followed, not NaN
+
+
 def test_bench_cli_writes_results_report_and_plots(tmp_path, capsys):
     args = ["bench", "--trials", "2", "--scenarios", "sensor_noise", "--controllers", "pd"]
     assert main([*args, "--jobs", "2", "--out", str(tmp_path)]) == 0

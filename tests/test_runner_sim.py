@@ -157,6 +157,19 @@ def test_hook_1s_fb_plan_starts_where_fr_leaves_the_robot():
     assert 0.1 <= x0[1] - q2_f <= 0.13
 
 
+def test_br_where_the_bar_behind_jams_the_hook_is_tried_again_harder():
+    """At 0.22 m behind, hook_1 supporting, +2.5 N m stalls the elbow (q2 -2.41 rad, the swing
+    hook still on the bar after 1 s); the missions' second BR at +3.0 N m lifts it, with the
+    support hook on its bar (release_state raises otherwise) and the elbow opening. At the
+    0.34 m ladder the first BR lifts, so the release BF's plan starts from is unchanged."""
+    model = RobotModel()
+    jammed = release_state(model, 0.22, 0.45, Support.HOOK_1, seeds=range(1))
+    assert jammed[3] > 1.45  # BR's success threshold: the elbow is opening
+    planned = read_sidecar(resource_path("trajectories", "BF.hook_1.yaml"))["config"]["x0"]
+    x0 = release_state(model, 0.34, 0.34, Support.HOOK_1, seeds=range(1))
+    assert x0[:2] == pytest.approx(planned[:2], abs=0.01)
+
+
 @pytest.mark.parametrize("support", list(Support))
 def test_fc_seats_the_hook_on_the_bar_ahead_and_the_support_switches(tmp_path, model, support):
     q = model.pinned(support).inverse_kinematics(np.array([0.34, 0.01]))  # 1 cm above
