@@ -2,6 +2,8 @@
 
 ``--ladder`` plans the forward swings for every support bar of an irregular ladder, one plan
 per (gap behind, gap ahead) pair, BF from the release state the contact scene measures there.
+``all`` without options re-makes every shipped plan: the atomic swings, then the per-gap
+plans of every shipped mission whose swings fly ``gap_plans`` (into ``OUT/<gap_plans>/``).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from acromonk_bt.behaviors.loader import mission_ladder
+from acromonk_bt.behaviors.loader import load_mission, mission_ladder
 from acromonk_bt.commands.common import add_model_argument, parse_ladder
 from acromonk_bt.control.plans import gap_plan_stem, gaps_by_bar
 from acromonk_bt.errors import UsageError
@@ -60,7 +62,8 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         type=float,
         default=1.0,
         metavar="S",
-        help="with --ladder: rest in B before the measured BR (default 1.0, the missions' pause_s)",
+        help="with --ladder: rest in B before the measured BR (default 1.0, the missions' "
+        "pause_s; all: each ladder mission's own pause_s)",
     )
     parser.add_argument(
         "--config", type=Path, metavar="PATH", help="configuration YAML (one behaviour only)"
@@ -83,22 +86,26 @@ def _ladder(text: str) -> Ladder:
     return parse_ladder(text)
 
 
+Job = tuple[TrajoptConfig, Support, str, dict[str, Any], Path]
+
+
 def _gap_jobs(
-    args: argparse.Namespace,
+    ladder: Ladder,
+    pause_s: float,
+    out: Path,
     configs: list[TrajoptConfig],
     supports: list[Support],
     robots: dict[bool, RobotModel],
-) -> list[tuple[TrajoptConfig, Support, str, dict[str, Any]]]:
-    """One job per forward swing, gap pair (rounded to 1 mm) and support of ``--ladder``."""
-    if args.ladder_spacing is not None:
-        raise UsageError("--ladder-spacing", "cannot be combined with --ladder", "give one")
-    if not (math.isfinite(args.pause) and args.pause >= 0.0):
-        raise UsageError(f"--pause {args.pause}", "must be >= 0 s")
-    ladder = _ladder(args.ladder)
+    model: Path | None,
+    where: str,
+) -> list[Job]:
+    """One job per forward swing, gap pair (rounded to 1 mm) and support of ``ladder``."""
+    if not (math.isfinite(pause_s) and pause_s >= 0.0):
+        raise UsageError(f"--pause {pause_s}", "must be >= 0 s")
     ladder.check_span(robots[configs[0].damping].reach_m)
     pairs = sorted({(round(b, 3), round(a, 3)) for b, a in gaps_by_bar(ladder).values()})
     if not pairs:
-        raise UsageError(f"--ladder {args.ladder}", "no bar has a bar on each side")
+        raise UsageError(where, "no bar has a bar on each side")
     jobs = []
     for config in configs:
         robot = robots[config.damping]
@@ -106,12 +113,45 @@ def _gap_jobs(
             for support in supports:
                 x0, note = None, {}
                 if config.behavior == "BF":
-                    x0, note = _release(args, behind_m, ahead_m, support)
+                    x0, note = _release(model, pause_s, behind_m, ahead_m, support)
                 own = for_gaps(
                     config.for_support(support), behind_m, ahead_m, robot.pinned(support), x0
                 )
                 name = gap_plan_stem(config.behavior, behind_m, ahead_m)
-                jobs.append((own, support, name, note))
+                jobs.append((own, support, name, note, out))
+    return jobs
+
+
+def shipped_gap_missions() -> list[tuple[Path, str]]:
+    """(tree, gap_plans folder) of every shipped mission whose swings fly per-gap plans."""
+    found = []
+    for tree in sorted(resource_path("trees").glob("*.yaml")):
+        folders = {
+            spec.params["gap_plans"]
+            for spec in load_mission(tree).root.walk()
+            if spec.params.get("gap_plans")
+        }
+        found += [(tree, folder) for folder in sorted(folders)]
+    return found
+
+
+def _shipped_gap_jobs(
+    args: argparse.Namespace,
+    configs: list[TrajoptConfig],
+    supports: list[Support],
+    robots: dict[bool, RobotModel],
+) -> list[Job]:
+    """``all``: the per-gap BF and ZF plans of every shipped ladder mission, BF from the
+    release after the mission's own ``pause_s`` (``--pause`` where it has none)."""
+    forward = [c for c in configs if c.behavior in ("BF", "ZF")]
+    jobs = []
+    for tree, folder in shipped_gap_missions():
+        mission = load_mission(tree)
+        pause_s = float(mission.params.get("pause_s", args.pause))
+        out = args.out / folder
+        jobs += _gap_jobs(
+            mission.ladder, pause_s, out, forward, supports, robots, args.model, str(tree)
+        )
     return jobs
 
 
@@ -120,7 +160,7 @@ def _spacing_jobs(
     configs: list[TrajoptConfig],
     supports: list[Support],
     robots: dict[bool, RobotModel],
-) -> list[tuple[TrajoptConfig, Support, str, dict[str, Any]]]:
+) -> list[Job]:
     """One job per behaviour and support, on the config's ladder or ``--ladder-spacing``."""
     jobs = []
     for config in configs:
@@ -129,23 +169,21 @@ def _spacing_jobs(
             own = config.for_support(support)
             if args.ladder_spacing is not None:
                 own = for_ladder_spacing(own, args.ladder_spacing, robot.pinned(support))
-            jobs.append((own, support, config.behavior, {}))
+            jobs.append((own, support, config.behavior, {}, args.out))
     return jobs
 
 
 def _release(
-    args: argparse.Namespace, behind_m: float, ahead_m: float, support: Support
+    model: Path | None, pause_s: float, behind_m: float, ahead_m: float, support: Support
 ) -> tuple[np.ndarray, dict[str, Any]]:
     """BF's x0 at this gap behind: the release state the contact scene measures, and how."""
     from acromonk_bt.eval.release import release_state  # imports MuJoCo: only when needed
 
-    x0 = release_state(
-        RobotModel(args.model), behind_m, ahead_m, support, args.pause, _RELEASE_SEEDS
-    )
+    x0 = release_state(RobotModel(model), behind_m, ahead_m, support, pause_s, _RELEASE_SEEDS)
     print(f"release state {support.value}, {behind_m:.3f} m behind: {np.round(x0, 4).tolist()}")
     note = {
         "x0_measured": f"acromonk_bt.eval.release.release_state: BR from rest in B after "
-        f"{args.pause} s, mean ground truth of seeds {list(_RELEASE_SEEDS)}",
+        f"{pause_s} s, mean ground truth of seeds {list(_RELEASE_SEEDS)}",
     }
     return x0, note
 
@@ -176,15 +214,21 @@ def run(args: argparse.Namespace) -> int:
         damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
     }
     if args.ladder is not None:
-        jobs = _gap_jobs(args, configs, supports, robots)
+        if args.ladder_spacing is not None:
+            raise UsageError("--ladder-spacing", "cannot be combined with --ladder", "give one")
+        where = f"--ladder {args.ladder}"
+        ladder = _ladder(args.ladder)
+        jobs = _gap_jobs(ladder, args.pause, args.out, configs, supports, robots, args.model, where)
     else:
         jobs = _spacing_jobs(args, configs, supports, robots)
+        if args.behavior == "all" and args.ladder_spacing is None:
+            jobs += _shipped_gap_jobs(args, configs, supports, robots)
     failures = []
-    for i, (config, support, name, note) in enumerate(jobs, start=1):
+    for i, (config, support, name, note, out) in enumerate(jobs, start=1):
         label = f"[{i}/{len(jobs)}] {name} {support.value}"
         print(f"{label} ...", end=" ", flush=True)
         robot = robots[config.damping]
-        result = plan_swing(config, support, robot, plans_dir=args.out)
+        result = plan_swing(config, support, robot, plans_dir=out)
         sol = result.solution
         summary = (
             f"{sol.status}, T = {sol.duration_s:.3f} s, cost = {sol.cost:.1f}, "
@@ -197,11 +241,12 @@ def run(args: argparse.Namespace) -> int:
             continue
         meta = {**sidecar(sol, result.check, robot.urdf_path, result.guess), **note}
         try:
-            csv_path, _ = write_plan(sol, meta, args.out, name)
+            out.mkdir(parents=True, exist_ok=True)
+            csv_path, _ = write_plan(sol, meta, out, name)
         except OSError as exc:
             print("NOT WRITTEN")
             raise UsageError(
-                str(args.out), f"cannot write the plan ({exc.strerror})", "pass --out DIR"
+                str(out), f"cannot write the plan ({exc.strerror})", "pass --out DIR"
             ) from None
         print(f"{summary} -> {csv_path}")
     sys.stdout.flush()

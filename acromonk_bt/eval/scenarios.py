@@ -144,7 +144,7 @@ def default_scenarios() -> list[Scenario]:
             mission="bf_from_br0",
             stochastic=True,
             initial_sigma=SIGMA_BR0,
-            description="BF from the plan's start + N(0, sigma_BR0)",
+            description="BF (hold 0.4 s) from the scene's release (plan start) + N(0, sigma_BR0)",
         ),
         Scenario(
             "initial_noise_fr0",

@@ -69,10 +69,13 @@ RESULT_COLUMNS = (
 )
 SETTLE_S = 0.5  # after the mission, at zero torque, before the ground truth is judged
 IMPULSE_WINDOW_S = (0.3, 2.0)  # after the start: during BR and the BF swing
-# A swing that starts from a state: the plan's first state plus noise, then catch.
+# A swing that starts from a state: the plan's first state plus noise, then catch; the
+# swing node's parameters as trees/lib/brachiation.yaml flies it (BF holds its final elbow
+# angle up to 0.4 s until the hook touches the bar ahead; without the hold 86 pd / 79
+# tvlqr of 100 sigma_BR0 trials landed, the support arm early or late).
 _STATE_MISSIONS = {
-    "bf_from_br0": ("BF", "FC", "F", 2),
-    "fb_from_fr0": ("FB", "BC", "B", 0),
+    "bf_from_br0": ("BF", "FC", "F", 2, {"hold_s": 0.4}),
+    "fb_from_fr0": ("FB", "BC", "B", 0, {}),
 }
 
 
@@ -138,10 +141,10 @@ def _scaled_urdf(parameter: str, scale: float) -> Path:
 
 def _state_mission(s: Scenario, controller: str, x0: np.ndarray) -> Mission:
     """Swing, catch, then be at the fixed point, from the pinned state ``x0`` on bar 1."""
-    behavior, catch, point, _ = _STATE_MISSIONS[s.mission]
+    behavior, catch, point, _, swing = _STATE_MISSIONS[s.mission]
     where = f"scenario {s.name}"
     steps = (
-        node("swing", where, behavior=behavior, controller=controller),
+        node("swing", where, behavior=behavior, controller=controller, **swing),
         node("catch", where, kind=catch),
         node("at_fixed_point", where, point=point),
     )
@@ -158,7 +161,7 @@ def _state_mission(s: Scenario, controller: str, x0: np.ndarray) -> Mission:
 def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mission, int]:
     """The mission of ``s`` and the bar the robot must end on."""
     if s.mission in _STATE_MISSIONS:
-        behavior, _, _, target = _STATE_MISSIONS[s.mission]
+        behavior, _, _, target, _ = _STATE_MISSIONS[s.mission]
         x0 = load_plan(behavior, Support.HOOK_1).x0.copy()
         if s.initial_sigma is not None:
             x0 += rng.normal(0.0, s.initial_sigma)
