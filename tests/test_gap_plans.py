@@ -4,6 +4,8 @@ command that makes it, and a swing across a gap far from 0.34 m lands in the con
 
 from __future__ import annotations
 
+import csv
+import itertools
 import json
 import shutil
 from pathlib import Path
@@ -31,6 +33,12 @@ TREE = resource_path("trees", "irregular_ladder.yaml")
 PLANS = resource_path("trajectories", "irregular_ladder")
 # missions of 10 (seeds 0-9) that reach bar 5, as measured (docs/trees.md)
 MIN_WINS = {"tvlqr": 10, "pd": 9}
+# the shipped missions that fly per-gap plans, each from its own folder of plans
+LADDER_MISSIONS = ("irregular_ladder", "range_ladder")
+# how far BF's plan may start from the bar behind: the release state's groove. The 3 N m BR
+# that frees hook_1 from the jam at 0.22 m hands over 27 mm off (dq2 5.5 rad/s).
+START_OFF_BAR_M = {"irregular_ladder": 0.015, "range_ladder": 0.03}
+RANGE_TREE = resource_path("trees", "range_ladder.yaml")
 
 
 def test_gaps_by_bar_and_plan_names():
@@ -42,15 +50,17 @@ def test_gaps_by_bar_and_plan_names():
     assert gap_plan_stem("BF", *gaps[2]) == "BF.250-450mm"  # 0.55 - 0.30 is 0.25000000000000006
 
 
-def test_the_shipped_gap_plans_solved_and_keep_the_hook_shell_out_of_the_bars():
+@pytest.mark.parametrize("name", LADDER_MISSIONS)
+def test_the_shipped_gap_plans_solved_and_keep_the_hook_shell_out_of_the_bars(name):
     """Every plan the mission needs, as its sidecar reports it: IPOPT converged, torque and
     state within limits, and on the 1 kHz samples the hook shell never inside a bar."""
-    ladder = load_mission(TREE).ladder
+    ladder = load_mission(resource_path("trees", f"{name}.yaml")).ladder
+    plans = resource_path("trajectories", name)
     for behavior in ("BF", "ZF"):
         for behind_m, ahead_m in gaps_by_bar(ladder).values():
             for support in Support:
                 stem = gap_plan_stem(behavior, behind_m, ahead_m)
-                meta = read_sidecar(PLANS / f"{stem}.{support.value}.yaml")
+                meta = read_sidecar(plans / f"{stem}.{support.value}.yaml")
                 assert meta["ipopt_status"] == "Solve_Succeeded"
                 assert meta["config"]["spacing_behind_m"] == pytest.approx(behind_m)
                 assert meta["config"]["ladder_spacing_m"] == pytest.approx(ahead_m)
@@ -73,12 +83,35 @@ def test_the_mission_ladder_has_clearly_uneven_gaps():
     assert gaps.max() - gaps.min() >= 0.15  # not 0.34 m give or take a centimetre
 
 
-def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar():
+def test_the_range_ladder_flies_the_narrow_end_of_the_papers_gaps():
+    """0.22 m, the paper's narrowest bar spacing, is a gap behind a support bar: BR leaves it
+    (its second, 3 N m try) and a BF flies on from it."""
+    gaps = load_mission(RANGE_TREE).ladder.spacings_m()
+    assert gaps.min() == pytest.approx(0.22) and gaps[0] == pytest.approx(0.22)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 16's ladder: 0.58 m and a 0.45 -> 0.30 m step are not in range_ladder; "
+    "BF 0.45 -> 0.30 m was not planned on either arm (IPOPT infeasible / iteration limit), "
+    "0.45 -> 0.58 m hook_1 and 0.30 -> 0.58 m hook_2 put the shell 12.3 / 0.3 mm into a bar "
+    "(docs/trees.md, 'Irregular ladders')",
+)
+def test_the_range_ladder_has_the_issues_gaps():
+    gaps = [round(g, 3) for g in load_mission(RANGE_TREE).ladder.spacings_m()]
+    steps = list(itertools.pairwise(gaps))
+    assert 0.22 in gaps and 0.58 in gaps and (0.45, 0.30) in steps
+
+
+@pytest.mark.parametrize("name", LADDER_MISSIONS)
+def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar(name):
     """For every support bar and arm, the plan BF (and ZF) flies ends and starts at *this*
     bar's neighbours: the groove within 50 mm of the bar ahead and above it at the plan's
     end (the arc approach), and for BF within 15 mm of the bar behind at its start (the
-    release state). The ladder's gaps differ by 0.10 m: another gap's plan is far off."""
-    mission = load_mission(TREE, params={"controller": "pd"})
+    release state; 30 mm after the jammed BR at 0.22 m). The ladder's gaps differ by 0.10 m
+    or more: another gap's plan is far off."""
+    mission = load_mission(resource_path("trees", f"{name}.yaml"), params={"controller": "pd"})
+    plans = resource_path("trajectories", name)
     model = RobotModel()
     swings = _swings(mission, model)
     # the ZB that returns the robot to B from a swing hook that holds the bar ahead (the
@@ -103,9 +136,9 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar():
                 node.initialise()
                 plan = node._plan
                 assert plan is not None
-                name = f"{gap_plan_stem(behavior, behind_m, ahead_m)}.{support.value}.csv"
+                plan_name = f"{gap_plan_stem(behavior, behind_m, ahead_m)}.{support.value}.csv"
                 np.testing.assert_array_equal(plan.x, node._plans[bar, support].x)
-                assert (PLANS / name).is_file()
+                assert (plans / plan_name).is_file()
                 end = pinned.frame_position(pinned.swing_hook, plan.xf[:2])
                 ahead = np.array([bars_m[bar + 1] - bars_m[bar], 0.0])
                 assert np.linalg.norm(end - ahead) <= 0.05
@@ -113,7 +146,7 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar():
                 if behavior == "BF":
                     start = pinned.frame_position(pinned.swing_hook, plan.x0[:2])
                     behind = np.array([bars_m[bar - 1] - bars_m[bar], 0.0])
-                    assert np.linalg.norm(start - behind) <= 0.015
+                    assert np.linalg.norm(start - behind) <= START_OFF_BAR_M[name]
                 node.terminate(py_trees.common.Status.INVALID)
 
 
@@ -183,3 +216,20 @@ def test_irregular_ladder_campaign(tmp_path, controller, at_least, capsys):
         data = json.loads(report.read_text(encoding="utf-8"))
         wins += code == 0 and data["bars_advanced"] == 4
     assert wins >= at_least
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["pd", "tvlqr"])
+def test_range_ladder_campaign(tmp_path, controller):
+    """`acromonk run --tree trees/range_ladder.yaml` over seeds 0-9: every mission reaches bar
+    3 (0.22 -> 0.45 and 0.45 -> 0.45 m) with every command within the motor's 3.5 N m
+    (measured 10/10 each, docs/trees.md)."""
+    for seed in range(10):
+        report, log = tmp_path / f"{seed}.json", tmp_path / f"{seed}.csv"
+        args = ["run", "--tree", str(RANGE_TREE), "--controller", controller, "--seed", str(seed)]
+        args += ["--no-record", "--runs-dir", str(tmp_path), "--json", str(report)]
+        assert main([*args, "--log", str(log)]) == 0, seed
+        assert json.loads(report.read_text(encoding="utf-8"))["bars_advanced"] == 2
+        with log.open(encoding="utf-8", newline="") as handle:
+            largest = max(abs(float(row["u_cmd_nm"])) for row in csv.DictReader(handle))
+        assert largest <= 3.5, (seed, largest)

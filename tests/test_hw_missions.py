@@ -51,6 +51,7 @@ def test_the_shipped_missions_are_all_here():
         "backward_3x",
         "recovery_demo",
         "irregular_ladder",
+        "range_ladder",
         "there_and_back",
         "single_bf",
     }

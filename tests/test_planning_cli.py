@@ -8,6 +8,7 @@ import pytest
 
 from acromonk_bt.cli import main
 from acromonk_bt.planning.config import default_config_path
+from acromonk_bt.resources import resource_path
 
 INFEASIBLE = """\
 behavior: BF
@@ -96,13 +97,31 @@ def test_unwritable_output_is_a_usage_error(tmp_path: Path, capsys):
     assert blocker.read_text() == "" and [p.name for p in tmp_path.iterdir()] == [blocker.name]
 
 
+def test_trajopt_all_knows_every_shipped_ladder_mission():
+    """``trajopt all`` re-makes the per-gap plans of these too (OUT/<gap_plans>/)."""
+    from acromonk_bt.commands.trajopt_cmd import shipped_gap_missions
+
+    found = {tree.name: folder for tree, folder in shipped_gap_missions()}
+    assert found == {
+        "irregular_ladder.yaml": "irregular_ladder",
+        "range_ladder.yaml": "range_ladder",
+    }
+
+
 @pytest.mark.slow
-def test_trajopt_all_writes_eight_plans(tmp_path: Path, capsys):
+def test_trajopt_all_writes_every_shipped_plan(tmp_path: Path, capsys):
+    """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission (3 pairs
+    each: 12 + 12), into the folders the missions read."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "[8/8]" in out
-    names = sorted(p.name for p in tmp_path.iterdir())
-    assert len(names) == 16 and "BF.hook_2.csv" in names and "ZF.hook_1.yaml" in names
+    assert "[32/32]" in out
+    names = sorted(p.name for p in tmp_path.glob("*.csv"))
+    assert len(names) == 8 and "BF.hook_2.csv" in names and "ZF.hook_1.csv" in names
+    for folder in ("irregular_ladder", "range_ladder"):
+        assert len(list((tmp_path / folder).glob("*.csv"))) == 12
+        assert sorted(p.name for p in (tmp_path / folder).glob("*.csv")) == sorted(
+            p.name for p in resource_path("trajectories", folder).glob("*.csv")
+        )
 
 
 def test_ladder_usage_errors(tmp_path: Path, capsys):

@@ -123,11 +123,13 @@ def _gap_jobs(
 
 
 def shipped_gap_missions() -> list[tuple[Path, str]]:
-    """(tree, gap_plans folder) of every shipped mission whose swings fly per-gap plans."""
+    """(tree, gap_plans folder under trajectories/) of every shipped mission whose swings
+    fly per-gap plans (the loader resolves the folder; ``all`` writes it under ``--out``)."""
+    shipped = resource_path("trajectories")
     found = []
     for tree in sorted(resource_path("trees").glob("*.yaml")):
         folders = {
-            spec.params["gap_plans"]
+            Path(spec.params["gap_plans"]).relative_to(shipped).as_posix()
             for spec in load_mission(tree).root.walk()
             if spec.params.get("gap_plans")
         }
