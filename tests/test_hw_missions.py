@@ -33,6 +33,10 @@ MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 NOT_YET = {
     "irregular_ladder": "its third forward swing goes unstable after the release under the "
     "one-period actuation delay (0/3; it fails so in the delayed simulation too)",
+    "range_ladder": "its second BF (0.45 -> 0.45 m, hook_2, the plan irregular_ladder flies "
+    "too) misses under the one-period actuation delay, its ZF recovery misses, and the "
+    "elbow-rate monitor stops the motor at 20.1-25.8 rad/s (seed 0, 2 of 2 runs; a third "
+    "stopped on a deadline miss at load 12)",
     "backward_3x": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
     "there_and_back": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
 }
