@@ -143,7 +143,7 @@ def table_iv(cells: Sequence[Cell]) -> list[str]:
     for key, label in _TABLE_IV_ROWS:
         for column, column_label in _TABLE_IV_COLUMNS:
             scenario = columns[column]
-            row = [label.replace("|", "\\|"), column_label]
+            row = [label, column_label]
             for controller in controllers:
                 robot = paper_value(scenario, controller, key)
                 row.append(
