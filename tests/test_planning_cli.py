@@ -110,15 +110,15 @@ def test_trajopt_all_knows_every_shipped_ladder_mission():
 
 @pytest.mark.slow
 def test_trajopt_all_writes_every_shipped_plan(tmp_path: Path, capsys):
-    """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission (3 pairs
-    each: 12 + 12), into the folders the missions read."""
+    """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
+    (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8), into the folders the
+    missions read."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "[32/32]" in out
+    assert "[28/28]" in out
     names = sorted(p.name for p in tmp_path.glob("*.csv"))
     assert len(names) == 8 and "BF.hook_2.csv" in names and "ZF.hook_1.csv" in names
     for folder in ("irregular_ladder", "range_ladder"):
-        assert len(list((tmp_path / folder).glob("*.csv"))) == 12
         assert sorted(p.name for p in (tmp_path / folder).glob("*.csv")) == sorted(
             p.name for p in resource_path("trajectories", folder).glob("*.csv")
         )
