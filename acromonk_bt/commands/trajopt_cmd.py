@@ -2,8 +2,9 @@
 
 ``--ladder`` plans the forward swings for every support bar of an irregular ladder, one plan
 per (gap behind, gap ahead) pair, BF from the release state the contact scene measures there.
-``all`` without options re-makes every shipped plan: the atomic swings, then the per-gap
-plans of every shipped mission whose swings fly ``gap_plans`` (into ``OUT/<gap_plans>/``).
+``all`` (without ``--ladder``, ``--ladder-spacing``) re-makes every shipped plan: the atomic
+swings, then the per-gap plans of every shipped mission whose swings fly ``gap_plans``
+(into ``OUT/<gap_plans>/``).
 """
 
 from __future__ import annotations
