@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import mujoco
@@ -220,3 +221,31 @@ def test_the_contact_solver_converges_so_releases_agree() -> None:
         assert most_iterations < scene.model.opt.iterations  # stopped converged, not capped
         ends.append(scene.pinned_state(d, Support.HOOK_1))
     np.testing.assert_allclose(ends[0], ends[1], atol=1e-9)
+
+
+def test_seated_bars_is_the_nearest_bar_within_the_tolerance(scene: Scene) -> None:
+    """The backend's one-pass seat check against a search over every bar: grooves on, near
+    and just outside each bar's tolerance circle, midway between bars and past the ends."""
+    rng = np.random.default_rng(3)
+    d = scene.new_data()
+    ladder, tolerance = scene.ladder, scene.config.contact.seat_tolerance_m
+    bars = [ladder.bar_yz(i) for i in range(ladder.n_bars)]
+    midways = [(a + b) / 2 for a, b in itertools.pairwise(bars)]
+    centres = [*bars, *midways]
+    centres += [bars[0] - [0.2, 0.0], bars[-1] + [0.2, 0.0]]
+    sites = [scene.groove_site[hook] for hook in (Support.HOOK_1, Support.HOOK_2)]
+    for _ in range(400):
+        for site in sites:
+            centre = centres[rng.integers(len(centres))]
+            radius = tolerance * rng.choice([0.0, 0.5, 0.999, 1.001, 2.0])
+            angle = rng.uniform(0.0, 2.0 * math.pi)
+            d.site_xpos[site, 1:] = centre + radius * np.array([math.cos(angle), math.sin(angle)])
+        expected = []
+        for site in sites:
+            distances = [math.dist(d.site_xpos[site, 1:], bar) for bar in bars]
+            nearest = int(np.argmin(distances))
+            expected.append(nearest if distances[nearest] < tolerance else None)
+        assert scene.seated_bars(d) == tuple(expected)
+        assert scene.seated_bars(d) == tuple(
+            scene.seated_bar(d, hook) for hook in (Support.HOOK_1, Support.HOOK_2)
+        )

@@ -127,6 +127,8 @@ class SimBackend:
         # what a control period touches, looked up once (MjData's arrays stay where they are)
         self._ctrl, self._qvel = self.data.ctrl, self.data.qvel
         self._qfrc_applied = self.data.qfrc_applied
+        self._actuator = self.scene.actuator
+        self._hook_bar_damping = self.scene.hook_bar_damping_nms_rad
         self._pitch_dof, self._elbow_dof = (
             self.scene.dof_adr["pitch"],
             self.scene.dof_adr[ELBOW_JOINT],
@@ -186,12 +188,12 @@ class SimBackend:
         if self._torque_noise_nm > 0.0:
             command += float(self._rng.normal(0.0, self._torque_noise_nm))
         if self._latency_steps == 0:
-            self._ctrl[self.scene.actuator] = command
+            self._ctrl[self._actuator] = command
             mujoco.mj_step(m, d, self.substeps)
         else:
             for _ in range(self.substeps):
                 self._commands.append(command)
-                self._ctrl[self.scene.actuator] = self._commands.popleft()
+                self._ctrl[self._actuator] = self._commands.popleft()
                 mujoco.mj_step(m, d)
         self._update_contacts()
         self._frame = self._sensors.read(d, self._rng)
@@ -280,18 +282,18 @@ class SimBackend:
         rate is the pitch rate, hook_2's is pitch + elbow. Only these two joints ever get an
         applied torque.
         """
-        seated_bar, d = self.scene.seated_bar, self.data
-        seated_1 = seated_bar(d, Support.HOOK_1) is not None
-        seated_2 = seated_bar(d, Support.HOOK_2) is not None
-        c, qvel = self.scene.hook_bar_damping_nms_rad, self._qvel
+        bar_1, bar_2 = self.scene.seated_bars(self.data)
+        seated_1, seated_2 = bar_1 is not None, bar_2 is not None
         pitch, elbow = self._pitch_dof, self._elbow_dof
         pitch_nm = elbow_nm = 0.0
-        if seated_1:
-            pitch_nm -= c * qvel[pitch]
-        if seated_2:
-            torque = -c * (qvel[pitch] + qvel[elbow])
-            pitch_nm += torque
-            elbow_nm += torque
+        if seated_1 or seated_2:
+            c, qvel = self._hook_bar_damping, self._qvel
+            if seated_1:
+                pitch_nm -= c * qvel[pitch]
+            if seated_2:
+                torque = -c * (qvel[pitch] + qvel[elbow])
+                pitch_nm += torque
+                elbow_nm += torque
         self._qfrc_applied[pitch], self._qfrc_applied[elbow] = pitch_nm, elbow_nm
         if self._support is Support.HOOK_1:
             if seated_2 and not seated_1:

@@ -274,9 +274,12 @@ class Scene:
             name: int(m.jnt_dofadr[m.joint(name).id]) for name in ("y", "z", "pitch", ELBOW_JOINT)
         }
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
+        self._groove_sites = tuple(self.groove_site[hook] for hook in HOOKS)
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
         self._bar_y = list(self.ladder.bar_positions_m)
+        self._bar_z_m = self.ladder.height_m
+        self._seat_tolerance_m = self.config.contact.seat_tolerance_m
         self.bar_geoms = tuple(m.geom(f"bar_{i}").id for i in range(self.ladder.n_bars))
         self.hook_geoms = {
             hook: frozenset(
@@ -547,14 +550,38 @@ class Scene:
 
     def seated_bar(self, data: mujoco.MjData, hook: Support) -> int | None:
         """The bar whose centre is within the seat tolerance of ``hook``'s groove, if any."""
-        # plain floats, and only the two bars either side of the groove's y: the bars are
-        # sorted along y at one height (Ladder), so no other can be nearer; the backend
-        # asks twice per control tick
         _, groove_y, groove_z = data.site_xpos[self.groove_site[hook]].tolist()
-        k = bisect.bisect_left(self._bar_y, groove_y)
-        distance, nearest = min(
-            (math.hypot(self._bar_y[i] - groove_y, self.ladder.height_m - groove_z), i)
-            for i in (k - 1, k)
-            if 0 <= i < len(self._bar_y)
-        )
-        return nearest if distance < self.config.contact.seat_tolerance_m else None
+        return self._bar_in_groove(groove_y, groove_z)
+
+    def seated_bars(self, data: mujoco.MjData) -> tuple[int | None, int | None]:
+        """``seated_bar`` of hook_1 and hook_2 in one pass (the backend asks every period)."""
+        xpos = data.site_xpos.tolist()
+        site_1, site_2 = self._groove_sites
+        _, y_1, z_1 = xpos[site_1]
+        _, y_2, z_2 = xpos[site_2]
+        return self._bar_in_groove(y_1, z_1), self._bar_in_groove(y_2, z_2)
+
+    def _bar_in_groove(self, groove_y: float, groove_z: float) -> int | None:
+        """The nearest bar to the groove at (y, z) if within the seat tolerance.
+
+        Plain floats, and only the two bars either side of the groove's y: the bars are
+        sorted along y at one height (Ladder), so no other can be nearer; and none is within
+        the tolerance when the groove's height alone is not (a hypotenuse is never shorter
+        than a side).
+        """
+        tolerance, dz = self._seat_tolerance_m, self._bar_z_m - groove_z
+        if abs(dz) >= tolerance:
+            return None
+        bars = self._bar_y
+        k = bisect.bisect_left(bars, groove_y)
+        if k == 0 or k == len(bars):
+            nearest = 0 if k == 0 else k - 1
+            distance = math.hypot(bars[nearest] - groove_y, dz)
+        else:
+            behind, ahead = (
+                math.hypot(bars[k - 1] - groove_y, dz),
+                math.hypot(bars[k] - groove_y, dz),
+            )
+            # a tie goes to the bar behind
+            nearest, distance = (k - 1, behind) if behind <= ahead else (k, ahead)
+        return nearest if distance < tolerance else None

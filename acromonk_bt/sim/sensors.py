@@ -158,8 +158,13 @@ class SensorSuite:
         self._turns = not self._channels["attitude"].ideal
         gyro, accel = self._adr["imu_gyro"], self._adr["imu_accel"]
         self._imu_contiguous = accel == gyro + 3  # one slice, one add for both
+        quat = self._adr["imu_quat"]
+        self._gyro, self._accel = slice(gyro, gyro + 3), slice(accel, accel + 3)
+        self._imu, self._quat = slice(gyro, gyro + 6), slice(quat, quat + 4)
+        self._data: mujoco.MjData | None = None
         self._block_ticks = _BLOCK_TICKS if owns_rng else 1
         self._errors = np.empty((0, self._bias.size))  # per tick: bias + std * z
+        self._imu_errors = np.empty((0, 6))
         self._error_rows: list[list[float]] = []
         self._next = 0
 
@@ -224,6 +229,7 @@ class SensorSuite:
             z = rng.standard_normal((self._block_ticks, self._drawn.size))
             errors[:, self._drawn] = self._drawn_bias + self._drawn_std * z
         self._errors, self._error_rows, self._next = errors, errors.tolist(), 0
+        self._imu_errors = np.ascontiguousarray(errors[:, 3:9])  # gyro and accel, per tick
 
     def _read_every_tick(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
         """``read`` when no channel holds samples: truth + (bias + std * z) per value, the
@@ -233,23 +239,31 @@ class SensorSuite:
             self._draw(rng)
             k = 0
         self._next = k + 1
-        error, errors = self._error_rows[k], self._errors[k]
-        sd = data.sensordata
-        g, a, q = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
+        error = self._error_rows[k]
+        if data is not self._data:  # MjData's arrays stay where they are: look them up once
+            self._bind(data)
+        sd = self._sensordata
         if self._imu_contiguous:
-            imu = sd[g : g + 6] + errors[3:9]
+            imu = sd[self._imu] + self._imu_errors[k]
             gyro, accel = imu[:3], imu[3:]
         else:
-            gyro, accel = sd[g : g + 3] + errors[3:6], sd[a : a + 3] + errors[6:9]
-        quat = sd[q : q + 4].tolist()
+            errors = self._errors[k]
+            gyro, accel = sd[self._gyro] + errors[3:6], sd[self._accel] + errors[6:9]
+        quat = sd[self._quat].tolist()
         if self._turns:
             quat = _rotate_about_x(quat, error[9])
         return SensorFrame(
-            time_s=float(data.time),
-            elbow_pos_rad=float(data.qpos[self._elbow_qpos]) + error[0],
-            elbow_vel_rad_s=float(data.qvel[self._elbow_dof]) + error[1],
-            elbow_torque_nm=float(data.actuator_force[self._actuator]) + error[2],
+            time_s=data.time,
+            elbow_pos_rad=float(self._qpos[self._elbow_qpos]) + error[0],
+            elbow_vel_rad_s=float(self._qvel[self._elbow_dof]) + error[1],
+            elbow_torque_nm=float(self._actuator_force[self._actuator]) + error[2],
             imu_gyro_rad_s=gyro,
             imu_accel_m_s2=accel,
             imu_attitude_wxyz=np.array(quat),
         )
+
+    def _bind(self, data: mujoco.MjData) -> None:
+        """Keep the arrays of ``data`` a reading takes its values from."""
+        self._data = data
+        self._sensordata, self._qpos, self._qvel = data.sensordata, data.qpos, data.qvel
+        self._actuator_force = data.actuator_force
