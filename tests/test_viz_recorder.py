@@ -18,6 +18,7 @@ from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Outcome, Runner, RunResult
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.viz.figure_worker import JointsData
 from acromonk_bt.viz.figures import joints_figure, save_figure
 from acromonk_bt.viz.geometry import RobotDrawing
 from acromonk_bt.viz.recorder import STATUS_RGB, Recorder
@@ -206,7 +207,7 @@ def test_sim_truth_robot_contacts_and_estimator_error(sim_run):
 
 def test_joints_figure_marks_the_swing(pinned_run, tmp_path):
     result, _ = pinned_run
-    fig = joints_figure(result, "release then swing")
+    fig = joints_figure(JointsData.of(result), "release then swing")
     axes = fig.get_axes()
     assert len(axes) == 3
     record = result.swings[0]

@@ -137,19 +137,23 @@ def run(args: argparse.Namespace) -> int:
     outputs = RunOutputs.create(
         args.runs_dir, record=not args.no_record, spawn=args.spawn, simulated=args.backend == "sim"
     )
-    backend = _make_backend(args, mission.ladder, model)
-    runner = Runner(
-        mission,
-        backend,
-        _make_estimator(args.estimator, args.model),
-        model,
-        max_time_s=args.max_time,
-        recorder=outputs.recorder(backend),
-    )
-    result = runner.run(seed=args.seed)
-    print_summary(mission.name, result)
-    write_json(outputs.folder / SUMMARY_NAME, result.report())
-    outputs.finish(result, mission.name)
+    try:
+        backend = _make_backend(args, mission.ladder, model)
+        runner = Runner(
+            mission,
+            backend,
+            _make_estimator(args.estimator, args.model),
+            model,
+            max_time_s=args.max_time,
+            recorder=outputs.recorder(backend),
+        )
+        outputs.prepare_figures()
+        result = runner.run(seed=args.seed)
+        print_summary(mission.name, result)
+        write_json(outputs.folder / SUMMARY_NAME, result.report())
+        outputs.finish(result, mission.name)
+    finally:
+        outputs.close()
     if args.json is not None:
         write_json(args.json, result.report())
     if args.log is not None:

@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     import rerun as rr
 
     from acromonk_bt.runner import RunResult
+    from acromonk_bt.viz.figure_worker import FigureWorker
     from acromonk_bt.viz.recorder import Recorder
 
 RUNS_DIR_ENV = "ACROMONK_RUNS_DIR"  # default of --runs-dir when set (e.g. by a test harness)
@@ -95,6 +96,7 @@ class RunOutputs:
     recording: Path | None
     timeline: str = "sim_time"
     live: bool = False  # a viewer watches the run as it happens
+    figure_worker: FigureWorker | None = None  # started by ``prepare_figures``
 
     @classmethod
     def create(
@@ -144,13 +146,36 @@ class RunOutputs:
         flush_period_s = 0.25 if simulated or self.live else None
         return Recorder(self.stream, self.timeline, truth, flush_period_s)
 
+    def prepare_figures(self) -> None:
+        """Call as the mission starts: in simulation a child process imports matplotlib
+        while the mission flies (``figure_worker``), so that after the run only the drawing
+        is left. On hardware the figure is drawn after the run in this process: nothing
+        else starts beside the control loop."""
+        if self.timeline == "sim_time" and self.figure_worker is None:
+            from acromonk_bt.viz.figure_worker import FigureWorker
+
+            self.figure_worker = FigureWorker()
+
     def finish(self, result: RunResult, title: str) -> None:
         """Close the stream, write ``joints.png`` and say where everything is."""
-        from acromonk_bt.viz.figures import write_joints_png
+        from acromonk_bt.viz.figure_worker import JointsData
 
         if self.stream is not None:
             self.stream.disconnect()
-        write_joints_png(result, self.folder / JOINTS_NAME, title)
+        data, path = JointsData.of(result), self.folder / JOINTS_NAME
+        worker, self.figure_worker = self.figure_worker, None
+        if worker is not None:
+            worker.write(data, path, title)
+        else:
+            from acromonk_bt.viz.figures import write_joints_png
+
+            write_joints_png(data, path, title)
         if self.recording is not None:
             print(f"recording: {self.recording} (open with: acromonk view {self.recording})")
         print(f"figures and summary: {self.folder / JOINTS_NAME}, {self.folder / SUMMARY_NAME}")
+
+    def close(self) -> None:
+        """End the figure's process of a run that did not get to ``finish``. Idempotent."""
+        worker, self.figure_worker = self.figure_worker, None
+        if worker is not None:
+            worker.close()
