@@ -8,6 +8,10 @@ hold), and both are held at their end values outside [0, T].
 from __future__ import annotations
 
 import csv
+import hashlib
+import io
+import logging
+import zipfile
 from bisect import bisect_right
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,10 +20,14 @@ import numpy as np
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.errors import UsageError
+from acromonk_bt.user_cache import user_cache_dir
+
+log = logging.getLogger(__name__)
 
 CSV_COLUMNS = ("time_s", "q1", "q2", "dq1", "dq2", "u_nm")
 # The authors' files (Drake + SNOPT, resampled at ~1 kHz).
 UPSTREAM_COLUMNS = ("time", "shoulder_pos", "elbow_pos", "shoulder_vel", "elbow_vel")
+_TABLE_CACHE_VERSION = b"plan-table-1\n"  # part of the cache key: bump to drop old files
 
 
 class InvalidTrajectoryError(ValueError):
@@ -215,11 +223,37 @@ def _read_table(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
         raise UsageError(
             str(path), f"missing column(s) {', '.join(missing)}", "expected " + ",".join(columns)
         )
-    try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    except ValueError as exc:
-        raise UsageError(str(path), f"not numeric CSV ({exc})") from None
+    data = _numbers(path)
     return {name: data[:, header.index(name)] for name in columns}
+
+
+def _numbers(path: Path) -> np.ndarray:
+    """The rows below the header as ``np.loadtxt`` reads them, kept in the user's cache
+    (``plans/<key>.npz``, the key a hash of the file's bytes): a plan's ~26 000 numbers of
+    17 digits take ~10-15 ms to parse, ~1 ms to hash and load. A cache file that is
+    missing, unreadable or not this file's is ignored and rewritten."""
+    raw = path.read_bytes()
+    key = hashlib.sha256(_TABLE_CACHE_VERSION + raw).hexdigest()
+    cached = user_cache_dir("plans") / f"{key}.npz"
+    try:
+        with np.load(cached, allow_pickle=False) as stored:
+            if str(stored["key"]) == key and stored["table"].dtype == np.float64:
+                return stored["table"]
+    except FileNotFoundError:
+        pass
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        log.warning("ignoring the plan cache file %s (%s)", cached, exc)
+    try:
+        data = np.loadtxt(io.StringIO(raw.decode("utf-8")), delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as exc:  # UnicodeDecodeError too
+        raise UsageError(str(path), f"not numeric CSV ({exc})") from None
+    try:
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_write(cached, binary=True) as handle:
+            np.savez(handle, key=np.array(key), table=data)
+    except OSError as exc:  # the run goes on with the numbers it parsed
+        log.warning("cannot write the plan cache in %s (%s)", cached.parent, exc)
+    return data
 
 
 def _build(path, time_s, x, u, xdot) -> Trajectory:

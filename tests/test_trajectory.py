@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.resources import resource_path
 from acromonk_bt.trajectory import CSV_COLUMNS, InvalidTrajectoryError, Trajectory
 
 
@@ -152,3 +153,41 @@ def test_states_and_inputs_at_many_times_are_state_and_input_at_each():
     for i, time_s in enumerate(times.tolist()):
         np.testing.assert_array_equal(states[i], plan.state(time_s))
         assert inputs[i] == plan.input(time_s)
+
+
+def test_shipped_plans_read_from_the_cache_are_the_parsed_numbers(tmp_path, monkeypatch):
+    """Every shipped plan: the first read parses and keeps the table, the second loads it;
+    both are np.loadtxt's numbers bit for bit."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    plans = sorted(resource_path("trajectories", "ZF.hook_1.csv").parent.glob("*.csv"))
+    assert len(plans) >= 6
+    for path in plans:
+        parsed = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        first = Trajectory.from_csv(path)
+        second = Trajectory.from_csv(path)
+        for plan in (first, second):
+            np.testing.assert_array_equal(plan.x, parsed[:, 1:5])
+            np.testing.assert_array_equal(plan.u_nm, parsed[:, 5])
+            np.testing.assert_array_equal(plan.time_s, parsed[:, 0] - parsed[0, 0])
+    assert len(list((tmp_path / "acromonk_bt" / "plans").glob("*.npz"))) == len(plans)
+
+
+def test_the_plan_cache_follows_the_file_and_survives_bad_files(tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    path = tmp_path / "plan.csv"
+    plan = _plan()
+    plan.to_csv(path)
+    Trajectory.from_csv(path)
+    (cached,) = (tmp_path / "cache" / "acromonk_bt" / "plans").glob("*.npz")
+    cached.write_bytes(b"not a zip file")  # a damaged cache file: ignored and rewritten
+    np.testing.assert_array_equal(Trajectory.from_csv(path).x, plan.x)
+    assert "ignoring the plan cache file" in caplog.text
+    np.testing.assert_array_equal(Trajectory.from_csv(path).x, plan.x)
+    other = Trajectory(plan.time_s, plan.x + 1.0, plan.u_nm)  # an edited file: its own entry
+    other.to_csv(path)
+    np.testing.assert_array_equal(Trajectory.from_csv(path).x, other.x)
+    blocked = tmp_path / "a file"
+    blocked.write_text("")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))  # a cache that cannot be written
+    np.testing.assert_array_equal(Trajectory.from_csv(path).x, other.x)
+    assert "cannot write the plan cache" in caplog.text

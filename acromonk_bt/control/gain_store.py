@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import hashlib
 import logging
-import os
 import zipfile
 from pathlib import Path
 
@@ -21,6 +20,7 @@ import numpy as np
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.model import PinnedModel
+from acromonk_bt.user_cache import user_cache_dir
 
 log = logging.getLogger(__name__)
 
@@ -29,8 +29,7 @@ _ARRAYS = ("times_s", "k", "s", "x_ref", "u_ref")
 
 def cache_dir() -> Path:
     """Where the schedules are kept: ``$XDG_CACHE_HOME/acromonk_bt/tvlqr``."""
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "acromonk_bt" / "tvlqr"
+    return user_cache_dir("tvlqr")
 
 
 def model_digest(model: PinnedModel) -> str:
