@@ -41,6 +41,9 @@ def first_tick(self, frame, u_prev_nm):
     print(f"FIRST_TICK {time.time() - start:.4f}", flush=True)
     os._exit(0)
 runner.Runner.tick = first_tick
+from acromonk_bt.viz import outputs
+if hasattr(outputs.RunOutputs, "prepare_figures"):  # its process starts with the loop: none
+    outputs.RunOutputs.prepare_figures = lambda self: None  # left behind by os._exit
 from acromonk_bt.cli import main
 sys.exit(main(["run", "--no-record", "--runs-dir", sys.argv[1]]))
 """
