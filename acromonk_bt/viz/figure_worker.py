@@ -1,12 +1,12 @@
 """``joints.png`` drawn by a child process that imports matplotlib while the mission flies.
 
-Importing matplotlib takes ~0.3-0.5 s of a run's ~3 s, so a simulated run starts the child
-with its mission loop: the import happens on another core, and after the loop only the
-drawing is left (~0.3 s). The child reads one job (the figure's data, pickled) from its
-stdin, writes the PNG atomically and exits; it is in a session of its own, so the
-terminal's Ctrl-C reaches only the runner, which still writes the figure of the
-interrupted run. A child that is gone before the job is sent leaves the figure to this
-process (the same function, in-process).
+Importing matplotlib and making the figure's axes take ~0.4-0.6 s of a run's ~3 s, so a
+simulated run starts the child with its mission loop: these happen on another core, and
+after the loop only plotting the data and drawing are left (~0.25 s). The child reads one
+job (the figure's data, pickled) from its stdin, writes the PNG atomically and exits; it
+is in a session of its own, so the terminal's Ctrl-C reaches only the runner, which still
+writes the figure of the interrupted run. A child that is gone before the job is sent
+leaves the figure to this process (the same function, in-process).
 """
 
 from __future__ import annotations
@@ -143,16 +143,18 @@ def _draw_here(data: JointsData, path: Path, title: str) -> None:
 
 
 def serve() -> None:
-    """The child: import matplotlib, read one job from stdin, write its figure; no job (an
-    empty stdin), no figure. Errors are one line on stderr and exit 1."""
-    from acromonk_bt.viz.figures import write_joints_png
+    """The child: import matplotlib and make the figure's axes, read one job from stdin,
+    write its figure; no job (an empty stdin), no figure. Errors are one line on stderr
+    and exit 1."""
+    from acromonk_bt.viz.figures import joints_axes, write_joints_png
 
+    prepared = joints_axes()
     payload = sys.stdin.buffer.read()
     if not payload:
         return
     try:
         job = pickle.loads(payload)
-        write_joints_png(job.data, job.path, job.title)
+        write_joints_png(job.data, job.path, job.title, prepared)
     except Exception as exc:  # reported by the parent, FigureWorker.write
         print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
         sys.exit(1)

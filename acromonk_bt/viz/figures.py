@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -15,27 +17,43 @@ _COLORS = ("tab:blue", "tab:green")
 # fixed margins for the 10 x 8 in figure (a layout engine would cost ~0.1 s and another
 # draw to find nearly these): room for the y labels, the x label and the title
 _JOINTS_MARGINS = {"left": 0.075, "right": 0.985, "bottom": 0.06, "top": 0.95, "hspace": 0.08}
+_JOINTS_YLABELS = ("position / rad", "velocity / rad/s", "elbow torque / N m")
+_TICKS_AHEAD = 12  # tick artists per axis made with the axes (a 31 s run's axes use 7-9)
 
 
-def joints_figure(data: JointsData, title: str = "") -> Figure:
-    """Positions, velocities and elbow torque against the plan, swings shaded (paper Fig. 6)."""
-    t = data.time_s
+def joints_axes() -> tuple[Figure, Sequence[Axes]]:
+    """The joints figure before a run's data: canvas, three axes, labels, grids, and the
+    tick artists its draw will use (~a third of drawing it). The figure's process makes
+    these while the mission flies."""
     fig = Figure(figsize=(10.0, 8.0))
     FigureCanvasAgg(fig)
     axes = fig.subplots(3, 1, sharex=True, gridspec_kw=_JOINTS_MARGINS)
-    for ax, (offset, unit) in zip(axes[:2], ((0, "rad"), (2, "rad/s")), strict=True):
+    for ax, label in zip(axes, _JOINTS_YLABELS, strict=True):
+        ax.set_ylabel(label)
+        ax.grid(True, lw=0.3)
+        ax.xaxis.get_major_ticks(_TICKS_AHEAD)
+        ax.yaxis.get_major_ticks(_TICKS_AHEAD)
+    axes[2].set_xlabel("time / s")
+    return fig, axes
+
+
+def joints_figure(
+    data: JointsData, title: str = "", prepared: tuple[Figure, Sequence[Axes]] | None = None
+) -> Figure:
+    """Positions, velocities and elbow torque against the plan, swings shaded (paper Fig. 6),
+    on ``prepared`` (``joints_axes()``) or a new figure."""
+    fig, axes = joints_axes() if prepared is None else prepared
+    t = data.time_s
+    for ax, offset in zip(axes[:2], (0, 2), strict=True):
         for j, color in enumerate(_COLORS):
             i = offset + j
             name = ("q1", "q2", "dq1", "dq2")[i]
             ax.plot(t, data.x[:, i], color=color, lw=1.2, label=f"{name}")
             ax.plot(t, data.x_des[:, i], color=color, lw=1.0, ls="--", label=f"{name} desired")
-        ax.set_ylabel(f"{'position' if offset == 0 else 'velocity'} / {unit}")
     ax = axes[2]
     ax.plot(t, data.u_cmd_nm, color="tab:blue", lw=1.2, label="commanded")
     ax.plot(t, data.elbow_torque_nm, color="tab:green", lw=1.0, label="measured")
     ax.plot(t, data.u_des_nm, color="0.4", lw=1.0, ls="--", label="desired")
-    ax.set_ylabel("elbow torque / N m")
-    ax.set_xlabel("time / s")
     end_s = float(t[-1]) if t.size else 0.0
     for swing in data.swings:
         stop = end_s if math.isnan(swing.end_s) else swing.end_s
@@ -52,7 +70,6 @@ def joints_figure(data: JointsData, title: str = "") -> Figure:
             fontsize=8,
         )
     for a in axes:
-        a.grid(True, lw=0.3)
         a.legend(loc="upper right", fontsize=7, ncols=2)
     fig.suptitle(f"{title}: {data.outcome}" if title else data.outcome)
     return fig
@@ -61,9 +78,15 @@ def joints_figure(data: JointsData, title: str = "") -> Figure:
 def save_figure(fig: Figure, path: Path, dpi: int = 120) -> None:
     """Write ``fig`` as PNG atomically: a temporary file beside ``path``, then a rename."""
     with atomic_write(path, binary=True) as handle:
-        fig.savefig(handle, format="png", dpi=dpi)
+        # zlib level 1: half the encoding time of the default 6, files ~12 % larger
+        fig.savefig(handle, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})
 
 
-def write_joints_png(data: JointsData, path: Path, title: str = "") -> None:
-    """``joints.png`` of a run."""
-    save_figure(joints_figure(data, title), path)
+def write_joints_png(
+    data: JointsData,
+    path: Path,
+    title: str = "",
+    prepared: tuple[Figure, Sequence[Axes]] | None = None,
+) -> None:
+    """``joints.png`` of a run (on ``prepared`` axes, see ``joints_figure``)."""
+    save_figure(joints_figure(data, title, prepared), path)
