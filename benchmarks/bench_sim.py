@@ -43,11 +43,12 @@ BLOCK_TICKS = 300  # one simulated second at 300 Hz
 # tick) and ended (Runner.run returned), so the loop's own real-time factor is separate
 # from start-up and from writing the figures
 _TIMED_RUN = """
-import sys, time
+import resource, sys, time
 start = time.perf_counter()
 from acromonk_bt import runner
+from acromonk_bt.viz import outputs
 marks = {}
-tick, run = runner.Runner.tick, runner.Runner.run
+tick, run, finish = runner.Runner.tick, runner.Runner.run, outputs.RunOutputs.finish
 def timed_tick(self, frame, u_prev_nm):
     marks.setdefault("first", time.perf_counter())
     return tick(self, frame, u_prev_nm)
@@ -55,10 +56,17 @@ def timed_run(self, seed=None):
     result = run(self, seed)
     marks["loop_end"] = time.perf_counter()
     return result
+def timed_finish(self, result, title):
+    begin = time.perf_counter()
+    finish(self, result, title)
+    marks["figure"] = time.perf_counter() - begin
 runner.Runner.tick, runner.Runner.run = timed_tick, timed_run
+outputs.RunOutputs.finish = timed_finish
 from acromonk_bt.cli import main
 code = main(sys.argv[1:])
-print(f"LOOP {marks['first'] - start:.4f} {marks['loop_end'] - marks['first']:.4f}")
+own = resource.getrusage(resource.RUSAGE_SELF)
+print(f"LOOP {marks['first'] - start:.4f} {marks['loop_end'] - marks['first']:.4f} "
+      f"{marks['figure']:.4f} {own.ru_utime + own.ru_stime:.4f}")
 sys.exit(code)
 """
 
@@ -140,7 +148,8 @@ def run_worker(tree: Path, seconds: float) -> dict:
 
 def run_mission(tree: Path, cache: Path, runs: Path) -> dict[str, float]:
     """``acromonk run --no-record --seed 7`` in ``tree``: wall s of the whole command, its
-    CPU s, the simulated s, and the wall s to the first tick and of the mission loop.
+    CPU s (with the figure's process, if any) and the command's own, the simulated s, and
+    the wall s to the first tick, of the mission loop and of writing joints.png after it.
 
     ``cache`` is the run's XDG_CACHE_HOME (TVLQR gains) and, under it, matplotlib's (its
     font list: a fresh one costs matplotlib seconds at the first figure)."""
@@ -162,13 +171,15 @@ def run_mission(tree: Path, cache: Path, runs: Path) -> dict[str, float]:
     loop = [line for line in out.stdout.splitlines() if line.startswith("LOOP ")]
     if out.returncode != 0 or not total or not loop:
         raise RuntimeError(f"acromonk run failed in {tree}: {out.stderr.strip()[-500:]}")
-    first_s, loop_s = (float(v) for v in loop[-1].split()[1:])
+    first_s, loop_s, figure_s, own_cpu_s = (float(v) for v in loop[-1].split()[1:])
     return {
         "wall": wall_s,
         "cpu": _children_cpu_s() - cpu,
+        "own_cpu": own_cpu_s,
         "simulated": float(total[-1].split()[-1]),
         "first_tick": first_s,
         "loop": loop_s,
+        "figure": figure_s,
     }
 
 
@@ -228,11 +239,12 @@ def main() -> int:
     print()
     print(
         f"acromonk run --no-record --seed 7 (forward_5x, PD, EKF), median of {args.runs}; "
-        "the loop is first tick to the mission's end (no start-up, no figures)"
+        "the loop is first tick to the mission's end (no start-up, no figures); figure s: "
+        "writing joints.png after the loop; CPU s: all processes, own: the command's alone"
     )
-    header = ("code", "mission s", "wall s", "CPU s", "x real time", "first tick s")
-    header += ("loop s", "loop x real time")
-    widths = (6, 9, 6, 5, 11, 12, 6, 16)
+    header = ("code", "mission s", "wall s", "CPU s", "own CPU s", "x real time")
+    header += ("first tick s", "loop s", "loop x real time", "figure s")
+    widths = (6, 9, 6, 5, 9, 11, 12, 6, 16, 8)
     print("  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)))
     print("  ".join("-" * w for w in widths))
     med = {
@@ -242,8 +254,9 @@ def main() -> int:
     for code in ("before", "after"):
         r = med[code]
         cells = (code, f"{r['simulated']:.1f}", f"{r['wall']:.2f}", f"{r['cpu']:.2f}")
-        cells += (f"{r['simulated'] / r['wall']:.1f}", f"{r['first_tick']:.2f}")
-        cells += (f"{r['loop']:.2f}", f"{r['simulated'] / r['loop']:.1f}")
+        cells += (f"{r['own_cpu']:.2f}", f"{r['simulated'] / r['wall']:.1f}")
+        cells += (f"{r['first_tick']:.2f}", f"{r['loop']:.2f}")
+        cells += (f"{r['simulated'] / r['loop']:.1f}", f"{r['figure']:.2f}")
         print("  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)))
     after = med["after"]
     if after["simulated"] >= FULL_MISSION_S:
