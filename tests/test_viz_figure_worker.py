@@ -5,12 +5,20 @@ child that died leaves the figure to the parent."""
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from acromonk_bt.cli import main
 from acromonk_bt.viz.figure_worker import FigureError, FigureWorker, JointsData, SwingSpan
 from acromonk_bt.viz.figures import write_joints_png
+
+BR = (
+    "root: {sequence: {memory: true, children: "
+    "[{release: {kind: BR}}, {idle: {duration_s: 0.1}}]}}\n"
+)
 
 
 @pytest.fixture(scope="module")
@@ -56,3 +64,25 @@ def test_a_dead_child_leaves_the_figure_to_the_parent(data, tmp_path):
     path = tmp_path / "joints.png"
     worker.write(data, path)
     assert path.stat().st_size > 20_000
+
+
+def test_a_simulated_run_leaves_matplotlib_to_the_child(tmp_path, monkeypatch):
+    """`acromonk run` in a process without matplotlib: the figure comes from the child, and
+    the run itself never imports matplotlib (its ~0.3-0.5 s stays off the command's path)."""
+    for name in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
+        monkeypatch.delitem(sys.modules, name)
+    written: list[Path] = []
+    write = FigureWorker.write
+
+    def spy(self, data, path, title=""):
+        write(self, data, path, title)
+        written.append(path)
+
+    monkeypatch.setattr(FigureWorker, "write", spy)
+    tree = tmp_path / "br.yaml"
+    tree.write_text(BR, encoding="utf-8")
+    runs = tmp_path / "runs"
+    assert main(["run", "--tree", str(tree), "--runs-dir", str(runs), "--no-record"]) == 0
+    (folder,) = runs.iterdir()
+    assert written == [folder / "joints.png"] and written[0].stat().st_size > 20_000
+    assert "matplotlib" not in sys.modules

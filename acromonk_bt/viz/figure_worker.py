@@ -11,6 +11,7 @@ leaves the figure to this process (the same function, in-process).
 
 from __future__ import annotations
 
+import contextlib
 import math
 import pickle
 import subprocess
@@ -97,33 +98,33 @@ class FigureWorker:
     """The child process that will draw ``joints.png``; ``write`` hands it the run."""
 
     def __init__(self) -> None:
-        self._process: subprocess.Popen[bytes] | None = subprocess.Popen(
-            [sys.executable, "-c", _CHILD],
-            stdin=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            start_new_session=True,
-        )
+        self._process: subprocess.Popen[bytes] | None = None
+        # no interpreter to start (an embedded Python): the figure is drawn in-process
+        with contextlib.suppress(OSError):
+            self._process = subprocess.Popen(
+                [sys.executable, "-c", _CHILD],
+                stdin=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                start_new_session=True,
+            )
 
     def write(self, data: JointsData, path: Path, title: str = "") -> None:
         """Draw ``data`` into ``path`` (PNG, atomically) and wait until it is written."""
         process, self._process = self._process, None
-        job = pickle.dumps(_Job(data, path, title), protocol=pickle.HIGHEST_PROTOCOL)
         if process is None or process.poll() is not None:
             _draw_here(data, path, title)
             return
+        job = pickle.dumps(_Job(data, path, title), protocol=pickle.HIGHEST_PROTOCOL)
         try:
             _, err = process.communicate(job)
-        except BrokenPipeError:  # it died after all: draw here
-            process.wait()
-            _draw_here(data, path, title)
-            return
         except BaseException:  # Ctrl-C while waiting: leave no child behind
             process.kill()
             process.wait()
             raise
         message = err.decode(errors="replace").strip()
         if process.returncode != 0:
-            raise FigureError(message.splitlines()[-1] if message else f"exit {process.returncode}")
+            last = message.splitlines()[-1] if message else ""
+            raise FigureError(last or f"the figure's process ended with {process.returncode}")
         if message:  # matplotlib's own warnings, as an in-process figure would print them
             print(message, file=sys.stderr)
 

@@ -150,8 +150,13 @@ class RunOutputs:
         """Call as the mission starts: in simulation a child process imports matplotlib
         while the mission flies (``figure_worker``), so that after the run only the drawing
         is left. On hardware the figure is drawn after the run in this process: nothing
-        else starts beside the control loop."""
-        if self.timeline == "sim_time" and self.figure_worker is None:
+        else starts beside the control loop. Nor when this process has matplotlib already
+        (a notebook, a test session): its import is then no cost of the run."""
+        if (
+            self.timeline == "sim_time"
+            and self.figure_worker is None
+            and "matplotlib" not in sys.modules
+        ):
             from acromonk_bt.viz.figure_worker import FigureWorker
 
             self.figure_worker = FigureWorker()
