@@ -15,6 +15,7 @@ from acromonk_bt.eval.sysid import (
     PlanarDynamics,
     Replay,
     identify,
+    interval_torques,
     parameter_matrix,
     replay_of_swing,
     simulate,
@@ -95,12 +96,24 @@ def test_replays_start_at_the_logged_state_at_the_release_switch(upstream_dir):
     switch = int(np.flatnonzero(log.swing == 0)[0]) - 1  # the last BR sample
     assert replay.x0 == pytest.approx(log.x[switch], abs=0.0)
     assert replay.time_s[0] == 0.0 and replay.time_s[-1] == pytest.approx(1.95, abs=0.01)
+    # the kick's 2.3 N m, measured at the switch, acted before it: the gap to the first swing
+    # sample gets that sample's measured torque (0 N m: the swing's first command)
+    assert log.torque_nm[switch] > 2.0 and replay.torque_nm[0] == log.torque_nm[switch + 1] == 0.0
+    assert replay.torque_nm[:-1] == pytest.approx(
+        log.torque_nm[switch + 1 : switch + replay.time_s.size], abs=0.0
+    )
     # the older FB log runs its FR kick with an all-zero plan: the replay starts after it
     fb = replay_of_swing(read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv"))
     assert fb.x0[1] == pytest.approx(2.2, abs=0.05) and abs(fb.x0[3]) > 4.0
     # a swing from rest (ZB) starts at its first sample
     zb_log = read_log(upstream_dir / "hardware" / "ZB_pd_1x.csv")
     assert replay_of_swing(zb_log).x0 == pytest.approx(zb_log.x[0], abs=0.0)
+
+
+def test_each_interval_gets_the_torque_measured_at_its_end():
+    assert interval_torques(np.array([2.5, 0.0, 0.4, -1.0])) == pytest.approx(
+        [0.0, 0.4, -1.0, -1.0]
+    )
 
 
 def test_the_scene_takes_the_parameters_and_agrees_with_the_pinned_replay(upstream_dir, dynamics):

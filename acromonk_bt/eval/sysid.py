@@ -4,13 +4,14 @@ several logs.
 
 Each replay starts at the logged state at the release switch (the last release sample
 before the swing; the first sample of a swing from rest) and applies the logged measured
-elbow torque, held between samples. It runs in the pinned Pinocchio model hanging from
-hook_1 (no contact: the support hook stays seated through a swing, and the swing hook is
-20 mm off the bar behind at the switch and 40 mm off 40 ms later), written as the planar
-two-link closed form whose coefficients are read from that model, so that one pass
-integrates a whole population of candidate parameters at once (RK4, ~1 ms steps). The fit
-is SciPy's differential evolution over that population; logs the fit did not use validate
-it. ``simulate_in_scene`` replays the same torques in the MuJoCo contact scene as a check.
+elbow torque, each sample's value over the interval before it (``interval_torques``). It
+runs in the pinned Pinocchio model hanging from hook_1 (no contact: the support hook stays
+seated through a swing, and the swing hook is 20 mm off the bar behind at the switch and 40
+mm off 40 ms later), written as the planar two-link closed form whose coefficients are read
+from that model, so that one pass integrates a whole population of candidate parameters at
+once (RK4, ~1 ms steps). The fit is SciPy's differential evolution over that population;
+logs the fit did not use validate it. ``simulate_in_scene`` replays the same torques in the
+MuJoCo contact scene as a check.
 """
 
 from __future__ import annotations
@@ -54,8 +55,9 @@ DEFAULT_BOUNDS = {
 
 @dataclass(frozen=True, eq=False)
 class Replay:
-    """One recorded swing from its release switch: clock from 0, logged states (n, 4),
-    logged measured torque (n,) held from each sample to the next, and its support."""
+    """One recorded swing from its release switch: clock from 0, logged states (n, 4), the
+    torque (n,) that acted from each sample to the next (``interval_torques``), and its
+    support."""
 
     name: str
     time_s: np.ndarray
@@ -71,6 +73,22 @@ class Replay:
     @property
     def duration_s(self) -> float:
         return float(self.time_s[-1])
+
+
+def interval_torques(measured_nm: np.ndarray) -> np.ndarray:
+    """The torque over each interval [t_k, t_k+1] from the torques measured at the samples:
+    the one measured at t_k+1 (the last is repeated).
+
+    The motor's reply to the command of tick k carries the torque it produced since the
+    command of tick k-1: on BF_tvlqr_1x (where the command is the whole torque) the measured
+    torque is 0.97 x the previous tick's command (RMS 0.10 N m against 0.20 for the same
+    tick's). At the release switch this matters most: the first swing sample comes 6-14 ms
+    after the last BR sample and measures 0 N m, where holding the BR sample forward pushed the
+    kick's 2.3-2.8 N m across that gap (BF_tvlqr_1x's replay 0.206 -> 0.129 rad RMS with the
+    same joints, docs/fidelity.md).
+    """
+    measured_nm = np.asarray(measured_nm, dtype=float)
+    return np.concatenate([measured_nm[1:], measured_nm[-1:]])
 
 
 def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Replay:
@@ -93,7 +111,7 @@ def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Rep
     before = ticks[0] - 1
     start = before if before >= 0 and log.swing[before] in (-1, swing) else ticks[0]
     span = np.arange(start, ticks[-1] + 1)
-    x, torque = log.x[span], log.torque_nm[span]
+    x, torque = log.x[span], interval_torques(log.torque_nm[span])
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(torque))):
         raise UsageError(str(log.path), f"swing {swing} has NaN states or torques")
     t = log.time_s[span] - log.time_s[start]
@@ -184,7 +202,8 @@ def joints_of(vector: np.ndarray) -> JointParameters:
 def simulate(replay: Replay, p: np.ndarray, dynamics: PlanarDynamics) -> np.ndarray:
     """Replayed states at the replay's sample times for each candidate, (S, n, 4).
 
-    ``p`` is (5, S) (see ``parameter_matrix``). RK4 with the logged torque held per sample.
+    ``p`` is (5, S) (see ``parameter_matrix``). RK4, ``replay.torque_nm[k]`` from sample k
+    to k+1.
     """
     n_candidates = p.shape[1]
     x = np.repeat(replay.x0[:, None], n_candidates, axis=1).astype(float)
