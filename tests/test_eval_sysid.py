@@ -11,6 +11,7 @@ from scipy.integrate import solve_ivp
 from acromonk_bt.cli import main
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.sysid import (
+    NO_INERTIAL_CORRECTION,
     FitOptions,
     PlanarDynamics,
     Replay,
@@ -46,6 +47,29 @@ def test_the_closed_form_is_the_pinocchio_model(dynamics):
     for x in np.random.default_rng(1).uniform(-3.0, 3.0, (20, 4)):
         ddq = np.array(dynamics.acceleration(x[:, None], 0.7, p))[:, 0]
         assert ddq == pytest.approx(pinned.forward_dynamics(x, 0.7)[2:], rel=1e-9, abs=1e-9)
+
+
+def test_the_inertial_corrections_are_a_turned_and_scaled_first_moment(dynamics):
+    """No correction is the 5-parameter model; turning link 2's first moment by d is the
+    model evaluated at q2 + d except for link 2's (unchanged) inertia, so a state at
+    dq = 0 sees link 2's gravity of q2 + d; a scale multiplies that gravity."""
+    joints = JointParameters.urdf()
+    x = np.array([[0.3], [-1.2], [0.0], [0.0]])
+    five = np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints])))
+    none = dict(NO_INERTIAL_CORRECTION)
+    assert np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints], none))) == (
+        pytest.approx(five, abs=1e-12)
+    )
+    turned = dict(none, link2_moment_turn_rad=0.1, link2_moment_scale=0.9)
+    ddq = np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints], turned)))[:, 0]
+    q = x[:2, 0]
+    shifted = q + np.array([0.0, 0.1])
+    g1_own = dynamics.gravity(q)[0] - dynamics.gravity(q)[1]
+    g2 = 0.9 * dynamics.gravity(shifted)[1]
+    h = 0.9 * (dynamics.a * np.cos(shifted[1]) + dynamics.b * np.sin(shifted[1]))
+    m = np.array([[dynamics.m0 + 2 * h, dynamics.m1 + h], [dynamics.m1 + h, dynamics.m1]])
+    rhs = np.array([-g1_own - g2, 0.4 - g2])  # URDF damping terms vanish at dq = 0
+    assert ddq == pytest.approx(np.linalg.solve(m, rhs), rel=1e-9)
 
 
 def test_the_replay_integrates_the_pinned_model(dynamics):
@@ -88,6 +112,31 @@ def test_differential_evolution_recovers_the_parameters_a_log_was_made_with(dyna
     assert result.after.elbow_torque_scale == pytest.approx(1.1, rel=0.05)
     assert result.after.elbow_viscous_nms_rad == pytest.approx(0.08, rel=0.1)
     assert result.after.hook_bar_viscous_nms_rad == pytest.approx(0.03, rel=0.1)
+
+
+@pytest.mark.slow
+def test_differential_evolution_recovers_inertial_corrections(dynamics):
+    """A 1.5 s swing made with link 2's first moment 8 % low and the support arm's gravity
+    moment 5 % low: the fit with ``inertial=True`` finds both scales within 2 %."""
+    t = np.arange(0.0, 1.5, 1.0 / 300.0)
+    torque = 1.2 * np.sin(2.0 * np.pi * 1.1 * t) + 0.4 * np.sin(2.0 * np.pi * 2.9 * t)
+    x0 = np.array([-0.5, -1.9, -0.4, 1.4])
+    made_with = dict(NO_INERTIAL_CORRECTION, link2_moment_scale=0.92, link1_moment_scale=0.95)
+    made = simulate(
+        Replay("made", t, np.tile(x0, (t.size, 1)), torque),
+        parameter_matrix([FITTED_PARAMETERS], made_with),
+        dynamics,
+    )[0]
+    result = identify(
+        [Replay("made", t, made, torque)],
+        [],
+        FITTED_PARAMETERS,
+        FitOptions(population=6, generations=40),
+        inertial=True,
+    )
+    assert result.errors_after[0].rms_pos_rad < 0.01
+    assert result.inertial_after["link2_moment_scale"] == pytest.approx(0.92, rel=0.02)
+    assert result.inertial_after["link1_moment_scale"] == pytest.approx(0.95, rel=0.02)
 
 
 def test_replays_start_at_the_logged_state_at_the_release_switch(upstream_dir):
@@ -152,8 +201,10 @@ def test_bad_input_is_a_one_line_error(tmp_path, capsys):
     log.write_text("meas_time,x\n0,1\n", encoding="utf-8")
     assert main(["sysid", str(log)]) == 2
     assert main(["sysid", str(log), "--generations", "0"]) == 2
+    assert main(["sysid", str(log), "--inertial", "--write", str(tmp_path / "p.yaml")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 2 and "--generations" in err
+    assert err.count("\n") == 3 and "--generations" in err and "--inertial" in err
+    assert not (tmp_path / "p.yaml").exists()
 
 
 @pytest.mark.slow

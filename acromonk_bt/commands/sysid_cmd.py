@@ -12,6 +12,7 @@ from acromonk_bt.commands.common import print_table, seed
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.sysid import (
     FITTED,
+    NO_INERTIAL_CORRECTION,
     FitOptions,
     PlanarDynamics,
     Replay,
@@ -59,6 +60,12 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         action="store_true",
         help="also replay the fit in the MuJoCo contact scene (slower) and print its error",
     )
+    parser.add_argument(
+        "--inertial",
+        action="store_true",
+        help="also fit corrections to the URDF's inertial parameters (link 2's first moment, "
+        "the support arm's gravity moment: scale and turn); reported only, not written",
+    )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.set_defaults(func=run)
 
@@ -69,6 +76,12 @@ def run(args: argparse.Namespace) -> int:
     for flag, folder in (("--write", args.write and args.write.parent), ("--plots", args.plots)):
         if folder is not None and not folder.is_dir():
             raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
+    if args.inertial and (args.write is not None or args.scene):
+        raise UsageError(
+            "--inertial with --write/--scene",
+            "the inertial corrections are not read by the scene, planner or controllers yet",
+            "fit without --inertial to write a parameter file or replay in the scene",
+        )
     start = load_identified(args.start).joints if args.start else JointParameters.urdf()
     fit_on, held_out = replays_of(args.logs), replays_of(args.hold_out)
     result = identify(
@@ -76,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         held_out,
         start,
         FitOptions(population=args.population, generations=args.generations, seed=args.seed),
+        inertial=args.inertial,
     )
     everything = fit_on + held_out
     if args.write is not None:
@@ -145,6 +159,10 @@ def _print(result: SysidResult, replays: list[Replay], scene_rms: dict[str, floa
         [
             [name, f"{getattr(result.before, name):.5g}", f"{getattr(result.after, name):.5g}"]
             for name in FITTED
+        ]
+        + [
+            [name, f"{NO_INERTIAL_CORRECTION[name]:.5g}", f"{value:.5g}"]
+            for name, value in (result.inertial_after or {}).items()
         ],
     )
 
@@ -154,10 +172,11 @@ def _write_plots(folder: Path, replays: list[Replay], result: SysidResult) -> No
     from acromonk_bt.viz.figures import save_figure
 
     dynamics = PlanarDynamics.of(RobotModel().pinned(Support.HOOK_1))
-    p = parameter_matrix([result.before, result.after])
+    before = parameter_matrix([result.before])
+    fit = parameter_matrix([result.after], result.inertial_after)
     after = {e.name: e.rms_pos_rad for e in result.errors_after}
     for r in replays:
-        start, fitted = simulate(r, p, dynamics)
+        start, fitted = simulate(r, before, dynamics)[0], simulate(r, fit, dynamics)[0]
         role = "fit" if r.name in result.fitted else "held out"
         title = f"{r.name} ({role}): first swing replayed, RMS pos {after[r.name]:.3f} rad fitted"
         figure = replay_figure(r.time_s, r.x, {"start": start, "fitted": fitted}, title)

@@ -44,12 +44,33 @@ FITTED = (
     "hook_bar_viscous_nms_rad",
     "elbow_torque_scale",
 )
+# Optional corrections to the URDF's inertial parameters (``identify(inertial=True)``), as
+# base parameters of the planar model: link 2's first moment m2 c2 scaled and turned about
+# the elbow (it sets both the coupling h(q2) and link 2's gravity), and the support arm's
+# gravity moment (m1 c1 + m2 l1) scaled and turned about the hook. Not read by the scene,
+# the planner or the controllers yet: fitted and reported only.
+INERTIAL = (
+    "link2_moment_scale",
+    "link2_moment_turn_rad",
+    "link1_moment_scale",
+    "link1_moment_turn_rad",
+)
+NO_INERTIAL_CORRECTION = {
+    "link2_moment_scale": 1.0,
+    "link2_moment_turn_rad": 0.0,
+    "link1_moment_scale": 1.0,
+    "link1_moment_turn_rad": 0.0,
+}
 DEFAULT_BOUNDS = {
     "elbow_armature_kg_m2": (0.0, 0.02),  # qdd100 rotor x 6^2 is ~0.005: room on both sides
     "elbow_viscous_nms_rad": (0.0, 0.3),
     "elbow_coulomb_nm": (0.0, 0.3),
     "hook_bar_viscous_nms_rad": (0.0, 0.15),
     "elbow_torque_scale": (0.7, 1.4),
+    "link2_moment_scale": (0.7, 1.3),
+    "link2_moment_turn_rad": (-0.2, 0.2),
+    "link1_moment_scale": (0.8, 1.2),
+    "link1_moment_turn_rad": (-0.1, 0.1),
 }
 
 
@@ -173,15 +194,20 @@ class PlanarDynamics:
 
     def acceleration(self, x: np.ndarray, u: float, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """ddq1, ddq2 for states ``x`` (4, S) under torque ``u`` and parameters ``p``
-        (5, S) in ``FITTED`` order."""
+        (5, S) in ``FITTED`` order, or (9, S) followed by the ``INERTIAL`` corrections.
+
+        Turning link 2's first moment by d about the elbow is evaluating h and link 2's
+        gravity at q2 + d (its inertia about the elbow does not change).
+        """
         q1, q2, dq1, dq2 = x
-        armature, viscous, coulomb, hook_bar, torque_scale = p
-        cos2, sin2 = np.cos(q2), np.sin(q2)
-        h = self.a * cos2 + self.b * sin2
-        dh = -self.a * sin2 + self.b * cos2
-        q12 = q1 + q2
-        g2 = self.s12 * np.sin(q12) + self.c12 * np.cos(q12)
-        g1 = self.s1 * np.sin(q1) + self.c1 * np.cos(q1) + g2
+        armature, viscous, coulomb, hook_bar, torque_scale = p[:5]
+        k2, d2, k1, d1 = p[5:] if len(p) > 5 else (1.0, 0.0, 1.0, 0.0)
+        cos2, sin2 = np.cos(q2 + d2), np.sin(q2 + d2)
+        h = k2 * (self.a * cos2 + self.b * sin2)
+        dh = k2 * (-self.a * sin2 + self.b * cos2)
+        q12 = q1 + q2 + d2
+        g2 = k2 * (self.s12 * np.sin(q12) + self.c12 * np.cos(q12))
+        g1 = k1 * (self.s1 * np.sin(q1 + d1) + self.c1 * np.cos(q1 + d1)) + g2
         rhs1 = -dh * (2.0 * dq1 * dq2 + dq2 * dq2) - g1 - hook_bar * dq1
         friction = viscous * dq2 + coulomb * np.tanh(dq2 / COULOMB_SMOOTHING_RAD_S)
         rhs2 = torque_scale * u + dh * dq1 * dq1 - g2 - friction
@@ -190,9 +216,15 @@ class PlanarDynamics:
         return (m22 * rhs1 - m12 * rhs2) / det, (m11 * rhs2 - m12 * rhs1) / det
 
 
-def parameter_matrix(candidates: list[JointParameters]) -> np.ndarray:
-    """(5, S): the candidates' ``FITTED`` values, one column each."""
-    return np.array([[getattr(c, name) for c in candidates] for name in FITTED])
+def parameter_matrix(
+    candidates: list[JointParameters], inertial: dict[str, float] | None = None
+) -> np.ndarray:
+    """(5, S): the candidates' ``FITTED`` values, one column each; (9, S) with the
+    ``INERTIAL`` corrections ``inertial`` (the same for every candidate) below them."""
+    rows = [[getattr(c, name) for c in candidates] for name in FITTED]
+    if inertial is not None:
+        rows += [[inertial[name]] * len(candidates) for name in INERTIAL]
+    return np.array(rows, dtype=float)
 
 
 def joints_of(vector: np.ndarray) -> JointParameters:
@@ -202,7 +234,7 @@ def joints_of(vector: np.ndarray) -> JointParameters:
 def simulate(replay: Replay, p: np.ndarray, dynamics: PlanarDynamics) -> np.ndarray:
     """Replayed states at the replay's sample times for each candidate, (S, n, 4).
 
-    ``p`` is (5, S) (see ``parameter_matrix``). RK4, ``replay.torque_nm[k]`` from sample k
+    ``p`` is (5, S) or (9, S) (see ``parameter_matrix``). RK4, ``replay.torque_nm[k]`` from sample k
     to k+1.
     """
     n_candidates = p.shape[1]
@@ -248,9 +280,12 @@ class LogError:
 
 
 def errors(
-    replays: list[Replay], joints: JointParameters, dynamics: PlanarDynamics
+    replays: list[Replay],
+    joints: JointParameters,
+    dynamics: PlanarDynamics,
+    inertial: dict[str, float] | None = None,
 ) -> list[LogError]:
-    p = parameter_matrix([joints])
+    p = parameter_matrix([joints], inertial)
     result = []
     for r in replays:
         pos, vel = trajectory_error(r, simulate(r, p, dynamics))
@@ -282,6 +317,8 @@ class SysidResult:
     errors_after: tuple[LogError, ...]
     evaluations: int
     wall_s: float
+    # the fitted INERTIAL corrections (identify(inertial=True)), None when not fitted
+    inertial_after: dict[str, float] | None = None
 
     def as_dict(self) -> dict:
         def table(rows: tuple[LogError, ...]) -> dict:
@@ -299,6 +336,7 @@ class SysidResult:
             "errors_after": table(self.errors_after),
             "evaluations": self.evaluations,
             "wall_s": self.wall_s,
+            "inertial_after": self.inertial_after,
         }
 
 
@@ -308,14 +346,16 @@ def identify(
     start: JointParameters,
     options: FitOptions | None = None,
     model: RobotModel | None = None,
+    inertial: bool = False,
 ) -> SysidResult:
-    """Fit ``FITTED`` jointly over ``fit_on`` (mean cost per log) with differential
-    evolution, the whole population integrated in one pass per log; report every log's
-    error at ``start`` and at the fit."""
+    """Fit ``FITTED`` (and the ``INERTIAL`` corrections when ``inertial``) jointly over
+    ``fit_on`` (mean cost per log) with differential evolution, the whole population
+    integrated in one pass per log; report every log's error at ``start`` and at the fit."""
     if not fit_on:
         raise UsageError("sysid", "no log to fit on")
     options = options if options is not None else FitOptions()
     dynamics = PlanarDynamics.of((model or RobotModel()).pinned(Support.HOOK_1))
+    names = FITTED + (INERTIAL if inertial else ())
     began = time.perf_counter()
     count = 0
 
@@ -329,9 +369,11 @@ def identify(
             total += pos + VEL_WEIGHT_S * vel
         return total / len(fit_on)
 
+    x0 = parameter_matrix([start], NO_INERTIAL_CORRECTION if inertial else None)[:, 0]
+    lower, upper = ([options.bounds[n][i] for n in names] for i in (0, 1))
     fit = differential_evolution(
         objective,
-        bounds=[options.bounds[name] for name in FITTED],
+        bounds=[options.bounds[name] for name in names],
         popsize=options.population,
         maxiter=options.generations,
         seed=options.seed,
@@ -339,11 +381,14 @@ def identify(
         updating="deferred",
         polish=False,
         tol=1e-6,
-        x0=parameter_matrix([start])[:, 0].clip(
-            [options.bounds[n][0] for n in FITTED], [options.bounds[n][1] for n in FITTED]
-        ),
+        x0=x0.clip(lower, upper),
     )
-    after = joints_of(fit.x)
+    after = joints_of(fit.x[: len(FITTED)])
+    inertial_after = (
+        {n: float(v) for n, v in zip(INERTIAL, fit.x[len(FITTED) :], strict=True)}
+        if inertial
+        else None
+    )
     everything = [*fit_on, *held_out]
     return SysidResult(
         before=start,
@@ -351,9 +396,10 @@ def identify(
         fitted=tuple(r.name for r in fit_on),
         held_out=tuple(r.name for r in held_out),
         errors_before=tuple(errors(everything, start, dynamics)),
-        errors_after=tuple(errors(everything, after, dynamics)),
+        errors_after=tuple(errors(everything, after, dynamics, inertial_after)),
         evaluations=count,
         wall_s=time.perf_counter() - began,
+        inertial_after=inertial_after,
     )
 
 
