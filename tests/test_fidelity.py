@@ -93,8 +93,9 @@ def test_the_mesh_scene_s_f_resting_pose_is_the_robot_s(upstream_dir):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured with the shipped models/identified.yaml: see docs/fidelity.md (RMS "
-    "0.11-0.58 rad; the targets are 0.10 fitted, 0.15 held out)",
+    reason="measured with the shipped models/identified.yaml: BF_pd_5x 0.089 and BF_tvlqr_1x "
+    "0.113 meet their targets, ZB_pd_1x 0.131, FB_pd_1x_ 0.254 (fitted, 0.10) and ZF_pd_1x 0.572 "
+    "(held out, 0.15) do not (docs/fidelity.md, Test 1)",
 )
 def test_the_identified_model_replays_every_first_swing(upstream_dir):
     identified = load_identified()

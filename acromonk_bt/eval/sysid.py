@@ -1,6 +1,6 @@
 """System identification from the robot's logs: the elbow's armature, viscous and Coulomb
-friction and torque scale and the hook-on-bar damping, fitted jointly over whole swings of
-several logs.
+friction and torque scale and the hook-on-bar damping (and, on request, corrections to the
+URDF's inertial parameters), fitted jointly over whole swings of several logs.
 
 Each replay starts at the logged state at the release switch (the last release sample
 before the swing; the first sample of a swing from rest) and applies the logged measured
