@@ -11,10 +11,12 @@ from scipy.integrate import solve_ivp
 from acromonk_bt.cli import main
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.sysid import (
+    NO_INERTIAL_CORRECTION,
     FitOptions,
     PlanarDynamics,
     Replay,
     identify,
+    interval_torques,
     parameter_matrix,
     replay_of_swing,
     simulate,
@@ -45,6 +47,29 @@ def test_the_closed_form_is_the_pinocchio_model(dynamics):
     for x in np.random.default_rng(1).uniform(-3.0, 3.0, (20, 4)):
         ddq = np.array(dynamics.acceleration(x[:, None], 0.7, p))[:, 0]
         assert ddq == pytest.approx(pinned.forward_dynamics(x, 0.7)[2:], rel=1e-9, abs=1e-9)
+
+
+def test_the_inertial_corrections_are_a_turned_and_scaled_first_moment(dynamics):
+    """No correction is the 5-parameter model; turning link 2's first moment by d is the
+    model evaluated at q2 + d except for link 2's (unchanged) inertia, so a state at
+    dq = 0 sees link 2's gravity of q2 + d; a scale multiplies that gravity."""
+    joints = JointParameters.urdf()
+    x = np.array([[0.3], [-1.2], [0.0], [0.0]])
+    five = np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints])))
+    none = dict(NO_INERTIAL_CORRECTION)
+    assert np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints], none))) == (
+        pytest.approx(five, abs=1e-12)
+    )
+    turned = dict(none, link2_moment_turn_rad=0.1, link2_moment_scale=0.9)
+    ddq = np.array(dynamics.acceleration(x, 0.4, parameter_matrix([joints], turned)))[:, 0]
+    q = x[:2, 0]
+    shifted = q + np.array([0.0, 0.1])
+    g1_own = dynamics.gravity(q)[0] - dynamics.gravity(q)[1]
+    g2 = 0.9 * dynamics.gravity(shifted)[1]
+    h = 0.9 * (dynamics.a * np.cos(shifted[1]) + dynamics.b * np.sin(shifted[1]))
+    m = np.array([[dynamics.m0 + 2 * h, dynamics.m1 + h], [dynamics.m1 + h, dynamics.m1]])
+    rhs = np.array([-g1_own - g2, 0.4 - g2])  # URDF damping terms vanish at dq = 0
+    assert ddq == pytest.approx(np.linalg.solve(m, rhs), rel=1e-9)
 
 
 def test_the_replay_integrates_the_pinned_model(dynamics):
@@ -89,18 +114,58 @@ def test_differential_evolution_recovers_the_parameters_a_log_was_made_with(dyna
     assert result.after.hook_bar_viscous_nms_rad == pytest.approx(0.03, rel=0.1)
 
 
+@pytest.mark.slow
+def test_differential_evolution_recovers_inertial_corrections(dynamics):
+    """A 1.5 s swing made with link 2's first moment 8 % low and the support arm's gravity
+    moment 5 % low: the fit with ``inertial=True`` brings the replay within 10 mrad and finds
+    the support arm's scale within 2 %, link 2's within 5 % (measured: 0.948 and 0.898 after
+    100 generations; 40 leave the replay at 25 mrad: link 2's moment trades against the
+    armature and torque scale over one swing, as on the robot's logs, docs/fidelity.md)."""
+    t = np.arange(0.0, 1.5, 1.0 / 300.0)
+    torque = 1.2 * np.sin(2.0 * np.pi * 1.1 * t) + 0.4 * np.sin(2.0 * np.pi * 2.9 * t)
+    x0 = np.array([-0.5, -1.9, -0.4, 1.4])
+    made_with = dict(NO_INERTIAL_CORRECTION, link2_moment_scale=0.92, link1_moment_scale=0.95)
+    made = simulate(
+        Replay("made", t, np.tile(x0, (t.size, 1)), torque),
+        parameter_matrix([FITTED_PARAMETERS], made_with),
+        dynamics,
+    )[0]
+    result = identify(
+        [Replay("made", t, made, torque)],
+        [],
+        FITTED_PARAMETERS,
+        FitOptions(population=6, generations=100),
+        inertial=True,
+    )
+    assert result.errors_after[0].rms_pos_rad < 0.01
+    assert result.inertial_after["link2_moment_scale"] == pytest.approx(0.92, rel=0.05)
+    assert result.inertial_after["link1_moment_scale"] == pytest.approx(0.95, rel=0.02)
+
+
 def test_replays_start_at_the_logged_state_at_the_release_switch(upstream_dir):
     log = read_log(upstream_dir / "hardware" / "BF_pd_5x.csv")
     replay = replay_of_swing(log)
     switch = int(np.flatnonzero(log.swing == 0)[0]) - 1  # the last BR sample
     assert replay.x0 == pytest.approx(log.x[switch], abs=0.0)
     assert replay.time_s[0] == 0.0 and replay.time_s[-1] == pytest.approx(1.95, abs=0.01)
+    # the kick's 2.3 N m, measured at the switch, acted before it: the gap to the first swing
+    # sample gets that sample's measured torque (0 N m: the swing's first command)
+    assert log.torque_nm[switch] > 2.0 and replay.torque_nm[0] == log.torque_nm[switch + 1] == 0.0
+    assert replay.torque_nm[:-1] == pytest.approx(
+        log.torque_nm[switch + 1 : switch + replay.time_s.size], abs=0.0
+    )
     # the older FB log runs its FR kick with an all-zero plan: the replay starts after it
     fb = replay_of_swing(read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv"))
     assert fb.x0[1] == pytest.approx(2.2, abs=0.05) and abs(fb.x0[3]) > 4.0
     # a swing from rest (ZB) starts at its first sample
     zb_log = read_log(upstream_dir / "hardware" / "ZB_pd_1x.csv")
     assert replay_of_swing(zb_log).x0 == pytest.approx(zb_log.x[0], abs=0.0)
+
+
+def test_each_interval_gets_the_torque_measured_at_its_end():
+    assert interval_torques(np.array([2.5, 0.0, 0.4, -1.0])) == pytest.approx(
+        [0.0, 0.4, -1.0, -1.0]
+    )
 
 
 def test_the_scene_takes_the_parameters_and_agrees_with_the_pinned_replay(upstream_dir, dynamics):
@@ -139,8 +204,10 @@ def test_bad_input_is_a_one_line_error(tmp_path, capsys):
     log.write_text("meas_time,x\n0,1\n", encoding="utf-8")
     assert main(["sysid", str(log)]) == 2
     assert main(["sysid", str(log), "--generations", "0"]) == 2
+    assert main(["sysid", str(log), "--inertial", "--write", str(tmp_path / "p.yaml")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 2 and "--generations" in err
+    assert err.count("\n") == 3 and "--generations" in err and "--inertial" in err
+    assert not (tmp_path / "p.yaml").exists()
 
 
 @pytest.mark.slow
