@@ -529,6 +529,11 @@ class Scene:
             x[:2] = pinned.inverse_kinematics(target, elbow_up=True)
         return x
 
+    def canonical_axes(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
+        """World (y, z) of ``hook``'s canonical axes as columns: d (down its arm), f (its tip
+        side)."""
+        return data.xmat[self.hook_body[hook]].reshape(3, 3)[1:, 1:] @ _canonical_to_body(hook)
+
     def _down_arm(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
         """World (y, z) of ``hook``'s canonical d axis (down its arm)."""
         axis_y = data.xmat[self.hook_body[hook]].reshape(3, 3)[1:, 1]
