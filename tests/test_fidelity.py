@@ -15,7 +15,11 @@ from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM
 from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
-from acromonk_bt.eval.release import release_state
+from acromonk_bt.eval.release import (
+    logged_back_releases,
+    release_state,
+    simulated_back_release,
+)
 from acromonk_bt.eval.scenarios import SIGMA_BR0
 from acromonk_bt.eval.sysid import (
     PlanarDynamics,
@@ -215,3 +219,50 @@ def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
         worst, _, front = _fly_logged_fr(upstream_dir, scene, support, 0.05 + k / 19)
         wins += front >= 0.02 and worst <= tolerance
     assert wins >= 19
+
+
+def _robot_back_releases(upstream_dir):
+    return [
+        trace
+        for name in ("BF_pd_5x", "BF_tvlqr_1x")
+        for trace in logged_back_releases(read_log(upstream_dir / "hardware" / f"{name}.csv"), name)
+    ]
+
+
+def test_the_robot_s_back_releases_are_read_from_the_bf_logs(upstream_dir):
+    """The six BRs of the shared BF logs (five swings of BF_pd_5x, both supports, and
+    BF_tvlqr_1x), each from the torque's onset to the switch: 0.07-0.15 s long, ending with
+    the elbow opening at about the threshold (the robot's script switched at 1.3-1.45 rad/s),
+    the elbow angle read as hook_1's (negative in B) for either support."""
+    traces = _robot_back_releases(upstream_dir)
+    assert len(traces) == 6
+    for trace in traces:
+        assert 0.06 <= trace.time_s[trace.switch] <= 0.16, trace.label
+        assert 1.25 <= trace.switch_x[3] <= 1.6, trace.label
+        assert -2.05 <= trace.x[0, 1] <= -1.95, trace.label
+
+
+def test_the_robot_s_encoder_moves_before_its_imu_arm_at_the_br_onset(upstream_dir):
+    """20 ms into each of the robot's BRs (both hooks still on their bars) the elbow encoder
+    has turned 4-20 mrad while the arm carrying the IMU has turned less than a third of it:
+    motion inside the motor (gearbox play or compliance), which the logged shoulder angle
+    (IMU angle minus encoder) reads as the support arm swinging back. The scene has neither:
+    its encoder and arms move together (docs/fidelity.md, Test 2)."""
+    for trace in _robot_back_releases(upstream_dir):
+        k = int(np.searchsorted(trace.time_s, 0.02))
+        moved = trace.x[k] - trace.x[0]
+        hook_2 = "-2.5" in trace.label  # its pinned q1 is the IMU's arm, else q1 + q2 is
+        imu_arm = moved[0] if hook_2 else moved[0] + moved[1]
+        assert 0.004 <= moved[1] <= 0.02, trace.label
+        assert abs(imu_arm) < moved[1] / 3.0, trace.label
+
+
+def test_br_in_the_mesh_scene_switches_without_the_robot_s_early_spike():
+    """BR from rest in the mesh scene at +2.5 N m (ideal sensors, 1 kHz): it switches after
+    the node's 0.05 s, earlier than the robot's 0.07-0.15 s, and its elbow rate stays under
+    0.5 rad/s for the first 30 ms, where four of the robot's six spike to 1.9-2.1 rad/s at
+    0.014-0.016 s (the other two to 0.8)
+    (measured: switch at 0.065 s; benchmarks/bench_release.py)."""
+    trace = simulated_back_release(SceneConfig.mesh_scene(), "mesh scene")
+    assert 0.05 <= trace.time_s[trace.switch] < 0.07
+    assert trace.x[trace.time_s <= 0.03, 3].max() < 0.5

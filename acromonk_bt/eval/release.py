@@ -10,20 +10,24 @@ over) is averaged over seeds.
 
 from __future__ import annotations
 
-from dataclasses import replace
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.behaviors.actions import RELEASE_PROFILES
 from acromonk_bt.behaviors.loader import Mission
 from acromonk_bt.errors import UsageError
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
+from acromonk_bt.eval.logs import RunLog
 from acromonk_bt.eval.missions import code_mission, node
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Runner
-from acromonk_bt.sim.backend import SimBackend, SimConfig
+from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.sensors import SensorConfig
 
 _WHERE = "release state"
 # where each release starts, and the bar its swing hook leaves (support bar 1)
@@ -62,9 +66,11 @@ def release_state(
     seeds: range = range(5),
     kind: str = "BR",
     scene: SceneConfig | None = None,
+    actuator: ActuatorConfig | None = None,
 ) -> np.ndarray:
     """Mean ground-truth pinned state [q1, q2, dq1, dq2] when the release succeeds, over
-    ``seeds``, in ``scene`` (the default scene's; its ladder is replaced by the gaps').
+    ``seeds``, in ``scene`` (the default scene's; its ladder is replaced by the gaps'), with
+    the elbow motor's ``actuator`` response (None: the torque acts at once).
 
     Raises ``UsageError`` when the release fails to lift the hook for some seed, or leaves
     the support hook off its bar: neither seated (groove within the seat tolerance of the
@@ -79,7 +85,10 @@ def release_state(
     states = []
     for seed in seeds:
         config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
-        backend = SimBackend(SimConfig(scene=config, seed=seed))
+        sim = SimConfig(scene=config, seed=seed)
+        if actuator is not None:
+            sim = replace(sim, actuator=actuator)
+        backend = SimBackend(sim)
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
@@ -95,3 +104,75 @@ def release_state(
             )
         states.append(backend.pinned_state(Support(support)))
     return np.mean(states, axis=0)
+
+
+@dataclass(frozen=True)
+class ReleaseTrace:
+    """One BR: the clock from the torque's onset (s), the states (n, 4) in the pinned frame
+    of the support as a log of that support would show them (the elbow rate positive in
+    the release's direction), and the sample where the release switched to the swing."""
+
+    label: str
+    time_s: np.ndarray
+    x: np.ndarray
+    switch: int
+
+    @property
+    def switch_x(self) -> np.ndarray:
+        return self.x[self.switch]
+
+
+def logged_back_releases(log: RunLog, label: str) -> list[ReleaseTrace]:
+    """The BRs of an authors' robot log: before each swing, the run of ticks commanding the
+    same nonzero torque as the tick before the swing (the release's constant torque); the
+    last of them is the switch. Swings from hook_2 (negative BR torque in the motor's
+    convention) have their elbow angle and rate negated, so that every trace reads as
+    hook_1's."""
+    starts = np.flatnonzero(
+        (log.swing >= 0) & (np.concatenate([[-1], log.swing[:-1]]) != log.swing)
+    )
+    traces = []
+    for k, first in enumerate(starts):
+        last = first - 1
+        command = log.torque_cmd_nm[last] if last >= 0 else math.nan
+        if not math.isfinite(command) or command == 0.0:
+            continue
+        begin = last
+        while begin > 0 and log.torque_cmd_nm[begin - 1] == command and log.swing[begin - 1] < 0:
+            begin -= 1
+        x = log.x[begin : last + 1].copy()
+        if command < 0.0:
+            x[:, [1, 3]] *= -1.0
+        time_s = log.time_s[begin : last + 1] - log.time_s[begin]
+        traces.append(
+            ReleaseTrace(f"{label} #{k + 1} ({command:+.1f} N m)", time_s, x, x.shape[0] - 1)
+        )
+    return traces
+
+
+def simulated_back_release(
+    scene: SceneConfig,
+    label: str,
+    torque_nm: float = 2.5,
+    actuator: ActuatorConfig | None = None,
+    rate_hz: float = 1000.0,
+    duration_s: float = 0.2,
+) -> ReleaseTrace:
+    """BR from rest in B on bar 1 (hook_1), the constant ``torque_nm`` from t = 0 for
+    ``duration_s``, ideal sensors at ``rate_hz``: the true states; the switch where the
+    release node would switch on the true state (after 0.05 s, dq2 > 1.45 rad/s)."""
+    profile = RELEASE_PROFILES["BR"]
+    sim = SimConfig(scene=scene, control_rate_hz=rate_hz, sensors=SensorConfig())
+    backend = SimBackend(sim if actuator is None else replace(sim, actuator=actuator))
+    backend.reset(InitialCondition(FixedPoint.B, support_bar=1, support=Support.HOOK_1))
+    time_s, states = [0.0], [backend.pinned_state(Support.HOOK_1)]
+    for _ in range(round(duration_s * rate_hz)):
+        backend.apply(torque_nm)
+        backend.step()
+        time_s.append(backend.time_s)
+        states.append(backend.pinned_state(Support.HOOK_1))
+    t, x = np.asarray(time_s), np.asarray(states)
+    late = np.flatnonzero(
+        (t >= profile.min_duration_s) & (x[:, 3] > profile.velocity_threshold_rad_s)
+    )
+    return ReleaseTrace(label, t, x, int(late[0]) if late.size else t.size - 1)

@@ -92,3 +92,42 @@ def _draw_capsule(axes, ends_mm: np.ndarray, radius_mm: float) -> None:
     outline = np.vstack([cap_b + end_b, cap_a + end_a, cap_b[:1] + end_b])
     axes.fill(outline[:, 0], outline[:, 1], color="C0", alpha=0.25, lw=0)
     axes.plot(outline[:, 0], outline[:, 1], "-", color="C0", lw=0.4)
+
+
+def release_trace_figure(
+    robot: Sequence[tuple[str, np.ndarray, np.ndarray, int]],
+    scene: Sequence[tuple[str, np.ndarray, np.ndarray, int]],
+    threshold_rad_s: float,
+    title: str,
+) -> Figure:
+    """BR's elbow rate and shoulder angle from the torque's onset: the robot's releases
+    (thin, black) beside the scene's (coloured); each entry is (label, time s, states (n, 4),
+    switch index), the switch marked with a dot."""
+    fig = Figure(figsize=(11, 4.5))
+    FigureCanvasAgg(fig)
+    rate, shoulder = fig.subplots(1, 2, sharex=True)
+    for traces, robot_style in ((robot, True), (scene, False)):
+        for k, (label, time_s, x, switch) in enumerate(traces):
+            style = {"color": "0.35", "lw": 0.8} if robot_style else {"color": f"C{k}", "lw": 1.4}
+            rate.plot(time_s, x[:, 3], label=label, **style)
+            rate.plot(time_s[switch], x[switch, 3], "o", ms=3, color=style["color"])
+            shoulder.plot(time_s, x[:, 0] - x[0, 0], label=label, **style)
+            shoulder.plot(time_s[switch], x[switch, 0] - x[0, 0], "o", ms=3, color=style["color"])
+    rate.axhline(threshold_rad_s, color="g", ls="-.", lw=0.8, label="switch threshold")
+    # up to just past the last switch: after it the swing's controller takes over
+    end_s = 1.15 * max(t[s] for _, t, _, s in (*robot, *scene))
+    visible = [x[t <= end_s] for _, t, x, _ in (*robot, *scene)]
+    top = max(max(x[t <= end_s, 3].max() for _, t, x, _ in robot), 2.0 * threshold_rad_s)
+    rate.set_ylim(min(v[:, 3].min() for v in visible) - 0.2, top + 0.3)
+    low = min((v[:, 0] - v[0, 0]).min() for v in visible)
+    shoulder.set_ylim(low - 0.005, 0.005)
+    rate.set_xlim(0.0, end_s)
+    rate.set_ylabel("elbow rate dq2, rad/s")
+    shoulder.set_ylabel("shoulder q1 - q1 at the onset, rad")
+    for a in (rate, shoulder):
+        a.set_xlabel("time from the BR torque's onset, s")
+        a.grid(True, lw=0.3)
+    rate.legend(loc="upper left", fontsize=6)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
