@@ -536,8 +536,7 @@ class Scene:
 
     def _down_arm(self, data: mujoco.MjData, hook: Support) -> np.ndarray:
         """World (y, z) of ``hook``'s canonical d axis (down its arm)."""
-        axis_y = data.xmat[self.hook_body[hook]].reshape(3, 3)[1:, 1]
-        return axis_y if hook is Support.HOOK_1 else -axis_y
+        return self.canonical_axes(data, hook)[:, 0]
 
     def _seat(self, data: mujoco.MjData, x: np.ndarray, support: Support, bar_yz) -> None:
         self.set_pinned_state(data, x, support, bar_yz)
