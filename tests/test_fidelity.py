@@ -236,6 +236,7 @@ def test_the_robot_s_back_releases_are_read_from_the_bf_logs(upstream_dir):
     the elbow angle read as hook_1's (negative in B) for either support."""
     traces = _robot_back_releases(upstream_dir)
     assert len(traces) == 6
+    assert [t.support.value for t in traces] == ["hook_1", "hook_2"] * 2 + ["hook_1"] * 2
     for trace in traces:
         assert 0.06 <= trace.time_s[trace.switch] <= 0.16, trace.label
         assert 1.25 <= trace.switch_x[3] <= 1.6, trace.label
@@ -251,8 +252,8 @@ def test_the_robot_s_encoder_moves_before_its_imu_arm_at_the_br_onset(upstream_d
     for trace in _robot_back_releases(upstream_dir):
         k = int(np.searchsorted(trace.time_s, 0.02))
         moved = trace.x[k] - trace.x[0]
-        hook_2 = "-2.5" in trace.label  # its pinned q1 is the IMU's arm, else q1 + q2 is
-        imu_arm = moved[0] if hook_2 else moved[0] + moved[1]
+        # the IMU is on link_2: hook_2's support arm (pinned q1), else the swing arm (q1 + q2)
+        imu_arm = moved[0] if trace.support is Support.HOOK_2 else moved[0] + moved[1]
         assert 0.004 <= moved[1] <= 0.02, trace.label
         assert abs(imu_arm) < moved[1] / 3.0, trace.label
 

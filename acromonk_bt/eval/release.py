@@ -108,11 +108,13 @@ def release_state(
 
 @dataclass(frozen=True)
 class ReleaseTrace:
-    """One BR: the clock from the torque's onset (s), the states (n, 4) in the pinned frame
-    of the support as a log of that support would show them (the elbow rate positive in
-    the release's direction), and the sample where the release switched to the swing."""
+    """One BR from ``support``: the clock from the torque's onset (s), the states (n, 4) in
+    the pinned frame of the support as a log of that support would show them (the elbow rate
+    positive in the release's direction), and the sample where the release switched to the
+    swing."""
 
     label: str
+    support: Support
     time_s: np.ndarray
     x: np.ndarray
     switch: int
@@ -145,7 +147,13 @@ def logged_back_releases(log: RunLog, label: str) -> list[ReleaseTrace]:
             x[:, [1, 3]] *= -1.0
         time_s = log.time_s[begin : last + 1] - log.time_s[begin]
         traces.append(
-            ReleaseTrace(f"{label} #{k + 1} ({command:+.1f} N m)", time_s, x, x.shape[0] - 1)
+            ReleaseTrace(
+                f"{label} #{k + 1} ({command:+.1f} N m)",
+                Support.HOOK_1 if command > 0.0 else Support.HOOK_2,
+                time_s,
+                x,
+                x.shape[0] - 1,
+            )
         )
     return traces
 
@@ -175,4 +183,4 @@ def simulated_back_release(
     late = np.flatnonzero(
         (t >= profile.min_duration_s) & (x[:, 3] > profile.velocity_threshold_rad_s)
     )
-    return ReleaseTrace(label, t, x, int(late[0]) if late.size else t.size - 1)
+    return ReleaseTrace(label, Support.HOOK_1, t, x, int(late[0]) if late.size else t.size - 1)
