@@ -56,9 +56,9 @@ def test_the_statics_are_mujoco_s_bar_forces(fixed_point, torque_nm):
 def test_the_fr_kick_needs_both_hooks_held_beyond_their_groove_the_support_the_more():
     """Test 4's cause (docs/fidelity.md): at the robot's FR kick (-3.5 N m, times the motor's
     identified torque scale) in F, the bar must press on the support hook 80 degrees from its
-    groove's apex towards the tip and on the front hook 76 degrees towards its C, both past
+    groove's apex towards the tip and on the front hook 75 degrees towards its C, both past
     the groove's +-61 degree wrap: only friction could hold either, and the support needs
-    more of it (tan 19 deg = 0.35 against tan 15 deg = 0.26), so it is the first to slide."""
+    more of it (tan 19 deg = 0.34 against tan 14 deg = 0.25), so it is the first to slide."""
     backend = _at_rest(FixedPoint.F)
     kick = -MOTOR_LIMIT_NM * shipped_joints().elbow_torque_scale
     loads = closed_chain_loads(backend.scene, backend.data, kick)

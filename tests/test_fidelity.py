@@ -200,10 +200,10 @@ def _fly_logged_fr(upstream_dir, scene: SceneConfig, support: Support, rest_s: f
 @pytest.mark.parametrize("support", list(Support))
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (docs/fidelity.md, Test 4): hook_1 frees the front hook but its support "
-    "groove leaves bar 1 by 11.1-11.3 mm (6.3 mm off, on a lip, at the hand-over); hook_2 does "
-    "not free it (support 12.0-12.3 mm off): the groove wraps +-61 deg of the bar, the kick "
-    "needs the bar to press at 80 deg (support) / 76 deg (front)",
+    reason="measured (docs/fidelity.md, Test 4): hook_1 frees the front hook in 19 of 20 but its "
+    "support groove leaves bar 1 by 10.2-10.8 mm (5.8-7.9 mm off, on a lip, at the hand-over); "
+    "hook_2 never frees it (support 11.6-11.7 mm off): the groove wraps +-61 deg of the bar, "
+    "the kick needs the bar to press at 80 deg (support) / 75 deg (front)",
 )
 def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
     upstream_dir, support
