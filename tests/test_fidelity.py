@@ -129,9 +129,10 @@ def test_br_from_rest_leaves_the_robot_s_state():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (mesh hooks, identified joints, 5 seeds): (-0.524, -1.964, -0.399, 1.650), "
-    "logged as (-0.549, -1.939, ...): +1.2 / +0.3 / +1.3 / +2.0 sigma_BR0 from the robot's mean; "
-    "contact friction 0.4-1.0 and softness 5-10 ms leave q1 at +1.2 (docs/fidelity.md)",
+    reason="measured (mesh hooks, identified joints of 9d82123, 5 seeds): (-0.524, -1.965, "
+    "-0.402, 1.572), logged as (-0.549, -1.940, ...): +1.2 / +0.2 / +1.2 / +1.3 sigma_BR0 from "
+    "the robot's mean, whose q1 includes releases from B poses the IMU reads 0.05-0.08 rad "
+    "further back; contact friction and softness leave q1 at +1.2 (docs/fidelity.md)",
 )
 def test_br_from_rest_in_the_mesh_scene_leaves_the_robot_s_state():
     """Test 2 in the mesh scene: BR from rest in B, as the mission flies it, as the robot
@@ -156,7 +157,8 @@ def test_the_authors_controllers_are_their_files(upstream_dir):
 @pytest.mark.xfail(
     strict=True,
     reason="measured (benchmarks/bench_authors_bf.py, docs/fidelity.md): the swing falls short, "
-    "the groove's nearest approach to bar 2 is ~5-6 cm; 0 of 100 land with either controller",
+    "the groove's nearest approach to bar 2 is ~4-5 cm with the joints of 9d82123 (0 of 20 "
+    "land with either controller; 5-6 cm and 0 of 100 before)",
 )
 def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     """Test 3, small: two trials per controller (the benchmark flies 100) from the scene's
