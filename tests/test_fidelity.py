@@ -12,9 +12,14 @@ import numpy as np
 import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM
 from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
-from acromonk_bt.eval.release import release_state
+from acromonk_bt.eval.release import (
+    logged_back_releases,
+    release_state,
+    simulated_back_release,
+)
 from acromonk_bt.eval.scenarios import SIGMA_BR0
 from acromonk_bt.eval.sysid import (
     PlanarDynamics,
@@ -24,9 +29,11 @@ from acromonk_bt.eval.sysid import (
     trajectory_error,
 )
 from acromonk_bt.identified import load_identified
-from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support, motor_sign
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.sensors import SensorConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -123,9 +130,10 @@ def test_br_from_rest_leaves_the_robot_s_state():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (mesh hooks, identified joints, 5 seeds): (-0.524, -1.964, -0.399, 1.650), "
-    "logged as (-0.549, -1.939, ...): +1.2 / +0.3 / +1.3 / +2.0 sigma_BR0 from the robot's mean; "
-    "contact friction 0.4-1.0 and softness 5-10 ms leave q1 at +1.2 (docs/fidelity.md)",
+    reason="measured (mesh hooks, identified joints of 9d82123, 5 seeds): (-0.524, -1.965, "
+    "-0.402, 1.572), logged as (-0.549, -1.940, ...): +1.2 / +0.2 / +1.2 / +1.3 sigma_BR0 from "
+    "the robot's mean, whose q1 includes releases from B poses the IMU reads 0.05-0.08 rad "
+    "further back; contact friction and softness leave q1 at +1.2 (docs/fidelity.md)",
 )
 def test_br_from_rest_in_the_mesh_scene_leaves_the_robot_s_state():
     """Test 2 in the mesh scene: BR from rest in B, as the mission flies it, as the robot
@@ -150,7 +158,8 @@ def test_the_authors_controllers_are_their_files(upstream_dir):
 @pytest.mark.xfail(
     strict=True,
     reason="measured (benchmarks/bench_authors_bf.py, docs/fidelity.md): the swing falls short, "
-    "the groove's nearest approach to bar 2 is ~5-6 cm; 0 of 100 land with either controller",
+    "the groove's nearest approach to bar 2 is ~4-5 cm with the joints of 9d82123 (0 of 20 "
+    "land with either controller; 5-6 cm and 0 of 100 before)",
 )
 def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     """Test 3, small: two trials per controller (the benchmark flies 100) from the scene's
@@ -161,3 +170,103 @@ def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     assert all(landing.landed for landing in landings), [
         (landing.controller, landing.message) for landing in landings
     ]
+
+
+def _fly_logged_fr(upstream_dir, scene: SceneConfig, support: Support, rest_s: float):
+    """FR from rest in F (bar 1, after ``rest_s``) with the torque the robot's motor measured
+    in FB_pd_1x_ (-3.5 N m rising over ~7 ms, -2.5 from 0.042 s, +3 from 0.054 s, until the
+    FB plan starts at 0.214 s), clipped to the motor's 3.5 N m (the log peaks at 3.73),
+    open loop at 1 kHz. Returns the support groove's largest distance from bar 1's centre
+    during the release and, at the hand-over, both grooves' distances from their bars."""
+    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
+    end = int(np.flatnonzero(log.x_des[:, 1] != 0.0)[0])  # the plan's first sample
+    t_log, u_log = log.time_s[:end], np.clip(log.torque_nm[:end], -3.5, 3.5)
+    ladder = scene.ladder
+    backend = SimBackend(SimConfig(scene=scene, control_rate_hz=1000.0, sensors=SensorConfig()))
+    backend.reset(InitialCondition(FixedPoint.F, support_bar=1, support=support))
+    for _ in range(round(rest_s * 1000.0)):
+        backend.apply(0.0)
+        backend.step()
+    t0, worst = backend.time_s, 0.0
+    while backend.time_s - t0 < log.time_s[end]:
+        u = float(np.interp(backend.time_s - t0, t_log, u_log))
+        assert abs(u) <= HARDWARE_MOTOR_LIMIT_NM
+        backend.apply(motor_sign(support) * u)
+        backend.step()
+        truth = backend.ground_truth()
+        worst = max(worst, float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))))
+    front = float(np.linalg.norm(truth.groove_yz_m[support.other] - ladder.bar_yz(2)))
+    support_now = float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1)))
+    return worst, support_now, front
+
+
+@pytest.mark.parametrize("support", list(Support))
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (docs/fidelity.md, Test 4): hook_1 frees the front hook in 19 of 20 but its "
+    "support groove leaves bar 1 by 10.2-10.8 mm (5.8-7.9 mm off, on a lip, at the hand-over); "
+    "hook_2 never frees it (support 11.6-11.7 mm off): the groove wraps +-61 deg of the bar, "
+    "the kick needs the bar to press at 80 deg (support) / 75 deg (front)",
+)
+def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
+    upstream_dir, support
+):
+    """Test 4 in the mesh scene: FR with the robot's logged profile, within 3.5 N m, frees
+    the front hook (its groove 20 mm or more from bar 2 when the FB plan starts: the robot's
+    hook is then 0.25 rad of elbow past F) with the support groove within the seat tolerance
+    of bar 1 throughout, from >= 19 of 20 starts (0.05-1.05 s at rest in F)."""
+    scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)))
+    tolerance = scene.contact.seat_tolerance_m
+    wins = 0
+    for k in range(20):
+        worst, _, front = _fly_logged_fr(upstream_dir, scene, support, 0.05 + k / 19)
+        wins += front >= 0.02 and worst <= tolerance
+    assert wins >= 19
+
+
+def _robot_back_releases(upstream_dir):
+    return [
+        trace
+        for name in ("BF_pd_5x", "BF_tvlqr_1x")
+        for trace in logged_back_releases(read_log(upstream_dir / "hardware" / f"{name}.csv"), name)
+    ]
+
+
+def test_the_robot_s_back_releases_are_read_from_the_bf_logs(upstream_dir):
+    """The six BRs of the shared BF logs (five swings of BF_pd_5x, both supports, and
+    BF_tvlqr_1x), each from the torque's onset to the switch: 0.07-0.15 s long, ending with
+    the elbow opening at about the threshold (the robot's script switched at 1.3-1.45 rad/s),
+    the elbow angle read as hook_1's (negative in B) for either support."""
+    traces = _robot_back_releases(upstream_dir)
+    assert len(traces) == 6
+    assert [t.support.value for t in traces] == ["hook_1", "hook_2"] * 2 + ["hook_1"] * 2
+    for trace in traces:
+        assert 0.06 <= trace.time_s[trace.switch] <= 0.16, trace.label
+        assert 1.25 <= trace.switch_x[3] <= 1.6, trace.label
+        assert -2.05 <= trace.x[0, 1] <= -1.95, trace.label
+
+
+def test_the_robot_s_encoder_moves_before_its_imu_arm_at_the_br_onset(upstream_dir):
+    """20 ms into each of the robot's BRs (both hooks still on their bars) the elbow encoder
+    has turned 4-20 mrad while the arm carrying the IMU has turned less than a third of it:
+    motion inside the motor (gearbox play or compliance), which the logged shoulder angle
+    (IMU angle minus encoder) reads as the support arm swinging back. The scene has neither:
+    its encoder and arms move together (docs/fidelity.md, Test 2)."""
+    for trace in _robot_back_releases(upstream_dir):
+        k = int(np.searchsorted(trace.time_s, 0.02))
+        moved = trace.x[k] - trace.x[0]
+        # the IMU is on link_2: hook_2's support arm (pinned q1), else the swing arm (q1 + q2)
+        imu_arm = moved[0] if trace.support is Support.HOOK_2 else moved[0] + moved[1]
+        assert 0.004 <= moved[1] <= 0.02, trace.label
+        assert abs(imu_arm) < moved[1] / 3.0, trace.label
+
+
+def test_br_in_the_mesh_scene_switches_without_the_robot_s_early_spike():
+    """BR from rest in the mesh scene at +2.5 N m (ideal sensors, 1 kHz): it switches after
+    the node's 0.05 s, earlier than the robot's 0.07-0.15 s, and its elbow rate stays under
+    0.5 rad/s for the first 30 ms, where four of the robot's six spike to 1.9-2.1 rad/s at
+    0.014-0.016 s (the other two to 0.8)
+    (measured: switch at 0.065 s; benchmarks/bench_release.py)."""
+    trace = simulated_back_release(SceneConfig.mesh_scene(), "mesh scene")
+    assert 0.05 <= trace.time_s[trace.switch] < 0.07
+    assert trace.x[trace.time_s <= 0.03, 3].max() < 0.5
