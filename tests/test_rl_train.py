@@ -17,7 +17,10 @@ sb3 = pytest.importorskip("stable_baselines3", reason="rl train needs the [rl] e
 from acromonk_bt.cli import main  # noqa: E402
 from acromonk_bt.control.rl_policy import NumpyPolicy  # noqa: E402
 from acromonk_bt.rl.curve import best_row, read_curve  # noqa: E402
+from acromonk_bt.rl.env import BFEnvConfig  # noqa: E402
 from acromonk_bt.rl.train import TrainConfig, train  # noqa: E402
+
+EPISODE_5_S = BFEnvConfig(episode_s=5.0, landing_reward=300.0, action_repeat=3)
 
 
 def test_two_workers_train_evaluate_checkpoint_and_export(tmp_path: Path, capsys) -> None:
@@ -66,3 +69,45 @@ def test_bad_checkpoint_is_a_usage_error(tmp_path: Path, capsys) -> None:
     assert main(["rl", "export", str(junk), "--out", str(tmp_path / "p.npz")]) == 2
     assert "junk.zip" in capsys.readouterr().err
     assert not (tmp_path / "p.npz").exists()
+
+
+def test_fine_tuning_a_clone_fits_the_critic_first_with_the_actor_frozen(tmp_path: Path) -> None:
+    clone_npz = Path("policies/clone_tvlqr_hook_1.npz")
+    clone = NumpyPolicy.load(clone_npz)
+    # warm-up over the first update (2 envs x 64 steps), the actor free in the second
+    config = TrainConfig(
+        total_timesteps=256,
+        seed=1,
+        eval_every_steps=128,
+        eval_trials=1,
+        n_steps=64,
+        value_warmup_steps=128,
+        target_kl=0.01,
+        fine_tune_std=0.03,
+    )
+    model = train(config, tmp_path, EPISODE_5_S, actor_from=clone_npz)
+    # an evaluation runs as its step is collected: step 256's is before the second update
+    warmed = NumpyPolicy.load(tmp_path / "checkpoints" / "step_000000256.npz")
+    final = NumpyPolicy.load(tmp_path / "final.npz")
+    for w_clone, w_warmed in zip(clone.weights, warmed.weights, strict=True):
+        np.testing.assert_allclose(w_warmed, w_clone, atol=1e-6)  # float32 copy of the clone
+    assert any(not np.allclose(a, b) for a, b in zip(warmed.weights, final.weights, strict=True))
+    assert float(np.exp(model.policy.log_std.detach().numpy()[0])) == pytest.approx(0.03, rel=0.1)
+    start = sb3.PPO.load(tmp_path / "checkpoints" / "step_000000000.zip", device="cpu")
+    critic_moved = [
+        not np.allclose(a.detach().numpy(), b.detach().numpy())
+        for a, b in zip(
+            start.policy.mlp_extractor.value_net.parameters(),
+            model.policy.mlp_extractor.value_net.parameters(),
+            strict=True,
+        )
+    ]
+    assert all(critic_moved)
+
+
+def test_actor_from_a_policy_for_the_other_arm_is_a_usage_error(tmp_path: Path, capsys) -> None:
+    args = ["rl", "train", "--recipe", "fine-tune", "--out", str(tmp_path / "run")]
+    args += ["--actor-from", "policies/clone_tvlqr_hook_2.npz", "--steps", "64"]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "clone_tvlqr_hook_2.npz" in err and "hook_1" in err

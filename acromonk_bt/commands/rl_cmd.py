@@ -59,7 +59,8 @@ def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the 
     env = _rl_module("env")
     episode_s = args.episode_s
     if episode_s is None:
-        episode_s = WARM_START_EPISODE_S if getattr(args, "warm_start", None) else 2.0
+        warm = getattr(args, "warm_start", None) or getattr(args, "actor_from", None)
+        episode_s = WARM_START_EPISODE_S if warm else 2.0
     if not episode_s > 0.0:
         raise UsageError("rl", f"--episode-s {episode_s}", "use a positive length, e.g. 5")
     swing = env.SwingConfig(support=Support(args.env_support or Support.HOOK_1.value))
@@ -83,6 +84,27 @@ RECIPES: dict[str, dict[str, object]] = {
         "vel_penalty_cap": 1.0,
         "collision_per_tick_left": 1.0,
     },
+    # fine-tuning a warm start (--actor-from a clone) for a cheaper landing: the landing
+    # recipe's reward with the elbow's work charged 10 per J, releases only; the critic is
+    # fitted first on the clone's own rollouts with the actor frozen; exploration about the
+    # clone's own error (its action's spread about TVLQR's on its rollouts, 0.13 hook_1),
+    # a small learning rate and clip range, a KL stop, long rollouts and a discount that
+    # sees the landing from the release (0.999^370 decisions = 0.69; 0.99^370 = 0.02)
+    "fine-tune": {
+        "landing_reward": 300.0,
+        "shaping": "potential",
+        "energy_weight": 10.0,
+        "action_repeat": 3,
+        "vel_penalty_cap": 1.0,
+        "collision_per_tick_left": 1.0,
+        "value_warmup": 40_000,
+        "target_kl": 0.01,
+        "init_std": 0.03,
+        "fine_tune_lr": 3e-5,
+        "clip_range": 0.1,
+        "gamma": 0.999,
+        "n_steps": 4096,
+    },
 }
 TRAIN_DEFAULTS: dict[str, object] = {
     "landing_reward": 0.0,
@@ -94,6 +116,13 @@ TRAIN_DEFAULTS: dict[str, object] = {
     "vel_penalty_cap": None,
     "collision_per_tick_left": 0.0,
     "distance_potential": 0.0,
+    "gamma": 0.99,
+    "n_steps": 2048,
+    "value_warmup": 0,
+    "target_kl": None,
+    "init_std": 0.1,
+    "fine_tune_lr": 3e-5,
+    "clip_range": 0.05,
 }
 
 
@@ -124,8 +153,8 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     train.add_argument(
         "--eval-trials", type=int, default=20, help="landing trials per evaluation (default 20)"
     )
-    train.add_argument("--gamma", type=float, default=0.99, help="discount (SB3: 0.99)")
-    train.add_argument("--n-steps", type=int, default=2048, help="PPO rollout per env (SB3: 2048)")
+    train.add_argument("--gamma", type=float, default=None, help="discount (SB3: 0.99)")
+    train.add_argument("--n-steps", type=int, default=None, help="PPO rollout per env (SB3: 2048)")
     train.add_argument(
         "--budget-min",
         type=float,
@@ -198,6 +227,35 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "--warm-start",
         choices=["tvlqr", "pd"],
         help="first clone this plan tracker into the actor (DART + DAgger), then fine-tune",
+    )
+    train.add_argument(
+        "--actor-from",
+        type=Path,
+        metavar="NPZ",
+        help="start the actor from this exported policy (e.g. a clone), then fine-tune it",
+    )
+    train.add_argument(
+        "--value-warmup",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help="fine-tuning: fit only the critic for the first STEPS, the actor frozen (default 0)",
+    )
+    train.add_argument(
+        "--init-std",
+        type=float,
+        default=None,
+        help="fine-tuning: the action std, in torque-limit units (default 0.1)",
+    )
+    train.add_argument(
+        "--fine-tune-lr", type=float, default=None, help="fine-tuning learning rate (3e-5)"
+    )
+    train.add_argument("--clip-range", type=float, default=None, help="fine-tuning clip (0.05)")
+    train.add_argument(
+        "--target-kl",
+        type=float,
+        default=None,
+        help="stop an update's epochs past 1.5 x this KL (default: none)",
     )
     train.add_argument(
         "--fine-tune",
@@ -298,9 +356,14 @@ def run_train(args: argparse.Namespace) -> int:
         n_envs=args.envs,
         eval_every_steps=args.eval_every,
         eval_trials=args.eval_trials,
-        gamma=args.gamma,
-        n_steps=args.n_steps,
+        gamma=float(values["gamma"]),
+        n_steps=int(values["n_steps"]),
         arrival_anneal_fraction=float(values["arrival_anneal"]),
+        fine_tune_std=float(values["init_std"]),
+        fine_tune_learning_rate=float(values["fine_tune_lr"]),
+        fine_tune_clip_range=float(values["clip_range"]),
+        target_kl=None if values["target_kl"] is None else float(values["target_kl"]),
+        value_warmup_steps=int(values["value_warmup"]),
         max_wall_s=None if args.budget_min is None else 60.0 * args.budget_min,
     )
     env_config = _env_config(args)
@@ -336,7 +399,14 @@ def run_train(args: argparse.Namespace) -> int:
             raise UsageError("rl train", "--warm-start with --resume", "use one of them")
     if args.fine_tune and args.resume is None:
         raise UsageError("rl train", "--fine-tune without --resume", "give the clone's .zip")
-    model = train.train(config, args.out, env_config, args.resume, clone, args.fine_tune)
+    if args.actor_from is not None:
+        if args.resume is not None or args.warm_start:
+            raise UsageError("rl train", "--actor-from with --resume or --warm-start", "use one")
+        if not args.actor_from.is_file():
+            raise UsageError(str(args.actor_from), "no such policy", "give an exported .npz")
+    model = train.train(
+        config, args.out, env_config, args.resume, clone, args.fine_tune, args.actor_from
+    )
     print(f"trained to {model.num_timesteps} steps, seed {args.seed}, recipe {args.recipe}")
     print(f"learning curve: {args.out / 'curve.csv'}; best policy: {args.out / 'best.npz'}")
     return 0
@@ -513,4 +583,11 @@ def run_audit(args: argparse.Namespace) -> int:
             row.append(f"{np.mean([r.variant_return(variant) for r in runs]):.1f}")
         rows.append(row)
     print_table(header, rows)
+    landings = [r for runs in records.values() for r in runs]
+    slopes = [
+        [name, str(sum(r.landed for r in landings)), f"{audit.landing_work_slope(landings, v):.2f}"]
+        for name, v in audit.VARIANTS.items()
+    ]
+    print("\nAmong the landings: does less work pay more? (slope of return against |work|)")
+    print_table(["reward", "landed episodes", "return per J of |work|"], slopes)
     return 0

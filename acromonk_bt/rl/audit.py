@@ -32,7 +32,8 @@ class Variant:
 
 
 # each row adds one change to the one before; "+ collision 1/tick left" is the "landing"
-# recipe's reward, the last row the change proposed after its budgeted run
+# recipe's reward, "+ distance potential" the change proposed after its budgeted run, the
+# last the "fine-tune" recipe's (the landing recipe with the elbow's work charged 10 per J)
 VARIANTS: dict[str, Variant] = {
     "table3": Variant(),
     "+ landing 300": Variant(300.0),
@@ -41,7 +42,19 @@ VARIANTS: dict[str, Variant] = {
     "+ r_vel cap 1": Variant(300.0, 10.0, 1.0, 1.0),
     "+ collision 1/tick left": Variant(300.0, 10.0, 1.0, 1.0, 1.0),
     "+ distance potential 30/m": Variant(300.0, 10.0, 1.0, 1.0, 1.0, 30.0),
+    "fine-tune: energy 10/J": Variant(300.0, 10.0, 10.0, 1.0, 1.0),
 }
+
+
+def landing_work_slope(records: list[EpisodeRecord], variant: Variant) -> float:
+    """Least-squares slope of ``variant``'s return against |work| (per J) over the landed
+    episodes: negative when a landing with less work pays more (nan: < 2 landings)."""
+    landed = [r for r in records if r.landed]
+    work = np.array([r.abs_work_j for r in landed])
+    if len(landed) < 2 or np.ptp(work) == 0.0:
+        return float("nan")
+    returns = np.array([r.variant_return(variant) for r in landed])
+    return float(np.polyfit(work, returns, 1)[0])
 
 
 @dataclass(frozen=True)

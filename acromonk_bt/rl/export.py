@@ -56,6 +56,25 @@ def policy_from_model(
     )
 
 
+def load_actor(model: PPO, policy: NumpyPolicy) -> None:
+    """Set ``model``'s deterministic actor to ``policy``'s weights (the inverse of
+    ``policy_from_model``): a warm start from an exported policy, e.g. a clone."""
+    actor = model.policy
+    layers = [*actor.mlp_extractor.policy_net, actor.action_net]
+    linear = [m for m in layers if isinstance(m, torch.nn.Linear)]
+    shapes = [tuple(m.weight.shape) for m in linear]
+    if shapes != [w.shape for w in policy.weights] or policy.activation != "tanh":
+        raise UsageError(
+            "rl train",
+            f"a {policy.activation} policy with layers {policy.layer_sizes}",
+            f"the actor is tanh with weights {shapes} (SB3's MlpPolicy)",
+        )
+    with torch.no_grad():
+        for module, weight, bias in zip(linear, policy.weights, policy.biases, strict=True):
+            module.weight.copy_(torch.as_tensor(weight, dtype=torch.float32))
+            module.bias.copy_(torch.as_tensor(bias, dtype=torch.float32))
+
+
 def export_checkpoint(
     checkpoint: Path, out: Path, note: str = "", env_config: BFEnvConfig | None = None
 ) -> NumpyPolicy:

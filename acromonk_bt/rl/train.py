@@ -6,8 +6,11 @@ beside TVLQR on the same trials; one row per evaluation goes to ``curve.csv``
 (``acromonk_bt.rl.curve``) and the best (most landings, then least elbow work) is copied to
 ``best.zip`` / ``best.npz``. Everything a run needs is in its ``run.json``.
 
-With a warm start (``acromonk_bt.rl.clone``) the actor first clones a plan tracker, and the
-PPO that follows fine-tunes it: a smaller action spread, learning rate and clip range.
+With a warm start (``acromonk_bt.rl.clone``, or an exported policy such as a shipped clone)
+the PPO that follows fine-tunes the actor: a smaller action spread, learning rate and clip
+range, a KL stop, and first a value warm-up (the critic fitted on the warm start's own
+rollouts with the actor frozen: an untrained critic's advantages made an earlier fine-tune
+collapse, docs/rl.md).
 """
 
 from __future__ import annotations
@@ -29,13 +32,13 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
 
 from acromonk_bt.atomic import atomic_write
-from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, RLPolicy
+from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, NumpyPolicy, RLPolicy
 from acromonk_bt.errors import UsageError, require_at_least
 from acromonk_bt.rl.clone import CloneConfig, warm_start
 from acromonk_bt.rl.curve import CURVE_CSV, CurveRow, best_row, write_curve
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 from acromonk_bt.rl.episode import BFSwing
-from acromonk_bt.rl.export import policy_from_model
+from acromonk_bt.rl.export import load_actor, policy_from_model
 from acromonk_bt.rl.landing import (
     PLAN_TRACKER_MAX_SWING_S,
     LandingSummary,
@@ -71,19 +74,27 @@ class TrainConfig:
     # fraction of the run's steps or of its budget, whichever comes first (0: held all run)
     arrival_anneal_fraction: float = 0.0
     # fine-tuning a warm start (SB3's defaults: std 1, i.e. 3 N m of exploration noise,
-    # learning rate 3e-4, clip 0.2)
+    # learning rate 3e-4, clip 0.2, no KL stop)
     fine_tune_std: float = 0.1
     fine_tune_learning_rate: float = 3e-5
     fine_tune_clip_range: float = 0.05
+    target_kl: float | None = None  # SB3: stop an update's epochs past 1.5 x this
+    # value warm-up: the first this many steps of a fine-tune update only the critic, on the
+    # warm start's own rollouts (its actor and std frozen), so the first actor updates see
+    # advantages from a critic that knows what the swing pays (0: none)
+    value_warmup_steps: int = 0
+    value_warmup_learning_rate: float = 1e-3
 
     def __post_init__(self) -> None:
-        require_at_least("rl train", self, ("total_timesteps",), minimum=0)
+        require_at_least("rl train", self, ("total_timesteps", "value_warmup_steps"), minimum=0)
         require_at_least("rl train", self, ("n_envs", "eval_every_steps", "eval_trials", "n_steps"))
         require_at_least("rl train", self, ("batch_size", "progress_every_steps"), minimum=2)
         if self.max_wall_s is not None and not self.max_wall_s > 0.0:
             raise UsageError("rl train", f"budget {self.max_wall_s} s", "use a positive time")
         if not 0.0 < self.gamma <= 1.0:
             raise UsageError("rl train", f"gamma {self.gamma}", "use 0 < gamma <= 1")
+        if self.target_kl is not None and not self.target_kl > 0.0:
+            raise UsageError("rl train", f"target KL {self.target_kl}", "use a positive value")
         if not 0.0 <= self.arrival_anneal_fraction <= 1.0:
             raise UsageError(
                 "rl train", f"arrival anneal fraction {self.arrival_anneal_fraction}", "use 0..1"
@@ -273,6 +284,52 @@ def _fine_tune_settings(model: PPO, config: TrainConfig) -> None:
     model.learning_rate = config.fine_tune_learning_rate
     model.lr_schedule = lambda _progress: config.fine_tune_learning_rate
     model.clip_range = lambda _progress: config.fine_tune_clip_range
+    model.target_kl = config.target_kl
+
+
+def actor_parameters(model: PPO) -> list[torch.nn.Parameter]:
+    """The actor's parameters: its MLP, its output layer and the action std."""
+    policy = model.policy
+    return [
+        *policy.mlp_extractor.policy_net.parameters(),
+        *policy.action_net.parameters(),
+        policy.log_std,
+    ]
+
+
+class _ValueWarmup(BaseCallback):
+    """For the first ``steps`` of the run the actor is frozen (PPO's updates then fit only
+    the critic, at ``learning_rate``); after that, the fine-tune learning rate for both."""
+
+    def __init__(self, steps: int, learning_rate: float, fine_tune_learning_rate: float) -> None:
+        super().__init__()
+        self.steps, self.learning_rate = steps, learning_rate
+        self.fine_tune_learning_rate = fine_tune_learning_rate
+        self.first_steps = 0
+
+    def _on_training_start(self) -> None:
+        self.first_steps = int(self.num_timesteps)
+
+    def _on_rollout_start(self) -> None:
+        frozen = self.num_timesteps - self.first_steps < self.steps
+        for parameter in actor_parameters(self.model):
+            parameter.requires_grad_(not frozen)
+        rate = self.learning_rate if frozen else self.fine_tune_learning_rate
+        self.model.lr_schedule = lambda _progress: rate
+
+    def _on_step(self) -> bool:
+        return True
+
+
+def _start_actor_from(model: PPO, path: Path, env_config: BFEnvConfig) -> None:
+    """The actor of the exported policy ``path``, which must be for the env's support."""
+    policy = NumpyPolicy.load(path)
+    support = env_config.swing.support.value
+    if policy.meta.get("support") != support:
+        raise UsageError(
+            str(path), f"a policy for {policy.meta.get('support')}", f"give one for {support}"
+        )
+    load_actor(model, policy)
 
 
 def train(
@@ -282,8 +339,10 @@ def train(
     resume: Path | None = None,
     clone: CloneConfig | None = None,
     fine_tune: bool = False,
+    actor_from: Path | None = None,
 ) -> PPO:
-    """Train (or continue ``resume``, or first clone ``clone.expert``) and save ``final.zip``
+    """Train (or continue ``resume``, or first clone ``clone.expert``, or fine-tune the
+    actor of the exported policy ``actor_from``) and save ``final.zip``
     and ``final.npz``, ``best.zip`` and ``best.npz``, ``checkpoints/``, ``curve.csv`` and
     ``run.json`` (the configuration, versions, and the budget spent) under ``out_dir``;
     with ``clone`` also ``warm_start.zip``."""
@@ -296,7 +355,7 @@ def train(
     env_config = env_config if env_config is not None else BFEnvConfig()
     env = make_vec_env(env_config, config.n_envs, config.seed)
     try:
-        return _train(config, out_dir, env_config, env, resume, clone, fine_tune)
+        return _train(config, out_dir, env_config, env, resume, clone, fine_tune, actor_from)
     finally:
         env.close()
 
@@ -309,6 +368,7 @@ def _train(
     resume: Path | None,
     clone: CloneConfig | None,
     fine_tune: bool,
+    actor_from: Path | None,
 ) -> PPO:
     if resume is not None:
         model = PPO.load(resume, env=env, device="cpu")
@@ -324,12 +384,15 @@ def _train(
             batch_size=config.batch_size,
             learning_rate=config.learning_rate,
         )
+    if actor_from is not None:
+        _start_actor_from(model, actor_from, env_config)
     run = {
         "train": asdict(config),
         "env": asdict(env_config),
         "resumed_from": str(resume) if resume else None,
         "warm_start": asdict(clone) if clone else None,
         "fine_tune": fine_tune,
+        "actor_from": str(actor_from) if actor_from else None,
         "versions": {
             "python": platform.python_version(),
             "torch": torch.__version__,
@@ -348,7 +411,8 @@ def _train(
             model.save(out_dir / "final.zip")
             policy_from_model(model, env_config, note="clone").save(out_dir / "final.npz")
             return model
-    if clone is not None or fine_tune:
+    tuning = clone is not None or fine_tune or actor_from is not None
+    if tuning:
         _fine_tune_settings(model, config)
     clock = _Clock(int(model.num_timesteps))
     progress = _Progress(config.progress_every_steps, config.max_wall_s)
@@ -360,6 +424,14 @@ def _train(
         curriculum = _Curriculum(arrival, config.arrival_anneal_fraction, config)
         curriculum.clock = clock
         callbacks.append(curriculum)
+    if tuning and config.value_warmup_steps > 0:
+        callbacks.append(
+            _ValueWarmup(
+                config.value_warmup_steps,
+                config.value_warmup_learning_rate,
+                config.fine_tune_learning_rate,
+            )
+        )
     model.learn(
         config.total_timesteps,
         callback=CallbackList(callbacks),
