@@ -8,7 +8,13 @@ import pytest
 
 pytest.importorskip("gymnasium", reason="the env needs the [rl] extra (make rl)")
 
-from acromonk_bt.rl.audit import VARIANTS, Constant, record_episode
+from acromonk_bt.rl.audit import (
+    VARIANTS,
+    Constant,
+    EpisodeRecord,
+    landing_work_slope,
+    record_episode,
+)
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 from acromonk_bt.rl.landing import plan_tracker
 from acromonk_bt.rl.reward import RewardConfig
@@ -65,3 +71,26 @@ def _env_config(variant, episode_s: float = 5.0) -> BFEnvConfig:
         distance_potential_per_m=variant.distance_potential_per_m,
         reward=RewardConfig(elbow_vel_penalty_cap=variant.elbow_vel_penalty_cap),
     )
+
+
+def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
+    """Two landings alike but for their elbow work: the recipe charges each J its weight,
+    so the return's slope against the work is minus that weight."""
+    base = dict(
+        terms={"r_tar": 30.0, "r_vel": -2.0},
+        r_vel_ticks=np.array([-2.0]),
+        potential_start=0.1,
+        potential_end=3.2,
+        distance_start_m=0.68,
+        distance_end_m=0.0,
+        ticks_left=150,
+        reached=True,
+        landed=True,
+        collided=False,
+        swing_s=4.4,
+    )
+    records = [EpisodeRecord(abs_work_j=w, **base) for w in (2.5, 3.5)]
+    fine_tune = VARIANTS["fine-tune: energy 30/J"]
+    assert landing_work_slope(records, fine_tune) == pytest.approx(-30.0)
+    assert landing_work_slope(records, VARIANTS["table3"]) == pytest.approx(0.0, abs=1e-9)
+    assert np.isnan(landing_work_slope(records[:1], fine_tune))

@@ -85,22 +85,24 @@ RECIPES: dict[str, dict[str, object]] = {
         "collision_per_tick_left": 1.0,
     },
     # fine-tuning a warm start (--actor-from a clone) for a cheaper landing: the landing
-    # recipe's reward with the elbow's work charged 10 per J, releases only; the critic is
-    # fitted first on the clone's own rollouts with the actor frozen; exploration about the
-    # clone's own error (its action's spread about TVLQR's on its rollouts, 0.13 hook_1),
-    # a small learning rate and clip range, a KL stop, long rollouts and a discount that
-    # sees the landing from the release (0.999^370 decisions = 0.69; 0.99^370 = 0.02)
+    # recipe's reward with the elbow's work charged 30 per J (between landings r_vel and
+    # r_tb- differ by 3-4: at 30/J 0.1 J of work counts as much), releases only; the critic is
+    # fitted first on the clone's own rollouts with the actor frozen; a small exploration
+    # (std 0.03 = 0.09 N m: the hook_1 clone lands 18 of 20 without noise, 8 with 0.03, 0
+    # with 0.13, its own spread about TVLQR's action), a small learning rate and clip range,
+    # a KL stop, long rollouts, and a discount that sees the landing from the release
+    # (0.999^370 decisions = 0.69; 0.99^370 = 0.02)
     "fine-tune": {
         "landing_reward": 300.0,
         "shaping": "potential",
-        "energy_weight": 10.0,
+        "energy_weight": 30.0,
         "action_repeat": 3,
         "vel_penalty_cap": 1.0,
         "collision_per_tick_left": 1.0,
-        "value_warmup": 40_000,
+        "value_warmup": 32_768,
         "target_kl": 0.01,
         "init_std": 0.03,
-        "fine_tune_lr": 3e-5,
+        "fine_tune_lr": 1e-4,
         "clip_range": 0.1,
         "gamma": 0.999,
         "n_steps": 4096,

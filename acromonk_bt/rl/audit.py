@@ -33,7 +33,7 @@ class Variant:
 
 # each row adds one change to the one before; "+ collision 1/tick left" is the "landing"
 # recipe's reward, "+ distance potential" the change proposed after its budgeted run, the
-# last the "fine-tune" recipe's (the landing recipe with the elbow's work charged 10 per J)
+# last the "fine-tune" recipe's (the landing recipe with the elbow's work charged 30 per J)
 VARIANTS: dict[str, Variant] = {
     "table3": Variant(),
     "+ landing 300": Variant(300.0),
@@ -42,7 +42,7 @@ VARIANTS: dict[str, Variant] = {
     "+ r_vel cap 1": Variant(300.0, 10.0, 1.0, 1.0),
     "+ collision 1/tick left": Variant(300.0, 10.0, 1.0, 1.0, 1.0),
     "+ distance potential 30/m": Variant(300.0, 10.0, 1.0, 1.0, 1.0, 30.0),
-    "fine-tune: energy 10/J": Variant(300.0, 10.0, 10.0, 1.0, 1.0),
+    "fine-tune: energy 30/J": Variant(300.0, 10.0, 30.0, 1.0, 1.0),
 }
 
 
