@@ -585,11 +585,11 @@ def run_audit(args: argparse.Namespace) -> int:
             row.append(f"{np.mean([r.variant_return(variant) for r in runs]):.1f}")
         rows.append(row)
     print_table(header, rows)
-    landings = [r for runs in records.values() for r in runs]
     slopes = [
-        [name, str(sum(r.landed for r in landings)), f"{audit.landing_work_slope(landings, v):.2f}"]
-        for name, v in audit.VARIANTS.items()
+        [name, *(f"{audit.landing_work_slope(runs, v):.1f}" for v in audit.VARIANTS.values())]
+        for name, runs in records.items()
+        if sum(r.landed for r in runs) >= 2
     ]
-    print("\nAmong the landings: does less work pay more? (slope of return against |work|)")
-    print_table(["reward", "landed episodes", "return per J of |work|"], slopes)
+    print("\nAmong each behaviour's landings, does less work pay more? Return per J of |work|:")
+    print_table(["behaviour", *audit.VARIANTS], slopes)
     return 0
