@@ -102,7 +102,7 @@ RECIPES: dict[str, dict[str, object]] = {
         "value_warmup": 32_768,
         "target_kl": 0.01,
         "init_std": 0.03,
-        "fine_tune_lr": 1e-4,
+        "fine_tune_lr": 3e-5,
         "clip_range": 0.1,
         "gamma": 0.999,
         "n_steps": 4096,
