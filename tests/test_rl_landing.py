@@ -169,12 +169,13 @@ def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> 
     assert wins >= 9
 
 
-def test_the_shipped_policy_is_ppo_trained_not_a_clone() -> None:
+@pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
+def test_the_shipped_policy_is_ppo_trained_not_a_clone(support: Support) -> None:
     """Issue 18: the RL controller is a policy PPO trained, not TVLQR cloned into the net.
     It is the clone fine-tuned by PPO (docs/rl.md): its steps go past the value warm-up
     (the actor frozen), its weights are not the clone's, and its reward charges the work."""
-    policy = NumpyPolicy.load(shipped_policy(Support.HOOK_1))
-    clone = NumpyPolicy.load(_clone(Support.HOOK_1))
+    policy = NumpyPolicy.load(shipped_policy(support))
+    clone = NumpyPolicy.load(_clone(support))
     assert policy.meta["num_timesteps"] > 32_768 and "PPO fine-tune" in policy.meta["note"]
     assert any(not np.allclose(a, b) for a, b in zip(policy.weights, clone.weights, strict=True))
     assert policy.meta["reward"]["shaping"] == "potential"  # --recipe fine-tune

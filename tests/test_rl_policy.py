@@ -118,18 +118,20 @@ def test_rejects_bad_rate_and_scale() -> None:
 
 
 def test_the_shipped_policy_says_what_it_was_trained_for() -> None:
-    """hook_1's PPO fine-tune of its clone (docs/rl.md): 5 s episodes (the clone's plan
-    takes 4.4 s), decisions at 83 Hz; hook_2 flies it too, at HOOK_2_TORQUE_SCALE, until it
-    has its own file."""
-    policy = NumpyPolicy.load(shipped_policy(Support.HOOK_1))
-    assert policy.layer_sizes == (4, 64, 64, 1)
-    assert policy.meta["support"] == "hook_1" and policy.meta["seed"] == 0
-    assert policy.meta["trained_control_rate_hz"] == 250.0
-    assert policy.meta["trained_decision_rate_hz"] == pytest.approx(250.0 / 3)
-    assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 5.0
-    assert shipped_policy(Support.HOOK_2) == shipped_policy(Support.HOOK_1)
-    assert make_rl_policy(Support.HOOK_1).torque_scale == 1.0
-    assert make_rl_policy(Support.HOOK_2).torque_scale == HOOK_2_TORQUE_SCALE
+    """One PPO fine-tune of its clone per arm (docs/rl.md): 5 s episodes (the clones' plans
+    take 4.4 s), decisions at 83 Hz; each arm flies its own file at its own torque, a file
+    flown on the other arm at HOOK_2_TORQUE_SCALE."""
+    for support in (Support.HOOK_1, Support.HOOK_2):
+        policy = NumpyPolicy.load(shipped_policy(support))
+        assert policy.layer_sizes == (4, 64, 64, 1)
+        assert policy.meta["support"] == support.value and policy.meta["seed"] == 0
+        assert policy.meta["trained_control_rate_hz"] == 250.0
+        assert policy.meta["trained_decision_rate_hz"] == pytest.approx(250.0 / 3)
+        assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 5.0
+        assert make_rl_policy(support).torque_scale == 1.0
+    assert shipped_policy(Support.HOOK_2) != shipped_policy(Support.HOOK_1)
+    other_arm = make_rl_policy(Support.HOOK_2, path=shipped_policy(Support.HOOK_1))
+    assert other_arm.torque_scale == HOOK_2_TORQUE_SCALE
 
 
 def test_numpy_equals_the_torch_policys_deterministic_action() -> None:
