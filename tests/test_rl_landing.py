@@ -152,12 +152,9 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True, reason="the shipped PPO policy does not land yet (docs/rl.md: 0 of 100)"
-)
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
-    """The issue's target: 9 of 10 seeds. The TVLQR clones (the baseline) managed 9 of 10
-    with forward_5x's re-seat step (docs/rl.md); the robot managed 1 of 10."""
+    """The issue's target: 9 of 10 seeds (the robot managed 1 of 10). Measured with the two
+    PPO fine-tunes: 10 of 10, 28.6 s, 15.6-16.0 J (docs/rl.md)."""
     wins = 0
     for seed in range(10):
         report = tmp_path / f"rl_{seed}.json"
@@ -183,15 +180,24 @@ def test_the_shipped_policy_is_ppo_trained_not_a_clone(support: Support) -> None
     assert policy.meta["episode_s"] == 5.0  # the clone's plan takes 4.4 s
 
 
-@pytest.fixture(scope="module")
-def shipped_hook_1_trials():
+def _issue_trials(support: Support):
     """The issue's 100 trials: seeds 0-99, sigma_BR0 start noise, observation noise 0.025,
     the shipped policy at 80 Hz, TVLQR on the same trials."""
-    swing = BFSwing(SwingConfig(support=Support.HOOK_1, start_noise_scale=1.0))
-    tvlqr = make_controller("tvlqr", swing.backend.scene.robot, Support.HOOK_1)
-    plan = load_plan("BF", Support.HOOK_1)
+    swing = BFSwing(SwingConfig(support=support, start_noise_scale=1.0))
+    tvlqr = make_controller("tvlqr", swing.backend.scene.robot, support)
+    plan = load_plan("BF", support)
     tracker = landing_trials(tvlqr, swing, range(100), max_swing_s=5.0, plan=plan)
-    return _trials(Support.HOOK_1, range(100), start_noise_scale=1.0), tracker
+    return _trials(support, range(100), start_noise_scale=1.0), tracker
+
+
+@pytest.fixture(scope="module")
+def shipped_hook_1_trials():
+    return _issue_trials(Support.HOOK_1)
+
+
+@pytest.fixture(scope="module")
+def shipped_hook_2_trials():
+    return _issue_trials(Support.HOOK_2)
 
 
 def _landed_energy_j(results) -> float:
@@ -222,5 +228,26 @@ def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
 ) -> None:
     """Issue 18: <= 0.8 x TVLQR's elbow work per landed swing, a swing of <= 2.0 s."""
     policy, tvlqr = shipped_hook_1_trials
+    assert _landed_energy_j(policy) <= 0.8 * _landed_energy_j(tvlqr)
+    assert max(r.swing_s for r in policy if r.landed) <= 2.0
+
+
+@pytest.mark.slow
+def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> None:
+    """docs/rl.md: 97 of 100 (the issue's target; the clone 97, TVLQR 94) at 0.91 x
+    TVLQR's work (the clone 0.94), a 3.35 s swing (the clone flips up one swing early)."""
+    policy, tvlqr = shipped_hook_2_trials
+    assert sum(r.landed for r in policy) >= 97
+    assert _landed_energy_j(policy) < 0.95 * _landed_energy_j(tvlqr)
+    assert all(2.0 < r.swing_s < 4.8 for r in policy if r.landed)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured 0.91 x TVLQR's work, 3.35 s (docs/rl.md)")
+def test_the_shipped_hook_2_policy_reaches_the_energy_and_time_targets(
+    shipped_hook_2_trials,
+) -> None:
+    """Issue 18: <= 0.8 x TVLQR's elbow work per landed swing, a swing of <= 2.0 s."""
+    policy, tvlqr = shipped_hook_2_trials
     assert _landed_energy_j(policy) <= 0.8 * _landed_energy_j(tvlqr)
     assert max(r.swing_s for r in policy if r.landed) <= 2.0
