@@ -77,7 +77,7 @@ def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
     """Two landings alike but for their elbow work: the recipe charges each J its weight,
     so the return's slope against the work is minus that weight."""
     base = dict(
-        terms={"r_tar": 30.0, "r_vel": -2.0},
+        terms={"r_tar": 30.0, "r_vel": -2.0, "r_tb_above": 40.0, "r_tc": 20.0},
         r_vel_ticks=np.array([-2.0]),
         potential_start=0.1,
         potential_end=3.2,
