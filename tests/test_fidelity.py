@@ -16,6 +16,7 @@ from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM
 from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.release import (
+    fly_logged_fr,
     logged_back_releases,
     release_state,
     simulated_back_release,
@@ -30,10 +31,9 @@ from acromonk_bt.eval.sysid import (
 )
 from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.model import RobotModel, Support, motor_sign
+from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
-from acromonk_bt.sim.sensors import SensorConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -172,34 +172,6 @@ def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     ]
 
 
-def _fly_logged_fr(upstream_dir, scene: SceneConfig, support: Support, rest_s: float):
-    """FR from rest in F (bar 1, after ``rest_s``) with the torque the robot's motor measured
-    in FB_pd_1x_ (-3.5 N m rising over ~7 ms, -2.5 from 0.042 s, +3 from 0.054 s, until the
-    FB plan starts at 0.214 s), clipped to the motor's 3.5 N m (the log peaks at 3.73),
-    open loop at 1 kHz. Returns the support groove's largest distance from bar 1's centre
-    during the release and, at the hand-over, both grooves' distances from their bars."""
-    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
-    end = int(np.flatnonzero(log.x_des[:, 1] != 0.0)[0])  # the plan's first sample
-    t_log, u_log = log.time_s[:end], np.clip(log.torque_nm[:end], -3.5, 3.5)
-    ladder = scene.ladder
-    backend = SimBackend(SimConfig(scene=scene, control_rate_hz=1000.0, sensors=SensorConfig()))
-    backend.reset(InitialCondition(FixedPoint.F, support_bar=1, support=support))
-    for _ in range(round(rest_s * 1000.0)):
-        backend.apply(0.0)
-        backend.step()
-    t0, worst = backend.time_s, 0.0
-    while backend.time_s - t0 < log.time_s[end]:
-        u = float(np.interp(backend.time_s - t0, t_log, u_log))
-        assert abs(u) <= HARDWARE_MOTOR_LIMIT_NM
-        backend.apply(motor_sign(support) * u)
-        backend.step()
-        truth = backend.ground_truth()
-        worst = max(worst, float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))))
-    front = float(np.linalg.norm(truth.groove_yz_m[support.other] - ladder.bar_yz(2)))
-    support_now = float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1)))
-    return worst, support_now, front
-
-
 @pytest.mark.parametrize("support", list(Support))
 @pytest.mark.xfail(
     strict=True,
@@ -217,10 +189,11 @@ def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
     of bar 1 throughout, from >= 19 of 20 starts (0.05-1.05 s at rest in F)."""
     scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)))
     tolerance = scene.contact.seat_tolerance_m
+    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
     wins = 0
     for k in range(20):
-        worst, _, front = _fly_logged_fr(upstream_dir, scene, support, 0.05 + k / 19)
-        wins += front >= 0.02 and worst <= tolerance
+        fr = fly_logged_fr(log, scene, support, 0.05 + k / 19, HARDWARE_MOTOR_LIMIT_NM)
+        wins += fr.front_m >= 0.02 and fr.support_worst_m <= tolerance
     assert wins >= 19
 
 

@@ -23,7 +23,7 @@ from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.eval.logs import RunLog
 from acromonk_bt.eval.missions import code_mission, node
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.model import RobotModel, Support, motor_sign
 from acromonk_bt.runner import Runner
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
@@ -170,22 +170,75 @@ def simulated_back_release(
     actuator: ActuatorConfig | None = None,
     rate_hz: float = 1000.0,
     duration_s: float = 0.2,
+    as_encoder_reads: bool = False,
 ) -> ReleaseTrace:
     """BR from rest in B on bar 1 (hook_1), the constant ``torque_nm`` from t = 0 for
     ``duration_s``, ideal sensors at ``rate_hz``: the true states; the switch where the
-    release node would switch on the true state (after 0.05 s, dq2 > 1.45 rad/s)."""
+    release node would switch on the true state (after 0.05 s, dq2 > 1.45 rad/s).
+    ``as_encoder_reads``: the elbow as the encoder reads it (the rotor's side of a
+    gearbox's play) and q1 as link 2's angle minus it, the way the robot logs them."""
     profile = RELEASE_PROFILES["BR"]
     sim = SimConfig(scene=scene, control_rate_hz=rate_hz, sensors=SensorConfig())
     backend = SimBackend(sim if actuator is None else replace(sim, actuator=actuator))
     backend.reset(InitialCondition(FixedPoint.B, support_bar=1, support=Support.HOOK_1))
-    time_s, states = [0.0], [backend.pinned_state(Support.HOOK_1)]
+
+    def state() -> np.ndarray:
+        x = backend.pinned_state(Support.HOOK_1)
+        if as_encoder_reads:
+            s, d = backend.scene, backend.data
+            q2 = float(d.qpos[s.qpos_adr[s.encoder_joint]])
+            dq2 = float(d.qvel[s.dof_adr[s.encoder_joint]])
+            x = np.array([x[0] + x[1] - q2, q2, x[2] + x[3] - dq2, dq2])
+        return x
+
+    time_s, states = [0.0], [state()]
     for _ in range(round(duration_s * rate_hz)):
         backend.apply(torque_nm)
         backend.step()
         time_s.append(backend.time_s)
-        states.append(backend.pinned_state(Support.HOOK_1))
+        states.append(state())
     t, x = np.asarray(time_s), np.asarray(states)
     late = np.flatnonzero(
         (t >= profile.min_duration_s) & (x[:, 3] > profile.velocity_threshold_rad_s)
     )
     return ReleaseTrace(label, Support.HOOK_1, t, x, int(late[0]) if late.size else t.size - 1)
+
+
+@dataclass(frozen=True)
+class FrontRelease:
+    """One FR flown open loop with a logged torque (distances in m from the bars' centres)."""
+
+    support_worst_m: float  # the support groove's largest distance from bar 1
+    support_m: float  # at the hand-over (where the logged plan starts)
+    front_m: float  # the front groove from bar 2, at the hand-over
+    x: np.ndarray  # the pinned state hanging from the support, at the hand-over
+
+
+def fly_logged_fr(
+    log: RunLog, scene: SceneConfig, support: Support, rest_s: float, limit_nm: float
+) -> FrontRelease:
+    """FR from rest in F (bar 1, after ``rest_s``) with the torque the robot's motor
+    measured in ``log`` (FB_pd_1x_: -3.5 N m rising over ~7 ms, -2.5 from 0.042 s, +3 from
+    0.054 s) until its plan's first sample (0.214 s), clipped to ``limit_nm`` (the log
+    peaks at 3.73), open loop at 1 kHz, ideal sensors."""
+    end = int(np.flatnonzero(log.x_des[:, 1] != 0.0)[0])  # the plan's first sample
+    t_log, u_log = log.time_s[:end], np.clip(log.torque_nm[:end], -limit_nm, limit_nm)
+    ladder = scene.ladder
+    backend = SimBackend(SimConfig(scene=scene, control_rate_hz=1000.0, sensors=SensorConfig()))
+    backend.reset(InitialCondition(FixedPoint.F, support_bar=1, support=support))
+    for _ in range(round(rest_s * 1000.0)):
+        backend.apply(0.0)
+        backend.step()
+    t0, worst = backend.time_s, 0.0
+    sign = motor_sign(support)
+    while backend.time_s - t0 < log.time_s[end]:
+        backend.apply(sign * float(np.interp(backend.time_s - t0, t_log, u_log)))
+        backend.step()
+        truth = backend.ground_truth()
+        worst = max(worst, float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))))
+    return FrontRelease(
+        support_worst_m=worst,
+        support_m=float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))),
+        front_m=float(np.linalg.norm(truth.groove_yz_m[support.other] - ladder.bar_yz(2))),
+        x=backend.pinned_state(support),
+    )

@@ -116,8 +116,8 @@ class SimBackend:
         self._sensors = SensorSuite(
             self.model,
             cfg.sensors,
-            self.scene.qpos_adr[ELBOW_JOINT],
-            self.scene.dof_adr[ELBOW_JOINT],
+            self.scene.qpos_adr[self.scene.encoder_joint],
+            self.scene.dof_adr[self.scene.encoder_joint],
             self.scene.actuator,
             owns_rng=self._torque_noise_nm == 0.0,  # else the torque noise draws in between
         )

@@ -114,6 +114,31 @@ class AddedMass:
 
 
 @dataclass(frozen=True)
+class GearboxPlay:
+    """The elbow's rotor as a body of its own, coupled to link 2 through the gearbox's play
+    and compliance (a study option, docs/fidelity.md Test 4): the motor drives the rotor,
+    which carries the elbow's armature and the encoder, and the rotor turns the link
+    through a spring with a dead band (a fixed tendon rotor - elbow, both output-side
+    angles). Without it the rotor is rigidly the link (armature on the elbow joint)."""
+
+    play_rad: float  # full width of the dead band (the encoder's free turn)
+    stiffness_nm_rad: float  # beyond the play
+    damping_nms_rad: float = 0.0  # on the rotor's motion relative to the link
+
+    def __post_init__(self) -> None:
+        if self.play_rad < 0.0 or self.stiffness_nm_rad <= 0.0 or self.damping_nms_rad < 0.0:
+            raise UsageError(
+                "scene",
+                f"gearbox play {self.play_rad} rad, stiffness {self.stiffness_nm_rad} N m/rad, "
+                f"damping {self.damping_nms_rad} N m s/rad",
+                "use play >= 0, stiffness > 0, damping >= 0",
+            )
+
+
+ROTOR_JOINT = "rotor"
+
+
+@dataclass(frozen=True)
 class SceneConfig:
     """Everything that makes one scene; the robot itself comes from ``urdf_path``."""
 
@@ -133,6 +158,8 @@ class SceneConfig:
     # None: the URDF's dampings, no armature, no Coulomb friction, exact torque. A contact
     # hook_bar_damping_nms_rad, when given, still decides the seated hook's damping.
     joints: JointParameters | None = None
+    # None: the rotor is rigidly the link; else its play and compliance (a study option).
+    gearbox: GearboxPlay | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.timestep_s <= 0.002:
@@ -142,6 +169,10 @@ class SceneConfig:
         for mass in self.added_masses:
             if mass.mass_kg <= 0.0:
                 raise UsageError("scene", f"added mass {mass.mass_kg} kg is not positive")
+        if self.gearbox is not None and self.joints is None:
+            raise UsageError(
+                "scene", "gearbox play needs the identified joints", "give joints= as well"
+            )
 
     @classmethod
     def mesh_scene(cls, **changes: object) -> SceneConfig:
@@ -267,12 +298,13 @@ class Scene:
         self.hook_bar_damping_nms_rad = urdf_hook_damping if damping is None else damping
         self.model = self.spec.compile()
         m = self.model
-        self.qpos_adr = {
-            name: int(m.jnt_qposadr[m.joint(name).id]) for name in ("y", "z", "pitch", ELBOW_JOINT)
-        }
-        self.dof_adr = {
-            name: int(m.jnt_dofadr[m.joint(name).id]) for name in ("y", "z", "pitch", ELBOW_JOINT)
-        }
+        # the encoder sits on the motor's side: the rotor's, when it has play
+        self.encoder_joint = ELBOW_JOINT if self.config.gearbox is None else ROTOR_JOINT
+        names = ("y", "z", "pitch", ELBOW_JOINT) + (
+            (ROTOR_JOINT,) if self.config.gearbox is not None else ()
+        )
+        self.qpos_adr = {name: int(m.jnt_qposadr[m.joint(name).id]) for name in names}
+        self.dof_adr = {name: int(m.jnt_dofadr[m.joint(name).id]) for name in names}
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self._groove_sites = tuple(self.groove_site[hook] for hook in HOOKS)
         self.imu_site = m.site(IMU_FRAME).id
@@ -361,7 +393,10 @@ class Scene:
         for mass in cfg.added_masses:
             self._add_mass(spec, mass, elbow_df)
 
-        actuator = spec.add_actuator(name=ELBOW_JOINT, target=ELBOW_JOINT)
+        if cfg.gearbox is not None:
+            self._add_rotor(spec, cfg.gearbox)
+        driven = ELBOW_JOINT if cfg.gearbox is None else ROTOR_JOINT
+        actuator = spec.add_actuator(name=ELBOW_JOINT, target=driven)
         actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
         limit = self.robot.elbow_effort_limit_nm
         actuator.ctrlrange = [-limit, limit]
@@ -383,6 +418,34 @@ class Scene:
 
         self._add_world(spec, friction, solref)
         return spec, hook_bar_damping
+
+    @staticmethod
+    def _add_rotor(spec: mujoco.MjSpec, gearbox: GearboxPlay) -> None:
+        """A massless rotor body on hook_1 at the elbow's axis, carrying the elbow's armature,
+        and the tendon (rotor - elbow) whose spring has the play as its dead band."""
+        elbow = spec.joint(ELBOW_JOINT)
+        link_2 = spec.body("link_2")
+        rotor = spec.body(Support.HOOK_1.value).add_body(
+            name="rotor", pos=link_2.pos, quat=link_2.quat
+        )
+        rotor.mass, rotor.inertia = 1e-6, [1e-9] * 3  # the armature is its inertia
+        rotor.ipos = [0.0, 0.0, 0.0]
+        rotor.explicitinertial = True
+        rotor.add_joint(
+            name=ROTOR_JOINT,
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=elbow.axis,
+            pos=elbow.pos,
+            armature=elbow.armature,
+        )
+        elbow.armature = 0.0
+        tendon = spec.add_tendon(name="gearbox")
+        tendon.wrap_joint(ROTOR_JOINT, 1.0)
+        tendon.wrap_joint(ELBOW_JOINT, -1.0)
+        half = gearbox.play_rad / 2.0
+        tendon.springlength = [-half, half]
+        tendon.stiffness = [gearbox.stiffness_nm_rad, 0.0, 0.0]
+        tendon.damping = [gearbox.damping_nms_rad, 0.0, 0.0]
 
     @staticmethod
     def _elbow_df(spec: mujoco.MjSpec) -> np.ndarray:
@@ -504,6 +567,8 @@ class Scene:
         data.qpos[a["pitch"]], data.qpos[a[ELBOW_JOINT]] = x1[0], x1[1]
         data.qvel[v["y"]], data.qvel[v["z"]] = offset_vel
         data.qvel[v["pitch"]], data.qvel[v[ELBOW_JOINT]] = x1[2], x1[3]
+        if ROTOR_JOINT in a:  # the rotor starts in the middle of its play
+            data.qpos[a[ROTOR_JOINT]], data.qvel[v[ROTOR_JOINT]] = x1[1], x1[3]
         mujoco.mj_forward(self.model, data)
 
     def seat_pinned_state(
