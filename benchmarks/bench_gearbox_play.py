@@ -6,7 +6,8 @@ width and stiffness:
   rests in F (0.05-1.05 s) on each support: how many free the front hook (>= 20 mm off bar
   2 at the hand-over) with the support seated (within the 5 mm seat tolerance
   throughout), the support's worst and hand-over offsets, the mean hand-over state;
-- BR from rest at +2.5 N m as the encoder reads it (rotor side): the encoder's turn and
+- BR from rest at +2.5 N m as the encoder reads it (rotor side), with the motor's logged
+  torque onset (7 ms dead, 2.5 ms rise): the encoder's turn and
   link 2's (the IMU's arm's) turn at 20 ms, the peak elbow rate in the first 30 ms, the
   switch time, against the robot's six logged BRs (encoder 4-20 mrad, IMU arm < 1/3 of it;
   spikes of 1.9-2.1 rad/s at 14-16 ms in four).
@@ -36,9 +37,20 @@ from acromonk_bt.eval.release import (  # noqa: E402
 )
 from acromonk_bt.ladder import Ladder  # noqa: E402
 from acromonk_bt.model import Support  # noqa: E402
+from acromonk_bt.sim.backend import ActuatorConfig  # noqa: E402
 from acromonk_bt.sim.scene import GearboxPlay, SceneConfig  # noqa: E402
 
-DEFAULT_VARIANTS = ("0:0", "0.01:300", "0.01:1000", "0.02:300", "0.02:1000", "0:150", "0.04:300")
+DEFAULT_VARIANTS = (
+    "0:0",
+    *(f"{play}:{k}" for play in (0, 0.005, 0.01, 0.02) for k in (100, 300, 1000, 3000)),
+    "0.005:300:0.2",
+    "0.01:300:0.5",
+    "0.01:1000:0.2",
+    "0.015:1000:0.5",
+)
+# the motor's torque onset at a release from rest in the logs (Test 2): 7 ms dead, 2.5 ms
+# rise; FR flies the torque the motor measured, which has it already
+ONSET = ActuatorConfig(time_constant_s=0.0025, latency_s=0.007)
 
 
 def parse_variant(text: str) -> GearboxPlay | None:
@@ -50,14 +62,16 @@ def parse_variant(text: str) -> GearboxPlay | None:
 
 
 def br_row(scene: SceneConfig) -> str:
-    trace = simulated_back_release(scene, "scene", as_encoder_reads=True)
+    trace = simulated_back_release(scene, "scene", actuator=ONSET, as_encoder_reads=True)
     k = int(np.searchsorted(trace.time_s, 0.02))
     moved = trace.x[k] - trace.x[0]
     early = trace.time_s <= 0.03
     peak = int(np.argmax(np.where(early, trace.x[:, 3], -np.inf)))
+    after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
     return (
         f"BR: encoder {moved[1] * 1e3:5.1f} mrad, IMU arm {(moved[0] + moved[1]) * 1e3:+5.1f} "
-        f"mrad at 20 ms; peak {trace.x[peak, 3]:.2f} rad/s at {trace.time_s[peak] * 1e3:.0f} ms; "
+        f"mrad at 20 ms; peak {trace.x[peak, 3]:.2f} rad/s at {trace.time_s[peak] * 1e3:.0f} ms, "
+        f"dip {trace.x[after, 3].min():+.2f}; "
         f"switch {trace.time_s[trace.switch]:.3f} s at "
         f"({', '.join(f'{v:+.3f}' for v in trace.switch_x)})"
     )
@@ -87,9 +101,12 @@ def main() -> int:
             moved = trace.x[k] - trace.x[0]
             arm = moved[0] if trace.support is Support.HOOK_2 else moved[0] + moved[1]
             early = trace.time_s <= 0.03
+            peak = int(np.argmax(np.where(early, trace.x[:, 3], -np.inf)))
+            after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
             print(
                 f"robot {trace.label:24s} BR: encoder {moved[1] * 1e3:5.1f} mrad, IMU arm "
-                f"{arm * 1e3:+5.1f} mrad at 20 ms; peak {trace.x[early, 3].max():.2f} rad/s; "
+                f"{arm * 1e3:+5.1f} mrad at 20 ms; peak {trace.x[peak, 3]:.2f} rad/s at "
+                f"{trace.time_s[peak] * 1e3:.0f} ms, dip {trace.x[after, 3].min():+.2f}; "
                 f"switch {trace.time_s[trace.switch]:.3f} s"
             )
     rests = [0.05 + k / max(args.starts - 1, 1) for k in range(args.starts)]

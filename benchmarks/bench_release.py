@@ -1,11 +1,13 @@
 """Issue 15's second robot test beside the robot's own releases: every BR in the authors'
 shared BF logs (the robot's elbow rate and shoulder from the torque's onset to the switch)
 against BR from rest in the mesh scene and the default scene (the release node's +2.5 N m,
-ideal sensors at 1 kHz; the switch on the true state), optionally with a lagging motor.
-Prints one row per release; --plot writes the traces beside each other.
+ideal sensors at 1 kHz; the switch on the true state), optionally with a lagging motor
+and, as a third row, the mesh scene with gearbox play (``SceneConfig.gearbox``, read as its
+encoder reads the rotor). Prints one row per release; --plot writes the traces beside
+each other.
 
 Run: .venv/bin/python benchmarks/bench_release.py [--upstream DIR] [--plot PNG]
-     [--motor-dead-ms 7 --motor-lag-ms 2.5]
+     [--motor-dead-ms 7 --motor-lag-ms 2.5] [--play-mrad 10 --stiffness 1000 --gearbox-damping 0.2]
 (a few seconds.)
 """
 
@@ -19,11 +21,12 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from acromonk_bt.behaviors.actions import RELEASE_PROFILES  # noqa: E402
+from acromonk_bt.errors import UsageError  # noqa: E402
 from acromonk_bt.eval.logs import read_log  # noqa: E402
 from acromonk_bt.eval.release import logged_back_releases, simulated_back_release  # noqa: E402
 from acromonk_bt.identified import load_identified  # noqa: E402
 from acromonk_bt.sim.backend import ActuatorConfig  # noqa: E402
-from acromonk_bt.sim.scene import SceneConfig  # noqa: E402
+from acromonk_bt.sim.scene import GearboxPlay, SceneConfig  # noqa: E402
 from acromonk_bt.viz.fidelity import release_trace_figure  # noqa: E402
 from acromonk_bt.viz.figures import save_figure  # noqa: E402
 
@@ -38,6 +41,9 @@ def main() -> int:
     parser.add_argument("--plot", type=Path, metavar="PNG", help="write the traces here")
     parser.add_argument("--motor-dead-ms", type=float, default=0.0, help="torque dead time")
     parser.add_argument("--motor-lag-ms", type=float, default=0.0, help="first-order lag")
+    parser.add_argument("--play-mrad", type=float, help="gearbox play (full width)")
+    parser.add_argument("--stiffness", type=float, default=300.0, help="gearbox N m/rad")
+    parser.add_argument("--gearbox-damping", type=float, default=0.05, help="N m s/rad")
     args = parser.parse_args()
     if not (args.upstream / "hardware").is_dir():
         print(f"{args.upstream}: no hardware/ logs (give --upstream)", file=sys.stderr)
@@ -49,15 +55,31 @@ def main() -> int:
             read_log(args.upstream / "hardware" / f"{name}.csv"), name
         )
     ]
-    motor = ActuatorConfig(args.motor_dead_ms * 1e-3, args.motor_lag_ms * 1e-3)
+    motor = ActuatorConfig(
+        time_constant_s=args.motor_lag_ms * 1e-3, latency_s=args.motor_dead_ms * 1e-3
+    )
     lagging = args.motor_dead_ms > 0.0 or args.motor_lag_ms > 0.0
     sensors = load_identified().sensors
     scene = []
-    for label, config, logged in (
+    variants = [
         ("mesh scene, as logged (encoder zero)", SceneConfig.mesh_scene(), True),
         ("default scene", SceneConfig(), False),
-    ):
-        trace = simulated_back_release(config, label, actuator=motor if lagging else None)
+    ]
+    if args.play_mrad is not None:
+        try:
+            gearbox = GearboxPlay(args.play_mrad * 1e-3, args.stiffness, args.gearbox_damping)
+        except UsageError as error:
+            print(f"--play-mrad/--stiffness: {error}", file=sys.stderr)
+            return 2
+        label = f"mesh, play {args.play_mrad:g} mrad, {args.stiffness:g} N m/rad"
+        variants.insert(1, (label, SceneConfig.mesh_scene(gearbox=gearbox), True))
+    for label, config, logged in variants:
+        trace = simulated_back_release(
+            config,
+            label,
+            actuator=motor if lagging else None,
+            as_encoder_reads=config.gearbox is not None,
+        )
         if logged:
             trace.x[:] = sensors.logged(trace.x)
         scene.append(trace)

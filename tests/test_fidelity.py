@@ -32,8 +32,8 @@ from acromonk_bt.eval.sysid import (
 from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
-from acromonk_bt.sim.backend import SimBackend, SimConfig
-from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
+from acromonk_bt.sim.scene import GearboxPlay, SceneConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -195,6 +195,55 @@ def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
         fr = fly_logged_fr(log, scene, support, 0.05 + k / 19, HARDWARE_MOTOR_LIMIT_NM)
         wins += fr.front_m >= 0.02 and fr.support_worst_m <= tolerance
     assert wins >= 19
+
+
+# The gearbox play that reproduces the robot's BR onset (docs/fidelity.md, Test 4, the
+# gearbox-play study): 10 mrad of dead band, then 1000 N m/rad, 0.2 N m s/rad
+BR_PLAY = GearboxPlay(play_rad=0.01, stiffness_nm_rad=1000.0, damping_nms_rad=0.2)
+
+
+@pytest.mark.parametrize("support", list(Support))
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (docs/fidelity.md, Test 4, gearbox play): with the play that gives BR "
+    "the robot's spike, FR's support groove leaves bar 1 by 15.8-23.0 mm (hook_1) and "
+    "48-102 mm (hook_2), against 10-12 mm rigid; no play 0-20 mrad x 100-3000 N m/rad keeps it",
+)
+def test_fr_with_gearbox_play_keeps_the_support_seated_in_the_mesh_scene(upstream_dir, support):
+    """Test 4 with the gearbox play of BR_PLAY: the logged FR profile frees the front hook
+    (>= 20 mm off bar 2 at the hand-over) with the support groove within its seat
+    tolerance throughout, from >= 19 of 20 starts."""
+    scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)), gearbox=BR_PLAY)
+    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
+    wins = 0
+    for k in range(20):
+        fr = fly_logged_fr(log, scene, support, 0.05 + k / 19, HARDWARE_MOTOR_LIMIT_NM)
+        wins += fr.front_m >= 0.02 and fr.support_worst_m <= scene.contact.seat_tolerance_m
+    assert wins >= 19
+
+
+def test_with_gearbox_play_br_spikes_as_the_robot_s_does():
+    """BR from rest at +2.5 N m in the mesh scene with BR_PLAY and the motor's measured
+    onset (7 ms dead, 2.5 ms lag, Test 2), as the encoder reads it: the elbow rate spikes
+    within 1.7-2.4 rad/s at 12-18 ms (four of the robot's six: 1.88-2.14 at 14-16 ms) and
+    dips below +0.2 rad/s before 45 ms (the robot's: -0.47 to +0.02), while
+    at 20 ms link 2 (the IMU's arm) has turned less than a third of the encoder's turn
+    (the robot's: 4-20 mrad, arm < 1/3). Measured: 1.86 rad/s at 16 ms, dip -0.43; 11.2 /
+    0.6 mrad. The rigid mesh scene: 0.46 rad/s, at 26 ms."""
+    trace = simulated_back_release(
+        SceneConfig.mesh_scene(gearbox=BR_PLAY),
+        "play",
+        actuator=ActuatorConfig(latency_s=0.007, time_constant_s=0.0025),
+        as_encoder_reads=True,
+    )
+    early = np.flatnonzero(trace.time_s <= 0.03)
+    peak = early[np.argmax(trace.x[early, 3])]
+    assert 1.7 <= trace.x[peak, 3] <= 2.4
+    assert 0.012 <= trace.time_s[peak] <= 0.018
+    after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
+    assert trace.x[after, 3].min() < 0.2
+    moved = trace.x[int(np.searchsorted(trace.time_s, 0.02))] - trace.x[0]
+    assert abs(moved[0] + moved[1]) < moved[1] / 3.0
 
 
 def _robot_back_releases(upstream_dir):
