@@ -5,7 +5,8 @@ width and stiffness:
 - FR with the robot's logged torque (FB_pd_1x_, clipped to 3.5 N m) from ``--starts``
   rests in F (0.05-1.05 s) on each support: how many free the front hook (>= 20 mm off bar
   2 at the hand-over) with the support seated (within the 5 mm seat tolerance
-  throughout), the support's worst and hand-over offsets, the mean hand-over state;
+  throughout), the support's worst and hand-over offsets, the encoder's closing at 42 /
+  70 ms (the robot's: -0.044 / -0.092 rad), the mean hand-over state;
 - BR from rest at +2.5 N m as the encoder reads it (rotor side), with the motor's logged
   torque onset (7 ms dead, 2.5 ms rise): the encoder's turn and
   link 2's (the IMU's arm's) turn at 20 ms, the peak elbow rate in the first 30 ms, the
@@ -128,11 +129,16 @@ def main() -> int:
             worst = [f.support_worst_m * 1e3 for f in flights]
             now = [f.support_m * 1e3 for f in flights]
             x = np.mean([f.x for f in flights], axis=0)
+            closing = [
+                np.mean([np.interp(t_s, f.time_s, f.encoder_rad) for f in flights])
+                for t_s in (0.042, 0.07)
+            ]
             print(
                 f"  FR {support.value}: freed {freed}/{len(flights)}, counted {counted}; support "
                 f"worst {min(worst):.1f}-{max(worst):.1f} mm, at hand-over {min(now):.1f}-"
                 f"{max(now):.1f} mm; front {min(f.front_m for f in flights) * 1e3:.1f}-"
-                f"{max(f.front_m for f in flights) * 1e3:.1f} mm; state "
+                f"{max(f.front_m for f in flights) * 1e3:.1f} mm; encoder {closing[0]:+.3f} / "
+                f"{closing[1]:+.3f} rad at 42 / 70 ms; state "
                 f"({', '.join(f'{v:+.3f}' for v in x)})",
                 flush=True,
             )

@@ -212,6 +212,8 @@ class FrontRelease:
     support_m: float  # at the hand-over (where the logged plan starts)
     front_m: float  # the front groove from bar 2, at the hand-over
     x: np.ndarray  # the pinned state hanging from the support, at the hand-over
+    time_s: np.ndarray  # each control tick from the torque's onset
+    encoder_rad: np.ndarray  # the elbow as the encoder reads it (pinned q2 sign), from its start
 
 
 def fly_logged_fr(
@@ -231,9 +233,13 @@ def fly_logged_fr(
         backend.step()
     t0, worst = backend.time_s, 0.0
     sign = motor_sign(support)
+    encoder_0 = sign * backend.read().elbow_pos_rad
+    time_s, encoder = [], []
     while backend.time_s - t0 < log.time_s[end]:
         backend.apply(sign * float(np.interp(backend.time_s - t0, t_log, u_log)))
         backend.step()
+        time_s.append(backend.time_s - t0)
+        encoder.append(sign * backend.read().elbow_pos_rad - encoder_0)
         truth = backend.ground_truth()
         worst = max(worst, float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))))
     return FrontRelease(
@@ -241,4 +247,6 @@ def fly_logged_fr(
         support_m=float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))),
         front_m=float(np.linalg.norm(truth.groove_yz_m[support.other] - ladder.bar_yz(2))),
         x=backend.pinned_state(support),
+        time_s=np.asarray(time_s),
+        encoder_rad=np.asarray(encoder),
     )
