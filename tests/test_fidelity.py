@@ -16,6 +16,7 @@ from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM
 from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.release import (
+    fly_logged_fr,
     logged_back_releases,
     release_state,
     simulated_back_release,
@@ -30,10 +31,9 @@ from acromonk_bt.eval.sysid import (
 )
 from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
-from acromonk_bt.model import RobotModel, Support, motor_sign
-from acromonk_bt.sim.backend import SimBackend, SimConfig
-from acromonk_bt.sim.scene import SceneConfig
-from acromonk_bt.sim.sensors import SensorConfig
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
+from acromonk_bt.sim.scene import GearboxPlay, SceneConfig
 
 REST_TOLERANCE_RAD = 0.01  # issue 15: resting poses within 0.01 rad of the logged ones
 REPLAY_FITTED_RAD, REPLAY_HELD_OUT_RAD = 0.10, 0.15  # issue 15: RMS over the first swing
@@ -172,34 +172,6 @@ def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     ]
 
 
-def _fly_logged_fr(upstream_dir, scene: SceneConfig, support: Support, rest_s: float):
-    """FR from rest in F (bar 1, after ``rest_s``) with the torque the robot's motor measured
-    in FB_pd_1x_ (-3.5 N m rising over ~7 ms, -2.5 from 0.042 s, +3 from 0.054 s, until the
-    FB plan starts at 0.214 s), clipped to the motor's 3.5 N m (the log peaks at 3.73),
-    open loop at 1 kHz. Returns the support groove's largest distance from bar 1's centre
-    during the release and, at the hand-over, both grooves' distances from their bars."""
-    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
-    end = int(np.flatnonzero(log.x_des[:, 1] != 0.0)[0])  # the plan's first sample
-    t_log, u_log = log.time_s[:end], np.clip(log.torque_nm[:end], -3.5, 3.5)
-    ladder = scene.ladder
-    backend = SimBackend(SimConfig(scene=scene, control_rate_hz=1000.0, sensors=SensorConfig()))
-    backend.reset(InitialCondition(FixedPoint.F, support_bar=1, support=support))
-    for _ in range(round(rest_s * 1000.0)):
-        backend.apply(0.0)
-        backend.step()
-    t0, worst = backend.time_s, 0.0
-    while backend.time_s - t0 < log.time_s[end]:
-        u = float(np.interp(backend.time_s - t0, t_log, u_log))
-        assert abs(u) <= HARDWARE_MOTOR_LIMIT_NM
-        backend.apply(motor_sign(support) * u)
-        backend.step()
-        truth = backend.ground_truth()
-        worst = max(worst, float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1))))
-    front = float(np.linalg.norm(truth.groove_yz_m[support.other] - ladder.bar_yz(2)))
-    support_now = float(np.linalg.norm(truth.groove_yz_m[support] - ladder.bar_yz(1)))
-    return worst, support_now, front
-
-
 @pytest.mark.parametrize("support", list(Support))
 @pytest.mark.xfail(
     strict=True,
@@ -217,11 +189,61 @@ def test_fr_with_the_logged_profile_keeps_the_support_seated_in_the_mesh_scene(
     of bar 1 throughout, from >= 19 of 20 starts (0.05-1.05 s at rest in F)."""
     scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)))
     tolerance = scene.contact.seat_tolerance_m
+    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
     wins = 0
     for k in range(20):
-        worst, _, front = _fly_logged_fr(upstream_dir, scene, support, 0.05 + k / 19)
-        wins += front >= 0.02 and worst <= tolerance
+        fr = fly_logged_fr(log, scene, support, 0.05 + k / 19, HARDWARE_MOTOR_LIMIT_NM)
+        wins += fr.front_m >= 0.02 and fr.support_worst_m <= tolerance
     assert wins >= 19
+
+
+# The gearbox play that reproduces the robot's BR onset (docs/fidelity.md, Test 4, the
+# gearbox-play study): 10 mrad of dead band, then 1000 N m/rad, 0.2 N m s/rad
+BR_PLAY = GearboxPlay(play_rad=0.01, stiffness_nm_rad=1000.0, damping_nms_rad=0.2)
+
+
+@pytest.mark.parametrize("support", list(Support))
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (docs/fidelity.md, Test 4, gearbox play): with the play that gives BR "
+    "the robot's spike, FR's support groove leaves bar 1 by 15.8-23.0 mm (hook_1) and "
+    "48-102 mm (hook_2), against 10-12 mm rigid; no play 0-20 mrad x 100-3000 N m/rad keeps it",
+)
+def test_fr_with_gearbox_play_keeps_the_support_seated_in_the_mesh_scene(upstream_dir, support):
+    """Test 4 with the gearbox play of BR_PLAY: the logged FR profile frees the front hook
+    (>= 20 mm off bar 2 at the hand-over) with the support groove within its seat
+    tolerance throughout, from >= 19 of 20 starts."""
+    scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)), gearbox=BR_PLAY)
+    log = read_log(upstream_dir / "hardware" / "FB_pd_1x_.csv")
+    wins = 0
+    for k in range(20):
+        fr = fly_logged_fr(log, scene, support, 0.05 + k / 19, HARDWARE_MOTOR_LIMIT_NM)
+        wins += fr.front_m >= 0.02 and fr.support_worst_m <= scene.contact.seat_tolerance_m
+    assert wins >= 19
+
+
+def test_with_gearbox_play_br_spikes_as_the_robot_s_does():
+    """BR from rest at +2.5 N m in the mesh scene with BR_PLAY and the motor's measured
+    onset (7 ms dead, 2.5 ms lag, Test 2), as the encoder reads it: the elbow rate spikes
+    within 1.7-2.4 rad/s at 12-18 ms (four of the robot's six: 1.88-2.14 at 14-16 ms) and
+    dips below +0.2 rad/s before 45 ms (the robot's: -0.47 to +0.02), while
+    at 20 ms link 2 (the IMU's arm) has turned less than a third of the encoder's turn
+    (the robot's: 4-20 mrad, arm < 1/3). Measured: 1.86 rad/s at 16 ms, dip -0.43; 11.2 /
+    0.6 mrad. The rigid mesh scene: 0.46 rad/s, at 26 ms."""
+    trace = simulated_back_release(
+        SceneConfig.mesh_scene(gearbox=BR_PLAY),
+        "play",
+        actuator=ActuatorConfig(latency_s=0.007, time_constant_s=0.0025),
+        as_encoder_reads=True,
+    )
+    early = np.flatnonzero(trace.time_s <= 0.03)
+    peak = early[np.argmax(trace.x[early, 3])]
+    assert 1.7 <= trace.x[peak, 3] <= 2.4
+    assert 0.012 <= trace.time_s[peak] <= 0.018
+    after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
+    assert trace.x[after, 3].min() < 0.2
+    moved = trace.x[int(np.searchsorted(trace.time_s, 0.02))] - trace.x[0]
+    assert abs(moved[0] + moved[1]) < moved[1] / 3.0
 
 
 def _robot_back_releases(upstream_dir):
