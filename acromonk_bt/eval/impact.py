@@ -1,0 +1,266 @@
+"""The catch's impact against its outcome: does the landing on the bar ahead unhook the
+old support, and does the new hook stay seated (issue 20, its first, scene-independent step).
+
+The robot hangs from hook_1 on bar 1 as the shipped BF plan ends (``trajectories/BF.hook_1``):
+the swing hook (hook_2) a few millimetres short of its seat on bar 2. Its groove is placed
+``standoff_m`` back from that seat along the chosen direction and given the chosen velocity
+(speed and direction in the swing plane, through the pinned model's Jacobian: the support
+hook's groove is the pinned frame's origin, so it stays put in its own groove). A constant
+elbow torque acts from the start, through the impact, for ``torque_s``; then the elbow is
+idle. After ``duration_s`` the scene's ground truth says which hooks hold:
+
+- old hook kept: hook_1 seated on bar 1 or touching it (at the hand-over it may rock in its
+  groove, a fraction of a millimetre off the bar: ``release.release_state``'s rule);
+- new hook seated: hook_2's groove within the scene's seat tolerance of bar 2's centre.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from enum import Enum
+from pathlib import Path
+
+import numpy as np
+
+from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.errors import UsageError
+from acromonk_bt.ladder import Ladder
+from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.sim.backend import GroundTruth, SimBackend, SimConfig
+from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.sim.sensors import SensorConfig
+from acromonk_bt.trajectory import Trajectory
+
+_WHERE = "impact"
+PLAN = Path("trajectories") / "BF.hook_1.csv"
+LADDER = Ladder.uniform(4, 0.34)
+OLD_BAR, NEW_BAR = 1, 2  # hook_1 hangs from bar 1, hook_2 lands on bar 2
+OLD, NEW = Support.HOOK_1, Support.HOOK_2
+MOTOR_LIMIT_NM = 3.5  # every commanded torque stays within the robot's motor limit
+
+
+class Outcome(str, Enum):
+    """Which hooks hold after the impact."""
+
+    CATCH = "catch"  # new hook seated, old kept: the ordinary catch, a BR must follow
+    FLOW = "flow"  # new hook seated, old released: the flowing gait's landing
+    MISS = "miss"  # new hook not seated, old kept: the recovery's case
+    FALL = "fall"  # neither holds: the impact knocked the new hook off too
+    BLOCKED = "blocked"  # no approach: from this direction the hook starts inside the bar
+
+
+@dataclass(frozen=True)
+class Impact:
+    """The swing hook's groove velocity relative to the bar, m/s, at ``standoff_m`` before
+    its seat: ``angle_deg`` from straight down, positive toward the bar's far side (away
+    from the support, +y); and the elbow torque held through it (motor convention: FC's
+    push into the groove is negative)."""
+
+    speed_m_s: float
+    angle_deg: float
+    torque_nm: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.speed_m_s <= 5.0:
+            raise UsageError(_WHERE, f"impact speed {self.speed_m_s} m/s", "use 0..5 m/s")
+        if not -90.0 <= self.angle_deg <= 90.0:
+            raise UsageError(_WHERE, f"impact angle {self.angle_deg} deg", "use -90..90 deg")
+        if abs(self.torque_nm) > MOTOR_LIMIT_NM:
+            raise UsageError(
+                _WHERE, f"elbow torque {self.torque_nm} N m", f"use |torque| <= {MOTOR_LIMIT_NM}"
+            )
+
+    @property
+    def direction_yz(self) -> np.ndarray:
+        angle = math.radians(self.angle_deg)
+        return np.array([math.sin(angle), -math.cos(angle)])
+
+
+@dataclass(frozen=True)
+class ImpactSetup:
+    """How an impact is flown: the start's distance from the seat, the torque's duration,
+    the time until the hooks are looked at, the simulation rate."""
+
+    standoff_m: float = 0.008  # the groove this far from its seat: ~1 bar radius + clearance
+    torque_s: float = 0.15  # FC pushes 0.1 s; the impact comes within the first 0.05 s
+    duration_s: float = 0.5
+    rate_hz: float = 1000.0
+
+    def __post_init__(self) -> None:
+        if self.standoff_m <= 0.0 or self.duration_s <= self.torque_s or self.torque_s < 0.0:
+            raise UsageError(
+                _WHERE, "standoff must be > 0, 0 <= torque_s < duration_s", "see ImpactSetup"
+            )
+
+
+@dataclass(frozen=True)
+class ImpactResult:
+    """One impact: its outcome, the ground truth behind it, and what the hook really met.
+
+    ``contact_speed_m_s``, ``contact_angle_deg``: the groove's velocity (as ``Impact``'s)
+    over the period in which hook_2 first touches bar 2, nan if it never did (gravity and
+    the torque speed it up over the standoff); ``old_left_s``: when hook_1 first lost bar 1
+    (neither seated nor touching; nan if never)."""
+
+    impact: Impact
+    outcome: Outcome
+    old_kept: bool
+    new_seated: bool
+    contact_speed_m_s: float
+    contact_angle_deg: float
+    old_left_s: float
+    seated_bar: dict[Support, int | None] = field(default_factory=dict)
+    touching_bars: dict[Support, tuple[int, ...]] = field(default_factory=dict)
+
+
+def speed_and_angle(velocity_yz: np.ndarray) -> tuple[float, float]:
+    """A groove velocity as ``Impact`` reads it: speed (m/s), degrees from straight down."""
+    return float(np.linalg.norm(velocity_yz)), math.degrees(
+        math.atan2(velocity_yz[0], -velocity_yz[1])
+    )
+
+
+def plan_end_impact(plan_path: Path = PLAN) -> Impact:
+    """The shipped BF plan's end as an impact: its swing hook's speed and direction (the
+    plan ends 29 mm above the bar, moving down its support arm's arc)."""
+    xf = Trajectory.from_csv(plan_path).xf
+    velocity = RobotModel().pinned(OLD).frame_velocity(NEW.value, xf[:2], xf[2:])
+    return Impact(*speed_and_angle(velocity))
+
+
+def _seat_yz(backend: SimBackend) -> np.ndarray:
+    """hook_2's groove relative to hook_1's at the scene's own F (both hooks resting on
+    their bars: the mesh hooks' grooves sit on the lips, not on the bar's centre)."""
+    backend.reset(InitialCondition(FixedPoint.F, support_bar=OLD_BAR, support=OLD))
+    truth = backend.ground_truth()
+    return truth.groove_yz_m[NEW] - truth.groove_yz_m[OLD]
+
+
+def _old_holds(truth: GroundTruth) -> bool:
+    return truth.seated_bar[OLD] == OLD_BAR or OLD_BAR in truth.touching_bars[OLD]
+
+
+class ImpactBench:
+    """Impacts in one scene (its ladder replaced by ``LADDER``); ideal sensors."""
+
+    def __init__(self, scene: SceneConfig | None = None, setup: ImpactSetup | None = None):
+        base = scene if scene is not None else SceneConfig()
+        self.setup = setup if setup is not None else ImpactSetup()
+        config = SimConfig(
+            scene=replace(base, ladder=LADDER),
+            control_rate_hz=self.setup.rate_hz,
+            sensors=SensorConfig(),
+        )
+        self.backend = SimBackend(config)
+        self.pinned = self.backend.scene.robot.pinned(OLD)
+        self.seat_yz = _seat_yz(self.backend)
+
+    def start_state(self, impact: Impact) -> np.ndarray:
+        """The pinned state [q1, q2, dq1, dq2] (hook_1) before ``impact``."""
+        direction = impact.direction_yz
+        q = self.pinned.inverse_kinematics(
+            self.seat_yz - self.setup.standoff_m * direction, elbow_up=True
+        )
+        dq = self.pinned.inverse_kinematics_velocity(q, impact.speed_m_s * direction)
+        return np.concatenate([q, dq])
+
+    def fly(self, impact: Impact) -> ImpactResult:
+        """Place, push, simulate, look."""
+        backend, setup = self.backend, self.setup
+        x0 = self.start_state(impact)
+        backend.reset(InitialCondition(fixed_point=None, x=tuple(x0.tolist()), support_bar=OLD_BAR))
+        start = backend.ground_truth()
+        if NEW_BAR in start.touching_bars[NEW] or start.seated_bar[NEW] is not None:
+            nan = math.nan
+            return ImpactResult(impact, Outcome.BLOCKED, True, False, nan, nan, nan)
+        contact: np.ndarray | None = None
+        old_left = math.nan
+        torque_ticks = round(setup.torque_s * setup.rate_hz)
+        for tick in range(round(setup.duration_s * setup.rate_hz)):
+            x = backend.pinned_state(OLD)  # the groove's velocity as it meets the bar
+            velocity = self.pinned.frame_velocity(NEW.value, x[:2], x[2:])
+            backend.apply(impact.torque_nm if tick < torque_ticks else 0.0)
+            backend.step()
+            if contact is None or math.isnan(old_left):
+                truth = backend.ground_truth()
+                if contact is None and NEW_BAR in truth.touching_bars[NEW]:
+                    contact = velocity
+                if math.isnan(old_left) and not _old_holds(truth):
+                    old_left = backend.time_s
+        end = backend.ground_truth()
+        old_kept = _old_holds(end)
+        new_seated = end.seated_bar[NEW] == NEW_BAR
+        speed, angle = speed_and_angle(contact) if contact is not None else (math.nan,) * 2
+        outcome = {
+            (True, True): Outcome.CATCH,
+            (False, True): Outcome.FLOW,
+            (True, False): Outcome.MISS,
+            (False, False): Outcome.FALL,
+        }[(old_kept, new_seated)]
+        return ImpactResult(
+            impact,
+            outcome,
+            old_kept,
+            new_seated,
+            speed,
+            angle,
+            old_left,
+            dict(end.seated_bar),
+            dict(end.touching_bars),
+        )
+
+
+def impact_map(
+    scene: SceneConfig | None,
+    speeds_m_s: tuple[float, ...],
+    angles_deg: tuple[float, ...],
+    torques_nm: tuple[float, ...],
+    setup: ImpactSetup | None = None,
+) -> dict[tuple[float, float, float], ImpactResult]:
+    """Every (torque, angle, speed) impact in ``scene``."""
+    bench = ImpactBench(scene, setup)
+    return {
+        (torque, angle, speed): bench.fly(Impact(speed, angle, torque))
+        for torque in torques_nm
+        for angle in angles_deg
+        for speed in speeds_m_s
+    }
+
+
+@dataclass(frozen=True)
+class FlowMargin:
+    """Along the speed axis at one (torque, angle): the speeds whose landing flows, and the
+    slowest faster impact that knocks the new hook off too (nan: none in the sweep)."""
+
+    torque_nm: float
+    angle_deg: float
+    flow_speeds_m_s: tuple[float, ...]
+    first_fall_above_m_s: float
+
+    @property
+    def margin_m_s(self) -> float:
+        """From the fastest flowing speed to the first knock-off above it."""
+        if not self.flow_speeds_m_s:
+            return math.nan
+        return self.first_fall_above_m_s - max(self.flow_speeds_m_s)
+
+
+def flow_margins(results: dict[tuple[float, float, float], ImpactResult]) -> list[FlowMargin]:
+    """``FlowMargin`` of every (torque, angle) column that flows at some speed."""
+    columns: dict[tuple[float, float], list[ImpactResult]] = {}
+    for (torque, angle, _), result in results.items():
+        columns.setdefault((torque, angle), []).append(result)
+    margins = []
+    for (torque, angle), column in columns.items():
+        column.sort(key=lambda r: r.impact.speed_m_s)
+        flows = tuple(r.impact.speed_m_s for r in column if r.outcome is Outcome.FLOW)
+        if not flows:
+            continue
+        falls = [
+            r.impact.speed_m_s
+            for r in column
+            if r.outcome is Outcome.FALL and r.impact.speed_m_s > max(flows)
+        ]
+        margins.append(FlowMargin(torque, angle, flows, min(falls) if falls else math.nan))
+    return margins
