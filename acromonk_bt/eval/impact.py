@@ -17,7 +17,7 @@ idle. After ``duration_s`` the scene's ground truth says which hooks hold:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
 
@@ -84,7 +84,10 @@ class ImpactSetup:
 
     standoff_m: float = 0.008  # the groove this far from its seat: ~1 bar radius + clearance
     torque_s: float = 0.15  # FC pushes 0.1 s; the impact comes within the first 0.05 s
-    duration_s: float = 0.5
+    # hooks looked at this long after the start: a hook the impact threw up to 19 mm from
+    # its seat (mesh scene) may still be sliding back at 0.5 s; 1.0 and 1.3 s agree on
+    # 131 of 132 mesh-scene impacts
+    duration_s: float = 1.0
     rate_hz: float = 1000.0
 
     def __post_init__(self) -> None:
@@ -100,18 +103,27 @@ class ImpactResult:
 
     ``contact_speed_m_s``, ``contact_angle_deg``: the groove's velocity (as ``Impact``'s)
     over the period in which hook_2 first touches bar 2, nan if it never did (gravity and
-    the torque speed it up over the standoff); ``old_left_s``: when hook_1 first lost bar 1
-    (neither seated nor touching; nan if never)."""
+    the torque speed it up over the standoff). ``old_left_s``: when hook_1 first lost bar 1
+    (neither seated nor touching; nan if never). ``new_dislodged_m``: how far the new
+    hook's groove was thrown from bar 2's centre after it first seated (nan if it never
+    seated): the impact's nearness to knocking it off."""
 
     impact: Impact
     outcome: Outcome
-    old_kept: bool
-    new_seated: bool
-    contact_speed_m_s: float
-    contact_angle_deg: float
-    old_left_s: float
-    seated_bar: dict[Support, int | None] = field(default_factory=dict)
-    touching_bars: dict[Support, tuple[int, ...]] = field(default_factory=dict)
+    seated_bar: dict[Support, int | None]
+    touching_bars: dict[Support, tuple[int, ...]]
+    contact_speed_m_s: float = math.nan
+    contact_angle_deg: float = math.nan
+    old_left_s: float = math.nan
+    new_dislodged_m: float = math.nan
+
+    @property
+    def old_kept(self) -> bool:
+        return self.outcome in (Outcome.CATCH, Outcome.MISS, Outcome.BLOCKED)
+
+    @property
+    def new_seated(self) -> bool:
+        return self.outcome in (Outcome.CATCH, Outcome.FLOW)
 
 
 def speed_and_angle(velocity_yz: np.ndarray) -> tuple[float, float]:
@@ -167,15 +179,15 @@ class ImpactBench:
 
     def fly(self, impact: Impact) -> ImpactResult:
         """Place, push, simulate, look."""
-        backend, setup = self.backend, self.setup
+        backend, setup, scene = self.backend, self.setup, self.backend.scene
         x0 = self.start_state(impact)
         backend.reset(InitialCondition(fixed_point=None, x=tuple(x0.tolist()), support_bar=OLD_BAR))
         start = backend.ground_truth()
         if NEW_BAR in start.touching_bars[NEW] or start.seated_bar[NEW] is not None:
-            nan = math.nan
-            return ImpactResult(impact, Outcome.BLOCKED, True, False, nan, nan, nan)
+            return ImpactResult(impact, Outcome.BLOCKED, start.seated_bar, start.touching_bars)
         contact: np.ndarray | None = None
-        old_left = math.nan
+        old_left = dislodged = math.nan
+        bar_yz = LADDER.bar_yz(NEW_BAR)
         torque_ticks = round(setup.torque_s * setup.rate_hz)
         for tick in range(round(setup.duration_s * setup.rate_hz)):
             x = backend.pinned_state(OLD)  # the groove's velocity as it meets the bar
@@ -188,26 +200,22 @@ class ImpactBench:
                     contact = velocity
                 if math.isnan(old_left) and not _old_holds(truth):
                     old_left = backend.time_s
+            if math.isnan(dislodged):
+                if scene.seated_bar(backend.data, NEW) == NEW_BAR:
+                    dislodged = 0.0
+            else:
+                off_m = float(np.linalg.norm(scene.groove_yz(backend.data, NEW) - bar_yz))
+                dislodged = max(dislodged, off_m)
         end = backend.ground_truth()
-        old_kept = _old_holds(end)
-        new_seated = end.seated_bar[NEW] == NEW_BAR
-        speed, angle = speed_and_angle(contact) if contact is not None else (math.nan,) * 2
         outcome = {
             (True, True): Outcome.CATCH,
             (False, True): Outcome.FLOW,
             (True, False): Outcome.MISS,
             (False, False): Outcome.FALL,
-        }[(old_kept, new_seated)]
+        }[(_old_holds(end), end.seated_bar[NEW] == NEW_BAR)]
+        speed, angle = speed_and_angle(contact) if contact is not None else (math.nan,) * 2
         return ImpactResult(
-            impact,
-            outcome,
-            old_kept,
-            new_seated,
-            speed,
-            angle,
-            old_left,
-            dict(end.seated_bar),
-            dict(end.touching_bars),
+            impact, outcome, end.seated_bar, end.touching_bars, speed, angle, old_left, dislodged
         )
 
 
@@ -231,12 +239,14 @@ def impact_map(
 @dataclass(frozen=True)
 class FlowMargin:
     """Along the speed axis at one (torque, angle): the speeds whose landing flows, and the
-    slowest faster impact that knocks the new hook off too (nan: none in the sweep)."""
+    slowest faster impact that knocks the new hook off too (nan: none in the sweep), and
+    the farthest a flowing landing threw the new hook's groove from its seat (m)."""
 
     torque_nm: float
     angle_deg: float
     flow_speeds_m_s: tuple[float, ...]
     first_fall_above_m_s: float
+    max_dislodged_m: float
 
     @property
     def margin_m_s(self) -> float:
@@ -254,7 +264,8 @@ def flow_margins(results: dict[tuple[float, float, float], ImpactResult]) -> lis
     margins = []
     for (torque, angle), column in columns.items():
         column.sort(key=lambda r: r.impact.speed_m_s)
-        flows = tuple(r.impact.speed_m_s for r in column if r.outcome is Outcome.FLOW)
+        flowing = [r for r in column if r.outcome is Outcome.FLOW]
+        flows = tuple(r.impact.speed_m_s for r in flowing)
         if not flows:
             continue
         falls = [
@@ -262,5 +273,8 @@ def flow_margins(results: dict[tuple[float, float, float], ImpactResult]) -> lis
             for r in column
             if r.outcome is Outcome.FALL and r.impact.speed_m_s > max(flows)
         ]
-        margins.append(FlowMargin(torque, angle, flows, min(falls) if falls else math.nan))
+        dislodged = max(r.new_dislodged_m for r in flowing)
+        margins.append(
+            FlowMargin(torque, angle, flows, min(falls) if falls else math.nan, dislodged)
+        )
     return margins
