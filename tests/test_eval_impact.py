@@ -81,9 +81,9 @@ def test_a_hard_landing_unhooks_the_old_support(bench):
 
 
 def test_the_hook_cannot_approach_through_its_own_shell():
-    """In the default scene the hook's tip hangs on the bar's far side: an approach 60 deg
-    from straight down toward that side starts with the bar inside the shell, which is no
-    impact at all (blocked), not a miss."""
+    """The default scene's hand-made hook wraps its groove's mouth: an approach 60 deg off
+    straight down (the sweep finds -40 deg and beyond blocked too) starts with the bar
+    already inside the hook's shell, which is no impact at all (blocked), not a miss."""
     result = ImpactBench(SceneConfig()).fly(Impact(0.5, 60.0))
     assert result.outcome is Outcome.BLOCKED
     assert NEW_BAR in result.touching_bars[NEW] or result.seated_bar[NEW] == NEW_BAR
