@@ -2,7 +2,7 @@
 old support, and does the new hook stay seated (issue 20, its first, scene-independent step).
 
 The robot hangs from hook_1 on bar 1 as the shipped BF plan ends (``trajectories/BF.hook_1``):
-the swing hook (hook_2) a few millimetres short of its seat on bar 2. Its groove is placed
+the swing hook (hook_2) about to land on bar 2. Its groove is placed
 ``standoff_m`` back from that seat along the chosen direction and given the chosen velocity
 (speed and direction in the swing plane, through the pinned model's Jacobian: the support
 hook's groove is the pinned frame's origin, so it stays put in its own groove). A constant
@@ -27,13 +27,14 @@ from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import resource_path
 from acromonk_bt.sim.backend import GroundTruth, SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 from acromonk_bt.sim.sensors import SensorConfig
 from acromonk_bt.trajectory import Trajectory
 
 _WHERE = "impact"
-PLAN = Path("trajectories") / "BF.hook_1.csv"
+PLAN = resource_path("trajectories", "BF.hook_1.csv")  # the shipped BF plan, hook_1
 LADDER = Ladder.uniform(4, 0.34)
 OLD_BAR, NEW_BAR = 1, 2  # hook_1 hangs from bar 1, hook_2 lands on bar 2
 OLD, NEW = Support.HOOK_1, Support.HOOK_2
