@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -24,6 +25,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from acromonk_bt.eval.impact import (  # noqa: E402
+    ImpactBench,
     ImpactResult,
     Outcome,
     flow_margins,
@@ -85,8 +87,11 @@ def _print_table(name: str, results: dict[tuple[float, float, float], ImpactResu
         )
 
 
-def _plot(maps: dict[str, dict[tuple[float, float, float], ImpactResult]], path: Path) -> None:
-    plan = plan_end_impact()
+def _plot(
+    maps: dict[str, dict[tuple[float, float, float], ImpactResult]],
+    plans: dict[str, dict[float, ImpactResult]],
+    path: Path,
+) -> None:
     fig = Figure(figsize=(4.0 * len(TORQUES_NM), 4.0 * len(maps) + 0.6))
     FigureCanvasAgg(fig)
     axes = fig.subplots(len(maps), len(TORQUES_NM), sharex=True, sharey=True, squeeze=False)
@@ -117,12 +122,12 @@ def _plot(maps: dict[str, dict[tuple[float, float, float], ImpactResult]], path:
                 label="no approach (set values)",
             )
             ax.scatter(
-                [plan.angle_deg],
-                [plan.speed_m_s],
+                [plans[name][torque].contact_angle_deg],
+                [plans[name][torque].contact_speed_m_s],
                 s=90,
                 marker="*",
                 color="k",
-                label="BF plan's end (29 mm above)",
+                label="the BF plan's end, flown as an impact",
             )
             ax.set_title(f"{name}, elbow {torque:+.1f} N m", fontsize=10)
             ax.grid(True, lw=0.3)
@@ -142,21 +147,28 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--plot", type=Path, metavar="PNG", help="write the map here")
     args = parser.parse_args()
+    scenes = {"default scene": SceneConfig(), "mesh scene": SceneConfig.mesh_scene()}
     maps = {
         name: impact_map(scene, SPEEDS_M_S, ANGLES_DEG, TORQUES_NM)
-        for name, scene in (
-            ("default scene", SceneConfig()),
-            ("mesh scene", SceneConfig.mesh_scene()),
-        )
+        for name, scene in scenes.items()
     }
     plan = plan_end_impact()
-    print(f"BF plan's end: {plan.speed_m_s:.3f} m/s at {plan.angle_deg:+.1f} deg")
+    print(f"BF plan's end: {plan.speed_m_s:.3f} m/s at {plan.angle_deg:+.1f} deg (set)")
+    plans = {}
+    for name, scene in scenes.items():
+        bench = ImpactBench(scene)
+        plans[name] = {t: bench.fly(replace(plan, torque_nm=t)) for t in TORQUES_NM}
+        for torque, r in plans[name].items():
+            print(
+                f"  {name}, {torque:+4.1f} N m: {r.outcome.value} at "
+                f"{r.contact_speed_m_s:.2f} m/s, {r.contact_angle_deg:+.0f} deg (contact)"
+            )
     for name, results in maps.items():
         _print_table(name, results)
         counts = {o: sum(r.outcome is o for r in results.values()) for o in Outcome}
         print(f"{name}: " + ", ".join(f"{o.value} {n}" for o, n in counts.items()))
     if args.plot is not None:
-        _plot(maps, args.plot)
+        _plot(maps, plans, args.plot)
     return 0
 
 
