@@ -24,6 +24,7 @@ from py_trees.common import Status
 from acromonk_bt.backend import Backend, BackendStop, SensorFrame
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission
+from acromonk_bt.behaviors.ticking import tick_tree
 from acromonk_bt.estimation import Estimator
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.metrics import JointErrors, Metrics, compute_metrics, joint_errors
@@ -298,7 +299,7 @@ class Runner:
         storage[keys.X] = x
         storage[keys.VALID] = frame.valid
         self._clear_command()
-        self.tree.tick_once()
+        tick_tree(self.tree)
         return (
             self.tree.status,
             self._safe(storage[keys.TORQUE_NM], frame),
