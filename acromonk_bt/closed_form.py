@@ -19,6 +19,7 @@ import numpy as np
 
 from acromonk_bt.model import PinnedModel
 
+_Row = tuple[float, float, float, float]
 _FIT_TOLERANCE = 1e-9  # relative: the basis is exact for a planar 2R chain
 
 
@@ -84,8 +85,15 @@ class ClosedFormPinned:
 
     def acceleration_jacobian(
         self, q1: float, q2: float, dq1: float, dq2: float, u: float
-    ) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float], float, float]:
+    ) -> tuple[_Row, _Row, float, float]:
         """d ddq1 / dx and d ddq2 / dx (the last two rows of A), and d ddq / du (B's)."""
+        return self.jacobian_and_accelerations(q1, q2, dq1, dq2, u)[:4]
+
+    def jacobian_and_accelerations(
+        self, q1: float, q2: float, dq1: float, dq2: float, u: float
+    ) -> tuple[_Row, _Row, float, float, float, float]:
+        """``acceleration_jacobian`` and then ``accelerations`` at the same point, from one
+        evaluation of the shared terms (the EKF's prediction needs both)."""
         i11, i12, i22, s, ddq1, ddq2, c2, s2, s12, c12 = self._terms(q1, q2, dq1, dq2, u)
         ds = -self._c * s2 - self._b * c2  # d s / d q2
         dg2 = self._e3 * c12 - self._e4 * s12  # d g2 / d q1 = d g2 / d q2
@@ -109,7 +117,7 @@ class ClosedFormPinned:
             i12 * v1_v1 + i22 * v2_v1,
             i12 * v1_v2 + i22 * v2_v2,
         )
-        return row_1, row_2, i12, i22
+        return row_1, row_2, i12, i22, ddq1, ddq2
 
     def linearize(self, x: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
         """A = df/dx (4x4) and B = df/du (4x1), analytic."""

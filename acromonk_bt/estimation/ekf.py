@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -71,12 +72,12 @@ def white_acceleration_q(dt_s: float, shoulder_std: float, elbow_std: float) -> 
     return Q
 
 
-@dataclass(frozen=True)
-class _Scalar:
-    """One measured value: z = sum of x[i] for i in ``indices`` + ``offset``, variance
-    ``variance``; ``angle`` residuals wrap."""
+class _Scalar(NamedTuple):
+    """One measured value: z = x[first] (+ x[second]) + ``offset``, variance ``variance``;
+    ``angle`` residuals wrap. (A tuple: the update unpacks it, faster than attributes.)"""
 
-    indices: tuple[int, ...]
+    first: int
+    second: int | None
     offset: float
     variance: float
     angle: bool
@@ -87,54 +88,67 @@ def _measurements(support: Support, encoder: bool, imu: bool, n: EkfNoise) -> tu
     out: list[_Scalar] = []
     if encoder:
         out += [
-            _Scalar((1,), 0.0, n.elbow_pos_rad**2, False),
-            _Scalar((3,), 0.0, n.elbow_vel_rad_s**2, False),
+            _Scalar(1, None, 0.0, n.elbow_pos_rad**2, False),
+            _Scalar(3, None, 0.0, n.elbow_vel_rad_s**2, False),
         ]
     if imu:
         # hook_1: link_2 is the swing arm, theta = q1 + q2; hook_2: theta = q1 - pi
         if support is Support.HOOK_1:
             angle, rate, offset = (0, 1), (2, 3), 0.0
         else:
-            angle, rate, offset = (0,), (2,), -math.pi
+            angle, rate, offset = (0, None), (2, None), -math.pi
         out += [
-            _Scalar(angle, offset, n.imu_angle_rad**2, True),
-            _Scalar(rate, 0.0, n.imu_rate_rad_s**2, False),
+            _Scalar(*angle, offset, n.imu_angle_rad**2, True),
+            _Scalar(*rate, 0.0, n.imu_rate_rad_s**2, False),
         ]
     return tuple(out)
 
 
-def transition_matrix(dynamics: ClosedFormPinned, x: list[float], u: float, h: float) -> list:
-    """F = I + A h + (A h)^2 / 2 at ``x``, on floats: A = [[0, I], [L, V]] in 2x2 blocks, so
-    A^2 = [[L, V], [V L, L + V^2]]."""
-    (l11, l12, v11, v12), (l21, l22, v21, v22), _, _ = dynamics.acceleration_jacobian(*x, u)
+def transition_matrix(
+    dynamics: ClosedFormPinned, x: list[float], u: float, h: float
+) -> tuple[list[float], float, float]:
+    """F = I + A h + (A h)^2 / 2 at ``x``, on floats, its 16 entries row by row: A = [[0, I],
+    [L, V]] in 2x2 blocks, so A^2 = [[L, V], [V L, L + V^2]]; and (ddq1, ddq2) at ``x``
+    (RK4's first stage), from the same evaluation."""
+    (l11, l12, v11, v12), (l21, l22, v21, v22), _, _, ddq1, ddq2 = (
+        dynamics.jacobian_and_accelerations(*x, u)
+    )
     hh = 0.5 * h * h
     vl11, vl12 = v11 * l11 + v12 * l21, v11 * l12 + v12 * l22
     vl21, vl22 = v21 * l11 + v22 * l21, v21 * l12 + v22 * l22
     vv11, vv12 = v11 * v11 + v12 * v21, v11 * v12 + v12 * v22
     vv21, vv22 = v21 * v11 + v22 * v21, v21 * v12 + v22 * v22
-    return [
-        [1.0 + hh * l11, hh * l12, h + hh * v11, hh * v12],
-        [hh * l21, 1.0 + hh * l22, hh * v21, h + hh * v22],
+    return (
         [
+            1.0 + hh * l11,
+            hh * l12,
+            h + hh * v11,
+            hh * v12,
+            hh * l21,
+            1.0 + hh * l22,
+            hh * v21,
+            h + hh * v22,
             h * l11 + hh * vl11,
             h * l12 + hh * vl12,
             1.0 + h * v11 + hh * (l11 + vv11),
             h * v12 + hh * (l12 + vv12),
-        ],
-        [
             h * l21 + hh * vl21,
             h * l22 + hh * vl22,
             h * v21 + hh * (l21 + vv21),
             1.0 + h * v22 + hh * (l22 + vv22),
         ],
-    ]
+        ddq1,
+        ddq2,
+    )
 
 
-def rk4_step(dynamics: ClosedFormPinned, x: tuple, u: float, h: float) -> list[float]:
-    """One RK4 step of the pinned dynamics on plain floats."""
+def rk4_step(
+    dynamics: ClosedFormPinned, x: tuple, u: float, h: float, a1: float, b1: float
+) -> list[float]:
+    """One RK4 step of the pinned dynamics on plain floats; (a1, b1) are the accelerations
+    at ``x`` (the first stage, which ``transition_matrix`` has computed)."""
     accel = dynamics.accelerations
     q1, q2, v1, v2 = x
-    a1, b1 = accel(q1, q2, v1, v2, u)
     h2 = 0.5 * h
     a2, b2 = accel(q1 + h2 * v1, q2 + h2 * v2, v1 + h2 * a1, v2 + h2 * b1, u)
     w1, w2 = v1 + h2 * a1, v2 + h2 * b1
@@ -249,8 +263,9 @@ class ImuEncoderEkf:
         Q = self._process_noise(h)
         x, P = self._x.tolist(), self._P
         for _ in range(pieces):
-            F = np.array(transition_matrix(dynamics, x, u, h))
-            x = rk4_step(dynamics, x, u, h)
+            entries, a1, b1 = transition_matrix(dynamics, x, u, h)
+            F = np.array(entries).reshape(4, 4)
+            x = rk4_step(dynamics, x, u, h, a1, b1)
             x[0] = wrap_angle(x[0])
             P = F @ P @ F.T + Q
         self._x, self._P = np.array(x), P
@@ -260,26 +275,27 @@ class ImuEncoderEkf:
         each, the gain k = P h / s and the Joseph form P - k (Ph)^T - (Ph) k^T + s k k^T,
         written out on the 16 entries of P (kept symmetric)."""
         sign = self._sign
+        isfinite = math.isfinite
         elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
-        encoder = math.isfinite(elbow_pos) and math.isfinite(elbow_vel)
-        imu = all(map(math.isfinite, frame.imu_attitude_wxyz)) and all(
-            map(math.isfinite, frame.imu_gyro_rad_s)
-        )
+        encoder = isfinite(elbow_pos) and isfinite(elbow_vel)
+        attitude = np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist()
+        gyro = np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist()
+        imu = all(map(isfinite, attitude)) and all(map(isfinite, gyro))
         if not (encoder or imu):
             return
         z = [elbow_pos, elbow_vel] if encoder else []
         if imu:
-            z += self._imu.link_2_angle(frame)
+            z += self._imu.angle_and_rate(attitude, gyro)
         x0, x1, x2, x3 = self._x.tolist()
         p = self._P.ravel().tolist()
-        for m, z_j in zip(self._measurement_sets[encoder, imu], z, strict=True):
-            if len(m.indices) == 1:
-                (i,) = m.indices
+        for (i, j, offset, variance, angle), z_j in zip(
+            self._measurement_sets[encoder, imu], z, strict=True
+        ):
+            if j is None:
                 h0, h1, h2, h3 = p[i], p[4 + i], p[8 + i], p[12 + i]
                 predicted = (x0, x1, x2, x3)[i]
                 s = (h0, h1, h2, h3)[i]
             else:
-                i, j = m.indices
                 h0, h1, h2, h3 = (
                     p[i] + p[j],
                     p[4 + i] + p[4 + j],
@@ -289,21 +305,23 @@ class ImuEncoderEkf:
                 ph = (h0, h1, h2, h3)
                 predicted = (x0, x1, x2, x3)[i] + (x0, x1, x2, x3)[j]
                 s = ph[i] + ph[j]
-            s += m.variance
-            y = z_j - (predicted + m.offset)
-            if m.angle:
+            s += variance
+            y = z_j - (predicted + offset)
+            if angle:
                 y = wrap_angle(y)
             k0, k1, k2, k3 = h0 / s, h1 / s, h2 / s, h3 / s
             x0, x1, x2, x3 = x0 + k0 * y, x1 + k1 * y, x2 + k2 * y, x3 + k3 * y
-            p[0] = p[0] - k0 * h0 - h0 * k0 + s * k0 * k0
-            p[1] = p[4] = p[1] - k0 * h1 - h0 * k1 + s * k0 * k1
-            p[2] = p[8] = p[2] - k0 * h2 - h0 * k2 + s * k0 * k2
-            p[3] = p[12] = p[3] - k0 * h3 - h0 * k3 + s * k0 * k3
-            p[5] = p[5] - k1 * h1 - h1 * k1 + s * k1 * k1
-            p[6] = p[9] = p[6] - k1 * h2 - h1 * k2 + s * k1 * k2
-            p[7] = p[13] = p[7] - k1 * h3 - h1 * k3 + s * k1 * k3
-            p[10] = p[10] - k2 * h2 - h2 * k2 + s * k2 * k2
-            p[11] = p[14] = p[11] - k2 * h3 - h2 * k3 + s * k2 * k3
+            # s * k_a * k_b is (s * k_a) * k_b: the products s * k_a are shared
+            sk0, sk1, sk2 = s * k0, s * k1, s * k2
+            p[0] = p[0] - k0 * h0 - h0 * k0 + sk0 * k0
+            p[1] = p[4] = p[1] - k0 * h1 - h0 * k1 + sk0 * k1
+            p[2] = p[8] = p[2] - k0 * h2 - h0 * k2 + sk0 * k2
+            p[3] = p[12] = p[3] - k0 * h3 - h0 * k3 + sk0 * k3
+            p[5] = p[5] - k1 * h1 - h1 * k1 + sk1 * k1
+            p[6] = p[9] = p[6] - k1 * h2 - h1 * k2 + sk1 * k2
+            p[7] = p[13] = p[7] - k1 * h3 - h1 * k3 + sk1 * k3
+            p[10] = p[10] - k2 * h2 - h2 * k2 + sk2 * k2
+            p[11] = p[14] = p[11] - k2 * h3 - h2 * k3 + sk2 * k3
             p[15] = p[15] - k3 * h3 - h3 * k3 + s * k3 * k3
         self._x = np.array([wrap_angle(x0), x1, x2, x3])
         self._P = np.array(p).reshape(4, 4)

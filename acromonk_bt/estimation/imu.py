@@ -43,13 +43,22 @@ class ImuPassThrough:
         from the quaternion unnormalized (a positive scale, which atan2 ignores); then
         ``r0 @ gravity_in_imu = -(0, sin theta, cos theta)``.
         """
-        w, x, y, z = np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist()
+        return self.angle_and_rate(
+            np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist(),
+            np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist(),
+        )
+
+    def angle_and_rate(
+        self, attitude_wxyz: list[float], gyro_rad_s: list[float]
+    ) -> tuple[float, float]:
+        """``link_2_angle`` of a frame's quaternion and gyro, given as lists of floats."""
+        w, x, y, z = attitude_wxyz
         row = (2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z)
         (a0, a1, a2), (b0, b1, b2) = self._r0_rows
         theta = math.atan2(
             a0 * row[0] + a1 * row[1] + a2 * row[2], b0 * row[0] + b1 * row[1] + b2 * row[2]
         )
-        g0, g1, g2 = np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist()
+        g0, g1, g2 = gyro_rad_s
         e0, e1, e2 = self._axis
         return theta, e0 * g0 + e1 * g1 + e2 * g2
 
