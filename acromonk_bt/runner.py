@@ -34,10 +34,10 @@ log = logging.getLogger(__name__)
 
 # TickLog.node_status codes, one int8 per node and tick
 STATUS_CODE = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
-# looked up by the members' values (strings): an Enum member hashes in Python, ~0.4 us a
-# node, a string in C
-_status_code = {status._value_: code for status, code in STATUS_CODE.items()}.__getitem__
-_node_status_value = operator.attrgetter("status._value_")
+# an Enum member hashes in Python (~0.4 us a node): ``TickLog.append`` looks the codes up
+# only when some node's status changed since the last tick
+_status_code = STATUS_CODE.__getitem__
+_node_status = operator.attrgetter("status")
 
 
 class Outcome(str, Enum):
@@ -77,6 +77,8 @@ class TickLog:
         self.x_des[:] = math.nan
         self.u_des_nm[:] = math.nan
         self._codes = bytearray(capacity * len(self.nodes))
+        self._last_statuses: tuple[Status, ...] = ()
+        self._last_codes = b""
         self.node_status = np.frombuffer(self._codes, dtype=np.int8).reshape(
             capacity, len(self.nodes)
         )
@@ -113,9 +115,11 @@ class TickLog:
         self.swing[k] = bb[keys.ACTIVE_SWING]
         self.recoveries[k] = bb[keys.RECOVERIES]
         width = len(self.nodes)
-        self._codes[k * width : (k + 1) * width] = bytes(
-            map(_status_code, map(_node_status_value, self.nodes))
-        )
+        statuses = tuple(map(_node_status, self.nodes))
+        if statuses != self._last_statuses:  # most ticks change no node's status
+            self._last_statuses = statuses
+            self._last_codes = bytes(map(_status_code, statuses))
+        self._codes[k * width : (k + 1) * width] = self._last_codes
         self.n = k + 1
 
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:

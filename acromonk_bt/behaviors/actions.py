@@ -400,7 +400,9 @@ class Swing(AcromonkBehaviour):
     def _touching(self, x: np.ndarray) -> bool:
         """The swing hook's shell within ``touch_m`` of the target bar, its groove above the
         bar's centre (estimated state): arriving, not passing the bar on the way up."""
-        if self._target_yz is None or self.hold_s <= 0.0 or not np.all(np.isfinite(x)):
+        if self._target_yz is None or self.hold_s <= 0.0:
+            return False
+        if not all(map(math.isfinite, x.tolist())):
             return False
         pinned = self._pinned[self._support()]
         groove_y, groove_z = pinned.frame_position(pinned.swing_hook, x[:2]).tolist()
