@@ -87,11 +87,6 @@ class Trajectory:
             value.setflags(write=False)
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_times", time_s.tolist())
-        # the per-tick lookups (``state``, ``input``) run on floats: the same IEEE operations
-        # per element as numpy's, without its per-call cost
-        object.__setattr__(self, "_x_rows", x.tolist())
-        object.__setattr__(self, "_xdot_rows", xdot.tolist())
-        object.__setattr__(self, "_u", u.tolist())
 
     @property
     def duration_s(self) -> float:
@@ -121,13 +116,10 @@ class Trajectory:
         s2, s3 = s * s, s * s * s
         h00, h10 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s
         h01, h11 = -2 * s3 + 3 * s2, s3 - s2
+        # on floats: the same IEEE operations per element as numpy's, without its per-call
+        # cost (four array expressions); the two rows' values only, never the whole table
         w10, w11 = h10 * h, h11 * h
-        x0, x1, d0, d1 = (
-            self._x_rows[k],
-            self._x_rows[k + 1],
-            self._xdot_rows[k],
-            self._xdot_rows[k + 1],
-        )
+        (x0, x1), (d0, d1) = self.x[k : k + 2].tolist(), self.xdot[k : k + 2].tolist()
         return np.array(
             [
                 h00 * a + w10 * b + h01 * c + w11 * d
@@ -154,7 +146,7 @@ class Trajectory:
             return float(self.u_nm[-1])
         k, h = self._segment(t_s)
         s = (t_s - self._times[k]) / h
-        return (1.0 - s) * self._u[k] + s * self._u[k + 1]
+        return float((1.0 - s) * self.u_nm[k] + s * self.u_nm[k + 1])
 
     def states_and_inputs(self, times_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``state`` (M, 4) and ``input`` (M,) at many times at once: the same formulas on
