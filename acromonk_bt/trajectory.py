@@ -116,11 +116,15 @@ class Trajectory:
         s2, s3 = s * s, s * s * s
         h00, h10 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s
         h01, h11 = -2 * s3 + 3 * s2, s3 - s2
-        return (
-            h00 * self.x[k]
-            + h10 * h * self.xdot[k]
-            + h01 * self.x[k + 1]
-            + h11 * h * self.xdot[k + 1]
+        # on floats: the same IEEE operations per element as numpy's, without its per-call
+        # cost (four array expressions); the two rows' values only, never the whole table
+        w10, w11 = h10 * h, h11 * h
+        (x0, x1), (d0, d1) = self.x[k : k + 2].tolist(), self.xdot[k : k + 2].tolist()
+        return np.array(
+            [
+                h00 * a + w10 * b + h01 * c + w11 * d
+                for a, b, c, d in zip(x0, d0, x1, d1, strict=True)
+            ]
         )
 
     def state_derivative(self, t_s: float) -> np.ndarray:
