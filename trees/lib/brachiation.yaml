@@ -267,3 +267,81 @@ subtrees:
                       - at_fixed_point: {point: B}
                       - switch_support: {to: B}
                 - recover_backward: {controller: $recovery_controller}
+
+  # The flowing gait (issue 20, docs/impact.md): seen from the new support, FC's push into
+  # the groove ahead is BR's lift of the hook behind (the same elbow direction). So the
+  # landing needs no catch: the swing ends as the hook touches the bar ahead, the new hook
+  # becomes the support, and the release torque starts at that contact, through the
+  # impact. The release's own check (the elbow rate, from the estimated state) says the
+  # old hook has let go; the BF then flies from the measured state, with no FC, no pause
+  # and no separate BR after it.
+  forward_brachiation_flow:
+    doc: >
+      One bar forward, flowing: from B (at rest, or at the contact of the last landing)
+      the impact release (release BR at impact_torque_nm, from the contact) -> BF -> the
+      hook touches the bar ahead -> it becomes the support (B one bar on, the hooks
+      touching, the next impact release starts there). If the back hook still holds after
+      impact_timeout_s: FC re-seats it and the ordinary BR lifts it (BR, then at 3 N m). A
+      missed landing: recover_forward, as forward_brachiation.
+    params:
+      controller: pd
+      recovery_controller: tvlqr
+      impact_torque_nm: 2.5
+      impact_min_s: 0.02
+      impact_timeout_s: 0.3
+    root:
+      sequence:
+        name: forward brachiation (flow)
+        memory: true
+        children:
+          - selector:
+              name: start from B
+              memory: true
+              children:
+                - at_fixed_point: {point: B}
+                - sequence:
+                    name: F is B from the other hook
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: F}
+                      - switch_support: {to: F}
+                - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
+          - selector:
+              name: reach the bar ahead
+              memory: true
+              children:
+                - sequence:
+                    name: impact release -> BF -> touch
+                    memory: true
+                    children:
+                      - at_fixed_point: {point: B}
+                      - selector:
+                          name: the landing's release, or the ordinary BR
+                          memory: true
+                          children:
+                            - release:
+                                name: impact release
+                                kind: BR
+                                torque_nm: $impact_torque_nm
+                                min_duration_s: $impact_min_s
+                                timeout_s: $impact_timeout_s
+                            - sequence:
+                                name: the back hook held
+                                memory: true
+                                children:
+                                  - catch:
+                                      name: re-seat the back hook
+                                      kind: FC
+                                      idle_s: 0.0
+                                      duration_s: 0.5
+                                      torque_nm: 1.5
+                                  - selector:
+                                      name: BR, harder if the hook jams
+                                      memory: true
+                                      children:
+                                        - release: {kind: BR}
+                                        - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
+                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
+                      - at_fixed_point: {point: F}
+                      - switch_support: {to: F}
+                - recover_forward: {controller: $recovery_controller}
