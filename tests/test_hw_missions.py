@@ -52,6 +52,7 @@ def _mission_param(name: str):
 def test_the_shipped_missions_are_all_here():
     expected = {
         "forward_5x",
+        "forward_5x_flow",
         "backward_3x",
         "recovery_demo",
         "irregular_ladder",
