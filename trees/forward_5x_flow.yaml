@@ -2,7 +2,7 @@
 # release, no FC, no pause, no separate catch (trees/lib/brachiation.yaml,
 # forward_brachiation_flow; docs/trees.md, "The flowing gait"). Bars 0.34 m apart, the
 # robot starts in B (hook_2 on bar 0, hook_1 supporting on bar 1) as forward_5x does.
-# The last landing is seated by FC's ordinary push: the mission ends at rest in B.
+# The last landing is seated by FC's re-seat push (1.5 N m, 0.5 s): the mission ends in B.
 version: 1
 name: forward_5x_flow
 description: Five flowing forward brachiations, support bar 1 -> 6, with recovery.
