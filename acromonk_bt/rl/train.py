@@ -117,44 +117,6 @@ def make_vec_env(env_config: BFEnvConfig, n_envs: int, seed: int) -> VecEnv:
     return vec
 
 
-class _Progress(BaseCallback):
-    """Logs steps, steps per second and the recent episodes' return, length and success;
-    stops the run once ``max_wall_s`` have passed."""
-
-    def __init__(self, every_steps: int, max_wall_s: float | None) -> None:
-        super().__init__()
-        self.every_steps, self.max_wall_s = every_steps, max_wall_s
-        self._next = every_steps
-        self._returns: list[float] = []
-        self._lengths: list[int] = []
-        self._successes: list[bool] = []
-        self.clock: _Clock | None = None
-
-    def _on_step(self) -> bool:
-        for info, done in zip(self.locals["infos"], self.locals["dones"], strict=True):
-            if done and "episode" in info:
-                self._returns.append(float(info["episode"]["r"]))
-                self._lengths.append(int(info["episode"]["l"]))
-                self._successes.append(bool(info.get("is_success", False)))
-        if self.num_timesteps >= self._next and self._returns:
-            self._next += self.every_steps
-            rate = self.clock.training_rate(self.num_timesteps) if self.clock else float("nan")
-            log.info(
-                "steps %d (%.0f/s): %d episodes, return %.1f, length %.0f, reached q_F %.2f",
-                self.num_timesteps,
-                rate,
-                len(self._returns),
-                np.mean(self._returns),
-                np.mean(self._lengths),
-                np.mean(self._successes),
-            )
-            self._returns, self._lengths, self._successes = [], [], []
-        if self.max_wall_s is not None and self.clock and self.clock.wall_s() > self.max_wall_s:
-            log.info("budget %.0f s spent at %d steps: stop", self.max_wall_s, self.num_timesteps)
-            return False
-        return True
-
-
 class _Clock:
     """Wall time of the run, and training throughput with the evaluations taken out."""
 
@@ -171,18 +133,56 @@ class _Clock:
         return (steps - self.first_steps) / max(train_s, 1e-9)
 
 
+class _Progress(BaseCallback):
+    """Logs steps, steps per second and the recent episodes' return, length and success;
+    stops the run once ``max_wall_s`` have passed."""
+
+    def __init__(self, every_steps: int, max_wall_s: float | None, clock: _Clock) -> None:
+        super().__init__()
+        self.every_steps, self.max_wall_s, self.clock = every_steps, max_wall_s, clock
+        self._next = every_steps
+        self._returns: list[float] = []
+        self._lengths: list[int] = []
+        self._successes: list[bool] = []
+
+    def _on_step(self) -> bool:
+        for info, done in zip(self.locals["infos"], self.locals["dones"], strict=True):
+            if done and "episode" in info:
+                self._returns.append(float(info["episode"]["r"]))
+                self._lengths.append(int(info["episode"]["l"]))
+                self._successes.append(bool(info.get("is_success", False)))
+        if self.num_timesteps >= self._next and self._returns:
+            self._next += self.every_steps
+            log.info(
+                "steps %d (%.0f/s): %d episodes, return %.1f, length %.0f, reached q_F %.2f",
+                self.num_timesteps,
+                self.clock.training_rate(self.num_timesteps),
+                len(self._returns),
+                np.mean(self._returns),
+                np.mean(self._lengths),
+                np.mean(self._successes),
+            )
+            self._returns, self._lengths, self._successes = [], [], []
+        if self.max_wall_s is not None and self.clock.wall_s() > self.max_wall_s:
+            log.info("budget %.0f s spent at %d steps: stop", self.max_wall_s, self.num_timesteps)
+            return False
+        return True
+
+
 class _Curriculum(BaseCallback):
     """Lowers the envs' arrival-start probability linearly to 0 at ``fraction`` of the run:
     of its steps, or of its wall-time budget if that comes first."""
 
-    def __init__(self, start_probability: float, fraction: float, config: TrainConfig) -> None:
+    def __init__(
+        self, start_probability: float, fraction: float, config: TrainConfig, clock: _Clock
+    ) -> None:
         super().__init__()
         self.start_probability, self.fraction, self.config = start_probability, fraction, config
-        self.clock: _Clock | None = None
+        self.clock = clock
 
     def _on_rollout_start(self) -> None:
         done = self.num_timesteps / max(self.config.total_timesteps, 1)
-        if self.config.max_wall_s is not None and self.clock is not None:
+        if self.config.max_wall_s is not None:
             done = max(done, self.clock.wall_s() / self.config.max_wall_s)
         left = max(0.0, 1.0 - done / self.fraction)
         self.training_env.env_method("set_arrival_start_probability", self.start_probability * left)
@@ -195,9 +195,12 @@ class _Evaluation(BaseCallback):
     """Every ``every_steps`` (and at the start and the end): checkpoint, numpy export,
     landing trials, a ``curve.csv`` row, and ``best.zip``/``best.npz``."""
 
-    def __init__(self, config: TrainConfig, env_config: BFEnvConfig, out_dir: Path) -> None:
+    def __init__(
+        self, config: TrainConfig, env_config: BFEnvConfig, out_dir: Path, clock: _Clock
+    ) -> None:
         super().__init__()
         self.config, self.env_config, self.out_dir = config, env_config, out_dir
+        self.clock = clock
         self.swing = BFSwing(
             replace(
                 env_config.swing,
@@ -208,7 +211,6 @@ class _Evaluation(BaseCallback):
         self.seeds = range(EVAL_FIRST_SEED, EVAL_FIRST_SEED + config.eval_trials)
         self.rows: list[CurveRow] = []
         self.tvlqr: LandingSummary | None = None
-        self.clock: _Clock | None = None
         self._next = 0
         self._last_steps = 0
 
@@ -415,15 +417,12 @@ def _train(
     if tuning:
         _fine_tune_settings(model, config)
     clock = _Clock(int(model.num_timesteps))
-    progress = _Progress(config.progress_every_steps, config.max_wall_s)
-    evaluation = _Evaluation(config, env_config, out_dir)
-    progress.clock = evaluation.clock = clock
+    evaluation = _Evaluation(config, env_config, out_dir, clock)
+    progress = _Progress(config.progress_every_steps, config.max_wall_s, clock)
     callbacks: list[BaseCallback] = [evaluation, progress]
     arrival = env_config.swing.arrival_start_probability
     if arrival > 0.0 and config.arrival_anneal_fraction > 0.0:
-        curriculum = _Curriculum(arrival, config.arrival_anneal_fraction, config)
-        curriculum.clock = clock
-        callbacks.append(curriculum)
+        callbacks.append(_Curriculum(arrival, config.arrival_anneal_fraction, config, clock))
     if tuning and config.value_warmup_steps > 0:
         callbacks.append(
             _ValueWarmup(
