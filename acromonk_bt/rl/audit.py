@@ -110,7 +110,7 @@ def _potential(env: AcroMonkBFEnv, x: np.ndarray) -> float:
 
 def _distance_m(env: AcroMonkBFEnv, x: np.ndarray) -> float:
     """The swing groove's distance to the target bar in the pinned state ``x``."""
-    return float(np.hypot(*(env.swing.swing_groove(x[:2]) - env.swing.geometry.p_front_m)))
+    return env.target_bar_distance_m(env.swing.swing_groove(x[:2]))
 
 
 def record_episode(

@@ -158,9 +158,14 @@ class AcroMonkBFEnv(gym.Env):
         terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
         scaled = {key: self.config.potential_scale * value for key, value in terms.items()}
         if self.config.distance_potential_per_m > 0.0:
-            distance_m = float(np.hypot(*(p - self.swing.geometry.p_front_m)))
-            scaled[DISTANCE_TERM] = -self.config.distance_potential_per_m * distance_m
+            scaled[DISTANCE_TERM] = (
+                -self.config.distance_potential_per_m * self.target_bar_distance_m(p)
+            )
         return scaled
+
+    def target_bar_distance_m(self, p: np.ndarray) -> float:
+        """The swing groove ``p``'s distance to the target bar, m."""
+        return float(np.hypot(*(p - self.swing.geometry.p_front_m)))
 
     def _tick(self, u_requested_nm: float, u_prev_nm: float) -> tuple[dict[str, float], bool]:
         """One control tick at the held torque: its reward terms and whether it collided."""
@@ -179,12 +184,10 @@ class AcroMonkBFEnv(gym.Env):
             now = self.potential_terms(x)
             terms = {**terms, **potential_differences(now, self._state_rewards)}
             self._state_rewards = now
-        elbow_work_j = u * (x[1] - elbow_before_rad)
-        terms["elbow_work_j"] = elbow_work_j  # bookkeeping, popped before the sum
+        elbow_step_rad = x[1] - elbow_before_rad
+        terms["elbow_work_j"] = u * elbow_step_rad  # bookkeeping, popped before the sum
         if cfg.energy_weight_per_j > 0.0:
-            terms["r_energy"] = elbow_work_penalty(
-                u, x[1] - elbow_before_rad, cfg.energy_weight_per_j
-            )
+            terms["r_energy"] = elbow_work_penalty(u, elbow_step_rad, cfg.energy_weight_per_j)
         return terms, collided
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
