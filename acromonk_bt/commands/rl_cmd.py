@@ -550,7 +550,7 @@ def run_plot(args: argparse.Namespace) -> int:
 def run_audit(args: argparse.Namespace) -> int:
     """Needs gymnasium (the env); the policies fly as numpy."""
     audit = _rl_module("audit")
-    from acromonk_bt.rl.episode import SwingConfig
+    from acromonk_bt.rl.episode import BFSwing, SwingConfig
     from acromonk_bt.rl.landing import plan_tracker
 
     if args.trials < 1:
@@ -559,7 +559,7 @@ def run_audit(args: argparse.Namespace) -> int:
         raise UsageError("rl audit", f"--episode-s {args.episode_s}", "use a positive length")
     support = Support(args.support)
     env_config = _rl_module("env").BFEnvConfig(swing=SwingConfig(support=support))
-    swing = _rl_module("env").AcroMonkBFEnv(env_config).swing
+    swing = BFSwing(env_config.swing)  # the plan trackers' robot; audit flies its own env
     behaviours = {
         "tvlqr": plan_tracker("tvlqr", swing),
         "no torque": (audit.Constant(0.0), None),
