@@ -16,12 +16,16 @@ from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
 _ACTIVATION_NAMES = {torch.nn.Tanh: "tanh", torch.nn.ReLU: "relu"}
 
 
+def _actor_layers(model: PPO) -> list[torch.nn.Module]:
+    """The deterministic actor's modules in order: mlp_extractor.policy_net, action_net."""
+    return [*model.policy.mlp_extractor.policy_net, model.policy.action_net]
+
+
 def policy_from_model(
     model: PPO, env_config: BFEnvConfig | None = None, note: str = ""
 ) -> NumpyPolicy:
     """The deterministic actor of ``model``: mlp_extractor.policy_net, then action_net."""
-    policy = model.policy
-    layers = [*policy.mlp_extractor.policy_net, policy.action_net]
+    layers = _actor_layers(model)
     linear = [m for m in layers if isinstance(m, torch.nn.Linear)]
     kinds = {type(m) for m in layers if not isinstance(m, torch.nn.Linear)}
     if len(kinds) > 1 or not kinds <= set(_ACTIVATION_NAMES):
@@ -59,9 +63,7 @@ def policy_from_model(
 def load_actor(model: PPO, policy: NumpyPolicy) -> None:
     """Set ``model``'s deterministic actor to ``policy``'s weights (the inverse of
     ``policy_from_model``): a warm start from an exported policy, e.g. a clone."""
-    actor = model.policy
-    layers = [*actor.mlp_extractor.policy_net, actor.action_net]
-    linear = [m for m in layers if isinstance(m, torch.nn.Linear)]
+    linear = [m for m in _actor_layers(model) if isinstance(m, torch.nn.Linear)]
     shapes = [tuple(m.weight.shape) for m in linear]
     if shapes != [w.shape for w in policy.weights] or policy.activation != "tanh":
         raise UsageError(
