@@ -85,7 +85,8 @@ class BFEnvConfig:
         if not min(weights) >= 0.0:
             raise UsageError(
                 "rl env",
-                "energy weight, landing reward, potential scale and collision charge must be >= 0",
+                "energy weight, landing reward, potential scale, collision charge and distance "
+                "potential must be >= 0",
             )
 
 
