@@ -10,8 +10,6 @@ from __future__ import annotations
 import csv
 import hashlib
 import io
-import logging
-import zipfile
 from bisect import bisect_right
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,9 +18,7 @@ import numpy as np
 
 from acromonk_bt.atomic import atomic_write
 from acromonk_bt.errors import UsageError
-from acromonk_bt.user_cache import user_cache_dir
-
-log = logging.getLogger(__name__)
+from acromonk_bt.user_cache import load_cached, save_cached
 
 CSV_COLUMNS = ("time_s", "q1", "q2", "dq1", "dq2", "u_nm")
 # The authors' files (Drake + SNOPT, resampled at ~1 kHz).
@@ -238,26 +234,22 @@ def _numbers(path: Path) -> np.ndarray:
     missing, unreadable or not this file's is ignored and rewritten."""
     raw = path.read_bytes()
     key = hashlib.sha256(_TABLE_CACHE_VERSION + raw).hexdigest()
-    cached = user_cache_dir("plans") / f"{key}.npz"
-    try:
-        with np.load(cached, allow_pickle=False) as stored:
-            if str(stored["key"]) == key and stored["table"].dtype == np.float64:
-                return stored["table"]
-    except FileNotFoundError:
-        pass
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-        log.warning("ignoring the plan cache file %s (%s)", cached, exc)
+    cached = load_cached("plans", key, _read_table_cache, "plan")
+    if cached is not None:
+        return cached
     try:
         data = np.loadtxt(io.StringIO(raw.decode("utf-8")), delimiter=",", skiprows=1, ndmin=2)
     except ValueError as exc:  # UnicodeDecodeError too
         raise UsageError(str(path), f"not numeric CSV ({exc})") from None
-    try:
-        cached.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_write(cached, binary=True) as handle:
-            np.savez(handle, key=np.array(key), table=data)
-    except OSError as exc:  # the run goes on with the numbers it parsed
-        log.warning("cannot write the plan cache in %s (%s)", cached.parent, exc)
+    save_cached("plans", key, {"table": data}, "plan")
     return data
+
+
+def _read_table_cache(stored: np.lib.npyio.NpzFile) -> np.ndarray:
+    table = stored["table"]
+    if table.dtype != np.float64:
+        raise ValueError(f"the table is {table.dtype}, not float64")
+    return table
 
 
 def _build(path, time_s, x, u, xdot) -> Trajectory:

@@ -161,7 +161,7 @@ def test_gains_on_disk_are_reused_and_a_bad_file_is_recomputed(
         else:
             path.write_bytes(bad)
         caplog.clear()
-        with caplog.at_level("WARNING", logger="acromonk_bt.control.gain_store"):
+        with caplog.at_level("WARNING", logger="acromonk_bt.user_cache"):
             again = fresh_run()
         assert "ignoring the TVLQR cache file" in caplog.text
         np.testing.assert_array_equal(again.gains.k, first.gains.k)

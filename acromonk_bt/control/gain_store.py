@@ -12,17 +12,12 @@ the grid); anything that fails is ignored (and recomputed), never trusted.
 from __future__ import annotations
 
 import hashlib
-import logging
-import zipfile
 from pathlib import Path
 
 import numpy as np
 
-from acromonk_bt.atomic import atomic_write
 from acromonk_bt.model import PinnedModel
-from acromonk_bt.user_cache import user_cache_dir
-
-log = logging.getLogger(__name__)
+from acromonk_bt.user_cache import load_cached, save_cached, user_cache_dir
 
 _ARRAYS = ("times_s", "k", "s", "x_ref", "u_ref")
 
@@ -57,31 +52,19 @@ def schedule_key(*parts: str) -> str:
 
 def load_schedule(key: str) -> dict[str, np.ndarray] | None:
     """The arrays stored under ``key``, or None when absent or not a valid schedule."""
-    path = cache_dir() / f"{key}.npz"
-    if not path.is_file():
-        return None
-    try:
-        with np.load(path, allow_pickle=False) as stored:
-            if str(stored["key"]) != key:
-                raise ValueError("the file holds another key")
-            arrays = {name: np.array(stored[name], dtype=float) for name in _ARRAYS}
-        _check(arrays)
-    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
-        log.warning("ignoring the TVLQR cache file %s (%s); recomputing", path, exc)
-        return None
-    return arrays
+    return load_cached("tvlqr", key, _read, "TVLQR")
 
 
 def save_schedule(key: str, arrays: dict[str, np.ndarray]) -> None:
     """Store ``arrays`` under ``key`` (atomically); a cache that cannot be written is only
     logged: the run goes on with the gains it computed."""
-    folder = cache_dir()
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with atomic_write(folder / f"{key}.npz", binary=True) as handle:
-            np.savez(handle, key=np.array(key), **{name: arrays[name] for name in _ARRAYS})
-    except OSError as exc:
-        log.warning("cannot write the TVLQR cache in %s (%s)", folder, exc)
+    save_cached("tvlqr", key, {name: arrays[name] for name in _ARRAYS}, "TVLQR")
+
+
+def _read(stored: np.lib.npyio.NpzFile) -> dict[str, np.ndarray]:
+    arrays = {name: np.array(stored[name], dtype=float) for name in _ARRAYS}
+    _check(arrays)
+    return arrays
 
 
 def _check(arrays: dict[str, np.ndarray]) -> None:
