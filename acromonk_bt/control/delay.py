@@ -36,7 +36,10 @@ class ActuationDelay:
         self.delay_s = float(delay_s)
         self.period_s = float(period_s)
         # oldest first: the one in effect now, then the ones still on their way
-        self._in_flight_nm: deque[float] = deque(maxlen=math.ceil(delay_s / period_s - 1e-9))
+        in_flight = math.ceil(delay_s / period_s - 1e-9)
+        self._in_flight_nm: deque[float] = deque(maxlen=in_flight)
+        # the oldest torque's share: what is left of the delay beyond the newer ones' periods
+        self._oldest_s = self.delay_s - (in_flight - 1) * self.period_s
         self.reset()
 
     def reset(self) -> None:
@@ -51,8 +54,7 @@ class ActuationDelay:
     def predicted(self, x: np.ndarray) -> np.ndarray:
         """``x`` carried ``delay_s`` ahead under the torques already sent, in order: the
         oldest for what is left of the delay beyond the newer ones' whole periods."""
-        n = len(self._in_flight_nm)
-        dt_s = self.delay_s - (n - 1) * self.period_s
+        dt_s = self._oldest_s
         for u_nm in self._in_flight_nm:
             x = rk4_step(self.model, x, u_nm, dt_s)
             dt_s = self.period_s
