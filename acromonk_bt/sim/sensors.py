@@ -157,13 +157,12 @@ class SensorSuite:
         self._drawn_bias, self._drawn_std = self._bias[self._drawn], std[self._drawn]
         self._turns = not self._channels["attitude"].ideal
         gyro, accel = self._adr["imu_gyro"], self._adr["imu_accel"]
-        self._imu_contiguous = accel == gyro + 3  # one slice, one add for both
+        if accel != gyro + 3:  # the Scene adds them one after the other
+            raise ValueError(f"the IMU's accelerometer at {accel} must follow its gyro at {gyro}")
         quat = self._adr["imu_quat"]
-        self._gyro, self._accel = slice(gyro, gyro + 3), slice(accel, accel + 3)
-        self._imu, self._quat = slice(gyro, gyro + 6), slice(quat, quat + 4)
+        self._imu, self._quat = slice(gyro, gyro + 6), slice(quat, quat + 4)  # gyro, accel
         self._data: mujoco.MjData | None = None
         self._block_ticks = _BLOCK_TICKS if owns_rng else 1
-        self._errors = np.empty((0, self._bias.size))  # per tick: bias + std * z
         self._imu_errors = np.empty((0, 6))
         self._error_rows: list[list[float]] = []
         self._next = 0
@@ -228,7 +227,7 @@ class SensorSuite:
         if self._drawn.size:
             z = rng.standard_normal((self._block_ticks, self._drawn.size))
             errors[:, self._drawn] = self._drawn_bias + self._drawn_std * z
-        self._errors, self._error_rows, self._next = errors, errors.tolist(), 0
+        self._error_rows, self._next = errors.tolist(), 0
         self._imu_errors = np.ascontiguousarray(errors[:, 3:9])  # gyro and accel, per tick
 
     def _read_every_tick(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
@@ -243,12 +242,8 @@ class SensorSuite:
         if data is not self._data:  # MjData's arrays stay where they are: look them up once
             self._bind(data)
         sd = self._sensordata
-        if self._imu_contiguous:
-            imu = sd[self._imu] + self._imu_errors[k]
-            gyro, accel = imu[:3], imu[3:]
-        else:
-            errors = self._errors[k]
-            gyro, accel = sd[self._gyro] + errors[3:6], sd[self._accel] + errors[6:9]
+        imu = sd[self._imu] + self._imu_errors[k]  # gyro and accel: one slice, one add
+        gyro, accel = imu[:3], imu[3:]
         quat = sd[self._quat].tolist()
         if self._turns:
             quat = _rotate_about_x(quat, error[9])
