@@ -83,17 +83,12 @@ class ClosedFormPinned:
         ddq1, ddq2 = self.accelerations(q1, q2, dq1, dq2, float(u))
         return np.array([dq1, dq2, ddq1, ddq2])
 
-    def acceleration_jacobian(
-        self, q1: float, q2: float, dq1: float, dq2: float, u: float
-    ) -> tuple[_Row, _Row, float, float]:
-        """d ddq1 / dx and d ddq2 / dx (the last two rows of A), and d ddq / du (B's)."""
-        return self.jacobian_and_accelerations(q1, q2, dq1, dq2, u)[:4]
-
     def jacobian_and_accelerations(
         self, q1: float, q2: float, dq1: float, dq2: float, u: float
     ) -> tuple[_Row, _Row, float, float, float, float]:
-        """``acceleration_jacobian`` and then ``accelerations`` at the same point, from one
-        evaluation of the shared terms (the EKF's prediction needs both)."""
+        """d ddq1 / dx and d ddq2 / dx (the last two rows of A), d ddq / du (B's), and then
+        ``accelerations`` at the same point, from one evaluation of the shared terms (the
+        EKF's prediction needs both)."""
         i11, i12, i22, s, ddq1, ddq2, c2, s2, s12, c12 = self._terms(q1, q2, dq1, dq2, u)
         ds = -self._c * s2 - self._b * c2  # d s / d q2
         dg2 = self._e3 * c12 - self._e4 * s12  # d g2 / d q1 = d g2 / d q2
@@ -122,6 +117,6 @@ class ClosedFormPinned:
     def linearize(self, x: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
         """A = df/dx (4x4) and B = df/du (4x1), analytic."""
         q1, q2, dq1, dq2 = (float(v) for v in x)
-        row_1, row_2, b1, b2 = self.acceleration_jacobian(q1, q2, dq1, dq2, float(u))
+        row_1, row_2, b1, b2, _, _ = self.jacobian_and_accelerations(q1, q2, dq1, dq2, float(u))
         A = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0], row_1, row_2])
         return A, np.array([[0.0], [0.0], [b1], [b2]])

@@ -113,11 +113,11 @@ def _acceleration_jacobians(
     dynamics: ClosedFormPinned, states: np.ndarray, inputs: np.ndarray
 ) -> np.ndarray:
     """(N, 10): per point d ddq1/dx (4), d ddq2/dx (4), d ddq1/du, d ddq2/du."""
-    jacobian = dynamics.acceleration_jacobian
+    jacobian = dynamics.jacobian_and_accelerations
     return np.array(
         [
             (*row_1, *row_2, b_1, b_2)
-            for (row_1, row_2, b_1, b_2) in (
+            for (row_1, row_2, b_1, b_2, _, _) in (
                 jacobian(*x, u) for x, u in zip(states.tolist(), inputs.tolist(), strict=True)
             )
         ]
