@@ -243,7 +243,7 @@ class SimBackend:
             qvel=qvel,
             support=self._support,
             x=scene.pinned_state(d, self._support),
-            seated_bar={hook: scene.seated_bar(d, hook) for hook in HOOKS},
+            seated_bar=dict(zip(HOOKS, scene.seated_bars(d), strict=True)),
             touching_bars={hook: tuple(sorted(bars)) for hook, bars in touching.items()},
             bar_force_n={hook: float(np.linalg.norm(f)) for hook, f in force.items()},
             groove_yz_m={hook: scene.groove_yz(d, hook) for hook in HOOKS},
