@@ -32,6 +32,7 @@ sys.path.insert(0, str(ROOT))
 from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM  # noqa: E402
 from acromonk_bt.eval.logs import read_log  # noqa: E402
 from acromonk_bt.eval.release import (  # noqa: E402
+    ReleaseTrace,
     fly_logged_fr,
     logged_back_releases,
     simulated_back_release,
@@ -62,20 +63,24 @@ def parse_variant(text: str) -> GearboxPlay | None:
     return GearboxPlay(play, stiffness, rest[0] if rest else 0.05)
 
 
-def br_row(scene: SceneConfig) -> str:
-    trace = simulated_back_release(scene, "scene", actuator=ONSET, as_encoder_reads=True)
+def br_text(trace: ReleaseTrace) -> str:
+    """A BR's encoder and IMU-arm turn at 20 ms, its early peak and dip, and its switch."""
     k = int(np.searchsorted(trace.time_s, 0.02))
     moved = trace.x[k] - trace.x[0]
+    arm = moved[0] if trace.support is Support.HOOK_2 else moved[0] + moved[1]
     early = trace.time_s <= 0.03
     peak = int(np.argmax(np.where(early, trace.x[:, 3], -np.inf)))
     after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
     return (
-        f"BR: encoder {moved[1] * 1e3:5.1f} mrad, IMU arm {(moved[0] + moved[1]) * 1e3:+5.1f} "
-        f"mrad at 20 ms; peak {trace.x[peak, 3]:.2f} rad/s at {trace.time_s[peak] * 1e3:.0f} ms, "
-        f"dip {trace.x[after, 3].min():+.2f}; "
-        f"switch {trace.time_s[trace.switch]:.3f} s at "
-        f"({', '.join(f'{v:+.3f}' for v in trace.switch_x)})"
+        f"BR: encoder {moved[1] * 1e3:5.1f} mrad, IMU arm {arm * 1e3:+5.1f} mrad at 20 ms; "
+        f"peak {trace.x[peak, 3]:.2f} rad/s at {trace.time_s[peak] * 1e3:.0f} ms, "
+        f"dip {trace.x[after, 3].min():+.2f}; switch {trace.time_s[trace.switch]:.3f} s"
     )
+
+
+def br_row(scene: SceneConfig) -> str:
+    trace = simulated_back_release(scene, "scene", actuator=ONSET, as_encoder_reads=True)
+    return f"{br_text(trace)} at ({', '.join(f'{v:+.3f}' for v in trace.switch_x)})"
 
 
 def main() -> int:
@@ -98,18 +103,7 @@ def main() -> int:
     log = read_log(hardware / "FB_pd_1x_.csv")
     for name in ("BF_pd_5x", "BF_tvlqr_1x"):
         for trace in logged_back_releases(read_log(hardware / f"{name}.csv"), name):
-            k = int(np.searchsorted(trace.time_s, 0.02))
-            moved = trace.x[k] - trace.x[0]
-            arm = moved[0] if trace.support is Support.HOOK_2 else moved[0] + moved[1]
-            early = trace.time_s <= 0.03
-            peak = int(np.argmax(np.where(early, trace.x[:, 3], -np.inf)))
-            after = (trace.time_s > trace.time_s[peak]) & (trace.time_s <= 0.045)
-            print(
-                f"robot {trace.label:24s} BR: encoder {moved[1] * 1e3:5.1f} mrad, IMU arm "
-                f"{arm * 1e3:+5.1f} mrad at 20 ms; peak {trace.x[peak, 3]:.2f} rad/s at "
-                f"{trace.time_s[peak] * 1e3:.0f} ms, dip {trace.x[after, 3].min():+.2f}; "
-                f"switch {trace.time_s[trace.switch]:.3f} s"
-            )
+            print(f"robot {trace.label:24s} {br_text(trace)}")
     rests = [0.05 + k / max(args.starts - 1, 1) for k in range(args.starts)]
     for text, gearbox in variants:
         scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)), gearbox=gearbox)
