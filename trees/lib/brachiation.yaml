@@ -142,6 +142,37 @@ subtrees:
                               child: {swing_up_forward: {controller: $controller}}
           - at_fixed_point: {name: "recovered to F?", point: F}
 
+  start_from_b:
+    doc: >
+      SUCCESS at B; from F the front hook first becomes the support (F on bar k is B on
+      bar k+1); at Z SUCCESS too (the brachiation's recovery swings up); FAILURE elsewhere.
+    root:
+      selector:
+        name: start from B
+        memory: true
+        children:
+          - at_fixed_point: {point: B}
+          - sequence:
+              name: F is B from the other hook
+              memory: true
+              children:
+                - at_fixed_point: {point: F}
+                - switch_support: {to: F}
+          - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
+
+  # where the bar behind jams the hook (0.22 m: the elbow stalls at +2.5 N m, q2 -2.41 rad)
+  # BR is tried once more at +3.0 N m; at the gaps where +2.5 N m lifts it the second try
+  # never runs (acromonk_bt/eval/release.py flies the same, for the plans' x0)
+  back_release:
+    doc: BR from B at its profile's torque; if the hook jams, once more at 3 N m.
+    root:
+      selector:
+        name: BR, harder if the hook jams
+        memory: true
+        children:
+          - release: {kind: BR}
+          - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
+
   # Each brachiation starts from whichever fixed point it finds. B with the support on bar
   # k and the swing hook on bar k-1 is F on bar k-1 seen from the other hook
   # (model.switch_support), so a switch_support with no motion turns one into the other;
@@ -165,18 +196,7 @@ subtrees:
         name: forward brachiation
         memory: true
         children:
-          - selector:
-              name: start from B
-              memory: true
-              children:
-                - at_fixed_point: {point: B}
-                - sequence:
-                    name: F is B from the other hook
-                    memory: true
-                    children:
-                      - at_fixed_point: {point: F}
-                      - switch_support: {to: F}
-                - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
+          - start_from_b: {}
           - selector:
               name: reach the bar ahead
               memory: true
@@ -187,16 +207,7 @@ subtrees:
                     children:
                       - at_fixed_point: {point: B}
                       - idle: {duration_s: $pause_s}
-                      # where the bar behind jams the hook (0.22 m: the elbow stalls at
-                      # +2.5 N m, q2 -2.41 rad) BR is tried once more at +3.0 N m; at the
-                      # gaps where +2.5 N m lifts it the second try never runs
-                      # (acromonk_bt/eval/release.py flies the same, for the plans' x0)
-                      - selector:
-                          name: BR, harder if the hook jams
-                          memory: true
-                          children:
-                            - release: {kind: BR}
-                            - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
+                      - back_release: {}
                       # hold_s: the BF plans end with the hook above the bar ahead, coming
                       # down on the support arm's arc; holding the final elbow angle until
                       # the hook touches the bar lands it whether the (unactuated) support
@@ -294,18 +305,7 @@ subtrees:
         name: forward brachiation (flow)
         memory: true
         children:
-          - selector:
-              name: start from B
-              memory: true
-              children:
-                - at_fixed_point: {point: B}
-                - sequence:
-                    name: F is B from the other hook
-                    memory: true
-                    children:
-                      - at_fixed_point: {point: F}
-                      - switch_support: {to: F}
-                - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
+          - start_from_b: {}
           - selector:
               name: reach the bar ahead
               memory: true
@@ -335,12 +335,7 @@ subtrees:
                                       idle_s: 0.0
                                       duration_s: 0.5
                                       torque_nm: 1.5
-                                  - selector:
-                                      name: BR, harder if the hook jams
-                                      memory: true
-                                      children:
-                                        - release: {kind: BR}
-                                        - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
+                                  - back_release: {}
                       - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
                       - at_fixed_point: {point: F}
                       - switch_support: {to: F}
