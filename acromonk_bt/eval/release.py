@@ -86,28 +86,26 @@ def release_state(
         raise UsageError(_WHERE, f"release kind {kind!r}", "use BR or FR")
     ladder = Ladder((0.0, gap_behind_m, gap_behind_m + gap_ahead_m), where=_WHERE)
     mission = release_mission(ladder, support, pause_s, kind)
-    _, left_bar = _START[kind]
+    point, left_bar = _START[kind]
+    hook = Support(support)
+    config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
     states = []
     for seed in seeds:
-        config = replace(scene, ladder=ladder) if scene is not None else SceneConfig(ladder=ladder)
         sim = SimConfig(scene=config, seed=seed)
-        if actuator is not None:
-            sim = replace(sim, actuator=actuator)
-        backend = SimBackend(sim)
+        backend = SimBackend(sim if actuator is None else replace(sim, actuator=actuator))
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
-        hook = Support(support)
         on_bar = truth.seated_bar[hook] == 1 or 1 in truth.touching_bars[hook]
         if not result.success or not on_bar:
             problem = result.message if not result.success else "the support hook is off its bar"
             raise UsageError(
                 _WHERE,
-                f"{kind} from {_START[kind][0].value} with gaps {gap_behind_m:.3f} / "
+                f"{kind} from {point.value} with gaps {gap_behind_m:.3f} / "
                 f"{gap_ahead_m:.3f} m failed (seed {seed}, bar {left_bar}): {problem}",
                 "the release needs a gap the hook can leave",
             )
-        states.append(backend.pinned_state(Support(support)))
+        states.append(backend.pinned_state(hook))
     return np.mean(states, axis=0)
 
 
