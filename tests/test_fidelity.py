@@ -13,11 +13,13 @@ import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.behaviors.limits import HARDWARE_MOTOR_LIMIT_NM
+from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.eval.authors_bf import authors_pd_gains, authors_tvlqr_weights, fly_authors_bf
 from acromonk_bt.eval.logs import read_log
 from acromonk_bt.eval.release import (
     fly_logged_fr,
     logged_back_releases,
+    release_mission,
     release_state,
     simulated_back_release,
 )
@@ -32,6 +34,7 @@ from acromonk_bt.eval.sysid import (
 from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import resource_path
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
 from acromonk_bt.sim.scene import GearboxPlay, SceneConfig
 
@@ -113,6 +116,29 @@ def test_the_identified_model_replays_every_first_swing(upstream_dir):
         replay = replay_of_swing(read_log(upstream_dir / "hardware" / f"{name}.csv"))
         rms = trajectory_error(replay, simulate(replay, p, dynamics))[0][0]
         assert rms <= target, name
+
+
+def _release_logic(spec):
+    """A node as (type, params, children), without display names."""
+    return (spec.type, spec.params, [_release_logic(c) for c in spec.children])
+
+
+def _is_release_step(spec, kind: str) -> bool:
+    """A composite or decorator whose children are all ``kind`` releases."""
+    return bool(spec.children) and all(
+        c.type == "release" and c.params["kind"] == kind for c in spec.children
+    )
+
+
+@pytest.mark.parametrize(("kind", "tree"), [("BR", "forward_5x"), ("FR", "backward_3x")])
+def test_the_release_state_flies_the_release_as_the_tree_does(kind, tree):
+    """release_mission's release (BR once more at 3 N m, FR retried) is the shipped tree's
+    own: the plans' x0 come from the release the missions fly."""
+    root = load_mission(resource_path("trees") / f"{tree}.yaml").root
+    shipped = [_release_logic(s) for s in root.walk() if _is_release_step(s, kind)]
+    mission = release_mission(Ladder((0.0, 0.34, 0.68)), Support.HOOK_1, 1.0, kind)
+    flown = mission.root.children[-1]
+    assert shipped and all(s == _release_logic(flown) for s in shipped)
 
 
 @pytest.mark.slow
