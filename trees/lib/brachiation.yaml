@@ -173,6 +173,19 @@ subtrees:
           - release: {kind: BR}
           - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
 
+  reseat_back_hook:
+    doc: >
+      Close the elbow (FC at 1.5 N m, no idle) for duration_s: the back hook slides back
+      into its groove.
+    params: {duration_s: 0.5}
+    root:
+      catch:
+        name: re-seat the back hook
+        kind: FC
+        idle_s: 0.0
+        duration_s: $duration_s
+        torque_nm: 1.5
+
   # Each brachiation starts from whichever fixed point it finds. B with the support on bar
   # k and the swing hook on bar k-1 is F on bar k-1 seen from the other hook
   # (model.switch_support), so a switch_support with no motion turns one into the other;
@@ -225,12 +238,7 @@ subtrees:
           # it rests beside it, the elbow 0.03 rad short of B's angle, and the next BR, with
           # nothing to lift, flings the elbow at 8-15 rad/s. Closing the elbow (-1.5 N m for
           # reseat_s) slides it back in; a seated hook stays seated (docs/rl.md)
-          - catch:
-              name: re-seat the back hook
-              kind: FC
-              idle_s: 0.0
-              duration_s: $reseat_s
-              torque_nm: 1.5
+          - reseat_back_hook: {duration_s: $reseat_s}
 
   backward_brachiation:
     doc: >
@@ -329,12 +337,7 @@ subtrees:
                                 name: the back hook held
                                 memory: true
                                 children:
-                                  - catch:
-                                      name: re-seat the back hook
-                                      kind: FC
-                                      idle_s: 0.0
-                                      duration_s: 0.5
-                                      torque_nm: 1.5
+                                  - reseat_back_hook: {duration_s: 0.5}
                                   - back_release: {}
                       - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
                       - at_fixed_point: {point: F}
