@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import csv
 import re
 import signal
@@ -12,8 +13,11 @@ from pathlib import Path
 
 import pytest
 import yaml
+from moteus.protocol import Register
 
 from acromonk_bt.cli import main
+from acromonk_bt.hw import open_backend
+from acromonk_bt.hw.config import load_hw_config
 
 VIRTUAL = Path(__file__).resolve().parents[1] / "configs" / "virtual.yaml"
 
@@ -123,3 +127,27 @@ def test_hw_run_completes_forward_5x_over_the_virtual_moteus(tmp_path, capsys):
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows[-1]["event"] == "closed" and len(rows) > 5000
+
+
+def test_a_query_whose_first_reply_is_lost_still_reads_the_motor():
+    """A busy bus or machine can lose one reply; hw check and zero must not call that an
+    absent motor (the query is asked again, up to three times)."""
+    backend = open_backend(load_hw_config(VIRTUAL))
+    transport = backend._transport
+    cycle = transport.cycle
+    calls = []
+
+    async def first_reply_lost(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:
+            await asyncio.sleep(10.0)  # never answers within the query's timeout
+        return await cycle(*args, **kwargs)
+
+    transport.cycle = first_reply_lost
+    try:
+        values, _ = backend.query()
+    finally:
+        transport.cycle = cycle
+        backend.close()
+    assert len(calls) == 2
+    assert Register.POSITION in values

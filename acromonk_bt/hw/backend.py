@@ -58,6 +58,9 @@ from acromonk_bt.model import IMU_FRAME, RobotModel, motor_sign, wrap_angle
 log = logging.getLogger(__name__)
 
 _PRESTART_TIMEOUT_S = 0.1  # the first query may take a while (routing, bus warm-up)
+# a one-shot query (hw check, zero) asks this many times before it reports no reply: one
+# frame lost on a busy bus, or a reply late on a loaded machine, is not an absent motor
+_QUERY_ATTEMPTS = 3
 _STOP_TIMEOUT_S = 0.05
 _GIL_SWITCH_INTERVAL_S = 0.0005
 
@@ -396,11 +399,16 @@ class HwBackend:
             raise TimeoutError(f"no reply within {timeout_s} s") from None
 
     def query(self) -> tuple[dict[int, Any], ImuReading | None]:
-        """One query (no command): motor registers and the IMU sample, for ``hw check``."""
-        try:
-            results = self._run(self._cycle(self._controller.make_query()), _PRESTART_TIMEOUT_S)
-        except TimeoutError:
-            results = []
+        """One query (no command): motor registers and the IMU sample, for ``hw check``.
+        Asked up to ``_QUERY_ATTEMPTS`` times; no registers when the motor never replied."""
+        results: list = []
+        for _ in range(_QUERY_ATTEMPTS):
+            try:
+                results = self._run(self._cycle(self._controller.make_query()), _PRESTART_TIMEOUT_S)
+            except TimeoutError:
+                continue
+            if self._reply_values(results) is not None:
+                break
         return self._reply_values(results) or {}, self._imu_reading(results)
 
     def set_zero(self) -> float:
