@@ -232,7 +232,9 @@ def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
         time.sleep(0.05)
     assert results is not None, "no trial finished within 60 s"
     process.send_signal(signal.SIGINT)
-    out, err = process.communicate(timeout=60)
+    # the trials in flight (one per worker) finish first: seconds on a quiet machine, near a
+    # minute at load 10 on two cores; the bound is for a hang, not a speed target
+    out, err = process.communicate(timeout=240)
     assert process.returncode == 130, err
     with results.open(encoding="utf-8") as handle:
         kept = list(csv.DictReader(handle))
