@@ -1,5 +1,6 @@
 """The one error type that the CLI turns into a one-line message and exit code 2."""
 
+import math
 from typing import Any
 
 
@@ -14,6 +15,22 @@ def _one_line(text: str) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+def number_written_as_text(value: Any) -> str | None:
+    """The hint for a number YAML 1.1 reads as text (``1e9``: no dot, no exponent sign;
+    or a quoted number): how to write it as a number. None when ``value`` is no number."""
+    if not isinstance(value, str):
+        return None
+    try:
+        number = float(value)
+    except ValueError:
+        return None
+    if not math.isfinite(number):
+        return None
+    if "e" not in value.lower():
+        return "unquote it"
+    return f"YAML reads {value} as text; write {number:.1e}"
 
 
 class UsageError(Exception):

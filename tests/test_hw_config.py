@@ -64,6 +64,13 @@ def _error(raw: dict) -> str:
         ),
         ({**VIRTUAL, "control": {"realtime_priority": 120}}, "realtime_priority = 120 is out"),
         ({**VIRTUAL, "imu": {"gyro_noise_rad_s": -0.1}}, "gyro_noise_rad_s = -0.1 is out"),
+        # YAML 1.1 reads 300e0 (no dot) as text: the hint says how to write it as a number
+        (
+            {**VIRTUAL, "control": {"rate_hz": "300e0"}},
+            "control.rate_hz = '300e0' is not a number (hint: YAML reads 300e0 as text; "
+            "write 3.0e+02)",
+        ),
+        ({**VIRTUAL, "control": {"rate_hz": "300"}}, "(hint: unquote it)"),
     ],
 )
 def test_bad_values_are_refused_with_the_key(raw, expected):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import difflib
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -19,7 +18,7 @@ from acromonk_bt.behaviors.limits import (
     MAX_STRING_CHARS,
     MAX_TIME_S,
 )
-from acromonk_bt.errors import shown
+from acromonk_bt.errors import number_written_as_text, shown
 
 
 def _is_integer(checker: Any, instance: Any) -> bool:
@@ -174,18 +173,8 @@ def first_error(
 
 def _text_hint(error: jsonschema.ValidationError) -> str | None:
     """YAML 1.1 reads ``1e9`` (no dot) as text: say how to write the number."""
-    if isinstance(error.instance, str) and "number" in str(error.validator_value):
-        try:
-            value = float(error.instance)
-        except ValueError:
-            return None
-        if not math.isfinite(value):
-            return None
-        return (
-            f"YAML reads {error.instance} as text; write {value:.1e}"
-            if "e" in error.instance.lower()
-            else "unquote it"
-        )
+    if "number" in str(error.validator_value):
+        return number_written_as_text(error.instance)
     return None
 
 

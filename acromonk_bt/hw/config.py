@@ -13,7 +13,7 @@ from typing import Any
 
 import yaml
 
-from acromonk_bt.errors import UsageError
+from acromonk_bt.errors import UsageError, number_written_as_text
 from acromonk_bt.hw.safety import rest_window_needed_s
 from acromonk_bt.ladder import Ladder
 
@@ -130,9 +130,8 @@ def _number(where: str, key: str, value: Any, *, low: float, high: float, intege
     kind = "an integer" if integer else "a number"
     ok = isinstance(value, int) if integer else isinstance(value, (int, float))
     if isinstance(value, bool) or not ok or not math.isfinite(float(value)):
-        raise UsageError(
-            where, f"{key} = {value!r} is not {kind}", f"use {kind} in [{low}, {high}]"
-        )
+        hint = number_written_as_text(value) or f"use {kind} in [{low}, {high}]"
+        raise UsageError(where, f"{key} = {value!r} is not {kind}", hint)
     if not low <= value <= high:
         raise UsageError(where, f"{key} = {value} is out of range", f"use [{low}, {high}]")
     return int(value) if integer else float(value)
