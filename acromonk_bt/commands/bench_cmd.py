@@ -17,7 +17,7 @@ from acromonk_bt.control.registry import CONTROLLER_KINDS
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.campaign import progress_bar, run_campaign
 from acromonk_bt.eval.report import markdown, plot_success, summarize, write_text
-from acromonk_bt.eval.scenarios import default_scenarios, select
+from acromonk_bt.eval.scenarios import BENCH_MISSIONS, default_scenarios, on_missions, select
 from acromonk_bt.eval.trial import trials_of
 from acromonk_bt.identified import load_identified
 from acromonk_bt.metrics import format_metric, metric_heading
@@ -47,6 +47,12 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
     )
     parser.add_argument(
         "--scenarios", metavar="NAMES", help="scenario or family names, comma-separated (all)"
+    )
+    parser.add_argument(
+        "--mission",
+        metavar="NAME",
+        help="fly the scenarios on this shipped multi-bar mission instead of the single "
+        f"swing ({', '.join(BENCH_MISSIONS)}; docs/eval.md, 'On a mission')",
     )
     parser.add_argument("--seed", type=seed, default=0, help="first trial seed (default 0)")
     parser.add_argument("--jobs", type=int, help="worker processes (default: all cores)")
@@ -86,7 +92,11 @@ def _controllers(text: str) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    scenarios = select(default_scenarios(), args.scenarios.split(",") if args.scenarios else None)
+    names = args.scenarios.split(",") if args.scenarios else None
+    scenarios = select(default_scenarios(), names)
+    left_out: list[str] = []
+    if args.mission is not None:
+        scenarios, left_out = on_missions(scenarios, args.mission, named=bool(names))
     if args.list:
         print_table(
             ["scenario", "family", "level", "trials", "description"],
@@ -101,6 +111,8 @@ def run(args: argparse.Namespace) -> int:
                 for s in scenarios
             ],
         )
+        if left_out:
+            print(f"not flown on {args.mission}: {'; '.join(left_out)}")
         return EXIT_OK
     if args.trials < 1:
         raise UsageError(f"--trials {args.trials}", "must be at least 1")
@@ -147,6 +159,15 @@ def run(args: argparse.Namespace) -> int:
         + ("; the mesh scene (SceneConfig.mesh_scene)" if mesh else "")
         + ".",
         "",
+        *(
+            [
+                f"Mission: `trees/{args.mission}.yaml` for every scenario (`--mission`)."
+                + (f" Not flown on it: {'; '.join(left_out)}." if left_out else ""),
+                "",
+            ]
+            if args.mission
+            else []
+        ),
         "Command: `acromonk " + " ".join(sys.argv[1:]) + "`",
     ]
     write_text(out / "report.md", markdown(cells, scenarios, header))

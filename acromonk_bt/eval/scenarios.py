@@ -4,7 +4,7 @@ world. ``acromonk bench --list`` prints them."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from acromonk_bt.errors import UsageError
 
@@ -17,8 +17,32 @@ BOX_MASS_KG = 0.16
 ADDED_MASS_KG = 0.2
 ADDED_MASS_DISTANCE_M = 0.157  # mid swing arm: the paper does not say where the weight sat
 MODEL_PARAMETERS = ("arm_1_mass", "arm_2_mass", "damping")
-MISSIONS = ("single_bf", "forward_5x", "bf_from_br0", "fb_from_fr0")
 STATE_MISSIONS = ("bf_from_br0", "fb_from_fr0")  # built in code: no file, no own timeout
+# A push's random time after the start on the single swing: during BR and the BF swing.
+IMPULSE_WINDOW_S = (0.3, 2.0)
+
+
+@dataclass(frozen=True)
+class TreeMission:
+    """A shipped mission file a scenario flies: its ladder's bar count, how many bars it
+    must advance, and the span of its flight a push's random time covers."""
+
+    n_bars: int
+    bars_to_advance: int
+    impulse_window_s: tuple[float, float]
+
+
+# The flights of the multi-bar missions, pd and tvlqr seeds 0-9 unperturbed: forward_5x
+# 31.0 s, forward_5x_flow 22.7 s (docs/eval.md). A push's window is the whole flight, ended a
+# little before it, so that every push lands while the tree still flies.
+TREE_MISSIONS = {
+    "single_bf": TreeMission(4, 1, IMPULSE_WINDOW_S),
+    "forward_5x": TreeMission(7, 5, (0.3, 30.0)),
+    "forward_5x_flow": TreeMission(7, 5, (0.3, 22.0)),
+}
+MISSIONS = (*TREE_MISSIONS, *STATE_MISSIONS)
+# the missions ``acromonk bench --mission`` flies the scenarios on
+BENCH_MISSIONS = tuple(m for m in TREE_MISSIONS if TREE_MISSIONS[m].bars_to_advance > 1)
 
 
 @dataclass(frozen=True)
@@ -28,6 +52,9 @@ class Scenario:
     ``level`` is the perturbation size in ``unit`` for the plots of its ``family``.
     ``model_error`` = (parameter, e): the controller's value is the plant's times (1 + e).
     ``stochastic`` False: every seed gives the same trial, so a campaign runs it once.
+    ``initial_sigma``: noise on a state mission's start; ``swing_start_sigma``: noise added
+    to the plant's pinned state at the first tick of every BF swing of a tree mission.
+    ``impulse_window_s``: the span (s after the start) of the push's random time.
     ``max_time_s`` None: the mission file's own timeout (a tree that slows down must not
     turn into a bench timeout; a copied limit went stale when forward_5x grew to 31 s).
     """
@@ -48,6 +75,8 @@ class Scenario:
     torque_lag_s: float = 0.0
     delay_s: float = 0.0
     impulse_ns: float = 0.0
+    impulse_window_s: tuple[float, float] = IMPULSE_WINDOW_S
+    swing_start_sigma: tuple[float, float, float, float] | None = None
     spacing_m: float = 0.34
     description: str = ""
 
@@ -58,6 +87,8 @@ class Scenario:
             raise ValueError(f"scenario {self.name}: unknown model parameter")
         if self.max_time_s is None and self.mission in STATE_MISSIONS:
             raise ValueError(f"scenario {self.name}: {self.mission} needs a max_time_s")
+        if self.swing_start_sigma is not None and self.mission in STATE_MISSIONS:
+            raise ValueError(f"scenario {self.name}: a state mission's noise is initial_sigma")
 
 
 # The paper's numbers for comparison, per scenario and controller (success counts, Sec. V).
@@ -235,3 +266,72 @@ def select(scenarios: list[Scenario], names: list[str] | None) -> list[Scenario]
             "see acromonk bench --list",
         )
     return [s for s in scenarios if s.name in names or s.family in names]
+
+
+# Why a scenario cannot be flown on a multi-bar mission (``on_mission``), per name.
+_NOT_ON_A_MISSION = {
+    "initial_noise_fr0": "sigma_FR0 is the spread at an FB's start, and a forward mission "
+    "flies no FB",
+    "box": "the box stands under the single swing's one target bar; a five-bar mission "
+    "lands on five",
+}
+
+
+def on_mission(s: Scenario, mission: str) -> Scenario:
+    """``s`` flown on the shipped multi-bar ``mission`` (``acromonk bench --mission``).
+
+    The mission's own timeout; the nominal family becomes one scenario, ``nominal``;
+    sigma_BR0 start noise is added at the first tick of every BF swing (the state at each
+    release switch, which the paper's sigma_BR0 measures); a push's random time covers
+    the whole flight (``TREE_MISSIONS``). Raises ``UsageError`` for the scenarios whose
+    perturbation has no meaning there (``_NOT_ON_A_MISSION``).
+    """
+    if mission not in BENCH_MISSIONS:
+        raise UsageError(
+            f"--mission {mission}",
+            "not a multi-bar bench mission",
+            "one of " + ", ".join(BENCH_MISSIONS),
+        )
+    if s.name in _NOT_ON_A_MISSION:
+        raise UsageError(
+            f"--scenarios {s.name}",
+            f"not flown on {mission}: {_NOT_ON_A_MISSION[s.name]}",
+            "leave it out, or fly it without --mission",
+        )
+    moved = replace(s, mission=mission, max_time_s=None)
+    if s.family == "nominal":
+        return replace(moved, name="nominal", description=f"{mission}, unperturbed")
+    if s.name == "initial_noise_br0":
+        return replace(
+            moved,
+            initial_sigma=None,
+            swing_start_sigma=s.initial_sigma,
+            description="N(0, sigma_BR0) added to the pinned state at the start of every BF",
+        )
+    if s.impulse_ns > 0.0:
+        window = TREE_MISSIONS[mission].impulse_window_s
+        return replace(
+            moved,
+            impulse_window_s=window,
+            description=s.description.replace(
+                "0.3-2 s", f"{window[0]:g}-{window[1]:g} s, the whole flight"
+            ),
+        )
+    return moved
+
+
+def on_missions(
+    scenarios: list[Scenario], mission: str, named: bool
+) -> tuple[list[Scenario], list[str]]:
+    """``scenarios`` on ``mission`` (``on_mission``), the nominal family once. ``named``:
+    the user named them, so one that cannot be flown is an error; else it is left out,
+    and the second list says which and why."""
+    flown: dict[str, Scenario] = {}
+    left_out = []
+    for s in scenarios:
+        if not named and s.name in _NOT_ON_A_MISSION:
+            left_out.append(f"{s.name} ({_NOT_ON_A_MISSION[s.name]})")
+            continue
+        moved = on_mission(s, mission)
+        flown.setdefault(moved.name, moved)
+    return list(flown.values()), left_out

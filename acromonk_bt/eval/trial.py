@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from acromonk_bt.backend import Backend, InitialCondition
+from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.loader import Mission, load_mission
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.estimation import ImuPassThrough
@@ -28,6 +29,7 @@ from acromonk_bt.eval.scenarios import (
     ADDED_MASS_DISTANCE_M,
     BOX_MASS_KG,
     BOX_SIZE_M,
+    TREE_MISSIONS,
     Scenario,
 )
 from acromonk_bt.identified import JointParameters, shipped_joints
@@ -35,7 +37,7 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import default_urdf, resource_path
-from acromonk_bt.runner import Runner
+from acromonk_bt.runner import Runner, RunResult, TickLog
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
 from acromonk_bt.sim.scene import AddedMass, Obstacle, SceneConfig
 from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
@@ -54,6 +56,7 @@ PAPER_RMS_KEYS = ("paper_rms_pos_rad", "paper_rms_vel_rad_s", "paper_rms_torque_
 RESULT_COLUMNS = (
     "scenario",
     "family",
+    "mission",
     "level",
     "controller",
     "seed",
@@ -68,7 +71,6 @@ RESULT_COLUMNS = (
     "message",
 )
 SETTLE_S = 0.5  # after the mission, at zero torque, before the ground truth is judged
-IMPULSE_WINDOW_S = (0.3, 2.0)  # after the start: during BR and the BF swing
 # A swing that starts from a state: the plan's first state plus noise, then catch; the
 # swing node's parameters as trees/lib/brachiation.yaml flies it (BF holds its final elbow
 # angle up to 0.4 s until the hook touches the bar ahead; without the hold 86 pd / 79
@@ -166,14 +168,14 @@ def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mi
         if s.initial_sigma is not None:
             x0 += rng.normal(0.0, s.initial_sigma)
         return _state_mission(s, controller, x0), target
-    n_bars = 7 if s.mission == "forward_5x" else 4
-    ladder = Ladder.uniform(n_bars, s.spacing_m)
+    tree = TREE_MISSIONS[s.mission]
+    ladder = Ladder.uniform(tree.n_bars, s.spacing_m)
     mission = load_mission(
         resource_path("trees", f"{s.mission}.yaml"),
         params={"controller": controller},
         ladder=ladder,
     )
-    return mission, mission.start.support_bar + (5 if s.mission == "forward_5x" else 1)
+    return mission, mission.start.support_bar + tree.bars_to_advance
 
 
 def plant_damping(
@@ -244,7 +246,7 @@ def _perturbed(s: Scenario, sim: SimBackend, rng: np.random.Generator) -> Backen
     a random push on the swing arm, late readings."""
     backend: Backend = SettleOnClose(sim, SETTLE_S)
     if s.impulse_ns > 0.0:
-        at_s = float(rng.uniform(*IMPULSE_WINDOW_S))
+        at_s = float(rng.uniform(*s.impulse_window_s))
         angle = float(rng.uniform(0.0, 2.0 * math.pi))
         magnitude = s.impulse_ns / IMPULSE_DURATION_S
         backend = Impulse(backend, at_s, (magnitude * math.cos(angle), magnitude * math.sin(angle)))
@@ -252,6 +254,45 @@ def _perturbed(s: Scenario, sim: SimBackend, rng: np.random.Generator) -> Backen
     if delay_ticks > 0:
         backend = DelayedReadings(backend, delay_ticks)
     return backend
+
+
+class SwingStartNoise:
+    """Adds N(0, ``sigma``) to the plant's pinned state [q1, q2, dq1, dq2] at the first tick
+    of every BF swing of a mission: the spread at each release switch that the paper's
+    sigma_BR0 measures (Sec. III-B), where a single-swing trial adds it to its start. A
+    ``TickRecorder``: the runner's hook that knows when a swing starts; the support hook's
+    groove stays where it is. ``kicks`` counts the swings it perturbed."""
+
+    def __init__(
+        self, sim: SimBackend, sigma: tuple[float, float, float, float], rng: np.random.Generator
+    ) -> None:
+        self.sim = sim
+        self.sigma = np.asarray(sigma, dtype=float)
+        self.rng = rng
+        self.kicks = 0
+        self._runner: Runner | None = None
+        self._last_swing = -1
+
+    def start(self, runner: Runner, log: TickLog) -> None:
+        self._runner = runner
+        self._last_swing = -1
+
+    def on_tick(self, log: TickLog) -> None:
+        k = log.n - 1
+        swing = int(log.swing[k])
+        if swing == self._last_swing:
+            return
+        self._last_swing = swing
+        if swing < 0 or self._runner.bb.get(keys.SWINGS)[swing].behavior != "BF":
+            return
+        support = Support.HOOK_1 if log.support[k] == 1 else Support.HOOK_2
+        scene, data = self.sim.scene, self.sim.data
+        x = scene.pinned_state(data, support) + self.rng.normal(0.0, self.sigma)
+        scene.set_pinned_state(data, x, support, scene.groove_yz(data, support))
+        self.kicks += 1
+
+    def finish(self, result: RunResult) -> None:
+        pass
 
 
 def run_trial(trial: Trial) -> dict:
@@ -265,6 +306,7 @@ def run_trial(trial: Trial) -> dict:
             **dict.fromkeys(RESULT_COLUMNS),
             "scenario": trial.scenario.name,
             "family": trial.scenario.family,
+            "mission": trial.scenario.mission,
             "level": trial.scenario.level,
             "controller": trial.controller,
             "seed": trial.seed,
@@ -299,7 +341,12 @@ def fly_trial(trial: Trial) -> dict:
     sim = SimBackend(config)
     backend = _perturbed(s, sim, rng)
     estimator = ImuPassThrough(nominal)
-    runner = Runner(mission, backend, estimator, nominal, max_time_s=s.max_time_s)
+    recorder = None
+    if s.swing_start_sigma is not None:
+        recorder = SwingStartNoise(sim, s.swing_start_sigma, rng)
+    runner = Runner(
+        mission, backend, estimator, nominal, max_time_s=s.max_time_s, recorder=recorder
+    )
     result = runner.run(seed=sim_seed)
     truth = sim.ground_truth()
     seated = target_bar in truth.seated_bar.values()
@@ -316,6 +363,7 @@ def fly_trial(trial: Trial) -> dict:
     return {
         "scenario": s.name,
         "family": s.family,
+        "mission": s.mission,
         "level": s.level,
         "controller": trial.controller,
         "seed": trial.seed,

@@ -80,7 +80,9 @@ class DelayedReadings(BackendWrapper):
 
 class Impulse(BackendWrapper):
     """One push on the swing arm: world (y, z) force ``force_yz_n`` for ``duration_s`` from
-    simulation time ``at_s``. The backend under the wrappers must be a ``SimBackend``."""
+    simulation time ``at_s``. The swing arm is the one not hanging from the support the
+    simulation holds when the push begins (on a mission the arms take turns). The backend
+    under the wrappers must be a ``SimBackend``."""
 
     def __init__(
         self,
@@ -100,12 +102,16 @@ class Impulse(BackendWrapper):
 
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
         frame = self.backend.reset(initial, seed)
-        self._body = self.sim.model.body(_SWING_BODY[Support(initial.support)]).id
+        self._body = -1
         return frame
 
     def step(self) -> None:
         on = self.at_s <= self.sim.time_s < self.at_s + self.duration_s
-        self.sim.data.xfrc_applied[self._body, 1:3] = self.force_yz_n if on else (0.0, 0.0)
+        if on and self._body < 0:
+            swing_arm = _SWING_BODY[self.sim.ground_truth().support]
+            self._body = self.sim.model.body(swing_arm).id
+        if self._body >= 0:
+            self.sim.data.xfrc_applied[self._body, 1:3] = self.force_yz_n if on else (0.0, 0.0)
         self.backend.step()
 
 
