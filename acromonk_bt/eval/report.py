@@ -17,7 +17,7 @@ from acromonk_bt.eval.scenarios import (
     Scenario,
     paper_value,
 )
-from acromonk_bt.eval.trial import PAPER_RMS_KEYS
+from acromonk_bt.eval.trial import COMMAND_KEY, PAPER_RMS_KEYS
 from acromonk_bt.metrics import format_metric, metric_heading
 
 NOMINAL = "nominal_bf"
@@ -48,7 +48,7 @@ _TABLE_IV_COLUMNS = (("5x", "5x brachiation"), ("single", "single swing"))
 @dataclass(frozen=True)
 class Cell:
     """One scenario x controller: trial count, successes, metric means over all trials (and
-    the largest |tau| of any trial)."""
+    the largest measured |tau| and commanded |u| of any trial)."""
 
     scenario: str
     controller: str
@@ -57,6 +57,7 @@ class Cell:
     means: dict[str, float]
     outcomes: dict[str, int]
     max_torque_nm: float = math.nan
+    max_command_nm: float = math.nan
 
     @property
     def success_rate(self) -> float:
@@ -93,6 +94,7 @@ def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: 
                     means={k: _mean([r.get(k) for r in mine]) for k in _METRICS + PAPER_RMS_KEYS},
                     outcomes=outcomes,
                     max_torque_nm=_max([r["max_torque_nm"] for r in mine]),
+                    max_command_nm=_max([r.get(COMMAND_KEY) for r in mine]),
                 )
             )
     return cells
@@ -166,7 +168,8 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
     )
     lines.append("")
     columns = ["scenario", "level", "controller", "trials", "success", "paper success"]
-    columns += [metric_heading(k).replace("|", "\\|") for k in _METRICS] + ["outcomes"]
+    columns += [metric_heading(k).replace("|", "\\|") for k in _METRICS]
+    columns += ["max commanded \\|u\\| N m (largest)", "outcomes"]
     lines.append("| " + " | ".join(columns) + " |")
     lines.append("|" + "---|" * len(columns))
     for cell in cells:
@@ -185,7 +188,7 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
             format_metric(cell.means[k]) + _paper(cell.scenario, cell.controller, k)
             for k in _METRICS
         ]
-        row.append(outcomes)
+        row += [format_metric(cell.max_command_nm), outcomes]
         lines.append("| " + " | ".join(row) + " |")
     iv = table_iv(cells)
     if iv:

@@ -53,6 +53,9 @@ log = logging.getLogger(__name__)
 # Table IV's "Average RMS Error" (metrics.JointErrors): position and velocity averaged over
 # both joints, torque measured against commanded; the elbow-only RMS keys are METRIC_KEYS'.
 PAPER_RMS_KEYS = ("paper_rms_pos_rad", "paper_rms_vel_rad_s", "paper_rms_torque_nm")
+# the largest |torque| the runner sent (after its clamp): what the motor limit bounds, where
+# max_torque_nm is the measured one (with the torque noise in it)
+COMMAND_KEY = "max_command_nm"
 RESULT_COLUMNS = (
     "scenario",
     "family",
@@ -67,6 +70,7 @@ RESULT_COLUMNS = (
     "swings",
     *METRIC_KEYS,
     *PAPER_RMS_KEYS,
+    COMMAND_KEY,
     "wall_s",
     "message",
 )
@@ -351,7 +355,8 @@ def fly_trial(trial: Trial) -> dict:
     truth = sim.ground_truth()
     seated = target_bar in truth.seated_bar.values()
     totals = result.totals.as_dict() if result.totals else dict.fromkeys(METRIC_KEYS)
-    errors = result.log.joint_errors().as_dict()
+    log = result.log
+    errors = log.joint_errors().as_dict()
     paper_rms = {
         paper: errors[key]
         for paper, key in (
@@ -374,6 +379,7 @@ def fly_trial(trial: Trial) -> dict:
         "swings": len(result.swings),
         **totals,
         **paper_rms,
+        COMMAND_KEY: float(np.max(np.abs(log.u_cmd_nm[: log.n]))) if log.n else math.nan,
         "wall_s": time.perf_counter() - began,
         "message": result.message
         if seated or not result.success
