@@ -14,6 +14,7 @@ from acromonk_bt.behaviors.keys import SwingRecord
 from acromonk_bt.cli import main
 from acromonk_bt.errors import UsageError
 from acromonk_bt.eval.campaign import read_results
+from acromonk_bt.eval.report import markdown, summarize
 from acromonk_bt.eval.scenarios import (
     IMPULSE_WINDOW_S,
     SIGMA_BR0,
@@ -21,7 +22,7 @@ from acromonk_bt.eval.scenarios import (
     on_mission,
     on_missions,
 )
-from acromonk_bt.eval.trial import SwingStartNoise, Trial, _perturbed, run_trial
+from acromonk_bt.eval.trial import RESULT_COLUMNS, SwingStartNoise, Trial, _perturbed, run_trial
 from acromonk_bt.model import Support
 from acromonk_bt.runner import TickLog
 from acromonk_bt.sim.backend import SimBackend, SimConfig
@@ -164,3 +165,15 @@ def test_bench_cli_with_a_mission_writes_it_in_rows_and_report(tmp_path):
     assert row["success"] and row["bars_advanced"] == 5
     report = (run_dir / "report.md").read_text(encoding="utf-8")
     assert "Mission: `trees/forward_5x_flow.yaml`" in report
+
+
+def test_a_scenario_moved_onto_a_mission_is_not_compared_with_the_papers_single_swing():
+    """initial_noise_br0 on forward_5x is no single swing: the report leaves out the paper's
+    1.645 J and Table IV, which it shows for the campaign's own initial_noise_br0."""
+    own = SCENARIOS["initial_noise_br0"]
+    moved = on_mission(own, "forward_5x")
+    row = {**dict.fromkeys(RESULT_COLUMNS, 1.0), "scenario": own.name, "controller": "pd"}
+    row.update(success=True, outcome="success")
+    for s, shown in ((own, True), (moved, False)):
+        text = markdown(summarize([row], [s], ["pd"]), [s], ["# x"])
+        assert ("(1.645)" in text) is shown and ("## Table IV" in text) is shown

@@ -15,6 +15,7 @@ from acromonk_bt.eval.scenarios import (
     PAPER_SUCCESS,
     TABLE_IV_SCENARIOS,
     Scenario,
+    compares_to_paper,
     paper_value,
 )
 from acromonk_bt.eval.trial import COMMAND_KEY, PAPER_RMS_KEYS
@@ -176,21 +177,23 @@ def markdown(cells: Sequence[Cell], scenarios: Sequence[Scenario], header: Seque
         s = by_name[cell.scenario]
         level = f"{s.level:g} {s.unit}".strip() if s.family not in _NO_LEVEL else ""
         outcomes = ", ".join(f"{k} {v}" for k, v in sorted(cell.outcomes.items()))
+        paper = compares_to_paper(s)
         row = [
             cell.scenario,
             level,
             cell.controller,
             str(cell.trials),
             f"{cell.successes}/{cell.trials} ({100 * cell.success_rate:.0f} %)",
-            PAPER_SUCCESS.get(cell.scenario, {}).get(cell.controller, ""),
+            PAPER_SUCCESS.get(cell.scenario, {}).get(cell.controller, "") if paper else "",
         ]
         row += [
-            format_metric(cell.means[k]) + _paper(cell.scenario, cell.controller, k)
+            format_metric(cell.means[k])
+            + (_paper(cell.scenario, cell.controller, k) if paper else "")
             for k in _METRICS
         ]
         row += [format_metric(cell.max_command_nm), outcomes]
         lines.append("| " + " | ".join(row) + " |")
-    iv = table_iv(cells)
+    iv = table_iv([c for c in cells if compares_to_paper(by_name[c.scenario])])
     if iv:
         lines += ["", *iv]
     lines += ["", "## Scenarios", ""]

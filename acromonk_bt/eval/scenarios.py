@@ -4,6 +4,7 @@ world. ``acromonk bench --list`` prints them."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 from acromonk_bt.errors import UsageError
@@ -318,6 +319,17 @@ def on_mission(s: Scenario, mission: str) -> Scenario:
             ),
         )
     return moved
+
+
+@functools.cache
+def _default_missions() -> dict[str, str]:
+    return {s.name: s.mission for s in default_scenarios()}
+
+
+def compares_to_paper(s: Scenario) -> bool:
+    """Whether ``s`` flies its name's own mission, so the paper's numbers for the name
+    apply (a scenario ``on_mission`` moved keeps the name, not the comparison)."""
+    return _default_missions().get(s.name) == s.mission
 
 
 def on_missions(
