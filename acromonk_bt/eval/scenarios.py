@@ -33,9 +33,9 @@ class TreeMission:
     impulse_window_s: tuple[float, float]
 
 
-# The flights of the multi-bar missions, pd and tvlqr seeds 0-9 unperturbed: forward_5x
-# 31.0 s, forward_5x_flow 22.7 s (docs/eval.md). A push's window is the whole flight, ended a
-# little before it, so that every push lands while the tree still flies.
+# The multi-bar missions' unperturbed flights (pd and tvlqr, docs/eval.md): forward_5x
+# 31.0 s, forward_5x_flow 22.7 s. A push's window is the whole flight, ended a little before
+# it, so that every push lands while the tree still flies.
 TREE_MISSIONS = {
     "single_bf": TreeMission(4, 1, IMPULSE_WINDOW_S),
     "forward_5x": TreeMission(7, 5, (0.3, 30.0)),
