@@ -38,11 +38,12 @@ from acromonk_bt.metrics import METRIC_KEYS
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.resources import default_urdf, resource_path
 from acromonk_bt.runner import Runner, RunResult, TickLog
-from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig
+from acromonk_bt.sim.backend import ActuatorConfig, GroundTruth, SimBackend, SimConfig
 from acromonk_bt.sim.scene import AddedMass, Obstacle, SceneConfig
 from acromonk_bt.sim.sensors import ChannelNoise, SensorConfig
 from acromonk_bt.sim.wrappers import (
     IMPULSE_DURATION_S,
+    BackendWrapper,
     DelayedReadings,
     Impulse,
     SettleOnClose,
@@ -324,13 +325,23 @@ def run_trial(trial: Trial) -> dict:
         }
 
 
-def fly_trial(trial: Trial) -> dict:
-    """Fly one trial in the contact sim; the result row (``RESULT_COLUMNS``).
+@dataclass(frozen=True)
+class Flight:
+    """What one trial did, for its row and for a look at why it failed: the run, the ground
+    truth after the settling, the bar to reach, the push's time (None: no push)."""
 
-    Success means the tree succeeded and, in the simulation's ground truth after
-    ``SETTLE_S`` at zero torque, a hook is seated on the bar the mission had to reach.
-    """
-    began = time.perf_counter()
+    result: RunResult
+    truth: GroundTruth
+    target_bar: int
+    push_at_s: float | None
+
+    @property
+    def seated(self) -> bool:
+        return self.target_bar in self.truth.seated_bar.values()
+
+
+def fly(trial: Trial) -> Flight:
+    """Fly one trial in the contact sim (its world from the scenario and the seed)."""
     s = trial.scenario
     seeds = np.random.SeedSequence(trial.seed)
     sim_seed = int(seeds.generate_state(1)[0])
@@ -352,8 +363,23 @@ def fly_trial(trial: Trial) -> dict:
         mission, backend, estimator, nominal, max_time_s=s.max_time_s, recorder=recorder
     )
     result = runner.run(seed=sim_seed)
-    truth = sim.ground_truth()
-    seated = target_bar in truth.seated_bar.values()
+    push = backend
+    while isinstance(push, BackendWrapper) and not isinstance(push, Impulse):
+        push = push.backend
+    push_at_s = push.at_s if isinstance(push, Impulse) else None
+    return Flight(result, sim.ground_truth(), target_bar, push_at_s)
+
+
+def fly_trial(trial: Trial) -> dict:
+    """Fly one trial in the contact sim; the result row (``RESULT_COLUMNS``).
+
+    Success means the tree succeeded and, in the simulation's ground truth after
+    ``SETTLE_S`` at zero torque, a hook is seated on the bar the mission had to reach.
+    """
+    began = time.perf_counter()
+    s = trial.scenario
+    flight = fly(trial)
+    result, seated = flight.result, flight.seated
     totals = result.totals.as_dict() if result.totals else dict.fromkeys(METRIC_KEYS)
     log = result.log
     errors = log.joint_errors().as_dict()
@@ -383,5 +409,5 @@ def fly_trial(trial: Trial) -> dict:
         "wall_s": time.perf_counter() - began,
         "message": result.message
         if seated or not result.success
-        else f"tree succeeded, but no hook is seated on bar {target_bar}",
+        else f"tree succeeded, but no hook is seated on bar {flight.target_bar}",
     }
