@@ -11,7 +11,7 @@ none: the URDF's dampings, no armature, no Coulomb friction; the mesh scene
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import MISSING, dataclass, fields
 from functools import lru_cache
 from pathlib import Path
 
@@ -97,6 +97,42 @@ class SensorParameters:
 
 
 @dataclass(frozen=True)
+class ArmInertials:
+    """Each arm's planar inertial parameters about the x axis, identified from the robot's
+    swings (``eval/base_parameters.py``): mass, first moment m c (y, z) and inertia J
+    about the reference point, arm 1 (hook_1's link) in hook_1's frame, arm 2 (link_2,
+    hook_2, IMU) in the elbow's, as the URDF's hook_1 chain has them. What the URDF says
+    off the swing plane is kept (``model.arm_inertias``)."""
+
+    arm1_mass_kg: float
+    arm1_moment_y_kg_m: float
+    arm1_moment_z_kg_m: float
+    arm1_inertia_kg_m2: float
+    arm2_mass_kg: float
+    arm2_moment_y_kg_m: float
+    arm2_moment_z_kg_m: float
+    arm2_inertia_kg_m2: float
+
+    def __post_init__(self) -> None:
+        for arm in (self.arm(1), self.arm(2)):
+            m, hy, hz, j = arm
+            if not (np.all(np.isfinite(arm)) and m > 0.0 and j * m - hy * hy - hz * hz >= 0.0):
+                raise UsageError(
+                    "inertial parameters",
+                    f"arm ({m!r}, {hy!r}, {hz!r}, {j!r})",
+                    "mass > 0 and J m >= |m c|^2 (an inertia about the centre of mass >= 0)",
+                )
+
+    def arm(self, index: int) -> np.ndarray:
+        """(m, m c_y, m c_z, J) of arm 1 or 2."""
+        names = [f.name for f in fields(self)][4 * (index - 1) : 4 * index]
+        return np.array([getattr(self, name) for name in names], dtype=float)
+
+    def as_dict(self) -> dict[str, float]:
+        return {f.name: float(getattr(self, f.name)) for f in fields(self)}
+
+
+@dataclass(frozen=True)
 class Identified:
     """Joint parameters read from a file, with each one's source (fitted from which logs,
     datasheet, measured) and the file they came from; and the sensors' (none: exact)."""
@@ -106,6 +142,11 @@ class Identified:
     path: Path
     sensors: SensorParameters = SensorParameters()
     sensor_sources: dict[str, str] | None = None
+    # An option, read by nothing by default: the inertials and joints identified together by
+    # linear regression (``acromonk sysid --base-parameters``), with their sources.
+    inertial: ArmInertials | None = None
+    inertial_joints: JointParameters | None = None
+    inertial_sources: dict[str, str] | None = None
 
 
 def default_identified_path() -> Path:
@@ -157,7 +198,24 @@ def load_identified(path: str | Path | None = None) -> Identified:
     except UsageError as exc:
         raise UsageError(str(path), exc.problem, exc.hint) from None
     sensors, sensor_sources = _section(path, document, "sensors", SensorParameters, hint)
-    return Identified(joints, sources, path, sensors, sensor_sources)
+    inertial = inertial_joints = inertial_sources = None
+    if "inertial" in document:
+        entries = document["inertial"]
+        if not isinstance(entries, dict) or set(entries) != {"arms", "joints"}:
+            raise UsageError(str(path), "'inertial' must have 'arms' and 'joints'", hint)
+        inertial, arm_sources = _section(path, entries, "arms", ArmInertials, hint)
+        inertial_joints, joint_sources = _section(path, entries, "joints", JointParameters, hint)
+        inertial_sources = {**arm_sources, **joint_sources}
+    return Identified(
+        joints,
+        sources,
+        path,
+        sensors,
+        sensor_sources,
+        inertial,
+        inertial_joints,
+        inertial_sources,
+    )
 
 
 def _section(path: Path, document: dict, key: str, kind: type, hint: str):
@@ -176,6 +234,9 @@ def _section(path: Path, document: dict, key: str, kind: type, hint: str):
         if isinstance(entry["value"], bool) or not isinstance(entry["value"], (int, float)):
             raise UsageError(str(path), f"{key}.{name}.value {entry['value']!r} is not a number")
         values[name], sources[name] = float(entry["value"]), str(entry["source"])
+    missing = sorted(f.name for f in fields(kind) if f.name not in values and f.default is MISSING)
+    if missing:
+        raise UsageError(str(path), f"missing key {key}.{missing[0]}", hint)
     try:
         return kind(**values), sources
     except UsageError as exc:
@@ -188,9 +249,10 @@ def write_identified(
     sources: dict[str, str],
     sensors: SensorParameters | None = None,
     sensor_sources: dict[str, str] | None = None,
+    inertial: tuple[ArmInertials, JointParameters, dict[str, str]] | None = None,
 ) -> None:
-    """Store ``joints`` (and ``sensors``) with a source per value, atomically (read back by
-    ``load_identified``)."""
+    """Store ``joints`` (and ``sensors``, and the ``inertial`` option: arms, their joints,
+    the sources) with a source per value, atomically (read back by ``load_identified``)."""
     document: dict = {
         "joints": {
             name: {"value": value, "source": sources[name]}
@@ -201,6 +263,12 @@ def write_identified(
         document["sensors"] = {
             name: {"value": value, "source": (sensor_sources or {}).get(name, "")}
             for name, value in sensors.as_dict().items()
+        }
+    if inertial is not None:
+        arms, arm_joints, arm_sources = inertial
+        document["inertial"] = {
+            key: {name: {"value": value, "source": arm_sources[name]} for name, value in d.items()}
+            for key, d in (("arms", arms.as_dict()), ("joints", arm_joints.as_dict()))
         }
     with atomic_write(Path(path)) as handle:
         handle.write(

@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from acromonk_bt.errors import UsageError
+from acromonk_bt.identified import ArmInertials
 from acromonk_bt.resources import default_urdf
 
 SHOULDER_JOINT = "shoulder"
@@ -274,19 +275,28 @@ def _check_urdf(path: Path) -> None:
             raise UsageError(str(path), f"no link '{name}'", "the hook and IMU frames are links")
 
 
-def _reroot_at_hook_2(model_1: pin.Model) -> pin.Model:
-    """The chain of ``model_1`` (hanging from hook_1) hanging from hook_2 instead.
+def reroot_placements(model_1: pin.Model) -> tuple[pin.SE3, pin.SE3]:
+    """``(j2_M_A, j1_M_B)``: the frames of the chain hanging from hook_2 in those of
+    ``model_1`` (hanging from hook_1). A, the new root: at hook_2, oriented as link_2 turned
+    by pi about x; B, the new elbow frame: at the elbow, oriented as hook_1 turned by pi
+    about x. Each arm's inertia in the re-rooted model is its inertia in ``model_1`` acted
+    on by the inverse (``eval/base_parameters.py`` maps the arms' parameters so)."""
+    frame = {f.name: f for f in model_1.frames}
+    j2_M_A = pin.SE3(_FLIP_X.rotation, frame["hook_2"].placement.translation)
+    j1_M_j2 = model_1.jointPlacements[model_1.getJointId(ELBOW_JOINT)]
+    return j2_M_A, pin.SE3(_FLIP_X.rotation, j1_M_j2.translation)
 
-    New root frame A: at hook_2, oriented as link_2 turned by pi about x. New elbow frame
-    B: at the elbow, oriented as hook_1 turned by pi about x. The shoulder's placement in
-    the world is the one of the URDF, so q1 = 0 hangs downwards for either support.
+
+def _reroot_at_hook_2(model_1: pin.Model) -> pin.Model:
+    """The chain of ``model_1`` (hanging from hook_1) hanging from hook_2 instead, in the
+    frames of ``reroot_placements``. The shoulder's placement in the world is the one of
+    the URDF, so q1 = 0 hangs downwards for either support.
     """
     elbow_id = model_1.getJointId(ELBOW_JOINT)
     shoulder_id = model_1.getJointId(SHOULDER_JOINT)
     frame = {f.name: f for f in model_1.frames}
-    j2_M_A = pin.SE3(_FLIP_X.rotation, frame["hook_2"].placement.translation)
+    j2_M_A, j1_M_B = reroot_placements(model_1)
     j1_M_j2 = model_1.jointPlacements[elbow_id]
-    j1_M_B = pin.SE3(_FLIP_X.rotation, j1_M_j2.translation)
     A_M_B = j2_M_A.inverse() * j1_M_j2.inverse() * j1_M_B
 
     rerooted = pin.Model()
@@ -315,15 +325,45 @@ def _reroot_at_hook_2(model_1: pin.Model) -> pin.Model:
     return rerooted
 
 
+def arm_inertias(model_1: pin.Model, arms: ArmInertials) -> tuple[pin.Inertia, pin.Inertia]:
+    """Arm 1's (in hook_1's frame) and arm 2's (in the elbow's) inertia with the swing
+    plane's parameters from ``arms``: mass, the centre of mass's (y, z), the inertia about x.
+    Off the plane the URDF's lumped arm is kept: its centre of mass's x, and its inertia
+    about the centre of mass, whose change about x is shared equally by y and z (a change
+    of mass in the swing plane), so that the tensor stays physical."""
+    out = []
+    for body, arm in ((1, arms.arm(1)), (2, arms.arm(2))):
+        urdf = model_1.inertias[body]
+        m, hy, hz, j = arm
+        com = np.array([urdf.lever[0], hy / m, hz / m])
+        inertia = urdf.inertia.copy()
+        change = (j - m * (com[1] ** 2 + com[2] ** 2)) - inertia[0, 0]
+        inertia[0, 0] += change
+        inertia[1, 1] += 0.5 * change
+        inertia[2, 2] += 0.5 * change
+        if np.min(np.linalg.eigvalsh(inertia)) <= 0.0:
+            raise UsageError("inertial parameters", f"arm {body}'s inertia is not positive")
+        out.append(pin.Inertia(float(m), com, inertia))
+    return out[0], out[1]
+
+
 class RobotModel:
     """The AcroMonk loaded from one URDF, with pinned dynamics for either support hook.
 
     Args:
         urdf_path: the robot; defaults to the measured ``models/urdf/acromonk.urdf``.
         damping: apply the URDF's joint damping (hook on bar, elbow); off by default.
+        inertial: the arms' identified planar inertials instead of the URDF's (an option,
+            ``identified.ArmInertials``; the scene reads the same through
+            ``SceneConfig.inertial``).
     """
 
-    def __init__(self, urdf_path: str | Path | None = None, damping: bool = False) -> None:
+    def __init__(
+        self,
+        urdf_path: str | Path | None = None,
+        damping: bool = False,
+        inertial: ArmInertials | None = None,
+    ) -> None:
         self.urdf_path = Path(urdf_path) if urdf_path is not None else default_urdf()
         _check_urdf(self.urdf_path)
         try:
@@ -336,6 +376,9 @@ class RobotModel:
                 str(self.urdf_path), f"{model_1.nq} joints, expected 2", "shoulder and elbow only"
             )
         self.name = model_1.name
+        self.inertial = inertial
+        if inertial is not None:
+            model_1.inertias[1], model_1.inertias[2] = arm_inertias(model_1, inertial)
         self.damping_nms_rad = model_1.damping.copy() if damping else np.zeros(2)
         self._pinned = {
             Support.HOOK_1: PinnedModel(model_1, Support.HOOK_1, self.damping_nms_rad),

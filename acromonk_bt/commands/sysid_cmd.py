@@ -8,8 +8,10 @@ import json
 from pathlib import Path
 
 from acromonk_bt.cli import EXIT_OK
+from acromonk_bt.commands.base_parameters_cmd import run_base_parameters
 from acromonk_bt.commands.common import print_table, seed
 from acromonk_bt.errors import UsageError
+from acromonk_bt.eval.base_parameters import CUTOFF_HZ
 from acromonk_bt.eval.sysid import (
     FITTED,
     NO_INERTIAL_CORRECTION,
@@ -66,11 +68,40 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         help="also fit corrections to the URDF's inertial parameters (link 2's first moment, "
         "the support arm's gravity moment: scale and turn); reported only, not written",
     )
+    parser.add_argument(
+        "--base-parameters",
+        action="store_true",
+        help="instead: identify both arms' inertial parameters, the elbow's armature and "
+        "losses and the hook-on-bar loss by weighted least squares on inverse dynamics over "
+        "every swing of the LOGs (no replay); --write adds them as the file's 'inertial' option",
+    )
+    parser.add_argument(
+        "--cutoff-hz",
+        type=float,
+        default=CUTOFF_HZ,
+        help=f"--base-parameters: the zero-phase low-pass before differentiating ({CUTOFF_HZ:g})",
+    )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.base_parameters:
+        if args.inertial or args.scene:
+            raise UsageError(
+                "--base-parameters with --inertial/--scene",
+                "the regression replays nothing",
+                "replay its result with 'acromonk sysid' on a file it wrote",
+            )
+        for flag, folder in (
+            ("--write", args.write and args.write.parent),
+            ("--plots", args.plots),
+        ):
+            if folder is not None and not folder.is_dir():
+                raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
+        return run_base_parameters(
+            args.logs, args.hold_out, args.cutoff_hz, args.start, args.write, args.plots, args.json
+        )
     if args.population < 2 or args.generations < 1:
         raise UsageError("--population/--generations", "need at least 2 and 1")
     for flag, folder in (("--write", args.write and args.write.parent), ("--plots", args.plots)):

@@ -112,12 +112,12 @@ def interval_torques(measured_nm: np.ndarray) -> np.ndarray:
     return np.concatenate([measured_nm[1:], measured_nm[-1:]])
 
 
-def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Replay:
-    """The ``swing``-th swing of ``log`` (the first by default), from its release switch.
+def swing_span(log: RunLog, swing: int) -> np.ndarray:
+    """The tick indices of the ``swing``-th swing of ``log``, from its release switch.
 
     The swing's ticks are the log's (``state_machine_flag`` 1, or where it has a plan);
     leading ticks whose plan is all exactly 0 are the release still running (the older
-    FB_pd_1x_ log carries des 0.0 through its FR kick). The replay starts at the tick
+    FB_pd_1x_ log carries des 0.0 through its FR kick). The span starts at the tick
     before the plan starts when that tick is a release tick, at the first tick otherwise.
     """
     ticks = np.flatnonzero(log.swing == swing)
@@ -131,7 +131,14 @@ def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Rep
         )
     before = ticks[0] - 1
     start = before if before >= 0 and log.swing[before] in (-1, swing) else ticks[0]
-    span = np.arange(start, ticks[-1] + 1)
+    return np.arange(start, ticks[-1] + 1)
+
+
+def replay_of_swing(log: RunLog, swing: int = 0, name: str | None = None) -> Replay:
+    """The ``swing``-th swing of ``log`` (the first by default), from its release switch
+    (``swing_span``)."""
+    span = swing_span(log, swing)
+    start = span[0]
     x, torque = log.x[span], interval_torques(log.torque_nm[span])
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(torque))):
         raise UsageError(str(log.path), f"swing {swing} has NaN states or torques")

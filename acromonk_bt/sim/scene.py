@@ -28,7 +28,7 @@ from acromonk_bt.hooks import (
     MeshHooks,
     load_mesh_hooks,
 )
-from acromonk_bt.identified import JointParameters, shipped_joints
+from acromonk_bt.identified import ArmInertials, JointParameters, shipped_joints
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import (
     ELBOW_JOINT,
@@ -160,6 +160,10 @@ class SceneConfig:
     joints: JointParameters | None = None
     # None: the rotor is rigidly the link; else its play and compliance (a study option).
     gearbox: GearboxPlay | None = None
+    # None: the URDF's inertials; else the arms' identified ones (an option, read from
+    # ``models/identified.yaml``'s ``inertial`` section; the controllers' RobotModel takes
+    # the same as ``RobotModel(inertial=...)``).
+    inertial: ArmInertials | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.timestep_s <= 0.002:
@@ -287,7 +291,7 @@ class Scene:
         if actuator_time_constant_s < 0.0:
             raise UsageError("scene", f"actuator lag {actuator_time_constant_s} s is negative")
         self.actuator_time_constant_s = actuator_time_constant_s
-        self.robot = RobotModel(self.config.urdf_path)
+        self.robot = RobotModel(self.config.urdf_path, inertial=self.config.inertial)
         self.ladder = self.config.ladder
         self.ladder.check_span(self.robot.reach_m)
         self.spec, urdf_hook_damping = self._build_spec()
@@ -352,6 +356,8 @@ class Scene:
             elbow.damping = damping if damping.size > 1 else float(damping[0])
             elbow.armature = cfg.joints.elbow_armature_kg_m2
             elbow.frictionloss = cfg.joints.elbow_coulomb_nm
+        if cfg.inertial is not None:
+            self._set_inertials(spec)
         hook_1 = spec.body(Support.HOOK_1.value)
         spec.delete(shoulder)
         # hook_1's body frame: local y points down the arm, local z forward (URDF rpy -pi/2)
@@ -418,6 +424,23 @@ class Scene:
 
         self._add_world(spec, friction, solref)
         return spec, hook_bar_damping
+
+    def _set_inertials(self, spec: mujoco.MjSpec) -> None:
+        """Each arm's lumped inertia (``RobotModel(inertial=...)``'s) on its first body:
+        hook_1 for arm 1, link_2 for arm 2, whose fixed children (hook_2, IMU) then weigh
+        nothing."""
+        model_1 = self.robot.pinned(Support.HOOK_1).model
+        for body, name in ((1, Support.HOOK_1.value), (2, "link_2")):
+            inertia = model_1.inertias[body]
+            target = spec.body(name)
+            target.mass = float(inertia.mass)
+            target.ipos = inertia.lever.copy()
+            target.iquat = [1.0, 0.0, 0.0, 0.0]
+            i = inertia.inertia
+            target.fullinertia = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+        for name in (Support.HOOK_2.value, IMU_FRAME):
+            spec.body(name).mass = 0.0
+            spec.body(name).inertia = [0.0, 0.0, 0.0]
 
     @staticmethod
     def _add_rotor(spec: mujoco.MjSpec, gearbox: GearboxPlay) -> None:

@@ -131,3 +131,28 @@ def release_trace_figure(
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def torque_prediction_figure(
+    swings: Sequence[tuple[str, np.ndarray, np.ndarray, dict[str, np.ndarray]]], title: str
+) -> Figure:
+    """Per swing (label, time s, measured elbow torque, {model label: predicted}): the
+    measured torque against each model's inverse dynamics, one panel per swing."""
+    rows = (len(swings) + 2) // 3
+    fig = Figure(figsize=(13, 2.6 * rows + 0.6))
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(rows, 3, squeeze=False)).ravel()
+    for a, (label, time_s, measured, predicted) in zip(axes, swings, strict=False):
+        a.plot(time_s - time_s[0], measured, "k-", lw=1.2, label="measured")
+        for (name, values), style in zip(predicted.items(), ("C3-", "C0--"), strict=False):
+            rms = float(np.sqrt(np.mean((measured - values) ** 2)))
+            a.plot(time_s - time_s[0], values, style, lw=1.0, label=f"{name} (RMS {rms:.3f})")
+        a.set_title(label, fontsize=9)
+        a.set_ylabel("elbow torque N m", fontsize=8)
+        a.grid(True, lw=0.3)
+        a.legend(loc="best", fontsize=6)
+    for a in axes[len(swings) :]:
+        a.set_visible(False)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
