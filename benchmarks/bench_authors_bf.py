@@ -5,7 +5,8 @@ lands >= 95 of 100 trials. Prints landed / trials per controller, the groove's n
 approach to the target bar (median and range), and the commonest failure messages.
 
 Run: .venv/bin/python benchmarks/bench_authors_bf.py [--trials 100] [--upstream DIR]
-     [--urdf-joints] [--hand-made-hooks]
+     [--urdf-joints] [--hand-made-hooks] [--base-parameters] [--start release|plan|robot]
+     [--no-noise]
 (one process: about 1 s per trial on this machine).
 """
 
@@ -23,9 +24,15 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from acromonk_bt.eval.authors_bf import CONTROLLERS, fly_authors_bf  # noqa: E402
+from acromonk_bt.eval.authors_bf import CONTROLLERS, PLAN, fly_authors_bf  # noqa: E402
 from acromonk_bt.hooks import HookGeometry  # noqa: E402
+from acromonk_bt.identified import load_identified  # noqa: E402
+from acromonk_bt.model import RobotModel  # noqa: E402
 from acromonk_bt.sim.scene import SceneConfig  # noqa: E402
+from acromonk_bt.trajectory import Trajectory  # noqa: E402
+
+# The robot's 16 logged states at the BR switch, mean (docs/fidelity.md, Test 2), as logged.
+ROBOT_BR_SWITCH_MEAN = np.array([-0.586, -1.947, -0.502, 1.430])
 
 TARGET = 0.95  # issue 15: >= 95 of 100
 
@@ -38,6 +45,22 @@ def main() -> int:
     )
     parser.add_argument("--urdf-joints", action="store_true", help="the URDF's joints instead")
     parser.add_argument("--hand-made-hooks", action="store_true", help="the old capsule chain")
+    parser.add_argument(
+        "--base-parameters",
+        action="store_true",
+        help="the identified file's 'inertial' option (arms and joints) in the scene, the "
+        "controllers and the EKF",
+    )
+    parser.add_argument(
+        "--start",
+        choices=("release", "plan", "robot"),
+        default="release",
+        help="the mean start: the scene's release (default), the plan's x0, or the robot's "
+        "mean logged BR switch state (encoder zero removed)",
+    )
+    parser.add_argument(
+        "--no-noise", action="store_true", help="no start spread and no sensor noise"
+    )
     args = parser.parse_args()
     if not (args.upstream / "trajectories" / "closed_loop").is_dir():
         print(f"{args.upstream}: no trajectories/closed_loop (give --upstream)", file=sys.stderr)
@@ -47,13 +70,37 @@ def main() -> int:
         scene = replace(scene, joints=None)
     if args.hand_made_hooks:
         scene = replace(scene, hook=HookGeometry(), contact=SceneConfig().contact)
+    robot = RobotModel()
+    if args.base_parameters:
+        identified = load_identified()
+        if identified.inertial is None:
+            print("models/identified.yaml has no 'inertial' option", file=sys.stderr)
+            return 2
+        joints = identified.inertial_joints if not args.urdf_joints else None
+        scene = replace(scene, inertial=identified.inertial, joints=joints)
+        robot = RobotModel(inertial=identified.inertial)
+    start = {
+        "release": None,
+        "plan": Trajectory.from_upstream_csv(args.upstream / PLAN).x[0],
+        "robot": load_identified().sensors.true(ROBOT_BR_SWITCH_MEAN),
+    }[args.start]
+    noise = {"sensor_std": 0.0, "start_std": np.zeros(4)} if args.no_noise else {}
     began = time.perf_counter()
-    landings = fly_authors_bf(args.upstream, seeds=range(args.trials), scene=scene)
+    landings = fly_authors_bf(
+        args.upstream,
+        seeds=range(args.trials),
+        scene=scene,
+        robot=robot,
+        start=start,
+        **noise,
+    )
     wall_s = time.perf_counter() - began
     print(
         f"authors' BF plan, {args.trials} trials per controller, scene: "
         f"{'URDF' if args.urdf_joints else 'identified'} joints, "
-        f"{'hand-made' if args.hand_made_hooks else 'mesh'} hooks ({wall_s:.0f} s)"
+        f"{'hand-made' if args.hand_made_hooks else 'mesh'} hooks, "
+        f"{'identified' if args.base_parameters else 'URDF'} inertials, from the "
+        f"{args.start}{', no noise' if args.no_noise else ''} ({wall_s:.0f} s)"
     )
     print(f"{'controller':15s} {'landed':>8s}  target  nearest approach mm (median, min-max)")
     for controller in CONTROLLERS:

@@ -140,11 +140,13 @@ class _Watched(SimBackend):
         self.closest_m = min(self.closest_m, distance)
 
 
-def _start(backend: SimBackend, mean: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """The release mean plus N(0, sigma_BR0), drawn again while it sinks the swing hook
-    into the bar behind."""
+def _start(
+    backend: SimBackend, mean: np.ndarray, rng: np.random.Generator, std: np.ndarray
+) -> np.ndarray:
+    """The release mean plus N(0, ``std``) (sigma_BR0), drawn again while it sinks the
+    swing hook into the bar behind."""
     for _ in range(100):
-        x0 = mean + rng.normal(0.0, SIGMA_BR0)
+        x0 = mean + rng.normal(0.0, std)
         backend.reset(InitialCondition(fixed_point=None, x=tuple(x0), support_bar=SUPPORT_BAR))
         data = backend.data
         if all(data.contact[i].dist > -MAX_START_DEPTH_M for i in range(data.ncon)):
@@ -159,12 +161,22 @@ def fly_authors_bf(
     scene: SceneConfig | None = None,
     sensor_std: float = SENSOR_NOISE_STD,
     release_seeds: range = range(5),
+    robot: RobotModel | None = None,
+    start: np.ndarray | None = None,
+    start_std: np.ndarray = SIGMA_BR0,
 ) -> list[Landing]:
     """Every (controller, seed) trial; common random numbers: each controller meets the
-    same starts and sensor noise."""
+    same starts and sensor noise. ``robot``: the controllers' and the EKF's model (give
+    the scene's inertials to both); ``start``: the mean start instead of the scene's
+    release, drawn with ``start_std`` (0: exactly)."""
     register_authors_controllers(upstream_dir)
     base = scene if scene is not None else SceneConfig()
-    mean = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, seeds=release_seeds, scene=base)
+    robot = robot if robot is not None else RobotModel()
+    mean = (
+        release_state(robot, 0.34, 0.34, Support.HOOK_1, seeds=release_seeds, scene=base)
+        if start is None
+        else np.asarray(start, dtype=float)
+    )
     plan = Trajectory.from_upstream_csv(upstream_dir / PLAN)
     noise = ChannelNoise(std=sensor_std)
     sensors = SensorConfig(
@@ -176,12 +188,14 @@ def fly_authors_bf(
         template = str(Path(folder) / "BF.{support}.csv")
         for seed in seeds:
             config = SimConfig(scene=replace(base, ladder=LADDER), sensors=sensors, seed=seed)
-            x0 = _start(SimBackend(config), mean, np.random.default_rng(seed))
+            x0 = _start(SimBackend(config), mean, np.random.default_rng(seed), start_std)
             for controller in controllers:
                 backend = _Watched(config)
                 mission = _mission(template, controller, x0)
-                estimator = ImuEncoderEkf(RobotModel(damping=True))
-                runner = Runner(mission, backend, estimator, RobotModel())
+                estimator = ImuEncoderEkf(
+                    RobotModel(robot.urdf_path, damping=True, inertial=robot.inertial)
+                )
+                runner = Runner(mission, backend, estimator, robot)
                 result = runner.run(seed=seed)
                 start = tuple(x0.tolist())
                 results.append(

@@ -181,6 +181,24 @@ def _to_pinned(x_logged: np.ndarray, support: Support, sensors: SensorParameters
     return out
 
 
+def smoothed(
+    time_s: np.ndarray, x: np.ndarray, torque_nm: np.ndarray, cutoff_hz: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """On a uniform grid at the median sample period: the states (n, 4) and the torque,
+    each interval carrying the torque measured at its end (``interval_torques``),
+    low-passed by a zero-phase Butterworth filter at ``cutoff_hz``, and ddq (n, 2) the
+    filtered rates' derivative. Returns (grid, x, ddq, torque)."""
+    dt = float(np.median(np.diff(time_s)))
+    grid = np.arange(time_s[0], time_s[-1], dt)
+    raw = np.column_stack([np.interp(grid, time_s, x[:, i]) for i in range(4)])
+    held = np.clip(np.searchsorted(time_s, grid, side="right") - 1, 0, time_s.size - 1)
+    torque = interval_torques(np.nan_to_num(torque_nm))[held]
+    sos = butter(FILTER_ORDER, cutoff_hz, fs=1.0 / dt, output="sos")
+    filtered = sosfiltfilt(sos, np.nan_to_num(raw), axis=0)
+    ddq = np.gradient(filtered[:, 2:], dt, axis=0)
+    return grid, filtered, ddq, sosfiltfilt(sos, torque)
+
+
 def swings_of(
     log: RunLog,
     sensors: SensorParameters,
@@ -195,14 +213,7 @@ def swings_of(
         raise UsageError(
             str(log.path), f"cut-off {cutoff_hz} Hz", f"give 0 < f < {0.8 * nyquist_hz:.0f} Hz"
         )
-    grid = np.arange(log.time_s[0], log.time_s[-1], dt)
-    raw = np.column_stack([np.interp(grid, log.time_s, log.x[:, i]) for i in range(4)])
-    held = np.clip(np.searchsorted(log.time_s, grid, side="right") - 1, 0, log.time_s.size - 1)
-    torque = interval_torques(np.nan_to_num(log.torque_nm))[held]
-    sos = butter(FILTER_ORDER, cutoff_hz, fs=1.0 / dt, output="sos")
-    x = sosfiltfilt(sos, np.nan_to_num(raw), axis=0)
-    ddq = np.gradient(x[:, 2:], dt, axis=0)
-    u = sosfiltfilt(sos, torque)
+    grid, x, ddq, u = smoothed(log.time_s, log.x, log.torque_nm, cutoff_hz)
     out = []
     for swing in range(log.n_swings):
         try:

@@ -440,6 +440,7 @@ class Scene:
             target.fullinertia = [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
         for name in (Support.HOOK_2.value, IMU_FRAME):
             spec.body(name).mass = 0.0
+            spec.body(name).fullinertia = [math.nan] * 6  # unset: the diagonal one below
             spec.body(name).inertia = [0.0, 0.0, 0.0]
 
     @staticmethod
