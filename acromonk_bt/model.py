@@ -329,8 +329,8 @@ def arm_inertias(model_1: pin.Model, arms: ArmInertials) -> tuple[pin.Inertia, p
     """Arm 1's (in hook_1's frame) and arm 2's (in the elbow's) inertia with the swing
     plane's parameters from ``arms``: mass, the centre of mass's (y, z), the inertia about x.
     Off the plane the URDF's lumped arm is kept: its centre of mass's x, and its inertia
-    about the centre of mass, whose change about x is shared equally by y and z (a change
-    of mass in the swing plane), so that the tensor stays physical."""
+    about the centre of mass, whose increase about x is shared equally by y and z (mass
+    added in the swing plane), so that the tensor stays physical."""
     out = []
     for body, arm in ((1, arms.arm(1)), (2, arms.arm(2))):
         urdf = model_1.inertias[body]
@@ -339,8 +339,9 @@ def arm_inertias(model_1: pin.Model, arms: ArmInertials) -> tuple[pin.Inertia, p
         inertia = urdf.inertia.copy()
         change = (j - m * (com[1] ** 2 + com[2] ** 2)) - inertia[0, 0]
         inertia[0, 0] += change
-        inertia[1, 1] += 0.5 * change
-        inertia[2, 2] += 0.5 * change
+        if change > 0.0:  # less about x needs no more about y and z
+            inertia[1, 1] += 0.5 * change
+            inertia[2, 2] += 0.5 * change
         if np.min(np.linalg.eigvalsh(inertia)) <= 0.0:
             raise UsageError("inertial parameters", f"arm {body}'s inertia is not positive")
         out.append(pin.Inertia(float(m), com, inertia))

@@ -4,6 +4,7 @@ simulated swings, and on the robot's logs it predicts held-out torques better th
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from acromonk_bt.cli import main
 from acromonk_bt.eval import base_parameters as bp
 from acromonk_bt.identified import ArmInertials, load_identified
 from acromonk_bt.model import RobotModel, Support
@@ -185,3 +187,34 @@ def test_the_identified_parameters_predict_held_out_torques_better_than_the_urdf
         assert abs(a.energy_change_j - a.work_less_losses_j) < abs(
             b.energy_change_j - b.work_less_losses_j
         )
+
+
+def test_the_cli_reports_writes_and_plots(upstream_dir, tmp_path, capsys):
+    """``acromonk sysid --base-parameters``: JSON with the URDF beside the fit and both
+    standard errors, the option written beside the start file's joints, the torque figure."""
+    hw = upstream_dir / "hardware"
+    out = tmp_path / "identified.yaml"
+    args = ["sysid", "--base-parameters", str(hw / "BF_pd_5x.csv")]
+    args += ["--hold-out", str(hw / "BF_tvlqr_1x.csv"), "--json"]
+    assert main([*args, "--write", str(out), "--plots", str(tmp_path)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert len(result["fitted_swings"]) == 5 and result["held_out_swings"] == ["BF_tvlqr_1x#1"]
+    armature = result["parameters"]["elbow_armature_kg_m2"]
+    assert armature["urdf"] == 0.0 and armature["formal_se"] > 0 and armature["jackknife_se"] > 0
+    stored = load_identified(out)
+    assert stored.joints == load_identified().joints  # the default joints are kept
+    assert stored.inertial.arm1_moment_y_kg_m == pytest.approx(
+        result["parameters"]["arm1_moment_y_kg_m"]["fit"]
+    )
+    assert stored.inertial_joints.elbow_torque_scale == pytest.approx(result["torque_scale"])
+    assert (tmp_path / "base_parameters_torque.png").stat().st_size > 10_000
+
+
+def test_bad_input_is_a_one_line_error(tmp_path, capsys):
+    log = tmp_path / "log.csv"
+    log.write_text("meas_time,x\n0,1\n", encoding="utf-8")
+    assert main(["sysid", "--base-parameters", str(tmp_path / "absent.csv")]) == 2
+    assert main(["sysid", "--base-parameters", str(log)]) == 2
+    assert main(["sysid", "--base-parameters", str(log), "--scene"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 3 and "absent.csv" in err and "--scene" in err

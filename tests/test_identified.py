@@ -8,6 +8,7 @@ import pytest
 from acromonk_bt.cli import main
 from acromonk_bt.errors import UsageError
 from acromonk_bt.identified import (
+    ArmInertials,
     JointParameters,
     SensorParameters,
     load_identified,
@@ -73,6 +74,8 @@ def test_a_missing_key_keeps_the_urdf_value_and_says_so(tmp_path):
             "joints: {}\nsensors:\n  elbow_encoder_offset_rad: {value: 2, source: x}\n",
             "elbow_encoder_offset_rad = 2.0",
         ),
+        ("joints: {}\ninertial: {arms: {}}\n", "'inertial' must have 'arms' and 'joints'"),
+        ("joints: {}\ninertial: {arms: {}, joints: {}}\n", "missing key arms.arm1_inertia_kg_m2"),
     ],
 )
 def test_bad_files_are_one_line_errors_naming_the_key(tmp_path, text, message):
@@ -88,3 +91,22 @@ def test_bench_refuses_a_bad_parameter_file_with_exit_2(tmp_path, capsys):
     path.write_text("joints:\n  nope: {value: 1, source: x}\n", encoding="utf-8")
     assert main(["bench", "--scene-params", str(path), "--scenarios", "nominal_bf"]) == 2
     assert "unknown key joints.nope" in capsys.readouterr().err
+
+
+def test_the_shipped_inertial_option_is_physical_and_says_where_it_comes_from():
+    """The regression's arms and joints (an option beside the default joints): each value
+    names its fit, the total mass is the URDF's (the scale's choice), the armature is the
+    qdd100's size."""
+    shipped = load_identified()
+    assert shipped.inertial is not None and shipped.inertial_joints is not None
+    for name, source in shipped.inertial_sources.items():
+        assert "base-parameters" in source, name
+    total = shipped.inertial.arm1_mass_kg + shipped.inertial.arm2_mass_kg
+    assert total == pytest.approx(1.673, abs=0.001)
+    assert 0.003 < shipped.inertial_joints.elbow_armature_kg_m2 < 0.01
+
+
+def test_an_unphysical_arm_is_refused_in_one_line(tmp_path):
+    """J m < |m c|^2 is an inertia about the centre of mass below zero."""
+    with pytest.raises(UsageError, match="J m >= "):
+        ArmInertials(1.0, 0.3, 0.0, 0.05, 0.6, 0.08, 0.0, 0.014)
