@@ -16,6 +16,7 @@ from acromonk_bt.cli import main
 from acromonk_bt.eval import base_parameters as bp
 from acromonk_bt.identified import ArmInertials, load_identified
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.resources import default_urdf
 from acromonk_bt.sim.scene import Scene, SceneConfig
 
 LOGS_FIT = ("BF_pd_5x", "ZB_pd_1x", "FB_pd_1x_")
@@ -27,10 +28,26 @@ def regressor() -> bp.Regressor:
     return bp.Regressor(RobotModel(damping=True))
 
 
+@pytest.fixture(scope="module")
+def lopsided_urdf(tmp_path_factory) -> Path:
+    """The robot with hook_2 mounted 20 mm nearer the elbow and 5 mm off the line: the
+    re-rooted chain's frames then differ from hook_1's (the measured robot is symmetric)."""
+    text = default_urdf().read_text(encoding="utf-8")
+    mount = '<origin xyz="-0.0221 0.31401 -0.02" rpy="0 0 0"/>'
+    assert text.count(mount) == 1
+    path = tmp_path_factory.mktemp("urdf") / "lopsided.urdf"
+    path.write_text(text.replace(mount, '<origin xyz="-0.0221 0.29401 -0.025" rpy="0 0 0"/>'))
+    return path
+
+
 @pytest.mark.parametrize("support", list(Support))
-def test_the_regressor_is_the_pinned_model_s_inverse_dynamics(regressor, support):
+@pytest.mark.parametrize("robot", ["measured", "lopsided"])
+def test_the_regressor_is_the_pinned_model_s_inverse_dynamics(support, robot, lopsided_urdf):
     """Y theta_URDF = PinnedModel.inverse_dynamics (RNEA with the URDF's dampings) to 1e-9
-    N m on random states, from either hook: the regression and the models share conventions."""
+    N m on random states, from either hook, also for a robot whose hooks differ: the
+    regression and the models share conventions."""
+    model = RobotModel(lopsided_urdf if robot == "lopsided" else None, damping=True)
+    regressor = bp.Regressor(model)
     rng = np.random.default_rng(3)
     q, dq, ddq = (
         rng.uniform(-3, 3, (30, 2)),
@@ -38,7 +55,7 @@ def test_the_regressor_is_the_pinned_model_s_inverse_dynamics(regressor, support
         rng.uniform(-30, 30, (30, 2)),
     )
     theta = regressor.urdf_theta()
-    pinned = RobotModel(damping=True).pinned(support)
+    pinned = model.pinned(support)
     expected = np.array([pinned.inverse_dynamics(*row) for row in zip(q, dq, ddq, strict=True)])
     assert np.max(np.abs(regressor.rows(support, q, dq, ddq) @ theta - expected)) < 1e-9
     energy = np.array([pinned.total_energy(np.r_[a, b]) for a, b in zip(q, dq, strict=True)])

@@ -81,11 +81,8 @@ class Regressor:
         self.robot = robot
         model_1 = robot.pinned(Support.HOOK_1).model
         j2_M_A, j1_M_B = reroot_placements(model_1)
-        # hanging from hook_2, body 1 is arm 2 in A and body 2 is arm 1 in B
-        self._maps = {
-            Support.HOOK_1: (np.eye(4), np.eye(4)),
-            Support.HOOK_2: (planar_map(j1_M_B.inverse()), planar_map(j2_M_A.inverse())),
-        }
+        # hanging from hook_2, body 1 is arm 2 moved to A and body 2 is arm 1 moved to B
+        self._hook_2_maps = (planar_map(j2_M_A.inverse()), planar_map(j1_M_B.inverse()))
         self._data = {s: robot.pinned(s).model.createData() for s in Support}
 
     def urdf_theta(self, damping: np.ndarray | None = None) -> np.ndarray:
@@ -105,16 +102,11 @@ class Regressor:
         """Y for samples (n, 2) each: (n, 2, len(PARAMETERS))."""
         support = Support(support)
         model, data = self.robot.pinned(support).model, self._data[support]
-        to_arm_1, to_arm_2 = self._maps[support]  # body 1's / body 2's parameters of theta
         n = len(q)
         out = np.zeros((n, 2, len(PARAMETERS)))
         for k in range(n):
             y = pin.computeJointTorqueRegressor(model, data, q[k], dq[k], ddq[k])
-            body_1, body_2 = y[:, _PLANAR], y[:, [10 + i for i in _PLANAR]]
-            if support is Support.HOOK_1:
-                out[k, :, 0:4], out[k, :, 4:8] = body_1, body_2
-            else:
-                out[k, :, 4:8], out[k, :, 0:4] = body_1 @ to_arm_1, body_2 @ to_arm_2
+            out[k] = self._arms(support, y[:, _PLANAR], y[:, [10 + i for i in _PLANAR]])
         out[:, 1, 8] = ddq[:, 1]
         out[:, 0, 9] = dq[:, 0]
         out[:, 1, 10] = dq[:, 1]
@@ -126,25 +118,31 @@ class Regressor:
         is ``energy @ theta`` (the armature's 1/2 I dq2^2 included; the losses' columns 0)."""
         support = Support(support)
         model, data = self.robot.pinned(support).model, self._data[support]
-        to_arm_1, to_arm_2 = self._maps[support]
         out = np.zeros((len(q), len(PARAMETERS)))
         for k in range(len(q)):
             e = pin.computeKineticEnergyRegressor(model, data, q[k], dq[k])
             e = e + pin.computePotentialEnergyRegressor(model, data, q[k])
-            body_1, body_2 = e[_PLANAR], e[[10 + i for i in _PLANAR]]
-            if support is Support.HOOK_1:
-                out[k, 0:4], out[k, 4:8] = body_1, body_2
-            else:
-                out[k, 4:8], out[k, 0:4] = body_1 @ to_arm_1, body_2 @ to_arm_2
+            out[k] = self._arms(support, e[None, _PLANAR], e[None, [10 + i for i in _PLANAR]])[0]
         out[:, 8] = 0.5 * dq[:, 1] ** 2
+        return out
+
+    def _arms(self, support: Support, body_1: np.ndarray, body_2: np.ndarray) -> np.ndarray:
+        """Columns (rows, len(PARAMETERS)) of theta from those of the pinned model's two
+        bodies' planar parameters (rows, 4) each; the losses' columns left 0."""
+        out = np.zeros((body_1.shape[0], len(PARAMETERS)))
+        if support is Support.HOOK_1:
+            out[:, 0:4], out[:, 4:8] = body_1, body_2
+        else:
+            from_arm_2, from_arm_1 = self._hook_2_maps
+            out[:, 4:8], out[:, 0:4] = body_1 @ from_arm_2, body_2 @ from_arm_1
         return out
 
 
 @dataclass(frozen=True, eq=False)
 class SwingData:
     """One swing's filtered samples on a uniform grid, in the pinned convention of its
-    support, true angles (encoder zero removed): q, dq, ddq (n, 2), the motor's torque
-    (n,) on the elbow, and the unfiltered state at the swing's ends (for the energy)."""
+    support, true angles (encoder zero removed): q, dq, ddq (n, 2) and the motor's torque
+    (n,) on the elbow."""
 
     log: str
     swing: int
@@ -329,10 +327,6 @@ class Fit:
     swings: tuple[str, ...]
     constrained: bool
     correlation_samples: float  # samples per independent residual (inflates formal_se)
-
-    def scaled(self, factor: float) -> np.ndarray:
-        """theta for the torque scale ``factor`` (every parameter scales with it)."""
-        return self.theta * factor
 
 
 def _correlation_samples(residual: np.ndarray) -> float:
