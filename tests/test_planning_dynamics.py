@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from adam.casadi import KinDynComputations
 
+from acromonk_bt.identified import load_identified
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.dynamics import symbolic_dynamics, urdf_from_pinned
 
@@ -16,10 +17,14 @@ def _random_states(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return x, rng.uniform(-3.0, 3.0, n)
 
 
+@pytest.mark.parametrize("inertial", [False, True])
 @pytest.mark.parametrize("damping", [False, True])
 @pytest.mark.parametrize("support", list(Support))
-def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool):
-    robot = RobotModel(damping=damping)
+def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool, inertial: bool):
+    """Also with the identified inertials (the option the scene and the controllers read):
+    the planner plans for the same robot."""
+    arms = load_identified().inertial if inertial else None
+    robot = RobotModel(damping=damping, inertial=arms)
     pinned = robot.pinned(support)
     sym = symbolic_dynamics(robot, support)
     x, u = _random_states(40, seed=7)
@@ -30,9 +35,10 @@ def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool):
         np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-9)
 
 
+@pytest.mark.parametrize("inertial", [False, True])
 @pytest.mark.parametrize("support", list(Support))
-def test_swing_hook_kinematics_equal_pinocchio(support: Support):
-    robot = RobotModel()
+def test_swing_hook_kinematics_equal_pinocchio(support: Support, inertial: bool):
+    robot = RobotModel(inertial=load_identified().inertial if inertial else None)
     pinned = robot.pinned(support)
     sym = symbolic_dynamics(robot, support)
     x, _ = _random_states(40, seed=3)

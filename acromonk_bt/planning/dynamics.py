@@ -43,7 +43,8 @@ def urdf_from_pinned(model: pin.Model) -> str:
     """A URDF string of a two-revolute-joint Pinocchio chain, its operational frames as links.
 
     Each joint's body becomes a link carrying that joint's (lumped) inertia; every
-    OP_FRAME becomes a massless link on a fixed joint, so adam can do kinematics on it.
+    operational or body frame (a URDF's links) becomes a massless link on a fixed joint, so
+    adam can do kinematics on it.
     """
     if model.njoints != 3:
         raise ValueError(f"expected a two-joint chain, got {model.njoints - 1} joints")
@@ -64,7 +65,7 @@ def urdf_from_pinned(model: pin.Model) -> str:
         )
         parts.append(f'<link name="{body[joint_id]}">{_inertial(model.inertias[joint_id])}</link>')
     for frame in model.frames:
-        if frame.type != pin.FrameType.OP_FRAME:
+        if frame.type not in (pin.FrameType.OP_FRAME, pin.FrameType.BODY) or not frame.parentJoint:
             continue
         parts.append(
             f'<joint name="{frame.name}_mount" type="fixed">{_origin(frame.placement)}'
@@ -89,10 +90,11 @@ class SymbolicDynamics:
 
 
 def symbolic_dynamics(robot: RobotModel, support: Support) -> SymbolicDynamics:
-    """Build f(x, u) and the swing hook's forward kinematics for ``support`` from the URDF."""
+    """Build f(x, u) and the swing hook's forward kinematics for ``support`` from the URDF
+    (from the Pinocchio model when it is re-rooted or carries identified inertials)."""
     support = Support(support)
     pinned: PinnedModel = robot.pinned(support)
-    if support is Support.HOOK_1:
+    if support is Support.HOOK_1 and robot.inertial is None:
         urdf = robot.urdf_path.read_text()
     else:
         urdf = urdf_from_pinned(pinned.model)
