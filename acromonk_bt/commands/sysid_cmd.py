@@ -73,7 +73,8 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         action="store_true",
         help="instead: identify both arms' inertial parameters, the elbow's armature and "
         "losses and the hook-on-bar loss by weighted least squares on inverse dynamics over "
-        "every swing of the LOGs (no replay); --write adds them as the file's 'inertial' option",
+        "every swing of the LOGs (no replay); --write adds them as the 'inertial' option of "
+        "the --start file (the shipped one by default)",
     )
     parser.add_argument(
         "--cutoff-hz",
