@@ -36,11 +36,12 @@ inertial:
   arms:
     arm1_mass_kg:
       value: 1.0419
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.11, leave-one-swing-out 0.17'
+      source: 'the URDF''s total mass (weighed, the scale''s choice) less arm 2''s; the SEs are the fitted
+        total mass''s, 0.11 / 0.17; fitted by acromonk sysid --base-parameters (weighted least squares
+        on inverse dynamics, 8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4,
+        BF_pd_5x#5, ZB_pd_1x#1, FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error
+        N m: BF_pd_5x#1 0.115, BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144,
+        ZB_pd_1x#1 0.070, FB_pd_1x_#1 0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079'
     arm1_moment_y_kg_m:
       value: 0.22563512297000474
       source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,

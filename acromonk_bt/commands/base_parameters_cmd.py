@@ -95,6 +95,11 @@ def run_base_parameters(
             + text
         )
         sources["elbow_torque_scale"] += "; the URDF's total mass (weighed) fixes the scale"
+        sources["arm1_mass_kg"] = (
+            "the URDF's total mass (weighed, the scale's choice) less arm 2's; the SEs are the "
+            f"fitted total mass's, {se['arm1_mass_kg'][0]:.2g} / {se['arm1_mass_kg'][1]:.2g}; "
+            + text
+        )
         write_identified(
             write,
             kept.joints,
