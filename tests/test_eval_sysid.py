@@ -193,6 +193,7 @@ def test_sysid_cli_fits_validates_writes_and_plots(upstream_dir, tmp_path, capsy
     assert result["fitted_logs"] == ["BF_pd_5x"] and result["held_out_logs"] == ["BF_tvlqr_1x"]
     stored = load_identified(out)
     assert stored.joints == JointParameters(**result["after"])
+    assert stored.inertial == load_identified().inertial  # the option is kept
     assert "BF_pd_5x" in stored.sources["elbow_armature_kg_m2"]
     assert (tmp_path / "sysid_BF_tvlqr_1x.png").stat().st_size > 10_000
     fitted = result["errors_after"]["BF_pd_5x"]["rms_pos_rad"]

@@ -125,10 +125,21 @@ def run(args: argparse.Namespace) -> int:
     )
     everything = fit_on + held_out
     if args.write is not None:
-        # the sensors are not fitted here: kept as the start file (or the shipped one) has them
+        # the sensors and the inertial option are not fitted here: kept as the start file (or
+        # the shipped one) has them
         kept = load_identified(args.start)
+        option = (
+            (kept.inertial, kept.inertial_joints, kept.inertial_sources)
+            if kept.inertial is not None
+            else None
+        )
         write_identified(
-            args.write, result.after, _sources(result), kept.sensors, kept.sensor_sources
+            args.write,
+            result.after,
+            _sources(result),
+            kept.sensors,
+            kept.sensor_sources,
+            inertial=option,
         )
     if args.plots is not None:
         _write_plots(args.plots, everything, result)
