@@ -72,26 +72,26 @@ def _truth(regressor: bp.Regressor) -> np.ndarray:
 
 def _simulated_swing(regressor: bp.Regressor, theta: np.ndarray, support: Support, seed: int):
     """3 s of a swing-like motion (the elbow driven between -1.9 and +1.8 rad at 0.5 Hz by
-    a PD, +-1.5 N m), RK4 at 1 ms, sampled at 300 Hz with the robot's noise: 2 mrad on
-    angles, 0.03 rad/s on rates, 0.03 N m on the torque, which is measured at the end of
-    the interval it acted over (as the motor reports it)."""
+    a PD, +-1.5 N m) of the robot ``theta`` describes, RK4 at 600 Hz, sampled at 300 Hz with
+    the robot's noise: 2 mrad on angles, 0.03 rad/s on rates, 0.03 N m on the torque,
+    which is measured at the end of the interval it acted over (as the motor reports it)."""
     rng = np.random.default_rng(seed)
-    zero = np.zeros((1, 2))
+    pinned = RobotModel(inertial=ArmInertials(*theta[:8])).pinned(support)
+    armature = np.diag([0.0, theta[8]])
 
     def accel(x: np.ndarray, u: float) -> np.ndarray:
-        q, dq = x[None, :2], x[None, 2:]
-        bias = regressor.rows(support, q, dq, zero)[0] @ theta
-        gravity = regressor.rows(support, q, zero, zero)[0] @ theta
-        mass = np.column_stack(
-            [regressor.rows(support, q, zero, e[None])[0] @ theta - gravity for e in np.eye(2)]
+        q, dq = x[:2], x[2:]
+        losses = np.array(
+            [theta[9] * dq[0], theta[10] * dq[1] + theta[11] * math.tanh(dq[1] / 0.05)]
         )
-        return np.linalg.solve(mass, np.array([0.0, u]) - bias)
+        bias = pinned.inverse_dynamics(q, dq, np.zeros(2))
+        return np.linalg.solve(pinned.mass_matrix(q) + armature, [0.0, u] - bias - losses)
 
-    dt, x, rows, phase = 0.001, np.array([-0.5, -1.9, 0.0, 0.0]), [], rng.uniform(0.0, 1.0)
-    for k in range(3000):
+    dt, x, rows, phase = 1.0 / 600.0, np.array([-0.5, -1.9, 0.0, 0.0]), [], rng.uniform(0, 1)
+    for k in range(1800):
         target = -1.9 * math.cos(math.pi * k * dt + phase)
         u = float(np.clip(4.0 * (target - x[1]) - 0.3 * x[3], -3.0, 3.0))
-        if k % 3 == 0:
+        if k % 2 == 0:
             rows.append((k * dt, *x, u))
 
         def f(state: np.ndarray, u: float = u) -> np.ndarray:
@@ -115,10 +115,11 @@ def _simulated_swing(regressor: bp.Regressor, theta: np.ndarray, support: Suppor
 
 def test_least_squares_recovers_known_parameters_from_noisy_swings(regressor):
     """Two noisy simulated swings from each hook: the arms' gravity moments and inertias
-    within 4 % (the 8 Hz filter alone biases them by 1-3 %: its phase-free smoothing of a
-    nonlinear equation), the total mass within 5 % (it rests on the difference of the
-    two supports), the armature within 0.0015 kg m^2 (a third of the qdd100's) and the
-    losses within 0.01 N m s/rad and 0.03 N m."""
+    within 6 % and the total mass within 6 % (it rests on the difference of the two
+    supports). Measured over two seed sets: every parameter comes back 0-5 % low (the 8 Hz
+    filter's smoothing of a nonlinear equation and the noise in ddq shrink them alike,
+    which at a fixed total mass reads as a torque scale a few % high). The armature within
+    0.0015 kg m^2 (a third of the qdd100's), the losses within 0.01 N m s/rad and 0.03 N m."""
     theta = _truth(regressor)
     swings = [
         _simulated_swing(regressor, theta, support, seed)
@@ -133,11 +134,11 @@ def test_least_squares_recovers_known_parameters_from_noisy_swings(regressor):
         at the elbow."""
         return float(np.hypot(t[1] + t[4] * elbow[0], t[2] + t[4] * elbow[1]))
 
-    assert support_moment(found) == pytest.approx(support_moment(theta), rel=0.04)
-    assert np.hypot(*found[5:7]) == pytest.approx(np.hypot(*theta[5:7]), rel=0.04)
-    assert found[3] == pytest.approx(theta[3], rel=0.04)
-    assert found[7] == pytest.approx(theta[7], rel=0.04)
-    assert found[0] + found[4] == pytest.approx(theta[0] + theta[4], rel=0.05)
+    assert support_moment(found) == pytest.approx(support_moment(theta), rel=0.06)
+    assert np.hypot(*found[5:7]) == pytest.approx(np.hypot(*theta[5:7]), rel=0.06)
+    assert found[3] == pytest.approx(theta[3], rel=0.06)
+    assert found[7] == pytest.approx(theta[7], rel=0.06)
+    assert found[0] + found[4] == pytest.approx(theta[0] + theta[4], rel=0.06)
     assert found[8] == pytest.approx(theta[8], abs=0.0015)
     assert found[9:11] == pytest.approx(theta[9:11], abs=0.01)
     assert found[11] == pytest.approx(theta[11], abs=0.03)

@@ -17,14 +17,10 @@ def _random_states(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return x, rng.uniform(-3.0, 3.0, n)
 
 
-@pytest.mark.parametrize("inertial", [False, True])
 @pytest.mark.parametrize("damping", [False, True])
 @pytest.mark.parametrize("support", list(Support))
-def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool, inertial: bool):
-    """Also with the identified inertials (the option the scene and the controllers read):
-    the planner plans for the same robot."""
-    arms = load_identified().inertial if inertial else None
-    robot = RobotModel(damping=damping, inertial=arms)
+def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool):
+    robot = RobotModel(damping=damping)
     pinned = robot.pinned(support)
     sym = symbolic_dynamics(robot, support)
     x, u = _random_states(40, seed=7)
@@ -35,10 +31,23 @@ def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool, inertial
         np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-9)
 
 
-@pytest.mark.parametrize("inertial", [False, True])
 @pytest.mark.parametrize("support", list(Support))
-def test_swing_hook_kinematics_equal_pinocchio(support: Support, inertial: bool):
-    robot = RobotModel(inertial=load_identified().inertial if inertial else None)
+def test_adam_dynamics_follow_the_identified_inertials(support: Support):
+    """With the identified inertials (the option the scene and the controllers read) the
+    planner plans for the same robot: adam = Pinocchio, and not the URDF's robot."""
+    robot = RobotModel(damping=True, inertial=load_identified().inertial)
+    pinned = robot.pinned(support)
+    sym = symbolic_dynamics(robot, support)
+    x, u = _random_states(10, seed=5)
+    for xi, ui in zip(x, u, strict=True):
+        np.testing.assert_allclose(np.asarray(sym.f(xi, ui)).ravel(), pinned.f(xi, ui), atol=1e-9)
+    urdf = RobotModel(damping=True).pinned(support)
+    assert not np.allclose(urdf.f(x[0], u[0]), pinned.f(x[0], u[0]), atol=1e-3)
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_swing_hook_kinematics_equal_pinocchio(support: Support):
+    robot = RobotModel()
     pinned = robot.pinned(support)
     sym = symbolic_dynamics(robot, support)
     x, _ = _random_states(40, seed=3)
