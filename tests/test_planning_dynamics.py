@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from adam.casadi import KinDynComputations
 
+from acromonk_bt.identified import load_identified
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.dynamics import symbolic_dynamics, urdf_from_pinned
 
@@ -28,6 +29,20 @@ def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool):
         got = np.asarray(sym.f(xi, ui)).ravel()
         # accelerations reach ~1e3 rad/s^2 at 10 rad/s; 1e-9 is ~1e-12 relative
         np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_adam_dynamics_follow_the_identified_inertials(support: Support):
+    """With the identified inertials (the option the scene and the controllers read) the
+    planner plans for the same robot: adam = Pinocchio, and not the URDF's robot."""
+    robot = RobotModel(damping=True, inertial=load_identified().inertial)
+    pinned = robot.pinned(support)
+    sym = symbolic_dynamics(robot, support)
+    x, u = _random_states(10, seed=5)
+    for xi, ui in zip(x, u, strict=True):
+        np.testing.assert_allclose(np.asarray(sym.f(xi, ui)).ravel(), pinned.f(xi, ui), atol=1e-9)
+    urdf = RobotModel(damping=True).pinned(support)
+    assert not np.allclose(urdf.f(x[0], u[0]), pinned.f(x[0], u[0]), atol=1e-3)
 
 
 @pytest.mark.parametrize("support", list(Support))
