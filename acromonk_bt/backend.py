@@ -7,9 +7,9 @@ IMU's own frame; the estimator turns them into the pinned state ``x``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -43,9 +43,18 @@ class InitialCondition:
             raise ValueError("give exactly one of fixed_point and x")
 
 
-@dataclass(frozen=True)
-class SensorFrame:
+def _constant(*values: float) -> np.ndarray:
+    """A read-only array: a default that every frame can share, since none can change it."""
+    array = np.array(values)
+    array.flags.writeable = False
+    return array
+
+
+class SensorFrame(NamedTuple):
     """One reading of every sensor the hardware has, and no more.
+
+    Immutable and cheap to make (a tuple: ~0.5 us against a frozen dataclass's ~2-4 us,
+    paid every control tick); change a field with ``frame._replace(name=value)``.
 
     Attributes:
         time_s: backend clock at the reading (simulation time, or monotonic wall time).
@@ -63,9 +72,9 @@ class SensorFrame:
     elbow_pos_rad: float
     elbow_vel_rad_s: float
     elbow_torque_nm: float
-    imu_gyro_rad_s: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    imu_accel_m_s2: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    imu_attitude_wxyz: np.ndarray = field(default_factory=lambda: np.array([1.0, 0, 0, 0]))
+    imu_gyro_rad_s: np.ndarray = _constant(0.0, 0.0, 0.0)
+    imu_accel_m_s2: np.ndarray = _constant(0.0, 0.0, 0.0)
+    imu_attitude_wxyz: np.ndarray = _constant(1.0, 0.0, 0.0, 0.0)
     motor_fault: int = 0
     valid: bool = True
 

@@ -82,7 +82,7 @@ class PinnedBackend:
 
     def read(self) -> SensorFrame:
         frame = sensor_frame(self.model, self.support, self.x, self.time_s, self.yaw_rad)
-        return SensorFrame(**{**frame.__dict__, "elbow_torque_nm": self._torque_nm})
+        return frame._replace(elbow_torque_nm=self._torque_nm)
 
     def apply(self, torque_nm: float) -> None:
         if not math.isfinite(torque_nm):

@@ -287,11 +287,11 @@ class SimBackend:
         pitch, elbow = self._pitch_dof, self._elbow_dof
         pitch_nm = elbow_nm = 0.0
         if seated_1 or seated_2:
-            c, qvel = self._hook_bar_damping, self._qvel
+            c, pitch_rate = self._hook_bar_damping, self._qvel.item(pitch)
             if seated_1:
-                pitch_nm -= c * qvel[pitch]
+                pitch_nm -= c * pitch_rate
             if seated_2:
-                torque = -c * (qvel[pitch] + qvel[elbow])
+                torque = -c * (pitch_rate + self._qvel.item(elbow))
                 pitch_nm += torque
                 elbow_nm += torque
         self._qfrc_applied[pitch], self._qfrc_applied[elbow] = pitch_nm, elbow_nm

@@ -110,6 +110,8 @@ class _Channel:
 
 # ticks of noise drawn with one ``standard_normal`` call when the suite owns the stream
 _BLOCK_TICKS = 300
+# the error vector [pos, vel, torque, gyro (3), accel (3), attitude turn]: its scalars
+_SCALAR_COLUMNS = [0, 1, 2, 9]
 
 
 class SensorSuite:
@@ -164,14 +166,14 @@ class SensorSuite:
         self._data: mujoco.MjData | None = None
         self._block_ticks = _BLOCK_TICKS if owns_rng else 1
         self._imu_errors = np.empty((0, 6))
-        self._error_rows: list[list[float]] = []
+        self._scalar_errors: list[list[float]] = []  # per tick: pos, vel, torque, turn
         self._next = 0
 
     def reset(self) -> None:
         """Forget every held sample and any noise drawn ahead (the stream is reseeded)."""
         for channel in self._channels.values():
             channel.reset()
-        self._error_rows, self._next = [], 0
+        self._scalar_errors, self._next = [], 0
 
     def read(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
         """Sample every channel that is due at ``data.time``.
@@ -180,8 +182,35 @@ class SensorSuite:
         those MuJoCo computed at the start of the last physics step (one step of latency,
         0.83 ms at 300 Hz control), which spares a second forward pass per tick.
         """
-        if self._every_tick:
-            return self._read_every_tick(data, rng)
+        if not self._every_tick:
+            return self._read_held(data, rng)
+        # every channel samples every tick: truth + (bias + std * z) per value, the errors
+        # of _block_ticks ticks drawn ahead (the same values as one vector per tick)
+        k = self._next
+        if k == len(self._scalar_errors):
+            self._draw(rng)
+            k = 0
+        self._next = k + 1
+        pos_error, vel_error, torque_error, turn_rad = self._scalar_errors[k]
+        if data is not self._data:  # MjData's arrays stay where they are: look them up once
+            self._bind(data)
+        sd = self._sensordata
+        imu = sd[self._imu] + self._imu_errors[k]  # gyro and accel: one slice, one add
+        quat = sd[self._quat].tolist()
+        if self._turns:
+            quat = _rotate_about_x(quat, turn_rad)
+        return SensorFrame(  # positional: a tuple's fields in order, the cheapest call
+            data.time,
+            self._qpos.item(self._elbow_qpos) + pos_error,
+            self._qvel.item(self._elbow_dof) + vel_error,
+            self._actuator_force.item(self._actuator) + torque_error,
+            imu[:3],
+            imu[3:],
+            np.array(quat),
+        )
+
+    def _read_held(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
+        """``read`` when some channel samples slower than the control rate and holds."""
         t = float(data.time)
         sd = data.sensordata
         gyro, accel, quat = self._adr["imu_gyro"], self._adr["imu_accel"], self._adr["imu_quat"]
@@ -227,35 +256,9 @@ class SensorSuite:
         if self._drawn.size:
             z = rng.standard_normal((self._block_ticks, self._drawn.size))
             errors[:, self._drawn] = self._drawn_bias + self._drawn_std * z
-        self._error_rows, self._next = errors.tolist(), 0
+        # as floats only what a tick adds as floats: ~40 % of converting every column
+        self._scalar_errors, self._next = errors[:, _SCALAR_COLUMNS].tolist(), 0
         self._imu_errors = np.ascontiguousarray(errors[:, 3:9])  # gyro and accel, per tick
-
-    def _read_every_tick(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
-        """``read`` when no channel holds samples: truth + (bias + std * z) per value, the
-        same values as one vector would give."""
-        k = self._next
-        if k == len(self._error_rows):
-            self._draw(rng)
-            k = 0
-        self._next = k + 1
-        error = self._error_rows[k]
-        if data is not self._data:  # MjData's arrays stay where they are: look them up once
-            self._bind(data)
-        sd = self._sensordata
-        imu = sd[self._imu] + self._imu_errors[k]  # gyro and accel: one slice, one add
-        gyro, accel = imu[:3], imu[3:]
-        quat = sd[self._quat].tolist()
-        if self._turns:
-            quat = _rotate_about_x(quat, error[9])
-        return SensorFrame(
-            time_s=data.time,
-            elbow_pos_rad=float(self._qpos[self._elbow_qpos]) + error[0],
-            elbow_vel_rad_s=float(self._qvel[self._elbow_dof]) + error[1],
-            elbow_torque_nm=float(self._actuator_force[self._actuator]) + error[2],
-            imu_gyro_rad_s=gyro,
-            imu_accel_m_s2=accel,
-            imu_attitude_wxyz=np.array(quat),
-        )
 
     def _bind(self, data: mujoco.MjData) -> None:
         """Keep the arrays of ``data`` a reading takes its values from."""

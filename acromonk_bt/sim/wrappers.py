@@ -8,7 +8,6 @@ they act inside the physics step, finer than a wrapper at the control rate could
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import replace
 
 from acromonk_bt.backend import Backend, InitialCondition, SensorFrame
 from acromonk_bt.model import Support
@@ -70,7 +69,7 @@ class DelayedReadings(BackendWrapper):
         """The reading of ``delay_ticks`` ago, stamped with the current time."""
         if self.delay_ticks == 0:
             return self._frames[0]
-        return replace(self._frames[0], time_s=self._frames[-1].time_s)
+        return self._frames[0]._replace(time_s=self._frames[-1].time_s)
 
     def step(self) -> None:
         self.backend.step()
