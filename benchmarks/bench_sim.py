@@ -30,6 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_startup import (  # noqa: E402 (the benchmarks folder, not a package)
     BASELINE,
     _children_cpu_s,
+    child_env,
     export,
 )
 
@@ -153,9 +154,8 @@ def run_mission(tree: Path, cache: Path, runs: Path) -> dict[str, float]:
 
     ``cache`` is the run's XDG_CACHE_HOME (TVLQR gains) and, under it, matplotlib's (its
     font list: a fresh one costs matplotlib seconds at the first figure)."""
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env.update(XDG_CACHE_HOME=str(cache), MPLCONFIGDIR=str(cache / "matplotlib"))
-    env["MPLBACKEND"] = "Agg"
+    env = child_env(cache)  # bytecode under the temporary folder, written by the warm-up
+    env["MPLCONFIGDIR"] = str(cache / "matplotlib")
     command = ["run", "--no-record", "--seed", "7", "--runs-dir", str(runs)]
     cpu = _children_cpu_s()
     start = time.perf_counter()

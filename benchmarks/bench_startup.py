@@ -61,11 +61,28 @@ def export(rev: str, folder: Path) -> Path:
     return folder
 
 
-def _env(cache: Path) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+def child_env(cache: Path) -> dict[str, str]:
+    """A measured child's environment: this one's without PYTHONPATH (each tree imports its
+    own acromonk_bt), ``cache`` as the user cache, and bytecode written and read under
+    ``cache``'s parent (``pycache``): an installed package has its modules compiled, a
+    clone after its first run too, so that PYTHONDONTWRITEBYTECODE in the shell does not
+    make every measured run compile the package's ~60 modules from source."""
+    drop = ("PYTHONPATH", "PYTHONDONTWRITEBYTECODE")
+    env = {k: v for k, v in os.environ.items() if k not in drop}
     env["XDG_CACHE_HOME"] = str(cache)
+    env["PYTHONPYCACHEPREFIX"] = str(cache.parent / "pycache")
     env["MPLBACKEND"] = "Agg"
     return env
+
+
+def compile_tree(tree: Path, cache: Path) -> None:
+    """Compile ``tree``'s package into the bytecode folder ``child_env(cache)`` reads."""
+    subprocess.run(
+        [sys.executable, "-m", "compileall", "-q", str(tree / "acromonk_bt")],
+        env=child_env(cache),
+        check=True,
+        capture_output=True,
+    )
 
 
 def _children_cpu_s() -> float:
@@ -80,7 +97,7 @@ def help_time(tree: Path, cache: Path) -> tuple[float, float]:
     subprocess.run(
         [sys.executable, "-m", "acromonk_bt.cli", "--help"],
         cwd=tree,
-        env=_env(cache),
+        env=child_env(cache),
         check=True,
         capture_output=True,
     )
@@ -91,7 +108,7 @@ def first_tick_time(tree: Path, cache: Path, runs: Path) -> tuple[float, float]:
     """(wall s, CPU s) from starting ``acromonk run --no-record`` in ``tree`` to its first
     tick (the child exits there)."""
     cpu = _children_cpu_s()
-    env = _env(cache)
+    env = child_env(cache)
     env["BENCH_START"] = repr(time.time())
     out = subprocess.run(
         [sys.executable, "-c", _FIRST_TICK, str(runs)],
@@ -127,6 +144,8 @@ def main() -> int:
         before = export(args.baseline, tmp_path / "before")
         runs = tmp_path / "runs"
         runs.mkdir()
+        for tree in (before, ROOT):
+            compile_tree(tree, tmp_path / "before-cache")  # the bytecode of every cache
         for i in range(args.repeats):
             python_s.append(interpreter_time())
             cold = tmp_path / f"cold{i}"

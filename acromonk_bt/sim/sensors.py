@@ -194,9 +194,8 @@ class SensorSuite:
         pos_error, vel_error, torque_error, turn_rad = self._scalar_errors[k]
         if data is not self._data:  # MjData's arrays stay where they are: look them up once
             self._bind(data)
-        sd = self._sensordata
-        imu = sd[self._imu] + self._imu_errors[k]  # gyro and accel: one slice, one add
-        quat = sd[self._quat].tolist()
+        imu = self._imu_truth + self._imu_errors[k]  # gyro and accel: one add
+        quat = self._quat_truth.tolist()
         if self._turns:
             quat = _rotate_about_x(quat, turn_rad)
         return SensorFrame(  # positional: a tuple's fields in order, the cheapest call
@@ -261,7 +260,10 @@ class SensorSuite:
         self._imu_errors = np.ascontiguousarray(errors[:, 3:9])  # gyro and accel, per tick
 
     def _bind(self, data: mujoco.MjData) -> None:
-        """Keep the arrays of ``data`` a reading takes its values from."""
+        """Keep the arrays of ``data`` a reading takes its values from, and the views of the
+        IMU's values in sensordata (a view costs as much to make as the add it feeds)."""
         self._data = data
-        self._sensordata, self._qpos, self._qvel = data.sensordata, data.qpos, data.qvel
+        self._qpos, self._qvel = data.qpos, data.qvel
         self._actuator_force = data.actuator_force
+        self._imu_truth = data.sensordata[self._imu]  # gyro and accel
+        self._quat_truth = data.sensordata[self._quat]
