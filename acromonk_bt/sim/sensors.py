@@ -261,7 +261,7 @@ class SensorSuite:
 
     def _bind(self, data: mujoco.MjData) -> None:
         """Keep the arrays of ``data`` a reading takes its values from, and the views of the
-        IMU's values in sensordata (a view costs as much to make as the add it feeds)."""
+        IMU's values in sensordata (making a view costs a third of the add it feeds)."""
         self._data = data
         self._qpos, self._qvel = data.qpos, data.qvel
         self._actuator_force = data.actuator_force
