@@ -138,7 +138,7 @@ def test_safety_clamp_and_invalid_frames(tmp_path, model):
     assert runner._safe(40.0, frame) == runner.safety_limit_nm
     assert runner._safe(-40.0, frame) == -runner.safety_limit_nm
     assert runner._safe(math.nan, frame) == 0.0
-    invalid = type(frame)(**{**frame.__dict__, "valid": False})
+    invalid = frame._replace(valid=False)
     assert runner._safe(1.0, invalid) == 0.0
 
 
