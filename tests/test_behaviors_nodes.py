@@ -301,6 +301,32 @@ def test_settled_with_a_hold_ignores_the_turning_point_of_a_swing(world):
     assert times[-1] - 1.0 == pytest.approx(0.3, abs=2 * PERIOD_S)
 
 
+def test_a_touch_before_the_plan_s_end_holds_the_plan_s_elbow_not_its_final_angle(
+    world, model, monkeypatch
+):
+    """The BF plans' elbow turns back in their last 0.13 s (hook_1: q2 2.13 -> 2.015 rad).
+    Under the actuation delay the hook touches the bar there; a hold that stepped to the
+    final angle met 0.1 rad of error and pushed at the 3 N m limit (a landing that pulled
+    the old support hook out of its groove). On the plan, the hold's torque is the plan's
+    own input (PD error zero), far inside the limit, and the swing holds on."""
+    from acromonk_bt.behaviors.actions import Swing
+
+    swing = Swing("BF", "BF", hold_s=0.4)
+    swing.setup(model=model, ladder=Ladder.uniform(7, 0.34))
+    monkeypatch.setattr(swing, "_touching", lambda x: True)
+    plan = swing._plans[(None, Support.HOOK_1)]
+    world.set(keys.X, plan.state(0.0))
+    assert tick(swing, world) == Status.RUNNING
+    t_touch_s = plan.duration_s - 0.13
+    assert plan.state(t_touch_s)[1] - plan.xf[1] > 0.05  # the elbow still has to open
+    world.set(keys.TIME_S, t_touch_s)
+    world.set(keys.X, plan.state(t_touch_s))
+    assert tick(swing, world) == Status.RUNNING
+    u_nm = world.get(keys.TORQUE_NM)
+    assert u_nm == pytest.approx(plan.input(t_touch_s), abs=0.05)  # schedule interpolation
+    assert abs(u_nm) < 1.0
+
+
 def test_the_swing_skips_the_shell_only_where_it_cannot_touch_the_bar():
     """Swing._touching skips the shell's points while groove-to-bar distance minus the
     shell's reach exceeds the touch distance: that is a lower bound of the shell's gap

@@ -7,17 +7,17 @@ version: 1
 name: forward_5x
 description: Five forward brachiations, support bar 1 -> 6, with recovery.
 include: [lib/brachiation.yaml]
-# pause_s: 1 s at rest in B before each BR; reseat_s: 0.5 s closing the elbow after each
-# support switch, which re-seats an old support hook a landing left beside its groove
-# (trees/lib/brachiation.yaml, docs/rl.md). The BF plans start at the release state the
-# scene measures from rest; straight after a catch the robot still rocks. Issue 16 asks for
-# BR straight after each catch. Measured without either step: in the undelayed simulation
-# pd and tvlqr 10/10 (23.5 s; acromonk run --seed 0..9), but on the virtual robot, whose
-# torque lands one period after its reading, tvlqr 2/10 idle (benchmarks/
-# bench_virtual_load.py: 8 stops at elbow rates 20.4-26.5 rad/s, in the 4th BF or earlier).
-# With both steps the virtual robot flies 10/10 (configs/README.md), so they stay until a
-# release from a rocking robot is planned for.
-params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
+# No pause and no re-seat: each BR starts right after the catch, as the robot brachiates.
+# Both were there because, under the actuation delay (the virtual robot's torque lands one
+# period after its reading), the hook_1 BF's hook touched the bar ahead ~0.13 s before its
+# plan ended and the swing's hold stepped the elbow to the plan's final angle (-3 N m, the
+# elbow closing at 2.6 rad/s at the catch): the landing pulled the old support hook out of
+# its groove, and the next BR, with nothing to lift, flung the elbow to 11-17 rad/s (the
+# 20 rad/s stop). The hold now follows the plan's elbow to its end (docs/trees.md, "swing").
+# Measured without pause and re-seat, seeds 0-9 (docs/trees.md, "Brachiating without a
+# pause"): simulation pd and tvlqr 10/10; one period of latency 10/10 each; the virtual robot
+# pd 10/10, tvlqr 10/10, 23.4-23.6 s, 15.5 J, every command within 3 N m.
+params: {controller: pd, recovery_controller: tvlqr}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -32,6 +32,4 @@ root:
             forward_brachiation:
               controller: $controller
               recovery_controller: $recovery_controller
-              pause_s: $pause_s
-              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}

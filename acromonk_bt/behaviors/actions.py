@@ -188,7 +188,10 @@ class Swing(AcromonkBehaviour):
     arm's swing (unactuated) runs early or late. The swing ends as soon as the swing hook's
     shell touches the target bar (estimated state and kinematics, never ground truth),
     within ``touch_m`` of it, once the elbow is within ``hold_tolerance_rad`` of the final
-    angle (touching earlier, it is held there meanwhile).
+    angle. Touching before the plan's end, the hold (PD) follows the plan's elbow to its end
+    rather than step to the final angle: under the actuation delay the hook_1 BF touches
+    ~0.13 s early, 0.1 rad from the final angle, and the step slammed the elbow shut at the
+    torque limit, a landing that pulled the old support hook out of its groove.
 
     A controller that flies without a plan (``controller: rl``) flies for its own horizon
     (the policy's training episodes) instead of the plan's duration, and ends the swing
@@ -434,7 +437,7 @@ class Swing(AcromonkBehaviour):
             return Status.SUCCESS
         if touching or t_s >= duration_s:
             assert self._hold is not None
-            t_s = self._plan.duration_s
+            t_s = min(t_s, self._plan.duration_s)
             u_nm = self._hold.torque(t_s, x)
         else:
             u_nm = self._active.torque(t_s, x)
