@@ -16,8 +16,11 @@ include: [lib/brachiation.yaml]
 # 20 rad/s stop). The hold now follows the plan's elbow to its end (docs/trees.md, "swing").
 # Measured without pause and re-seat, seeds 0-9 (docs/trees.md, "Brachiating without a
 # pause"): simulation pd and tvlqr 10/10; one period of latency 10/10 each; the virtual robot
-# pd 10/10, tvlqr 10/10, 23.4-23.6 s, 15.5 J, every command within 3 N m.
-params: {controller: pd, recovery_controller: tvlqr}
+# pd 10/10, tvlqr 10/10, 23.3-23.6 s, 15.4-15.6 J, every command within 2.5 N m.
+# The RL policy (--controller rl) ends its swing itself, without the hold, and its landings
+# still need the rest before BR: 2 of 10 seeds without pause and re-seat, 1 of 3 with the
+# re-seat alone; it flies pause_s: 1.0, reseat_s: 0.5 (docs/rl.md).
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0, reseat_s: 0.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -32,4 +35,6 @@ root:
             forward_brachiation:
               controller: $controller
               recovery_controller: $recovery_controller
+              pause_s: $pause_s
+              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}
