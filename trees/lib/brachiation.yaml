@@ -339,7 +339,11 @@ subtrees:
                                 children:
                                   - reseat_back_hook: {duration_s: 0.5}
                                   - back_release: {}
-                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4}
+                      # touch_m 0: the touch starts the impact release, and seen in the
+                      # estimated state 2 mm fired up to 34 ms before the real contact
+                      # under the actuation delay (the release then swung a hook that had
+                      # not landed; docs/trees.md, "The flowing gait")
+                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4, touch_m: 0.0}
                       - at_fixed_point: {point: F}
                       - switch_support: {to: F}
                 - recover_forward: {controller: $recovery_controller}
