@@ -155,7 +155,7 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
     """The issue's target: 9 of 10 seeds (the robot managed 1 of 10). Measured with the two
     PPO fine-tunes: 10 of 10, 28.6 s, 15.6-16.0 J (docs/rl.md), with the 1 s pause and the
-    0.5 s re-seat that forward_5x flew then: the policy's landings need them (2 of 10
+    0.5 s re-seat that forward_5x flew then: the policy's landings need them (5 of 10
     without)."""
     text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")
     tree = tmp_path / "forward_5x_rested.yaml"

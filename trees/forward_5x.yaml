@@ -17,9 +17,9 @@ include: [lib/brachiation.yaml]
 # Measured without pause and re-seat, seeds 0-9 (docs/trees.md, "Brachiating without a
 # pause"): simulation pd and tvlqr 10/10; one period of latency 10/10 each; the virtual robot
 # pd 10/10, tvlqr 10/10, 23.3-23.6 s, 15.4-15.6 J, every command within 2.5 N m.
-# The RL policy (--controller rl) ends its swing itself, without the hold, and its landings
-# still need the rest before BR: 2 of 10 seeds without pause and re-seat, 1 of 3 with the
-# re-seat alone; it flies pause_s: 1.0, reseat_s: 0.5 (docs/rl.md).
+# The RL policy (--controller rl) flies its swings on its own clock and its landings still
+# need the rest before BR: 5 of 10 seeds without pause and re-seat, 10 of 10 with
+# pause_s: 1.0, reseat_s: 0.5 (docs/rl.md).
 params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0, reseat_s: 0.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}

@@ -188,8 +188,9 @@ class Swing(AcromonkBehaviour):
     arm's swing (unactuated) runs early or late. The swing ends as soon as the swing hook's
     shell touches the target bar (estimated state and kinematics, never ground truth),
     within ``touch_m`` of it, once the elbow is within ``hold_tolerance_rad`` of the final
-    angle. Touching before the plan's end, the hold (PD) follows the plan's elbow to its end
-    rather than step to the final angle: under the actuation delay the hook_1 BF touches
+    angle. Touching before the plan's end, the hold (PD) of a plan tracker follows the plan's
+    elbow to its end rather than step to the final angle (a controller on its own clock, the
+    RL policy, holds the final angle): under the actuation delay the hook_1 BF touches
     ~0.13 s early, 0.1 rad from the final angle, and the step slammed the elbow shut at the
     torque limit, a landing that pulled the old support hook out of its groove.
 
@@ -437,7 +438,9 @@ class Swing(AcromonkBehaviour):
             return Status.SUCCESS
         if touching or t_s >= duration_s:
             assert self._hold is not None
-            t_s = min(t_s, self._plan.duration_s)
+            # a plan tracker touching early follows the plan's elbow to its end; a controller
+            # on its own clock (the RL policy) holds the final angle
+            t_s = min(t_s, self._plan.duration_s) if horizon_s is None else self._plan.duration_s
             u_nm = self._hold.torque(t_s, x)
         else:
             u_nm = self._active.torque(t_s, x)
