@@ -27,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "disable")
 
 import numpy as np  # noqa: E402
+from bench_virtual_load import parse_seeds  # noqa: E402  (this folder: the same --seeds syntax)
 
 from acromonk_bt.backend import BackendStop  # noqa: E402
 from acromonk_bt.behaviors.loader import load_mission  # noqa: E402
@@ -55,15 +56,6 @@ class ElbowRateStop(BackendWrapper):
             raise BackendStop(
                 f"elbow rate {rate:+.2f} rad/s exceeds the limit {self.limit_rad_s:.2f} rad/s"
             )
-
-
-def parse_seeds(text: str) -> list[int]:
-    """``0-9``, ``3`` or ``0,4,7``."""
-    seeds: list[int] = []
-    for part in text.split(","):
-        low, _, high = part.partition("-")
-        seeds += range(int(low), int(high or low) + 1)
-    return seeds
 
 
 def fly(tree: Path, controller: str, seed: int, periods: float, hw_config: Path) -> list[str]:
