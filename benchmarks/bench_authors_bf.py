@@ -6,7 +6,7 @@ approach to the target bar (median and range), and the commonest failure message
 
 Run: .venv/bin/python benchmarks/bench_authors_bf.py [--trials 100] [--upstream DIR]
      [--urdf-joints] [--hand-made-hooks] [--base-parameters] [--start release|plan|robot]
-     [--no-noise]
+     [--no-noise] [--identified FILE]
 (one process: about 1 s per trial on this machine).
 """
 
@@ -24,6 +24,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from acromonk_bt.errors import UsageError  # noqa: E402
 from acromonk_bt.eval.authors_bf import CONTROLLERS, PLAN, fly_authors_bf  # noqa: E402
 from acromonk_bt.hooks import HookGeometry  # noqa: E402
 from acromonk_bt.identified import load_identified  # noqa: E402
@@ -61,6 +62,12 @@ def main() -> int:
     parser.add_argument(
         "--no-noise", action="store_true", help="no start spread and no sensor noise"
     )
+    parser.add_argument(
+        "--identified",
+        type=Path,
+        default=None,
+        help="an identified-parameter file instead of models/identified.yaml (a candidate)",
+    )
     args = parser.parse_args()
     if not (args.upstream / "trajectories" / "closed_loop").is_dir():
         print(f"{args.upstream}: no trajectories/closed_loop (give --upstream)", file=sys.stderr)
@@ -72,9 +79,13 @@ def main() -> int:
         scene = replace(scene, hook=HookGeometry(), contact=SceneConfig().contact)
     robot = RobotModel()
     if args.base_parameters:
-        identified = load_identified()
+        try:
+            identified = load_identified(args.identified)
+        except UsageError as error:
+            print(error, file=sys.stderr)
+            return 2
         if identified.inertial is None:
-            print("models/identified.yaml has no 'inertial' option", file=sys.stderr)
+            print(f"{identified.path} has no 'inertial' option", file=sys.stderr)
             return 2
         joints = identified.inertial_joints if not args.urdf_joints else None
         scene = replace(scene, inertial=identified.inertial, joints=joints)
@@ -82,7 +93,9 @@ def main() -> int:
     start = {
         "release": None,
         "plan": Trajectory.from_upstream_csv(args.upstream / PLAN).x[0],
-        "robot": load_identified().sensors.true(ROBOT_BR_SWITCH_MEAN),
+        "robot": load_identified(args.identified if args.base_parameters else None).sensors.true(
+            ROBOT_BR_SWITCH_MEAN
+        ),
     }[args.start]
     noise = {"sensor_std": 0.0, "start_std": np.zeros(4)} if args.no_noise else {}
     began = time.perf_counter()

@@ -94,38 +94,52 @@ inertial:
         0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.0016, leave-one-swing-out 0.0015'
   joints:
     hook_bar_viscous_nms_rad:
-      value: 0.026174820594578634
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.023, leave-one-swing-out 0.0059'
+      value: 0.023006315914308944
+      source: 'fitted by differential evolution on the replays (acromonk_bt.eval.sysid.identify(fit_on,
+        held_out, start, FitOptions(bounds={**DEFAULT_BOUNDS, ''hook_bar_viscous_nms_rad'': (0.022, 0.030)},
+        population=8, generations=30, seed=0), model=RobotModel(inertial=arms)), 200 s) on the arms of
+        acromonk sysid --base-parameters, from the regression''s joints (torque scale 1.062, hook-on-bar
+        0.026, elbow viscous 0.018, Coulomb 0.116, armature 0.0050), hook-on-bar held within 0.022-0.030
+        (the regression''s value; free, the replays take 0.036-0.049 and the authors'' plan misses); first
+        swings of BF_pd_5x, ZB_pd_1x, FB_pd_1x_; held out BF_tvlqr_1x, ZF_pd_1x; RMS position error rad:
+        BF_pd_5x 0.064, ZB_pd_1x 0.126, FB_pd_1x_ 0.127, BF_tvlqr_1x 0.097, ZF_pd_1x 0.506'
     elbow_viscous_nms_rad:
-      value: 0.01769030456033169
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.015, leave-one-swing-out 0.0033'
+      value: 0.02581123648821311
+      source: 'fitted by differential evolution on the replays (acromonk_bt.eval.sysid.identify(fit_on,
+        held_out, start, FitOptions(bounds={**DEFAULT_BOUNDS, ''hook_bar_viscous_nms_rad'': (0.022, 0.030)},
+        population=8, generations=30, seed=0), model=RobotModel(inertial=arms)), 200 s) on the arms of
+        acromonk sysid --base-parameters, from the regression''s joints (torque scale 1.062, hook-on-bar
+        0.026, elbow viscous 0.018, Coulomb 0.116, armature 0.0050), hook-on-bar held within 0.022-0.030
+        (the regression''s value; free, the replays take 0.036-0.049 and the authors'' plan misses); first
+        swings of BF_pd_5x, ZB_pd_1x, FB_pd_1x_; held out BF_tvlqr_1x, ZF_pd_1x; RMS position error rad:
+        BF_pd_5x 0.064, ZB_pd_1x 0.126, FB_pd_1x_ 0.127, BF_tvlqr_1x 0.097, ZF_pd_1x 0.506'
     elbow_armature_kg_m2:
-      value: 0.0049977840509844145
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.0015, leave-one-swing-out 0.00082'
+      value: 0.005929408519405094
+      source: 'fitted by differential evolution on the replays (acromonk_bt.eval.sysid.identify(fit_on,
+        held_out, start, FitOptions(bounds={**DEFAULT_BOUNDS, ''hook_bar_viscous_nms_rad'': (0.022, 0.030)},
+        population=8, generations=30, seed=0), model=RobotModel(inertial=arms)), 200 s) on the arms of
+        acromonk sysid --base-parameters, from the regression''s joints (torque scale 1.062, hook-on-bar
+        0.026, elbow viscous 0.018, Coulomb 0.116, armature 0.0050), hook-on-bar held within 0.022-0.030
+        (the regression''s value; free, the replays take 0.036-0.049 and the authors'' plan misses); first
+        swings of BF_pd_5x, ZB_pd_1x, FB_pd_1x_; held out BF_tvlqr_1x, ZF_pd_1x; RMS position error rad:
+        BF_pd_5x 0.064, ZB_pd_1x 0.126, FB_pd_1x_ 0.127, BF_tvlqr_1x 0.097, ZF_pd_1x 0.506'
     elbow_coulomb_nm:
-      value: 0.11558549993216288
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.065, leave-one-swing-out 0.0059'
+      value: 0.010696557070341978
+      source: 'fitted by differential evolution on the replays (acromonk_bt.eval.sysid.identify(fit_on,
+        held_out, start, FitOptions(bounds={**DEFAULT_BOUNDS, ''hook_bar_viscous_nms_rad'': (0.022, 0.030)},
+        population=8, generations=30, seed=0), model=RobotModel(inertial=arms)), 200 s) on the arms of
+        acromonk sysid --base-parameters, from the regression''s joints (torque scale 1.062, hook-on-bar
+        0.026, elbow viscous 0.018, Coulomb 0.116, armature 0.0050), hook-on-bar held within 0.022-0.030
+        (the regression''s value; free, the replays take 0.036-0.049 and the authors'' plan misses); first
+        swings of BF_pd_5x, ZB_pd_1x, FB_pd_1x_; held out BF_tvlqr_1x, ZF_pd_1x; RMS position error rad:
+        BF_pd_5x 0.064, ZB_pd_1x 0.126, FB_pd_1x_ 0.127, BF_tvlqr_1x 0.097, ZF_pd_1x 0.506'
     elbow_torque_scale:
-      value: 1.062454886917069
-      source: 'fitted by acromonk sysid --base-parameters (weighted least squares on inverse dynamics,
-        8 Hz zero-phase low-pass) on BF_pd_5x#1, BF_pd_5x#2, BF_pd_5x#3, BF_pd_5x#4, BF_pd_5x#5, ZB_pd_1x#1,
-        FB_pd_1x_#1; held out BF_tvlqr_1x#1, ZF_pd_1x#1; RMS elbow torque error N m: BF_pd_5x#1 0.115,
-        BF_pd_5x#2 0.137, BF_pd_5x#3 0.128, BF_pd_5x#4 0.144, BF_pd_5x#5 0.144, ZB_pd_1x#1 0.070, FB_pd_1x_#1
-        0.109, BF_tvlqr_1x#1 0.108, ZF_pd_1x#1 0.079; SE formal 0.067, leave-one-swing-out 0.11; the URDF''s
-        total mass (weighed) fixes the scale'
+      value: 0.9395257128453847
+      source: 'fitted by differential evolution on the replays (acromonk_bt.eval.sysid.identify(fit_on,
+        held_out, start, FitOptions(bounds={**DEFAULT_BOUNDS, ''hook_bar_viscous_nms_rad'': (0.022, 0.030)},
+        population=8, generations=30, seed=0), model=RobotModel(inertial=arms)), 200 s) on the arms of
+        acromonk sysid --base-parameters, from the regression''s joints (torque scale 1.062, hook-on-bar
+        0.026, elbow viscous 0.018, Coulomb 0.116, armature 0.0050), hook-on-bar held within 0.022-0.030
+        (the regression''s value; free, the replays take 0.036-0.049 and the authors'' plan misses); first
+        swings of BF_pd_5x, ZB_pd_1x, FB_pd_1x_; held out BF_tvlqr_1x, ZF_pd_1x; RMS position error rad:
+        BF_pd_5x 0.064, ZB_pd_1x 0.126, FB_pd_1x_ 0.127, BF_tvlqr_1x 0.097, ZF_pd_1x 0.506'

@@ -221,3 +221,16 @@ def test_the_shipped_parameters_replay_the_robot_better_than_the_urdf(upstream_d
         p = parameter_matrix([JointParameters.urdf(), shipped])
         urdf, identified = trajectory_error(replay, simulate(replay, p, dynamics))[0]
         assert identified < urdf, name
+
+
+def test_the_inertial_options_joints_replay_the_bf_swings_within_test_1(upstream_dir):
+    """The option's joints were refitted by the replays on the option's arms (docs/fidelity.md):
+    on that model the BF swings meet issue 15's Test 1, fitted (<= 0.10 rad) and held out
+    (<= 0.15 rad)."""
+    shipped = load_identified()
+    option = PlanarDynamics.of(RobotModel(inertial=shipped.inertial).pinned(Support.HOOK_1))
+    p = parameter_matrix([shipped.inertial_joints])
+    for name, bound_rad in (("BF_pd_5x", 0.10), ("BF_tvlqr_1x", 0.15)):
+        replay = replay_of_swing(read_log(upstream_dir / "hardware" / f"{name}.csv"))
+        rms_pos_rad = trajectory_error(replay, simulate(replay, p, option))[0][0]
+        assert rms_pos_rad <= bound_rad, name

@@ -94,9 +94,9 @@ def test_bench_refuses_a_bad_parameter_file_with_exit_2(tmp_path, capsys):
 
 
 def test_the_shipped_inertial_option_is_physical_and_says_where_it_comes_from():
-    """The regression's arms and joints (an option beside the default joints): each value
-    names its fit, the total mass is the URDF's (the scale's choice), the armature is the
-    qdd100's size."""
+    """The regression's arms and the joints the replays refit on them (an option beside the
+    default joints): each value names its fit, the total mass is the URDF's (the scale's
+    choice), the armature is the qdd100's size."""
     shipped = load_identified()
     assert shipped.inertial is not None and shipped.inertial_joints is not None
     for name, source in shipped.inertial_sources.items():
