@@ -73,6 +73,7 @@ def test_duration_bounds_scale_the_time_step_with_the_knots(tmp_path: Path):
         (GOOD + "torque_limit_nm: 0\n", "key 'torque_limit_nm' = 0.0 must be positive"),
         (GOOD + "n_knots: 2\n", "key 'n_knots'"),
         (GOOD + "damping: 1\n", "key 'damping' = 1 is not true/false"),
+        (GOOD + "warm_start_from_plan: yes please\n", "key 'warm_start_from_plan'"),
         (GOOD.replace("behavior: BF", "behavior: XY"), "key 'behavior' = 'XY'"),
         (GOOD.replace("1.456502]", "1.456502, 0]"), "key 'x0'.*not a list of 4"),
         (GOOD + "state_limit: [0.5, 2.9, 10, 10]\n", r"key 'x0'\[0\] = -0.631562 is outside"),
@@ -104,13 +105,26 @@ def test_missing_file(tmp_path: Path):
 
 
 def test_shipped_bf_differs_from_the_authors_only_where_the_scene_needs_it():
-    """Damped, 40 knots, per-support release states, shell clearance and an xf on the arc
-    (trajectories/BF.yaml says why for each); every other setting is the authors'."""
+    """Damped, 40 knots, per-support release states, shell clearance, an xf on the arc, the
+    duration's bounds and the mesh-hook scene's plans as the (warm) start (trajectories/
+    BF.yaml says why for each); every other setting is the authors'."""
     ours = load_config(default_config_path("BF")).to_dict()
     authors = load_config(authors_config_path("BF")).to_dict()
     changed = {k for k in ours if ours[k] != authors[k]}
-    assert changed == {"x0_by_support", "xf", "n_knots", "damping", "hook_clearance_m"}
+    assert changed == {
+        "x0_by_support",
+        "xf",
+        "n_knots",
+        "damping",
+        "hook_clearance_m",
+        "min_duration_s",
+        "max_duration_s",
+        "initial_guess_plan_by_support",
+        "warm_start_from_plan",
+    }
     assert ours["damping"] and ours["n_knots"] == 40
+    # the robot's pace: no knot interval bound sets the duration (the 0.1 s bound: T >= 3.9 s)
+    assert ours["min_duration_s"] / (ours["n_knots"] - 1) < 0.05
 
 
 def test_shipped_fb_differs_from_the_authors_only_where_the_scene_needs_it():

@@ -93,6 +93,9 @@ def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_rele
     assert gapped.bar_clearance_m == pytest.approx(
         min(0.01, np.linalg.norm(start - [-0.25, 0.0]) - 3e-3)
     )
+    # the 0.34 m plan's duration bounds and guess are not carried to other gaps
+    assert gapped.time_step_bounds_s() == (config.min_time_step_s, config.max_time_step_s)
+    assert gapped.initial_guess_plan_by_support is None and not gapped.warm_start_from_plan
 
 
 def test_for_gaps_refuses_backward_swings_and_unreachable_gaps(robot):

@@ -30,8 +30,24 @@ torque_limit_nm: 3.0
 # 40 knots, not the authors' 20: with 20 the hook_2 plan's dynamics residual reached
 # 30-89 rad/s^2 and its open-loop rollout diverged; 40 keeps the RK4 end error < 0.2 rad/s.
 n_knots: 40
-min_time_step_s: 0.1
+min_time_step_s: 0.1  # the authors' interval bounds; the duration's bounds below replace them
 max_time_step_s: 0.8
+# The robot's pace (issue 16): T anywhere in 1.5-8 s, each interval T / 39, so that no knot
+# bound sets the duration (with 0.1 s per interval T >= 3.9 s: the 4.4 s, three-pump plans).
+min_duration_s: 1.5
+max_duration_s: 8.0
+# From the straight line the relaxed stage brings the hook up on the far side of the bar
+# ahead, its shell 19-20 mm inside that bar in the last 0.15 s, and the full problem is then
+# infeasible (T 2.12 / 1.93 s), also with 7 shell checks per segment or 30 knots. The 1.9 s
+# plans of the mesh-hook scene (identified joints, branch pace: BF.mesh_scene.*.yaml) rise
+# on the near side, as the robot does, and keep this scene's hook shell off the bars too:
+# from them, with IPOPT's warm-start options, the full problem converges in 12-14
+# iterations (from IPOPT's default barrier the first iterations leave that path: hook_2
+# stopped at 300 iterations, T 2.00 s, cost 613, and neither arm converged in 4 CPU-min).
+initial_guess_plan_by_support:
+  hook_1: BF.mesh_scene.hook_1.yaml
+  hook_2: BF.mesh_scene.hook_2.yaml
+warm_start_from_plan: true
 zero_initial_torque: true
 hold_initial_guess_duration: false
 ladder_spacing_m: 0.34

@@ -346,13 +346,18 @@ class SwingProblem:
         return np.asarray(self.dynamics.f.map(len(u_nm))(np.asarray(x).T, u_nm[None, :])).T
 
     def solve(
-        self, guess: InitialGuess, fix_time_step: bool = False, relaxed: bool = False
+        self,
+        guess: InitialGuess,
+        fix_time_step: bool = False,
+        relaxed: bool = False,
+        warm: bool = False,
     ) -> CollocationSolution:
         """Run IPOPT from ``guess`` and collect the result.
 
         ``fix_time_step`` holds h at the guess's value (a fixed-duration sub-problem);
         ``relaxed`` imposes the state limits at the knots only and no bar clearance, an
-        easier first stage for ``polish``.
+        easier first stage for ``polish``; ``warm`` starts the full problem with IPOPT's
+        warm-start options and zero multipliers (a guess already close to a solution).
         """
         x, u = np.asarray(guess.x, dtype=float), np.asarray(guess.u_nm, dtype=float)
         w0 = np.concatenate([[guess.time_step_s], x.ravel(), u])
@@ -360,6 +365,9 @@ class SwingProblem:
         if fix_time_step:
             lbw[0] = ubw[0] = np.clip(guess.time_step_s, lbw[0], ubw[0])
         args = {"x0": w0, "lbx": lbw, "ubx": ubw}
+        if warm:
+            zeros = {"lam_x0": np.zeros(w0.size), "lam_g0": np.zeros(self._n_g)}
+            return self._run(self._warm, {**args, **zeros}, self._lbg, self._ubg)
         if relaxed:
             return self._run(self._cold, args, self._relaxed_lbg, self._relaxed_ubg)
         return self._run(self._cold, args, self._lbg, self._ubg)

@@ -67,6 +67,10 @@ class TrajoptConfig:
     # ``ZB.hook_1.yaml``) whose knots, their ends moved linearly onto x0 and xf, start the
     # full problem instead of the straight lines (for a solve they do not bring to converge).
     initial_guess_plan_by_support: dict[str, str] | None = None
+    # Start IPOPT from that plan with its barrier small and zero multipliers (its warm-start
+    # options), so that the first iterations keep the plan's path round the bars; the default
+    # barrier (mu 0.1) can walk the path through a bar (trajectories/BF.yaml).
+    warm_start_from_plan: bool = False
     # Poses between two knots where the shell's clearance is imposed (evenly spaced).
     hook_checks_per_segment: int = 3
 
@@ -195,7 +199,12 @@ def config_from_dict(data: Any, where: str) -> TrajoptConfig:
             values[key] = _guess_plans(where, key, value)
         elif key in ("hook_clearance_m", "spacing_behind_m", "min_duration_s", "max_duration_s"):
             values[key] = None if value is None else _number(where, key, value)
-        elif key in ("zero_initial_torque", "damping", "hold_initial_guess_duration"):
+        elif key in (
+            "zero_initial_torque",
+            "damping",
+            "hold_initial_guess_duration",
+            "warm_start_from_plan",
+        ):
             if not isinstance(value, bool):
                 raise UsageError(where, f"key '{key}' = {value!r} is not true/false")
             values[key] = value

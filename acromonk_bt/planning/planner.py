@@ -103,10 +103,11 @@ def optimize(
     runs: list[CollocationSolution] = []
     if start_plan is not None:
         name, meta = start_plan
-        runs.append(problem.solve(plan_guess(c, meta)))
+        runs.append(problem.solve(plan_guess(c, meta), warm=c.warm_start_from_plan))
+        barrier = ", IPOPT's warm-start options" if c.warm_start_from_plan else ""
         return _clear_the_bars(problem, runs[-1], runs), (
             f"{name}'s splines at {c.n_knots} knots, the states shifted linearly onto x0 and "
-            "xf; the full problem with T free"
+            f"xf; the full problem with T free{barrier}"
         )
     finals = []
     for duration_s in c.initial_guess_durations_s:

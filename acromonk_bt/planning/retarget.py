@@ -92,6 +92,9 @@ def for_gaps(
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
     slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
     while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
+    The per-gap plans keep the authors' interval bounds and the straight-line start: the
+    0.34 m BF's duration bounds and its guess (the mesh-hook scene's 1.9 s plans) were
+    made for that ladder only (issue 16: no fast per-gap plans yet).
     """
     where = f"gaps {behind_m:.3f} m behind, {ahead_m:.3f} m ahead"
     if config.behavior[1] != "F":
@@ -113,6 +116,10 @@ def for_gaps(
         planned = pinned.inverse_kinematics(np.array([config.ladder_spacing_m, 0.0]))
         moved = pinned.inverse_kinematics(np.array([ahead_m, 0.0])) + xf[:2] - planned
         return config.replace(
+            min_duration_s=None,
+            max_duration_s=None,
+            initial_guess_plan_by_support=None,
+            warm_start_from_plan=False,
             x0=[float(v) for v in x0],
             bar_clearance_m=clearance_m,
             x0_by_support=None,
