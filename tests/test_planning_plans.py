@@ -64,7 +64,8 @@ def test_plan_solved_its_shipped_configuration(behavior: str, support: Support):
     # at 39 x min_time_step_s, h 1e-9 s under it)
     bound_tol_s = 1e-6
     assert np.allclose(h, h[0])
-    assert config.min_time_step_s - bound_tol_s <= h[0] <= config.max_time_step_s + bound_tol_s
+    h_lo, h_hi = config.time_step_bounds_s()  # BF: its duration's bounds over 39 intervals
+    assert h_lo - bound_tol_s <= h[0] <= h_hi + bound_tol_s
     assert meta["cost"] == pytest.approx(
         drake_cost(config, splines.time_s, splines.x, splines.u_nm), rel=1e-12
     )

@@ -165,15 +165,17 @@ def plan_swing(
     plans_dir: str | Path | None = None,
 ) -> PlanResult:
     """Solve ``config`` hanging from ``support`` and check it: from the straight lines, or
-    from the plan its ``initial_guess_plan_by_support`` names (in ``plans_dir``, default the
-    shipped trajectories/)."""
+    from the plan its ``initial_guess_plan_by_support`` names (in ``plans_dir`` when it is
+    there, else the shipped trajectories/: ZB hook_2's guess is the hook_1 plan just
+    written, BF's the shipped mesh-scene plans)."""
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
     name = (config.initial_guess_plan_by_support or {}).get(problem.support.value)
     start_plan = None
     if name is not None:
-        folder = Path(plans_dir) if plans_dir is not None else resource_path("trajectories")
-        start_plan = (name, read_sidecar(folder / name))
+        shipped = resource_path("trajectories", name)
+        path = Path(plans_dir) / name if plans_dir is not None else shipped
+        start_plan = (name, read_sidecar(path if path.is_file() else shipped))
     solution, guess = optimize(problem, start_plan)
     shell = problem.outline_rest_yz if config.hook_clearance_m is not None else None
     check = check_plan(
