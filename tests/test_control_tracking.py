@@ -81,16 +81,18 @@ def test_tvlqr_error_decays_faster_than_open_loop_on_bf(robot, support, offset):
     error = {k: np.linalg.norm((r.x - ref)[:, :2], axis=1) for k, r in runs.items()}
     t = runs["tvlqr"].time_s
     second_half = t >= plan.duration_s / 2
-    # measured on the damped 4.4 s plans: second half 0.041 vs 0.055 (q1 offset, hook_1),
-    # end 0.077 vs 0.26 rad; the damped, 40-knot plans are closer to physics, so open loop
-    # drifts less than it did on the undamped 20-knot ones
+    # measured on the damped 1.9 s plans (q1 offset): second half 0.043 vs 0.063 rad, end
+    # 0.070 vs 0.199 (hook_1), 0.049 vs 0.075 and 0.093 vs 0.278 (hook_2); the damped,
+    # 40-knot plans are closer to physics, so open loop drifts less than it did on the
+    # undamped 20-knot ones
     assert error["tvlqr"][second_half].mean() < 0.8 * error["open loop"][second_half].mean()
     assert error["tvlqr"][-1] < 0.5 * error["open loop"][-1]
     if offset[1]:  # the elbow error falls from 0.1 to < 0.03 rad within 0.3 s (measured 0.024)
         elbow_error = np.abs(runs["tvlqr"].x[:, 1] - ref[:, 1])
         assert elbow_error[t >= 0.3].max() < 0.03
     else:  # the paper's Q weights q1 at 0.01: the shoulder error is bounded, not removed
-        assert error["tvlqr"].max() < 0.2 < error["open loop"].max()
+        # (TVLQR never above its 0.1 rad start; open loop 0.199 / 0.278 rad at the end)
+        assert error["tvlqr"].max() < 0.15 < error["open loop"].max()
 
 
 def test_authors_approach_hook_1_plan_for_both_arms(robot):

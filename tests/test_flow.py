@@ -103,10 +103,10 @@ def test_the_flow_subtree_releases_first_and_falls_back_to_br_then_recovery():
 def test_the_landing_releases_the_old_hook_and_the_next_bf_flies_from_there(tmp_path):
     """Default parameters: the second BF starts at the first one's landing, with neither
     the re-seat nor BR; the ground truth has the old support hook (hook_1) off bar 1 within
-    0.1 s of the contact while hook_2 seats on bar 2 (measured, seed 0: hook_1 off 4.507 s,
-    hook_2 seated 4.557 s, the touch ~4.49 s)."""
+    0.1 s of the contact while hook_2 seats on bar 2 (measured on the 1.9 s BF plans, seed 0:
+    the touch at 2.05 s, hook_1 off by 2.08 s, hook_2 seated by 2.12 s)."""
     mission = _two_flowing_bars(tmp_path)
-    result, truth = _fly(mission, watch_s=(4.0, 5.0))
+    result, truth = _fly(mission, watch_s=(1.0, 4.0))
     assert result.success and result.final_bar == 3 and result.recoveries == 0
     (gap_s,) = _contact_to_bf_s(result)
     assert 0.0 < gap_s < FLOW_GAP_S
