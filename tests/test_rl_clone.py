@@ -54,7 +54,7 @@ def test_dagger_episodes_end_once_the_clone_leaves_the_plan(swing):
     obs, _labels, reached = collect(
         swing, expert, plan, idle, 1, ENV, config, np.random.default_rng(1)
     )
-    assert reached == 0.0 and len(obs) < 250  # < 1 s of the 4.37 s plan
+    assert reached == 0.0 and len(obs) < 250  # < 1 s of the 1.93 s plan
 
 
 def test_fit_regresses_the_actor_on_the_labels():
