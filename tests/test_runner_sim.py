@@ -73,6 +73,15 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
 MOTOR_LIMIT_NM = 3.5  # the qdd100 as configs/*.yaml limit it: every command stays within
 
 
+# trees/lib/brachiation.yaml's front_release, inline: FR, and after a jam a 0.5 s rest at zero
+# torque (the front hook drops back into its groove) before each of three more tries
+FRONT_RELEASE = (
+    "{selector: {memory: true, children: [{release: {kind: FR}}, {retry: {num_failures: 3, "
+    "child: {sequence: {memory: true, children: [{idle: {duration_s: 0.5}}, "
+    "{release: {kind: FR}}]}}}}]}}"
+)
+
+
 def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
     """FR from F after ``rest_s`` at rest (as after a catch), as `acromonk run` flies it (EKF,
     the scene's sensor noise), retried as trees/lib/brachiation.yaml does, then 0.2 s idle."""
@@ -82,7 +91,7 @@ def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
         f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
         "root: {sequence: {memory: true, children: ["
         f"{{idle: {{duration_s: {rest_s}}}}}, "
-        "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
+        f"{FRONT_RELEASE}, "
         "{idle: {duration_s: 0.2}}]}}\n",
         f"fr_{support.value}_{seed}.yaml",
     )
@@ -258,7 +267,7 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
         f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
         "      - at_fixed_point: {point: F}\n      - idle: {duration_s: 1.0}\n"
-        "      - retry: {num_failures: 4, child: {release: {kind: FR}}}\n"
+        f"      - {FRONT_RELEASE}\n"
         "      - swing: {behavior: FB, controller: tvlqr}\n"
         "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
         "      - at_fixed_point: {point: B}\n      - switch_support: {to: B}\n"

@@ -32,18 +32,24 @@ from acromonk_bt.sim.sensors import SensorConfig
 _WHERE = "release state"
 # where each release starts, and the bar its swing hook leaves (support bar 1)
 _START = {"BR": (FixedPoint.B, 0), "FR": (FixedPoint.F, 2)}
-FR_RETRIES = 4  # trees/lib/brachiation.yaml: a jammed FR is tried again
+# trees/lib/brachiation.yaml, front_release: a jammed FR rests FR_REST_S at zero torque (the
+# front hook drops back into its groove) and is tried again, FR_RETRIES more times
+FR_RETRIES = 3
+FR_REST_S = 0.5
 BR_JAMMED_TORQUE_NM = 3.0  # trees/lib/brachiation.yaml: a BR that did not lift, tried harder
 
 
 def release_mission(ladder: Ladder, support: Support, pause_s: float, kind: str = "BR") -> Mission:
     """From rest in B (BR) or F (FR) on bar 1: wait ``pause_s`` (the missions' ``pause_s``),
-    then the release, tried again as the missions' trees try it (FR retried, BR once more
-    harder)."""
+    then the release, tried again as the missions' trees try it (FR after a rest, BR once
+    more harder)."""
     point, _ = _START[kind]
     release = node("release", _WHERE, kind=kind)
     if kind == "FR":
-        release = node("retry", _WHERE, release, num_failures=FR_RETRIES)
+        rest = node("idle", _WHERE, duration_s=FR_REST_S)
+        again = node("sequence", _WHERE, rest, node("release", _WHERE, kind=kind), memory=True)
+        retried = node("retry", _WHERE, again, num_failures=FR_RETRIES)
+        release = node("selector", _WHERE, release, retried, memory=True)
     else:
         harder = node("release", _WHERE, kind=kind, torque_nm=BR_JAMMED_TORQUE_NM)
         release = node("selector", _WHERE, release, harder, memory=True)

@@ -173,6 +173,32 @@ subtrees:
           - release: {kind: BR}
           - release: {name: BR 3 N m, kind: BR, torque_nm: 3.0}
 
+  # A jammed FR (the front hook out of its groove, resting on the bar at 3.5 N m) is not
+  # kicked again at once: the kick lifts the support hook, and with the front hook out of
+  # its groove nothing holds (there_and_back seed 0, ground truth: both hooks off at the
+  # second kick, the FB flown in free fall). At zero torque the front hook drops back into
+  # its groove within 0.15 s and the next FR starts from rest in F, as the first did.
+  front_release:
+    doc: >
+      FR from F; if the front hook stays on its bar, rest_s at zero torque (it drops back
+      into its groove) and FR again, up to three more times.
+    params: {rest_s: 0.5}
+    root:
+      selector:
+        name: FR, after a rest if the hook jams
+        memory: true
+        children:
+          - release: {kind: FR}
+          - retry:
+              num_failures: 3
+              child:
+                sequence:
+                  name: rest, FR again
+                  memory: true
+                  children:
+                    - idle: {name: let the front hook drop back, duration_s: $rest_s}
+                    - release: {kind: FR}
+
   reseat_back_hook:
     doc: >
       Close the elbow (FC at 1.5 N m, no idle) for duration_s: the back hook slides back
@@ -276,11 +302,9 @@ subtrees:
                       - idle: {duration_s: $pause_s}
                       # FR throws the support hook off its bar for ~0.05 s and swings it
                       # back (acromonk_bt/behaviors/actions.py, RELEASE_PROFILES); when the
-                      # hop is too small the front hook jams on its tip, the release times
-                      # out after 0.3 s with both hooks seated, and it is tried again
-                      - retry:
-                          num_failures: 4
-                          child: {release: {kind: FR}}
+                      # hop is too small the front hook comes out of its groove but jams on
+                      # the bar, and the release times out after 0.3 s (front_release)
+                      - front_release: {}
                       - swing: {behavior: FB, controller: $controller}
                       - catch: {kind: BC}
                       - at_fixed_point: {point: B}
