@@ -126,23 +126,11 @@ def test_fr_frees_the_front_hook_within_the_motor_limit(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "support",
-    [
-        Support.HOOK_1,
-        pytest.param(
-            Support.HOOK_2,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="measured 15/20: within 3.5 N m hook_2's support hook fell below its "
-                "bar in the 5 failures (docs/trees.md, FR)",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("support", list(Support))
 def test_fr_campaign_within_the_motor_limit(tmp_path, support):
     """Issue 15, item 4: FR within 3.5 N m frees the front hook with the support hook seated
-    from >= 19 of 20 starts (0-1 s at rest in F, seeds 0-19)."""
+    from >= 19 of 20 starts (0-1 s at rest in F, seeds 0-19). Measured on mujoco 4.1.0:
+    hook_1 20/20, hook_2 19/20 (seed 0 fails), with or without front_release's rest."""
     wins = 0
     for seed in range(20):
         result, truth = fly_fr(tmp_path, support, seed, round(seed / 19, 3))
