@@ -324,9 +324,10 @@ def test_backward_3x_campaign(tmp_path, controller):
 def test_there_and_back_campaign(tmp_path):
     """Issue 16: three forward, three backward, two forward brachiations as the shipped
     subtrees compose them (trees/there_and_back.yaml, tvlqr), seeds 0-9. Measured on mujoco
-    4.1.0 with FR within 3.5 N m: 10 of 10, 52.3 s and 35.3 J on average; 9 with no recovery,
-    every swing landing where the tree expects (support bar 1 -> 4 -> 0 -> 3); in seed 4 an
-    FB missed and two ZB recoveries brought the robot back onto the bar behind."""
+    4.1.0 with FR within 3.5 N m and the 1.9 s BF plans: 10 of 10, 37.9 s and 29.6 J on
+    average; 9 with no recovery, every swing landing where the tree expects (support bar 1
+    -> 4 -> 0 -> 3); in seed 6 an FB missed and a ZB recovery brought the robot back onto
+    the bar behind; in seed 0 a jammed FR was tried again after front_release's rest."""
     tree = str(resource_path("trees", "there_and_back.yaml"))
     wins = clean = 0
     for seed in range(10):
