@@ -124,18 +124,28 @@ def _release_logic(spec):
 
 
 def _is_release_step(spec, kind: str) -> bool:
-    """A composite or decorator whose children are all ``kind`` releases."""
-    return bool(spec.children) and all(
-        c.type == "release" and c.params["kind"] == kind for c in spec.children
+    """A composite or decorator whose leaves are all ``kind`` releases or rests (idle)."""
+    if not spec.children:
+        return False
+    leaves = [c for c in spec.walk() if not c.children]
+    return all(
+        c.type == "idle" or (c.type == "release" and c.params["kind"] == kind) for c in leaves
     )
+
+
+def _release_steps(spec, kind: str) -> list:
+    """The outermost release steps under ``spec``."""
+    if _is_release_step(spec, kind):
+        return [spec]
+    return [step for c in spec.children for step in _release_steps(c, kind)]
 
 
 @pytest.mark.parametrize(("kind", "tree"), [("BR", "forward_5x"), ("FR", "backward_3x")])
 def test_the_release_state_flies_the_release_as_the_tree_does(kind, tree):
-    """release_mission's release (BR once more at 3 N m, FR retried) is the shipped tree's
-    own: the plans' x0 come from the release the missions fly."""
+    """release_mission's release (BR once more at 3 N m, FR tried again after a rest) is the
+    shipped tree's own: the plans' x0 come from the release the missions fly."""
     root = load_mission(resource_path("trees") / f"{tree}.yaml").root
-    shipped = [_release_logic(s) for s in root.walk() if _is_release_step(s, kind)]
+    shipped = [_release_logic(s) for s in _release_steps(root, kind)]
     mission = release_mission(Ladder((0.0, 0.34, 0.68)), Support.HOOK_1, 1.0, kind)
     flown = mission.root.children[-1]
     assert shipped and all(s == _release_logic(flown) for s in shipped)
