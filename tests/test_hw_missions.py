@@ -38,7 +38,9 @@ NOT_YET = {
     "elbow-rate monitor stops the motor at 20.1-25.8 rad/s (seed 0, 2 of 2 runs; a third "
     "stopped on a deadline miss at load 12)",
     "backward_3x": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
-    "there_and_back": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
+    "there_and_back": "under the one-period actuation delay the first FR's kick ends a period "
+    "late (dq2 8.9 rad/s) and throws both hooks off; the FB that follows flies in free fall "
+    "(seed 0, here and in the delayed simulation; 0/3 before the 1.9 s BF plans)",
 }
 
 
