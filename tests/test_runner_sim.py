@@ -73,6 +73,15 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
 MOTOR_LIMIT_NM = 3.5  # the qdd100 as configs/*.yaml limit it: every command stays within
 
 
+# trees/lib/brachiation.yaml's front_release, inline: FR, and after a jam a 0.5 s rest at zero
+# torque (the front hook drops back into its groove) before each of three more tries
+FRONT_RELEASE = (
+    "{selector: {memory: true, children: [{release: {kind: FR}}, {retry: {num_failures: 3, "
+    "child: {sequence: {memory: true, children: [{idle: {duration_s: 0.5}}, "
+    "{release: {kind: FR}}]}}}}]}}"
+)
+
+
 def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
     """FR from F after ``rest_s`` at rest (as after a catch), as `acromonk run` flies it (EKF,
     the scene's sensor noise), retried as trees/lib/brachiation.yaml does, then 0.2 s idle."""
@@ -82,7 +91,7 @@ def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
         f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
         "root: {sequence: {memory: true, children: ["
         f"{{idle: {{duration_s: {rest_s}}}}}, "
-        "{retry: {num_failures: 4, child: {release: {kind: FR}}}}, "
+        f"{FRONT_RELEASE}, "
         "{idle: {duration_s: 0.2}}]}}\n",
         f"fr_{support.value}_{seed}.yaml",
     )
@@ -117,23 +126,11 @@ def test_fr_frees_the_front_hook_within_the_motor_limit(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "support",
-    [
-        Support.HOOK_1,
-        pytest.param(
-            Support.HOOK_2,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="measured 15/20: within 3.5 N m hook_2's support hook fell below its "
-                "bar in the 5 failures (docs/trees.md, FR)",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("support", list(Support))
 def test_fr_campaign_within_the_motor_limit(tmp_path, support):
     """Issue 15, item 4: FR within 3.5 N m frees the front hook with the support hook seated
-    from >= 19 of 20 starts (0-1 s at rest in F, seeds 0-19)."""
+    from >= 19 of 20 starts (0-1 s at rest in F, seeds 0-19). Measured on mujoco 4.1.0:
+    hook_1 20/20, hook_2 19/20 (seed 0 fails), with or without front_release's rest."""
     wins = 0
     for seed in range(20):
         result, truth = fly_fr(tmp_path, support, seed, round(seed / 19, 3))
@@ -258,7 +255,7 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
         f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
         "      - at_fixed_point: {point: F}\n      - idle: {duration_s: 1.0}\n"
-        "      - retry: {num_failures: 4, child: {release: {kind: FR}}}\n"
+        f"      - {FRONT_RELEASE}\n"
         "      - swing: {behavior: FB, controller: tvlqr}\n"
         "      - catch: {kind: BC}\n      - idle: {duration_s: 0.3}\n"
         "      - at_fixed_point: {point: B}\n      - switch_support: {to: B}\n"
@@ -327,9 +324,10 @@ def test_backward_3x_campaign(tmp_path, controller):
 def test_there_and_back_campaign(tmp_path):
     """Issue 16: three forward, three backward, two forward brachiations as the shipped
     subtrees compose them (trees/there_and_back.yaml, tvlqr), seeds 0-9. Measured on mujoco
-    4.1.0 with FR within 3.5 N m: 10 of 10, 52.3 s and 35.3 J on average; 9 with no recovery,
-    every swing landing where the tree expects (support bar 1 -> 4 -> 0 -> 3); in seed 4 an
-    FB missed and two ZB recoveries brought the robot back onto the bar behind."""
+    4.1.0 with FR within 3.5 N m and the 1.9 s BF plans: 10 of 10, 37.9 s and 29.6 J on
+    average; 9 with no recovery, every swing landing where the tree expects (support bar 1
+    -> 4 -> 0 -> 3); in seed 6 an FB missed and a ZB recovery brought the robot back onto
+    the bar behind; in seed 0 a jammed FR was tried again after front_release's rest."""
     tree = str(resource_path("trees", "there_and_back.yaml"))
     wins = clean = 0
     for seed in range(10):
