@@ -9,12 +9,13 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from control_support import br_initial_states
 
 from acromonk_bt.backend import InitialCondition
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rollout import Rollout, TrackingErrors, tracking_errors
+from acromonk_bt.eval.scenarios import SIGMA_BR0
+from acromonk_bt.eval.starts import released_start
 from acromonk_bt.hook_shell import shell_gap_m, shell_rest_yz
 from acromonk_bt.ladder import DEFAULT_BAR_RADIUS_M
 from acromonk_bt.model import Support, motor_sign
@@ -129,11 +130,13 @@ def test_lands_the_swing_hook_on_the_front_bar(backend, kind, support):
     plan = load_plan("BF", support)
     controller = make_controller(kind, robot, support)
     hold = make_controller("pd", robot, support)
-    # sigma_BR0 around the plan's start: the release state the scene measures (BF.yaml)
-    trials = [
-        swing_and_catch(backend, controller, hold, plan, support, x0, seed)
-        for seed, x0 in enumerate(br_initial_states(N_TRIALS, seed=0, mean=plan.x0))
-    ]
+    # sigma_BR0 around the plan's start: the release state the scene measures (BF.yaml),
+    # drawn again where it puts the swing hook inside the bar behind (eval/starts.py)
+    rng = np.random.default_rng(0)
+    trials = []
+    for seed in range(N_TRIALS):
+        x0 = released_start(backend, plan.x0, SIGMA_BR0, rng, SUPPORT_BAR, "test", support)
+        trials.append(swing_and_catch(backend, controller, hold, plan, support, x0, seed))
     landed = sum(t.landed for t in trials)
     mean = {
         f: float(np.mean([getattr(t.errors, f) for t in trials]))

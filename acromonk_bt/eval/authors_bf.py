@@ -28,6 +28,7 @@ from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.eval.missions import code_mission, node
 from acromonk_bt.eval.release import release_state
 from acromonk_bt.eval.scenarios import SENSOR_NOISE_STD, SIGMA_BR0
+from acromonk_bt.eval.starts import released_start
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.runner import Runner
@@ -43,9 +44,6 @@ TVLQR_FILE = Path("trajectories") / "closed_loop" / "hyperparameters_BF_tvlqr.tx
 CONTROLLERS = ("authors_pd", "authors_tvlqr")
 LADDER = Ladder.uniform(4, 0.34)
 SUPPORT_BAR = 1
-# The swing hook starts where the release left it, just off the bar behind: a start the
-# noise puts deeper into that bar than this is drawn again (the robot never starts inside).
-MAX_START_DEPTH_M = 0.0005
 
 
 def _numbers(text: str) -> list[float]:
@@ -140,20 +138,6 @@ class _Watched(SimBackend):
         self.closest_m = min(self.closest_m, distance)
 
 
-def _start(
-    backend: SimBackend, mean: np.ndarray, rng: np.random.Generator, std: np.ndarray
-) -> np.ndarray:
-    """The release mean plus N(0, ``std``) (sigma_BR0), drawn again while it sinks the
-    swing hook into the bar behind."""
-    for _ in range(100):
-        x0 = mean + rng.normal(0.0, std)
-        backend.reset(InitialCondition(fixed_point=None, x=tuple(x0), support_bar=SUPPORT_BAR))
-        data = backend.data
-        if all(data.contact[i].dist > -MAX_START_DEPTH_M for i in range(data.ncon)):
-            return x0
-    raise UsageError(_WHERE, "no start off the bar behind in 100 draws")
-
-
 def fly_authors_bf(
     upstream_dir: Path,
     controllers: tuple[str, ...] = CONTROLLERS,
@@ -188,7 +172,14 @@ def fly_authors_bf(
         template = str(Path(folder) / "BF.{support}.csv")
         for seed in seeds:
             config = SimConfig(scene=replace(base, ladder=LADDER), sensors=sensors, seed=seed)
-            x0 = _start(SimBackend(config), mean, np.random.default_rng(seed), start_std)
+            x0 = released_start(
+                SimBackend(config),
+                mean,
+                start_std,
+                np.random.default_rng(seed),
+                SUPPORT_BAR,
+                _WHERE,
+            )
             for controller in controllers:
                 backend = _Watched(config)
                 mission = _mission(template, controller, x0)

@@ -32,6 +32,7 @@ from acromonk_bt.eval.scenarios import (
     TREE_MISSIONS,
     Scenario,
 )
+from acromonk_bt.eval.starts import released_start
 from acromonk_bt.identified import JointParameters, shipped_joints
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.metrics import METRIC_KEYS
@@ -165,13 +166,12 @@ def _state_mission(s: Scenario, controller: str, x0: np.ndarray) -> Mission:
     )
 
 
-def _mission(s: Scenario, controller: str, rng: np.random.Generator) -> tuple[Mission, int]:
-    """The mission of ``s`` and the bar the robot must end on."""
+def _mission(s: Scenario, controller: str) -> tuple[Mission, int]:
+    """The mission of ``s`` and the bar the robot must end on (a state mission from its
+    plan's start: ``fly`` draws the trial's, ``starts.released_start``)."""
     if s.mission in _STATE_MISSIONS:
         behavior, _, _, target, _ = _STATE_MISSIONS[s.mission]
         x0 = load_plan(behavior, Support.HOOK_1).x0.copy()
-        if s.initial_sigma is not None:
-            x0 += rng.normal(0.0, s.initial_sigma)
         return _state_mission(s, controller, x0), target
     tree = TREE_MISSIONS[s.mission]
     ladder = Ladder.uniform(tree.n_bars, s.spacing_m)
@@ -347,13 +347,18 @@ def fly(trial: Trial) -> Flight:
     sim_seed = int(seeds.generate_state(1)[0])
     rng = np.random.default_rng(seeds.spawn(1)[0])
     nominal = _robot(str(default_urdf()))
-    mission, target_bar = _mission(s, trial.controller, rng)
+    mission, target_bar = _mission(s, trial.controller)
     plant_urdf = None
     if s.model_error is not None and s.model_error[0] != "damping":
         plant_urdf = _scaled_urdf(s.model_error[0], 1.0 / (1.0 + s.model_error[1]))
     damping = plant_damping(s, trial.identified_damping, trial.mesh_scene)
     config = _sim_config(s, mission.ladder, plant_urdf, damping, sim_seed, trial.mesh_scene)
     sim = SimBackend(config)
+    if s.initial_sigma is not None:
+        x0 = released_start(
+            sim, np.array(mission.start.x), s.initial_sigma, rng, 1, f"scenario {s.name}"
+        )
+        mission = _state_mission(s, trial.controller, x0)
     backend = _perturbed(s, sim, rng)
     estimator = ImuPassThrough(nominal)
     recorder = None
