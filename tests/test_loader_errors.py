@@ -9,6 +9,7 @@ import pytest
 
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.cli import main
+from acromonk_bt.commands.common import parse_param
 from acromonk_bt.errors import UsageError
 
 BAD = Path(__file__).parent / "data" / "trees" / "bad"
@@ -77,3 +78,28 @@ def test_run_rejects_a_recovery_controller_for_a_mission_without_recoveries(tmp_
 def test_run_rejects_a_bad_ladder_option(ladder, capsys):
     assert main(["run", "--ladder", ladder]) == 2
     assert len(capsys.readouterr().err.splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("param", "expected"),
+    [
+        ("pause_s", "--param pause_s: needs NAME=VALUE"),
+        ("=1.0", "--param =1.0: needs NAME=VALUE"),
+        ("pause_s=[1]", "is not a number or a name"),
+        ("paus_s=1.0", "has no parameter 'paus_s'"),
+        ("pause_s=abc", "'duration_s' = 'abc' is not a number"),
+    ],
+)
+def test_run_rejects_a_bad_param_option(param, expected, capsys):
+    assert main(["run", "--tree", "trees/forward_5x.yaml", "--param", param]) == 2
+    err = capsys.readouterr().err
+    assert expected in err and len(err.splitlines()) == 1
+
+
+def test_a_param_option_sets_the_mission_s_parameter(tmp_path):
+    tree = tmp_path / "idle.yaml"
+    tree.write_text("params: {rest_s: 0.1}\nroot:\n  idle: {duration_s: $rest_s}\n")
+    assert parse_param("rest_s=2.5") == ("rest_s", 2.5)  # a number, not the text "2.5"
+    mission = load_mission(tree, params=dict([parse_param("rest_s=2.5")]))
+    assert mission.params["rest_s"] == 2.5
+    assert mission.root.params["duration_s"] == 2.5

@@ -6,7 +6,7 @@ import argparse
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
@@ -62,6 +62,25 @@ def parse_ladder(text: str) -> Ladder:
     return Ladder(positions, where="--ladder")
 
 
+def parse_param(text: str) -> tuple[str, Any]:
+    """``--param NAME=VALUE``: VALUE read as a YAML scalar (1.0 a number, pd a string)."""
+    import yaml
+
+    name, equals, value_text = text.partition("=")
+    name = name.strip()
+    if not equals or not name:
+        raise UsageError(f"--param {text}", "needs NAME=VALUE", "e.g. --param pause_s=1.0")
+    try:
+        value = yaml.safe_load(value_text)
+    except yaml.YAMLError:
+        value = None
+    if not isinstance(value, (str, int, float)) or isinstance(value, bool):
+        raise UsageError(
+            f"--param {text}", f"{value_text!r} is not a number or a name", "e.g. pause_s=1.0"
+        )
+    return name, value
+
+
 def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
     """What ``acromonk run`` and ``acromonk tree validate`` both take to check a mission."""
     parser.add_argument(
@@ -75,6 +94,13 @@ def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         help="controller of the recovery swings (ZF, ZB from Z), the mission's "
         "'recovery_controller' parameter (default: the mission's, tvlqr for the shipped ones)",
+    )
+    parser.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="set one of the mission's params: (repeatable; e.g. pause_s=1.0)",
     )
     parser.add_argument(
         "--ladder",
@@ -100,8 +126,9 @@ def load_checked_mission(tree: Path, args: argparse.Namespace) -> tuple[Mission,
     from acromonk_bt.model import RobotModel
 
     ladder = parse_ladder(args.ladder) if args.ladder else None
+    params = dict(parse_param(text) for text in args.param)
     overrides = {"controller": args.controller, "recovery_controller": args.recovery_controller}
-    params = {k: v for k, v in overrides.items() if v is not None}
+    params.update({k: v for k, v in overrides.items() if v is not None})
     mission = load_mission(tree, params=params, ladder=ladder, allow_dirs=args.allow_dir)
     model = RobotModel(args.model)
     mission.ladder.check_span(model.reach_m)
