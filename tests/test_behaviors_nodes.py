@@ -327,6 +327,28 @@ def test_a_touch_before_the_plan_s_end_holds_the_plan_s_elbow_not_its_final_angl
     assert abs(u_nm) < 1.0
 
 
+def test_a_touch_with_the_elbow_short_of_the_final_angle_holds_on(world, model, monkeypatch):
+    """A hook that came down slowly can rest on top of the bar ahead with the elbow 0.02 rad
+    short of the plan's final angle (irregular_ladder, pd seed 1: 1.582 against 1.563 rad,
+    the groove 13.6 mm above the bar), where the catch's 0.8 N m does not slide it in. The
+    default tolerance (0.01 rad) keeps the hold pushing there; within it the swing ends."""
+    from acromonk_bt.behaviors.actions import Swing
+
+    swing = Swing("BF", "BF", hold_s=0.4)
+    swing.setup(model=model, ladder=Ladder.uniform(7, 0.34))
+    monkeypatch.setattr(swing, "_touching", lambda x: True)
+    plan = swing._plans[(None, Support.HOOK_1)]
+    world.set(keys.X, plan.state(0.0))
+    assert tick(swing, world) == Status.RUNNING
+    world.set(keys.TIME_S, plan.duration_s)
+    short = plan.xf.copy()
+    short[1] += 0.019 * np.sign(plan.state(plan.duration_s - 0.13)[1] - plan.xf[1])
+    world.set(keys.X, short)
+    assert tick(swing, world) == Status.RUNNING
+    world.set(keys.X, plan.xf + np.array([0.0, 0.009, 0.0, 0.0]))
+    assert tick(swing, world) == Status.SUCCESS
+
+
 def test_the_swing_skips_the_shell_only_where_it_cannot_touch_the_bar():
     """Swing._touching skips the shell's points while groove-to-bar distance minus the
     shell's reach exceeds the touch distance: that is a lower bound of the shell's gap

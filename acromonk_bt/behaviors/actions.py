@@ -192,7 +192,11 @@ class Swing(AcromonkBehaviour):
     elbow to its end rather than step to the final angle (a controller on its own clock, the
     RL policy, holds the final angle): under the actuation delay the hook_1 BF touches
     ~0.13 s early, 0.1 rad from the final angle, and the step slammed the elbow shut at the
-    torque limit, a landing that pulled the old support hook out of its groove.
+    torque limit, a landing that pulled the old support hook out of its groove. Following
+    the plan, the hook comes down slowly and can stop on top of the bar ahead, the elbow
+    0.02 rad short of the final angle (irregular_ladder, pd seed 1: groove 13.6 mm above the
+    bar, 1.582 against the plan's 1.563 rad, where the catch's 0.8 N m does not slide it
+    in); so ``hold_tolerance_rad`` is 0.01 rad and the hold pushes on (up to ``hold_s``).
 
     A controller that flies without a plan (``controller: rl``) flies for its own horizon
     (the policy's training episodes) instead of the plan's duration, and ends the swing
@@ -246,7 +250,7 @@ class Swing(AcromonkBehaviour):
             "hold_tolerance_rad",
             "number",
             "touching before the plan's end: hold until q2 is this close to its end",
-            0.02,
+            0.01,
             **ANGLE,
         ),
         Param(
@@ -275,7 +279,7 @@ class Swing(AcromonkBehaviour):
         recovery: bool = False,
         hold_s: float = 0.0,
         touch_m: float = 0.002,
-        hold_tolerance_rad: float = 0.02,
+        hold_tolerance_rad: float = 0.01,
         gap_plans: str = "",
     ) -> None:
         super().__init__(name)
