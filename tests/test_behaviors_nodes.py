@@ -330,11 +330,11 @@ def test_a_touch_before_the_plan_s_end_holds_the_plan_s_elbow_not_its_final_angl
 def test_a_touch_with_the_elbow_short_of_the_final_angle_holds_on(world, model, monkeypatch):
     """A hook that came down slowly can rest on top of the bar ahead with the elbow 0.02 rad
     short of the plan's final angle (irregular_ladder, pd seed 1: 1.582 against 1.563 rad,
-    the groove 13.6 mm above the bar), where the catch's 0.8 N m does not slide it in. The
-    default tolerance (0.01 rad) keeps the hold pushing there; within it the swing ends."""
+    the groove 13.6 mm above the bar), where the catch's 0.8 N m does not slide it in. Its
+    tolerance (0.01 rad) keeps the hold pushing there; within it the swing ends."""
     from acromonk_bt.behaviors.actions import Swing
 
-    swing = Swing("BF", "BF", hold_s=0.4)
+    swing = Swing("BF", "BF", hold_s=0.4, hold_tolerance_rad=0.01)
     swing.setup(model=model, ladder=Ladder.uniform(7, 0.34))
     monkeypatch.setattr(swing, "_touching", lambda x: True)
     plan = swing._plans[(None, Support.HOOK_1)]

@@ -48,7 +48,7 @@ def test_features_file_expands_subtrees_parameters_and_sections():
         "recovery": False,
         "hold_s": 0.0,
         "touch_m": 0.002,
-        "hold_tolerance_rad": 0.01,
+        "hold_tolerance_rad": 0.02,
         "gap_plans": "",
     }
 

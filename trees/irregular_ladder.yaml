@@ -31,4 +31,8 @@ root:
               recovery_controller: $recovery_controller
               pause_s: $pause_s
               gap_plans: irregular_ladder
+              # the BF hook came down slowly and stopped on top of the bar ahead, q2 0.02 rad
+              # short of the plan's end, where FC cannot seat it: hold on to within 0.01 rad
+              # (docs/trees.md, "Irregular ladders")
+              hold_tolerance_rad: 0.01
       - check: {key: /mission/bar, op: "==", value: 5}

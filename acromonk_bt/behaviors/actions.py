@@ -193,10 +193,10 @@ class Swing(AcromonkBehaviour):
     RL policy, holds the final angle): under the actuation delay the hook_1 BF touches
     ~0.13 s early, 0.1 rad from the final angle, and the step slammed the elbow shut at the
     torque limit, a landing that pulled the old support hook out of its groove. Following
-    the plan, the hook comes down slowly and can stop on top of the bar ahead, the elbow
+    the plan, the hook comes down slowly and can stop on top of the bar ahead with the elbow
     0.02 rad short of the final angle (irregular_ladder, pd seed 1: groove 13.6 mm above the
-    bar, 1.582 against the plan's 1.563 rad, where the catch's 0.8 N m does not slide it
-    in); so ``hold_tolerance_rad`` is 0.01 rad and the hold pushes on (up to ``hold_s``).
+    bar, q2 1.582 against the plan's 1.563 rad), where the catch's 0.8 N m does not slide it
+    in: irregular_ladder sets ``hold_tolerance_rad`` 0.01 so the hold pushes on.
 
     A controller that flies without a plan (``controller: rl``) flies for its own horizon
     (the policy's training episodes) instead of the plan's duration, and ends the swing
@@ -250,7 +250,7 @@ class Swing(AcromonkBehaviour):
             "hold_tolerance_rad",
             "number",
             "touching before the plan's end: hold until q2 is this close to its end",
-            0.01,
+            0.02,
             **ANGLE,
         ),
         Param(
@@ -279,7 +279,7 @@ class Swing(AcromonkBehaviour):
         recovery: bool = False,
         hold_s: float = 0.0,
         touch_m: float = 0.002,
-        hold_tolerance_rad: float = 0.01,
+        hold_tolerance_rad: float = 0.02,
         gap_plans: str = "",
     ) -> None:
         super().__init__(name)

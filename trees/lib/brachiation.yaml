@@ -230,6 +230,7 @@ subtrees:
       pause_s: 0.0
       gap_plans: ""
       reseat_s: 0.0
+      hold_tolerance_rad: 0.02
     root:
       sequence:
         name: forward brachiation
@@ -255,6 +256,7 @@ subtrees:
                           behavior: BF
                           controller: $controller
                           hold_s: 0.4
+                          hold_tolerance_rad: $hold_tolerance_rad
                           gap_plans: $gap_plans
                       - catch: {kind: FC}
                       - at_fixed_point: {point: F}
