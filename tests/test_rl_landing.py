@@ -213,12 +213,15 @@ def _landed_energy_j(results) -> float:
 
 @pytest.mark.slow
 def test_the_shipped_policy_lands_as_measured(shipped_hook_1_trials) -> None:
-    """docs/rl.md: 94 of 100 at 0.99 x TVLQR's work per landing (the clone: 93). Bounds a
-    few trials under it: the 20-trial curve of the run moved by 1 trial per checkpoint."""
+    """docs/rl.md: 94 of 100 at 2.89 J of elbow work per landing (the clone: 93). Bounds a
+    few trials under it: the 20-trial curve of the run moved by 1 trial per checkpoint. The
+    policy was cloned from TVLQR on the 4.4 s plan (0.99 x its work); TVLQR on the 1.9 s
+    one-pump plan that replaced it spends 2.24 J, so the policy now costs 1.29 x TVLQR's."""
     policy, tvlqr = shipped_hook_1_trials
     assert sum(r.landed for r in policy) >= 91
-    assert _landed_energy_j(policy) < 1.02 * _landed_energy_j(tvlqr)
-    assert all(4.0 < r.swing_s < 4.8 for r in policy if r.landed)  # the plan's 4.4 s swing
+    assert _landed_energy_j(policy) < 2.95  # measured 2.888 J; 2 % over it
+    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the one-pump plan is cheaper
+    assert all(4.0 < r.swing_s < 4.8 for r in policy if r.landed)  # the old plan's 4.4 s swing
 
 
 @pytest.mark.slow
@@ -229,7 +232,9 @@ def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_tri
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 0.99 x TVLQR's work, 4.43 s (docs/rl.md)")
+@pytest.mark.xfail(
+    strict=True, reason="measured 1.29 x TVLQR's work on the 1.9 s plan, 4.43 s (docs/rl.md)"
+)
 def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
     shipped_hook_1_trials,
 ) -> None:
@@ -241,16 +246,21 @@ def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
 
 @pytest.mark.slow
 def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> None:
-    """docs/rl.md: 97 of 100 (the issue's target; the clone 97, TVLQR 94) at 0.91 x
-    TVLQR's work (the clone 0.94), a 3.35 s swing (the clone flips up one swing early)."""
+    """docs/rl.md: 97 of 100 (the issue's target; the clone 97) at 3.03 J of elbow work per
+    landing, a 3.1-4.4 s swing (the clone flips up one swing early). Against TVLQR on the
+    4.4 s plan it was cloned from: 0.91 x its work; on the 1.9 s plan that replaced it
+    (93 of 100, 2.15 J): 1.41 x."""
     policy, tvlqr = shipped_hook_2_trials
     assert sum(r.landed for r in policy) >= 97
-    assert _landed_energy_j(policy) < 0.95 * _landed_energy_j(tvlqr)
+    assert _landed_energy_j(policy) < 3.10  # measured 3.032 J; 2 % over it
+    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the one-pump plan is cheaper
     assert all(2.0 < r.swing_s < 4.8 for r in policy if r.landed)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 0.91 x TVLQR's work, 3.35 s (docs/rl.md)")
+@pytest.mark.xfail(
+    strict=True, reason="measured 1.41 x TVLQR's work on the 1.9 s plan, 3.1-4.4 s (docs/rl.md)"
+)
 def test_the_shipped_hook_2_policy_reaches_the_energy_and_time_targets(
     shipped_hook_2_trials,
 ) -> None:
