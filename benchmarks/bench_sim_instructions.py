@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import ctypes
-import math
 import os
 import re
 import shutil
@@ -29,7 +28,8 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_startup import BASELINE, export  # noqa: E402 (the benchmarks folder, not a package)
+from bench_sim import _swing_torque  # noqa: E402 (the benchmarks folder, not a package)
+from bench_startup import BASELINE, export  # noqa: E402
 
 _HELPER_C = """
 #include <valgrind/callgrind.h>
@@ -38,12 +38,6 @@ void bench_toggle(void) { CALLGRIND_TOGGLE_COLLECT; }
 void bench_dump(const char *name) { CALLGRIND_DUMP_STATS_AT(name); }
 """
 CASES = ("swinging", "B")
-
-
-def _swing_torque(t: float, elbow_rad: float, elbow_rad_s: float) -> float:
-    """bench_sim.py's PD on a 1 rad elbow swing."""
-    reference = 0.9 * math.sin(2.5 * t) + 0.4 * math.sin(6.0 * t)
-    return 4.0 * (reference - elbow_rad) - 0.2 * elbow_rad_s
 
 
 def _loops(backend: Any, swing: bool) -> tuple[Callable[[int], None], Callable[[int], None]]:
