@@ -141,7 +141,7 @@ def torque_prediction_figure(
     rows = (len(swings) + 2) // 3
     fig = Figure(figsize=(13, 2.6 * rows + 0.6))
     FigureCanvasAgg(fig)
-    axes = np.atleast_1d(fig.subplots(rows, 3, squeeze=False)).ravel()
+    axes = fig.subplots(rows, 3, squeeze=False).ravel()
     for a, (label, time_s, measured, predicted) in zip(axes, swings, strict=False):
         a.plot(time_s - time_s[0], measured, "k-", lw=1.2, label="measured")
         for (name, values), style in zip(predicted.items(), ("C3-", "C0--"), strict=False):
