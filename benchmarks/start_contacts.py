@@ -7,6 +7,7 @@ arm apart in the first few ms: a state the robot never is in. This script places
 start state in its trial's scene (the same seed, so the same noise as the campaign) and reads
 the deepest overlap of the swing hook's geoms with a bar, then prints landings per class
 (clear start / hook inside a bar) and one line per failed trial.
+Since eval/starts.py a draw deeper than 0.5 mm is drawn again, as ``fly`` draws it here.
 
 Run: .venv/bin/python benchmarks/start_contacts.py bench/<timestamp>/results.csv [...]
 (the default scene; rows of other scenarios are skipped). Not a ``bench_*.py``: no timing.
@@ -24,12 +25,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from acromonk_bt.eval.campaign import read_results  # noqa: E402
-from acromonk_bt.eval.scenarios import default_scenarios  # noqa: E402
+from acromonk_bt.eval.scenarios import STATE_MISSIONS, default_scenarios  # noqa: E402
+from acromonk_bt.eval.starts import released_start  # noqa: E402
 from acromonk_bt.eval.trial import _mission, _sim_config, plant_damping  # noqa: E402
 from acromonk_bt.model import Support  # noqa: E402
 from acromonk_bt.sim.backend import SimBackend  # noqa: E402
-
-STATE_MISSIONS = ("bf_from_br0", "fb_from_fr0")
 
 
 def start_overlap_m(scenario_name: str, controller: str, seed: int) -> float:
@@ -38,10 +38,14 @@ def start_overlap_m(scenario_name: str, controller: str, seed: int) -> float:
     s = {x.name: x for x in default_scenarios()}[scenario_name]
     seeds = np.random.SeedSequence(seed)
     sim_seed = int(seeds.generate_state(1)[0])
-    mission, _ = _mission(s, controller, np.random.default_rng(seeds.spawn(1)[0]))
+    mission, _ = _mission(s, controller)
     config = _sim_config(s, mission.ladder, None, plant_damping(s, None, False), sim_seed)
     sim = SimBackend(config)
     sim.reset(mission.start, sim_seed)
+    if s.initial_sigma is not None:
+        rng = np.random.default_rng(seeds.spawn(1)[0])
+        x0 = np.array(mission.start.x)
+        released_start(sim, x0, s.initial_sigma, rng, 1, f"scenario {s.name}")
     support = Support(mission.start.support)
     swing, bars = set(sim.scene.hook_geoms[support.other]), set(sim.scene.bar_geoms)
     depth = 0.0
