@@ -87,27 +87,21 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.base_parameters and (args.inertial or args.scene):
+        raise UsageError(
+            "--base-parameters with --inertial/--scene",
+            "the regression replays nothing",
+            "replay its result with 'acromonk sysid' on a file it wrote",
+        )
+    for flag, folder in (("--write", args.write and args.write.parent), ("--plots", args.plots)):
+        if folder is not None and not folder.is_dir():
+            raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
     if args.base_parameters:
-        if args.inertial or args.scene:
-            raise UsageError(
-                "--base-parameters with --inertial/--scene",
-                "the regression replays nothing",
-                "replay its result with 'acromonk sysid' on a file it wrote",
-            )
-        for flag, folder in (
-            ("--write", args.write and args.write.parent),
-            ("--plots", args.plots),
-        ):
-            if folder is not None and not folder.is_dir():
-                raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
         return run_base_parameters(
             args.logs, args.hold_out, args.cutoff_hz, args.start, args.write, args.plots, args.json
         )
     if args.population < 2 or args.generations < 1:
         raise UsageError("--population/--generations", "need at least 2 and 1")
-    for flag, folder in (("--write", args.write and args.write.parent), ("--plots", args.plots)):
-        if folder is not None and not folder.is_dir():
-            raise UsageError(f"{flag} {folder}", "the folder does not exist", "create it first")
     if args.inertial and (args.write is not None or args.scene):
         raise UsageError(
             "--inertial with --write/--scene",
