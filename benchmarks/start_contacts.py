@@ -7,7 +7,8 @@ arm apart in the first few ms: a state the robot never is in. This script places
 start state in its trial's scene (the same seed, so the same noise as the campaign) and reads
 the deepest overlap of the swing hook's geoms with a bar, then prints landings per class
 (clear start / hook inside a bar) and one line per failed trial.
-Since eval/starts.py a draw deeper than 0.5 mm is drawn again, as ``fly`` draws it here.
+The start is the plain draw (``starts.released_start``'s first, the same rng as ``trial.fly``):
+what campaigns before eval/starts.py flew; since then a draw deeper than 0.5 mm is drawn again.
 
 Run: .venv/bin/python benchmarks/start_contacts.py bench/<timestamp>/results.csv [...]
 (the default scene; rows of other scenarios are skipped). Not a ``bench_*.py``: no timing.
@@ -17,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +28,6 @@ sys.path.insert(0, str(ROOT))
 
 from acromonk_bt.eval.campaign import read_results  # noqa: E402
 from acromonk_bt.eval.scenarios import STATE_MISSIONS, default_scenarios  # noqa: E402
-from acromonk_bt.eval.starts import released_start  # noqa: E402
 from acromonk_bt.eval.trial import _mission, _sim_config, plant_damping  # noqa: E402
 from acromonk_bt.model import Support  # noqa: E402
 from acromonk_bt.sim.backend import SimBackend  # noqa: E402
@@ -44,8 +45,8 @@ def start_overlap_m(scenario_name: str, controller: str, seed: int) -> float:
     sim.reset(mission.start, sim_seed)
     if s.initial_sigma is not None:
         rng = np.random.default_rng(seeds.spawn(1)[0])
-        x0 = np.array(mission.start.x)
-        released_start(sim, x0, s.initial_sigma, rng, 1, f"scenario {s.name}")
+        x0 = np.array(mission.start.x) + rng.normal(0.0, s.initial_sigma)
+        sim.reset(replace(mission.start, x=tuple(x0)), sim_seed)
     support = Support(mission.start.support)
     swing, bars = set(sim.scene.hook_geoms[support.other]), set(sim.scene.bar_geoms)
     depth = 0.0
