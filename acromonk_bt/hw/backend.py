@@ -402,14 +402,16 @@ class HwBackend:
         """One query (no command): motor registers and the IMU sample, for ``hw check``.
         Asked up to ``_QUERY_ATTEMPTS`` times; no registers when the motor never replied."""
         results: list = []
+        values = None
         for _ in range(_QUERY_ATTEMPTS):
             try:
                 results = self._run(self._cycle(self._controller.make_query()), _PRESTART_TIMEOUT_S)
             except TimeoutError:
                 continue
-            if self._reply_values(results) is not None:
+            values = self._reply_values(results)
+            if values is not None:
                 break
-        return self._reply_values(results) or {}, self._imu_reading(results)
+        return values or {}, self._imu_reading(results)
 
     def set_zero(self) -> float:
         """Make the present elbow angle read zero (moteus "set output exact"); return the old."""
