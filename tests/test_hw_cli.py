@@ -126,7 +126,13 @@ def test_hw_run_completes_forward_5x_over_the_virtual_moteus(tmp_path, capsys):
     assert "mission forward_5x: success (mission complete); bars advanced 5" in out
     with log_path.open(newline="") as f:
         rows = list(csv.DictReader(f))
-    assert rows[-1]["event"] == "closed" and len(rows) > 5000
+    # every tick of the flown mission is logged: as many rows as its length at the control
+    # rate (the mission's length, ~11 s for forward_5x, not a fixed count)
+    ticks = [r for r in rows if r["tick"]]
+    flown_s = float(ticks[-1]["time_s"]) - float(ticks[0]["time_s"])
+    assert flown_s > 5.0, flown_s
+    assert rows[-1]["event"] == "closed"
+    assert len(ticks) >= 0.99 * flown_s * config["control"]["rate_hz"], (len(ticks), flown_s)
 
 
 def test_a_query_whose_first_reply_is_lost_still_reads_the_motor():
