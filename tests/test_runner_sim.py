@@ -73,13 +73,10 @@ def test_br_frees_the_back_hook_and_keeps_the_support_hook_seated(tmp_path, mode
 MOTOR_LIMIT_NM = 3.5  # the qdd100 as configs/*.yaml limit it: every command stays within
 
 
-# trees/lib/brachiation.yaml's front_release, inline: FR, and after a jam a 0.5 s rest at zero
-# torque (the front hook drops back into its groove) before each of three more tries
-FRONT_RELEASE = (
-    "{selector: {memory: true, children: [{release: {kind: FR}}, {retry: {num_failures: 3, "
-    "child: {sequence: {memory: true, children: [{idle: {duration_s: 0.5}}, "
-    "{release: {kind: FR}}]}}}}]}}"
-)
+# FR, and after a jam a rest at zero torque before each of three more tries: the shipped
+# subtree itself (trees/lib/brachiation.yaml), which the missions below include
+FRONT_RELEASE = "{front_release: {}}"
+INCLUDE_LIBRARY = "include: [lib/brachiation.yaml]\n"
 
 
 def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
@@ -87,7 +84,7 @@ def fly_fr(tmp_path: Path, support: Support, seed: int, rest_s: float):
     the scene's sensor noise), retried as trees/lib/brachiation.yaml does, then 0.2 s idle."""
     mission = mission_from_text(
         tmp_path,
-        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"{INCLUDE_LIBRARY}ladder: {{n_bars: 4, spacing_m: 0.34}}\n"
         f"start: {{fixed_point: F, support_bar: 1, support: {support.value}}}\n"
         "root: {sequence: {memory: true, children: ["
         f"{{idle: {{duration_s: {rest_s}}}}}, "
@@ -251,7 +248,7 @@ def test_one_backward_brachiation_lands_on_the_bar_behind(tmp_path, support):
     and the front hook (the old support) is off bar 2's neighbour, ground truth."""
     mission = mission_from_text(
         tmp_path,
-        "ladder: {n_bars: 4, spacing_m: 0.34}\n"
+        f"{INCLUDE_LIBRARY}ladder: {{n_bars: 4, spacing_m: 0.34}}\n"
         f"start: {{fixed_point: F, support_bar: 2, support: {support.value}}}\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
         "      - at_fixed_point: {point: F}\n      - idle: {duration_s: 1.0}\n"
