@@ -100,7 +100,7 @@ def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="NAME=VALUE",
-        help="set one of the mission's params: (repeatable; e.g. pause_s=1.0)",
+        help="set one of the mission's params (repeatable; e.g. pause_s=1.0)",
     )
     parser.add_argument(
         "--ladder",
