@@ -133,14 +133,16 @@ def test_an_old_hook_that_holds_through_the_landing_gets_the_ordinary_br(tmp_pat
 @pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
 def test_forward_5x_flow_flows_every_landing_in_ten_of_ten_seeds(controller):
-    """Measured (seeds 0-9, both controllers): 10/10, 22.82-23.20 s (the five 4.4 s BF
-    plans, each ending at the hook's contact: touch_m 0), every command within 2.5 N m.
-    The bound 23.5 s: a single fallback adds at least 0.8 s to the 22.8 s."""
+    """Measured (seeds 0-9, both controllers): 10/10, 10.63-10.77 s (the five 1.9 s BF
+    plans, each ending at the hook's contact: touch_m 0; 22.82-23.20 s on the 4.4 s plans),
+    every command within the motor's 3.5 N m. The bound 11.5 s: 0.7 s over the slowest,
+    less than one more swing, so a mission that flies a sixth swing or a long fallback
+    fails it."""
     tree = resource_path("trees", "forward_5x_flow.yaml")
     for seed in range(10):
         result, _ = _fly(load_mission(tree, {"controller": controller}), seed=seed)
         assert result.success and result.final_bar == 6 and result.recoveries == 0, seed
         gaps = _contact_to_bf_s(result)
         assert len(gaps) == 4 and max(gaps) < FLOW_GAP_S, (seed, gaps)
-        assert result.log.time_s[result.log.n - 1] <= 23.5, seed
+        assert result.log.time_s[result.log.n - 1] <= 11.5, seed
         assert np.max(np.abs(result.log.u_cmd_nm[: result.log.n])) <= MOTOR_LIMIT_NM, seed
