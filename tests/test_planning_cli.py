@@ -51,12 +51,12 @@ def test_infeasible_torque_limit_keeps_the_good_files(tmp_path: Path, capsys):
 
 def test_a_missing_initial_guess_plan_is_a_usage_error(tmp_path: Path, capsys):
     """The guess is looked up in --out, then in the shipped trajectories/: here in neither."""
-    config = tmp_path / "ZB.yaml"
-    text = default_config_path("ZB").read_text().replace("ZB.hook_1.yaml", "NOPE.hook_1.yaml")
+    config = tmp_path / "ZF.yaml"
+    text = default_config_path("ZF").read_text().replace("ZF.hook_1.yaml", "NOPE.hook_1.yaml")
     config.write_text(text)
     out = tmp_path / "out"
     code = main(
-        ["trajopt", "ZB", "--support", "hook_2", "--config", str(config), "--out", str(out)]
+        ["trajopt", "ZF", "--support", "hook_2", "--config", str(config), "--out", str(out)]
     )
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1

@@ -1,5 +1,5 @@
-"""Two quick solves reproducing the committed plans (BF hook_2: 6 s, hook_1 takes 20 s; ZB
-hook_2 from hook_1's plan: 8 s); the rest is in slow tests."""
+"""Two quick solves reproducing the committed plans (BF hook_2: 6 s, hook_1 takes 20 s; ZF
+hook_1 from the authors' plan); the rest is in slow tests."""
 
 from __future__ import annotations
 
@@ -40,19 +40,20 @@ def test_bf_solve_reproduces_the_committed_plan():
     assert np.max(np.abs(defects)) <= 1e-6
 
 
-def test_zb_hook_2_solves_from_hook_1s_plan_and_reproduces_the_committed_plan():
-    """From the straight lines IPOPT stopped at its iteration limit (trajectories/ZB.yaml)."""
-    config = load_config(default_config_path("ZB")).for_support("hook_2")
-    hook_1 = read_sidecar(resource_path("trajectories", "ZB.hook_1.yaml"))
-    guess = plan_guess(config, hook_1)
+def test_zf_hook_1_solves_from_the_authors_plan_and_reproduces_the_committed_plan():
+    """The authors' ZF plan, its ends moved onto our x0 and xf, starts the full problem with
+    IPOPT's warm-start options (trajectories/ZF.yaml): T free in 1.5-8 s, no knot bound."""
+    config = load_config(default_config_path("ZF")).for_support("hook_1")
+    authors = read_sidecar(resource_path("trajectories", "ZF.authors_plan.yaml"))
+    guess = plan_guess(config, authors)
     np.testing.assert_allclose(guess.x[[0, -1]], [config.x0, config.xf], atol=1e-12)
-    np.testing.assert_allclose(guess.u_nm, hook_1["knots"]["u_nm"], atol=1e-9)
-    assert guess.time_step_s == pytest.approx(hook_1["time_step_s"], rel=1e-6)  # clipped to h_min
-    result = plan_swing(config, Support.HOOK_2)
+    # the authors' 3.01 s over 39 intervals, inside the duration's bounds
+    assert guess.time_step_s * (config.n_knots - 1) == pytest.approx(authors["duration_s"])
+    result = plan_swing(config, Support.HOOK_1)
     sol = result.solution
     assert sol.status == "Solve_Succeeded" and not result.problems()
     assert sol.max_defect <= 1e-6 and sol.iterations < 300
-    meta = read_sidecar(resource_path("trajectories", "ZB.hook_2.yaml"))
+    meta = read_sidecar(resource_path("trajectories", "ZF.hook_1.yaml"))
     assert sol.cost == pytest.approx(meta["cost"], rel=1e-6)
     assert sol.duration_s == pytest.approx(meta["duration_s"], rel=1e-6)
 

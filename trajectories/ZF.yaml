@@ -12,8 +12,8 @@ x0: [0.0, 0.0, 0.0, 0.0]  # hanging at rest: the scene starts Z there, for eithe
 # old support hook and the next BR failed in 2 of 6 seeds.
 xf: [0.7143871273149908, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
-# the authors' 0.5 s guess, and 2 s (the cheaper solve is kept): T comes out ~4.1 s (the
-# swing-up pumps from rest; peak torque 1.6 N m hook_1, 2.0 N m hook_2)
+# the authors' 0.5 s guess, and 2 s: the straight lines, used only without
+# initial_guess_plan_by_support (the per-gap ZF plans, planning.retarget.for_gaps)
 initial_guess_durations_s: [0.5, 2.0]
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q
 torque_weight: 100.0  # R
@@ -22,8 +22,20 @@ torque_limit_nm: 3.0
 # 40 knots, not the authors' 20: their 20-knot plan's RK4 rollout ends 24 rad/s off in dq2;
 # with 40 the end error is < 0.01 (hook_1) and < 0.1 (hook_2) in every component
 n_knots: 40
-min_time_step_s: 0.1
+min_time_step_s: 0.1  # the authors' interval bounds; the duration's bounds below replace them
 max_time_step_s: 0.8
+# T anywhere in 1.5-8 s, each interval T / 39 (issue 16): with 0.1 s per interval T >= 3.9 s,
+# and the plans were 3.9-4.2 s.
+min_duration_s: 1.5
+max_duration_s: 8.0
+# From the authors' own ZF plan (ZF.authors_plan.yaml: their 3.01 s swing-up, its ends moved onto
+# x0 and xf), with IPOPT's warm-start options as BF: hook_1 2.953 s in 39 iterations. hook_2
+# from there came to 5.34 s (a pumping swing-up, cost 603); from hook_1's plan (the pinned
+# coordinates mean the same geometry on both arms, as ZB) 2.932 s, cost 478. Plan hook_1 first.
+initial_guess_plan_by_support:
+  hook_1: ZF.authors_plan.yaml
+  hook_2: ZF.hook_1.yaml
+warm_start_from_plan: true
 zero_initial_torque: true
 hold_initial_guess_duration: false
 ladder_spacing_m: 0.34
