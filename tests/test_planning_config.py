@@ -167,6 +167,16 @@ def test_xf_by_support_names_a_bad_entry(tmp_path: Path):
         load_config(path)
 
 
+def test_zb_hook_2_starts_from_hook_1s_plan_and_only_hook_2_keeps_that_entry():
+    config = load_config(default_config_path("ZB"))
+    assert config.initial_guess_plan_by_support == {"hook_2": "ZB.hook_1.yaml"}
+    hook_2 = config.for_support("hook_2")
+    assert hook_2.initial_guess_plan_by_support == {"hook_2": "ZB.hook_1.yaml"}
+    assert hook_2.for_support("hook_2") == hook_2
+    assert config.for_support("hook_1").initial_guess_plan_by_support is None
+    np.testing.assert_allclose(hook_2.x0, (0.111, -0.077, 0.0, 0.0))
+
+
 def test_zf_hook_2_starts_from_hook_1s_plan_and_each_arm_keeps_only_its_entry():
     config = load_config(default_config_path("ZF"))
     assert config.initial_guess_plan_by_support == {

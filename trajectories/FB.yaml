@@ -43,6 +43,16 @@ torque_weight: 100.0  # R
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0
 n_knots: 40  # as BF: 20 knots leave large dynamics residuals
+# The authors' interval bounds: T >= 3.9 s (the plans are 4.21 / 4.10 s, not the authors' 2.57 s).
+# Measured (issue 16): with T free in 1.5-8 s (min/max_duration_s) IPOPT stopped at its iteration
+# limit from the straight line on both arms (hook_1 T 2.17 s, 376 iterations; hook_2 1.91 s,
+# 333). From the authors' own plan (their FB_traj.csv, its ends moved onto x0 and xf) with
+# IPOPT's warm-start options both converged, hook_1 2.976 s and hook_2 2.840 s (peaks 1.62 /
+# 1.84 N m, the shell clear at every 1 kHz sample), but flown they end with the shoulder
+# 0.04-0.055 rad short of the plan (backward_3x tvlqr seed 0) and miss: backward_3x tvlqr seed 0
+# needed a recovery, pd seeds 0 and 1 failed, there_and_back seed 1 failed (these plans: 10/10,
+# 9/10, 10/10). hook_1 aimed 25 mm above, as hook_2 (2.691 s), failed backward_3x seed 0 with
+# both controllers. So FB keeps these bounds until a faster plan lands as these do.
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true

@@ -38,6 +38,16 @@ torque_weight: 100.0  # R
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0
 n_knots: 40  # as BF/ZF/FB: 20 knots leave large dynamics residuals
+# The authors' interval bounds: T >= 3.9 s (the plans are 3.90 / 4.16 s, not the authors' 2.41 s).
+# Measured (issue 16): with T free in 1.5-8 s (min/max_duration_s) and the authors' own plan
+# (their ZB_traj.csv, its ends moved onto x0 and xf) as the start with IPOPT's warm-start
+# options, both arms converged: hook_1 2.623 s, hook_2 2.977 s (peaks 1.75 / 1.92 N m, the
+# shell 9 mm off at every 1 kHz sample). Flown from 3 s at rest in Z (tvlqr, seeds 0-9, as
+# test_the_backward_recovery_lands_from_rest_in_z) hook_2's landed 10/10, hook_1's 8/10
+# (seeds 6 and 9: the swing ends within 0.007 rad of the plan and BC does not seat it),
+# where these plans land 10/10 on either arm; hook_1 aimed 25 mm above (as hook_2) landed
+# 0/10, planned with time_weight 150 (2.481 s) 0/10. So ZB keeps these bounds until a faster
+# plan lands as these do. (backward_3x with the fast ZB: pd 9/10, tvlqr 10/10, as these.)
 min_time_step_s: 0.1
 max_time_step_s: 0.8
 zero_initial_torque: true

@@ -166,8 +166,8 @@ def plan_swing(
 ) -> PlanResult:
     """Solve ``config`` hanging from ``support`` and check it: from the straight lines, or
     from the plan its ``initial_guess_plan_by_support`` names (in ``plans_dir`` when it is
-    there, else the shipped trajectories/: ZB hook_2's guess is the hook_1 plan just
-    written, BF's the shipped mesh-scene plans)."""
+    there, else the shipped trajectories/: ZF hook_2's guess is the hook_1 plan just
+    written, BF's the shipped mesh-scene plans, ZF hook_1's the authors')."""
     robot = robot if robot is not None else RobotModel(damping=config.damping)
     problem = SwingProblem(config, support, robot)
     name = (config.initial_guess_plan_by_support or {}).get(problem.support.value)

@@ -1,9 +1,10 @@
 # Building blocks of brachiation (paper Sec. III-A), included by the shipped missions.
 # Fixed points: Z (hanging), B (swing hook on the bar behind), F (on the bar ahead).
-# Recoveries fly their own controller, tvlqr unless a mission says otherwise: a ZF or ZB
-# from rest pumps for ~4 s, and only full-state feedback corrects the unactuated shoulder's
-# drift on the way (measured, recovery_demo: ZF with tvlqr lands 10/10 seeds, with pd the
-# mission completes 7/10, its ZF 0.1 rad short, under the bar). The RL policy is BF-only.
+# Recoveries fly their own controller, tvlqr unless a mission says otherwise: a ZF (~3 s) or
+# ZB (~4 s) from rest swings up with the shoulder unactuated, and only full-state feedback
+# corrects its drift on the way (measured, recovery_demo: ZF with tvlqr lands 10/10 seeds;
+# with pd and the 4.1 s ZF plans the mission completed 7/10, its ZF 0.1 rad short, under the
+# bar). The RL policy is BF-only.
 version: 1
 description: One forward or backward brachiation, each with recovery from Z.
 
