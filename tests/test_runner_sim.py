@@ -229,7 +229,8 @@ def test_forward_5x_succeeds_in_nine_of_ten_seeds(tmp_path, controller, capsys):
 @pytest.mark.slow
 def test_recovery_demo_succeeds_in_nine_of_ten_seeds(tmp_path, capsys):
     """As shipped (PD brachiations, TVLQR recovery): measured 10/10 seeds; with
-    --recovery-controller pd 7/10 (the ZF arrives short and jams under the bar)."""
+    --recovery-controller pd 9/10 (the first ZF lands in 8; with the 4.1 s ZF plans 7/10,
+    the ZF arriving short and jamming under the bar)."""
     tree = str(resource_path("trees", "recovery_demo.yaml"))
     wins = 0
     for seed in range(10):

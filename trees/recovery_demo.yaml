@@ -7,8 +7,8 @@ description: From Z on bar 1, recover onto bar 2, then brachiate forward to bar 
 include: [lib/brachiation.yaml]
 # The ZF swing-up flies recovery_controller (tvlqr): it swings up from rest for ~3 s, and only
 # full-state feedback corrects the unactuated shoulder's drift on the way (with tvlqr the
-# first ZF landed in 10/10 seeds; with pd and the 4.1 s plans the mission completed 7/10,
-# ZF 0.1 rad short).
+# first ZF landed in 10/10 seeds; with pd in 8/10, the mission completing 9/10; with the
+# 4.1 s plans 7/10, the ZF 0.1 rad short).
 # pause_s: 1 s at rest in B before each BR, as forward_5x (a release from a swinging B misses).
 params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 6, spacing_m: 0.34}

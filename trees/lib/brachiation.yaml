@@ -3,8 +3,8 @@
 # Recoveries fly their own controller, tvlqr unless a mission says otherwise: a ZF (~3 s) or
 # ZB (~4 s) from rest swings up with the shoulder unactuated, and only full-state feedback
 # corrects its drift on the way (measured, recovery_demo: ZF with tvlqr lands 10/10 seeds;
-# with pd and the 4.1 s ZF plans the mission completed 7/10, its ZF 0.1 rad short, under the
-# bar). The RL policy is BF-only.
+# with pd the first ZF lands in 8/10 and the mission completes 9/10; with the 4.1 s ZF plans
+# 7/10, the ZF 0.1 rad short, under the bar). The RL policy is BF-only.
 version: 1
 description: One forward or backward brachiation, each with recovery from Z.
 
