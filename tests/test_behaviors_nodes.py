@@ -267,6 +267,74 @@ def test_at_fixed_point_f_fails_when_the_hook_is_beyond_the_tolerance(world, mod
     assert tick(node, world) == Status.FAILURE
 
 
+# The shipped missions' end check (trees/lib/brachiation.yaml, end_seated)
+SEATED_TOLERANCE_M, SEATED_HOLD_S, SEATED_WITHIN_S = 0.007, 0.1, 0.5
+
+
+def _seated_verdict(world, model, groove_off_yz, noise_rad: float = 0.0, seed: int = 0):
+    """The end check on a robot in B one bar on (hook_1 seated on bar 5, the tree believing
+    hook_2, its last landing, supports on bar 6) whose hook_2 groove lies ``groove_off_yz``
+    from bar 6's centre: the pass-through estimate of its sensor frames (encoder noise
+    ``noise_rad``) ticked each period, as the runner does, until the node decides."""
+    rng = np.random.default_rng(seed)
+    node = AtFixedPoint(
+        "both hooks seated?",
+        "B",
+        tolerance_m=SEATED_TOLERANCE_M,
+        hold_s=SEATED_HOLD_S,
+        within_s=SEATED_WITHIN_S,
+    )
+    node.setup(model=model, ladder=Ladder.uniform(7))
+    q = model.pinned(Support.HOOK_1).inverse_kinematics(np.array([0.34, 0.0]) + groove_off_yz)
+    x_real = np.concatenate([q, [0.0, 0.0]])
+    estimator = ImuPassThrough(model)
+    world.set(keys.SUPPORT, Support.HOOK_2)
+    world.set(keys.BAR, 6)
+    statuses = []
+    for k in range(int(1.0 / PERIOD_S)):
+        frame = sensor_frame(model, Support.HOOK_1, x_real, k * PERIOD_S)
+        frame = frame._replace(elbow_pos_rad=frame.elbow_pos_rad + rng.normal(0.0, noise_rad))
+        if k == 0:
+            estimator.reset(frame, Support.HOOK_2)
+        world.set(keys.X, estimator.update(frame, Support.HOOK_2, 0.0))
+        statuses.append(tick(node, world))
+        if statuses[-1] != Status.RUNNING:
+            break
+    return statuses, node.feedback_message
+
+
+def test_the_end_check_fails_a_last_hook_that_rests_on_its_bar_outside_its_groove(world, model):
+    """The defect the final check had: /mission/bar said 6 while hook_2 lay on bar 6
+    outside its groove. From the estimate (pinned at hook_2's groove on the bar's centre)
+    that shows as hook_1 off bar 5 by the groove's offset: measured 18 mm (irregular_ladder's
+    last hook, 10 mm behind and 15 mm above its bar) and 9-12 mm (forward_5x_flow under
+    FC's re-seat push); seated, 0-1 mm (EKF, at rest). The check waits within_s for the hook
+    to drop in, then fails, and says how far it is."""
+    statuses, message = _seated_verdict(world, model, np.array([-0.010, 0.015]))
+    assert statuses[-1] == Status.FAILURE, message
+    assert len(statuses) * PERIOD_S >= SEATED_WITHIN_S  # it waited for the hook to drop in
+    assert "0.018 m from bar 5" in message
+    statuses, message = _seated_verdict(world, model, np.array([0.0, 0.0]))
+    assert statuses[-1] == Status.SUCCESS, message
+    # RUNNING until a full window is in: one tick cannot decide
+    assert len(statuses) * PERIOD_S >= SEATED_HOLD_S
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_end_check_averages_the_offset_not_its_norm_under_sensor_noise(world, model, seed):
+    """Encoder noise of 0.045 rad (the bench's sensor_noise scenario puts 0.025 rad on the
+    encoder and on the IMU's attitude; here more, on the encoder alone) turns link 1 about
+    the elbow and moves the estimated hook ~13 mm a tick, so the mean of that distance
+    stays above the 7 mm tolerance however long the window (measured: a node averaging
+    distances fails all five seeds here, 1 of 5 at 0.035 rad); the window's mean offset
+    (30 ticks) still tells a seated robot from one 12 mm out of its groove."""
+    noise_rad = 0.045
+    statuses, message = _seated_verdict(world, model, np.zeros(2), noise_rad, seed)
+    assert statuses[-1] == Status.SUCCESS, message
+    statuses, message = _seated_verdict(world, model, np.array([0.0, 0.012]), noise_rad, seed)
+    assert statuses[-1] == Status.FAILURE, message
+
+
 def test_settled_compares_both_joint_rates(world):
     node = Settled("settled?", 0.2)
     for dq, expected in (

@@ -41,3 +41,4 @@ root:
               pause_s: $pause_s
               reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}
+      - end_seated: {point: B}

@@ -2,7 +2,9 @@
 # release, no FC, no pause, no separate catch (trees/lib/brachiation.yaml,
 # forward_brachiation_flow; docs/trees.md, "The flowing gait"). Bars 0.34 m apart, the
 # robot starts in B (hook_2 on bar 0, hook_1 supporting on bar 1) as forward_5x does.
-# The last landing is seated by FC's re-seat push (1.5 N m, 0.5 s): the mission ends in B.
+# The mission ends in B with both hooks seated, checked from the estimate (end_seated): no
+# push after the last touch (FC's 1.5 N m re-seat held the new hook on its bar outside the
+# groove in pd seed 7, and in 13 of 120 bench trials on the 4.4 s plans).
 version: 1
 name: forward_5x_flow
 description: Five flowing forward brachiations, support bar 1 -> 6, with recovery.
@@ -24,5 +26,5 @@ root:
               recovery_controller: $recovery_controller
               impact_torque_nm: $impact_torque_nm
               impact_min_s: $impact_min_s
-      - catch: {name: seat the last landing, kind: FC, idle_s: 0.0, duration_s: 0.5, torque_nm: 1.5}
       - check: {key: /mission/bar, op: "==", value: 6}
+      - end_seated: {point: B}

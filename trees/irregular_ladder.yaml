@@ -36,3 +36,4 @@ root:
               # (docs/trees.md, "Irregular ladders")
               hold_tolerance_rad: 0.01
       - check: {key: /mission/bar, op: "==", value: 5}
+      - end_seated: {point: B}

@@ -36,3 +36,4 @@ root:
               pause_s: $pause_s
               gap_plans: range_ladder
       - check: {key: /mission/bar, op: "==", value: 3}
+      - end_seated: {point: B}

@@ -26,3 +26,4 @@ root:
               recovery_controller: $recovery_controller
               pause_s: $pause_s
       - check: {key: /mission/bar, op: "==", value: 4}
+      - end_seated: {point: B}

@@ -14,3 +14,4 @@ root:
     children:
       - forward_brachiation: {controller: $controller, recovery_controller: $recovery_controller}
       - check: {key: /mission/bar, op: "==", value: 2}
+      - end_seated: {point: B}

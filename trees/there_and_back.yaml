@@ -48,3 +48,4 @@ root:
               pause_s: $pause_s
               reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 3}
+      - end_seated: {point: B}

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import operator
+from collections import deque
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -65,12 +66,20 @@ class _LadderCondition(AcromonkBehaviour):
         pinned = self._pinned[support]
         return pinned.frame_position(pinned.swing_hook, x[:2]), pinned.com_position(x[:2])
 
-    def _hook_distance_m(self, support: Support, x: np.ndarray, bar: int, other: int) -> float:
-        """Distance from the swing hook to bar ``other``, the support hook on bar ``bar``."""
+    def _hook_offset_yz(
+        self, support: Support, x: np.ndarray, bar: int, other: int
+    ) -> np.ndarray | None:
+        """The swing hook relative to bar ``other``'s centre, the support hook on bar
+        ``bar``, m; None when there is no such bar."""
         target_yz = self._bar_offset_yz(bar, other)
         if target_yz is None:
-            return math.inf
-        return float(np.linalg.norm(self._pose(support, x)[0] - target_yz))
+            return None
+        return self._pose(support, x)[0] - target_yz
+
+    def _hook_distance_m(self, support: Support, x: np.ndarray, bar: int, other: int) -> float:
+        """Distance from the swing hook to bar ``other``, the support hook on bar ``bar``."""
+        offset_yz = self._hook_offset_yz(support, x, bar, other)
+        return math.inf if offset_yz is None else float(np.linalg.norm(offset_yz))
 
 
 class AtFixedPoint(_LadderCondition):
@@ -84,6 +93,15 @@ class AtFixedPoint(_LadderCondition):
     that hangs from the other hook (the estimate has it above its believed support, see
     ``SwingHookHolds``) or lies off the ladder is not Z: no recovery swings from there.
 
+    ``hold_s`` (B, F): judge the mean distance over the last ``hold_s`` instead of one tick:
+    SUCCESS as soon as it is within the tolerance, RUNNING until then, FAILURE once
+    ``within_s`` has passed without. With a tolerance of a few millimetres this is the
+    check that both hooks sit in their grooves: the estimate pins the support hook's groove
+    on its bar's centre, so a hook resting on its bar outside its groove (the other one
+    seated) shows as the other hook's distance from its bar; the window keeps sensor noise
+    from deciding it, and ``within_s`` gives a hook pressed out of its groove by the last
+    push the time to drop in (docs/trees.md, "The mission's end").
+
     The feedback says where the robot is, so a subtree whose start check fails says why.
     """
 
@@ -94,6 +112,8 @@ class AtFixedPoint(_LadderCondition):
         Param("point", "string", "Z, B or F", choices=FIXED_POINTS),
         Param("tolerance_m", "number", "hook-to-bar distance, m", 0.04, minimum=0.0, maximum=1.0),
         Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, **ANGLE),
+        Param("hold_s", "number", "B, F: mean distance over the last hold_s, s", 0.0, **PAUSE),
+        Param("within_s", "number", "B, F with hold_s: FAILURE after, s", 0.0, **PAUSE),
     )
 
     @classmethod
@@ -101,12 +121,43 @@ class AtFixedPoint(_LadderCondition):
         return f"at {params['point']}?"
 
     def __init__(
-        self, name: str, point: str, tolerance_m: float = 0.04, elbow_tolerance_rad: float = 0.5
+        self,
+        name: str,
+        point: str,
+        tolerance_m: float = 0.04,
+        elbow_tolerance_rad: float = 0.5,
+        hold_s: float = 0.0,
+        within_s: float = 0.0,
     ) -> None:
         super().__init__(name)
         self.point = point
         self.tolerance_m = tolerance_m
         self.elbow_tolerance_rad = elbow_tolerance_rad
+        self.hold_s = hold_s
+        self.within_s = max(within_s, hold_s)
+        self._since_s = math.nan
+        self._window: deque[tuple[float, np.ndarray]] = deque()
+
+    def initialise(self) -> None:
+        self._since_s = math.nan
+        self._window.clear()
+
+    def _held_distance_m(self, offset_yz: np.ndarray) -> tuple[float, Status | None]:
+        """The norm of the hook's mean offset over the last ``hold_s`` (the mean of the
+        vector: the mean of its norm would grow with the sensor noise), and RUNNING while
+        the window is not full or the distance is out of tolerance before ``within_s``
+        (None: decide now)."""
+        now_s, window = self._time_s(), self._window
+        if math.isnan(self._since_s):
+            self._since_s = now_s
+        window.append((now_s, offset_yz))
+        while now_s - window[0][0] > self.hold_s:
+            window.popleft()
+        dist = float(np.linalg.norm(np.mean([o for _, o in window], axis=0)))
+        elapsed_s = now_s - self._since_s
+        if elapsed_s < self.hold_s or (dist > self.tolerance_m and elapsed_s < self.within_s):
+            return dist, Status.RUNNING
+        return dist, None
 
     def _where(self, support: Support, x: np.ndarray, bar: int) -> str:
         """Where the estimate puts the robot, in words."""
@@ -147,9 +198,17 @@ class AtFixedPoint(_LadderCondition):
             self.feedback_message = f"{self._where(support, x, bar)} ({needs})"
         else:
             other = bar + (1 if self.point == "F" else -1)
-            dist = self._hook_distance_m(support, x, bar, other)
+            offset_yz = self._hook_offset_yz(support, x, bar, other)
+            dist = math.inf if offset_yz is None else float(np.linalg.norm(offset_yz))
+            if self.hold_s > 0.0 and offset_yz is not None:
+                dist, status = self._held_distance_m(offset_yz)
+                if status is not None:
+                    self.feedback_message = f"hook {dist:.3f} m from bar {other}, watching"
+                    return status
             ok = dist <= tol
             self.feedback_message = f"hook {dist:.3f} m from bar {other}"
+            if self.hold_s > 0.0:
+                self.feedback_message += f" (mean over the last {self.hold_s:g} s)"
             if not ok:
                 self.feedback_message += (
                     f" ({self.point} needs <= {tol:g} m; {self._where(support, x, bar)})"

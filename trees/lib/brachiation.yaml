@@ -160,6 +160,55 @@ subtrees:
                 - switch_support: {to: F}
           - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
 
+  # A mission's bar count says where the tree believes the robot is, not that it holds
+  # there: a last landing can leave its hook resting on the bar outside its groove (seen in
+  # the ground truth: it drops off moments later) while the count says done. Every shipped
+  # mission ends with this check instead (docs/trees.md, "The mission's end").
+  end_seated:
+    doc: >
+      The mission's end: both hooks seated at point (B or F), the estimated swing hook's
+      mean offset from its bar over the last hold_s within tolerance_m (the support hook's
+      groove is the estimate's pivot on its bar, so either hook out of its groove shows
+      here), at zero torque within within_s (a hook that the last push held out of its
+      groove drops in meanwhile). Else once more after pushing the hook on the last bar
+      home: push (BC at B, FC at F: the last catch's direction seen from the new support)
+      at push_torque_nm for push_s.
+    params:
+      point: B
+      push: BC
+      hold_s: 0.1
+      within_s: 0.5
+      tolerance_m: 0.007
+      push_torque_nm: 1.2
+      push_s: 0.3
+    root:
+      selector:
+        name: end seated
+        memory: true
+        children:
+          - at_fixed_point:
+              name: both hooks seated?
+              point: $point
+              tolerance_m: $tolerance_m
+              hold_s: $hold_s
+              within_s: $within_s
+          - sequence:
+              name: push the last hook home
+              memory: true
+              children:
+                - catch:
+                    name: push the hook on the last bar
+                    kind: $push
+                    idle_s: 0.0
+                    torque_nm: $push_torque_nm
+                    duration_s: $push_s
+                - at_fixed_point:
+                    name: both hooks seated after the push?
+                    point: $point
+                    tolerance_m: $tolerance_m
+                    hold_s: $hold_s
+                    within_s: $within_s
+
   # where the bar behind jams the hook (0.22 m: the elbow stalls at +2.5 N m, q2 -2.41 rad)
   # BR is tried once more at +3.0 N m; at the gaps where +2.5 N m lifts it the second try
   # never runs (acromonk_bt/eval/release.py flies the same, for the plans' x0)
