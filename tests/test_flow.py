@@ -130,12 +130,40 @@ def test_an_old_hook_that_holds_through_the_landing_gets_the_ordinary_br(tmp_pat
     assert not _ran(result, "impact release")
 
 
+def test_the_flow_ends_seated_at_zero_torque_and_the_end_check_sees_it(tmp_path):
+    """Two flowing bars, then the shipped end check (end_seated), as forward_5x_flow ends:
+    at zero torque the last hook drops into its groove and the check passes from the
+    estimate within its window and wait (0.1 s, 0.5 s; measured 0.11-0.12 s after the last
+    touch on the 1.9 s plans), with no push home; the ground truth after it has both hooks
+    seated, hook_2 on bar 2 and hook_1 on bar 3 (with FC's old 1.5 N m re-seat push the
+    last hook lay beside its groove in forward_5x_flow pd seed 7)."""
+    path = tmp_path / "flow_2x_seated.yaml"
+    path.write_text(
+        "include: [lib/brachiation.yaml]\n"
+        "ladder: {n_bars: 5, spacing_m: 0.34}\n"
+        "start: {fixed_point: B, support_bar: 1, support: hook_1}\n"
+        "max_time_s: 30\n"
+        "root:\n  sequence:\n    memory: true\n    children:\n"
+        "      - repeat:\n          num_success: 2\n"
+        "          child: {forward_brachiation_flow: {controller: pd}}\n"
+        "      - end_seated: {}\n",
+        encoding="utf-8",
+    )
+    result, truth = _fly(load_mission(path), watch_s=(0.0, 30.0))
+    assert result.success and result.final_bar == 3, result.message
+    last_touch_s = [s for s in result.swings if s.behavior == "BF"][-1].end_time_s
+    assert result.log.time_s[result.log.n - 1] - last_touch_s <= 0.5
+    assert not _ran(result, "push the hook on the last bar")
+    assert truth[-1][1] == {Support.HOOK_1: 3, Support.HOOK_2: 2}
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
 def test_forward_5x_flow_flows_every_landing_in_ten_of_ten_seeds(controller):
-    """Measured (seeds 0-9, both controllers): 10/10, 10.63-10.77 s (the five 1.9 s BF
-    plans, each ending at the hook's contact: touch_m 0; 22.82-23.20 s on the 4.4 s plans),
-    every command within the motor's 3.5 N m. The bound 11.5 s: 0.7 s over the slowest,
+    """Measured (seeds 0-9, both controllers): 10/10, 10.21-10.51 s (the five 1.9 s BF
+    plans, each ending at the hook's contact: touch_m 0, then end_seated at zero torque;
+    10.63-10.77 s with the old final FC re-seat push, 22.82-23.20 s on the 4.4 s plans),
+    every command within the motor's 3.5 N m. The bound 11.5 s: 1 s over the slowest,
     less than one more swing, so a mission that flies a sixth swing or a long fallback
     fails it."""
     tree = resource_path("trees", "forward_5x_flow.yaml")
