@@ -51,10 +51,12 @@ def test_nominal_becomes_one_scenario_and_sigma_br0_moves_to_every_bf_start():
 
 
 def test_a_push_on_a_mission_may_land_anywhere_in_its_flight():
-    """forward_5x_flow flies 22.7 s unperturbed, forward_5x 31.0 s: the window ends inside
-    the flight, and the single swing's (0.3-2 s, BR and the first half of BF) is kept."""
+    """On the 1.9 s BF plans forward_5x_flow flies 10.21-10.51 s unperturbed, forward_5x
+    11.40-11.48 s (seeds 0-9, pd and tvlqr): the window ends inside the shortest flight
+    (with the 4.4 s plans' 22 s and 30 s most pushes came after the end), and the single
+    swing's (0.3-2 s, BR and the first half of BF) is kept."""
     assert SCENARIOS["impulse_0p1"].impulse_window_s == IMPULSE_WINDOW_S == (0.3, 2.0)
-    for mission, end_s in (("forward_5x_flow", 22.7), ("forward_5x", 31.0)):
+    for mission, end_s in (("forward_5x_flow", 10.21), ("forward_5x", 11.40)):
         start_s, stop_s = on_mission(SCENARIOS["impulse_0p1"], mission).impulse_window_s
         assert start_s == 0.3 and 0.9 * end_s < stop_s < end_s
 
@@ -90,7 +92,7 @@ def test_bench_cli_refuses_a_bad_mission_or_scenario_in_one_line(tmp_path, capsy
     assert not list(tmp_path.iterdir())  # nothing written
     assert main(["bench", "--mission", "forward_5x", "--list"]) == 0
     listed = capsys.readouterr().out
-    assert "0.3-30 s, the whole flight" in listed and "not flown on forward_5x: " in listed
+    assert "0.3-11 s, the whole flight" in listed and "not flown on forward_5x: " in listed
 
 
 def _tick_on(log: TickLog, swing: int, support: Support) -> None:

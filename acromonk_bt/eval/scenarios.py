@@ -33,13 +33,15 @@ class TreeMission:
     impulse_window_s: tuple[float, float]
 
 
-# The multi-bar missions' unperturbed flights (pd and tvlqr, docs/eval.md): forward_5x
-# 31.0 s, forward_5x_flow 22.7 s. A push's window is the whole flight, ended a little before
-# it, so that every push lands while the tree still flies.
+# The multi-bar missions' unperturbed flights on the 1.9 s BF plans (pd and tvlqr, seeds
+# 0-9, docs/eval.md): forward_5x 11.40-11.48 s, forward_5x_flow 10.21-10.51 s. A push's
+# window is the whole flight, ended a little before it (the last landing's end check),
+# so that every push lands while the tree still flies (with the 4.4 s plans' 30 s and 22 s
+# windows more than half the pushes came after the mission had ended).
 TREE_MISSIONS = {
     "single_bf": TreeMission(4, 1, IMPULSE_WINDOW_S),
-    "forward_5x": TreeMission(7, 5, (0.3, 30.0)),
-    "forward_5x_flow": TreeMission(7, 5, (0.3, 22.0)),
+    "forward_5x": TreeMission(7, 5, (0.3, 11.0)),
+    "forward_5x_flow": TreeMission(7, 5, (0.3, 10.0)),
 }
 MISSIONS = (*TREE_MISSIONS, *STATE_MISSIONS)
 # the missions ``acromonk bench --mission`` flies the scenarios on
