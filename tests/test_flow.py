@@ -95,6 +95,9 @@ def test_the_flow_subtree_releases_first_and_falls_back_to_br_then_recovery():
     impact = nodes["impact release"]
     assert isinstance(impact, Release) and impact.kind == "BR"
     assert impact.profile.torque_nm == 2.5 and impact.profile.min_duration_s == 0.02
+    # and the elbow has turned 0.05 rad: under the virtual robot's one-period delay the
+    # landing's own elbow transient passed the rate test with the old hook still on its bar
+    assert impact.profile.elbow_travel_rad == 0.05
     torques = [abs(n.profile.torque_nm) for n in nodes.values() if isinstance(n, Release)]
     torques += [abs(n.torque_nm) for n in nodes.values() if isinstance(n, Catch)]
     assert max(torques) <= MOTOR_LIMIT_NM

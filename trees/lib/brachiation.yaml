@@ -406,8 +406,9 @@ subtrees:
   forward_brachiation_flow:
     doc: >
       One bar forward, flowing: from B (at rest, or at the contact of the last landing)
-      the impact release (release BR at impact_torque_nm, from the contact) -> BF -> the
-      hook touches the bar ahead -> it becomes the support (B one bar on, the hooks
+      the impact release (release BR at impact_torque_nm, from the contact, released once
+      dq2 > 1.45 rad/s after impact_min_s and the elbow has turned impact_travel_rad) ->
+      BF -> the hook touches the bar ahead -> it becomes the support (B one bar on, the hooks
       touching, the next impact release starts there). If the back hook still holds after
       impact_timeout_s: FC re-seats it and the ordinary BR lifts it (BR, then at 3 N m). A
       missed landing: recover_forward, as forward_brachiation.
@@ -417,6 +418,7 @@ subtrees:
       impact_torque_nm: 2.5
       impact_min_s: 0.02
       impact_timeout_s: 0.3
+      impact_travel_rad: 0.05
     root:
       sequence:
         name: forward brachiation (flow)
@@ -436,12 +438,18 @@ subtrees:
                           name: the landing's release, or the ordinary BR
                           memory: true
                           children:
+                            # elbow_travel_rad: under the virtual robot's one-period delay
+                            # the landing's own elbow transient passed the rate test while
+                            # the old hook still sat on its bar (ground truth), and the BF
+                            # then pulled against it until the elbow broke free at 20 rad/s
+                            # (the delayed sim, tvlqr seeds 0-9: 1/10; with 0.05 rad 10/10)
                             - release:
                                 name: impact release
                                 kind: BR
                                 torque_nm: $impact_torque_nm
                                 min_duration_s: $impact_min_s
                                 timeout_s: $impact_timeout_s
+                                elbow_travel_rad: $impact_travel_rad
                             - sequence:
                                 name: the back hook held
                                 memory: true
