@@ -51,12 +51,12 @@ def test_nominal_becomes_one_scenario_and_sigma_br0_moves_to_every_bf_start():
 
 
 def test_a_push_on_a_mission_may_land_anywhere_in_its_flight():
-    """On the 1.9 s BF plans forward_5x_flow flies 10.21-10.51 s unperturbed, forward_5x
+    """On the 1.9 s BF plans forward_5x_flow flies 10.19-10.74 s unperturbed, forward_5x
     11.40-11.48 s (seeds 0-9, pd and tvlqr): the window ends inside the shortest flight
     (with the 4.4 s plans' 22 s and 30 s most pushes came after the end), and the single
     swing's (0.3-2 s, BR and the first half of BF) is kept."""
     assert SCENARIOS["impulse_0p1"].impulse_window_s == IMPULSE_WINDOW_S == (0.3, 2.0)
-    for mission, end_s in (("forward_5x_flow", 10.21), ("forward_5x", 11.40)):
+    for mission, end_s in (("forward_5x_flow", 10.19), ("forward_5x", 11.40)):
         start_s, stop_s = on_mission(SCENARIOS["impulse_0p1"], mission).impulse_window_s
         assert start_s == 0.3 and 0.9 * end_s < stop_s < end_s
 

@@ -163,7 +163,7 @@ def test_the_flow_ends_seated_at_zero_torque_and_the_end_check_sees_it(tmp_path)
 @pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
 def test_forward_5x_flow_flows_every_landing_in_ten_of_ten_seeds(controller):
-    """Measured (seeds 0-9, both controllers): 10/10, 10.21-10.51 s (the five 1.9 s BF
+    """Measured (seeds 0-9, both controllers): 10/10, 10.19-10.74 s (the five 1.9 s BF
     plans, each ending at the hook's contact: touch_m 0, then end_seated at zero torque;
     10.63-10.77 s with the old final FC re-seat push, 22.82-23.20 s on the 4.4 s plans),
     every command within the motor's 3.5 N m. The bound 11.5 s: 1 s over the slowest,

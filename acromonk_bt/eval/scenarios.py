@@ -34,7 +34,7 @@ class TreeMission:
 
 
 # The multi-bar missions' unperturbed flights on the 1.9 s BF plans (pd and tvlqr, seeds
-# 0-9, docs/eval.md): forward_5x 11.40-11.48 s, forward_5x_flow 10.21-10.51 s. A push's
+# 0-9, docs/eval.md): forward_5x 11.40-11.48 s, forward_5x_flow 10.19-10.74 s. A push's
 # window is the whole flight, ended a little before it (the last landing's end check),
 # so that every push lands while the tree still flies (with the 4.4 s plans' 30 s and 22 s
 # windows more than half the pushes came after the mission had ended).
