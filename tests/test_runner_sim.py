@@ -292,8 +292,10 @@ def test_the_backward_recovery_lands_from_rest_in_z(tmp_path, support):
             "pd",
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="measured 9/10: seed 0 fails after three recoveries (the ZB recoveries "
-                "land in seeds 1, 2, 6 and 9); PD's FB plans' end states are aimed for TVLQR",
+                reason="measured 8/10: seed 0 fails after three recoveries (the ZB recoveries "
+                "land in seeds 1, 2, 6 and 9), seed 6 ends hanging from bar 2 while the tree "
+                "counts bar 1 (end_seated fails it; main's bar check passed it); PD's FB "
+                "plans' end states are aimed for TVLQR",
             ),
         ),
     ],
