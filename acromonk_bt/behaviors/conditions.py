@@ -93,7 +93,7 @@ class AtFixedPoint(_LadderCondition):
     that hangs from the other hook (the estimate has it above its believed support, see
     ``SwingHookHolds``) or lies off the ladder is not Z: no recovery swings from there.
 
-    ``hold_s`` (B, F): judge the mean distance over the last ``hold_s`` instead of one tick:
+    ``hold_s`` (B, F): judge the swing hook's mean offset over the last ``hold_s``, not one tick:
     SUCCESS as soon as it is within the tolerance, RUNNING until then, FAILURE once
     ``within_s`` has passed without. With a tolerance of a few millimetres this is the
     check that both hooks sit in their grooves: the estimate pins the support hook's groove
@@ -112,7 +112,7 @@ class AtFixedPoint(_LadderCondition):
         Param("point", "string", "Z, B or F", choices=FIXED_POINTS),
         Param("tolerance_m", "number", "hook-to-bar distance, m", 0.04, minimum=0.0, maximum=1.0),
         Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, **ANGLE),
-        Param("hold_s", "number", "B, F: mean distance over the last hold_s, s", 0.0, **PAUSE),
+        Param("hold_s", "number", "B, F: mean offset over the last hold_s, s", 0.0, **PAUSE),
         Param("within_s", "number", "B, F with hold_s: FAILURE after, s", 0.0, **PAUSE),
     )
 
