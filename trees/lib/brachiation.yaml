@@ -161,6 +161,89 @@ subtrees:
                 - switch_support: {to: F}
           - at_fixed_point: {name: "forward brachiation starts at Z, B or F", point: Z}
 
+  # A mission's bar count says where the tree believes the robot is, not that it holds
+  # there: a last landing can leave its hook resting on the bar outside its groove (seen in
+  # the ground truth: it drops off moments later) while the count says done. Every shipped
+  # mission ends with this check instead (docs/trees.md, "The mission's end").
+  # The push home is BC at B (FC at F): the last catch's direction seen from the new
+  # support. Measured on irregular_ladder's last landing (pd, hook_1 on top of bar 5, its
+  # groove 10-11 mm behind and 15 mm above the bar's centre): 1.2 N m for 0.3 s seats it
+  # with hook_2 kept on bar 4 in 7 of seeds 0-9; in the other 3 (1, 4, 6) 1.5 N m seats it
+  # and lifts hook_2 off its bar, and the robot then hangs from bar 5 alone (1.5 N m first
+  # lifts hook_2 in seed 0 too, whose 1.2 N m had kept both).
+  end_seated:
+    doc: >
+      The mission's end: its last hook seated on its bar. Both hooks seated at point (B or
+      F): the estimated swing hook's mean offset from its bar over the last hold_s within
+      tolerance_m (the support hook's groove is the estimate's pivot on its bar, so either
+      hook out of its groove shows here), at zero torque within within_s (a hook that the
+      last push held out of its groove drops in meanwhile). Else the last hook is pushed
+      home (push, push_torque_nm for push_s) and checked again; else pushed at
+      harder_torque_nm, and if that lifted the other hook off its bar, the robot hanging
+      at rest from the last bar alone (Z) ends it too.
+    params:
+      point: B
+      push: BC
+      hold_s: 0.1
+      within_s: 0.5
+      tolerance_m: 0.007
+      push_torque_nm: 1.2
+      harder_torque_nm: 1.5
+      push_s: 0.3
+    root:
+      selector:
+        name: end seated
+        memory: true
+        children:
+          - at_fixed_point:
+              name: both hooks seated?
+              point: $point
+              tolerance_m: $tolerance_m
+              hold_s: $hold_s
+              within_s: $within_s
+          - sequence:
+              name: push the last hook home
+              memory: true
+              children:
+                - catch:
+                    name: push the hook on the last bar
+                    kind: $push
+                    idle_s: 0.0
+                    torque_nm: $push_torque_nm
+                    duration_s: $push_s
+                - at_fixed_point:
+                    name: both hooks seated after the push?
+                    point: $point
+                    tolerance_m: $tolerance_m
+                    hold_s: $hold_s
+                    within_s: $within_s
+          - sequence:
+              name: push it harder
+              memory: true
+              children:
+                - catch:
+                    name: push the hook on the last bar harder
+                    kind: $push
+                    idle_s: 0.0
+                    torque_nm: $harder_torque_nm
+                    duration_s: $push_s
+                - selector:
+                    name: seated after the harder push
+                    memory: true
+                    children:
+                      - at_fixed_point:
+                          name: both hooks seated after the harder push?
+                          point: $point
+                          tolerance_m: $tolerance_m
+                          hold_s: $hold_s
+                          within_s: $within_s
+                      - sequence:
+                          name: the last hook alone holds
+                          memory: true
+                          children:
+                            - wait_settled: {}
+                            - at_fixed_point: {name: hanging from the last bar?, point: Z}
+
   # where the bar behind jams the hook (0.22 m: the elbow stalls at +2.5 N m, q2 -2.41 rad)
   # BR is tried once more at +3.0 N m; at the gaps where +2.5 N m lifts it the second try
   # never runs (acromonk_bt/eval/release.py flies the same, for the plans' x0)
@@ -324,8 +407,9 @@ subtrees:
   forward_brachiation_flow:
     doc: >
       One bar forward, flowing: from B (at rest, or at the contact of the last landing)
-      the impact release (release BR at impact_torque_nm, from the contact) -> BF -> the
-      hook touches the bar ahead -> it becomes the support (B one bar on, the hooks
+      the impact release (release BR at impact_torque_nm, from the contact, released once
+      dq2 > 1.45 rad/s after impact_min_s and the elbow has turned impact_travel_rad) ->
+      BF -> the hook touches the bar ahead -> it becomes the support (B one bar on, the hooks
       touching, the next impact release starts there). If the back hook still holds after
       impact_timeout_s: FC re-seats it and the ordinary BR lifts it (BR, then at 3 N m). A
       missed landing: recover_forward, as forward_brachiation.
@@ -335,6 +419,7 @@ subtrees:
       impact_torque_nm: 2.5
       impact_min_s: 0.02
       impact_timeout_s: 0.3
+      impact_travel_rad: 0.05
     root:
       sequence:
         name: forward brachiation (flow)
@@ -354,12 +439,18 @@ subtrees:
                           name: the landing's release, or the ordinary BR
                           memory: true
                           children:
+                            # elbow_travel_rad: under the virtual robot's one-period delay
+                            # the landing's own elbow transient passed the rate test while
+                            # the old hook still sat on its bar (ground truth), and the BF
+                            # then pulled against it until the elbow broke free at 20 rad/s
+                            # (the delayed sim, tvlqr seeds 0-9: 1/10; with 0.05 rad 10/10)
                             - release:
                                 name: impact release
                                 kind: BR
                                 torque_nm: $impact_torque_nm
                                 min_duration_s: $impact_min_s
                                 timeout_s: $impact_timeout_s
+                                elbow_travel_rad: $impact_travel_rad
                             - sequence:
                                 name: the back hook held
                                 memory: true
