@@ -2,7 +2,9 @@
 TVLQR in the mesh scene (``SceneConfig.mesh_scene``; flags swap its joints or hooks back to
 the default's) from its release (+ N(0, sigma_BR0), sensor noise 0.025 on every channel),
 lands >= 95 of 100 trials. Prints landed / trials per controller, the groove's nearest
-approach to the target bar (median and range), and the commonest failure messages.
+approach to the target bar (median and range), for the misses where the groove was then and
+at the end (along the ladder and up from the bar: short or long, above or below) and the
+support groove's worst offset, and the commonest failure messages.
 
 Run: .venv/bin/python benchmarks/bench_authors_bf.py [--trials 100] [--upstream DIR]
      [--urdf-joints] [--hand-made-hooks] [--base-parameters] [--start release|plan|robot]
@@ -36,6 +38,15 @@ from acromonk_bt.trajectory import Trajectory  # noqa: E402
 ROBOT_BR_SWITCH_MEAN = np.array([-0.586, -1.947, -0.502, 1.430])
 
 TARGET = 0.95  # issue 15: >= 95 of 100
+
+
+def _along_up(offsets_mm: np.ndarray) -> str:
+    """Median and range of (along the ladder, up) offsets from bar 2, mm (along < 0: short)."""
+    along, up = offsets_mm[:, 0], offsets_mm[:, 1]
+    return (
+        f"{np.median(along):+.1f} ({along.min():+.1f}..{along.max():+.1f}) mm along, "
+        f"{np.median(up):+.1f} ({up.min():+.1f}..{up.max():+.1f}) mm up"
+    )
 
 
 def main() -> int:
@@ -125,7 +136,22 @@ def main() -> int:
             f"{controller:15s} {landed:>4d}/{len(rows):<3d}  {verdict:6s}  "
             f"{np.median(closest):.1f} ({closest.min():.1f}-{closest.max():.1f})"
         )
-        for message, count in Counter(r.message for r in rows if not r.landed).most_common(2):
+        misses = [r for r in rows if not r.landed]
+        if misses:
+            near = np.array([r.closest_offset_m for r in misses]) * 1e3
+            end = np.array([r.end_offset_m for r in misses]) * 1e3
+            worst = np.array([r.support_worst_m for r in misses]) * 1e3
+            print(
+                f"    misses: groove at its nearest approach {_along_up(near)}; at the end "
+                f"{_along_up(end)}; support groove's worst offset from bar 1 "
+                f"{np.median(worst):.1f} ({worst.min():.1f}-{worst.max():.1f}) mm"
+            )
+        unseated = sum(r.mission_success for r in misses)
+        if unseated:
+            print(f"    {unseated} x the mission succeeded but a groove is not seated at the end")
+        for message, count in Counter(
+            r.message for r in misses if not r.mission_success
+        ).most_common(2):
             print(f"    {count} x {message[:110]}")
     return 0
 

@@ -22,6 +22,7 @@ from acromonk_bt.eval.sysid import (
     simulate,
     simulate_in_scene,
     trajectory_error,
+    window_errors,
 )
 from acromonk_bt.identified import JointParameters, load_identified
 from acromonk_bt.model import RobotModel, Support
@@ -206,8 +207,10 @@ def test_bad_input_is_a_one_line_error(tmp_path, capsys):
     assert main(["sysid", str(log)]) == 2
     assert main(["sysid", str(log), "--generations", "0"]) == 2
     assert main(["sysid", str(log), "--inertial", "--write", str(tmp_path / "p.yaml")]) == 2
+    assert main(["sysid", str(log), "--arms", "--write", str(tmp_path / "p.yaml")]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 3 and "--generations" in err and "--inertial" in err
+    assert err.count("\n") == 4 and "--generations" in err and "--inertial" in err
+    assert "--arms" in err
     assert not (tmp_path / "p.yaml").exists()
 
 
@@ -234,3 +237,36 @@ def test_the_inertial_options_joints_replay_the_bf_swings_within_test_1(upstream
         replay = replay_of_swing(read_log(upstream_dir / "hardware" / f"{name}.csv"))
         rms_pos_rad = trajectory_error(replay, simulate(replay, p, option))[0][0]
         assert rms_pos_rad <= bound_rad, name
+
+
+@pytest.fixture(scope="module")
+def option():
+    """The inertial option's arms (their pinned closed form) and joints."""
+    shipped = load_identified()
+    arms = PlanarDynamics.of(RobotModel(inertial=shipped.inertial).pinned(Support.HOOK_1))
+    return arms, shipped.inertial_joints
+
+
+def test_the_zf_replay_departs_at_the_elbow_s_whip_and_nowhere_else(upstream_dir, option):
+    """ZF_pd_1x's whole-swing RMS (0.51 rad on the option) is one phase: restarted from the
+    log every 0.25 s, the 1 s replays that start before the elbow's whip through the bottom
+    at 10 rad/s (1.9-2.1 s, up to 20 degrees from inverted at 2.46 s) stay within issue 15's
+    held-out 0.15 rad, and the worst window is the one spanning it (measured 0.46 rad at
+    1.75 s; docs/fidelity.md, Test 1)."""
+    arms, joints = option
+    replay = replay_of_swing(read_log(upstream_dir / "hardware" / "ZF_pd_1x.csv"))
+    windows = window_errors(replay, joints, arms)
+    assert [w.start_s for w in windows][:3] == pytest.approx([0.0, 0.25, 0.5])
+    before = [w.rms_pos_rad for w in windows if w.start_s < 1.5]
+    assert len(before) == 6 and max(before) <= 0.15
+    worst = max(windows, key=lambda w: w.rms_pos_rad)
+    assert 1.5 <= worst.start_s <= 2.0 and worst.rms_pos_rad > 0.3
+
+
+def test_every_second_of_the_bf_replay_meets_test_1_on_the_option(upstream_dir, option):
+    """Restarted from the log, each 1 s of BF_pd_5x's first swing replays within 0.10 rad
+    on the option (measured 0.047-0.071): no phase of the fitted BF swing departs."""
+    arms, joints = option
+    replay = replay_of_swing(read_log(upstream_dir / "hardware" / "BF_pd_5x.csv"))
+    windows = window_errors(replay, joints, arms)
+    assert len(windows) == 4 and max(w.rms_pos_rad for w in windows) <= 0.10

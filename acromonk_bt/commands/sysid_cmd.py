@@ -15,16 +15,19 @@ from acromonk_bt.eval.base_parameters import CUTOFF_HZ
 from acromonk_bt.eval.sysid import (
     FITTED,
     NO_INERTIAL_CORRECTION,
+    WINDOW_S,
     FitOptions,
     PlanarDynamics,
     Replay,
     SysidResult,
+    WindowError,
     identify,
     parameter_matrix,
     replays_of,
     simulate,
     simulate_in_scene,
     trajectory_error,
+    window_errors,
 )
 from acromonk_bt.identified import JointParameters, load_identified, write_identified
 from acromonk_bt.model import RobotModel, Support
@@ -69,6 +72,12 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "the support arm's gravity moment: scale and turn); reported only, not written",
     )
     parser.add_argument(
+        "--arms",
+        action="store_true",
+        help="replay on the arms of the 'inertial' option (of the --start file, or the shipped "
+        "one) and start from that option's joints; reported only, not written",
+    )
+    parser.add_argument(
         "--base-parameters",
         action="store_true",
         help="instead: identify both arms' inertial parameters, the elbow's armature and "
@@ -87,9 +96,9 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.base_parameters and (args.inertial or args.scene):
+    if args.base_parameters and (args.inertial or args.scene or args.arms):
         raise UsageError(
-            "--base-parameters with --inertial/--scene",
+            "--base-parameters with --inertial/--scene/--arms",
             "the regression replays nothing",
             "replay its result with 'acromonk sysid' on a file it wrote",
         )
@@ -108,16 +117,40 @@ def run(args: argparse.Namespace) -> int:
             "the inertial corrections are not read by the scene, planner or controllers yet",
             "fit without --inertial to write a parameter file or replay in the scene",
         )
-    start = load_identified(args.start).joints if args.start else JointParameters.urdf()
+    if args.arms and (args.inertial or args.write is not None or args.scene):
+        raise UsageError(
+            "--arms with --inertial/--write/--scene",
+            "the option's joints belong to its arms, which the scene and --write's 'joints' "
+            "do not carry",
+            "replay on the arms alone, or fit without --arms",
+        )
+    model, start = RobotModel(), JointParameters.urdf()
+    if args.arms:
+        option = load_identified(args.start)
+        if option.inertial is None or option.inertial_joints is None:
+            raise UsageError(f"--arms {option.path}", "the file has no 'inertial' option")
+        model, start = RobotModel(inertial=option.inertial), option.inertial_joints
+    elif args.start:
+        start = load_identified(args.start).joints
     fit_on, held_out = replays_of(args.logs), replays_of(args.hold_out)
     result = identify(
         fit_on,
         held_out,
         start,
         FitOptions(population=args.population, generations=args.generations, seed=args.seed),
+        model=model,
         inertial=args.inertial,
     )
     everything = fit_on + held_out
+    dynamics = PlanarDynamics.of(model.pinned(Support.HOOK_1))
+    worst = {
+        r.name: max(
+            window_errors(r, result.after, dynamics, result.inertial_after),
+            key=lambda w: w.rms_pos_rad,
+            default=None,
+        )
+        for r in everything
+    }
     if args.write is not None:
         # the sensors and the inertial option are not fitted here: kept as the start file (or
         # the shipped one) has them
@@ -142,9 +175,13 @@ def run(args: argparse.Namespace) -> int:
         document = result.as_dict()
         if scene_rms:
             document["scene_rms_pos_rad"] = scene_rms
+        document["worst_window"] = {
+            name: None if w is None else {"start_s": w.start_s, "rms_pos_rad": w.rms_pos_rad}
+            for name, w in worst.items()
+        }
         print(json.dumps(document, indent=2))
         return EXIT_OK
-    _print(result, fit_on + held_out, scene_rms)
+    _print(result, fit_on + held_out, scene_rms, worst)
     for path in (args.write,):
         if path is not None:
             print(f"wrote {path}")
@@ -168,7 +205,12 @@ def _sources(result: SysidResult) -> dict[str, str]:
     return dict.fromkeys(FITTED, text)
 
 
-def _print(result: SysidResult, replays: list[Replay], scene_rms: dict[str, float]) -> None:
+def _print(
+    result: SysidResult,
+    replays: list[Replay],
+    scene_rms: dict[str, float],
+    worst: dict[str, WindowError | None],
+) -> None:
     durations = {r.name: (r.time_s.size, r.duration_s) for r in replays}
     before = {e.name: e for e in result.errors_before}
     rows = []
@@ -181,11 +223,20 @@ def _print(result: SysidResult, replays: list[Replay], scene_rms: dict[str, floa
             f"{before[e.name].rms_pos_rad:.3f}",
             f"{e.rms_pos_rad:.3f}",
             f"{e.rms_vel_rad_s:.3f}",
+            "-" if worst[e.name] is None else _window(worst[e.name]),
         ]
         if scene_rms:
             row.append(f"{scene_rms[e.name]:.3f}")
         rows.append(row)
-    header = ["log", "role", "samples", "RMS pos start rad", "RMS pos fit rad", "RMS vel fit rad/s"]
+    header = [
+        "log",
+        "role",
+        "samples",
+        "RMS pos start rad",
+        "RMS pos fit rad",
+        "RMS vel fit rad/s",
+        f"worst {WINDOW_S:g} s window",
+    ]
     print(
         f"{result.evaluations} replays in {result.wall_s:.1f} s (pinned model, hanging from hook_1)"
     )
@@ -202,6 +253,10 @@ def _print(result: SysidResult, replays: list[Replay], scene_rms: dict[str, floa
             for name, value in (result.inertial_after or {}).items()
         ],
     )
+
+
+def _window(window: WindowError) -> str:
+    return f"{window.rms_pos_rad:.3f} at {window.start_s:.2f} s"
 
 
 def _write_plots(folder: Path, replays: list[Replay], result: SysidResult) -> None:

@@ -6,7 +6,11 @@ The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow i
 starts at the scene's own BR release state (``release.release_state``, the mean over
 seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
 the EKF as a mission does (swing, FC catch, at F) and counts as landed when the mission
-succeeds: the swing hook seated on the bar ahead and the support hook still on its own.
+succeeds and, in the scene (ground truth, at the last step), the swing hook's groove is
+seated on the bar ahead and the support hook's on its own (``Scene.seated_bar``, within the
+scene's seat tolerance). The mission's own "at F?" check reads the estimate and accepts the
+hook within 0.04 m of the bar, which a mesh hook resting on its lip 20 mm from the groove
+also passes: that is not a landing.
 """
 
 from __future__ import annotations
@@ -115,27 +119,47 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
 
 @dataclass(frozen=True)
 class Landing:
-    """One trial: did it land, the runner's message, and how near the swing hook's groove
-    came to the target bar's centre (m, ground truth, every control period)."""
+    """One trial: did it land (the mission succeeded and both grooves are seated at the
+    end), did the mission succeed, the runner's message, and how near the swing hook's groove
+    came to the target bar's centre (m, ground truth, every control period), where it was
+    then and at the end, as (along the ladder, up) from that centre (m: along < 0 is short
+    of the bar), and the support hook's worst distance from its own bar."""
 
     controller: str
     seed: int
     landed: bool
+    mission_success: bool
     message: str
     start: tuple[float, float, float, float]
     closest_m: float
+    closest_offset_m: tuple[float, float] = (math.nan, math.nan)
+    end_offset_m: tuple[float, float] = (math.nan, math.nan)
+    support_worst_m: float = math.nan
 
 
 class _Watched(SimBackend):
-    """The backend, noting the swing hook's (hook_2's) nearest approach to bar 2."""
+    """The backend, noting the swing hook's (hook_2's) nearest approach to bar 2, its
+    offset there and at the last step, and the support groove's worst offset from bar 1."""
 
     closest_m = math.inf
+    closest_offset_m = (math.nan, math.nan)
+    end_offset_m = (math.nan, math.nan)
+    support_worst_m = 0.0
+    seated_at_end = False
 
     def step(self) -> None:
         super().step()
-        groove = self.scene.groove_yz(self.data, Support.HOOK_2)
-        distance = float(np.linalg.norm(groove - LADDER.bar_yz(SUPPORT_BAR + 1)))
-        self.closest_m = min(self.closest_m, distance)
+        offset = self.scene.groove_yz(self.data, Support.HOOK_2) - LADDER.bar_yz(SUPPORT_BAR + 1)
+        self.end_offset_m = (float(offset[0]), float(offset[1]))
+        distance = float(np.linalg.norm(offset))
+        if distance < self.closest_m:
+            self.closest_m, self.closest_offset_m = distance, self.end_offset_m
+        support = self.scene.groove_yz(self.data, Support.HOOK_1) - LADDER.bar_yz(SUPPORT_BAR)
+        self.support_worst_m = max(self.support_worst_m, float(np.linalg.norm(support)))
+        self.seated_at_end = (
+            self.scene.seated_bar(self.data, Support.HOOK_2) == SUPPORT_BAR + 1
+            and self.scene.seated_bar(self.data, Support.HOOK_1) == SUPPORT_BAR
+        )
 
 
 def fly_authors_bf(
@@ -191,7 +215,16 @@ def fly_authors_bf(
                 start = tuple(x0.tolist())
                 results.append(
                     Landing(
-                        controller, seed, result.success, result.message, start, backend.closest_m
+                        controller,
+                        seed,
+                        result.success and backend.seated_at_end,
+                        result.success,
+                        result.message,
+                        start,
+                        backend.closest_m,
+                        backend.closest_offset_m,
+                        backend.end_offset_m,
+                        backend.support_worst_m,
                     )
                 )
     return results

@@ -300,6 +300,50 @@ def errors(
     return result
 
 
+WINDOW_S = 1.0  # ``window_errors``: replays of this length ...
+WINDOW_STEP_S = 0.25  # ... restarted from the logged state this often
+
+
+@dataclass(frozen=True)
+class WindowError:
+    """The replay restarted from the logged state at ``start_s`` for ``WINDOW_S``: RMS
+    position error over both joints, rad."""
+
+    start_s: float
+    rms_pos_rad: float
+
+
+def window_errors(
+    replay: Replay,
+    joints: JointParameters,
+    dynamics: PlanarDynamics,
+    inertial: dict[str, float] | None = None,
+    window_s: float = WINDOW_S,
+    step_s: float = WINDOW_STEP_S,
+) -> list[WindowError]:
+    """Where a replay departs: short replays from the logged state every ``step_s``.
+
+    A whole-swing RMS mixes an error made early with everything it causes later; a window
+    restarted from the log charges each phase only with its own (docs/fidelity.md, ZF_pd_1x).
+    """
+    p = parameter_matrix([joints], inertial)
+    out = []
+    for start_s in np.arange(0.0, max(replay.duration_s - window_s, 0.0) + 1e-9, step_s):
+        keep = (replay.time_s >= start_s - 1e-9) & (replay.time_s <= start_s + window_s)
+        if keep.sum() < _MIN_SAMPLES:
+            continue
+        window = Replay(
+            replay.name,
+            replay.time_s[keep] - replay.time_s[keep][0],
+            replay.x[keep],
+            replay.torque_nm[keep],
+            replay.support,
+        )
+        pos, _ = trajectory_error(window, simulate(window, p, dynamics))
+        out.append(WindowError(float(start_s), float(pos[0])))
+    return out
+
+
 @dataclass(frozen=True)
 class FitOptions:
     """Differential evolution's search: bounds per fitted parameter, population size
