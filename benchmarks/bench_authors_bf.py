@@ -148,7 +148,16 @@ def main() -> int:
             )
         unseated = sum(r.mission_success for r in misses)
         if unseated:
-            print(f"    {unseated} x the mission succeeded but a groove is not seated at the end")
+            print(
+                f"    {unseated} x the mission succeeded but the swing groove is not seated on "
+                "bar 2 at the end (or the support let go of bar 1)"
+            )
+        off_groove = sum(r.landed and not r.support_seated for r in rows)
+        if off_groove:
+            print(
+                f"    ({off_groove} of the landed: the support's bar rests off its groove at "
+                "the end, in the hook)"
+            )
         for message, count in Counter(
             r.message for r in misses if not r.mission_success
         ).most_common(2):

@@ -6,11 +6,11 @@ The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow i
 starts at the scene's own BR release state (``release.release_state``, the mean over
 seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
 the EKF as a mission does (swing, FC catch, at F) and counts as landed when the mission
-succeeds and, in the scene (ground truth, at the last step), the swing hook's groove is
-seated on the bar ahead and the support hook's on its own (``Scene.seated_bar``, within the
-scene's seat tolerance). The mission's own "at F?" check reads the estimate and accepts the
-hook within 0.04 m of the bar, which a mesh hook resting on its lip 20 mm from the groove
-also passes: that is not a landing.
+succeeds and, in the scene (ground truth, at the end), the swing hook's groove is seated on
+the bar ahead (within the scene's seat tolerance) and the support hook still holds its own
+bar (seated or touching it, as ``release.release_state`` asks). The mission's own "at F?"
+check reads the estimate and accepts the hook within 0.04 m of the bar, which a mesh hook
+resting on its lip 10-20 mm from the groove also passes: that is not a landing.
 """
 
 from __future__ import annotations
@@ -119,8 +119,10 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
 
 @dataclass(frozen=True)
 class Landing:
-    """One trial: did it land (the mission succeeded and both grooves are seated at the
-    end), did the mission succeed, the runner's message, and how near the swing hook's groove
+    """One trial: did it land (the mission succeeded, the swing groove is seated on bar 2 at
+    the end and the support holds bar 1), did the mission succeed, is the support's groove
+    seated at the end (else the bar rests off it, in the hook), the runner's message, and how
+    near the swing hook's groove
     came to the target bar's centre (m, ground truth, every control period), where it was
     then and at the end, as (along the ladder, up) from that centre (m: along < 0 is short
     of the bar), and the support hook's worst distance from its own bar."""
@@ -129,6 +131,7 @@ class Landing:
     seed: int
     landed: bool
     mission_success: bool
+    support_seated: bool
     message: str
     start: tuple[float, float, float, float]
     closest_m: float
@@ -145,7 +148,6 @@ class _Watched(SimBackend):
     closest_offset_m = (math.nan, math.nan)
     end_offset_m = (math.nan, math.nan)
     support_worst_m = 0.0
-    seated_at_end = False
 
     def step(self) -> None:
         super().step()
@@ -156,10 +158,6 @@ class _Watched(SimBackend):
             self.closest_m, self.closest_offset_m = distance, self.end_offset_m
         support = self.scene.groove_yz(self.data, Support.HOOK_1) - LADDER.bar_yz(SUPPORT_BAR)
         self.support_worst_m = max(self.support_worst_m, float(np.linalg.norm(support)))
-        self.seated_at_end = (
-            self.scene.seated_bar(self.data, Support.HOOK_2) == SUPPORT_BAR + 1
-            and self.scene.seated_bar(self.data, Support.HOOK_1) == SUPPORT_BAR
-        )
 
 
 def fly_authors_bf(
@@ -212,13 +210,18 @@ def fly_authors_bf(
                 )
                 runner = Runner(mission, backend, estimator, robot)
                 result = runner.run(seed=seed)
+                truth = backend.ground_truth()
+                swing_seated = truth.seated_bar[Support.HOOK_2] == SUPPORT_BAR + 1
+                support_seated = truth.seated_bar[Support.HOOK_1] == SUPPORT_BAR
+                support_holds = support_seated or SUPPORT_BAR in truth.touching_bars[Support.HOOK_1]
                 start = tuple(x0.tolist())
                 results.append(
                     Landing(
                         controller,
                         seed,
-                        result.success and backend.seated_at_end,
+                        result.success and swing_seated and support_holds,
                         result.success,
+                        support_seated,
                         result.message,
                         start,
                         backend.closest_m,
