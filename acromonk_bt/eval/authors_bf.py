@@ -5,10 +5,11 @@ The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow i
 (``hyperparameters_BF_tvlqr.txt``, whose Q, Qf, R are read from the file). Each trial
 starts at the scene's own BR release state (``release.release_state``, the mean over
 seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
-the EKF as a mission does (swing, FC catch, at F) and counts as landed when the mission
-succeeds and, in the scene (ground truth, at the end), the swing hook's groove is seated on
-the bar ahead (within the scene's seat tolerance) and the support hook still holds its own
-bar (seated or touching it, as ``release.release_state`` asks). The mission's own "at F?"
+the EKF as a mission does (swing, FC catch, the motor off for ``SETTLE_S`` as before the next
+release, at F) and counts as landed when the mission succeeds and, in the scene (ground
+truth, at the end), the swing hook's groove is seated on the bar ahead
+(within the scene's seat tolerance) and the support hook still holds its own bar (seated or
+touching it, as ``release.release_state`` asks). The mission's own "at F?"
 check reads the estimate and accepts the hook within 0.04 m of the bar, which a mesh hook
 resting on its lip 10-20 mm from the groove also passes: that is not a landing.
 """
@@ -48,6 +49,7 @@ TVLQR_FILE = Path("trajectories") / "closed_loop" / "hyperparameters_BF_tvlqr.tx
 CONTROLLERS = ("authors_pd", "authors_tvlqr")
 LADDER = Ladder.uniform(4, 0.34)
 SUPPORT_BAR = 1
+SETTLE_S = 0.5  # the motor off after the catch, as the pause before the next release
 
 
 def _numbers(text: str) -> list[float]:
@@ -103,11 +105,12 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
             plan="hook_1",
         ),
         node("catch", _WHERE, kind="FC"),
+        node("idle", _WHERE, duration_s=SETTLE_S),
         node("at_fixed_point", _WHERE, point="F"),
     )
     return code_mission(
         name="authors_bf",
-        description="the authors' BF plan from the scene's release, then FC",
+        description="the authors' BF plan from the scene's release, then FC and a rest",
         ladder=LADDER,
         start=InitialCondition(
             fixed_point=None, x=tuple(float(v) for v in x0), support_bar=SUPPORT_BAR
