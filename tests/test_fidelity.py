@@ -208,6 +208,31 @@ def test_the_authors_bf_plan_lands_from_the_mesh_scene_s_release(upstream_dir):
     ]
 
 
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (bench_authors_bf.py --trials 100 --base-parameters, docs/fidelity.md, "
+    "Test 3): in the mesh hooks with the inertial option PD lands 0/100 (its -3 N m push where "
+    "the hook meets the bar's side unseats the support) and TVLQR 51/100 (short and high, or "
+    "resting on the lip); hand-made hooks 91 / 89",
+)
+def test_the_authors_bf_plan_lands_in_the_mesh_hooks_with_the_inertial_option(upstream_dir):
+    """Test 3 on the scene closest to the robot's measurements: the option's arms and joints
+    in the mesh hooks, the controllers and the EKF on the same arms; two trials per
+    controller, landed = seated on bar 2 with the support on bar 1 after the rest."""
+    option = load_identified()
+    landings = fly_authors_bf(
+        upstream_dir,
+        seeds=range(2),
+        release_seeds=range(2),
+        scene=SceneConfig.mesh_scene(inertial=option.inertial, joints=option.inertial_joints),
+        robot=RobotModel(inertial=option.inertial),
+    )
+    assert all(landing.landed for landing in landings), [
+        (landing.controller, landing.message, landing.end_offset_m) for landing in landings
+    ]
+
+
 @pytest.mark.parametrize("support", list(Support))
 @pytest.mark.xfail(
     strict=True,
