@@ -5,13 +5,13 @@ The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow i
 (``hyperparameters_BF_tvlqr.txt``, whose Q, Qf, R are read from the file). Each trial
 starts at the scene's own BR release state (``release.release_state``, the mean over
 seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
-the EKF as a mission does (swing, FC catch, the motor off for ``SETTLE_S`` as before the next
-release, at F) and counts as landed when the mission succeeds and, in the scene (ground
-truth, at the end), the swing hook's groove is seated on the bar ahead
-(within the scene's seat tolerance) and the support hook still holds its own bar (seated or
-touching it, as ``release.release_state`` asks). The mission's own "at F?"
-check reads the estimate and accepts the hook within 0.04 m of the bar, which a mesh hook
-resting on its lip 10-20 mm from the groove also passes: that is not a landing.
+the EKF as a mission does (swing, FC catch, the motor off for ``SETTLE_S`` as before the
+next release, at F) and counts as landed when the mission succeeds and, in the scene (ground
+truth, at the end), the swing hook's groove is seated on the bar ahead (within the scene's
+seat tolerance) and the support hook still holds its own bar (seated or touching it, as
+``release.release_state`` asks). The mission's own "at F?" check reads the estimate and
+accepts the hook within 0.04 m of the bar, which a mesh hook resting on its lip 5-20 mm
+from the groove also passes: that is not a landing.
 """
 
 from __future__ import annotations
@@ -124,11 +124,11 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
 class Landing:
     """One trial: did it land (the mission succeeded, the swing groove is seated on bar 2 at
     the end and the support holds bar 1), did the mission succeed, is the support's groove
-    seated at the end (else the bar rests off it, in the hook), the runner's message, and how
-    near the swing hook's groove
-    came to the target bar's centre (m, ground truth, every control period), where it was
-    then and at the end, as (along the ladder, up) from that centre (m: along < 0 is short
-    of the bar), and the support hook's worst distance from its own bar."""
+    seated at the end (else the bar rests off it, in the hook), the runner's message, how
+    near the swing hook's groove came to the target bar's centre (m, ground truth, every
+    control period), where it was then and at the end as (along the ladder, up) from that
+    centre (m; along < 0 is short of the bar), and the support groove's worst distance from
+    its own bar."""
 
     controller: str
     seed: int
@@ -138,9 +138,9 @@ class Landing:
     message: str
     start: tuple[float, float, float, float]
     closest_m: float
-    closest_offset_m: tuple[float, float] = (math.nan, math.nan)
-    end_offset_m: tuple[float, float] = (math.nan, math.nan)
-    support_worst_m: float = math.nan
+    closest_offset_m: tuple[float, float]
+    end_offset_m: tuple[float, float]
+    support_worst_m: float
 
 
 class _Watched(SimBackend):
