@@ -5,8 +5,13 @@ The plan is the authors' ``closed_loop/BF_tvlqr.csv`` (the robot's logs follow i
 (``hyperparameters_BF_tvlqr.txt``, whose Q, Qf, R are read from the file). Each trial
 starts at the scene's own BR release state (``release.release_state``, the mean over
 seeds) plus N(0, sigma_BR0), with noise on every sensor channel, flies the plan through
-the EKF as a mission does (swing, FC catch, at F) and counts as landed when the mission
-succeeds: the swing hook seated on the bar ahead and the support hook still on its own.
+the EKF as a mission does (swing, FC catch, the motor off for ``SETTLE_S`` as before the
+next release, at F) and counts as landed when the mission succeeds and, in the scene (ground
+truth, at the end), the swing hook's groove is seated on the bar ahead (within the scene's
+seat tolerance) and the support hook still holds its own bar (seated or touching it, as
+``release.release_state`` asks). The mission's own "at F?" check reads the estimate and
+accepts the hook within 0.04 m of the bar, which a mesh hook resting on its lip 5-20 mm
+from the groove also passes: that is not a landing.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ TVLQR_FILE = Path("trajectories") / "closed_loop" / "hyperparameters_BF_tvlqr.tx
 CONTROLLERS = ("authors_pd", "authors_tvlqr")
 LADDER = Ladder.uniform(4, 0.34)
 SUPPORT_BAR = 1
+SETTLE_S = 0.5  # the motor off after the catch, as the pause before the next release
 
 
 def _numbers(text: str) -> list[float]:
@@ -99,11 +105,12 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
             plan="hook_1",
         ),
         node("catch", _WHERE, kind="FC"),
+        node("idle", _WHERE, duration_s=SETTLE_S),
         node("at_fixed_point", _WHERE, point="F"),
     )
     return code_mission(
         name="authors_bf",
-        description="the authors' BF plan from the scene's release, then FC",
+        description="the authors' BF plan from the scene's release, then FC and a rest",
         ladder=LADDER,
         start=InitialCondition(
             fixed_point=None, x=tuple(float(v) for v in x0), support_bar=SUPPORT_BAR
@@ -115,27 +122,45 @@ def _mission(plan_template: str, controller: str, x0: np.ndarray):
 
 @dataclass(frozen=True)
 class Landing:
-    """One trial: did it land, the runner's message, and how near the swing hook's groove
-    came to the target bar's centre (m, ground truth, every control period)."""
+    """One trial: did it land (the mission succeeded, the swing groove is seated on bar 2 at
+    the end and the support holds bar 1), did the mission succeed, is the support's groove
+    seated at the end (else the bar rests off it, in the hook), the runner's message, how
+    near the swing hook's groove came to the target bar's centre (m, ground truth, every
+    control period), where it was then and at the end as (along the ladder, up) from that
+    centre (m; along < 0 is short of the bar), and the support groove's worst distance from
+    its own bar."""
 
     controller: str
     seed: int
     landed: bool
+    mission_success: bool
+    support_seated: bool
     message: str
     start: tuple[float, float, float, float]
     closest_m: float
+    closest_offset_m: tuple[float, float]
+    end_offset_m: tuple[float, float]
+    support_worst_m: float
 
 
 class _Watched(SimBackend):
-    """The backend, noting the swing hook's (hook_2's) nearest approach to bar 2."""
+    """The backend, noting the swing hook's (hook_2's) nearest approach to bar 2, its
+    offset there and at the last step, and the support groove's worst offset from bar 1."""
 
     closest_m = math.inf
+    closest_offset_m = (math.nan, math.nan)
+    end_offset_m = (math.nan, math.nan)
+    support_worst_m = 0.0
 
     def step(self) -> None:
         super().step()
-        groove = self.scene.groove_yz(self.data, Support.HOOK_2)
-        distance = float(np.linalg.norm(groove - LADDER.bar_yz(SUPPORT_BAR + 1)))
-        self.closest_m = min(self.closest_m, distance)
+        offset = self.scene.groove_yz(self.data, Support.HOOK_2) - LADDER.bar_yz(SUPPORT_BAR + 1)
+        self.end_offset_m = (float(offset[0]), float(offset[1]))
+        distance = float(np.linalg.norm(offset))
+        if distance < self.closest_m:
+            self.closest_m, self.closest_offset_m = distance, self.end_offset_m
+        support = self.scene.groove_yz(self.data, Support.HOOK_1) - LADDER.bar_yz(SUPPORT_BAR)
+        self.support_worst_m = max(self.support_worst_m, float(np.linalg.norm(support)))
 
 
 def fly_authors_bf(
@@ -188,10 +213,24 @@ def fly_authors_bf(
                 )
                 runner = Runner(mission, backend, estimator, robot)
                 result = runner.run(seed=seed)
+                truth = backend.ground_truth()
+                swing_seated = truth.seated_bar[Support.HOOK_2] == SUPPORT_BAR + 1
+                support_seated = truth.seated_bar[Support.HOOK_1] == SUPPORT_BAR
+                support_holds = support_seated or SUPPORT_BAR in truth.touching_bars[Support.HOOK_1]
                 start = tuple(x0.tolist())
                 results.append(
                     Landing(
-                        controller, seed, result.success, result.message, start, backend.closest_m
+                        controller,
+                        seed,
+                        result.success and swing_seated and support_holds,
+                        result.success,
+                        support_seated,
+                        result.message,
+                        start,
+                        backend.closest_m,
+                        backend.closest_offset_m,
+                        backend.end_offset_m,
+                        backend.support_worst_m,
                     )
                 )
     return results
