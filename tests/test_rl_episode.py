@@ -44,3 +44,22 @@ def test_arrival_starts_put_the_swing_groove_above_the_target_bar() -> None:
         vy, vz = swing.pinned.frame_velocity(Support.HOOK_2.value, x[:2], x[2:])
         assert vy >= -1e-6 and vz <= 1e-6  # forward and down
         assert not swing.collided()
+
+
+def test_mission_starts_release_right_after_the_other_arms_landing() -> None:
+    """forward_5x flies BR right after each catch: the other arm's BF (TVLQR) lands on the
+    support bar, the catch pushes its hook in, BR follows at once. The robot is then still
+    swinging, so its release state differs from the one from rest in B."""
+    mission = BFSwing(SwingConfig(mission_start_probability=1.0, start_noise_scale=0.0))
+    rest = BFSwing(SwingConfig(start_noise_scale=0.0))
+    x_rest = rest.start(np.random.default_rng(0))
+    x = mission.start(np.random.default_rng(0))
+    # before the release: the settle, BR and TVLQR's 1.93 s BF with its hold, the catch
+    assert mission.time_s > rest.time_s + 1.9
+    gt = mission.backend.ground_truth()
+    assert gt.seated_bar[Support.HOOK_1] == 2 and gt.seated_bar[Support.HOOK_2] is None
+    assert x[3] > 1.45 and not mission.collided()
+    assert np.hypot(*(mission.swing_groove(x[:2]) - mission.geometry.p_back_m)) < 0.03
+    # the shoulder's rate at the switch: not the release from rest (measured -1.05 rad/s from
+    # rest, -0.24 after the landing, seed 0, no start noise)
+    assert abs(x[2] - x_rest[2]) > 0.3

@@ -14,11 +14,12 @@ from types import ModuleType
 import numpy as np
 
 from acromonk_bt.commands.common import print_table, seed
-from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, make_rl_policy
+from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, NumpyPolicy, make_rl_policy
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 
-WARM_START_EPISODE_S = 5.0  # the BF plans the experts track take 4.37 s, then the hold
+# the BF plans the experts track take 1.93 / 1.91 s (one pump), then the swing's 0.4 s hold
+WARM_START_EPISODE_S = 3.0
 
 
 def _rl_module(name: str) -> ModuleType:
@@ -50,17 +51,19 @@ def _add_env_options(parser: argparse.ArgumentParser) -> None:
         "--episode-s",
         type=float,
         default=None,
-        help="episode length (default: the paper's 2 s; 5 s with --warm-start, the BF plans "
-        "take 4.37 s)",
+        help="episode length (default: the paper's 2 s; with --warm-start 3 s, the BF plans "
+        "take 1.9 s; with --actor-from the policy's own)",
     )
 
 
 def _env_config(args: argparse.Namespace):  # -> BFEnvConfig (imported with the extra)
     env = _rl_module("env")
     episode_s = args.episode_s
+    actor_from = getattr(args, "actor_from", None)
+    if episode_s is None and actor_from is not None and actor_from.is_file():
+        episode_s = NumpyPolicy.load(actor_from).meta.get("episode_s")
     if episode_s is None:
-        warm = getattr(args, "warm_start", None) or getattr(args, "actor_from", None)
-        episode_s = WARM_START_EPISODE_S if warm else 2.0
+        episode_s = WARM_START_EPISODE_S if getattr(args, "warm_start", None) else 2.0
     if not episode_s > 0.0:
         raise UsageError("rl", f"--episode-s {episode_s}", "use a positive length, e.g. 5")
     swing = env.SwingConfig(support=Support(args.env_support or Support.HOOK_1.value))
@@ -91,8 +94,10 @@ RECIPES: dict[str, dict[str, object]] = {
     # (std 0.03 = 0.09 N m: the hook_1 clone lands 18 of 20 without noise, 8 with 0.03, 0
     # with 0.13, its own spread about TVLQR's action), a small learning rate and clip range,
     # a KL stop, long rollouts, and a discount that sees the landing from the release
-    # (0.999^370 decisions = 0.69; 0.99^370 = 0.02)
+    # (0.999^370 decisions = 0.69; 0.99^370 = 0.02); half the starts are the mission's (BR
+    # right after the other arm's landing), so that forward_5x flies without a pause
     "fine-tune": {
+        "mission_starts": 0.5,
         "landing_reward": 300.0,
         "shaping": "potential",
         "energy_weight": 30.0,
@@ -115,6 +120,7 @@ TRAIN_DEFAULTS: dict[str, object] = {
     "action_repeat": 1,
     "arrival_starts": 0.0,
     "arrival_anneal": 0.0,
+    "mission_starts": 0.0,
     "vel_penalty_cap": None,
     "collision_per_tick_left": 0.0,
     "distance_potential": 0.0,
@@ -180,6 +186,14 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         metavar="FRACTION",
         help="--arrival-starts falls linearly to 0 at this fraction of the run (default 0: "
         "held all run)",
+    )
+    train.add_argument(
+        "--mission-starts",
+        type=float,
+        default=None,
+        metavar="P",
+        help="probability of starting an episode as the mission does: BR right after the other "
+        "arm's BF and catch onto the support bar, the robot still swinging (default 0)",
     )
     train.add_argument(
         "--shaping",
@@ -374,8 +388,14 @@ def run_train(args: argparse.Namespace) -> int:
     arrival = float(values["arrival_starts"])
     if not 0.0 <= arrival <= 1.0:
         raise UsageError("rl train", f"--arrival-starts {arrival}", "use a probability, 0..1")
+    mission = float(values["mission_starts"])
+    if not 0.0 <= mission <= 1.0:
+        raise UsageError("rl train", f"--mission-starts {mission}", "use a probability, 0..1")
     swing = replace(
-        env_config.swing, arrival_start_probability=arrival, start_noise_scale=args.start_noise
+        env_config.swing,
+        arrival_start_probability=arrival,
+        mission_start_probability=mission,
+        start_noise_scale=args.start_noise,
     )
     env_config = replace(
         env_config,

@@ -15,7 +15,7 @@ import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.model import Support, motor_sign
-from acromonk_bt.rl.reward import BFGeometry
+from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD, BFGeometry
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
 
@@ -26,6 +26,8 @@ LANDED_BELOW_M = 0.005  # a target-bar contact with the groove lower than this i
 # After the release the swing hook's tip drags off the back bar for ~40 ms, touching it at
 # most 0.006 mm deep; a hook driven back into the bar sinks 0.7 mm or more (solref 5 ms).
 GRAZE_DEPTH_M = 0.0001
+CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
+PREVIOUS_OBS_NOISE_STD = 0.025  # the mission start's first BF sees the state as the env does
 
 
 @dataclass(frozen=True)
@@ -56,6 +58,14 @@ class SwingConfig:
         (0.0, 0.6),
         (-0.8, 0.0),
     )
+    # Probability that a start is the mission's: the other arm first flies its BF onto the
+    # support bar (TVLQR on its shipped plan, from the bar behind), the paper's catch pushes
+    # its hook in, and BR follows at once, with the robot still swinging (forward_5x flies
+    # BR right after each catch). A policy trained only on releases from rest completed 5
+    # of 10 forward_5x seeds without a pause (docs/rl.md). If that first BF does not seat
+    # the hook, the start is the release from rest.
+    mission_start_probability: float = 0.0
+    mission_hold_s: float = 0.4  # the first BF's hold after its plan (the tree's swing hold_s)
 
 
 class BFSwing:
@@ -86,6 +96,7 @@ class BFSwing:
         self._back_bar_geom = scene.bar_geoms[cfg.support_bar - 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
+        self._previous = None  # the mission start's first BF (_previous_swing)
 
     @property
     def time_s(self) -> float:
@@ -103,6 +114,14 @@ class BFSwing:
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
         )
         seed = int(rng.integers(2**31))
+        # no draw without mission starts: the seeded releases (rl evaluate's) stay as they were
+        p_mission = cfg.mission_start_probability
+        mission = p_mission > 0.0 and rng.random() < p_mission
+        if mission and self._after_catch(seed, rng):
+            self._release()
+            if cfg.start_noise_scale > 0.0:
+                self._perturb(rng)
+            return self.state()
         if cfg.arrival_start_probability > 0.0 and rng.random() < cfg.arrival_start_probability:
             for _ in range(20):
                 x = self._arrival(rng)
@@ -119,6 +138,50 @@ class BFSwing:
             self._perturb(rng)
         return self.state()
 
+    def _after_catch(self, seed: int, rng: np.random.Generator) -> bool:
+        """Fly the other arm's BF onto the support bar and catch it (the mission's BF
+        before this one); True if the support hook is then seated in B, ready for BR."""
+        cfg, backend = self.config, self.backend
+        other = self.swing
+        initial = InitialCondition(
+            fixed_point=FixedPoint.B, support_bar=cfg.support_bar - 1, support=other
+        )
+        backend.reset(initial, seed=seed)
+        for _ in range(round(cfg.settle_s / backend.control_period_s)):
+            backend.step()
+        sign = motor_sign(other)
+        self._release(sign)
+        tracker, plan, q_target = self._previous_swing()
+        tracker.reset(plan)
+        period_s = backend.control_period_s
+        t_s = 0.0
+        while t_s < plan.duration_s + cfg.mission_hold_s:
+            x = backend.pinned_state(other)
+            if np.linalg.norm(x[:2] - q_target) < TARGET_TOLERANCE_RAD:
+                break
+            noise = rng.normal(0.0, PREVIOUS_OBS_NOISE_STD, 4)
+            backend.apply(sign * tracker.torque(t_s, x + noise))
+            backend.step()
+            t_s += period_s
+        for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM)):
+            for _ in range(round(duration_s / period_s)):
+                backend.apply(sign * torque_nm)
+                backend.step()
+        return self.support_seated() and not self.collided()
+
+    def _previous_swing(self):  # -> (Controller, Trajectory, q_F of the other arm)
+        """TVLQR on the other arm's shipped BF plan, and that swing's target (built once)."""
+        if self._previous is None:
+            from acromonk_bt.control.plans import load_plan
+            from acromonk_bt.control.registry import make_controller
+
+            scene = self.backend.scene
+            pinned = scene.robot.pinned(self.swing)
+            geometry = BFGeometry.from_ladder(pinned, scene.ladder, self.config.support_bar - 1)
+            tracker = make_controller("tvlqr", scene.robot, self.swing)
+            self._previous = (tracker, load_plan("BF", self.swing), geometry.q_target_rad)
+        return self._previous
+
     def _arrival(self, rng: np.random.Generator) -> np.ndarray:
         """A pinned state with the swing groove near the target bar, moving as drawn."""
         cfg = self.config
@@ -127,15 +190,17 @@ class BFSwing:
         q = self.pinned.inverse_kinematics(self.geometry.p_front_m + offset, elbow_up=True)
         return np.concatenate([q, self.pinned.inverse_kinematics_velocity(q, velocity)])
 
-    def _release(self) -> None:
+    def _release(self, sign: float | None = None) -> None:
+        """BR from B; ``sign``: the motor sign of the support (default: this swing's)."""
         cfg, backend = self.config, self.backend
+        sign = self._sign if sign is None else sign
         start = backend.time_s
         while backend.time_s - start < cfg.release_timeout_s:
             elapsed = backend.time_s - start
-            rate = self._sign * backend.read().elbow_vel_rad_s
+            rate = sign * backend.read().elbow_vel_rad_s
             if elapsed >= cfg.release_min_s - 1e-9 and rate > cfg.release_elbow_vel_rad_s:
                 return
-            backend.apply(self._sign * cfg.release_torque_nm)
+            backend.apply(sign * cfg.release_torque_nm)
             backend.step()
         raise RuntimeError(f"back release did not pass the elbow rate in {cfg.release_timeout_s} s")
 

@@ -15,11 +15,10 @@ from acromonk_bt.control.base import Controller
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
-from acromonk_bt.rl.episode import BFSwing
+from acromonk_bt.rl.episode import CATCH_IDLE_S, CATCH_S, CATCH_TORQUE_NM, REST_S, BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
 from acromonk_bt.trajectory import Trajectory
 
-CATCH_IDLE_S, CATCH_TORQUE_NM, CATCH_S, REST_S = 0.1, -0.8, 0.1, 0.3  # paper Sec. III-B
 PLAN_TRACKER_MAX_SWING_S = 5.0  # the shipped BF plans take 4.37 s, then their hold
 
 

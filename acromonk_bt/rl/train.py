@@ -4,7 +4,8 @@ At every evaluation the policy is saved (``checkpoints/step_<N>.zip`` and its nu
 ``.npz``) and flown as ``RLPolicy`` runs it (numpy, 80 Hz) in fixed seeded landing trials,
 beside TVLQR on the same trials; one row per evaluation goes to ``curve.csv``
 (``acromonk_bt.rl.curve``) and the best (most landings, then least elbow work) is copied to
-``best.zip`` / ``best.npz``. Everything a run needs is in its ``run.json``.
+``best.zip`` / ``best.npz``. Everything a run needs is in its ``run.json``; SB3's own
+per-update metrics (KL, explained variance, clip fraction, std) go to ``progress.csv``.
 
 With a warm start (``acromonk_bt.rl.clone``, or an exported policy such as a shipped clone)
 the PPO that follows fine-tunes the actor: a smaller action spread, learning rate and clip
@@ -29,6 +30,7 @@ import stable_baselines3
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
+from stable_baselines3.common.logger import configure as configure_sb3_logger
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecMonitor
 
 from acromonk_bt.atomic import atomic_write
@@ -206,6 +208,7 @@ class _Evaluation(BaseCallback):
                 env_config.swing,
                 start_noise_scale=config.eval_start_noise,
                 arrival_start_probability=0.0,
+                mission_start_probability=0.0,
             )
         )
         self.seeds = range(EVAL_FIRST_SEED, EVAL_FIRST_SEED + config.eval_trials)
@@ -388,6 +391,8 @@ def _train(
         )
     if actor_from is not None:
         _start_actor_from(model, actor_from, env_config)
+    # SB3's per-update metrics (train/approx_kl, explained_variance, std, ...): progress.csv
+    model.set_logger(configure_sb3_logger(str(out_dir), ["csv"]))
     run = {
         "train": asdict(config),
         "env": asdict(env_config),
