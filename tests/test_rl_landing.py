@@ -42,11 +42,13 @@ def _trials(support: Support, seeds: range, start_noise_scale: float = 0.0, path
 def test_the_clone_baseline_lands_the_first_seeded_trials(support: Support) -> None:
     results = _trials(support, range(5), path=_clone(support))
     assert sum(r.landed for r in results) >= 4
-    # the policy pumps like the tracker's plan (4.4 s; hook_2's clone flips up one swing
-    # early, at 3.2 s) with about the tracker's elbow work, 2.9-3.3 J (docs/rl.md)
+    # the policy flies the tracker's one-pump plan (1.93 / 1.91 s, q_F just after its end)
+    # with about the tracker's elbow work (TVLQR 2.24 / 2.15 J; measured 2.17-2.22 and
+    # 2.10-2.14 J, 1.93-1.96 s; docs/rl.md): within 15 % of it, and well under the old
+    # 4.4 s three-pump plan's 2.9-3.3 J
     energy = np.mean([r.energy_j for r in results if r.landed])
-    assert 2.5 < energy < 3.6
-    assert all(3.0 < r.swing_s < 5.0 for r in results if r.landed)
+    assert 1.9 < energy < 2.5
+    assert all(1.7 < r.swing_s < 2.3 for r in results if r.landed)
 
 
 def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
@@ -63,12 +65,13 @@ def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_the_clone_baseline_lands_the_swing_hook_on_the_front_bar(support: Support) -> None:
-    """The baseline on the scene of today: hook_1's clone landed 99 of 100 when it shipped,
-    84 now (the scene has changed since; docs/rl.md); hook_2's 99 then and now."""
-    results = _trials(support, range(100), path=_clone(support))
+    """The baseline on the issue's 100 trials (sigma_BR0 start noise): measured 89 (hook_1)
+    and 94 (hook_2) of 100 (docs/rl.md); bounds 4 under, the spread of a one-pump swing's
+    landing between seeds of the same clone round (its 50-trial checks moved by 0.1)."""
+    results = _trials(support, range(100), start_noise_scale=1.0, path=_clone(support))
     landed = sum(r.landed for r in results)
     print(f"{support.value}: {landed}/100 landed")
-    assert landed >= 80
+    assert landed >= {Support.HOOK_1: 85, Support.HOOK_2: 90}[support]
 
 
 def test_single_bf_mission_with_the_policy(tmp_path) -> None:
@@ -153,10 +156,11 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
 
 @pytest.mark.slow
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
-    """The issue's target: 9 of 10 seeds (the robot managed 1 of 10). Measured with the two
-    PPO fine-tunes: 10 of 10, 28.6 s, 15.6-16.0 J (docs/rl.md), with the 1 s pause and the
-    0.5 s re-seat that forward_5x flew then: the policy's landings need them (5 of 10
-    without)."""
+    """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), flown with the 1 s
+    pause and the 0.5 s re-seat that forward_5x flew before issue 16: the policies'
+    landings need them (as shipped, without: 6 of 10, docs/rl.md). Measured with
+    the shipped pair (hook_1's fine-tune of the 1.9 s clone, hook_2's of the 4.4 s one):
+    10 of 10, no recovery."""
     text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")
     tree = tmp_path / "forward_5x_rested.yaml"
     rested = text.replace("pause_s: 0.0, reseat_s: 0.0", "pause_s: 1.0, reseat_s: 0.5")
@@ -176,15 +180,18 @@ def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_the_shipped_policy_is_ppo_trained_not_a_clone(support: Support) -> None:
     """Issue 18: the RL controller is a policy PPO trained, not TVLQR cloned into the net.
-    It is the clone fine-tuned by PPO (docs/rl.md): its steps go past the value warm-up
-    (the actor frozen), its weights are not the clone's, and its reward charges the work."""
+    It is a clone fine-tuned by PPO (docs/rl.md): its steps go past the value warm-up
+    (the actor frozen), its weights are not the shipped clone's, and its reward charges the
+    work. hook_1's flies the 1.9 s plan's clone (3 s episodes); hook_2's is last session's,
+    from the 4.4 s plan's (5 s episodes): this session's hook_2 fine-tune did not improve
+    on its clone."""
     policy = NumpyPolicy.load(shipped_policy(support))
     clone = NumpyPolicy.load(_clone(support))
     assert policy.meta["num_timesteps"] > 32_768 and "PPO fine-tune" in policy.meta["note"]
     assert any(not np.allclose(a, b) for a, b in zip(policy.weights, clone.weights, strict=True))
     assert policy.meta["reward"]["shaping"] == "potential"  # --recipe fine-tune
     assert policy.meta["reward"]["energy_weight_per_j"] == 30.0
-    assert policy.meta["episode_s"] == 5.0  # the clone's plan takes 4.4 s
+    assert policy.meta["episode_s"] == {Support.HOOK_1: 3.0, Support.HOOK_2: 5.0}[support]
 
 
 def _issue_trials(support: Support):
@@ -213,15 +220,15 @@ def _landed_energy_j(results) -> float:
 
 @pytest.mark.slow
 def test_the_shipped_policy_lands_as_measured(shipped_hook_1_trials) -> None:
-    """docs/rl.md: 94 of 100 at 2.89 J of elbow work per landing (the clone: 93). Bounds a
-    few trials under it: the 20-trial curve of the run moved by 1 trial per checkpoint. The
-    policy was cloned from TVLQR on the 4.4 s plan (0.99 x its work); TVLQR on the 1.9 s
-    one-pump plan that replaced it spends 2.24 J, so the policy now costs 1.29 x TVLQR's."""
+    """docs/rl.md: 94 of 100 (its clone 89, TVLQR 100) at 2.285 J of elbow work per landing
+    (TVLQR 2.240 J), a 2.00 s swing. Bounds a few trials under it: the 20-trial curve of
+    the run moved by 1 trial per checkpoint. The swing is the 1.9 s one-pump plan's, its work
+    within 5 % of TVLQR's on the same trials (the energy term moved it by 1-2 %)."""
     policy, tvlqr = shipped_hook_1_trials
     assert sum(r.landed for r in policy) >= 91
-    assert _landed_energy_j(policy) < 2.95  # measured 2.888 J; 2 % over it
-    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the one-pump plan is cheaper
-    assert all(4.0 < r.swing_s < 4.8 for r in policy if r.landed)  # the old plan's 4.4 s swing
+    assert _landed_energy_j(policy) < 2.33  # measured 2.285 J; 2 % over it
+    assert abs(_landed_energy_j(policy) / _landed_energy_j(tvlqr) - 1.0) < 0.05
+    assert all(1.7 < r.swing_s < 2.3 for r in policy if r.landed)  # one pump, not 4.4 s
 
 
 @pytest.mark.slow
@@ -233,7 +240,7 @@ def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_tri
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    strict=True, reason="measured 1.29 x TVLQR's work on the 1.9 s plan, 4.43 s (docs/rl.md)"
+    strict=True, reason="measured 1.02 x TVLQR's work on the 1.9 s plan (docs/rl.md)"
 )
 def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
     shipped_hook_1_trials,
