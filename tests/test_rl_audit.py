@@ -33,13 +33,17 @@ def _env_return(env: AcroMonkBFEnv, controller, plan, seed: int) -> tuple[float,
 
 
 def test_variant_returns_match_the_env_flown_with_that_variant() -> None:
-    """TVLQR lands its plan's swing in 4.4 s: the recipe's return (landing pay-off,
+    """TVLQR lands its plan's swing in 1.9 s: the recipe's return (landing pay-off,
     potential shaping, energy charge) computed from the paper's rollout is the env's."""
     env = AcroMonkBFEnv(BFEnvConfig(episode_s=5.0, landing_reward=1.0))
     tvlqr, plan = plan_tracker("tvlqr", env.swing)
     record = record_episode(tvlqr, plan, env, seed=4)
     assert record.landed and record.reached and not record.collided
-    assert 4.0 < record.swing_s < 4.8 and 2.5 < record.abs_work_j < 5.0
+    # the 1.93 s one-pump plan, q_F just after its end; |work| 3.34 J (seed 4), above the
+    # signed work of Table IV (TVLQR 2.24 J per landing on the issue's trials): the elbow
+    # also brakes on the way
+    assert plan.duration_s - 0.2 < record.swing_s < plan.duration_s + 0.3
+    assert 2.5 < record.abs_work_j < 4.5
     recipe = VARIANTS["+ distance potential 30/m"]  # every change at once
     total, info = _env_return(AcroMonkBFEnv(_env_config(recipe)), tvlqr, plan, seed=4)
     assert info["landed"]

@@ -34,8 +34,10 @@ def test_unperturbed_expert_data_reaches_q_f_and_labels_in_torque_limit_units(sw
         swing, expert, plan, None, 2, ENV, config, np.random.default_rng(0)
     )
     assert reached == 1.0  # TVLQR on its plan gets the hook to q_F from the release
-    # the plan takes 4.37 s; each episode ends within a few ticks of q_F after it
-    assert 2 * 4.3 * 250 < len(obs) < 2 * 4.6 * 250 and obs.shape[1] == 4
+    # each episode ends at q_F, just after the plan's end (1.93 s; its xf is past q_F, coming
+    # down): as the landing trials measure, within -0.2..+0.3 s of it
+    ticks = 2 * 250 * plan.duration_s
+    assert ticks - 2 * 250 * 0.2 < len(obs) < ticks + 2 * 250 * 0.3 and obs.shape[1] == 4
     assert np.abs(labels).max() <= 1.0
     # the observation is the state plus noise: the angles start near the plan's (its x0 is
     # the release state, sigma_BR0 0.03 rad)
