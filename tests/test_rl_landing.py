@@ -240,7 +240,8 @@ def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_tri
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    strict=True, reason="measured 1.02 x TVLQR's work on the 1.9 s plan (docs/rl.md)"
+    strict=True,
+    reason="measured 1.02 x TVLQR's work on the 1.9 s plan, swings 1.78-2.02 s (docs/rl.md)",
 )
 def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
     shipped_hook_1_trials,
