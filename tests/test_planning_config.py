@@ -72,6 +72,7 @@ def test_duration_bounds_scale_the_time_step_with_the_knots(tmp_path: Path):
         (GOOD + "torque_limit_nm: fast\n", "key 'torque_limit_nm' = 'fast' is not a finite"),
         (GOOD + "torque_limit_nm: 0\n", "key 'torque_limit_nm' = 0.0 must be positive"),
         (GOOD + "n_knots: 2\n", "key 'n_knots'"),
+        (GOOD + "energy_weight: -1\n", "'energy_weight' must be >= 0"),
         (GOOD + "damping: 1\n", "key 'damping' = 1 is not true/false"),
         (GOOD + "warm_start_from_plan: yes please\n", "key 'warm_start_from_plan'"),
         (GOOD.replace("behavior: BF", "behavior: XY"), "key 'behavior' = 'XY'"),
@@ -106,8 +107,9 @@ def test_missing_file(tmp_path: Path):
 
 def test_shipped_bf_differs_from_the_authors_only_where_the_scene_needs_it():
     """Damped, 40 knots, per-support release states, shell clearance, an xf on the arc, the
-    duration's bounds and the mesh-hook scene's plans as the (warm) start (trajectories/
-    BF.yaml says why for each); every other setting is the authors'."""
+    duration's bounds, the mesh-hook scene's plans as the (warm) start and a weight on the
+    elbow's work (trajectories/BF.yaml says why for each); every other setting is the
+    authors'."""
     ours = load_config(default_config_path("BF")).to_dict()
     authors = load_config(authors_config_path("BF")).to_dict()
     changed = {k for k in ours if ours[k] != authors[k]}
@@ -121,6 +123,7 @@ def test_shipped_bf_differs_from_the_authors_only_where_the_scene_needs_it():
         "max_duration_s",
         "initial_guess_plan_by_support",
         "warm_start_from_plan",
+        "energy_weight",
     }
     assert ours["damping"] and ours["n_knots"] == 40
     # the robot's pace: no knot interval bound sets the duration (the 0.1 s bound: T >= 3.9 s)

@@ -8,7 +8,12 @@ import pytest
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import BEHAVIORS, default_config_path, load_config
-from acromonk_bt.planning.retarget import arc_approach_state, for_gaps, for_ladder_spacing
+from acromonk_bt.planning.retarget import (
+    GAP_ARRIVAL,
+    arc_approach_state,
+    for_gaps,
+    for_ladder_spacing,
+)
 
 
 @pytest.fixture(scope="module")
@@ -60,23 +65,26 @@ def test_unreachable_spacing_names_the_option(robot):
 
 def test_shipped_bf_ends_on_the_arc_through_the_bar_ahead():
     """BF's xf is the IK state of trajectories/BF.yaml's comment: holding its elbow angle, the
-    support arm's swing brings the groove to 4 mm behind the bar centre (the +0.015 rad)."""
+    support arm's swing brings the groove to 4 mm behind the bar centre (the +0.015 rad),
+    from 22 mm above it (0.06 rad: the arrival the motor lifts, issue 16's energy)."""
     pinned = RobotModel().pinned(Support.HOOK_1)
     config = load_config(default_config_path("BF"))
-    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.08, -1.0)
+    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.06, -0.7)
     np.testing.assert_allclose(config.xf, expected, atol=1e-12)
     q1 = np.linspace(config.xf[0] - 0.2, config.xf[0], 401)
     hook = [pinned.frame_position(pinned.swing_hook, np.array([a, config.xf[1]])) for a in q1]
     assert min(np.linalg.norm(np.asarray(hook) - [0.34, 0.0], axis=1)) < 0.0045
-    assert pinned.frame_position(pinned.swing_hook, np.asarray(config.xf[:2]))[1] > 0.025
+    assert pinned.frame_position(pinned.swing_hook, np.asarray(config.xf[:2]))[1] > 0.02
 
 
 @pytest.mark.parametrize("support", list(Support))
 def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_release(
     support: Support, robot
 ):
-    """xf keeps BF.yaml's offsets from the IK pose on the bar ahead (+0.08 rad shoulder,
-    +0.015 rad elbow: the groove above the bar, on the support arm's arc) and its rates."""
+    """xf keeps the per-gap plans' offsets from the IK pose on the bar ahead (GAP_ARRIVAL:
+    +0.08 rad shoulder, +0.015 rad elbow, the groove above the bar on the support arm's
+    arc) and its rates, and the authors' cost: the 0.34 m BF's lower, slower arrival and its
+    weight on the elbow's work were measured on that ladder only."""
     pinned = robot.pinned(support)
     config = load_config(default_config_path("BF")).for_support(support)
     release = np.array([-0.37, -2.28, -0.27, 1.6])  # ~ the scene's release at 0.25 m behind
@@ -84,8 +92,10 @@ def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_rele
     assert (gapped.spacing_behind_m, gapped.ladder_spacing_m) == (0.25, 0.45)
     np.testing.assert_allclose(gapped.x0, release)
     on_bar = pinned.inverse_kinematics(np.array([0.45, 0.0]))
-    np.testing.assert_allclose(np.asarray(gapped.xf[:2]) - on_bar, [0.08, 0.015], atol=1e-6)
-    np.testing.assert_allclose(gapped.xf[2:], config.xf[2:])
+    elbow, shoulder, rate = GAP_ARRIVAL
+    np.testing.assert_allclose(np.asarray(gapped.xf[:2]) - on_bar, [shoulder, elbow], atol=1e-6)
+    np.testing.assert_allclose(gapped.xf[2:], [rate, 0.0])
+    assert gapped.energy_weight == 0.0
     groove = pinned.frame_position(pinned.swing_hook, np.asarray(gapped.xf[:2]))
     assert np.linalg.norm(groove - [0.45, 0.0]) <= 0.05 and groove[1] > 0.015
     # the groove starts closer to the bar behind's centre than 10 mm: the clearance follows

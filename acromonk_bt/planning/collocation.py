@@ -114,7 +114,7 @@ class CollocationSolution:
     success: bool
     iterations: int
     solve_time_s: float  # wall time of the IPOPT call
-    cost: float  # W T + trapezoid of x'Qx + R u^2 over the knots
+    cost: float  # W T + trapezoid of x'Qx + R u^2 + E u dq2 over the knots
     max_defect: float  # max |xdot_c - f(x_c, u_c)| at the midpoints, Drake's form
     warm_start: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
@@ -128,8 +128,13 @@ class CollocationSolution:
 
 
 def drake_cost(config: TrajoptConfig, time_s: np.ndarray, x: np.ndarray, u_nm: np.ndarray) -> float:
-    """W T + sum over segments of h/2 (g_k + g_k+1), g = x'Qx + R u^2 (as Drake evaluates it)."""
-    g = x**2 @ np.asarray(config.state_weight_diag) + config.torque_weight * u_nm**2
+    """W T + sum over segments of h/2 (g_k + g_k+1), g = x'Qx + R u^2 + E u dq2 (as Drake
+    evaluates the running cost; E = 0 in the authors' problem)."""
+    g = (
+        x**2 @ np.asarray(config.state_weight_diag)
+        + config.torque_weight * u_nm**2
+        + config.energy_weight * u_nm * x[:, 3]
+    )
     h = np.diff(time_s)
     return float(config.time_weight * time_s[-1] + np.sum(h * (g[:-1] + g[1:]) / 2.0))
 
@@ -200,6 +205,8 @@ class SwingProblem:
         points = hook.map(n + inner.shape[1])(cs.horzcat(X[:2, :], inner))
         bars = [cs.sum1((points - cs.DM(bar).reshape((2, 1))) ** 2) for bar in self.bars_yz]
         g_cost = cs.mtimes(cs.DM(c.state_weight_diag).T, X**2) + c.torque_weight * U**2
+        if c.energy_weight:
+            g_cost += c.energy_weight * U * X[3, :]  # the elbow's power, W
         cost = c.time_weight * (n - 1) * h + cs.sum2(h / 2 * (g_cost[:, :-1] + g_cost[:, 1:]))
         w = cs.vertcat(h, cs.vec(X), cs.vec(U))
         outline: list[cs.MX] = []

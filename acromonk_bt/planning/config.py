@@ -17,7 +17,8 @@ BEHAVIORS = ("ZB", "ZF", "BF", "FB")
 
 @dataclass(frozen=True)
 class TrajoptConfig:
-    """Paper eq. (2): min W T + ∫ x'Qx + R u² dt s.t. dynamics, limits, ends, bar clearance.
+    """Paper eq. (2): min W T + ∫ x'Qx + R u² dt s.t. dynamics, limits, ends, bar clearance,
+    plus E ∫ u dq2 dt (the elbow's signed work, Table IV's energy) when ``energy_weight`` is set.
 
     Defaults are the authors' settings (hyperparameters_*.txt, paper Table II, Sec. III-C).
     """
@@ -30,6 +31,10 @@ class TrajoptConfig:
     initial_guess_durations_s: tuple[float, ...]
     state_weight_diag: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)  # Q
     torque_weight: float = 100.0  # R
+    # E, cost per J of the elbow's planned signed work ∫ u dq2 dt (the authors': 0). With the
+    # ends fixed that work is the change of the robot's energy plus what the joints' damping
+    # dissipates, so E trades joint speed (the dissipation ~ b dq^2) against T and u^2.
+    energy_weight: float = 0.0
     state_limit: tuple[float, float, float, float] = (
         2.0943951023931953,
         2.8797932657906435,
@@ -235,8 +240,10 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
     for key, value in positive.items():
         if value <= 0.0:
             raise UsageError(where, f"key '{key}' = {value} must be positive")
-    if c.time_weight < 0.0 or min(c.state_weight_diag) < 0.0:
-        raise UsageError(where, "weights 'time_weight' and 'state_weight_diag' must be >= 0")
+    if c.time_weight < 0.0 or min(c.state_weight_diag) < 0.0 or c.energy_weight < 0.0:
+        raise UsageError(
+            where, "weights 'time_weight', 'state_weight_diag' and 'energy_weight' must be >= 0"
+        )
     if min(c.state_limit) <= 0.0:
         raise UsageError(where, f"key 'state_limit' = {list(c.state_limit)} must be positive")
     if c.max_time_step_s < c.min_time_step_s:

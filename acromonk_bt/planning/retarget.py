@@ -16,6 +16,11 @@ from acromonk_bt.planning.config import TrajoptConfig
 
 _BEHIND, _AHEAD = -1.0, 1.0
 _RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside x0's
+# The per-gap BF plans' landing approach (arc_approach_state's elbow offset rad, shoulder
+# offset rad, shoulder rate rad/s): the 0.34 m BF's before issue 16's energy work, which
+# lowered and slowed that plan's arrival (trajectories/BF.yaml) and weighed its elbow work,
+# measured on that ladder only. The per-gap plans keep this approach and the authors' cost.
+GAP_ARRIVAL = (0.015, 0.08, -1.0)
 
 
 def _bar_sides(behavior: str) -> dict[str, float]:
@@ -84,9 +89,9 @@ def for_gaps(
 ) -> TrajoptConfig:
     """One support's forward swing (BF, ZF) for a support bar with these gaps to its bars.
 
-    xf keeps its joint offsets from the IK pose on the bar ahead and its rates (the arc
-    approach of trajectories/BF.yaml, moved to the new bar); x0 is ``x0`` (for BF the
-    release state measured at this gap behind) or the config's own (ZF: rest in Z).
+    xf keeps its joint offsets from the IK pose on the bar ahead and its rates (ZF: the arc
+    approach of its config; BF: ``GAP_ARRIVAL``'s, moved to the new bar); x0 is ``x0`` (for
+    BF the release state measured at this gap behind) or the config's own (ZF: rest in Z).
     A release leaves the groove closer to the bar behind's centre than ``bar_clearance_m``
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
@@ -94,7 +99,8 @@ def for_gaps(
     while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
     The per-gap plans keep the authors' interval bounds and the straight-line start: the
     0.34 m BF's duration bounds and its guess (the mesh-hook scene's 1.9 s plans) were
-    made for that ladder only (issue 16: no fast per-gap plans yet).
+    made for that ladder only (issue 16: no fast per-gap plans yet), and so were its energy
+    weight and its arrival.
     """
     where = f"gaps {behind_m:.3f} m behind, {ahead_m:.3f} m ahead"
     if config.behavior[1] != "F":
@@ -103,6 +109,7 @@ def for_gaps(
     x0 = np.asarray(config.x0 if x0 is None else x0, dtype=float)
     clearance_m = config.bar_clearance_m
     if config.behavior[0] == "B":
+        xf = arc_approach_state(pinned, np.array([config.ladder_spacing_m, 0.0]), *GAP_ARRIVAL)
         groove = pinned.frame_position(pinned.swing_hook, x0[:2])
         released_m = float(np.linalg.norm(groove - np.array([-behind_m, 0.0])))
         clearance_m = min(clearance_m, released_m - _RELEASE_MARGIN_M)
@@ -120,6 +127,7 @@ def for_gaps(
             max_duration_s=None,
             initial_guess_plan_by_support=None,
             warm_start_from_plan=False,
+            energy_weight=0.0,
             x0=[float(v) for v in x0],
             bar_clearance_m=clearance_m,
             x0_by_support=None,

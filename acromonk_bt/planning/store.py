@@ -43,7 +43,9 @@ def sidecar(
         "support": solution.support.value,
         "ipopt_status": solution.status,
         "cost": solution.cost,
-        "cost_rule": "W*T + trapezoid of x'Qx + R u^2 over the knots (as Drake evaluates it)",
+        "cost_rule": (
+            "W*T + trapezoid of x'Qx + R u^2 + E u dq2 over the knots (as Drake evaluates it)"
+        ),
         "duration_s": solution.duration_s,
         "time_step_s": float(solution.time_s[1]),
         "iterations": solution.iterations,
