@@ -122,22 +122,13 @@ def test_plan_replayed_kinematically_clears_the_bars(backend, support):
     assert depth <= 0.5e-3, f"{depth * 1e3:.1f} mm into a bar at t = {when:.3f} s"
 
 
-# Measured short of REQUIRED_LANDINGS: strict, so the day it lands, the mark goes.
-SHORT_OF_TARGET = {
-    ("tvlqr", Support.HOOK_2): "measured 93/100 on the 1.914 s one-pump hook_2 plan "
-    "(99/100 on the 4.4 s plan it replaced); PD on it lands 100/100",
-}
-
-
-def _case(kind: str, support: Support):
-    reason = SHORT_OF_TARGET.get((kind, support))
-    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-    return pytest.param(kind, support, marks=marks, id=f"{kind}-{support.value}")
-
-
+# Measured (seeds 0-99): pd 100 / 100, tvlqr 100 / 98 (hook_1 / hook_2) on the 1.86 s plans
+# of trajectories/BF.yaml; tvlqr on hook_2 was a strict xfail at 93 on the 1.914 s plan
+# before the energy weight slowed its elbow (peak rate 9 -> 5 rad/s).
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    ("kind", "support"), [_case(k, s) for k in ("pd", "tvlqr") for s in Support]
+    ("kind", "support"),
+    [pytest.param(k, s, id=f"{k}-{s.value}") for k in ("pd", "tvlqr") for s in Support],
 )
 def test_lands_the_swing_hook_on_the_front_bar(backend, kind, support):
     robot = backend.scene.robot

@@ -18,6 +18,7 @@ from acromonk_bt.planning.planner import plan_guess, plan_swing
 from acromonk_bt.planning.store import read_sidecar
 from acromonk_bt.planning.verify import residual_bound
 from acromonk_bt.resources import resource_path
+from acromonk_bt.trajectory import Trajectory
 
 
 def test_bf_solve_reproduces_the_committed_plan():
@@ -85,3 +86,23 @@ def test_residual_shrinks_like_h_cubed():
         residual, _ = residual_bound(sol.trajectory(), pinned)
         worst.append(np.max(residual, axis=0))
     assert np.all(worst[1] < worst[0] / 4.0)
+
+
+def _elbow_work_j(plan: Trajectory) -> float:
+    """The signed work u dq2 over a plan's 1 kHz samples (trapezoid rule), J."""
+    power_w = plan.u_nm * plan.x[:, 3]
+    return float(np.sum((power_w[:-1] + power_w[1:]) / 2.0 * np.diff(plan.time_s)))
+
+
+@pytest.mark.slow
+def test_the_energy_weight_buys_elbow_work_with_joint_speed():
+    """trajectories/BF.yaml: the same problem without the weight on the elbow's work (E = 0,
+    same ends, same start) swings the elbow harder and spends 1.99 J, against the shipped
+    plan's 1.39 J (hook_1): the damping's dissipation, not u^2, is what the work pays for."""
+    config = load_config(default_config_path("BF"))
+    unweighted = plan_swing(config.replace(energy_weight=0.0), Support.HOOK_1)
+    assert unweighted.solution.success and not unweighted.problems()
+    shipped = Trajectory.from_csv(resource_path("trajectories", "BF.hook_1.csv"))
+    plain = unweighted.solution.trajectory().resampled(1000.0)
+    assert _elbow_work_j(plain) > _elbow_work_j(shipped) + 0.4
+    assert np.max(np.abs(plain.x[:, 3])) > np.max(np.abs(shipped.x[:, 3])) + 2.0

@@ -159,3 +159,22 @@ def test_check_plan_reports_a_hook_shell_inside_a_bar():
         unchecked = check_plan(still, config, pinned, problem.bars_yz)
     assert check.min_shell_gap_m == pytest.approx(-0.0081, abs=0.001)
     assert unchecked.min_shell_gap_m is None
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_bf_elbow_work_is_the_energy_change_plus_the_damping_loss(support: Support, robots):
+    """What the BF plan's energy weight trades (trajectories/BF.yaml): the elbow's signed work
+    u dq2 over the plan is the robot's energy change x0 -> xf plus what the joints' damping
+    dissipates (Pinocchio, independent of the optimizer; 2 % for the 1 kHz quadrature and the
+    spline's residual). The weight keeps it below the robot's 1.645 J per swing (Table IV,
+    PD) with ~0.1 J for tracking and the catch; E = 0 spent 2.10 J, 1.89 J of it in damping."""
+    samples, meta = _load("BF", support)
+    pinned = _robot(robots, meta).pinned(support)
+    x, u_nm, step_s = samples.x, samples.u_nm, np.diff(samples.time_s)
+    mid = lambda a: (a[:-1] + a[1:]) / 2.0  # noqa: E731 (trapezoid rule)
+    work_j = float(np.sum(mid(u_nm * x[:, 3]) * step_s))
+    loss_j = float(np.sum(mid(x[:, 2:] ** 2 @ pinned.damping_nms_rad) * step_s))
+    change_j = pinned.total_energy(samples.xf) - pinned.total_energy(samples.x0)
+    assert work_j == pytest.approx(change_j + loss_j, rel=0.02)
+    assert loss_j > 0.8 * work_j  # in this scene the damping is what the work pays for
+    assert work_j < 1.645 - 0.1

@@ -56,7 +56,7 @@ def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
     plan = load_plan("BF", Support.HOOK_1)
     results = landing_trials(tvlqr, swing, range(3), max_swing_s=5.0, plan=plan)
     assert all(r.landed for r in results)
-    # q_F is reached just after the plan's end (its xf is 0.08 rad past q_F, coming down)
+    # q_F is reached just after the plan's end (its xf is 0.06 rad past q_F, coming down)
     assert all(plan.duration_s - 0.2 < r.swing_s < plan.duration_s + 0.3 for r in results)
 
 
