@@ -21,10 +21,11 @@ x0_by_support:
 # shell into the bar. The arrival's energy is work the motor supplies (issue 16): from 0.08
 # rad and -1.0 rad/s (groove 29 mm up) to 0.06 and -0.7 the plan's elbow work fell 1.547 ->
 # 1.389 J (hook_1), and 100 sigma_BR0 trials (acromonk bench --scenarios initial_noise_br0)
-# landed pd 100, tvlqr 99; 0.05 rad at -0.5 rad/s (1.28 J) and 0.065 at -0.5 landed pd 99 (seed
-# 84: the shoulder 0.06 rad behind the plan, the hook met the bar's side); -1.5 rad/s had
-# landed hook_1 in 34/40, -1.0 in 39/40 (a harder impact knocks the old support hook off). The
-# per-gap plans keep the 0.08 rad, -1.0 rad/s approach (planning.retarget.GAP_ARRIVAL).
+# landed pd 100, tvlqr 99; planned with R 20, 0.05 rad at -0.5 rad/s (1.28 J) and 0.065 at
+# -0.5 landed pd 99 (seed 84: the shoulder 0.06 rad behind the plan, the hook met the bar's
+# side), 0.06 at -0.7 pd 100 (tvlqr 99 in each, seed 68 missing in each); -1.5 rad/s had
+# landed hook_1 in 34/40, -1.0 in 39/40 (a harder impact knocks the old support hook off).
+# The per-gap plans keep the 0.08 rad, -1.0 rad/s approach (planning.retarget.GAP_ARRIVAL).
 xf: [0.6943871273149909, 2.0150310416252073, -0.7, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
 initial_guess_durations_s: [2.0]  # the authors' guess; T free from the start
