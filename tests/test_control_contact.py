@@ -122,7 +122,7 @@ def test_plan_replayed_kinematically_clears_the_bars(backend, support):
     assert depth <= 0.5e-3, f"{depth * 1e3:.1f} mm into a bar at t = {when:.3f} s"
 
 
-# Measured (seeds 0-99): pd 100 / 100, tvlqr 100 / 98 (hook_1 / hook_2) on the 1.86 s plans
+# Measured (seeds 0-99): pd 99 / 100, tvlqr 100 / 99 (hook_1 / hook_2) on the 1.87 s plans
 # of trajectories/BF.yaml; tvlqr on hook_2 was a strict xfail at 93 on the 1.914 s plan
 # before the energy weight slowed its elbow (peak rate 9 -> 5 rad/s).
 @pytest.mark.slow

@@ -97,8 +97,9 @@ def _elbow_work_j(plan: Trajectory) -> float:
 @pytest.mark.slow
 def test_the_energy_weight_buys_elbow_work_with_joint_speed():
     """trajectories/BF.yaml: the same problem without the weight on the elbow's work (E = 0,
-    same ends, same start) swings the elbow harder and spends 1.99 J, against the shipped
-    plan's 1.39 J (hook_1): the damping's dissipation, not u^2, is what the work pays for."""
+    same ends, same start) swings the elbow harder (9.0 rad/s, the shipped plan 5.2) and
+    spends 2.03 J, against the shipped plan's 1.44 J (hook_1): the damping's dissipation,
+    not u^2, is what the work pays for."""
     config = load_config(default_config_path("BF"))
     unweighted = plan_swing(config.replace(energy_weight=0.0), Support.HOOK_1)
     assert unweighted.solution.success and not unweighted.problems()

@@ -69,7 +69,7 @@ def test_shipped_bf_ends_on_the_arc_through_the_bar_ahead():
     from 22 mm above it (0.06 rad: the arrival the motor lifts, issue 16's energy)."""
     pinned = RobotModel().pinned(Support.HOOK_1)
     config = load_config(default_config_path("BF"))
-    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.06, -0.7)
+    expected = arc_approach_state(pinned, np.array([0.34, 0.0]), 0.015, 0.06, -1.0)
     np.testing.assert_allclose(config.xf, expected, atol=1e-12)
     q1 = np.linspace(config.xf[0] - 0.2, config.xf[0], 401)
     hook = [pinned.frame_position(pinned.swing_hook, np.array([a, config.xf[1]])) for a in q1]
@@ -83,7 +83,7 @@ def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_rele
 ):
     """xf keeps the per-gap plans' offsets from the IK pose on the bar ahead (GAP_ARRIVAL:
     +0.08 rad shoulder, +0.015 rad elbow, the groove above the bar on the support arm's
-    arc) and its rates, and the authors' cost: the 0.34 m BF's lower, slower arrival and its
+    arc) and its rates, and the authors' cost: the 0.34 m BF's lower arrival and its
     weight on the elbow's work were measured on that ladder only."""
     pinned = robot.pinned(support)
     config = load_config(default_config_path("BF")).for_support(support)

@@ -10,23 +10,27 @@ x0_by_support:
   hook_1: [-0.526, -1.96, -0.47, 1.99]
   hook_2: [-0.524, -1.958, -0.283, 2.487]
 # xf by IK on the support arm's arc through the bar ahead (planning.retarget.
-# arc_approach_state(pinned, [0.34, 0], 0.015, 0.06, -0.7)): q2 is the elbow angle that puts
+# arc_approach_state(pinned, [0.34, 0], 0.015, 0.06, -1.0)): q2 is the elbow angle that puts
 # the groove on the bar centre (IK: q = (0.6344, 2.0000)) plus 0.015 rad, q1 is 0.06 rad past
-# it (groove 22 mm above the bar), moving down at dq1 = -0.7 rad/s with the elbow still. The
-# swing node then holds q2 until the hook touches the bar (trees/lib/brachiation.yaml,
-# hold_s). Measured in the scene, holding q2 from there: the hook seats with the paper's catch
-# for every q1 offset 0.02-0.14 rad above the bar and dq1 0..-3 rad/s, while q2 is within
-# -0.01..+0.03 rad of the IK value (hook_2: -0.02..+0.03), hence the +0.015. The paper's xf
-# (1.66 m/s onto the bar, groove 2 cm past it) knocks the support hook off or drives the hook
-# shell into the bar. The arrival's energy is work the motor supplies (issue 16): from 0.08
-# rad and -1.0 rad/s (groove 29 mm up) to 0.06 and -0.7 the plan's elbow work fell 1.547 ->
-# 1.389 J (hook_1), and 100 sigma_BR0 trials (acromonk bench --scenarios initial_noise_br0)
-# landed pd 100, tvlqr 99; planned with R 20, 0.05 rad at -0.5 rad/s (1.28 J) and 0.065 at
-# -0.5 landed pd 99 (seed 84: the shoulder 0.06 rad behind the plan, the hook met the bar's
-# side), 0.06 at -0.7 pd 100 (tvlqr 99 in each, seed 68 missing in each); -1.5 rad/s had
-# landed hook_1 in 34/40, -1.0 in 39/40 (a harder impact knocks the old support hook off).
-# The per-gap plans keep the 0.08 rad, -1.0 rad/s approach (planning.retarget.GAP_ARRIVAL).
-xf: [0.6943871273149909, 2.0150310416252073, -0.7, 0.0]
+# it (groove 22 mm above the bar), moving down at dq1 = -1.0 rad/s with the elbow still
+# (-1.5 landed hook_1 in 34/40 sigma_BR0 trials, -1.0 in 39/40: the hold then gathers less
+# speed, and a harder impact knocks the old support hook off its bar). The swing node then
+# holds q2 until the hook touches the bar (trees/lib/brachiation.yaml, hold_s). Measured in
+# the scene, holding q2 from there: the hook seats with the paper's catch for every q1 offset
+# 0.02-0.14 rad above the bar and dq1 0..-3 rad/s, while q2 is within -0.01..+0.03 rad of the
+# IK value (hook_2: -0.02..+0.03), hence the +0.015. The paper's xf (1.66 m/s onto the bar,
+# groove 2 cm past it) knocks the support hook off or drives the hook shell into the bar.
+# The arrival's height is work the motor supplies (issue 16): from 0.08 rad (groove 29 mm
+# up) to 0.06 the plan's elbow work fell 1.547 -> 1.440 J (hook_1; with energy_weight).
+# Lower or slower, measured (100 sigma_BR0 trials, acromonk bench --scenarios
+# initial_noise_br0; R 20): 0.05 rad at -0.5 rad/s (1.28 J) and 0.065 at -0.5 landed pd 99
+# (seed 84: the shoulder 0.06 rad behind the plan, the hook met the bar's side); 0.06 at -0.7
+# rad/s (R 100: 1.389 J) landed pd 100, but the flowing gait's impact release starts from this
+# landing, and under one period of actuation delay (benchmarks/bench_latency.py --tree
+# trees/forward_5x_flow.yaml, seeds 0-9) it flew pd 8/10, tvlqr 6/10 from -0.7 rad/s against
+# pd 10/10, tvlqr 10/10 from -1.0. The per-gap plans keep the 0.08 rad, -1.0 rad/s approach
+# (planning.retarget.GAP_ARRIVAL).
+xf: [0.6943871273149909, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
 initial_guess_durations_s: [2.0]  # the authors' guess; T free from the start
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]  # Q
@@ -36,8 +40,8 @@ torque_weight: 100.0  # R
 # spent 2.098 J of elbow work, of which 1.892 J went into damping (elbow 1.51, shoulder 0.39;
 # the change of the robot's energy, x0 -> xf, 0.207 J), and flew forward_5x (pd, seed 0) in
 # 11.07 J, 2.06-2.16 J per BF. Weighing the work (E 20, 50, 100, 200, 300: hook_1 1.700, 1.596,
-# 1.547, 1.520, 1.512 J at that xf) slows the elbow (dissipation 1.34 J) and shortens T too
-# (1.93 -> 1.88 s). R 20 saved 0.04 J more; R stays the authors'.
+# 1.547, 1.520, 1.512 J at the earlier xf, 0.08 rad) slows the elbow (dissipation 1.34 J) and
+# shortens T too (1.93 -> 1.88 s). R 20 saved 0.04 J more; R stays the authors'.
 energy_weight: 100.0
 state_limit: [2.0943951023931953, 2.8797932657906435, 10.0, 10.0]  # (120 deg, 165 deg, rad/s)
 torque_limit_nm: 3.0

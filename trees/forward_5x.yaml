@@ -20,8 +20,8 @@ include: [lib/brachiation.yaml]
 # BF plans). On the 1.9 s plans: simulation 10/10 each, 11.34 / 11.35 s, 11.05 / 11.07 J
 # and one period of latency (benchmarks/bench_latency.py) pd 10/10, tvlqr 8/10 (seeds 0 and
 # 6 stop at the 20 rad/s elbow-rate limit); the virtual robot, seeds 0-1: 4/4, 11.2-11.4 s.
-# On the 1.86 s energy-weighted plans: simulation 10/10 each, 11.01 / 11.01 s, 7.75 / 7.74
-# J; one period of latency pd 10/10, tvlqr 10/10, 11.02-11.05 s, the elbow within 6 rad/s.
+# On the 1.87 s energy-weighted plans: simulation 10/10 each, 11.06 / 11.06 s, 8.03 / 8.03
+# J; one period of latency pd 10/10, tvlqr 10/10, 11.07-11.12 s, the elbow within 6.3 rad/s.
 # The RL policy (--controller rl) flies its swings on its own clock and its landings still
 # need the rest before BR: 5 of 10 seeds without pause and re-seat, 10 of 10 with
 # pause_s: 1.0, reseat_s: 0.5 (docs/rl.md).

@@ -18,8 +18,8 @@ _BEHIND, _AHEAD = -1.0, 1.0
 _RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside x0's
 # The per-gap BF plans' landing approach (arc_approach_state's elbow offset rad, shoulder
 # offset rad, shoulder rate rad/s): the 0.34 m BF's before issue 16's energy work, which
-# lowered and slowed that plan's arrival (trajectories/BF.yaml) and weighed its elbow work,
-# measured on that ladder only. The per-gap plans keep this approach and the authors' cost.
+# lowered that plan's arrival (trajectories/BF.yaml) and weighed its elbow work, measured
+# on that ladder only. The per-gap plans keep this approach and the authors' cost.
 GAP_ARRIVAL = (0.015, 0.08, -1.0)
 
 
