@@ -20,6 +20,7 @@ from acromonk_bt.eval.report import markdown, plot_success, summarize
 from acromonk_bt.eval.scenarios import Scenario, default_scenarios
 from acromonk_bt.eval.trial import (
     RESULT_COLUMNS,
+    SWING_DURATION_KEY,
     Trial,
     _scaled_urdf,
     _sim_config,
@@ -186,6 +187,19 @@ def test_table_iv_puts_the_robot_beside_the_simulation_per_controller():
     assert "| energy J | single swing | 1.645 | 0.500 | 1.556 | not run |" in table
     assert "| success | single swing | 100 % | 2/3 | 100 % | not run |" in table
     assert "| max abs torque N m (mean; max) | single swing | - | 2.000; 3.000 |" in table
+    # the robot's single-swing 1.944 s is its swing's (the plan's), not a whole trial's
+    assert "| duration s (the whole trial) | single swing | - | 0.500 |" in table
+    assert "| swing duration s (mean per swing node) | single swing | 1.944 | 0.500 |" in table
+
+
+def test_a_trial_row_times_its_swing_nodes_apart_from_the_whole_trial():
+    """The single swing's row: the trial (release, swing, hold, catch) lasts longer than its
+    one swing node, and the swing node lasts about its plan (1.87-1.88 s) plus the hold
+    until the touch (at most the BF node's 0.4 s)."""
+    row = run_trial(Trial(SCENARIOS["initial_noise_br0"], "pd", 0))
+    assert row["success"], row["message"]
+    assert 1.8 <= row[SWING_DURATION_KEY] <= 1.88 + 0.4
+    assert row["duration_s"] > row[SWING_DURATION_KEY]
 
 
 def test_the_5x_scenario_flies_forward_5x_to_its_end():

@@ -19,7 +19,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.eval.trial import COMMAND_KEY, PAPER_RMS_KEYS, RESULT_COLUMNS, Trial, run_trial
+from acromonk_bt.eval.trial import (
+    COMMAND_KEY,
+    PAPER_RMS_KEYS,
+    RESULT_COLUMNS,
+    SWING_DURATION_KEY,
+    Trial,
+    run_trial,
+)
 from acromonk_bt.metrics import METRIC_KEYS
 
 
@@ -164,7 +171,14 @@ def read_results(path: Path) -> list[dict]:
         for raw in csv.DictReader(handle):
             row: dict = dict(raw)
             row["success"] = raw["success"] == "True"
-            for key in ("level", *METRIC_KEYS, *PAPER_RMS_KEYS, COMMAND_KEY, "wall_s"):
+            for key in (
+                "level",
+                *METRIC_KEYS,
+                *PAPER_RMS_KEYS,
+                SWING_DURATION_KEY,
+                COMMAND_KEY,
+                "wall_s",
+            ):
                 row[key] = float(raw[key]) if raw[key] not in ("", None) else math.nan
             for key in ("seed", "bars_advanced", "recoveries", "swings"):
                 row[key] = int(raw[key])

@@ -18,7 +18,7 @@ from acromonk_bt.eval.scenarios import (
     compares_to_paper,
     paper_value,
 )
-from acromonk_bt.eval.trial import COMMAND_KEY, PAPER_RMS_KEYS
+from acromonk_bt.eval.trial import COMMAND_KEY, PAPER_RMS_KEYS, SWING_DURATION_KEY
 from acromonk_bt.metrics import format_metric, metric_heading
 
 NOMINAL = "nominal_bf"
@@ -40,7 +40,8 @@ _TABLE_IV_ROWS = (
     ("paper_rms_vel_rad_s", "average RMS error, vel rad/s"),
     ("paper_rms_torque_nm", "RMS torque error (measured - commanded) N m"),
     ("energy_j", "energy J"),
-    ("duration_s", "duration s"),
+    ("duration_s", "duration s (the whole trial)"),
+    (SWING_DURATION_KEY, "swing duration s (mean per swing node)"),
     ("success", "success"),
 )
 _TABLE_IV_COLUMNS = (("5x", "5x brachiation"), ("single", "single swing"))
@@ -92,7 +93,10 @@ def summarize(rows: Sequence[dict], scenarios: Sequence[Scenario], controllers: 
                     controller=c,
                     trials=len(mine),
                     successes=sum(bool(r["success"]) for r in mine),
-                    means={k: _mean([r.get(k) for r in mine]) for k in _METRICS + PAPER_RMS_KEYS},
+                    means={
+                        k: _mean([r.get(k) for r in mine])
+                        for k in (*_METRICS, *PAPER_RMS_KEYS, SWING_DURATION_KEY)
+                    },
                     outcomes=outcomes,
                     max_torque_nm=_max([r["max_torque_nm"] for r in mine]),
                     max_command_nm=_max([r.get(COMMAND_KEY) for r in mine]),

@@ -126,10 +126,13 @@ PAPER_TABLE_IV = {
         },
         "rl": {"max_torque_nm": 3.55, "energy_j": 6.995, "duration_s": 15.310, "success": "10 %"},
     },
+    # The single swing's duration is the swing's, not a whole trial's: 1.944 s for PD and
+    # TVLQR alike, their plan's length (BF_tvlqr_1x.csv: the rows that track the plan span
+    # 1.939 s of the log's 2.439 s, BR and the catch the rest).
     "single": {
-        "pd": {"energy_j": 1.645, "duration_s": 1.944, "success": "100 %"},
-        "tvlqr": {"energy_j": 1.556, "duration_s": 1.944, "success": "100 %"},
-        "rl": {"energy_j": 1.167, "duration_s": 1.894, "success": "100 %"},
+        "pd": {"energy_j": 1.645, "swing_duration_s": 1.944, "success": "100 %"},
+        "tvlqr": {"energy_j": 1.556, "swing_duration_s": 1.944, "success": "100 %"},
+        "rl": {"energy_j": 1.167, "swing_duration_s": 1.894, "success": "100 %"},
     },
 }
 # The campaign's scenario of each Table IV column. The single swing is issue 16's: BF from

@@ -58,6 +58,10 @@ PAPER_RMS_KEYS = ("paper_rms_pos_rad", "paper_rms_vel_rad_s", "paper_rms_torque_
 # the largest |torque| the runner sent (after its clamp): what the motor limit bounds, where
 # max_torque_nm is the measured one (with the torque noise in it)
 COMMAND_KEY = "max_command_nm"
+# the mean duration of the trial's swing nodes (the planned swing and its hold until the
+# touch), what Table IV's single-swing duration measures on the robot (1.944 s: the swing,
+# as `acromonk metrics` splits a robot log), where duration_s spans the whole trial
+SWING_DURATION_KEY = "swing_duration_s"
 RESULT_COLUMNS = (
     "scenario",
     "family",
@@ -72,6 +76,7 @@ RESULT_COLUMNS = (
     "swings",
     *METRIC_KEYS,
     *PAPER_RMS_KEYS,
+    SWING_DURATION_KEY,
     COMMAND_KEY,
     "wall_s",
     "message",
@@ -410,6 +415,9 @@ def fly_trial(trial: Trial) -> dict:
         "swings": len(result.swings),
         **totals,
         **paper_rms,
+        SWING_DURATION_KEY: float(np.mean([m.duration_s for m in result.swing_metrics]))
+        if result.swing_metrics
+        else math.nan,
         COMMAND_KEY: float(np.max(np.abs(log.u_cmd_nm[: log.n]))) if log.n else math.nan,
         "wall_s": time.perf_counter() - began,
         "message": result.message
