@@ -67,6 +67,12 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         "pause_s; all: each ladder mission's own pause_s)",
     )
     parser.add_argument(
+        "--fast",
+        action="store_true",
+        help="with --ladder: solve each plan from the shipped 0.34 m plan of its behaviour and "
+        "arm, T free in the config's duration bounds (all: missions with gap_plan_pace: fast)",
+    )
+    parser.add_argument(
         "--config", type=Path, metavar="PATH", help="configuration YAML (one behaviour only)"
     )
     parser.add_argument(
@@ -99,8 +105,10 @@ def _gap_jobs(
     robots: dict[bool, RobotModel],
     model: Path | None,
     where: str,
+    fast: bool = False,
 ) -> list[Job]:
-    """One job per forward swing, gap pair (rounded to 1 mm) and support of ``ladder``."""
+    """One job per forward swing, gap pair (rounded to 1 mm) and support of ``ladder``;
+    ``fast``: each from the shipped 0.34 m plan of its behaviour and arm (retarget.for_gaps)."""
     if not (math.isfinite(pause_s) and pause_s >= 0.0):
         raise UsageError(f"--pause {pause_s}", "must be >= 0 s")
     ladder.check_span(robots[configs[0].damping].reach_m)
@@ -115,8 +123,14 @@ def _gap_jobs(
                 x0, note = None, {}
                 if config.behavior == "BF":
                     x0, note = _release(model, pause_s, behind_m, ahead_m, support)
+                guess = f"{config.behavior}.{support.value}.yaml" if fast else None
                 own = for_gaps(
-                    config.for_support(support), behind_m, ahead_m, robot.pinned(support), x0
+                    config.for_support(support),
+                    behind_m,
+                    ahead_m,
+                    robot.pinned(support),
+                    x0,
+                    guess_plan=guess,
                 )
                 name = gap_plan_stem(config.behavior, behind_m, ahead_m)
                 jobs.append((own, support, name, note, out))
@@ -151,9 +165,10 @@ def _shipped_gap_jobs(
     for tree, folder in shipped_gap_missions():
         mission = load_mission(tree)
         pause_s = float(mission.params.get("pause_s", args.pause))
+        fast = mission.params.get("gap_plan_pace") == "fast"
         out = args.out / folder
         jobs += _gap_jobs(
-            mission.ladder, pause_s, out, forward, supports, robots, args.model, str(tree)
+            mission.ladder, pause_s, out, forward, supports, robots, args.model, str(tree), fast
         )
     return jobs
 
@@ -221,7 +236,9 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError("--ladder-spacing", "cannot be combined with --ladder", "give one")
         where = f"--ladder {args.ladder}"
         ladder = _ladder(args.ladder)
-        jobs = _gap_jobs(ladder, args.pause, args.out, configs, supports, robots, args.model, where)
+        jobs = _gap_jobs(
+            ladder, args.pause, args.out, configs, supports, robots, args.model, where, args.fast
+        )
     else:
         jobs = _spacing_jobs(args, configs, supports, robots)
         if args.behavior == "all" and args.ladder_spacing is None:

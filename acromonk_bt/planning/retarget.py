@@ -81,6 +81,7 @@ def for_gaps(
     ahead_m: float,
     pinned: PinnedModel,
     x0: np.ndarray | None = None,
+    guess_plan: str | None = None,
 ) -> TrajoptConfig:
     """One support's forward swing (BF, ZF) for a support bar with these gaps to its bars.
 
@@ -92,9 +93,11 @@ def for_gaps(
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
     slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
     while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
-    The per-gap plans keep the authors' interval bounds and the straight-line start: the
-    0.34 m BF's duration bounds and its guess (the mesh-hook scene's 1.9 s plans) were
-    made for that ladder only (issue 16: no fast per-gap plans yet).
+    Without ``guess_plan`` the per-gap plans keep the authors' interval bounds and the
+    straight-line start (irregular_ladder, range_ladder: the 4.4 s plans their campaigns
+    flew). With it (a plan under trajectories/, e.g. the shipped 0.34 m ``BF.hook_1.yaml``)
+    the full problem is solved from that plan with IPOPT's warm-start options and T free
+    within the config's duration bounds: the robot's pace, as the 0.34 m plans.
     """
     where = f"gaps {behind_m:.3f} m behind, {ahead_m:.3f} m ahead"
     if config.behavior[1] != "F":
@@ -115,11 +118,20 @@ def for_gaps(
     try:
         planned = pinned.inverse_kinematics(np.array([config.ladder_spacing_m, 0.0]))
         moved = pinned.inverse_kinematics(np.array([ahead_m, 0.0])) + xf[:2] - planned
+        if guess_plan is None:
+            pace: dict[str, object] = {
+                "min_duration_s": None,
+                "max_duration_s": None,
+                "initial_guess_plan_by_support": None,
+                "warm_start_from_plan": False,
+            }
+        else:
+            pace = {
+                "initial_guess_plan_by_support": {pinned.support.value: guess_plan},
+                "warm_start_from_plan": True,
+            }
         return config.replace(
-            min_duration_s=None,
-            max_duration_s=None,
-            initial_guess_plan_by_support=None,
-            warm_start_from_plan=False,
+            **pace,
             x0=[float(v) for v in x0],
             bar_clearance_m=clearance_m,
             x0_by_support=None,
