@@ -104,3 +104,18 @@ def test_for_gaps_refuses_backward_swings_and_unreachable_gaps(robot):
         for_gaps(load_config(default_config_path("FB")), 0.3, 0.3, pinned)
     with pytest.raises(UsageError, match=r"gaps 0\.300 m behind, 0\.700 m ahead"):
         for_gaps(load_config(default_config_path("ZF")), 0.3, 0.7, pinned)
+
+
+@pytest.mark.parametrize("behavior", ["BF", "ZF"])
+def test_for_gaps_from_a_shipped_plan_keeps_the_robots_pace(behavior: str, robot):
+    """With ``guess_plan`` (trees/paper_ladder.yaml's gap_plan_pace: fast) the per-gap
+    problem starts from that plan with IPOPT's warm options and keeps the config's 1.5-8 s
+    duration bounds (BF 1.8-2.0 s, ZF 2.9 s), not the authors' 0.1 s intervals (T >= 3.9 s)."""
+    pinned = robot.pinned(Support.HOOK_2)
+    config = load_config(default_config_path(behavior)).for_support(Support.HOOK_2)
+    release = np.array([-0.37, -2.28, -0.27, 1.6]) if behavior == "BF" else None
+    gapped = for_gaps(config, 0.45, 0.30, pinned, release, guess_plan=f"{behavior}.hook_2.yaml")
+    assert gapped.initial_guess_plan_by_support == {"hook_2": f"{behavior}.hook_2.yaml"}
+    assert gapped.warm_start_from_plan
+    assert (gapped.min_duration_s, gapped.max_duration_s) == (1.5, 8.0)
+    assert gapped.time_step_bounds_s()[0] < 0.1  # T / 39 for T from 1.5 s
