@@ -206,6 +206,24 @@ def _release(
     return x0, note
 
 
+def _from_other_arm(
+    config: TrajoptConfig, support: Support, name: str, note: dict[str, Any], out: Path
+) -> Job | None:
+    """A fast per-gap plan that did not converge from the shipped 0.34 m plan of its arm:
+    the job again, from the other arm's plan for the same gaps (queued last, so that plan
+    is written by then; BF 0.45 -> 0.30 m hook_1 converges only so). None for other jobs."""
+    guess = (config.initial_guess_plan_by_support or {}).get(support.value)
+    if not config.warm_start_from_plan or guess != f"{config.behavior}.{support.value}.yaml":
+        return None
+    if name == config.behavior:  # a 0.34 m plan, not a per-gap one
+        return None
+    other = next(s for s in Support if s != support)
+    again = config.replace(
+        initial_guess_plan_by_support={support.value: f"{name}.{other.value}.yaml"}
+    )
+    return again, support, name, note, out
+
+
 def run(args: argparse.Namespace) -> int:
     if args.ladder is not None:
         if args.behavior in ("ZB", "FB"):
@@ -256,8 +274,14 @@ def run(args: argparse.Namespace) -> int:
         )
         problems = result.problems()
         if problems:
-            print(f"FAILED ({summary})")
-            failures.append(f"{name} {support.value}: {'; '.join(problems)} — files left untouched")
+            retry = _from_other_arm(config, support, name, note, out)
+            print(f"FAILED ({summary}){'; again from the other arm' if retry else ''}")
+            if retry is not None:
+                jobs.append(retry)
+            else:
+                failures.append(
+                    f"{name} {support.value}: {'; '.join(problems)} — files left untouched"
+                )
             continue
         meta = {**sidecar(sol, result.check, robot.urdf_path, result.guess), **note}
         try:
