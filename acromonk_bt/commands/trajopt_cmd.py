@@ -209,19 +209,20 @@ def _release(
 def _from_other_arm(
     config: TrajoptConfig, support: Support, name: str, note: dict[str, Any], out: Path
 ) -> Job | None:
-    """A fast per-gap plan that did not converge from the shipped 0.34 m plan of its arm:
-    the job again, from the other arm's plan for the same gaps (queued last, so that plan
-    is written by then; BF 0.45 -> 0.30 m hook_1 converges only so). None for other jobs."""
+    """A fast per-gap plan that did not converge: the job again, queued last, from the next
+    guess after its arm's shipped 0.34 m plan: the other arm's plan for the same gaps
+    (written by then; BF 0.45 -> 0.30 m hook_1 converges only so), then the other arm's
+    shipped plan (ZF 0.30 -> 0.58 m hook_2). None when none is left or for other jobs."""
+    if not config.warm_start_from_plan or name == config.behavior:  # not a fast per-gap job
+        return None
+    other = next(s for s in Support if s != support).value
+    guesses = [f"{config.behavior}.{support.value}.yaml", f"{name}.{other}.yaml"]
+    guesses.append(f"{config.behavior}.{other}.yaml")
     guess = (config.initial_guess_plan_by_support or {}).get(support.value)
-    if not config.warm_start_from_plan or guess != f"{config.behavior}.{support.value}.yaml":
+    if guess not in guesses[:-1]:
         return None
-    if name == config.behavior:  # a 0.34 m plan, not a per-gap one
-        return None
-    other = next(s for s in Support if s != support)
-    again = config.replace(
-        initial_guess_plan_by_support={support.value: f"{name}.{other.value}.yaml"}
-    )
-    return again, support, name, note, out
+    after = {support.value: guesses[guesses.index(guess) + 1]}
+    return config.replace(initial_guess_plan_by_support=after), support, name, note, out
 
 
 def run(args: argparse.Namespace) -> int:
