@@ -34,11 +34,12 @@ PLANS = resource_path("trajectories", "irregular_ladder")
 # missions of 10 (seeds 0-9) that reach bar 5, as measured (docs/trees.md)
 MIN_WINS = {"tvlqr": 10, "pd": 9}
 # the shipped missions that fly per-gap plans, each from its own folder of plans
-LADDER_MISSIONS = ("irregular_ladder", "range_ladder")
+LADDER_MISSIONS = ("irregular_ladder", "range_ladder", "paper_ladder")
 # how far BF's plan may start from the bar behind: the release state's groove. The 3 N m BR
 # that frees hook_1 from the jam at 0.22 m hands over 27 mm off (dq2 5.5 rad/s).
-START_OFF_BAR_M = {"irregular_ladder": 0.015, "range_ladder": 0.03}
+START_OFF_BAR_M = {"irregular_ladder": 0.015, "range_ladder": 0.03, "paper_ladder": 0.03}
 RANGE_TREE = resource_path("trees", "range_ladder.yaml")
+PAPER_TREE = resource_path("trees", "paper_ladder.yaml")
 
 
 def test_gaps_by_bar_and_plan_names():
@@ -90,23 +91,26 @@ def test_the_range_ladder_flies_the_narrow_end_of_the_papers_gaps():
     assert gaps.min() == pytest.approx(0.22) and gaps[0] == pytest.approx(0.22)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 16's ladder: 0.58 m and a 0.45 -> 0.30 m step are not in range_ladder; "
-    "BF 0.45 -> 0.30 m was not planned on either arm (IPOPT infeasible / iteration limit), "
-    "0.45 -> 0.58 m hook_1 and 0.30 -> 0.58 m hook_2 put the shell 12.3 / 0.3 mm into a bar "
-    "(docs/trees.md, 'Irregular ladders')",
-)
-def test_the_range_ladder_has_the_issues_gaps():
-    gaps = [round(g, 3) for g in load_mission(RANGE_TREE).ladder.spacings_m()]
+def test_the_paper_ladder_has_the_issues_gaps():
+    """Issue 16: a ladder with the paper's ends (0.22, 0.58 m) and a step onto a nearer bar
+    (0.45 -> 0.30 m), its plans at the robot's pace (each from a shipped 0.34 m plan)."""
+    mission = load_mission(PAPER_TREE)
+    gaps = [round(g, 3) for g in mission.ladder.spacings_m()]
     steps = list(itertools.pairwise(gaps))
     assert 0.22 in gaps and 0.58 in gaps and (0.45, 0.30) in steps
+    assert mission.params["gap_plan_pace"] == "fast"
+    # one pump (1.8-2.0 s), not the 4.4 s straight-line plans; BF 0.45 -> 0.30 m hook_1, off
+    # the mission's nominal path, converged only from the hook_2 plan, to 5.59 s
+    slow = {"BF.450-300mm.hook_1.yaml"}
+    for plan in resource_path("trajectories", "paper_ladder").glob("BF.*.yaml"):
+        duration_s = read_sidecar(plan)["duration_s"]
+        assert duration_s < (6.0 if plan.name in slow else 2.5), plan.name
 
 
 @pytest.mark.parametrize("name", LADDER_MISSIONS)
 def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar(name):
     """For every support bar and arm, the plan BF (and ZF) flies ends and starts at *this*
-    bar's neighbours: the groove within 50 mm of the bar ahead and above it at the plan's
+    bar's neighbours: the groove within 55 mm of the bar ahead and above it at the plan's
     end (the arc approach), and for BF within 15 mm of the bar behind at its start (the
     release state; 30 mm after the jammed BR at 0.22 m). The ladder's gaps differ by 0.10 m
     or more: another gap's plan is far off."""
@@ -141,7 +145,9 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar(name):
                 assert (plans / plan_name).is_file()
                 end = pinned.frame_position(pinned.swing_hook, plan.xf[:2])
                 ahead = np.array([bars_m[bar + 1] - bars_m[bar], 0.0])
-                assert np.linalg.norm(end - ahead) <= 0.05
+                # 55 mm: at 0.58 m the arc approach's 0.08 rad shoulder offset puts the
+                # groove 50.7 mm off (the bar further out on the arm's arc)
+                assert np.linalg.norm(end - ahead) <= 0.055
                 assert end[1] > 0.015  # above the bar, coming down onto it
                 if behavior == "BF":
                     start = pinned.frame_position(pinned.swing_hook, plan.x0[:2])
@@ -220,16 +226,20 @@ def test_irregular_ladder_campaign(tmp_path, controller, at_least, capsys):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])
-def test_range_ladder_campaign(tmp_path, controller):
-    """`acromonk run --tree trees/range_ladder.yaml` over seeds 0-9: every mission reaches bar
-    3 (0.22 -> 0.45 and 0.45 -> 0.45 m) with every command within the motor's 3.5 N m
+@pytest.mark.parametrize(
+    ("tree", "bars"), [(RANGE_TREE, 2), (PAPER_TREE, 3)], ids=["range", "paper"]
+)
+def test_range_ladder_campaign(tmp_path, controller, tree, bars):
+    """`acromonk run --tree trees/range_ladder.yaml` (0.22 -> 0.45, 0.45 -> 0.45 m) and
+    `trees/paper_ladder.yaml` (0.22 -> 0.45, 0.45 -> 0.30, 0.30 -> 0.58 m) over seeds 0-9:
+    every mission reaches its last bar with every command within the motor's 3.5 N m
     (measured 10/10 each, docs/trees.md)."""
     for seed in range(10):
         report, log = tmp_path / f"{seed}.json", tmp_path / f"{seed}.csv"
-        args = ["run", "--tree", str(RANGE_TREE), "--controller", controller, "--seed", str(seed)]
+        args = ["run", "--tree", str(tree), "--controller", controller, "--seed", str(seed)]
         args += ["--no-record", "--runs-dir", str(tmp_path), "--json", str(report)]
         assert main([*args, "--log", str(log)]) == 0, seed
-        assert json.loads(report.read_text(encoding="utf-8"))["bars_advanced"] == 2
+        assert json.loads(report.read_text(encoding="utf-8"))["bars_advanced"] == bars
         with log.open(encoding="utf-8", newline="") as handle:
             largest = max(abs(float(row["u_cmd_nm"])) for row in csv.DictReader(handle))
         assert largest <= 3.5, (seed, largest)

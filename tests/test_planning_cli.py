@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 
 from acromonk_bt.cli import main
-from acromonk_bt.planning.config import default_config_path
+from acromonk_bt.model import Support
+from acromonk_bt.planning.config import default_config_path, load_config
 from acromonk_bt.resources import resource_path
 
 INFEASIBLE = """\
@@ -111,20 +112,22 @@ def test_trajopt_all_knows_every_shipped_ladder_mission():
     assert found == {
         "irregular_ladder.yaml": "irregular_ladder",
         "range_ladder.yaml": "range_ladder",
+        "paper_ladder.yaml": "paper_ladder",
     }
 
 
 @pytest.mark.slow
 def test_trajopt_all_writes_every_shipped_plan(tmp_path: Path, capsys):
     """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
-    (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8), into the folders the
-    missions read."""
+    (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8; paper_ladder: 3 pairs,
+    12, and 4 tries again: BF 0.45 -> 0.30 m hook_1 once, ZF 0.30 -> 0.58 m hook_2 three
+    times), into the folders the missions read."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "[28/28]" in out
+    assert "[44/44]" in out
     names = sorted(p.name for p in tmp_path.glob("*.csv"))
     assert len(names) == 8 and "BF.hook_2.csv" in names and "ZF.hook_1.csv" in names
-    for folder in ("irregular_ladder", "range_ladder"):
+    for folder in ("irregular_ladder", "range_ladder", "paper_ladder"):
         assert sorted(p.name for p in (tmp_path / folder).glob("*.csv")) == sorted(
             p.name for p in resource_path("trajectories", folder).glob("*.csv")
         )
@@ -166,3 +169,21 @@ def test_ladder_plans_bf_per_gap_pair_from_the_release_state_the_scene_measures(
     assert config["x0"] == pytest.approx(x0.tolist(), abs=1e-9)
     assert "release_state" in meta["x0_measured"]
     assert meta["checks"]["peak_torque_nm"] <= 3.0
+
+
+def test_a_fast_gap_plan_that_fails_is_tried_again_from_the_other_arm(tmp_path: Path):
+    """trajopt --fast: from the arm's shipped plan, then the other arm's plan for the same
+    gaps, then the other arm's shipped plan, then the straight line at the authors' pace
+    (0.1-0.8 s intervals), then nothing (a failure to report)."""
+    from acromonk_bt.commands.trajopt_cmd import _from_other_arm
+
+    config = load_config(default_config_path("BF")).replace(
+        initial_guess_plan_by_support={"hook_1": "BF.hook_1.yaml"}, warm_start_from_plan=True
+    )
+    tried = []
+    job = (config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path)
+    while (job := _from_other_arm(*job)) is not None:
+        tried.append((job[0].initial_guess_plan_by_support or {}).get("hook_1"))
+    assert tried == ["BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
+    assert _from_other_arm(config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path) is not None
+    assert _from_other_arm(config, Support.HOOK_1, "BF", {}, tmp_path) is None  # a 0.34 m plan

@@ -211,18 +211,28 @@ def _from_other_arm(
 ) -> Job | None:
     """A fast per-gap plan that did not converge: the job again, queued last, from the next
     guess after its arm's shipped 0.34 m plan: the other arm's plan for the same gaps
-    (written by then; BF 0.45 -> 0.30 m hook_1 converges only so), then the other arm's
-    shipped plan (ZF 0.30 -> 0.58 m hook_2). None when none is left or for other jobs."""
+    (written by then; BF 0.45 -> 0.30 m hook_1 converges only so), the other arm's shipped
+    plan, then the straight line at the authors' pace (ZF 0.30 -> 0.58 m hook_2 converges
+    only so). None when none is left or for other jobs."""
     if not config.warm_start_from_plan or name == config.behavior:  # not a fast per-gap job
         return None
     other = next(s for s in Support if s != support).value
     guesses = [f"{config.behavior}.{support.value}.yaml", f"{name}.{other}.yaml"]
     guesses.append(f"{config.behavior}.{other}.yaml")
     guess = (config.initial_guess_plan_by_support or {}).get(support.value)
-    if guess not in guesses[:-1]:
+    if guess not in guesses:
         return None
-    after = {support.value: guesses[guesses.index(guess) + 1]}
-    return config.replace(initial_guess_plan_by_support=after), support, name, note, out
+    if guess == guesses[-1]:
+        again = config.replace(
+            min_duration_s=None,
+            max_duration_s=None,
+            initial_guess_plan_by_support=None,
+            warm_start_from_plan=False,
+        )
+    else:
+        after = {support.value: guesses[guesses.index(guess) + 1]}
+        again = config.replace(initial_guess_plan_by_support=after)
+    return again, support, name, note, out
 
 
 def run(args: argparse.Namespace) -> int:
