@@ -1,13 +1,11 @@
 # Forward brachiation from the narrow end of the paper's range of gaps (0.22-0.58 m): gaps
 # 0.22, 0.45, 0.45 m, so the two BFs fly 0.22 -> 0.45 and 0.45 -> 0.45 m, with recovery.
-# Issue 16 asks for 0.58 m and a 0.45 -> 0.30 m step (a nearer bar) in this ladder too;
-# their BF plans were not made (docs/trees.md, "Irregular ladders": 0.45 -> 0.30 m IPOPT
-# infeasible or at its iteration limit on both arms, the hook shell 13 mm through the bar
-# ahead; 0.45 -> 0.58 m and 0.30 -> 0.58 m hook_2 refused by the shell check), and BR from
-# B at 0.58 m flings hook_2's elbow to 11.5 rad/s (the plans' state limit is 10), so 0.58 m
-# could only be a last gap. At 0.22 m behind BR lifts hook_1 only at its second, 3 N m try
-# (trees/lib/brachiation.yaml). Every swing flies the plan made for the gaps around its
-# support bar (gap_plans: trajectories/range_ladder/, made by `acromonk trajopt all`, or
+# Issue 16's 0.58 m and 0.45 -> 0.30 m step (a nearer bar) are in trees/paper_ladder.yaml,
+# whose per-gap plans start from the 1.9 s plans: from the straight line (this ladder's
+# plans) BF 0.45 -> 0.30 m was infeasible or at its iteration limit on both arms
+# (docs/trees.md, "Irregular ladders"). At 0.22 m behind BR lifts hook_1 only at its
+# second, 3 N m try (trees/lib/brachiation.yaml). Every swing flies the plan made for
+# the gaps around its support bar (gap_plans: trajectories/range_ladder/, made by `acromonk trajopt all`, or
 #   acromonk trajopt all --ladder trees/range_ladder.yaml --out trajectories/range_ladder
 # ): BF from the release state the contact scene measures at the gap behind, to the arc
 # approach above the bar ahead; ZF (the recovery) from rest to the same end. The robot
