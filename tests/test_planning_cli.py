@@ -180,10 +180,16 @@ def test_a_fast_gap_plan_that_fails_is_tried_again_from_the_other_arm(tmp_path: 
     config = load_config(default_config_path("BF")).replace(
         initial_guess_plan_by_support={"hook_1": "BF.hook_1.yaml"}, warm_start_from_plan=True
     )
-    tried = []
-    job = (config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path)
-    while (job := _from_other_arm(*job)) is not None:
-        tried.append((job[0].initial_guess_plan_by_support or {}).get("hook_1"))
-    assert tried == ["BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
+
+    def tries() -> list[str | None]:
+        tried = []
+        job = (config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path)
+        while (job := _from_other_arm(*job)) is not None:
+            tried.append((job[0].initial_guess_plan_by_support or {}).get("hook_1"))
+        return tried
+
+    assert tries() == ["BF.hook_2.yaml", None]  # no hook_2 plan for these gaps in the folder
+    (tmp_path / "BF.450-300mm.hook_2.yaml").write_text("")
+    assert tries() == ["BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
     assert _from_other_arm(config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path) is not None
     assert _from_other_arm(config, Support.HOOK_1, "BF", {}, tmp_path) is None  # a 0.34 m plan

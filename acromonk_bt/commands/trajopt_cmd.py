@@ -211,7 +211,7 @@ def _from_other_arm(
 ) -> Job | None:
     """A fast per-gap plan that did not converge: the job again, queued last, from the next
     guess after its arm's shipped 0.34 m plan: the other arm's plan for the same gaps
-    (written by then; BF 0.45 -> 0.30 m hook_1 converges only so), the other arm's shipped
+    (when written by then; BF 0.45 -> 0.30 m hook_1 converges only so), the other arm's shipped
     plan, then the straight line at the authors' pace (ZF 0.30 -> 0.58 m hook_2 converges
     only so). None when none is left or for other jobs."""
     if not config.warm_start_from_plan or name == config.behavior:  # not a fast per-gap job
@@ -219,6 +219,8 @@ def _from_other_arm(
     other = next(s for s in Support if s != support).value
     guesses = [f"{config.behavior}.{support.value}.yaml", f"{name}.{other}.yaml"]
     guesses.append(f"{config.behavior}.{other}.yaml")
+    if not (out / guesses[1]).is_file():  # that arm failed too, or was not planned
+        guesses.pop(1)
     guess = (config.initial_guess_plan_by_support or {}).get(support.value)
     if guess not in guesses:
         return None
