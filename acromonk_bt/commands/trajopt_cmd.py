@@ -288,7 +288,7 @@ def run(args: argparse.Namespace) -> int:
         problems = result.problems()
         if problems:
             retry = _from_other_arm(config, support, name, note, out)
-            print(f"FAILED ({summary}){'; again from the other arm' if retry else ''}")
+            print(f"FAILED ({summary}){'; tried again last, from the next guess' if retry else ''}")
             if retry is not None:
                 jobs.append(retry)
             else:
