@@ -25,7 +25,7 @@ from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.config import BEHAVIORS, TrajoptConfig, default_config_path, load_config
 from acromonk_bt.planning.planner import plan_swing
-from acromonk_bt.planning.retarget import for_gaps, for_ladder_spacing
+from acromonk_bt.planning.retarget import AUTHORS_PACE, for_gaps, for_ladder_spacing
 from acromonk_bt.planning.store import sidecar, write_plan
 from acromonk_bt.resources import resource_path
 
@@ -217,23 +217,19 @@ def _from_other_arm(
     if not config.warm_start_from_plan or name == config.behavior:  # not a fast per-gap job
         return None
     other = next(s for s in Support if s != support).value
-    guesses = [f"{config.behavior}.{support.value}.yaml", f"{name}.{other}.yaml"]
-    guesses.append(f"{config.behavior}.{other}.yaml")
-    if not (out / guesses[1]).is_file():  # that arm failed too, or was not planned
-        guesses.pop(1)
+    per_gap = f"{name}.{other}.yaml"
+    guesses: list[str | None] = [f"{config.behavior}.{support.value}.yaml"]
+    if (out / per_gap).is_file():  # else that arm failed too, or was not planned
+        guesses.append(per_gap)
+    guesses += [f"{config.behavior}.{other}.yaml", None]  # None: the straight line
     guess = (config.initial_guess_plan_by_support or {}).get(support.value)
-    if guess not in guesses:
+    if guess not in guesses[:-1]:
         return None
-    if guess == guesses[-1]:
-        again = config.replace(
-            min_duration_s=None,
-            max_duration_s=None,
-            initial_guess_plan_by_support=None,
-            warm_start_from_plan=False,
-        )
-    else:
-        after = {support.value: guesses[guesses.index(guess) + 1]}
-        again = config.replace(initial_guess_plan_by_support=after)
+    after = guesses[guesses.index(guess) + 1]
+    pace = (
+        AUTHORS_PACE if after is None else {"initial_guess_plan_by_support": {support.value: after}}
+    )
+    again = config.replace(**pace)
     return again, support, name, note, out
 
 

@@ -7,6 +7,9 @@ hook keeps its offset from the bar and its velocity, and IK gives the joint stat
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from types import MappingProxyType
+
 import numpy as np
 
 from acromonk_bt.errors import UsageError
@@ -21,6 +24,15 @@ _RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside 
 # lowered that plan's arrival (trajectories/BF.yaml) and weighed its elbow work, measured
 # on that ladder only. The per-gap plans keep this approach and the authors' cost.
 GAP_ARRIVAL = (0.015, 0.08, -1.0)
+# A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
+AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
+    {
+        "min_duration_s": None,
+        "max_duration_s": None,
+        "initial_guess_plan_by_support": None,
+        "warm_start_from_plan": False,
+    }
+)
 
 
 def _bar_sides(behavior: str) -> dict[str, float]:
@@ -98,11 +110,11 @@ def for_gaps(
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
     slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
     while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
-    Without ``guess_plan`` the per-gap plans keep the authors' interval bounds and the
-    straight-line start (irregular_ladder, range_ladder: the 4.4 s plans their campaigns
-    flew). With it (a plan under trajectories/, e.g. the shipped 0.34 m ``BF.hook_1.yaml``)
-    the full problem is solved from that plan with IPOPT's warm-start options and T free
-    within the config's duration bounds: the robot's pace, as the 0.34 m plans.
+    Without ``guess_plan`` the per-gap plans keep ``AUTHORS_PACE`` (irregular_ladder,
+    range_ladder: the 4.4 s plans their campaigns flew). With it (a plan under
+    trajectories/, e.g. the shipped 0.34 m ``BF.hook_1.yaml``) the full problem is solved
+    from that plan with IPOPT's warm-start options and T free within the config's duration
+    bounds: the robot's pace, as the 0.34 m plans.
     Either way the per-gap plans keep the authors' cost (no energy weight) and the
     approach ``GAP_ARRIVAL``: the 0.34 m BF's were tuned for that ladder only.
     """
@@ -126,14 +138,8 @@ def for_gaps(
     try:
         planned = pinned.inverse_kinematics(np.array([config.ladder_spacing_m, 0.0]))
         moved = pinned.inverse_kinematics(np.array([ahead_m, 0.0])) + xf[:2] - planned
-        if guess_plan is None:
-            pace: dict[str, object] = {
-                "min_duration_s": None,
-                "max_duration_s": None,
-                "initial_guess_plan_by_support": None,
-                "warm_start_from_plan": False,
-            }
-        else:
+        pace = AUTHORS_PACE
+        if guess_plan is not None:
             pace = {
                 "initial_guess_plan_by_support": {pinned.support.value: guess_plan},
                 "warm_start_from_plan": True,
