@@ -169,7 +169,7 @@ def run(args: argparse.Namespace) -> int:
             inertial=option,
         )
     if args.plots is not None:
-        _write_plots(args.plots, everything, result)
+        _write_plots(args.plots, everything, result, dynamics)
     scene_rms = {r.name: _scene_rms(r, result.after) for r in everything} if args.scene else {}
     if args.json:
         document = result.as_dict()
@@ -181,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
         }
         print(json.dumps(document, indent=2))
         return EXIT_OK
-    _print(result, fit_on + held_out, scene_rms, worst)
+    _print(result, everything, scene_rms, worst)
     for path in (args.write,):
         if path is not None:
             print(f"wrote {path}")
@@ -259,11 +259,13 @@ def _window(window: WindowError) -> str:
     return f"{window.rms_pos_rad:.3f} at {window.start_s:.2f} s"
 
 
-def _write_plots(folder: Path, replays: list[Replay], result: SysidResult) -> None:
+def _write_plots(
+    folder: Path, replays: list[Replay], result: SysidResult, dynamics: PlanarDynamics
+) -> None:
+    """Each replay at the start and at the fit, on the arms the fit replayed on."""
     from acromonk_bt.viz.fidelity import replay_figure
     from acromonk_bt.viz.figures import save_figure
 
-    dynamics = PlanarDynamics.of(RobotModel().pinned(Support.HOOK_1))
     before = parameter_matrix([result.before])
     fit = parameter_matrix([result.after], result.inertial_after)
     after = {e.name: e.rms_pos_rad for e in result.errors_after}
