@@ -142,11 +142,11 @@ class AtFixedPoint(_LadderCondition):
         self._since_s = math.nan
         self._window.clear()
 
-    def _held_distance_m(self, offset_yz: np.ndarray) -> tuple[float, Status | None]:
+    def _held_distance_m(self, offset_yz: np.ndarray) -> tuple[float, bool]:
         """The norm of the hook's mean offset over the last ``hold_s`` (the mean of the
-        vector: the mean of its norm would grow with the sensor noise), and RUNNING while
-        the window is not full or the distance is out of tolerance before ``within_s``
-        (None: decide now)."""
+        vector: the mean of its norm would grow with the sensor noise), and whether to keep
+        watching: the window is not full, or the distance is out of tolerance before
+        ``within_s``."""
         now_s, window = self._time_s(), self._window
         if math.isnan(self._since_s):
             self._since_s = now_s
@@ -155,9 +155,9 @@ class AtFixedPoint(_LadderCondition):
             window.popleft()
         dist = float(np.linalg.norm(np.mean([o for _, o in window], axis=0)))
         elapsed_s = now_s - self._since_s
-        if elapsed_s < self.hold_s or (dist > self.tolerance_m and elapsed_s < self.within_s):
-            return dist, Status.RUNNING
-        return dist, None
+        return dist, elapsed_s < self.hold_s or (
+            dist > self.tolerance_m and elapsed_s < self.within_s
+        )
 
     def _where(self, support: Support, x: np.ndarray, bar: int) -> str:
         """Where the estimate puts the robot, in words."""
@@ -199,12 +199,15 @@ class AtFixedPoint(_LadderCondition):
         else:
             other = bar + (1 if self.point == "F" else -1)
             offset_yz = self._hook_offset_yz(support, x, bar, other)
-            dist = math.inf if offset_yz is None else float(np.linalg.norm(offset_yz))
-            if self.hold_s > 0.0 and offset_yz is not None:
-                dist, status = self._held_distance_m(offset_yz)
-                if status is not None:
+            if offset_yz is None:
+                dist = math.inf
+            elif self.hold_s > 0.0:
+                dist, watching = self._held_distance_m(offset_yz)
+                if watching:
                     self.feedback_message = f"hook {dist:.3f} m from bar {other}, watching"
-                    return status
+                    return Status.RUNNING
+            else:
+                dist = float(np.linalg.norm(offset_yz))
             ok = dist <= tol
             self.feedback_message = f"hook {dist:.3f} m from bar {other}"
             if self.hold_s > 0.0:
