@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -19,10 +20,12 @@ from acromonk_bt.behaviors.conditions import (
     hang_angle_rad,
 )
 from acromonk_bt.behaviors.decorators import MissionTimeout
+from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.estimation import ImuPassThrough
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import RobotModel, Support, switch_support
+from acromonk_bt.resources import resource_path
 
 PERIOD_S = 1.0 / 300.0
 
@@ -267,8 +270,13 @@ def test_at_fixed_point_f_fails_when_the_hook_is_beyond_the_tolerance(world, mod
     assert tick(node, world) == Status.FAILURE
 
 
-# The shipped missions' end check (trees/lib/brachiation.yaml, end_seated)
-SEATED_TOLERANCE_M, SEATED_HOLD_S, SEATED_WITHIN_S = 0.007, 0.1, 0.5
+@functools.cache
+def _shipped_end_check() -> tuple[float, float, float]:
+    """(tolerance_m, hold_s, within_s) of the shipped missions' end check
+    (trees/lib/brachiation.yaml, end_seated), as single_bf.yaml builds it."""
+    root = load_mission(resource_path("trees", "single_bf.yaml")).build()
+    (node,) = [n for n in root.iterate() if n.name == "both hooks seated?"]
+    return node.tolerance_m, node.hold_s, node.within_s
 
 
 def _seated_verdict(world, model, groove_off_yz, noise_rad: float = 0.0, seed: int = 0):
@@ -277,12 +285,9 @@ def _seated_verdict(world, model, groove_off_yz, noise_rad: float = 0.0, seed: i
     from bar 6's centre: the pass-through estimate of its sensor frames (encoder noise
     ``noise_rad``) ticked each period, as the runner does, until the node decides."""
     rng = np.random.default_rng(seed)
+    tolerance_m, hold_s, within_s = _shipped_end_check()
     node = AtFixedPoint(
-        "both hooks seated?",
-        "B",
-        tolerance_m=SEATED_TOLERANCE_M,
-        hold_s=SEATED_HOLD_S,
-        within_s=SEATED_WITHIN_S,
+        "both hooks seated?", "B", tolerance_m=tolerance_m, hold_s=hold_s, within_s=within_s
     )
     node.setup(model=model, ladder=Ladder.uniform(7))
     q = model.pinned(Support.HOOK_1).inverse_kinematics(np.array([0.34, 0.0]) + groove_off_yz)
@@ -310,14 +315,15 @@ def test_the_end_check_fails_a_last_hook_that_rests_on_its_bar_outside_its_groov
     last hook, 10 mm behind and 15 mm above its bar) and 9-12 mm (forward_5x_flow under
     FC's re-seat push); seated, 0-1 mm (EKF, at rest). The check waits within_s for the hook
     to drop in, then fails, and says how far it is."""
+    _, hold_s, within_s = _shipped_end_check()
     statuses, message = _seated_verdict(world, model, np.array([-0.010, 0.015]))
     assert statuses[-1] == Status.FAILURE, message
-    assert len(statuses) * PERIOD_S >= SEATED_WITHIN_S  # it waited for the hook to drop in
+    assert len(statuses) * PERIOD_S >= within_s  # it waited for the hook to drop in
     assert "0.018 m from bar 5" in message
     statuses, message = _seated_verdict(world, model, np.array([0.0, 0.0]))
     assert statuses[-1] == Status.SUCCESS, message
     # RUNNING until a full window is in: one tick cannot decide
-    assert len(statuses) * PERIOD_S >= SEATED_HOLD_S
+    assert len(statuses) * PERIOD_S >= hold_s
 
 
 @pytest.mark.parametrize("seed", range(5))
