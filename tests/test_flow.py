@@ -28,18 +28,20 @@ MOTOR_LIMIT_NM = 3.5
 FLOW_GAP_S = 0.29
 
 
-def _two_flowing_bars(tmp_path: Path, **params: float):
+def _two_flowing_bars(tmp_path: Path, end_seated: bool = False, **params: float):
     """Two forward_brachiation_flow from B on bar 1 (hook_1), the subtree's defaults but
-    ``params``."""
+    ``params``; with ``end_seated``, the shipped missions' end check after them."""
     extra = "".join(f", {key}: {value}" for key, value in params.items())
+    flow = f"{{forward_brachiation_flow: {{controller: pd{extra}}}}}"
+    root = f"{{repeat: {{num_success: 2, child: {flow}}}}}"
+    if end_seated:
+        root = f"{{sequence: {{memory: true, children: [{root}, {{end_seated: {{}}}}]}}}}"
     path = tmp_path / "flow_2x.yaml"
     path.write_text(
         "include: [lib/brachiation.yaml]\n"
         "ladder: {n_bars: 5, spacing_m: 0.34}\n"
         "start: {fixed_point: B, support_bar: 1, support: hook_1}\n"
-        "max_time_s: 30\n"
-        "root:\n  repeat:\n    num_success: 2\n"
-        f"    child: {{forward_brachiation_flow: {{controller: pd{extra}}}}}\n",
+        f"max_time_s: 30\nroot: {root}\n",
         encoding="utf-8",
     )
     return load_mission(path)
@@ -140,19 +142,7 @@ def test_the_flow_ends_seated_at_zero_torque_and_the_end_check_sees_it(tmp_path)
     touch on the 1.9 s plans), with no push home; the ground truth after it has both hooks
     seated, hook_2 on bar 2 and hook_1 on bar 3 (with FC's old 1.5 N m re-seat push the
     last hook lay beside its groove in forward_5x_flow pd seed 7)."""
-    path = tmp_path / "flow_2x_seated.yaml"
-    path.write_text(
-        "include: [lib/brachiation.yaml]\n"
-        "ladder: {n_bars: 5, spacing_m: 0.34}\n"
-        "start: {fixed_point: B, support_bar: 1, support: hook_1}\n"
-        "max_time_s: 30\n"
-        "root:\n  sequence:\n    memory: true\n    children:\n"
-        "      - repeat:\n          num_success: 2\n"
-        "          child: {forward_brachiation_flow: {controller: pd}}\n"
-        "      - end_seated: {}\n",
-        encoding="utf-8",
-    )
-    result, truth = _fly(load_mission(path), watch_s=(0.0, 30.0))
+    result, truth = _fly(_two_flowing_bars(tmp_path, end_seated=True), watch_s=(0.0, 30.0))
     assert result.success and result.final_bar == 3, result.message
     last_touch_s = [s for s in result.swings if s.behavior == "BF"][-1].end_time_s
     assert result.log.time_s[result.log.n - 1] - last_touch_s <= 0.5
