@@ -34,3 +34,4 @@ root:
               pause_s: $pause_s
               gap_plans: paper_ladder
       - check: {key: /mission/bar, op: "==", value: 4}
+      - end_seated: {point: B}
