@@ -88,6 +88,7 @@ def test_warm_start_command_writes_a_policy_that_exports(tmp_path: Path):
     out = tmp_path / "p.npz"
     assert main(["rl", "export", str(run / "final.zip"), "--out", str(out)]) == 0
     policy = NumpyPolicy.load(out)
-    # the export takes the episode length and the support from the run's run.json
-    assert policy.meta["episode_s"] == 5.0 and RLPolicy(policy).horizon_s == 5.0
+    # the export takes the episode length and the support from the run's run.json (the
+    # warm start's default: 3 s, the 1.9 s plan and its hold)
+    assert policy.meta["episode_s"] == 3.0 and RLPolicy(policy).horizon_s == 3.0
     assert policy.meta["support"] == "hook_1"
