@@ -163,10 +163,7 @@ class BFSwing:
             backend.apply(sign * tracker.torque(t_s, x + noise))
             backend.step()
             t_s += period_s
-        for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM)):
-            for _ in range(round(duration_s / period_s)):
-                backend.apply(sign * torque_nm)
-                backend.step()
+        self.catch(rest_s=0.0, sign=sign)
         return self.support_seated() and not self.collided()
 
     def _previous_swing(self):  # -> (Controller, Trajectory, q_F of the other arm)
@@ -222,6 +219,21 @@ class BFSwing:
     def swing_groove(self, q: np.ndarray) -> np.ndarray:
         """p: the swing hook's groove (y, z) relative to the support bar, m."""
         return self.pinned.frame_position(self.swing.value, q)
+
+    def catch(self, rest_s: float = REST_S, sign: float | None = None) -> None:
+        """The paper's front catch (idle, then the push into the bar), then ``rest_s`` at
+        zero torque; ``sign``: the motor sign of the support (default: this swing's)."""
+        backend = self.backend
+        sign = self._sign if sign is None else sign
+        period_s = backend.control_period_s
+        for duration_s, torque_nm in (
+            (CATCH_IDLE_S, 0.0),
+            (CATCH_S, CATCH_TORQUE_NM),
+            (rest_s, 0.0),
+        ):
+            for _ in range(round(duration_s / period_s)):
+                backend.apply(sign * torque_nm)
+                backend.step()
 
     def step(self, u_nm: float) -> None:
         """Apply the pinned-model elbow torque ``u_nm`` for one control period."""

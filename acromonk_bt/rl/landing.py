@@ -15,7 +15,7 @@ from acromonk_bt.control.base import Controller
 from acromonk_bt.control.plans import load_plan
 from acromonk_bt.control.registry import make_controller
 from acromonk_bt.control.rl_policy import PAPER_EPISODE_S
-from acromonk_bt.rl.episode import CATCH_IDLE_S, CATCH_S, CATCH_TORQUE_NM, REST_S, BFSwing
+from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
 from acromonk_bt.trajectory import Trajectory
 
@@ -72,10 +72,7 @@ def landing_trial(
 
 def catch(swing: BFSwing) -> bool:
     """The paper's front catch after the swing, then rest: is the swing hook seated?"""
-    period_s = swing.backend.control_period_s
-    for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM), (REST_S, 0.0)):
-        for _ in range(round(duration_s / period_s)):
-            swing.step(torque_nm)
+    swing.catch()
     return swing.landed()
 
 
