@@ -106,10 +106,12 @@ class BFSwing:
         """Reset at B, settle, back-release, add ``start_noise_scale`` * sigma_BR0 noise.
 
         Noise that would push a hook into a bar is drawn again (up to 20 times, then none).
-        With ``arrival_start_probability``, start above the target bar instead (a
-        collision-free draw, else the release). Returns the pinned state the swing starts from.
+        With ``mission_start_probability``, the other arm first lands on the support bar
+        (else, if its hook does not seat, the start from rest). With
+        ``arrival_start_probability``, start above the target bar instead (a collision-free
+        draw, else the release). Returns the pinned state the swing starts from.
         """
-        cfg, backend = self.config, self.backend
+        cfg = self.config
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
         )
@@ -117,26 +119,35 @@ class BFSwing:
         # no draw without mission starts: the seeded releases (rl evaluate's) stay as they were
         p_mission = cfg.mission_start_probability
         mission = p_mission > 0.0 and rng.random() < p_mission
-        if mission and self._after_catch(seed, rng):
-            self._release()
-            if cfg.start_noise_scale > 0.0:
-                self._perturb(rng)
-            return self.state()
-        if cfg.arrival_start_probability > 0.0 and rng.random() < cfg.arrival_start_probability:
-            for _ in range(20):
-                x = self._arrival(rng)
-                backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
-                if not self.collided() and not any(
-                    backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
-                ):
-                    return self.state()
-        backend.reset(initial, seed=seed)
-        for _ in range(round(cfg.settle_s / backend.control_period_s)):
-            backend.step()
+        if not (mission and self._after_catch(seed, rng)):
+            p_arrival = cfg.arrival_start_probability
+            if p_arrival > 0.0 and rng.random() < p_arrival and self._arrive(initial, seed, rng):
+                return self.state()
+            self._settle(initial, seed)
         self._release()
         if cfg.start_noise_scale > 0.0:
             self._perturb(rng)
         return self.state()
+
+    def _settle(self, initial: InitialCondition, seed: int) -> None:
+        """Reset to ``initial`` and let the contacts come to rest for ``settle_s``."""
+        backend = self.backend
+        backend.reset(initial, seed=seed)
+        for _ in range(round(self.config.settle_s / backend.control_period_s)):
+            backend.step()
+
+    def _arrive(self, initial: InitialCondition, seed: int, rng: np.random.Generator) -> bool:
+        """Reset to a drawn arrival (``_arrival``) that no hook sinks into a bar from; False
+        after 20 draws."""
+        backend = self.backend
+        for _ in range(20):
+            x = self._arrival(rng)
+            backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
+            if not self.collided() and not any(
+                backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
+            ):
+                return True
+        return False
 
     def _after_catch(self, seed: int, rng: np.random.Generator) -> bool:
         """Fly the other arm's BF onto the support bar and catch it (the mission's BF
@@ -146,9 +157,7 @@ class BFSwing:
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar - 1, support=other
         )
-        backend.reset(initial, seed=seed)
-        for _ in range(round(cfg.settle_s / backend.control_period_s)):
-            backend.step()
+        self._settle(initial, seed)
         sign = motor_sign(other)
         self._release(sign)
         tracker, plan, q_target = self._previous_swing()
