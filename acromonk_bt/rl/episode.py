@@ -10,14 +10,19 @@ from the state our BR really leaves.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.control.base import Controller
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.control.registry import make_controller
 from acromonk_bt.model import Support, motor_sign
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD, BFGeometry
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.trajectory import Trajectory
 
 # Paper Sec. III-B: spread of the state at the BR -> BF switch over 20 trials.
 SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
@@ -96,7 +101,6 @@ class BFSwing:
         self._back_bar_geom = scene.bar_geoms[cfg.support_bar - 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
-        self._previous = None  # the mission start's first BF (_previous_swing)
 
     @property
     def time_s(self) -> float:
@@ -160,7 +164,7 @@ class BFSwing:
         self._settle(initial, seed)
         sign = motor_sign(other)
         self._release(sign)
-        tracker, plan, q_target = self._previous_swing()
+        tracker, plan, q_target = self._previous_swing
         tracker.reset(plan)
         period_s = backend.control_period_s
         t_s = 0.0
@@ -175,18 +179,14 @@ class BFSwing:
         self.catch(rest_s=0.0, sign=sign)
         return self.support_seated() and not self.collided()
 
-    def _previous_swing(self):  # -> (Controller, Trajectory, q_F of the other arm)
-        """TVLQR on the other arm's shipped BF plan, and that swing's target (built once)."""
-        if self._previous is None:
-            from acromonk_bt.control.plans import load_plan
-            from acromonk_bt.control.registry import make_controller
-
-            scene = self.backend.scene
-            pinned = scene.robot.pinned(self.swing)
-            geometry = BFGeometry.from_ladder(pinned, scene.ladder, self.config.support_bar - 1)
-            tracker = make_controller("tvlqr", scene.robot, self.swing)
-            self._previous = (tracker, load_plan("BF", self.swing), geometry.q_target_rad)
-        return self._previous
+    @cached_property
+    def _previous_swing(self) -> tuple[Controller, Trajectory, np.ndarray]:
+        """TVLQR on the other arm's shipped BF plan, and that swing's target q_F."""
+        scene = self.backend.scene
+        pinned = scene.robot.pinned(self.swing)
+        geometry = BFGeometry.from_ladder(pinned, scene.ladder, self.config.support_bar - 1)
+        tracker = make_controller("tvlqr", scene.robot, self.swing)
+        return tracker, load_plan("BF", self.swing), geometry.q_target_rad
 
     def _arrival(self, rng: np.random.Generator) -> np.ndarray:
         """A pinned state with the swing groove near the target bar, moving as drawn."""
