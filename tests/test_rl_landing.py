@@ -42,8 +42,8 @@ def _trials(support: Support, seeds: range, start_noise_scale: float = 0.0, path
 def test_the_clone_baseline_lands_the_first_seeded_trials(support: Support) -> None:
     results = _trials(support, range(5), path=_clone(support))
     assert sum(r.landed for r in results) >= 4
-    # the policy flies the tracker's one-pump plan (1.93 / 1.91 s, q_F just after its end)
-    # with about the tracker's elbow work (TVLQR 2.24 / 2.15 J; measured 2.17-2.22 and
+    # the policy flies the one-pump plan it was cloned from (1.93 / 1.91 s, q_F just after
+    # its end) with about TVLQR's elbow work on it (2.24 / 2.15 J; measured 2.17-2.22 and
     # 2.10-2.14 J, 1.93-1.96 s; docs/rl.md): within 15 % of it, and well under the old
     # 4.4 s three-pump plan's 2.9-3.3 J
     energy = np.mean([r.energy_j for r in results if r.landed])
@@ -220,14 +220,15 @@ def _landed_energy_j(results) -> float:
 
 @pytest.mark.slow
 def test_the_shipped_policy_lands_as_measured(shipped_hook_1_trials) -> None:
-    """docs/rl.md: 94 of 100 (its clone 89, TVLQR 100) at 2.285 J of elbow work per landing
-    (TVLQR 2.240 J), a 2.00 s swing. Bounds a few trials under it: the 20-trial curve of
-    the run moved by 1 trial per checkpoint. The swing is the 1.9 s one-pump plan's, its work
-    within 5 % of TVLQR's on the same trials (the energy term moved it by 1-2 %)."""
+    """docs/rl.md: 94 of 100 (its clone 89) at 2.285 J of elbow work per landing, a 2.00 s
+    swing. Bounds a few trials under it: the 20-trial curve of the run moved by 1 trial per
+    checkpoint. The swing is the 1.93 s one-pump plan's it was cloned from (1.02 x TVLQR's
+    2.240 J on it); TVLQR on the energy-weighted 1.874 s plan that replaced it lands all 100
+    at 1.522 J, so the policy now costs 1.50 x TVLQR's work."""
     policy, tvlqr = shipped_hook_1_trials
     assert sum(r.landed for r in policy) >= 91
     assert _landed_energy_j(policy) < 2.33  # measured 2.285 J; 2 % over it
-    assert abs(_landed_energy_j(policy) / _landed_energy_j(tvlqr) - 1.0) < 0.05
+    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the energy-weighted plan
     assert all(1.7 < r.swing_s < 2.3 for r in policy if r.landed)  # one pump, not 4.4 s
 
 
@@ -241,7 +242,8 @@ def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_tri
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 1.02 x TVLQR's work on the 1.9 s plan, swings 1.78-2.02 s (docs/rl.md)",
+    reason="measured 1.50 x TVLQR's work on the 1.874 s plan (1.02 x on the 1.93 s one it was "
+    "cloned from), swings 1.78-2.02 s (docs/rl.md)",
 )
 def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
     shipped_hook_1_trials,
@@ -256,8 +258,8 @@ def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
 def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> None:
     """docs/rl.md: 97 of 100 (the issue's target; the clone 97) at 3.03 J of elbow work per
     landing, a 3.1-4.4 s swing (the clone flips up one swing early). Against TVLQR on the
-    4.4 s plan it was cloned from: 0.91 x its work; on the 1.9 s plan that replaced it
-    (93 of 100, 2.15 J): 1.41 x."""
+    4.4 s plan it was cloned from: 0.91 x its work; on the 1.88 s energy-weighted plan that
+    replaced it (96 of 100, 1.615 J): 1.88 x."""
     policy, tvlqr = shipped_hook_2_trials
     assert sum(r.landed for r in policy) >= 97
     assert _landed_energy_j(policy) < 3.10  # measured 3.032 J; 2 % over it
@@ -267,7 +269,7 @@ def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> N
 
 @pytest.mark.slow
 @pytest.mark.xfail(
-    strict=True, reason="measured 1.41 x TVLQR's work on the 1.9 s plan, 3.1-4.4 s (docs/rl.md)"
+    strict=True, reason="measured 1.88 x TVLQR's work on the 1.88 s plan, 3.1-4.4 s (docs/rl.md)"
 )
 def test_the_shipped_hook_2_policy_reaches_the_energy_and_time_targets(
     shipped_hook_2_trials,
