@@ -39,8 +39,8 @@ def test_variant_returns_match_the_env_flown_with_that_variant() -> None:
     tvlqr, plan = plan_tracker("tvlqr", env.swing)
     record = record_episode(tvlqr, plan, env, seed=4)
     assert record.landed and record.reached and not record.collided
-    # the 1.93 s one-pump plan, q_F just after its end; |work| 3.34 J (seed 4), above the
-    # signed work of Table IV (TVLQR 2.24 J per landing on the trials): the elbow
+    # the 1.874 s one-pump plan, q_F just after its end; |work| 2.96 J (seed 4), above the
+    # signed work of Table IV (TVLQR 1.52 J per landing on the trials): the elbow
     # also brakes on the way
     assert plan.duration_s - 0.2 < record.swing_s < plan.duration_s + 0.3
     assert 2.5 < record.abs_work_j < 4.5

@@ -34,7 +34,7 @@ def test_unperturbed_expert_data_reaches_q_f_and_labels_in_torque_limit_units(sw
         swing, expert, plan, None, 2, ENV, config, np.random.default_rng(0)
     )
     assert reached == 1.0  # TVLQR on its plan gets the hook to q_F from the release
-    # each episode ends at q_F, just after the plan's end (1.93 s; its xf is past q_F, coming
+    # each episode ends at q_F, just after the plan's end (1.874 s; its xf is past q_F, coming
     # down): as the landing trials measure, within -0.2..+0.3 s of it
     ticks = 2 * 250 * plan.duration_s
     assert ticks - 2 * 250 * 0.2 < len(obs) < ticks + 2 * 250 * 0.3 and obs.shape[1] == 4
@@ -56,7 +56,7 @@ def test_dagger_episodes_end_once_the_clone_leaves_the_plan(swing):
     obs, _labels, reached = collect(
         swing, expert, plan, idle, 1, ENV, config, np.random.default_rng(1)
     )
-    assert reached == 0.0 and len(obs) < 250  # < 1 s of the 1.93 s plan
+    assert reached == 0.0 and len(obs) < 250  # < 1 s of the 1.874 s plan
 
 
 def test_fit_regresses_the_actor_on_the_labels():

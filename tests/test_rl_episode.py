@@ -54,7 +54,7 @@ def test_mission_starts_release_right_after_the_other_arms_landing() -> None:
     rest = BFSwing(SwingConfig(start_noise_scale=0.0))
     x_rest = rest.start(np.random.default_rng(0))
     x = mission.start(np.random.default_rng(0))
-    # before the release: the settle, BR and TVLQR's 1.93 s BF with its hold, the catch
+    # before the release: the settle, BR and TVLQR's 1.88 s BF with its hold, the catch
     assert mission.time_s > rest.time_s + 1.9
     gt = mission.backend.ground_truth()
     assert gt.seated_bar[Support.HOOK_1] == 2 and gt.seated_bar[Support.HOOK_2] is None

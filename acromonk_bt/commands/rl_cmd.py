@@ -18,7 +18,7 @@ from acromonk_bt.control.rl_policy import DEFAULT_POLICY_RATE_HZ, NumpyPolicy, m
 from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 
-# the BF plans the experts track take 1.93 / 1.91 s (one pump), then the swing's 0.4 s hold
+# the BF plans the experts track take 1.874 / 1.880 s (one pump), then the swing's 0.4 s hold
 WARM_START_EPISODE_S = 3.0
 
 

@@ -19,7 +19,7 @@ from acromonk_bt.rl.episode import BFSwing
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD
 from acromonk_bt.trajectory import Trajectory
 
-PLAN_TRACKER_MAX_SWING_S = 5.0  # the shipped BF plans take 4.37 s, then their hold
+PLAN_TRACKER_MAX_SWING_S = 5.0  # past the shipped BF plans' 1.874 / 1.880 s and their hold
 
 
 @dataclass(frozen=True)
