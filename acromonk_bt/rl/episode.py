@@ -10,14 +10,19 @@ from the state our BR really leaves.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
+from acromonk_bt.control.base import Controller
+from acromonk_bt.control.plans import load_plan
+from acromonk_bt.control.registry import make_controller
 from acromonk_bt.model import Support, motor_sign
 from acromonk_bt.rl.reward import TARGET_TOLERANCE_RAD, BFGeometry
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.trajectory import Trajectory
 
 # Paper Sec. III-B: spread of the state at the BR -> BF switch over 20 trials.
 SIGMA_BR0 = np.array([0.03, 0.03, 0.08, 0.11])
@@ -96,7 +101,6 @@ class BFSwing:
         self._back_bar_geom = scene.bar_geoms[cfg.support_bar - 1]
         self._support_bar_yz = scene.ladder.bar_yz(cfg.support_bar)
         self._target_bar_yz = scene.ladder.bar_yz(cfg.support_bar + 1)
-        self._previous = None  # the mission start's first BF (_previous_swing)
 
     @property
     def time_s(self) -> float:
@@ -106,10 +110,12 @@ class BFSwing:
         """Reset at B, settle, back-release, add ``start_noise_scale`` * sigma_BR0 noise.
 
         Noise that would push a hook into a bar is drawn again (up to 20 times, then none).
-        With ``arrival_start_probability``, start above the target bar instead (a
-        collision-free draw, else the release). Returns the pinned state the swing starts from.
+        With ``mission_start_probability``, the other arm first lands on the support bar
+        (else, if its hook does not seat, the start from rest). With
+        ``arrival_start_probability``, start above the target bar instead (a collision-free
+        draw, else the release). Returns the pinned state the swing starts from.
         """
-        cfg, backend = self.config, self.backend
+        cfg = self.config
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar, support=cfg.support
         )
@@ -117,26 +123,35 @@ class BFSwing:
         # no draw without mission starts: the seeded releases (rl evaluate's) stay as they were
         p_mission = cfg.mission_start_probability
         mission = p_mission > 0.0 and rng.random() < p_mission
-        if mission and self._after_catch(seed, rng):
-            self._release()
-            if cfg.start_noise_scale > 0.0:
-                self._perturb(rng)
-            return self.state()
-        if cfg.arrival_start_probability > 0.0 and rng.random() < cfg.arrival_start_probability:
-            for _ in range(20):
-                x = self._arrival(rng)
-                backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
-                if not self.collided() and not any(
-                    backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
-                ):
-                    return self.state()
-        backend.reset(initial, seed=seed)
-        for _ in range(round(cfg.settle_s / backend.control_period_s)):
-            backend.step()
+        if not (mission and self._after_catch(seed, rng)):
+            p_arrival = cfg.arrival_start_probability
+            if p_arrival > 0.0 and rng.random() < p_arrival and self._arrive(initial, seed, rng):
+                return self.state()
+            self._settle(initial, seed)
         self._release()
         if cfg.start_noise_scale > 0.0:
             self._perturb(rng)
         return self.state()
+
+    def _settle(self, initial: InitialCondition, seed: int) -> None:
+        """Reset to ``initial`` and let the contacts come to rest for ``settle_s``."""
+        backend = self.backend
+        backend.reset(initial, seed=seed)
+        for _ in range(round(self.config.settle_s / backend.control_period_s)):
+            backend.step()
+
+    def _arrive(self, initial: InitialCondition, seed: int, rng: np.random.Generator) -> bool:
+        """Reset to a drawn arrival (``_arrival``) that no hook sinks into a bar from; False
+        after 20 draws."""
+        backend = self.backend
+        for _ in range(20):
+            x = self._arrival(rng)
+            backend.reset(replace(initial, fixed_point=None, x=tuple(x)), seed=seed)
+            if not self.collided() and not any(
+                backend.data.contact[i].dist < -1e-3 for i in range(backend.data.ncon)
+            ):
+                return True
+        return False
 
     def _after_catch(self, seed: int, rng: np.random.Generator) -> bool:
         """Fly the other arm's BF onto the support bar and catch it (the mission's BF
@@ -146,12 +161,10 @@ class BFSwing:
         initial = InitialCondition(
             fixed_point=FixedPoint.B, support_bar=cfg.support_bar - 1, support=other
         )
-        backend.reset(initial, seed=seed)
-        for _ in range(round(cfg.settle_s / backend.control_period_s)):
-            backend.step()
+        self._settle(initial, seed)
         sign = motor_sign(other)
         self._release(sign)
-        tracker, plan, q_target = self._previous_swing()
+        tracker, plan, q_target = self._previous_swing
         tracker.reset(plan)
         period_s = backend.control_period_s
         t_s = 0.0
@@ -163,24 +176,17 @@ class BFSwing:
             backend.apply(sign * tracker.torque(t_s, x + noise))
             backend.step()
             t_s += period_s
-        for duration_s, torque_nm in ((CATCH_IDLE_S, 0.0), (CATCH_S, CATCH_TORQUE_NM)):
-            for _ in range(round(duration_s / period_s)):
-                backend.apply(sign * torque_nm)
-                backend.step()
+        self.catch(rest_s=0.0, sign=sign)
         return self.support_seated() and not self.collided()
 
-    def _previous_swing(self):  # -> (Controller, Trajectory, q_F of the other arm)
-        """TVLQR on the other arm's shipped BF plan, and that swing's target (built once)."""
-        if self._previous is None:
-            from acromonk_bt.control.plans import load_plan
-            from acromonk_bt.control.registry import make_controller
-
-            scene = self.backend.scene
-            pinned = scene.robot.pinned(self.swing)
-            geometry = BFGeometry.from_ladder(pinned, scene.ladder, self.config.support_bar - 1)
-            tracker = make_controller("tvlqr", scene.robot, self.swing)
-            self._previous = (tracker, load_plan("BF", self.swing), geometry.q_target_rad)
-        return self._previous
+    @cached_property
+    def _previous_swing(self) -> tuple[Controller, Trajectory, np.ndarray]:
+        """TVLQR on the other arm's shipped BF plan, and that swing's target q_F."""
+        scene = self.backend.scene
+        pinned = scene.robot.pinned(self.swing)
+        geometry = BFGeometry.from_ladder(pinned, scene.ladder, self.config.support_bar - 1)
+        tracker = make_controller("tvlqr", scene.robot, self.swing)
+        return tracker, load_plan("BF", self.swing), geometry.q_target_rad
 
     def _arrival(self, rng: np.random.Generator) -> np.ndarray:
         """A pinned state with the swing groove near the target bar, moving as drawn."""
@@ -222,6 +228,21 @@ class BFSwing:
     def swing_groove(self, q: np.ndarray) -> np.ndarray:
         """p: the swing hook's groove (y, z) relative to the support bar, m."""
         return self.pinned.frame_position(self.swing.value, q)
+
+    def catch(self, rest_s: float = REST_S, sign: float | None = None) -> None:
+        """The paper's front catch (idle, then the push into the bar), then ``rest_s`` at
+        zero torque; ``sign``: the motor sign of the support (default: this swing's)."""
+        backend = self.backend
+        sign = self._sign if sign is None else sign
+        period_s = backend.control_period_s
+        for duration_s, torque_nm in (
+            (CATCH_IDLE_S, 0.0),
+            (CATCH_S, CATCH_TORQUE_NM),
+            (rest_s, 0.0),
+        ):
+            for _ in range(round(duration_s / period_s)):
+                backend.apply(sign * torque_nm)
+                backend.step()
 
     def step(self, u_nm: float) -> None:
         """Apply the pinned-model elbow torque ``u_nm`` for one control period."""
