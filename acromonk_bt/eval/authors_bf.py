@@ -216,7 +216,7 @@ def fly_authors_bf(
                 truth = backend.ground_truth()
                 swing_seated = truth.seated_bar[Support.HOOK_2] == SUPPORT_BAR + 1
                 support_seated = truth.seated_bar[Support.HOOK_1] == SUPPORT_BAR
-                support_holds = support_seated or SUPPORT_BAR in truth.touching_bars[Support.HOOK_1]
+                support_holds = truth.holds(Support.HOOK_1, SUPPORT_BAR)
                 start = tuple(x0.tolist())
                 results.append(
                     Landing(

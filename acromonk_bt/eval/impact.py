@@ -151,7 +151,7 @@ def _seat_yz(backend: SimBackend) -> np.ndarray:
 
 
 def _old_holds(truth: GroundTruth) -> bool:
-    return truth.seated_bar[OLD] == OLD_BAR or OLD_BAR in truth.touching_bars[OLD]
+    return truth.holds(OLD, OLD_BAR)
 
 
 class ImpactBench:

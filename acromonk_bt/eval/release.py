@@ -102,7 +102,7 @@ def release_state(
         estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
-        on_bar = truth.seated_bar[hook] == 1 or 1 in truth.touching_bars[hook]
+        on_bar = truth.holds(hook, 1)
         if not result.success or not on_bar:
             problem = result.message if not result.success else "the support hook is off its bar"
             raise UsageError(

@@ -87,6 +87,12 @@ class GroundTruth:
     groove_yz_m: dict[Support, np.ndarray]
     torque_nm: float
 
+    def holds(self, hook: Support, bar: int) -> bool:
+        """``hook`` still holds ``bar``: seated on it, or touching it (on a lip of its
+        groove after a kick or a catch): the support rule of the release, impact and
+        authors' plan benches."""
+        return self.seated_bar[hook] == bar or bar in self.touching_bars[hook]
+
 
 class SimBackend:
     """The robot on a ladder in MuJoCo, driven at the control rate; deterministic per seed.
