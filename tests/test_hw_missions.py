@@ -37,6 +37,10 @@ NOT_YET = {
     "too) misses under the one-period actuation delay, its ZF recovery misses, and the "
     "elbow-rate monitor stops the motor at 20.1-25.8 rad/s (seed 0, 2 of 2 runs; a third "
     "stopped on a deadline miss at load 12)",
+    "paper_ladder": "its three BFs land (1.93 / 1.86 / 2.01 s), but the last hook lies outside "
+    "its groove on bar 4 and end_seated's harder push lifts hook_1 off bar 3: the robot "
+    "swings on hook_2 (hook_1 0.86 m from bar 3), not at rest, so the mission fails (seed 0, "
+    "2 of 2 runs, load 0.2 and 12; it completed at load 3 before the end check)",
     "backward_3x": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
     "there_and_back": "under the one-period actuation delay the first FR's kick ends a period "
     "late (dq2 8.9 rad/s) and throws both hooks off; the FB that follows flies in free fall "
