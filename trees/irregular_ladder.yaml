@@ -14,7 +14,7 @@ version: 1
 name: irregular_ladder
 description: Four forward brachiations on gaps of 0.25-0.45 m, per-gap plans, recovery.
 include: [lib/brachiation.yaml]
-params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 1.0, gap_plan_pace: fast}
 ladder: {bars_m: [0.0, 0.25, 0.60, 1.05, 1.50, 1.95]}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
