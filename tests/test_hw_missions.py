@@ -31,12 +31,6 @@ MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 # Measured not to complete on the virtual robot (seeds 0-2, configs/README.md): strict, so
 # that the day they do, this list is shortened.
 NOT_YET = {
-    "irregular_ladder": "its third forward swing goes unstable after the release under the "
-    "one-period actuation delay (0/3; it fails so in the delayed simulation too)",
-    "range_ladder": "its second BF (0.45 -> 0.45 m, hook_2, the plan irregular_ladder flies "
-    "too) misses under the one-period actuation delay, its ZF recovery misses, and the "
-    "elbow-rate monitor stops the motor at 20.1-25.8 rad/s (seed 0, 2 of 2 runs; a third "
-    "stopped on a deadline miss at load 12)",
     "paper_ladder": "its three BFs land (1.93 / 1.86 / 2.01 s), but the last hook lies outside "
     "its groove on bar 4 and end_seated's harder push lifts hook_1 off bar 3: the robot "
     "swings on hook_2 (hook_1 0.86 m from bar 3), not at rest, so the mission fails (seed 0, "
