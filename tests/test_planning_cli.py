@@ -122,7 +122,9 @@ def test_trajopt_all_knows_every_shipped_ladder_mission():
     reason="BF 0.45 -> 0.30 m hook_1 (paper_ladder) converged only from hook_2's plan of the "
     "same gaps made from the 1.93 s BF plans; from the energy-weighted 1.87 s plans its "
     "three guesses hit IPOPT's iteration limit (T 1.960 / 2.141 / 4.853 s), measured with "
-    "`acromonk trajopt BF --ladder trees/paper_ladder.yaml --fast` on 8119f4e",
+    "`acromonk trajopt BF --ladder trees/paper_ladder.yaml --fast` on 8119f4e; and the "
+    "missions with gap_plan_pace: fast (irregular_ladder, range_ladder) ship straight-line "
+    "ZF per-gap plans, which all would re-make from the 0.34 m ZF plans instead (unmeasured)",
 )
 def test_trajopt_all_writes_every_shipped_plan(tmp_path: Path, capsys):
     """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
