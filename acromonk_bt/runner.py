@@ -157,6 +157,7 @@ class RunResult:
     duration_s: float
     ticks: int
     swing_metrics: list[Metrics] = field(default_factory=list)
+    catches: list[keys.CatchRecord] = field(default_factory=list)
     totals: Metrics | None = None
     stop: BackendStop | None = None  # set when the backend stopped the motor by itself
 
@@ -184,6 +185,30 @@ class RunResult:
                 }
                 for record, metrics in zip(self.swings, self.swing_metrics, strict=True)
             ],
+            "catches": [self._catch_report(record) for record in self.catches],
+        }
+
+    def _catch_report(self, record: keys.CatchRecord) -> dict:
+        """A catch's seat phase: seated or not, its pushes, its time and its elbow work (the
+        ticks from the end of the paper's push to the end of the catch, and of the pushes)."""
+        n = self.log.n
+        time_s = self.log.time_s[:n]
+        end_s = record.end_time_s if math.isfinite(record.end_time_s) else math.inf
+
+        def energy_j(spans: list[tuple[float, float]]) -> float:
+            mask = np.zeros(n, dtype=bool)
+            for a_s, b_s in spans:
+                mask |= (time_s >= a_s) & (time_s < b_s)
+            return self.log.metrics(mask).energy_j if mask.any() else 0.0
+
+        return {
+            "kind": record.kind,
+            "seated": record.seated,
+            "pushes": len(record.pushes),
+            "seat_s": min(end_s, float(time_s[-1]) if n else 0.0) - record.seat_start_s,
+            "push_s": sum(b_s - a_s for a_s, b_s in record.pushes),
+            "seat_energy_j": energy_j([(record.seat_start_s, end_s)]),
+            "push_energy_j": energy_j(record.pushes),
         }
 
 
@@ -278,6 +303,7 @@ class Runner:
         self.bb.set(keys.START_BAR, start.support_bar)
         self.bb.set(keys.RECOVERIES, 0)
         self.bb.set(keys.SWINGS, [])
+        self.bb.set(keys.CATCHES, [])
         self.bb.set(keys.ACTIVE_SWING, -1)
         self._clear_command()
 
@@ -398,5 +424,6 @@ class Runner:
             stop=stop,
         )
         result.swing_metrics = [log_.metrics(log_.swing == i) for i in range(len(swings))]
+        result.catches = list(self.bb.get(keys.CATCHES) or [])
         result.totals = log_.metrics()
         return result

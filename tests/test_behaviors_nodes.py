@@ -47,6 +47,7 @@ def world():
     bb.set(keys.SUPPORT, Support.HOOK_1)
     bb.set(keys.BAR, 1)
     bb.set(keys.SWINGS, [])
+    bb.set(keys.CATCHES, [])
     bb.set(keys.ACTIVE_SWING, -1)
     bb.set(keys.RECOVERIES, 0)
     bb.set(keys.TORQUE_NM, 0.0)
@@ -143,15 +144,96 @@ def test_release_fr_kick_lasts_at_most_kick_s(world):
     assert _status == Status.FAILURE  # never turned back: the hook is still on the bar
 
 
+def _catch(model, world, kind: str, groove_off_yz=(0.0, 0.0), **params) -> Catch:
+    """A catch set up on the 0.34 m ladder, hook_1 supporting on bar 1, the swing hook's
+    groove ``groove_off_yz`` from the bar the catch seats it on (FC: bar 2, BC: bar 0)."""
+    node = Catch(kind, kind, **params)
+    node.setup(model=model, ladder=Ladder.uniform(4, 0.34))
+    _place_swing_hook(model, world, node.bar_step, groove_off_yz)
+    return node
+
+
+def _place_swing_hook(model, world, bar_step: int, groove_off_yz) -> None:
+    bar_yz = np.array([0.34 * bar_step, 0.0])
+    q = model.pinned(Support.HOOK_1).inverse_kinematics(bar_yz + np.asarray(groove_off_yz))
+    world.set(keys.X, np.concatenate([q, [0.0, 0.0]]))
+
+
 @pytest.mark.parametrize(("kind", "sign"), [("FC", -1.0), ("BC", 1.0)])
-def test_catch_idles_0_1_s_then_pushes_0_8_nm_for_0_1_s(world, kind, sign):
-    status, torques, times = run_until_done(Catch(kind, kind), world)
+def test_catch_idles_0_1_s_then_pushes_0_8_nm_for_0_1_s(world, model, kind, sign):
+    """The paper's catch; a hook seated during the push ends it there, with no seat push."""
+    status, torques, times = run_until_done(_catch(model, world, kind), world)
     assert status == Status.SUCCESS
     pushing = [t for u, t in zip(torques, times, strict=True) if u != 0.0]
     assert all(u in (0.0, sign * 0.8) for u in torques)
     assert pushing[0] == pytest.approx(0.1, abs=1.5 * PERIOD_S)
     assert pushing[-1] - pushing[0] == pytest.approx(0.1, abs=1.5 * PERIOD_S)
     assert times[-1] == pytest.approx(0.2, abs=1.5 * PERIOD_S)
+    (record,) = world.get(keys.CATCHES)
+    assert record.seated and record.pushes == [] and record.kind == kind
+    assert record.seat_start_s == pytest.approx(0.2, abs=1.5 * PERIOD_S)
+
+
+@pytest.mark.parametrize(("kind", "sign"), [("FC", -1.0), ("BC", 1.0)])
+def test_a_catch_whose_hook_stays_out_of_its_groove_pushes_then_fails_saying_where(
+    world, model, kind, sign
+):
+    """paper_ladder's last landing on the virtual robot: the groove 17 mm above the bar's
+    centre, 3 mm behind (the delayed scene's ground truth), the hook on top of the bar. The
+    seat phase watches settle_s at zero torque, pushes seat_torque_nm for seat_push_s in the
+    catch's direction, seat_pushes times, then fails and says how far the hook is."""
+    node = _catch(model, world, kind, (-0.003, 0.017))
+    status, torques, times = run_until_done(node, world)
+    assert status == Status.FAILURE
+    seat_u = node.seat_torque_nm  # signed: the catch's direction
+    assert seat_u == sign * abs(seat_u)
+    assert all(u in (0.0, sign * 0.8, seat_u) for u in torques)
+    pushes = [t for u, t in zip(torques, times, strict=True) if u == seat_u]
+    assert len(pushes) == pytest.approx(node.seat_pushes * node.seat_push_s / PERIOD_S, abs=3)
+    # the paper's catch, then (settle, push) per push, then the last settle
+    expected_s = 0.2 + node.seat_pushes * (node.settle_s + node.seat_push_s) + node.settle_s
+    assert times[-1] == pytest.approx(expected_s, abs=(3 + 2 * node.seat_pushes) * PERIOD_S)
+    assert f"after {node.seat_pushes} seat pushes" in node.feedback_message
+    assert "0.017 m from its seat on bar" in node.feedback_message
+    assert "hook_1 on bar 1" in node.feedback_message  # where the robot is (_where)
+    (record,) = world.get(keys.CATCHES)
+    assert not record.seated and len(record.pushes) == node.seat_pushes
+    assert world.get(keys.TORQUE_NM) == 0.0
+
+
+def test_a_seat_push_ends_as_soon_as_the_hook_is_in(world, model):
+    """Held on, a push that has seated the hook can lift the other one off its bar
+    (paper_ladder, the delayed scene: 1.5 N m for 0.3 s): it ends on the tick the estimate
+    shows the hook in its groove, and the catch then judges it at zero torque."""
+    node = _catch(model, world, "FC", (-0.003, 0.017))
+    pushed = 0
+    for _ in range(600):
+        status = tick(node, world)
+        if world.get(keys.TORQUE_NM) == node.seat_torque_nm:
+            pushed += 1
+            if pushed == 3:  # the third tick of the push drops it in
+                _place_swing_hook(model, world, node.bar_step, (0.0, 0.0))
+        if status != Status.RUNNING:
+            break
+    assert status == Status.SUCCESS, node.feedback_message
+    (record,) = world.get(keys.CATCHES)
+    assert record.seated and len(record.pushes) == 1
+    (push,) = record.pushes
+    assert push[1] - push[0] == pytest.approx(3 * PERIOD_S, abs=1.5 * PERIOD_S)
+    assert "after 1 seat pushes" in node.feedback_message
+
+
+def test_a_catch_on_the_bar_behind_judges_the_back_hook(world, model):
+    """bar: behind (FC's direction re-seating the back hook, forward_brachiation_flow): the
+    seat test is on the bar behind; the bar ahead is far from that hook."""
+    node = _catch(model, world, "FC", bar="behind", idle_s=0.0, duration_s=0.1)
+    assert node.bar_step == -1
+    status, _torques, _times = run_until_done(node, world)
+    assert status == Status.SUCCESS, node.feedback_message
+    world.set(keys.CATCHES, [])
+    node = _catch(model, world, "FC")
+    _place_swing_hook(model, world, -1, (0.0, 0.0))  # the hook on the bar behind instead
+    assert run_until_done(node, world)[0] == Status.FAILURE
 
 
 def test_preempted_node_leaves_zero_torque(world):

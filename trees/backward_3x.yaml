@@ -29,4 +29,4 @@ root:
               recovery_controller: $recovery_controller
               pause_s: $pause_s
       - check: {key: /mission/bar, op: "==", value: 1}
-      - end_seated: {point: F, push: FC}
+      - end_seated: {point: F}

@@ -25,7 +25,7 @@ include: [lib/brachiation.yaml]
 # The RL policy (--controller rl) flies its swings on its own clock and its landings still
 # need the rest before BR: 5 of 10 seeds without pause and re-seat, 10 of 10 with
 # pause_s: 1.0, reseat_s: 0.5 (docs/rl.md).
-params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0, reseat_s: 0.0}
+params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 240
@@ -41,6 +41,5 @@ root:
               controller: $controller
               recovery_controller: $recovery_controller
               pause_s: $pause_s
-              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 6}
       - end_seated: {point: B}

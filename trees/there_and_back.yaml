@@ -11,8 +11,9 @@ description: Three forward, three backward, two forward brachiations, with recov
 include: [lib/brachiation.yaml]
 # controller: tvlqr, for both directions (backward_3x: tvlqr 10/10 seeds, pd 9/10;
 # forward_5x: both 10/10). pause_s: 1 s at rest before each release, as forward_5x and
-# backward_3x (the plans start at the release from rest). reseat_s: as forward_5x.
-params: {controller: tvlqr, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
+# backward_3x (the plans start at the release from rest). No re-seat step: the catch
+# seats its hook (its seat phase, docs/trees.md).
+params: {controller: tvlqr, recovery_controller: tvlqr, pause_s: 1.0}
 ladder: {n_bars: 5, spacing_m: 0.34}
 start: {fixed_point: B, support_bar: 1, support: hook_1}
 max_time_s: 360
@@ -29,7 +30,6 @@ root:
               controller: $controller
               recovery_controller: $recovery_controller
               pause_s: $pause_s
-              reseat_s: $reseat_s
       - repeat:
           name: 3 backward
           num_success: 3
@@ -46,6 +46,5 @@ root:
               controller: $controller
               recovery_controller: $recovery_controller
               pause_s: $pause_s
-              reseat_s: $reseat_s
       - check: {key: /mission/bar, op: "==", value: 3}
       - end_seated: {point: B}

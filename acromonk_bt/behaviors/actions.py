@@ -18,6 +18,13 @@ from py_trees.common import Access, Status
 
 from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
+from acromonk_bt.behaviors.conditions import (
+    NEIGHBOUR_BARS,
+    SEAT_TOLERANCE_M,
+    SEAT_WINDOW_S,
+    LadderNode,
+    SeatWindow,
+)
 from acromonk_bt.behaviors.controllers import make_controller
 from acromonk_bt.behaviors.params import ANGLE, DURATION, PAUSE, RATE, Param
 from acromonk_bt.behaviors.validation import NodeCheck, check_swing
@@ -33,6 +40,13 @@ from acromonk_bt.trajectory import Trajectory
 log = logging.getLogger(__name__)
 
 SWINGS = ("ZB", "ZF", "BF", "FB")
+# The catch's seat phase (Catch): how long a hook the push held out of its groove gets to
+# drop in at zero torque, and the push that seats one that does not (measured: see
+# docs/trees.md, "The catch's seat phase").
+SETTLE_S = 0.2
+SEAT_TORQUE_NM = 1.5
+SEAT_PUSH_S = 0.1
+SEAT_PUSHES = 3
 
 
 @dataclass(frozen=True)
@@ -461,18 +475,37 @@ class Swing(AcromonkBehaviour):
 
 
 CATCH_SIGNS = {"FC": -1.0, "BC": 1.0}
+CATCH_BARS = {"FC": "ahead", "BC": "behind"}
 
 
-class Catch(AcromonkBehaviour):
-    """Idle ``idle_s`` for the hook to reach the bar, then push it into the groove.
+class Catch(LadderNode):
+    """The paper's catch, then a seat phase: SUCCESS only once the hook is seated on its bar.
 
-    FC (front bar) pushes with ``-torque_nm``, BC (back bar, the mirror image) with
-    ``+torque_nm``, for ``duration_s`` (paper: 0.1 s idle, 0.8 N m for 0.1 s).
+    The paper's catch idles ``idle_s`` for the hook to reach the bar, then pushes it into
+    the groove: FC (front bar) with ``-torque_nm``, BC (back bar, the mirror image) with
+    ``+torque_nm``, for ``duration_s`` (0.1 s idle, 0.8 N m for 0.1 s).
+
+    The seat phase judges, from the estimated state and the kinematics, the swing hook's
+    mean offset from its bar over the last ``seat_window_s`` (``at_fixed_point``'s seat
+    test): the estimate pins the support hook's groove on its bar's centre, so either hook
+    out of its groove shows as that offset. Within ``seat_tolerance_m`` at the end of the
+    paper's push, or at zero torque within ``settle_s`` after it (a hook the push held out
+    of its groove drops in): SUCCESS. Else it pushes in the catch's direction at
+    ``seat_torque_nm`` until the hook is seen in its groove (one tick's offset within the
+    tolerance: held on, the push can lift the other hook off its bar) or for at most
+    ``seat_push_s``, and watches for ``settle_s`` again, up to ``seat_pushes`` times; then
+    FAILURE, saying where the hook is. ``bar`` names the bar
+    the hook is seated on when it is not the catch's own (FC: ahead, BC: behind), as when
+    FC's direction re-seats the back hook. Each seat phase is a ``CatchRecord`` on
+    ``/catch/records`` (the run report's ``catches``).
     """
 
     DOC: ClassVar[str] = (
-        "Idle idle_s, then push the hook into the groove with torque_nm for duration_s "
-        "(FC: negative, BC: positive)."
+        "Idle idle_s, push the hook into the groove with torque_nm for duration_s (FC: "
+        "negative, BC: positive); then, until the hook is seated on its bar (estimated "
+        "state, at_fixed_point's seat test), watch settle_s at zero torque and push "
+        "seat_torque_nm until it is in (at most seat_push_s), up to seat_pushes times; "
+        "FAILURE if it is not."
     )
     PARAMETERS: ClassVar[tuple[Param, ...]] = (
         Param("kind", "string", "FC or BC", choices=("FC", "BC")),
@@ -486,6 +519,41 @@ class Catch(AcromonkBehaviour):
             torque=True,
         ),
         Param("duration_s", "number", "push duration, s", 0.1, **PAUSE),
+        Param(
+            "bar",
+            "string",
+            "the bar the hook is seated on (default: FC ahead, BC behind)",
+            None,
+            tuple(NEIGHBOUR_BARS),
+            nullable=True,
+        ),
+        Param(
+            "seat_tolerance_m",
+            "number",
+            "seated: the hook's mean offset from its bar at most, m",
+            SEAT_TOLERANCE_M,
+            minimum=0.0,
+            maximum=0.1,
+        ),
+        Param(
+            "seat_window_s",
+            "number",
+            "the seat test's mean over the last, s",
+            SEAT_WINDOW_S,
+            exclusive_minimum=0.0,
+            maximum=1.0,
+        ),
+        Param("settle_s", "number", "zero torque for the hook to drop in, s", SETTLE_S, **PAUSE),
+        Param(
+            "seat_torque_nm",
+            "number",
+            "seat push magnitude, N m, in the catch's direction",
+            SEAT_TORQUE_NM,
+            minimum=0.0,
+            torque=True,
+        ),
+        Param("seat_push_s", "number", "seat push's longest duration, s", SEAT_PUSH_S, **PAUSE),
+        Param("seat_pushes", "integer", "seat pushes at most", SEAT_PUSHES, minimum=0, maximum=10),
     )
     commands_elbow = True
 
@@ -500,23 +568,110 @@ class Catch(AcromonkBehaviour):
         idle_s: float = 0.1,
         torque_nm: float = 0.8,
         duration_s: float = 0.1,
+        bar: str | None = None,
+        seat_tolerance_m: float = SEAT_TOLERANCE_M,
+        seat_window_s: float = SEAT_WINDOW_S,
+        settle_s: float = SETTLE_S,
+        seat_torque_nm: float = SEAT_TORQUE_NM,
+        seat_push_s: float = SEAT_PUSH_S,
+        seat_pushes: int = SEAT_PUSHES,
     ) -> None:
         super().__init__(name)
         self.kind = kind
         self.idle_s = idle_s
-        self.torque_nm = CATCH_SIGNS[kind] * abs(torque_nm)
+        self.sign = CATCH_SIGNS[kind]
+        self.torque_nm = self.sign * abs(torque_nm)
         self.duration_s = duration_s
+        self.bar_step = NEIGHBOUR_BARS[bar or CATCH_BARS[kind]]
+        self.seat_tolerance_m = seat_tolerance_m
+        self.settle_s = settle_s
+        self.seat_torque_nm = self.sign * abs(seat_torque_nm)
+        self.seat_push_s = seat_push_s
+        self.seat_pushes = seat_pushes
+        self.bb.register_key(key=keys.CATCHES, access=Access.WRITE)
+        self._window = SeatWindow(seat_window_s)
         self._t0_s = 0.0
+        self._bar = 0
+        self._watch_since_s = math.nan  # the current zero-torque watch began
+        self._push_since_s = math.nan  # the current seat push began (NaN: not pushing)
+        self._record: keys.CatchRecord | None = None
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
+        self._bar = self.bb.get(keys.BAR)
+        self._window.clear()
+        self._watch_since_s = self._push_since_s = math.nan
+        self._record = None
+
+    def _begin_seat_phase(self, now_s: float) -> keys.CatchRecord:
+        record = keys.CatchRecord(kind=self.kind, seat_start_s=now_s)
+        records: list[keys.CatchRecord] = self.bb.get(keys.CATCHES)
+        records.append(record)
+        self._record = record
+        self._watch_since_s = now_s
+        return record
 
     def update(self) -> Status:
-        elapsed_s = self._time_s() - self._t0_s
-        if elapsed_s >= self.idle_s + self.duration_s:
+        now_s = self._time_s()
+        elapsed_s = now_s - self._t0_s
+        if elapsed_s < self.idle_s:
+            self._command(0.0)
+            return Status.RUNNING
+        x, support, bar = self._x(), self._support(), self._bar
+        target = bar + self.bar_step
+        offset_yz = self._hook_offset_yz(support, x, bar, target)
+        if offset_yz is None or not np.all(np.isfinite(x)):
+            self.feedback_message = (
+                f"no bar {target}" if offset_yz is None else "no valid state estimate"
+            )
+            return Status.FAILURE
+        if elapsed_s < self.idle_s + self.duration_s:  # the paper's push: the first window
+            self._window.add(now_s, offset_yz)
+            self._command(self.torque_nm)
+            return Status.RUNNING
+        record = self._record or self._begin_seat_phase(now_s)
+        if not math.isnan(self._push_since_s):
+            # a push ends as soon as the hook is in (held on, it can lift the other hook
+            # off its bar), or after seat_push_s
+            in_groove = float(np.linalg.norm(offset_yz)) <= self.seat_tolerance_m
+            if now_s - self._push_since_s < self.seat_push_s and not in_groove:
+                self._command(self.seat_torque_nm)
+                return Status.RUNNING
+            record.pushes.append((self._push_since_s, now_s))
+            self._push_since_s = math.nan
+            self._window.clear()  # judged at zero torque: the push may hold it out
+            self._watch_since_s = now_s
+        dist_m = self._window.add(now_s, offset_yz)
+        hook = f"{support.other.value} {dist_m:.3f} m from its seat on bar {target}"
+        if self._window.full(now_s) and dist_m <= self.seat_tolerance_m:
+            record.seated = True
+            self.feedback_message = f"seated: {hook} after {len(record.pushes)} seat pushes"
             return Status.SUCCESS
-        self._command(0.0 if elapsed_s < self.idle_s else self.torque_nm)
-        return Status.RUNNING
+        if now_s - self._watch_since_s < self.settle_s:
+            self.feedback_message = f"{hook}, watching"
+            self._command(0.0)
+            return Status.RUNNING
+        if len(record.pushes) < self.seat_pushes:
+            self._push_since_s = now_s
+            self.feedback_message = f"{hook}, pushing it home"
+            self._command(self.seat_torque_nm)
+            return Status.RUNNING
+        self.feedback_message = (
+            f"hook not seated after {len(record.pushes)} seat pushes of "
+            f"{abs(self.seat_torque_nm):g} N m: {hook} (mean over the last "
+            f"{self._window.window_s:g} s; seated needs <= {self.seat_tolerance_m:g} m; "
+            f"{self._where(support, x, bar)})"
+        )
+        return Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        super().terminate(new_status)
+        record = self._record
+        if record is not None and math.isnan(record.end_time_s):
+            if not math.isnan(self._push_since_s):  # preempted mid-push
+                record.pushes.append((self._push_since_s, self._time_s()))
+            record.end_time_s = self._time_s()
+            self._record = None
 
 
 class Idle(AcromonkBehaviour):

@@ -27,6 +27,11 @@ NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
 # from the EKF: 0.01 rad off); wait_settled's 0.3 rad/s leaves a swing of ~0.06 rad.
 HANG_TOLERANCE_RAD = 0.35
 _MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
+# Both hooks in their grooves, from the estimate (docs/trees.md, "The mission's end"): seated
+# 0-1 mm at rest in the scene, 4.8 mm with a back hook resting 4.6 mm from its seat; out of
+# the groove 9-19 mm.
+SEAT_TOLERANCE_M = 0.007
+SEAT_WINDOW_S = 0.1  # the seat test's mean: long enough that sensor noise does not decide it
 
 
 def hang_angle_rad(pivot_yz: np.ndarray, com_yz: np.ndarray) -> float:
@@ -36,8 +41,38 @@ def hang_angle_rad(pivot_yz: np.ndarray, com_yz: np.ndarray) -> float:
     return math.atan2(float(d[0]), -float(d[1]))
 
 
-class _LadderCondition(AcromonkBehaviour):
-    """A condition on the estimated configuration against the ladder's bars.
+class SeatWindow:
+    """The swing hook's mean offset from its bar over the last ``window_s``: the seat test
+    of ``at_fixed_point``'s hold and of the catch's seat phase. The mean of the offset
+    *vector*: the mean of its length would grow with the sensor noise."""
+
+    def __init__(self, window_s: float) -> None:
+        self.window_s = window_s
+        self.since_s = math.nan
+        self._samples: deque[tuple[float, np.ndarray]] = deque()
+
+    def clear(self) -> None:
+        self.since_s = math.nan
+        self._samples.clear()
+
+    def add(self, now_s: float, offset_yz: np.ndarray) -> float:
+        """Add this tick's offset; the length of the mean offset over the window, m."""
+        if math.isnan(self.since_s):
+            self.since_s = now_s
+        samples = self._samples
+        samples.append((now_s, offset_yz))
+        while now_s - samples[0][0] > self.window_s:
+            samples.popleft()
+        return float(np.linalg.norm(np.mean([o for _, o in samples], axis=0)))
+
+    def full(self, now_s: float) -> bool:
+        """The window has been filled since the last ``clear`` (to a microsecond: ticks a
+        window apart differ by its length up to rounding)."""
+        return now_s - self.since_s >= self.window_s - 1e-6
+
+
+class LadderNode(AcromonkBehaviour):
+    """A node that judges the estimated configuration against the ladder's bars.
 
     The estimate's pinned coordinates put the support hook on its bar's centre; with it the
     forward kinematics give where the swing hook and the centre of mass are (``_pose``).
@@ -81,8 +116,21 @@ class _LadderCondition(AcromonkBehaviour):
         offset_yz = self._hook_offset_yz(support, x, bar, other)
         return math.inf if offset_yz is None else float(np.linalg.norm(offset_yz))
 
+    def _where(self, support: Support, x: np.ndarray, bar: int) -> str:
+        """Where the estimate puts the robot, in words."""
+        swing = support.other.value
+        near = [
+            f"{self._hook_distance_m(support, x, bar, other):.3f} m from bar {other}"
+            for other in (bar - 1, bar + 1)
+            if self._bar_offset_yz(bar, other) is not None
+        ]
+        return (
+            f"{support.value} on bar {bar}, {swing} {' and '.join(near) or 'alone'}, "
+            f"q2 = {x[1]:.2f} rad"
+        )
 
-class AtFixedPoint(_LadderCondition):
+
+class AtFixedPoint(LadderNode):
     """SUCCESS when the robot is at fixed point Z, B or F, else FAILURE.
 
     B / F: the swing hook (by forward kinematics of the estimated state) is within
@@ -135,41 +183,19 @@ class AtFixedPoint(_LadderCondition):
         self.elbow_tolerance_rad = elbow_tolerance_rad
         self.hold_s = hold_s
         self.within_s = max(within_s, hold_s)
-        self._since_s = math.nan
-        self._window: deque[tuple[float, np.ndarray]] = deque()
+        self._window = SeatWindow(hold_s)
 
     def initialise(self) -> None:
-        self._since_s = math.nan
         self._window.clear()
 
     def _held_distance_m(self, offset_yz: np.ndarray) -> tuple[float, bool]:
-        """The norm of the hook's mean offset over the last ``hold_s`` (the mean of the
-        vector: the mean of its norm would grow with the sensor noise), and whether to keep
+        """The length of the hook's mean offset over the last ``hold_s``, and whether to keep
         watching: the window is not full, or the distance is out of tolerance before
         ``within_s``."""
         now_s, window = self._time_s(), self._window
-        if math.isnan(self._since_s):
-            self._since_s = now_s
-        window.append((now_s, offset_yz))
-        while now_s - window[0][0] > self.hold_s:
-            window.popleft()
-        dist = float(np.linalg.norm(np.mean([o for _, o in window], axis=0)))
-        elapsed_s = now_s - self._since_s
-        return dist, elapsed_s < self.hold_s or (
-            dist > self.tolerance_m and elapsed_s < self.within_s
-        )
-
-    def _where(self, support: Support, x: np.ndarray, bar: int) -> str:
-        """Where the estimate puts the robot, in words."""
-        swing = support.other.value
-        near = [
-            f"{self._hook_distance_m(support, x, bar, other):.3f} m from bar {other}"
-            for other in (bar - 1, bar + 1)
-            if self._bar_offset_yz(bar, other) is not None
-        ]
-        return (
-            f"{support.value} on bar {bar}, {swing} {' and '.join(near) or 'alone'}, "
-            f"q2 = {x[1]:.2f} rad"
+        dist = window.add(now_s, offset_yz)
+        return dist, not window.full(now_s) or (
+            dist > self.tolerance_m and now_s - window.since_s < self.within_s
         )
 
     def update(self) -> Status:
@@ -219,7 +245,7 @@ class AtFixedPoint(_LadderCondition):
         return Status.SUCCESS if ok else Status.FAILURE
 
 
-class SwingHookHolds(_LadderCondition):
+class SwingHookHolds(LadderNode):
     """SUCCESS when the robot hangs from its swing hook on the bar ahead (``bar: ahead``) or
     behind, and the support hook the tree believes in has let go of its bar.
 

@@ -8,7 +8,7 @@ the bookkeeping of where the robot is on the ladder; ``/swing/*`` feeds the metr
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -26,6 +26,7 @@ START_BAR = "/mission/start_bar"  # index of the support bar when the mission st
 RECOVERIES = "/mission/recoveries"  # number of recovery swings started
 SWINGS = "/swing/records"  # list of SwingRecord, one per swing started (bounded by swings)
 ACTIVE_SWING = "/swing/active"  # index into SWINGS of the running swing, -1 when none
+CATCHES = "/catch/records"  # list of CatchRecord, one per catch started (its seat phase)
 
 # The value of X before the first estimate and of DESIRED_X outside swings (read-only).
 NAN_X = np.full(4, math.nan)
@@ -46,6 +47,7 @@ KINDS = {
     RECOVERIES: "integer",
     SWINGS: "list of swing records",
     ACTIVE_SWING: "integer",
+    CATCHES: "list of catch records",
 }
 COMPARABLE_KINDS = ("number", "integer")
 
@@ -81,3 +83,16 @@ class SwingRecord:
     def success(self) -> bool:
         """The swing ran to the end of its plan and its hook then held the target bar."""
         return self.completed and self.caught
+
+
+@dataclass
+class CatchRecord:
+    """One catch's seat phase as the mission saw it (``behaviors.actions.Catch``): it starts
+    when the paper's push ends, and ends when the hook is seated or the catch gives up;
+    ``pushes`` holds each seat push's (start, end) time, s."""
+
+    kind: str
+    seat_start_s: float
+    end_time_s: float = float("nan")
+    seated: bool = False
+    pushes: list[tuple[float, float]] = field(default_factory=list)

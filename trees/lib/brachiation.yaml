@@ -164,85 +164,23 @@ subtrees:
   # A mission's bar count says where the tree believes the robot is, not that it holds
   # there: a last landing can leave its hook resting on the bar outside its groove (seen in
   # the ground truth: it drops off moments later) while the count says done. Every shipped
-  # mission ends with this check instead (docs/trees.md, "The mission's end").
-  # The push home is BC at B (FC at F): the last catch's direction seen from the new
-  # support. Measured on irregular_ladder's last landing (pd, hook_1 on top of bar 5, its
-  # groove 10-11 mm behind and 15 mm above the bar's centre): 1.2 N m for 0.3 s seats it
-  # with hook_2 kept on bar 4 in 7 of seeds 0-9; in the other 3 (1, 4, 6) 1.5 N m seats it
-  # and lifts hook_2 off its bar, and the robot then hangs from bar 5 alone (1.5 N m first
-  # lifts hook_2 in seed 0 too, whose 1.2 N m had kept both).
+  # mission ends with this check instead (docs/trees.md, "The mission's end"). It pushes
+  # nothing: the catch ends only once its hook is seated (its seat phase, actions.Catch),
+  # so here the robot has been seen seated already, and this says it still is.
   end_seated:
     doc: >
-      The mission's end: its last hook seated on its bar. Both hooks seated at point (B or
-      F): the estimated swing hook's mean offset from its bar over the last hold_s within
+      The mission's end: both hooks seated at point (B or F), checked at zero torque from
+      the estimate: the swing hook's mean offset from its bar over the last hold_s within
       tolerance_m (the support hook's groove is the estimate's pivot on its bar, so either
-      hook out of its groove shows here), at zero torque within within_s (a hook that the
-      last push held out of its groove drops in meanwhile). Else the last hook is pushed
-      home (push, push_torque_nm for push_s) and checked again; else pushed at
-      harder_torque_nm, and if that lifted the other hook off its bar, the robot hanging
-      at rest from the last bar alone (Z) ends it too.
-    params:
-      point: B
-      push: BC
-      hold_s: 0.1
-      within_s: 0.5
-      tolerance_m: 0.007
-      push_torque_nm: 1.2
-      harder_torque_nm: 1.5
-      push_s: 0.3
+      hook out of its groove shows here), within within_s. A condition: no push.
+    params: {point: B, hold_s: 0.1, within_s: 0.5, tolerance_m: 0.007}
     root:
-      selector:
-        name: end seated
-        memory: true
-        children:
-          - at_fixed_point:
-              name: both hooks seated?
-              point: $point
-              tolerance_m: $tolerance_m
-              hold_s: $hold_s
-              within_s: $within_s
-          - sequence:
-              name: push the last hook home
-              memory: true
-              children:
-                - catch:
-                    name: push the hook on the last bar
-                    kind: $push
-                    idle_s: 0.0
-                    torque_nm: $push_torque_nm
-                    duration_s: $push_s
-                - at_fixed_point:
-                    name: both hooks seated after the push?
-                    point: $point
-                    tolerance_m: $tolerance_m
-                    hold_s: $hold_s
-                    within_s: $within_s
-          - sequence:
-              name: push it harder
-              memory: true
-              children:
-                - catch:
-                    name: push the hook on the last bar harder
-                    kind: $push
-                    idle_s: 0.0
-                    torque_nm: $harder_torque_nm
-                    duration_s: $push_s
-                - selector:
-                    name: seated after the harder push
-                    memory: true
-                    children:
-                      - at_fixed_point:
-                          name: both hooks seated after the harder push?
-                          point: $point
-                          tolerance_m: $tolerance_m
-                          hold_s: $hold_s
-                          within_s: $within_s
-                      - sequence:
-                          name: the last hook alone holds
-                          memory: true
-                          children:
-                            - wait_settled: {}
-                            - at_fixed_point: {name: hanging from the last bar?, point: Z}
+      at_fixed_point:
+        name: both hooks seated?
+        point: $point
+        tolerance_m: $tolerance_m
+        hold_s: $hold_s
+        within_s: $within_s
 
   # where the bar behind jams the hook (0.22 m: the elbow stalls at +2.5 N m, q2 -2.41 rad)
   # BR is tried once more at +3.0 N m; at the gaps where +2.5 N m lifts it the second try
@@ -286,12 +224,13 @@ subtrees:
   reseat_back_hook:
     doc: >
       Close the elbow (FC at 1.5 N m, no idle) for duration_s: the back hook slides back
-      into its groove.
+      into its groove (the catch's seat phase then checks it there, on the bar behind).
     params: {duration_s: 0.5}
     root:
       catch:
         name: re-seat the back hook
         kind: FC
+        bar: behind
         idle_s: 0.0
         duration_s: $duration_s
         torque_nm: 1.5
@@ -313,7 +252,6 @@ subtrees:
       recovery_controller: tvlqr
       pause_s: 0.0
       gap_plans: ""
-      reseat_s: 0.0
       hold_tolerance_rad: 0.02
     root:
       sequence:
@@ -345,12 +283,11 @@ subtrees:
                       - catch: {kind: FC}
                       - at_fixed_point: {point: F}
                       - switch_support: {to: F}
+                # a landing can pull the old support hook (now the back hook) out of its
+                # groove: it rests beside it, the elbow 0.03 rad short of B's angle, and the
+                # next BR, with nothing to lift, flings the elbow at 8-15 rad/s (docs/rl.md).
+                # FC's seat phase sees either hook out of its groove and pushes it home
                 - recover_forward: {controller: $recovery_controller, gap_plans: $gap_plans}
-          # a landing can pull the old support hook (now the back hook) out of its groove:
-          # it rests beside it, the elbow 0.03 rad short of B's angle, and the next BR, with
-          # nothing to lift, flings the elbow at 8-15 rad/s. Closing the elbow (-1.5 N m for
-          # reseat_s) slides it back in; a seated hook stays seated (docs/rl.md)
-          - reseat_back_hook: {duration_s: $reseat_s}
 
   backward_brachiation:
     doc: >
