@@ -204,6 +204,7 @@ class RunResult:
         return {
             "kind": record.kind,
             "seated": record.seated,
+            "offset_m": None if math.isnan(record.offset_m) else record.offset_m,
             "pushes": len(record.pushes),
             "seat_s": min(end_s, float(time_s[-1]) if n else 0.0) - record.seat_start_s,
             "push_s": sum(b_s - a_s for a_s, b_s in record.pushes),

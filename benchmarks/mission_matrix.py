@@ -43,6 +43,9 @@ COLUMNS = (
     "duration_s",
     "energy_j",
     "max_torque_nm",
+    "seat_pushes",
+    "seat_s",
+    "seat_energy_j",
     "wall_s",
     "message",
 )
@@ -94,6 +97,10 @@ def _one_run(python: str, mission: str, controller: str, seed: int, tmp: Path) -
             "duration_s": f"{totals['duration_s']:.3f}",
             "energy_j": f"{totals['energy_j']:.3f}",
             "max_torque_nm": f"{totals['max_torque_nm']:.3f}",
+            # the catches' seat phases (their pushes, time and elbow work), summed
+            "seat_pushes": sum(c["pushes"] for c in data["catches"]),
+            "seat_s": f"{sum(c['seat_s'] for c in data['catches']):.3f}",
+            "seat_energy_j": f"{sum(c['seat_energy_j'] for c in data['catches']):.3f}",
         }
     else:
         row |= {"success": 0}
@@ -151,16 +158,23 @@ def table(args: argparse.Namespace) -> int:
         with path.open(newline="", encoding="utf-8") as f:
             for r in csv.DictReader(f):
                 cells[(r["mission"], r["controller"], r["mujoco"])].append(r)
-    print("| mission | controller | mujoco | success | mean duration s | mean energy J | bars |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| mission | controller | mujoco | success | mean duration s | mean energy J | bars "
+        "| seat pushes (runs with one) | mean seat s | mean seat energy J |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
     order = {m: i for i, m in enumerate(MISSIONS)}
     for key in sorted(cells, key=lambda k: (order.get(k[0], 99), k[0], k[1], k[2])):
         rows = cells[key]
         wins = [r for r in rows if r["success"] == "1"]
         bars = sorted({r["bars_advanced"] for r in rows if r["bars_advanced"]})
+        seat = [r for r in rows if r.get("seat_s")]  # rows from before the seat phase: none
+        pushes = [int(r["seat_pushes"]) for r in seat]
         print(
             f"| {key[0]} | {key[1]} | {key[2]} | {len(wins)}/{len(rows)} | "
-            f"{_mean(wins, 'duration_s'):.2f} | {_mean(wins, 'energy_j'):.2f} | {', '.join(bars)} |"
+            f"{_mean(wins, 'duration_s'):.2f} | {_mean(wins, 'energy_j'):.2f} | {', '.join(bars)} "
+            f"| {sum(pushes)} ({sum(n > 0 for n in pushes)}) | {_mean(seat, 'seat_s'):.3f} "
+            f"| {_mean(seat, 'seat_energy_j'):.3f} |"
         )
     runs: dict[tuple[str, str, str], dict[str, tuple]] = defaultdict(dict)
     outcome = ("success", "bars_advanced", "recoveries", "duration_s", "energy_j", "max_torque_nm")

@@ -393,7 +393,7 @@ def test_a_forward_then_a_backward_brachiation_pass_the_turn(tmp_path):
         "start: {fixed_point: B, support_bar: 1, support: hook_1}\n"
         "max_time_s: 60\n"
         "root:\n  sequence:\n    memory: true\n    children:\n"
-        "      - forward_brachiation: {controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}\n"
+        "      - forward_brachiation: {controller: tvlqr, pause_s: 1.0}\n"
         "      - backward_brachiation: {controller: tvlqr, pause_s: 1.0}\n",
     )
     result, truth = fly_as_run(mission)

@@ -641,7 +641,7 @@ class Catch(LadderNode):
             self._push_since_s = math.nan
             self._window.clear()  # judged at zero torque: the push may hold it out
             self._watch_since_s = now_s
-        dist_m = self._window.add(now_s, offset_yz)
+        dist_m = record.offset_m = self._window.add(now_s, offset_yz)
         hook = f"{support.other.value} {dist_m:.3f} m from its seat on bar {target}"
         if self._window.full(now_s) and dist_m <= self.seat_tolerance_m:
             record.seated = True

@@ -27,10 +27,10 @@ NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
 # from the EKF: 0.01 rad off); wait_settled's 0.3 rad/s leaves a swing of ~0.06 rad.
 HANG_TOLERANCE_RAD = 0.35
 _MAX_TICK_GAP_S = 0.05  # a longer gap between ticks restarts the calm count
-# Both hooks in their grooves, from the estimate (docs/trees.md, "The mission's end"): seated
-# 0-1 mm at rest in the scene, 4.8 mm with a back hook resting 4.6 mm from its seat; out of
-# the groove 9-19 mm.
-SEAT_TOLERANCE_M = 0.007
+# Both hooks in their grooves, from the estimate (the catch's seat test; docs/trees.md, "The
+# catch's seat phase"): seated 0-1 mm in the scene and on the virtual robot; a hook resting
+# on its bar beside its groove 4.6-5.4 mm, on top of it 17-19 mm.
+SEAT_TOLERANCE_M = 0.003
 SEAT_WINDOW_S = 0.1  # the seat test's mean: long enough that sensor noise does not decide it
 
 

@@ -89,10 +89,12 @@ class SwingRecord:
 class CatchRecord:
     """One catch's seat phase as the mission saw it (``behaviors.actions.Catch``): it starts
     when the paper's push ends, and ends when the hook is seated or the catch gives up;
-    ``pushes`` holds each seat push's (start, end) time, s."""
+    ``offset_m`` is the seat test's last mean offset, ``pushes`` each seat push's (start,
+    end) time, s."""
 
     kind: str
     seat_start_s: float
     end_time_s: float = float("nan")
     seated: bool = False
+    offset_m: float = float("nan")
     pushes: list[tuple[float, float]] = field(default_factory=list)
