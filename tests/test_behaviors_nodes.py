@@ -201,6 +201,21 @@ def test_a_catch_whose_hook_stays_out_of_its_groove_pushes_then_fails_saying_whe
     assert world.get(keys.TORQUE_NM) == 0.0
 
 
+def test_a_catch_that_missed_its_bar_fails_after_the_watch_without_pushing(world, model):
+    """A hook 0.2 m from its bar (a missed landing) is not on its bar: no seat push (on the
+    robot it would only swing the arm), FAILURE once the watch is over, saying so."""
+    node = _catch(model, world, "FC", (0.0, -0.2))
+    status, torques, times = run_until_done(node, world)
+    assert status == Status.FAILURE
+    assert all(u in (0.0, -0.8) for u in torques)  # the paper's push only
+    assert times[-1] == pytest.approx(0.2 + node.settle_s, abs=2 * PERIOD_S)
+    assert "the hook missed its bar: hook_2 0.200 m from its seat on bar 2" in (
+        node.feedback_message
+    )
+    (record,) = world.get(keys.CATCHES)
+    assert not record.seated and record.pushes == []
+
+
 def test_a_seat_push_ends_as_soon_as_the_hook_is_in(world, model):
     """Held on, a push that has seated the hook can lift the other one off its bar
     (paper_ladder, the delayed scene: 1.5 N m for 0.3 s): it ends on the tick the estimate

@@ -60,6 +60,7 @@ class ScriptedWorld:
             (keys.BAR, start.support_bar),
             (keys.START_BAR, start.support_bar),
             (keys.SWINGS, []),
+            (keys.CATCHES, []),
             (keys.ACTIVE_SWING, -1),
             (keys.RECOVERIES, 0),
         ):

@@ -146,7 +146,7 @@ def test_the_flow_ends_seated_at_zero_torque_and_the_end_check_sees_it(tmp_path)
     assert result.success and result.final_bar == 3, result.message
     last_touch_s = [s for s in result.swings if s.behavior == "BF"][-1].end_time_s
     assert result.log.time_s[result.log.n - 1] - last_touch_s <= 0.5
-    assert not _ran(result, "push the hook on the last bar")
+    assert result.catches == []  # no catch and no push: end_seated is a condition
     assert truth[-1][1] == {Support.HOOK_1: 3, Support.HOOK_2: 2}
 
 

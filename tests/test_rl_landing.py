@@ -89,10 +89,11 @@ RESEAT_MISSION = """version: 1
 ladder: {{n_bars: 4, spacing_m: 0.34}}
 start: {{x: [{q1}, {q2}, 0.0, 0.0], support_bar: 2, support: {support}}}
 root: {{sequence: {{memory: true, children: [
-  {{idle: {{duration_s: 1.0}}}},
-  {{catch: {{kind: FC, idle_s: 0.0, duration_s: {reseat_s}, torque_nm: 1.5}}}},
+  {{idle: {{duration_s: 1.0}}}},{catch}
   {{idle: {{duration_s: 0.5}}}}]}}}}
 """
+# the catch's seat phase alone (no paper push): the re-seat forward_5x's reseat_s step did
+SEAT_PHASE = "\n  {catch: {kind: FC, bar: behind, idle_s: 0.0, duration_s: 0.0}},"
 # Behind the bar by more than the groove captures at rest (dropped from 6 mm behind,
 # hook_2 still slides in; from 8 mm both hooks come to rest beside the groove).
 BESIDE_GROOVE_M = 0.008
@@ -115,18 +116,19 @@ def _beside_the_groove(support: Support) -> tuple[float, float]:
 
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
-def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
+def test_the_catch_s_seat_phase_reseats_the_old_support_hook_after_a_landing(
     tmp_path, support: Support
 ) -> None:
-    """forward_5x's re-seat step (-1.5 N m for reseat_s after the support switch), flown as
-    `acromonk run` flies it (EKF, the scene's sensor noise), from a landing that left the old
-    support hook resting on its bar beside the groove, the elbow open: it slides the hook
-    back in and closes the elbow onto B; without it, the hook stays out."""
+    """The catch's seat phase (which replaced forward_5x's re-seat step, -1.5 N m for 0.5 s
+    after the support switch), flown as `acromonk run` flies it (EKF, the scene's sensor
+    noise), from a landing that left the old support hook resting on its bar beside the
+    groove, the elbow open: the seat test sees it from the estimate, a push slides the hook
+    back in and closes the elbow onto B; without a catch, the hook stays out."""
     q1, q2 = _beside_the_groove(support)
     q_b_rad = RobotModel().pinned(support).inverse_kinematics(np.array([-0.34, 0.0]))
-    for reseat_s in (0.0, 0.5):
-        path = tmp_path / f"reseat_{reseat_s}.yaml"
-        text = RESEAT_MISSION.format(q1=q1, q2=q2, support=support.value, reseat_s=reseat_s)
+    for catch in ("", SEAT_PHASE):
+        path = tmp_path / f"reseat_{bool(catch)}.yaml"
+        text = RESEAT_MISSION.format(q1=q1, q2=q2, support=support.value, catch=catch)
         path.write_text(text)
         mission = load_mission(path)
         backend = SimBackend(SimConfig(scene=SceneConfig(ladder=mission.ladder), seed=1))
@@ -140,10 +142,10 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
         )
         gap_rad = abs(backend.pinned_state(support)[1] - q_b_rad[1])
         print(
-            f"{support.value} reseat {reseat_s} s: old hook {1e3 * old_offset_m:.1f} mm off, "
+            f"{support.value} catch {bool(catch)}: old hook {1e3 * old_offset_m:.1f} mm off, "
             f"elbow {1e3 * gap_rad:.1f} mrad from B"
         )
-        if reseat_s == 0.0:
+        if not catch:
             # resting on the bar 5-8 mm behind the groove centre: the elbow 0.02-0.03 rad open
             assert truth.seated_bar[support.other] is None, old_offset_m
             assert old_offset_m > 0.004 and gap_rad > 0.015, (old_offset_m, gap_rad)
@@ -152,6 +154,8 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
             # elbow at B's angle within what that 1.5 mm allows over the 0.34 m span (5 mrad)
             assert truth.seated_bar[support.other] == 1
             assert old_offset_m < 0.0015 and gap_rad < 0.005, (old_offset_m, gap_rad)
+            (record,) = result.catches  # it pushed: the hook read as out of its groove
+            assert record.seated and len(record.pushes) >= 1
 
 
 @pytest.mark.slow

@@ -188,8 +188,9 @@ def test_acromonk_run_writes_the_report_and_exits_by_outcome(tmp_path, capsys):
     report = tmp_path / "report.json"
     assert main(["run", "--tree", str(ok), "--json", str(report)]) == 0
     data = json.loads(report.read_text(encoding="utf-8"))
-    assert set(data) == {"success", "bars_advanced", "recoveries", "totals", "swings"}
+    assert set(data) == {"success", "bars_advanced", "recoveries", "totals", "swings", "catches"}
     assert data["success"] is True and data["bars_advanced"] == 0 and data["swings"] == []
+    assert data["catches"] == []
     assert set(data["totals"]) == set(METRIC_KEYS)
     # the measured torque, with the default sensors' 0.05 N m noise
     assert data["totals"]["max_torque_nm"] == pytest.approx(2.5, abs=0.25)
@@ -212,6 +213,19 @@ def test_single_bf_reaches_the_next_bar(tmp_path, controller, capsys):
     data = json.loads(report.read_text(encoding="utf-8"))
     assert data["bars_advanced"] == 1 and data["recoveries"] == 0
     assert [s["success"] for s in data["swings"]] == [True]
+    (catch,) = data["catches"]  # FC's seat phase: the hook seated during the paper's push
+    assert set(catch) == {
+        "kind",
+        "seated",
+        "offset_m",
+        "pushes",
+        "seat_s",
+        "push_s",
+        "seat_energy_j",
+        "push_energy_j",
+    }
+    assert catch["kind"] == "FC" and catch["seated"] and catch["pushes"] == 0
+    assert catch["offset_m"] <= 0.003 and catch["seat_s"] < 0.05
 
 
 @pytest.mark.slow

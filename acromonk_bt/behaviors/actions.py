@@ -47,6 +47,7 @@ SETTLE_S = 0.2
 SEAT_TORQUE_NM = 1.5
 SEAT_PUSH_S = 0.1
 SEAT_PUSHES = 3
+MISSED_M = 0.04  # at_fixed_point's B / F tolerance: a hook farther off is not on its bar
 
 
 @dataclass(frozen=True)
@@ -494,7 +495,8 @@ class Catch(LadderNode):
     ``seat_torque_nm`` until the hook is seen in its groove (one tick's offset within the
     tolerance: held on, the push can lift the other hook off its bar) or for at most
     ``seat_push_s``, and watches for ``settle_s`` again, up to ``seat_pushes`` times; then
-    FAILURE, saying where the hook is. ``bar`` names the bar
+    FAILURE, saying where the hook is. A hook farther than ``missed_m`` from its bar after a
+    watch has missed it: FAILURE at once, no push (the recovery follows). ``bar`` names the bar
     the hook is seated on when it is not the catch's own (FC: ahead, BC: behind), as when
     FC's direction re-seats the back hook. Each seat phase is a ``CatchRecord`` on
     ``/catch/records`` (the run report's ``catches``).
@@ -554,6 +556,14 @@ class Catch(LadderNode):
         ),
         Param("seat_push_s", "number", "seat push's longest duration, s", SEAT_PUSH_S, **PAUSE),
         Param("seat_pushes", "integer", "seat pushes at most", SEAT_PUSHES, minimum=0, maximum=10),
+        Param(
+            "missed_m",
+            "number",
+            "farther than this from its bar the hook missed it: FAILURE, no push, m",
+            MISSED_M,
+            minimum=0.0,
+            maximum=1.0,
+        ),
     )
     commands_elbow = True
 
@@ -575,6 +585,7 @@ class Catch(LadderNode):
         seat_torque_nm: float = SEAT_TORQUE_NM,
         seat_push_s: float = SEAT_PUSH_S,
         seat_pushes: int = SEAT_PUSHES,
+        missed_m: float = MISSED_M,
     ) -> None:
         super().__init__(name)
         self.kind = kind
@@ -588,6 +599,7 @@ class Catch(LadderNode):
         self.seat_torque_nm = self.sign * abs(seat_torque_nm)
         self.seat_push_s = seat_push_s
         self.seat_pushes = seat_pushes
+        self.missed_m = missed_m
         self.bb.register_key(key=keys.CATCHES, access=Access.WRITE)
         self._window = SeatWindow(seat_window_s)
         self._t0_s = 0.0
@@ -651,6 +663,12 @@ class Catch(LadderNode):
             self.feedback_message = f"{hook}, watching"
             self._command(0.0)
             return Status.RUNNING
+        if dist_m > self.missed_m:  # not on its bar: nothing to push home
+            self.feedback_message = (
+                f"the hook missed its bar: {hook} (a hook on its bar is within "
+                f"{self.missed_m:g} m; {self._where(support, x, bar)})"
+            )
+            return Status.FAILURE
         if len(record.pushes) < self.seat_pushes:
             self._push_since_s = now_s
             self.feedback_message = f"{hook}, pushing it home"
