@@ -185,8 +185,7 @@ def test_a_catch_whose_hook_stays_out_of_its_groove_pushes_then_fails_saying_whe
     node = _catch(model, world, kind, (-0.003, 0.017))
     status, torques, times = run_until_done(node, world)
     assert status == Status.FAILURE
-    seat_u = node.seat_torque_nm  # signed: the catch's direction
-    assert seat_u == sign * abs(seat_u)
+    seat_u = sign * node.seat_torque_nm  # above its seat: apart, the catch's own direction
     assert all(u in (0.0, sign * 0.8, seat_u) for u in torques)
     pushes = [t for u, t in zip(torques, times, strict=True) if u == seat_u]
     assert len(pushes) == pytest.approx(node.seat_pushes * node.seat_push_s / PERIOD_S, abs=3)
@@ -224,7 +223,7 @@ def test_a_seat_push_ends_as_soon_as_the_hook_is_in(world, model):
     pushed = 0
     for _ in range(600):
         status = tick(node, world)
-        if world.get(keys.TORQUE_NM) == node.seat_torque_nm:
+        if world.get(keys.TORQUE_NM) == -node.seat_torque_nm:
             pushed += 1
             if pushed == 3:  # the third tick of the push drops it in
                 _place_swing_hook(model, world, node.bar_step, (0.0, 0.0))
@@ -236,6 +235,25 @@ def test_a_seat_push_ends_as_soon_as_the_hook_is_in(world, model):
     (push,) = record.pushes
     assert push[1] - push[0] == pytest.approx(3 * PERIOD_S, abs=1.5 * PERIOD_S)
     assert "after 1 seat pushes" in node.feedback_message
+
+
+@pytest.mark.parametrize(
+    ("kind", "beyond_m", "apart"),
+    [("FC", -0.005, True), ("FC", 0.005, False), ("BC", -0.005, True), ("BC", 0.005, False)],
+)
+def test_a_seat_push_moves_the_hooks_apart_or_together_as_the_offset_says(
+    world, model, kind, beyond_m, apart
+):
+    """The hook short of its seat (towards the support): the hooks apart, the catch's own
+    direction (FC's closing the elbow moves the front hook forward and the support hook
+    back, measured in the scene); beyond it (the hooks farther apart than their bars, as
+    when the support hook slid out behind its groove after a landing): together."""
+    step = {"FC": 1, "BC": -1}[kind]
+    node = _catch(model, world, kind, (beyond_m * step, 0.0))
+    _status, torques, _times = run_until_done(node, world)
+    catch_nm = {"FC": -1.0, "BC": 1.0}[kind] * node.seat_torque_nm
+    seat = {u for u in torques if abs(u) == node.seat_torque_nm}
+    assert seat == {catch_nm if apart else -catch_nm}
 
 
 def test_a_catch_on_the_bar_behind_judges_the_back_hook(world, model):

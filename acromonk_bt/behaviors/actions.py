@@ -491,15 +491,15 @@ class Catch(LadderNode):
     test): the estimate pins the support hook's groove on its bar's centre, so either hook
     out of its groove shows as that offset. Within ``seat_tolerance_m`` at the end of the
     paper's push, or at zero torque within ``settle_s`` after it (a hook the push held out
-    of its groove drops in): SUCCESS. Else it pushes in the catch's direction at
-    ``seat_torque_nm`` until the hook is seen in its groove (one tick's offset within the
-    tolerance: held on, the push can lift the other hook off its bar) or for at most
-    ``seat_push_s``, and watches for ``settle_s`` again, up to ``seat_pushes`` times; then
-    FAILURE, saying where the hook is. A hook farther than ``missed_m`` from its bar after a
-    watch has missed it: FAILURE at once, no push (the recovery follows). ``bar`` names the bar
-    the hook is seated on when it is not the catch's own (FC: ahead, BC: behind), as when
-    FC's direction re-seats the back hook. Each seat phase is a ``CatchRecord`` on
-    ``/catch/records`` (the run report's ``catches``).
+    of its groove drops in): SUCCESS. Else it pushes at ``seat_torque_nm``, the hooks apart
+    or together as the offset says (``_seat_push_nm``), until the hook is seen in its
+    groove (one tick's offset within the tolerance: held on, the push can lift the other
+    hook off its bar) or for at most ``seat_push_s``, and watches for ``settle_s`` again,
+    up to ``seat_pushes`` times; then FAILURE, saying where the hook is. A hook farther
+    than ``missed_m`` from its bar after a watch has missed it: FAILURE at once, no push
+    (the recovery follows). ``bar`` names the bar the hook is seated on when it is not the
+    catch's own (FC: ahead, BC: behind), as when FC's torque re-seats the back hook. Each
+    seat phase is a ``CatchRecord`` on ``/catch/records`` (the run report's ``catches``).
     """
 
     DOC: ClassVar[str] = (
@@ -549,7 +549,7 @@ class Catch(LadderNode):
         Param(
             "seat_torque_nm",
             "number",
-            "seat push magnitude, N m, in the catch's direction",
+            "seat push magnitude, N m (the hooks apart or together, as the offset says)",
             SEAT_TORQUE_NM,
             minimum=0.0,
             torque=True,
@@ -590,13 +590,12 @@ class Catch(LadderNode):
         super().__init__(name)
         self.kind = kind
         self.idle_s = idle_s
-        self.sign = CATCH_SIGNS[kind]
-        self.torque_nm = self.sign * abs(torque_nm)
+        self.torque_nm = CATCH_SIGNS[kind] * abs(torque_nm)
         self.duration_s = duration_s
         self.bar_step = NEIGHBOUR_BARS[bar or CATCH_BARS[kind]]
         self.seat_tolerance_m = seat_tolerance_m
         self.settle_s = settle_s
-        self.seat_torque_nm = self.sign * abs(seat_torque_nm)
+        self.seat_torque_nm = abs(seat_torque_nm)
         self.seat_push_s = seat_push_s
         self.seat_pushes = seat_pushes
         self.missed_m = missed_m
@@ -606,6 +605,7 @@ class Catch(LadderNode):
         self._bar = 0
         self._watch_since_s = math.nan  # the current zero-torque watch began
         self._push_since_s = math.nan  # the current seat push began (NaN: not pushing)
+        self._push_nm = 0.0  # the current seat push's torque
         self._record: keys.CatchRecord | None = None
 
     def initialise(self) -> None:
@@ -614,6 +614,18 @@ class Catch(LadderNode):
         self._window.clear()
         self._watch_since_s = self._push_since_s = math.nan
         self._record = None
+
+    def _seat_push_nm(self, offset_yz: np.ndarray) -> float:
+        """The seat push for the hook's mean offset from its seat: apart (the hook short of its
+        seat, or above it: resting on top of its bar) or together (beyond it: the hooks
+        farther apart than their bars, as when the support hook has slid out behind its
+        groove). Apart is the elbow's closing for a hook on the bar ahead (FC's direction),
+        its opening for one on the bar behind (BC's): measured in the scene, FC's torque
+        moves the front hook forward and the support hook back."""
+        beyond_m = float(offset_yz[0]) * self.bar_step
+        above = float(offset_yz[1]) > abs(beyond_m)
+        apart_nm = -self.bar_step * self.seat_torque_nm
+        return apart_nm if above or beyond_m <= 0.0 else -apart_nm
 
     def _begin_seat_phase(self, now_s: float) -> keys.CatchRecord:
         record = keys.CatchRecord(kind=self.kind, seat_start_s=now_s)
@@ -647,7 +659,7 @@ class Catch(LadderNode):
             # off its bar), or after seat_push_s
             in_groove = float(np.linalg.norm(offset_yz)) <= self.seat_tolerance_m
             if now_s - self._push_since_s < self.seat_push_s and not in_groove:
-                self._command(self.seat_torque_nm)
+                self._command(self._push_nm)
                 return Status.RUNNING
             record.pushes.append((self._push_since_s, now_s))
             self._push_since_s = math.nan
@@ -671,12 +683,13 @@ class Catch(LadderNode):
             return Status.FAILURE
         if len(record.pushes) < self.seat_pushes:
             self._push_since_s = now_s
+            self._push_nm = self._seat_push_nm(self._window.mean_yz)
             self.feedback_message = f"{hook}, pushing it home"
-            self._command(self.seat_torque_nm)
+            self._command(self._push_nm)
             return Status.RUNNING
         self.feedback_message = (
             f"hook not seated after {len(record.pushes)} seat pushes of "
-            f"{abs(self.seat_torque_nm):g} N m: {hook} (mean over the last "
+            f"{self.seat_torque_nm:g} N m: {hook} (mean over the last "
             f"{self._window.window_s:g} s; seated needs <= {self.seat_tolerance_m:g} m; "
             f"{self._where(support, x, bar)})"
         )

@@ -49,6 +49,7 @@ class SeatWindow:
     def __init__(self, window_s: float) -> None:
         self.window_s = window_s
         self.since_s = math.nan
+        self.mean_yz = np.full(2, math.nan)  # the mean offset over the window, m
         self._samples: deque[tuple[float, np.ndarray]] = deque()
 
     def clear(self) -> None:
@@ -63,7 +64,8 @@ class SeatWindow:
         samples.append((now_s, offset_yz))
         while now_s - samples[0][0] > self.window_s:
             samples.popleft()
-        return float(np.linalg.norm(np.mean([o for _, o in samples], axis=0)))
+        self.mean_yz = np.mean([o for _, o in samples], axis=0)
+        return float(np.linalg.norm(self.mean_yz))
 
     def full(self, now_s: float) -> bool:
         """The window has been filled since the last ``clear`` (to a microsecond: ticks a
