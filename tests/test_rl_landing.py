@@ -161,13 +161,14 @@ def test_the_catch_s_seat_phase_reseats_the_old_support_hook_after_a_landing(
 @pytest.mark.slow
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
     """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), flown with the 1 s
-    pause and the 0.5 s re-seat that forward_5x flew before issue 16: the policies'
-    landings need them (as shipped, without: 6 of 10, docs/rl.md). Measured with
-    the shipped pair (hook_1's fine-tune of the 1.9 s clone, hook_2's of the 4.4 s one):
-    10 of 10, no recovery."""
+    pause before each BR: the policies' landings need the rest (as shipped, without it: 7 of
+    10 with the catch's seat phase, docs/rl.md). The re-seat step that forward_5x also flew
+    before issue 16 is the catch's seat phase now. Measured with the shipped pair (hook_1's
+    fine-tune of the 1.9 s clone, hook_2's of the 4.4 s one), seeds 0-9: 10 of 10, no
+    recovery (with the old 0.5 s re-seat step instead of the seat phase: 10 of 10)."""
     text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")
     tree = tmp_path / "forward_5x_rested.yaml"
-    rested = text.replace("pause_s: 0.0, reseat_s: 0.0", "pause_s: 1.0, reseat_s: 0.5")
+    rested = text.replace("pause_s: 0.0}", "pause_s: 1.0}")
     assert rested != text
     tree.write_text(rested, encoding="utf-8")  # its include resolves under trees/
     wins = 0
