@@ -238,18 +238,26 @@ def test_a_seat_push_ends_as_soon_as_the_hook_is_in(world, model):
 
 
 @pytest.mark.parametrize(
-    ("kind", "beyond_m", "apart"),
-    [("FC", -0.005, True), ("FC", 0.005, False), ("BC", -0.005, True), ("BC", 0.005, False)],
+    ("kind", "beyond_m", "above_m", "apart"),
+    [
+        ("FC", -0.005, 0.0, True),
+        ("FC", 0.005, 0.0, False),
+        ("BC", -0.005, 0.0, True),
+        ("BC", 0.005, 0.0, False),
+        ("FC", 0.004, 0.004, False),  # paper_ladder pd seed 9: hook_1 4.4 mm behind, 3.1 below
+        ("FC", 0.003, 0.017, True),  # on top of the bar ahead, a little beyond: apart
+    ],
 )
 def test_a_seat_push_moves_the_hooks_apart_or_together_as_the_offset_says(
-    world, model, kind, beyond_m, apart
+    world, model, kind, beyond_m, above_m, apart
 ):
-    """The hook short of its seat (towards the support): the hooks apart, the catch's own
-    direction (FC's closing the elbow moves the front hook forward and the support hook
-    back, measured in the scene); beyond it (the hooks farther apart than their bars, as
-    when the support hook slid out behind its groove after a landing): together."""
+    """The hook short of its seat (towards the support) or on top of its bar: the hooks
+    apart, the catch's own direction (FC's closing the elbow moves the front hook forward
+    and the support hook back, measured in the scene); beyond it (the hooks farther apart
+    than their bars, as when the support hook slid out behind its groove after a landing,
+    which also reads a few mm above): together."""
     step = {"FC": 1, "BC": -1}[kind]
-    node = _catch(model, world, kind, (beyond_m * step, 0.0))
+    node = _catch(model, world, kind, (beyond_m * step, above_m))
     _status, torques, _times = run_until_done(node, world)
     catch_nm = {"FC": -1.0, "BC": 1.0}[kind] * node.seat_torque_nm
     seat = {u for u in torques if abs(u) == node.seat_torque_nm}

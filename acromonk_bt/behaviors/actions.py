@@ -48,6 +48,9 @@ SEAT_TORQUE_NM = 1.5
 SEAT_PUSH_S = 0.1
 SEAT_PUSHES = 3
 MISSED_M = 0.04  # at_fixed_point's B / F tolerance: a hook farther off is not on its bar
+# A hook resting on top of its bar reads its groove 16-19 mm above the bar's centre (the
+# scene's ground truth, paper_ladder's last landing); one beside its groove 0-5 mm.
+ON_TOP_M = 0.010
 
 
 @dataclass(frozen=True)
@@ -616,16 +619,17 @@ class Catch(LadderNode):
         self._record = None
 
     def _seat_push_nm(self, offset_yz: np.ndarray) -> float:
-        """The seat push for the hook's mean offset from its seat: apart (the hook short of its
-        seat, or above it: resting on top of its bar) or together (beyond it: the hooks
-        farther apart than their bars, as when the support hook has slid out behind its
-        groove). Apart is the elbow's closing for a hook on the bar ahead (FC's direction),
-        its opening for one on the bar behind (BC's): measured in the scene, FC's torque
-        moves the front hook forward and the support hook back."""
-        beyond_m = float(offset_yz[0]) * self.bar_step
-        above = float(offset_yz[1]) > abs(beyond_m)
+        """The seat push for the hook's mean offset from its seat: the hooks apart (the hook
+        short of its seat, or on top of its bar: more than ``ON_TOP_M`` above it) or
+        together (beyond it: the hooks farther apart than their bars, as when the support
+        hook has slid out behind its groove, which also reads a few mm above). Apart is the
+        elbow's closing for a hook on the bar ahead (FC's direction), its opening for one on
+        the bar behind (BC's): measured in the scene, FC's torque moves the front hook
+        forward and the support hook back."""
+        beyond = float(offset_yz[0]) * self.bar_step > 0.0
+        on_top = float(offset_yz[1]) > ON_TOP_M
         apart_nm = -self.bar_step * self.seat_torque_nm
-        return apart_nm if above or beyond_m <= 0.0 else -apart_nm
+        return -apart_nm if beyond and not on_top else apart_nm
 
     def _begin_seat_phase(self, now_s: float) -> keys.CatchRecord:
         record = keys.CatchRecord(kind=self.kind, seat_start_s=now_s)
