@@ -172,7 +172,8 @@ def test_feedforward_swing_on_the_exact_model_tracks_its_plan(tmp_path, model):
     swing_ticks = result.log.swing[: result.log.n] == 0
     assert swing_ticks.sum() == pytest.approx(plan.duration_s * RATE_HZ, abs=2)
     report = result.report()
-    assert set(report) == {"success", "bars_advanced", "recoveries", "totals", "swings"}
+    assert set(report) == {"success", "bars_advanced", "recoveries", "totals", "swings", "catches"}
+    assert report["catches"] == []  # no catch in this tree
     assert set(report["totals"]) == set(METRIC_KEYS)
     assert set(report["swings"][0]) == {"behavior", "controller", "success", *METRIC_KEYS}
     assert report["swings"][0]["behavior"] == "BF"
