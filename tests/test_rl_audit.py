@@ -90,6 +90,7 @@ def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
         ticks_left=150,
         reached=True,
         landed=True,
+        support_seated=True,
         collided=False,
         swing_s=4.4,
     )
@@ -98,3 +99,28 @@ def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
     assert landing_work_slope(records, fine_tune) == pytest.approx(-30.0)
     assert landing_work_slope(records, VARIANTS["table3"]) == pytest.approx(0.0, abs=1e-9)
     assert np.isnan(landing_work_slope(records[:1], fine_tune))
+
+
+def test_the_seated_gate_takes_the_pay_off_from_a_landing_that_unseats_the_support() -> None:
+    """The same landing, the support hook seated after it or not: the gated variant pays
+    the 300 only to the first; the ungated one pays both alike."""
+    base = dict(
+        terms={"r_tar": 30.0, "r_vel": -2.0, "r_tb_above": 40.0, "r_tc": 20.0},
+        r_vel_ticks=np.array([-2.0]),
+        potential_start=0.1,
+        potential_end=3.2,
+        distance_start_m=0.68,
+        distance_end_m=0.0,
+        abs_work_j=2.0,
+        ticks_left=150,
+        reached=True,
+        landed=True,
+        collided=False,
+        swing_s=1.9,
+    )
+    seated, unseated = (EpisodeRecord(support_seated=s, **base) for s in (True, False))
+    gated = VARIANTS["+ landing only with the support seated"]
+    ungated = VARIANTS["fine-tune: energy 30/J"]
+    assert seated.variant_return(gated) - unseated.variant_return(gated) == pytest.approx(300.0)
+    assert seated.variant_return(ungated) == pytest.approx(unseated.variant_return(ungated))
+    assert seated.variant_return(gated) == pytest.approx(seated.variant_return(ungated))

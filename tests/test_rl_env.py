@@ -106,6 +106,25 @@ def test_the_landing_reward_flies_the_catch_at_q_f_and_pays_a_seated_hook() -> N
     assert "r_landed" not in info["terms"] and "landed" not in info
 
 
+@pytest.mark.parametrize("support_seated", [True, False])
+def test_the_landing_can_be_paid_only_with_the_support_hook_still_seated(
+    support_seated: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Not in the paper: a landing that pulls the old support hook out of its groove is not
+    the mission's success (its next back release flings the elbow), so with the gate on it
+    pays nothing; the seat test is the scene's (at F the support hook is seated: pays)."""
+    from acromonk_bt.backend import FixedPoint, InitialCondition
+
+    env = AcroMonkBFEnv(BFEnvConfig(landing_reward=25.0, landing_needs_seated_support=True))
+    env.reset(seed=0)
+    env.swing.backend.reset(InitialCondition(fixed_point=FixedPoint.F, support_bar=2))
+    if not support_seated:  # as if the catch had pulled the support hook beside its groove
+        monkeypatch.setattr(env.swing, "support_seated", lambda: False)
+    _, _, terminated, _, info = env.step(np.zeros(1, np.float32))
+    assert terminated and info["landed"] and info["support_seated"] is support_seated
+    assert info["terms"]["r_landed"] == (25.0 if support_seated else 0.0)
+
+
 def test_action_repeat_holds_the_torque_and_sums_the_ticks_rewards() -> None:
     """3 ticks per decision (~83 Hz, about the robot's 80 Hz policy): the same swing as
     three 250 Hz steps at that torque, and the episode still ends after 2 s of ticks."""

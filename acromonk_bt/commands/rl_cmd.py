@@ -95,16 +95,20 @@ RECIPES: dict[str, dict[str, object]] = {
     # with 0.13, its own spread about TVLQR's action), a small learning rate and clip range,
     # a KL stop, long rollouts, and a discount that sees the landing from the release
     # (0.999^370 decisions = 0.69; 0.99^370 = 0.02); half the starts are the mission's (BR
-    # right after the other arm's landing), so that forward_5x flies without a pause
+    # right after the other arm's landing), so that forward_5x flies without a pause; the
+    # landing pays only with the support hook still seated (a landing that pulls it out of
+    # its groove fails the mission's next back release), and the critic's warm-up is 16,384
+    # steps (it explained 0.9 of the return's variance after the 32,768 of the first runs)
     "fine-tune": {
         "mission_starts": 0.5,
         "landing_reward": 300.0,
+        "landing_needs_seated_support": True,
         "shaping": "potential",
         "energy_weight": 30.0,
         "action_repeat": 3,
         "vel_penalty_cap": 1.0,
         "collision_per_tick_left": 1.0,
-        "value_warmup": 32_768,
+        "value_warmup": 16_384,
         "target_kl": 0.01,
         "init_std": 0.03,
         "fine_tune_lr": 3e-5,
@@ -115,6 +119,7 @@ RECIPES: dict[str, dict[str, object]] = {
 }
 TRAIN_DEFAULTS: dict[str, object] = {
     "landing_reward": 0.0,
+    "landing_needs_seated_support": False,
     "shaping": "table3",
     "energy_weight": 0.0,
     "action_repeat": 1,
@@ -294,6 +299,13 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         default=None,
         help="pay this when the catch at q_F seats the hook (not in the paper; default 0)",
     )
+    train.add_argument(
+        "--landing-needs-seated-support",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="pay the landing only if the support hook is still seated after the catch, as "
+        "the mission's next back release needs (not in the paper; default no)",
+    )
     _add_env_options(train)
     train.set_defaults(func=run_train)
     export = rl_sub.add_parser("export", help="write an SB3 PPO policy as a numpy .npz")
@@ -401,6 +413,7 @@ def run_train(args: argparse.Namespace) -> int:
         env_config,
         swing=swing,
         landing_reward=float(values["landing_reward"]),
+        landing_needs_seated_support=bool(values["landing_needs_seated_support"]),
         shaping=str(values["shaping"]),
         energy_weight_per_j=float(values["energy_weight"]),
         action_repeat=int(values["action_repeat"]),
@@ -458,7 +471,13 @@ def run_export(args: argparse.Namespace) -> int:
             args.env_support = trained["swing"]["support"]
     env_config = _env_config(args)
     if trained is not None:  # what the policy was trained with goes into its meta
-        kept = ("action_repeat", "shaping", "landing_reward", "energy_weight_per_j")
+        kept = (
+            "action_repeat",
+            "shaping",
+            "landing_reward",
+            "landing_needs_seated_support",
+            "energy_weight_per_j",
+        )
         env_config = replace(env_config, **{k: trained[k] for k in kept if k in trained})
     policy = export.export_checkpoint(args.checkpoint, args.out, args.note, env_config)
     print(f"exported {args.checkpoint} -> {args.out} (layers {policy.layer_sizes})")
@@ -589,13 +608,14 @@ def run_audit(args: argparse.Namespace) -> int:
         behaviours[path.stem] = (make_rl_policy(support, path=path, rate_hz=args.rate), None)
     seeds = range(args.first_seed, args.first_seed + args.trials)
     records = audit.audit(behaviours, seeds, args.episode_s, env_config)
-    header = ["behaviour", "landed", "reached q_F", "collided", "s", "|work| J"]
+    header = ["behaviour", "landed", "support seated", "reached q_F", "collided", "s", "|work| J"]
     header += [f"return: {name}" for name in audit.VARIANTS]
     rows = []
     for name, runs in records.items():
         row = [
             name,
             f"{sum(r.landed for r in runs)}/{len(runs)}",
+            str(sum(r.landed and r.support_seated for r in runs)),
             str(sum(r.reached for r in runs)),
             str(sum(r.collided for r in runs)),
             f"{np.mean([r.swing_s for r in runs]):.2f}",

@@ -29,11 +29,14 @@ class Variant:
     elbow_vel_penalty_cap: float | None = None
     collision_per_tick_left: float = 0.0
     distance_potential_per_m: float = 0.0
+    landing_needs_seated_support: bool = False  # the landing pays only with it seated
 
 
 # each row adds one change to the one before; "+ collision 1/tick left" is the "landing"
 # recipe's reward, "+ distance potential" the change proposed after its budgeted run, the
-# last the "fine-tune" recipe's (the landing recipe with the elbow's work charged 30 per J)
+# "fine-tune: energy 30/J" the first fine-tune recipe's (the landing recipe with the elbow's
+# work charged 30 per J), the last rows this session's: the landing paid only with the
+# support hook still seated, and the work charged more
 VARIANTS: dict[str, Variant] = {
     "table3": Variant(),
     "+ landing 300": Variant(300.0),
@@ -43,6 +46,9 @@ VARIANTS: dict[str, Variant] = {
     "+ collision 1/tick left": Variant(300.0, 10.0, 1.0, 1.0, 1.0),
     "+ distance potential 30/m": Variant(300.0, 10.0, 1.0, 1.0, 1.0, 30.0),
     "fine-tune: energy 30/J": Variant(300.0, 10.0, 30.0, 1.0, 1.0),
+    "+ landing only with the support seated": Variant(300.0, 10.0, 30.0, 1.0, 1.0, 0.0, True),
+    "+ energy 60/J": Variant(300.0, 10.0, 60.0, 1.0, 1.0, 0.0, True),
+    "+ energy 100/J": Variant(300.0, 10.0, 100.0, 1.0, 1.0, 0.0, True),
 }
 
 
@@ -71,6 +77,7 @@ class EpisodeRecord:
     ticks_left: int  # of the episode's length, when it ended
     reached: bool
     landed: bool
+    support_seated: bool  # after the catch
     collided: bool
     swing_s: float
 
@@ -82,7 +89,8 @@ class EpisodeRecord:
         if variant.elbow_vel_penalty_cap is not None:
             total -= self.terms["r_vel"]
             total += float(np.maximum(self.r_vel_ticks, -variant.elbow_vel_penalty_cap).sum())
-        total += variant.landing_reward * self.landed
+        paid = self.landed and (self.support_seated or not variant.landing_needs_seated_support)
+        total += variant.landing_reward * paid
         total -= variant.energy_weight_per_j * self.abs_work_j
         total -= variant.distance_potential_per_m * (self.distance_end_m - self.distance_start_m)
         return total - variant.collision_per_tick_left * self.ticks_left * self.collided
@@ -151,6 +159,7 @@ def record_episode(
         round(env.config.episode_s * cfg.swing.control_rate_hz) - round(t_s / period_s),
         reached=bool(info["reached"]),
         landed=bool(info.get("landed", False)),
+        support_seated=bool(info.get("support_seated", False)),
         collided=bool(info["collision"]),
         swing_s=t_s,
     )

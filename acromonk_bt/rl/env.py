@@ -46,6 +46,11 @@ class BFEnvConfig:
     # Not in the paper: at q_F (with end_at_target) fly the paper's catch in the sim and pay
     # this if the hook is then seated (the mission's success, which Table III never pays).
     landing_reward: float = 0.0
+    # Not in the paper: pay ``landing_reward`` only if the support hook is still seated on
+    # its bar after the catch too. A landing that pulls the old support hook out of its
+    # groove leaves the mission's next back release nothing to lift, and the elbow leaves
+    # at 8-13 rad/s (forward_5x's failures, docs/rl.md): that landing is not a success.
+    landing_needs_seated_support: bool = False
     # Not in the paper: "potential" pays r_tb+ and r_tc as their change from step to step
     # (reward.potential_differences), so hovering by the bar stops paying; "table3" as printed.
     shaping: str = "table3"
@@ -115,7 +120,7 @@ class AcroMonkBFEnv(gym.Env):
     reward terms (summed over the step's ticks; ``r_energy`` with an energy weight),
     ``collision``, ``reached``, ``elbow_work_j`` (signed, the step's), and ``is_success``
     (= reached); with a ``landing_reward``, also ``landed`` (the catch seated the hook; the
-    term ``r_landed``).
+    term ``r_landed``) and ``support_seated`` (the support hook still seated after it).
     """
 
     metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 - gymnasium's convention
@@ -210,10 +215,12 @@ class AcroMonkBFEnv(gym.Env):
             ticks_left = max(self._steps_per_episode - self._steps, 0)
             totals["r_c_time_left"] = -cfg.collision_per_tick_left * ticks_left
         terminated = collided or (reached and cfg.end_at_target)
-        landed = False
+        landed = support_seated = False
         if reached and cfg.end_at_target and cfg.landing_reward > 0.0:
             landed = catch(self.swing)
-            totals["r_landed"] = cfg.landing_reward if landed else 0.0
+            support_seated = self.swing.support_seated()
+            paid = landed and (support_seated or not cfg.landing_needs_seated_support)
+            totals["r_landed"] = cfg.landing_reward if paid else 0.0
         truncated = not terminated and self._steps >= self._steps_per_episode
         elbow_work_j = totals.pop("elbow_work_j")
         info = {
@@ -225,6 +232,7 @@ class AcroMonkBFEnv(gym.Env):
         }
         if cfg.landing_reward > 0.0:
             info["landed"] = landed
+            info["support_seated"] = support_seated
         if terminated or truncated:
             info["is_success"] = reached
         return self._observe(x), float(sum(totals.values())), terminated, truncated, info

@@ -41,6 +41,7 @@ def policy_from_model(
         "reward": {
             "shaping": env_config.shaping,
             "landing_reward": env_config.landing_reward,
+            "landing_needs_seated_support": env_config.landing_needs_seated_support,
             "energy_weight_per_j": env_config.energy_weight_per_j,
         },
         "support": swing.support.value,
