@@ -42,12 +42,12 @@ def _trials(support: Support, seeds: range, start_noise_scale: float = 0.0, path
 def test_the_clone_baseline_lands_the_first_seeded_trials(support: Support) -> None:
     results = _trials(support, range(5), path=_clone(support))
     assert sum(r.landed for r in results) >= 4
-    # the policy flies the one-pump plan it was cloned from (1.93 / 1.91 s, q_F just after
-    # its end) with about TVLQR's elbow work on it (2.24 / 2.15 J; measured 2.17-2.22 and
-    # 2.10-2.14 J, 1.93-1.96 s; docs/rl.md): within 15 % of it, and well under the old
-    # 4.4 s three-pump plan's 2.9-3.3 J
+    # the policy flies the energy-weighted one-pump plan it was cloned from (1.874 / 1.880
+    # s, q_F just after its end) with about TVLQR's elbow work on it (1.52 / 1.62 J;
+    # measured 1.41-1.44 and 1.62-1.66 J, 1.86-1.91 s; docs/rl.md): within 15 % of it, and
+    # under the 1.93 / 1.91 s plans' 2.1-2.3 J before the energy weighting
     energy = np.mean([r.energy_j for r in results if r.landed])
-    assert 1.9 < energy < 2.5
+    assert 1.3 < energy < 1.85
     assert all(1.7 < r.swing_s < 2.3 for r in results if r.landed)
 
 
@@ -65,13 +65,13 @@ def test_plan_trackers_fly_the_same_trials_given_their_plan() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_the_clone_baseline_lands_the_swing_hook_on_the_front_bar(support: Support) -> None:
-    """The baseline on the issue's 100 trials (sigma_BR0 start noise): measured 89 (hook_1)
-    and 94 (hook_2) of 100 (docs/rl.md); bounds 4 under, the spread of a one-pump swing's
+    """The baseline on the issue's 100 trials (sigma_BR0 start noise): measured 92 (hook_1)
+    and 90 (hook_2) of 100 (docs/rl.md); bounds 4 under, the spread of a one-pump swing's
     landing between seeds of the same clone round (its 50-trial checks moved by 0.1)."""
     results = _trials(support, range(100), start_noise_scale=1.0, path=_clone(support))
     landed = sum(r.landed for r in results)
     print(f"{support.value}: {landed}/100 landed")
-    assert landed >= {Support.HOOK_1: 85, Support.HOOK_2: 90}[support]
+    assert landed >= {Support.HOOK_1: 88, Support.HOOK_2: 86}[support]
 
 
 def test_single_bf_mission_with_the_policy(tmp_path) -> None:
