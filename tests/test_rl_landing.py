@@ -158,7 +158,7 @@ def test_closing_the_elbow_reseats_the_old_support_hook_after_a_landing(
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
     """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), flown with the 1 s
     pause and the 0.5 s re-seat that forward_5x flew before issue 16: the policies'
-    landings need them (as shipped, without: 6 of 10, docs/rl.md). Measured with
+    landings need them (as shipped, without: 5 of 10 on main 979e0fa, docs/rl.md). Measured with
     the shipped pair (hook_1's fine-tune of the 1.9 s clone, hook_2's of the 4.4 s one):
     10 of 10, no recovery."""
     text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")

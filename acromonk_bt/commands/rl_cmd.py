@@ -97,8 +97,9 @@ RECIPES: dict[str, dict[str, object]] = {
     # (0.999^370 decisions = 0.69; 0.99^370 = 0.02); half the starts are the mission's (BR
     # right after the other arm's landing), so that forward_5x flies without a pause; the
     # landing pays only with the support hook still seated (a landing that pulls it out of
-    # its groove fails the mission's next back release), and the critic's warm-up is 16,384
-    # steps (it explained 0.9 of the return's variance after the 32,768 of the first runs)
+    # its groove fails the mission's next back release); the critic's warm-up is 32,768
+    # steps (it explained 0.90 of the return's variance after them; 16,384 left 0.39-0.56
+    # under the seated pay-off, and the first actor updates lost landings, docs/rl.md)
     "fine-tune": {
         "mission_starts": 0.5,
         "landing_reward": 300.0,
@@ -108,7 +109,7 @@ RECIPES: dict[str, dict[str, object]] = {
         "action_repeat": 3,
         "vel_penalty_cap": 1.0,
         "collision_per_tick_left": 1.0,
-        "value_warmup": 16_384,
+        "value_warmup": 32_768,
         "target_kl": 0.01,
         "init_std": 0.03,
         "fine_tune_lr": 3e-5,
