@@ -3,8 +3,9 @@ hold afterwards, in the default scene and the mesh scene (acromonk_bt.eval.impac
 
 Prints, per scene, torque and direction, the outcome at each set speed (C catch: both hold,
 F flow: old released and new seated, M miss: new not seated, X fall: neither holds, - no
-approach from that direction) with the speed the groove really met the bar at, then the
-flowing columns' margins to "knocks the new hook off too". --plot writes the map.
+approach from that direction) with the speed the groove really met the bar at, the kinetic
+energy the idle-elbow flowing landings hand on to the next swing, then the flowing
+columns' margins to "knocks the new hook off too". --plot writes the map.
 
 Run: .venv/bin/python benchmarks/bench_impact.py [--plot docs/impact_map.png]
 (~2 min on one core.)
@@ -27,6 +28,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from acromonk_bt.eval.impact import (  # noqa: E402
     ImpactBench,
     ImpactResult,
+    ImpactSetup,
     Outcome,
     flow_margins,
     impact_map,
@@ -37,7 +39,8 @@ from acromonk_bt.viz.figures import save_figure  # noqa: E402
 
 SPEEDS_M_S = tuple(0.25 * k for k in range(1, 13))  # 0.25 .. 3 m/s (at 0 the direction is void)
 ANGLES_DEG = tuple(float(a) for a in range(-60, 30, 10))  # -60 .. +20 deg from straight down
-TORQUES_NM = (-2.0, -0.8, 0.0, 0.8)  # FC pushes -0.8 N m; all within the 3.5 N m limit
+TORQUES_NM = (-2.0, -0.8, 0.0, 0.8)
+IMPACT_SETUP = ImpactSetup()  # impact_map's  # FC pushes -0.8 N m; all within the 3.5 N m limit
 LETTER = {
     Outcome.CATCH: "C",
     Outcome.FLOW: "F",
@@ -72,6 +75,20 @@ def _print_table(name: str, results: dict[tuple[float, float, float], ImpactResu
                     else "  -  "
                 )
             print(f"  {torque:+4.1f} N m {angle:+4.0f} deg  " + " ".join(cells))
+    print(
+        f"{name}: flowing landings, elbow idle: kinetic energy at contact -> handed on to the "
+        f"next swing {IMPACT_SETUP.carried_after_s} s after the old hook let go (J)"
+    )
+    for angle in ANGLES_DEG:
+        flows = [
+            results[(0.0, angle, speed)]
+            for speed in SPEEDS_M_S
+            if results[(0.0, angle, speed)].outcome is Outcome.FLOW
+        ]
+        if flows:
+            cells = [f"{r.kinetic_in_j:.2f}->{r.kinetic_out_j:.3f}" for r in flows]
+            most = max(r.carried_fraction for r in flows)
+            print(f"  {angle:+4.0f} deg  " + " ".join(cells) + f"  (at most {100 * most:.1f} %)")
     print(f"{name}: flowing columns (set speeds; margin: first fall above minus fastest flow)")
     for m in flow_margins(results):
         fall = (

@@ -80,6 +80,21 @@ def test_a_hard_landing_unhooks_the_old_support(bench):
     assert 1.6 < result.contact_speed_m_s < 2.2
 
 
+def test_a_flowing_landing_hands_on_little_of_its_kinetic_energy(bench):
+    """The same 1.8 m/s landing: the swing after it starts from about B with at most a
+    tenth of the landing's kinetic energy (measured 3 %: 1.43 -> 0.04 J). The contact stops
+    the new groove, and with both hooks at their bars almost every motion of the robot
+    moves that groove; only a motion that lifts the old hook out of its groove is left
+    (docs/impact.md, "What the landing hands on")."""
+    result = bench.fly(Impact(1.8, 0.0))
+    assert result.outcome is Outcome.FLOW
+    assert 1.0 < result.kinetic_in_j < 2.0  # the robot turning about hook_1, its hook at 1.8 m/s
+    assert result.carried_fraction < 0.1
+    q1, q2, dq1, _ = result.state_out
+    assert abs(q1 + 0.52) < 0.05 and abs(q2 + 1.96) < 0.05  # B on bar 2, seen from hook_2
+    assert dq1 < 0.0  # turning back about the new bar: the way the old hook lets go
+
+
 def test_the_hook_cannot_approach_through_its_own_shell():
     """The default scene's hand-made hook wraps its groove's mouth: an approach 60 deg off
     straight down (the sweep finds -40 deg and beyond blocked too) starts with the bar

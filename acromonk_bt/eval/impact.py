@@ -90,6 +90,9 @@ class ImpactSetup:
     # 131 of 132 mesh-scene impacts
     duration_s: float = 1.0
     rate_hz: float = 1000.0
+    # the state handed on is read this long after the old hook let go: the new hook's
+    # contact is over by then (the bench's impacts release 9-30 ms after the start)
+    carried_after_s: float = 0.02
 
     def __post_init__(self) -> None:
         if self.standoff_m <= 0.0 or self.duration_s <= self.torque_s or self.torque_s < 0.0:
@@ -107,7 +110,11 @@ class ImpactResult:
     the torque speed it up over the standoff). ``old_left_s``: when hook_1 first lost bar 1
     (neither seated nor touching; nan if never). ``new_dislodged_m``: how far the new
     hook's groove was thrown from bar 2's centre after it first seated (nan if it never
-    seated): the impact's nearness to knocking it off."""
+    seated): the impact's nearness to knocking it off. ``kinetic_in_j``: the robot's
+    kinetic energy at that first contact (hanging from hook_1); ``kinetic_out_j`` and
+    ``state_out``: its kinetic energy and pinned state hanging from hook_2,
+    ``carried_after_s`` after the old hook let go (nan if it never did): what a flowing
+    landing hands the next swing. With the elbow idle, out - in is what the impact took."""
 
     impact: Impact
     outcome: Outcome
@@ -117,6 +124,14 @@ class ImpactResult:
     contact_angle_deg: float = math.nan
     old_left_s: float = math.nan
     new_dislodged_m: float = math.nan
+    kinetic_in_j: float = math.nan
+    kinetic_out_j: float = math.nan
+    state_out: tuple[float, float, float, float] = (math.nan,) * 4
+
+    @property
+    def carried_fraction(self) -> float:
+        """The share of the landing's kinetic energy the swing after it starts with."""
+        return self.kinetic_out_j / self.kinetic_in_j
 
     @property
     def old_kept(self) -> bool:
@@ -167,6 +182,7 @@ class ImpactBench:
         )
         self.backend = SimBackend(config)
         self.pinned = self.backend.scene.robot.pinned(OLD)
+        self.pinned_new = self.backend.scene.robot.pinned(NEW)
         self.seat_yz = _seat_yz(self.backend)
 
     def start_state(self, impact: Impact) -> np.ndarray:
@@ -187,7 +203,8 @@ class ImpactBench:
         if NEW_BAR in start.touching_bars[NEW] or start.seated_bar[NEW] is not None:
             return ImpactResult(impact, Outcome.BLOCKED, start.seated_bar, start.touching_bars)
         contact: np.ndarray | None = None
-        old_left = dislodged = math.nan
+        old_left = dislodged = kinetic_in = kinetic_out = math.nan
+        state_out = (math.nan,) * 4
         bar_yz = LADDER.bar_yz(NEW_BAR)
         torque_ticks = round(setup.torque_s * setup.rate_hz)
         for tick in range(round(setup.duration_s * setup.rate_hz)):
@@ -199,8 +216,13 @@ class ImpactBench:
                 truth = backend.ground_truth()
                 if contact is None and NEW_BAR in truth.touching_bars[NEW]:
                     contact = velocity
+                    kinetic_in = self.pinned.kinetic_energy(x)
                 if math.isnan(old_left) and not _old_holds(truth):
                     old_left = backend.time_s
+            elif math.isnan(kinetic_out) and backend.time_s >= old_left + setup.carried_after_s:
+                handed_on = backend.pinned_state(NEW)
+                kinetic_out = self.pinned_new.kinetic_energy(handed_on)
+                state_out = tuple(float(v) for v in handed_on)
             if math.isnan(dislodged):
                 if scene.seated_bar(backend.data, NEW) == NEW_BAR:
                     dislodged = 0.0
@@ -216,7 +238,17 @@ class ImpactBench:
         }[(_old_holds(end), end.seated_bar[NEW] == NEW_BAR)]
         speed, angle = speed_and_angle(contact) if contact is not None else (math.nan,) * 2
         return ImpactResult(
-            impact, outcome, end.seated_bar, end.touching_bars, speed, angle, old_left, dislodged
+            impact,
+            outcome,
+            end.seated_bar,
+            end.touching_bars,
+            speed,
+            angle,
+            old_left,
+            dislodged,
+            kinetic_in,
+            kinetic_out,
+            state_out,
         )
 
 
