@@ -460,8 +460,15 @@ subtrees:
                       # touch_m 0: the touch starts the impact release, and seen in the
                       # estimated state 2 mm fired up to 34 ms before the real contact
                       # under the actuation delay (the release then swung a hook that had
-                      # not landed; docs/trees.md, "The flowing gait")
-                      - swing: {behavior: BF, controller: $controller, hold_s: 0.4, touch_m: 0.0}
+                      # not landed; docs/trees.md, "The flowing gait"). The flow's own BF
+                      # plans arrive lower (trajectories/forward_5x_flow/BF.yaml): the
+                      # landing hands none of that height on to the next swing
+                      - swing:
+                          behavior: BF
+                          controller: $controller
+                          trajectory: ../../trajectories/forward_5x_flow/BF.{support}.csv
+                          hold_s: 0.4
+                          touch_m: 0.0
                       - at_fixed_point: {point: F}
                       - switch_support: {to: F}
                 - recover_forward: {controller: $recovery_controller}
