@@ -14,16 +14,19 @@ x0_by_support:
   hook_2: [-0.524, -1.958, -0.283, 2.487]
 # The arrival. Its height and speed above the bar ahead are work the motor supplies and the
 # landing takes (the kinetic energy is not handed on), so the flow's plans arrive lower than
-# BF.yaml's: planning.retarget.arc_approach_state(pinned, [0.34, 0], 0.015, 0.03, -1.0),
-# q1 0.03 rad past the IK pose (BF.yaml: 0.06), moving down at the same -1.0 rad/s (at
-# -0.7 rad/s the flow under one period of actuation delay flew pd 8/10, tvlqr 6/10, BF.yaml).
-# The planned elbow work fell 1.440 -> 1.290 J (hook_1) and 1.585 -> 1.394 J (hook_2); T
-# 1.869 / 1.876 s (BF.yaml's 1.874 / 1.880). Also planned and flown (forward_5x_flow seeds
-# 0-9, benchmarks/mission_matrix.py): 0.05 rad at -0.5 rad/s (1.318 / 1.428 J; pd 10.14 s
-# 7.56 J, tvlqr 10.23 s 7.55 J: the hold until the touch grew to 0.1-0.29 s) and 0.04 rad at
-# -0.7 rad/s (1.292 / 1.395 J; pd 9.98 s 7.37 J, tvlqr 10.17 s 7.41 J); these: pd 10.07 s
-# 7.36 J, tvlqr 10.11 s 7.39 J, 10/10 each.
-xf: [0.6643871273149908, 2.0150310416252073, -1.0, 0.0]
+# BF.yaml's: planning.retarget.arc_approach_state(pinned, [0.34, 0], 0.015, 0.05, -1.0),
+# q1 0.05 rad past the IK pose (BF.yaml: 0.06), moving down at the same -1.0 rad/s. The
+# planned elbow work fell 1.440 -> 1.387 J (hook_1) and 1.585 -> 1.519 J (hook_2); T 1.873 /
+# 1.878 s (BF.yaml's 1.874 / 1.880 s). Lower arrivals save more and fly the undelayed
+# simulation as well, but not the virtual robot's one period of actuation delay
+# (benchmarks/bench_latency.py --tree trees/forward_5x_flow.yaml --controllers tvlqr, seeds
+# 0-9; BF.yaml's plans: 8/10, these: 8/10): 0.03 rad at -1.0 rad/s (1.290 / 1.394 J; pd
+# 10.07 s 7.36 J, tvlqr 10.11 s 7.39 J, 10/10 each, benchmarks/mission_matrix.py) flew
+# tvlqr 6/10 delayed, and 9/10 on the virtual robot (seed 2 stopped at 22 rad/s twice);
+# 0.04 rad at -0.7 rad/s (1.292 / 1.395 J; pd 9.98 s 7.37 J, tvlqr 10.17 s 7.41 J) and 0.05
+# rad at -0.5 rad/s (1.318 / 1.428 J; 10.14 / 10.23 s, 7.56 / 7.55 J: the hold until the
+# touch grew to 0.1-0.29 s) were flown undelayed only (-0.7 rad/s under the delay: BF.yaml).
+xf: [0.6843871273149909, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0
 initial_guess_durations_s: [2.0]
 state_weight_diag: [0.0, 0.0, 1.0, 1.0]
