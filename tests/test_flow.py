@@ -3,6 +3,7 @@ its BR fallback when the old hook holds, and forward_5x_flow end to end."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from pathlib import Path
 
@@ -14,10 +15,12 @@ from acromonk_bt.behaviors.actions import Catch, Release
 from acromonk_bt.behaviors.loader import load_mission
 from acromonk_bt.estimation.ekf import ImuEncoderEkf
 from acromonk_bt.model import RobotModel, Support
+from acromonk_bt.planning.config import load_config
 from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import STATUS_CODE, Runner, RunResult
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.trajectory import Trajectory
 
 MOTOR_LIMIT_NM = 3.5
 # A flowed landing: the BF ends at the touch, the support switches, and the impact release
@@ -167,3 +170,19 @@ def test_forward_5x_flow_flows_every_landing_in_ten_of_ten_seeds(controller):
         assert len(gaps) == 4 and max(gaps) < FLOW_GAP_S, (seed, gaps)
         assert result.log.time_s[result.log.n - 1] <= 11.5, seed
         assert np.max(np.abs(result.log.u_cmd_nm[: result.log.n])) <= MOTOR_LIMIT_NM, seed
+
+
+def test_the_flows_bf_plans_differ_from_the_shared_ones_only_in_the_arrival():
+    """trajectories/forward_5x_flow/BF.yaml is trajectories/BF.yaml with a lower arrival
+    (the landing hands none of that height on: docs/impact.md), and the plans made from it
+    end there, lower on the support arm's arc than the shared plans, within the motor."""
+    shared = load_config(resource_path("trajectories", "BF.yaml"))
+    flow = load_config(resource_path("trajectories", "forward_5x_flow", "BF.yaml"))
+    assert dataclasses.replace(flow, xf=shared.xf) == shared
+    assert flow.xf[0] < shared.xf[0] and flow.xf[1:] == shared.xf[1:]
+    for support in ("hook_1", "hook_2"):
+        plan = Trajectory.from_csv(
+            resource_path("trajectories", "forward_5x_flow", f"BF.{support}.csv")
+        )
+        assert np.allclose(plan.xf, flow.xf, atol=1e-6)
+        assert np.max(np.abs(plan.u_nm)) <= shared.torque_limit_nm < MOTOR_LIMIT_NM
