@@ -7,7 +7,7 @@ behavior: BF
 x0: [-0.631562, -1.872709, -0.633643, 1.456502]  # the paper's x_BR0 (kept for reference)
 # The BF after an impact release starts where a BF after BR from rest does: the flowing
 # landing hands on 0-7 % of its kinetic energy (docs/impact.md, "What the landing hands on";
-# measured at the BF starts of forward_5x_flow: q within 0.01 rad of these, dq1 -0.1..-0.8,
+# estimated at the BF starts of forward_5x_flow: q within 0.01 rad of these, dq1 -0.1..-1.0,
 # dq2 1.5-2.7 rad/s). So x0 is the release state BF.yaml plans from.
 x0_by_support:
   hook_1: [-0.526, -1.96, -0.47, 1.99]
