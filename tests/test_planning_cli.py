@@ -4,12 +4,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from acromonk_bt.cli import main
+from acromonk_bt.errors import UsageError
 from acromonk_bt.model import Support
 from acromonk_bt.planning.config import default_config_path, load_config
 from acromonk_bt.resources import resource_path
+from acromonk_bt.trajectory import Trajectory
 
 INFEASIBLE = """\
 behavior: BF
@@ -116,30 +119,41 @@ def test_trajopt_all_knows_every_shipped_ladder_mission():
     }
 
 
+# How close a re-made plan must come to the shipped one: IPOPT is deterministic and the
+# release states are seeded, so the same machine re-makes the same files; another BLAS or
+# CPU may move the last digits. 1 ms in T and 1 mrad / 10 mrad/s / 0.01 N m on the 1 kHz
+# samples are 20x under what the trackers hold (hold_tolerance_rad 0.02, the EKF's
+# ~0.02 rad RMS): a difference that large is another plan, not rounding.
+_SAME_DURATION_S = 1e-3
+_SAME_STATE = np.array([1e-3, 1e-3, 1e-2, 1e-2])  # q1, q2 rad; dq1, dq2 rad/s
+_SAME_TORQUE_NM = 1e-2
+
+
+def _shipped_plans() -> list[Path]:
+    """Every shipped plan's CSV, relative to trajectories/ (the atomic ones and the
+    ladder missions' folders; authors/ holds settings only)."""
+    root = resource_path("trajectories")
+    return sorted(p.relative_to(root) for p in root.rglob("*.csv"))
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="BF 0.45 -> 0.30 m hook_1 (paper_ladder) converged only from hook_2's plan of the "
-    "same gaps made from the 1.93 s BF plans; from the energy-weighted 1.87 s plans its "
-    "three guesses hit IPOPT's iteration limit (T 1.960 / 2.141 / 4.853 s), measured with "
-    "`acromonk trajopt BF --ladder trees/paper_ladder.yaml --fast` on 8119f4e; and the "
-    "missions with gap_plan_pace: fast (irregular_ladder, range_ladder) ship straight-line "
-    "ZF per-gap plans, which all would re-make from the 0.34 m ZF plans instead (unmeasured)",
-)
-def test_trajopt_all_writes_every_shipped_plan(tmp_path: Path, capsys):
+def test_trajopt_all_remakes_every_shipped_plan(tmp_path: Path, capsys):
     """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
     (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8; paper_ladder: 3 pairs,
-    12, and 4 tries again: BF 0.45 -> 0.30 m hook_1 once, ZF 0.30 -> 0.58 m hook_2 three
-    times), into the folders the missions read."""
+    12) and the tries again of those that do not converge at once, into the folders the
+    missions read; each as the shipped one (duration, states and torque on its samples)."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    assert "[44/44]" in out
-    names = sorted(p.name for p in tmp_path.glob("*.csv"))
-    assert len(names) == 8 and "BF.hook_2.csv" in names and "ZF.hook_1.csv" in names
-    for folder in ("irregular_ladder", "range_ladder", "paper_ladder"):
-        assert sorted(p.name for p in (tmp_path / folder).glob("*.csv")) == sorted(
-            p.name for p in resource_path("trajectories", folder).glob("*.csv")
-        )
+    assert "[40/" in capsys.readouterr().out
+    shipped = _shipped_plans()
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*.csv")) == shipped
+    assert len(shipped) == 40
+    root = resource_path("trajectories")
+    for name in shipped:
+        made, ours = Trajectory.from_csv(tmp_path / name), Trajectory.from_csv(root / name)
+        assert abs(made.duration_s - ours.duration_s) <= _SAME_DURATION_S, name
+        x, u = made.states_and_inputs(ours.time_s)
+        assert np.all(np.abs(x - ours.x) <= _SAME_STATE), (name, np.abs(x - ours.x).max(0))
+        assert np.max(np.abs(u - ours.u_nm)) <= _SAME_TORQUE_NM, name
 
 
 def test_ladder_usage_errors(tmp_path: Path, capsys):
@@ -181,24 +195,44 @@ def test_ladder_plans_bf_per_gap_pair_from_the_release_state_the_scene_measures(
 
 
 def test_a_fast_gap_plan_that_fails_is_tried_again_from_the_other_arm(tmp_path: Path):
-    """trajopt --fast: from the arm's shipped plan, then the other arm's plan for the same
-    gaps, then the other arm's shipped plan, then the straight line at the authors' pace
-    (0.1-0.8 s intervals), then nothing (a failure to report)."""
+    """trajopt --fast: from the shipped plan itself (all), then the arm's shipped 0.34 m
+    plan, then the other arm's plan for the same gaps, then the other arm's shipped plan,
+    then the straight line at the authors' pace (0.1-0.8 s intervals), then nothing (a
+    failure to report)."""
     from acromonk_bt.commands.trajopt_cmd import _from_other_arm
 
-    config = load_config(default_config_path("BF")).replace(
-        initial_guess_plan_by_support={"hook_1": "BF.hook_1.yaml"}, warm_start_from_plan=True
-    )
-
-    def tries() -> list[str | None]:
+    def tries(first: str) -> list[str | None]:
+        config = load_config(default_config_path("BF")).replace(
+            initial_guess_plan_by_support={"hook_1": first}, warm_start_from_plan=True
+        )
         tried = []
         job = (config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path)
         while (job := _from_other_arm(*job)) is not None:
             tried.append((job[0].initial_guess_plan_by_support or {}).get("hook_1"))
         return tried
 
-    assert tries() == ["BF.hook_2.yaml", None]  # no hook_2 plan for these gaps in the folder
+    # no hook_2 plan for these gaps in the folder
+    assert tries("BF.hook_1.yaml") == ["BF.hook_2.yaml", None]
     (tmp_path / "BF.450-300mm.hook_2.yaml").write_text("")
-    assert tries() == ["BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
-    assert _from_other_arm(config, Support.HOOK_1, "BF.450-300mm", {}, tmp_path) is not None
+    assert tries("BF.hook_1.yaml") == ["BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
+    itself = "paper_ladder/BF.450-300mm.hook_1.yaml"
+    assert tries(itself) == ["BF.hook_1.yaml", "BF.450-300mm.hook_2.yaml", "BF.hook_2.yaml", None]
+    config = load_config(default_config_path("BF"))
     assert _from_other_arm(config, Support.HOOK_1, "BF", {}, tmp_path) is None  # a 0.34 m plan
+
+
+def test_all_starts_each_shipped_gap_plan_from_itself():
+    """trajopt all re-makes a ladder mission's fast per-gap plan from the shipped plan of
+    that name (a path under trajectories/, which the config accepts), else from the arm's
+    shipped 0.34 m plan; a path that leaves trajectories/ is refused in one line."""
+    from acromonk_bt.commands.trajopt_cmd import _first_guess
+
+    shipped = _first_guess("BF", Support.HOOK_1, "BF.450-300mm", "paper_ladder")
+    assert shipped == "paper_ladder/BF.450-300mm.hook_1.yaml"
+    assert _first_guess("BF", Support.HOOK_1, "BF.450-300mm", None) == "BF.hook_1.yaml"
+    assert _first_guess("BF", Support.HOOK_2, "BF.410-300mm", "paper_ladder") == "BF.hook_2.yaml"
+    config = load_config(default_config_path("BF"))
+    assert config.replace(initial_guess_plan_by_support={"hook_1": shipped})
+    for bad in ("../BF.hook_1.yaml", "/tmp/BF.hook_1.yaml", "paper_ladder/BF.csv"):
+        with pytest.raises(UsageError, match="is not a sidecar file name"):
+            config.replace(initial_guess_plan_by_support={"hook_1": bad})

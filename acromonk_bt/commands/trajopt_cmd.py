@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 import numpy as np
@@ -106,9 +106,11 @@ def _gap_jobs(
     model: Path | None,
     where: str,
     fast: bool = False,
+    shipped_folder: str | None = None,
 ) -> list[Job]:
     """One job per forward swing, gap pair (rounded to 1 mm) and support of ``ladder``;
-    ``fast``: each from the shipped 0.34 m plan of its behaviour and arm (retarget.for_gaps)."""
+    ``fast``: each from the shipped 0.34 m plan of its behaviour and arm (retarget.for_gaps),
+    or from the mission's own shipped plan of that name (``shipped_folder``, for ``all``)."""
     if not (math.isfinite(pause_s) and pause_s >= 0.0):
         raise UsageError(f"--pause {pause_s}", "must be >= 0 s")
     ladder.check_span(robots[configs[0].damping].reach_m)
@@ -123,18 +125,29 @@ def _gap_jobs(
                 x0, note = None, {}
                 if config.behavior == "BF":
                     x0, note = _release(model, pause_s, behind_m, ahead_m, support)
-                guess = f"{config.behavior}.{support.value}.yaml" if fast else None
+                name = gap_plan_stem(config.behavior, behind_m, ahead_m)
+                guess = _first_guess(config.behavior, support, name, shipped_folder)
                 own = for_gaps(
                     config.for_support(support),
                     behind_m,
                     ahead_m,
                     robot.pinned(support),
                     x0,
-                    guess_plan=guess,
+                    guess_plan=guess if fast else None,
                 )
-                name = gap_plan_stem(config.behavior, behind_m, ahead_m)
                 jobs.append((own, support, name, note, out))
     return jobs
+
+
+def _first_guess(behavior: str, support: Support, name: str, shipped_folder: str | None) -> str:
+    """A fast per-gap plan's first start: the shipped plan of that name in ``shipped_folder``
+    (``all`` re-makes it from itself: a few iterations, the same plan while its config and
+    checks hold; BF 0.45 -> 0.30 m hook_1 converges from nothing else), else the arm's
+    shipped 0.34 m plan."""
+    own = f"{name}.{support.value}.yaml"
+    if shipped_folder is not None and resource_path("trajectories", shipped_folder, own).is_file():
+        return f"{shipped_folder}/{own}"
+    return f"{behavior}.{support.value}.yaml"
 
 
 def shipped_gap_missions() -> list[tuple[Path, str]]:
@@ -168,7 +181,16 @@ def _shipped_gap_jobs(
         fast = mission.params.get("gap_plan_pace") == "fast"
         out = args.out / folder
         jobs += _gap_jobs(
-            mission.ladder, pause_s, out, forward, supports, robots, args.model, str(tree), fast
+            mission.ladder,
+            pause_s,
+            out,
+            forward,
+            supports,
+            robots,
+            args.model,
+            str(tree),
+            fast,
+            shipped_folder=folder,
         )
     return jobs
 
@@ -210,19 +232,22 @@ def _from_other_arm(
     config: TrajoptConfig, support: Support, name: str, note: dict[str, Any], out: Path
 ) -> Job | None:
     """A fast per-gap plan that did not converge: the job again, queued last, from the next
-    guess after its arm's shipped 0.34 m plan: the other arm's plan for the same gaps
-    (when written by then; BF 0.45 -> 0.30 m hook_1 converges only so), the other arm's shipped
-    plan, then the straight line at the authors' pace (ZF 0.30 -> 0.58 m hook_2 converges
-    only so). None when none is left or for other jobs."""
+    guess after its first (``_first_guess``): the arm's shipped 0.34 m plan, the other arm's
+    plan for the same gaps (when written by then; BF 0.45 -> 0.30 m hook_1 converged so from
+    the 1.93 s plans, and from nothing since the energy-weighted ones), the other arm's
+    shipped plan, then the straight line at the authors' pace (ZF 0.30 -> 0.58 m hook_2
+    converges only so). None when none is left or for other jobs."""
     if not config.warm_start_from_plan or name == config.behavior:  # not a fast per-gap job
         return None
     other = next(s for s in Support if s != support).value
     per_gap = f"{name}.{other}.yaml"
+    guess = (config.initial_guess_plan_by_support or {}).get(support.value)
     guesses: list[str | None] = [f"{config.behavior}.{support.value}.yaml"]
+    if guess is not None and PurePosixPath(guess).name == f"{name}.{support.value}.yaml":
+        guesses.insert(0, guess)  # the shipped plan itself (all)
     if (out / per_gap).is_file():  # else that arm failed too, or was not planned
         guesses.append(per_gap)
     guesses += [f"{config.behavior}.{other}.yaml", None]  # None: the straight line
-    guess = (config.initial_guess_plan_by_support or {}).get(support.value)
     if guess not in guesses[:-1]:
         return None
     after = guesses[guesses.index(guess) + 1]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import MISSING, asdict, dataclass, fields
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 import yaml
@@ -69,8 +69,10 @@ class TrajoptConfig:
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
     # Per support arm, a plan in the plans folder (its sidecar's file name, e.g.
-    # ``ZB.hook_1.yaml``) whose knots, their ends moved linearly onto x0 and xf, start the
-    # full problem instead of the straight lines (for a solve they do not bring to converge).
+    # ``ZB.hook_1.yaml``, or a path under trajectories/ such as a ladder mission's
+    # ``paper_ladder/BF.450-300mm.hook_1.yaml``) whose knots, their ends moved linearly onto
+    # x0 and xf, start the full problem instead of the straight lines (for a solve they do
+    # not bring to converge).
     initial_guess_plan_by_support: dict[str, str] | None = None
     # Start IPOPT from that plan with its barrier small and zero multipliers (its warm-start
     # options), so that the first iterations keep the plan's path round the bars; the default
@@ -160,11 +162,13 @@ def _guess_plans(where: str, key: str, value: Any) -> dict[str, str] | None:
             where, f"key '{key}' = {value!r}", "a mapping of hook_1/hook_2 to a plan's .yaml"
         )
     for support, name in value.items():
-        if not isinstance(name, str) or Path(name).name != name or not name.endswith(".yaml"):
+        path = PurePosixPath(name) if isinstance(name, str) else None
+        if path is None or path.is_absolute() or ".." in path.parts or path.suffix != ".yaml":
             raise UsageError(
                 where,
                 f"key '{key}.{support}' = {name!r} is not a sidecar file name",
-                "e.g. ZB.hook_1.yaml (looked up in the plans folder)",
+                "e.g. ZB.hook_1.yaml or paper_ladder/BF.450-300mm.hook_1.yaml (looked up in "
+                "the plans folder, then under trajectories/)",
             )
     return dict(value)
 
