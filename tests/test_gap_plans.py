@@ -70,6 +70,39 @@ def test_the_shipped_gap_plans_solved_and_keep_the_hook_shell_out_of_the_bars(na
                 assert checks["min_shell_gap_m"] >= 0.0
 
 
+# Issue 16's durations per plan: BF one pump of at most 2.0 s, ZF no longer than the authors'
+# 3.01 s swing-up. The plans that do not reach theirs, with the reason measured (written
+# beside the configs, trajectories/README.md "Per-gap plans that miss their target"):
+PACE_S = {"BF": 2.0, "ZF": 3.01}
+NOT_AT_PACE = {
+    # from the release at 0.45 m behind hook_1 no warm start converges to a fast plan
+    # (IPOPT's 300 iterations, torque at its 3.0 N m bound); a continuation from the
+    # 0.35 -> 0.45 m plan converges to 99 % of the way to that release (T 1.98 s) and not
+    # at it: the straight-line plan (authors' pace) is the one that solves
+    ("irregular_ladder", "BF.450-450mm.hook_1.yaml"),
+    ("range_ladder", "BF.450-450mm.hook_1.yaml"),
+    # off the mission's nominal path; converged only from the hook_2 plan of the 1.93 s
+    # plans (5.59 s, pumping); same continuation result as above
+    ("paper_ladder", "BF.450-300mm.hook_1.yaml"),
+    # onto 0.58 m: hook_1 3.033 s from ZF.hook_1.yaml; hook_2 from no plan (300 iterations
+    # or infeasible, the torque at 3.0 N m), straight line 4.16 s
+    ("paper_ladder", "ZF.300-580mm.hook_1.yaml"),
+    ("paper_ladder", "ZF.300-580mm.hook_2.yaml"),
+}
+
+
+@pytest.mark.parametrize("name", LADDER_MISSIONS)
+def test_the_shipped_gap_plans_fly_at_the_robots_pace(name):
+    """Every per-gap plan within its behaviour's duration target but those named, with
+    their reason, in NOT_AT_PACE (which must still miss it: a plan that meets its target
+    leaves the list)."""
+    plans = resource_path("trajectories", name)
+    for plan in sorted(plans.glob("*.yaml")):
+        duration_s = read_sidecar(plan)["duration_s"]
+        at_pace = duration_s <= PACE_S[plan.name.split(".")[0]]
+        assert at_pace != ((name, plan.name) in NOT_AT_PACE), (plan.name, duration_s)
+
+
 def _swings(mission, model: RobotModel) -> dict[str, Swing]:
     py_trees.blackboard.Blackboard.clear()
     tree = mission.build()

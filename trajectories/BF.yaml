@@ -77,3 +77,17 @@ damping: true
 # the bar behind) and xf (at the mouth of the bar ahead) allow: with the groove alone the
 # plans drove the hook 16-17 mm through the bar ahead.
 hook_clearance_m: 0.005
+# Per-gap plans (retarget.for_gaps; trajopt --ladder --fast, trajopt all) that miss issue 16's
+# BF <= 2.0 s, measured: BF 0.45 -> 0.45 m hook_1 (irregular_ladder/, range_ladder/; 4.46 s,
+# the straight line at the authors' pace) and BF 0.45 -> 0.30 m hook_1 (paper_ladder/, off
+# the mission's nominal path; 5.59 s, from the hook_2 plan of the 1.93 s plans). From hook_1's
+# release at 0.45 m behind (dq2 1.53 rad/s; hook_2's 1.71) every warm start stops at IPOPT's
+# 300 iterations or is infeasible, the torque at or near its 3.0 N m bound (BF.hook_1.yaml:
+# T 2.07 s to 0.45 m, 2.14 s to 0.30 m; BF.350-450mm.hook_1: 2.70 s; BF.220-450mm.hook_1 to
+# 0.30 m: infeasible). A continuation (the gaps and x0 moved linearly from a plan's onto the
+# 0.45 m release, each step solved warm from the one before) converges at every step short
+# of that release and not at it: from the 0.35 -> 0.45 m plan up to 99.4 % of the way (T
+# 1.955-1.983 s, peak 1.52-1.62 N m), then 300 iterations (T 2.02 s, peak 2.97 N m; also with
+# the shell's 5 mm or the groove's cap lowered to 3 mm); from BF.hook_1.yaml to 0.45 -> 0.30 m
+# up to 75 % (T 1.81-1.84 s), then 300 iterations (T 1.92 s). The one-pump solution ends just
+# short of hook_1's release at 0.45 m (experiments in /tmp, not shipped; docs/trees.md).

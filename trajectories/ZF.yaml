@@ -42,3 +42,9 @@ ladder_spacing_m: 0.34
 bar_clearance_m: 0.01
 damping: true  # the scene has the URDF's joint damping (as BF)
 hook_clearance_m: 0.005  # the whole hook shell 5 mm off the bars (as BF)
+# Per-gap plans (retarget.for_gaps, trajopt --ladder --fast) that miss issue 16's ZF <= 3.01 s
+# (the authors'), measured: ZF 0.30 -> 0.58 m (paper_ladder/) hook_1 3.033 s from ZF.hook_1.yaml
+# (217 iterations; the bar ahead 0.24 m further than the authors' 0.34 m), hook_2 4.161 s: from
+# ZF.hook_2.yaml 300 iterations (the shell 1.9 mm inside a bar), from the hook_1 plan for the gap
+# infeasible, from ZF.hook_1.yaml 300 iterations, each with the torque at its 3.0 N m bound; the
+# straight line at the authors' pace converges.
