@@ -1,14 +1,12 @@
 # Forward brachiation along a ladder with uneven gaps (0.25, 0.35, 0.45, 0.45, 0.45 m), with
 # recovery. Every swing flies the plan made for the gaps around its support bar (gap_plans:
 # trajectories/irregular_ladder/, made by
-#   acromonk trajopt all --ladder trees/irregular_ladder.yaml --out trajectories/irregular_ladder
+#   acromonk trajopt all --ladder trees/irregular_ladder.yaml --fast --out trajectories/irregular_ladder
 # ): BF from the release state the contact scene measures at the gap behind, to the arc
 # approach above the bar ahead; ZF (the recovery) from rest to the same end. gap_plan_pace
-# fast: the BF plans are `acromonk trajopt BF --ladder trees/irregular_ladder.yaml --fast`,
-# each solved from the shipped 0.34 m plan of its arm, 1.89-1.97 s, except BF 0.45 -> 0.45 m
-# hook_1 (the third BF), which converged only from the straight line, 4.46 s (both warm
-# starts stopped at IPOPT's 300 iterations, T 2.07 / 2.06 s); the ZF plans are still the
-# straight-line ones (4.1 s; `trajopt all` would re-make them --fast too).
+# fast: each plan solved from the shipped 0.34 m plan of its behaviour and arm, BF
+# 1.89-1.97 s, except BF 0.45 -> 0.45 m hook_1 (the third BF), which converged only from the
+# straight line, 4.46 s (trajectories/BF.yaml says why); ZF 2.93-2.97 s.
 # The gaps never shrink: towards a bar nearer than the one behind the planner's plans drive
 # the hook shell into the bar ahead and are refused; after 0.45 m a 0.50 m gap lands with
 # tvlqr but not with pd. docs/trees.md, "Irregular ladders", has these measurements and the

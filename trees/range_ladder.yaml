@@ -6,13 +6,12 @@
 # (docs/trees.md, "Irregular ladders"). At 0.22 m behind BR lifts hook_1 only at its
 # second, 3 N m try (trees/lib/brachiation.yaml). Every swing flies the plan made for
 # the gaps around its support bar (gap_plans: trajectories/range_ladder/, made by `acromonk trajopt all`, or
-#   acromonk trajopt all --ladder trees/range_ladder.yaml --out trajectories/range_ladder
+#   acromonk trajopt all --ladder trees/range_ladder.yaml --fast --out trajectories/range_ladder
 # ): BF from the release state the contact scene measures at the gap behind, to the arc
 # approach above the bar ahead; ZF (the recovery) from rest to the same end. gap_plan_pace
-# fast: the BF plans are `acromonk trajopt BF --ladder trees/range_ladder.yaml --fast`, each
-# solved from the shipped 0.34 m plan of its arm: the two BFs fly 1.94 s (0.22 -> 0.45 m,
-# hook_1) and 1.97 s (0.45 -> 0.45 m, hook_2); the ZF plans are still the straight-line
-# ones (4.1 s; `trajopt all` would re-make them --fast too). The robot
+# fast: each plan solved from the shipped 0.34 m plan of its behaviour and arm: the two BFs
+# fly 1.94 s (0.22 -> 0.45 m, hook_1) and 1.97 s (0.45 -> 0.45 m, hook_2); ZF 2.93-2.97 s
+# (BF 0.45 -> 0.45 m hook_1, not flown, 4.46 s: trajectories/BF.yaml). The robot
 # starts in B: hook_2 on bar 0, hook_1 supporting on bar 1; two BFs carry the support to
 # bar 3. pause_s: 1 s at rest in B before each BR, as irregular_ladder (the plans start at
 # the release from rest).
