@@ -141,8 +141,8 @@ def _gap_jobs(
 
 def _first_guess(behavior: str, support: Support, name: str, shipped_folder: str | None) -> str:
     """A fast per-gap plan's first start: the shipped plan of that name in ``shipped_folder``
-    (``all`` re-makes it from itself: a few iterations, the same plan while its config and
-    checks hold; BF 0.45 -> 0.30 m hook_1 converges from nothing else), else the arm's
+    (``all`` re-makes it from itself: the same plan while its config and checks hold, BF
+    0.45 -> 0.30 m hook_1 in 20 iterations, and it converges from nothing else), else the arm's
     shipped 0.34 m plan."""
     own = f"{name}.{support.value}.yaml"
     if shipped_folder is not None and resource_path("trajectories", shipped_folder, own).is_file():
