@@ -15,7 +15,7 @@ import numpy as np
 
 from acromonk_bt.control.base import Controller
 from acromonk_bt.rl.env import AcroMonkBFEnv, BFEnvConfig
-from acromonk_bt.rl.reward import POTENTIAL_TERMS, state_rewards
+from acromonk_bt.rl.reward import POTENTIAL_TERMS, landing_pay, state_rewards
 from acromonk_bt.trajectory import Trajectory
 
 
@@ -89,8 +89,12 @@ class EpisodeRecord:
         if variant.elbow_vel_penalty_cap is not None:
             total -= self.terms["r_vel"]
             total += float(np.maximum(self.r_vel_ticks, -variant.elbow_vel_penalty_cap).sum())
-        paid = self.landed and (self.support_seated or not variant.landing_needs_seated_support)
-        total += variant.landing_reward * paid
+        total += landing_pay(
+            variant.landing_reward,
+            self.landed,
+            self.support_seated,
+            variant.landing_needs_seated_support,
+        )
         total -= variant.energy_weight_per_j * self.abs_work_j
         total -= variant.distance_potential_per_m * (self.distance_end_m - self.distance_start_m)
         return total - variant.collision_per_tick_left * self.ticks_left * self.collided

@@ -18,6 +18,7 @@ from acromonk_bt.rl.reward import (
     SHAPINGS,
     RewardConfig,
     elbow_work_penalty,
+    landing_pay,
     potential_differences,
     reward_terms,
     state_rewards,
@@ -219,8 +220,9 @@ class AcroMonkBFEnv(gym.Env):
         if reached and cfg.end_at_target and cfg.landing_reward > 0.0:
             landed = catch(self.swing)
             support_seated = self.swing.support_seated()
-            paid = landed and (support_seated or not cfg.landing_needs_seated_support)
-            totals["r_landed"] = cfg.landing_reward if paid else 0.0
+            totals["r_landed"] = landing_pay(
+                cfg.landing_reward, landed, support_seated, cfg.landing_needs_seated_support
+            )
         truncated = not terminated and self._steps >= self._steps_per_episode
         elbow_work_j = totals.pop("elbow_work_j")
         info = {

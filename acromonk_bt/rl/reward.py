@@ -162,3 +162,11 @@ def elbow_work_penalty(u_nm: float, elbow_step_rad: float, weight_per_j: float) 
     """-weight * |u * dq2|: the elbow's mechanical work in one step, J, charged both ways
     (Table IV's energy is its signed sum over the swing)."""
     return -weight_per_j * abs(u_nm * elbow_step_rad)
+
+
+def landing_pay(
+    reward: float, landed: bool, support_seated: bool, needs_seated_support: bool
+) -> float:
+    """The landing's pay-off (not in the paper): ``reward`` if the catch seated the swing
+    hook and, when ``needs_seated_support``, the support hook is still seated too."""
+    return reward if landed and (support_seated or not needs_seated_support) else 0.0
