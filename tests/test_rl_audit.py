@@ -73,38 +73,14 @@ def _env_config(variant, episode_s: float = 5.0) -> BFEnvConfig:
         energy_weight_per_j=variant.energy_weight_per_j,
         collision_per_tick_left=variant.collision_per_tick_left,
         distance_potential_per_m=variant.distance_potential_per_m,
+        landing_needs_seated_support=variant.landing_needs_seated_support,
         reward=RewardConfig(elbow_vel_penalty_cap=variant.elbow_vel_penalty_cap),
     )
 
 
-def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
-    """Two landings alike but for their elbow work: the recipe charges each J its weight,
-    so the return's slope against the work is minus that weight."""
-    base = dict(
-        terms={"r_tar": 30.0, "r_vel": -2.0, "r_tb_above": 40.0, "r_tc": 20.0},
-        r_vel_ticks=np.array([-2.0]),
-        potential_start=0.1,
-        potential_end=3.2,
-        distance_start_m=0.68,
-        distance_end_m=0.0,
-        ticks_left=150,
-        reached=True,
-        landed=True,
-        support_seated=True,
-        collided=False,
-        swing_s=4.4,
-    )
-    records = [EpisodeRecord(abs_work_j=w, **base) for w in (2.5, 3.5)]
-    fine_tune = VARIANTS["fine-tune: energy 30/J"]
-    assert landing_work_slope(records, fine_tune) == pytest.approx(-30.0)
-    assert landing_work_slope(records, VARIANTS["table3"]) == pytest.approx(0.0, abs=1e-9)
-    assert np.isnan(landing_work_slope(records[:1], fine_tune))
-
-
-def test_the_seated_gate_takes_the_pay_off_from_a_landing_that_unseats_the_support() -> None:
-    """The same landing, the support hook seated after it or not: the gated variant pays
-    the 300 only to the first; the ungated one pays both alike."""
-    base = dict(
+def _landing(**changes) -> EpisodeRecord:
+    """A landing's record (reached, the hook seated, 150 ticks left), with ``changes``."""
+    fields = dict(
         terms={"r_tar": 30.0, "r_vel": -2.0, "r_tb_above": 40.0, "r_tc": 20.0},
         r_vel_ticks=np.array([-2.0]),
         potential_start=0.1,
@@ -115,10 +91,27 @@ def test_the_seated_gate_takes_the_pay_off_from_a_landing_that_unseats_the_suppo
         ticks_left=150,
         reached=True,
         landed=True,
+        support_seated=True,
         collided=False,
         swing_s=1.9,
     )
-    seated, unseated = (EpisodeRecord(support_seated=s, **base) for s in (True, False))
+    return EpisodeRecord(**{**fields, **changes})
+
+
+def test_among_landings_the_fine_tune_reward_pays_less_work_more() -> None:
+    """Two landings alike but for their elbow work: the recipe charges each J its weight,
+    so the return's slope against the work is minus that weight."""
+    records = [_landing(abs_work_j=w, swing_s=4.4) for w in (2.5, 3.5)]
+    fine_tune = VARIANTS["fine-tune: energy 30/J"]
+    assert landing_work_slope(records, fine_tune) == pytest.approx(-30.0)
+    assert landing_work_slope(records, VARIANTS["table3"]) == pytest.approx(0.0, abs=1e-9)
+    assert np.isnan(landing_work_slope(records[:1], fine_tune))
+
+
+def test_the_seated_gate_takes_the_pay_off_from_a_landing_that_unseats_the_support() -> None:
+    """The same landing, the support hook seated after it or not: the gated variant pays
+    the 300 only to the first; the ungated one pays both alike."""
+    seated, unseated = (_landing(support_seated=s) for s in (True, False))
     gated = VARIANTS["+ landing only with the support seated"]
     ungated = VARIANTS["fine-tune: energy 30/J"]
     assert seated.variant_return(gated) - unseated.variant_return(gated) == pytest.approx(300.0)
