@@ -20,6 +20,7 @@ from acromonk_bt.behaviors import keys
 from acromonk_bt.behaviors.base import AcromonkBehaviour
 from acromonk_bt.behaviors.conditions import (
     NEIGHBOUR_BARS,
+    ON_BAR_M,
     SEAT_TOLERANCE_M,
     SEAT_WINDOW_S,
     LadderNode,
@@ -47,7 +48,6 @@ SETTLE_S = 0.2
 SEAT_TORQUE_NM = 1.5
 SEAT_PUSH_S = 0.1
 SEAT_PUSHES = 3
-MISSED_M = 0.04  # at_fixed_point's B / F tolerance: a hook farther off is not on its bar
 # A hook resting on top of its bar reads its groove 16-19 mm above the bar's centre (the
 # scene's ground truth, paper_ladder's last landing); one beside its groove 0-5 mm.
 ON_TOP_M = 0.010
@@ -563,7 +563,7 @@ class Catch(LadderNode):
             "missed_m",
             "number",
             "farther than this from its bar the hook missed it: FAILURE, no push, m",
-            MISSED_M,
+            ON_BAR_M,
             minimum=0.0,
             maximum=1.0,
         ),
@@ -588,7 +588,7 @@ class Catch(LadderNode):
         seat_torque_nm: float = SEAT_TORQUE_NM,
         seat_push_s: float = SEAT_PUSH_S,
         seat_pushes: int = SEAT_PUSHES,
-        missed_m: float = MISSED_M,
+        missed_m: float = ON_BAR_M,
     ) -> None:
         super().__init__(name)
         self.kind = kind

@@ -23,6 +23,9 @@ from acromonk_bt.model import PinnedModel, RobotModel, Support
 
 FIXED_POINTS = ("Z", "B", "F")
 NEIGHBOUR_BARS = {"ahead": 1, "behind": -1}
+# A hook within this of a bar's centre is on that bar (at_fixed_point's B / F,
+# swing_hook_holds' both hooks on bars, the catch's missed hook when farther).
+ON_BAR_M = 0.04
 # At rest the holding hook has the centre of mass straight below it (measured in the scene,
 # from the EKF: 0.01 rad off); wait_settled's 0.3 rad/s leaves a swing of ~0.06 rad.
 HANG_TOLERANCE_RAD = 0.35
@@ -160,7 +163,9 @@ class AtFixedPoint(LadderNode):
     )
     PARAMETERS: ClassVar[tuple[Param, ...]] = (
         Param("point", "string", "Z, B or F", choices=FIXED_POINTS),
-        Param("tolerance_m", "number", "hook-to-bar distance, m", 0.04, minimum=0.0, maximum=1.0),
+        Param(
+            "tolerance_m", "number", "hook-to-bar distance, m", ON_BAR_M, minimum=0.0, maximum=1.0
+        ),
         Param("elbow_tolerance_rad", "number", "Z: |q2| at most, rad", 0.5, **ANGLE),
         Param("hold_s", "number", "B, F: mean offset over the last hold_s, s", 0.0, **PAUSE),
         Param("within_s", "number", "B, F with hold_s: FAILURE after, s", 0.0, **PAUSE),
@@ -174,7 +179,7 @@ class AtFixedPoint(LadderNode):
         self,
         name: str,
         point: str,
-        tolerance_m: float = 0.04,
+        tolerance_m: float = ON_BAR_M,
         elbow_tolerance_rad: float = 0.5,
         hold_s: float = 0.0,
         within_s: float = 0.0,
@@ -281,7 +286,7 @@ class SwingHookHolds(LadderNode):
             "tolerance_m",
             "number",
             "both hooks on bars within, m",
-            0.04,
+            ON_BAR_M,
             minimum=0.0,
             maximum=0.2,
         ),
@@ -303,7 +308,7 @@ class SwingHookHolds(LadderNode):
         self,
         name: str,
         bar: str,
-        tolerance_m: float = 0.04,
+        tolerance_m: float = ON_BAR_M,
         hang_tolerance_rad: float = HANG_TOLERANCE_RAD,
     ) -> None:
         super().__init__(name)
