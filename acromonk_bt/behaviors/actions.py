@@ -478,8 +478,10 @@ class Swing(AcromonkBehaviour):
             self.bb.set(keys.ACTIVE_SWING, -1)
 
 
-CATCH_SIGNS = {"FC": -1.0, "BC": 1.0}
 CATCH_BARS = {"FC": "ahead", "BC": "behind"}
+# A catch pushes the hooks apart, its hook onto its bar: FC (bar ahead) closes the elbow,
+# negative; BC (bar behind) opens it, positive. The seat push's "apart" (_seat_push_nm).
+CATCH_SIGNS = {kind: -float(NEIGHBOUR_BARS[bar]) for kind, bar in CATCH_BARS.items()}
 
 
 class Catch(LadderNode):
