@@ -39,8 +39,8 @@ from acromonk_bt.viz.figures import save_figure  # noqa: E402
 
 SPEEDS_M_S = tuple(0.25 * k for k in range(1, 13))  # 0.25 .. 3 m/s (at 0 the direction is void)
 ANGLES_DEG = tuple(float(a) for a in range(-60, 30, 10))  # -60 .. +20 deg from straight down
-TORQUES_NM = (-2.0, -0.8, 0.0, 0.8)
-IMPACT_SETUP = ImpactSetup()  # impact_map's  # FC pushes -0.8 N m; all within the 3.5 N m limit
+TORQUES_NM = (-2.0, -0.8, 0.0, 0.8)  # FC pushes -0.8 N m; all within the 3.5 N m limit
+IMPACT_SETUP = ImpactSetup()  # the default, flown and printed
 LETTER = {
     Outcome.CATCH: "C",
     Outcome.FLOW: "F",
@@ -166,7 +166,7 @@ def main() -> int:
     args = parser.parse_args()
     scenes = {"default scene": SceneConfig(), "mesh scene": SceneConfig.mesh_scene()}
     maps = {
-        name: impact_map(scene, SPEEDS_M_S, ANGLES_DEG, TORQUES_NM)
+        name: impact_map(scene, SPEEDS_M_S, ANGLES_DEG, TORQUES_NM, IMPACT_SETUP)
         for name, scene in scenes.items()
     }
     plan = plan_end_impact()
