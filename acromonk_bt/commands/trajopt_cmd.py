@@ -126,14 +126,16 @@ def _gap_jobs(
                 if config.behavior == "BF":
                     x0, note = _release(model, pause_s, behind_m, ahead_m, support)
                 name = gap_plan_stem(config.behavior, behind_m, ahead_m)
-                guess = _first_guess(config.behavior, support, name, shipped_folder)
+                guess = (
+                    _first_guess(config.behavior, support, name, shipped_folder) if fast else None
+                )
                 own = for_gaps(
                     config.for_support(support),
                     behind_m,
                     ahead_m,
                     robot.pinned(support),
                     x0,
-                    guess_plan=guess if fast else None,
+                    guess_plan=guess,
                 )
                 jobs.append((own, support, name, note, out))
     return jobs
