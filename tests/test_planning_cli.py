@@ -67,6 +67,27 @@ def test_a_missing_initial_guess_plan_is_a_usage_error(tmp_path: Path, capsys):
     assert "NOPE.hook_1.yaml: no such plan sidecar" in err and not out.exists()
 
 
+def test_an_initial_guess_plan_linked_out_of_its_folder_is_refused(tmp_path: Path, capsys):
+    """A guess under --out that a symlink leads elsewhere is refused in one line, unread
+    (the config refuses '..' and absolute paths; the link is only seen at the lookup)."""
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "ZF.hook_1.yaml").write_text("knots: {}\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "linked").symlink_to(elsewhere, target_is_directory=True)
+    config = tmp_path / "ZF.yaml"
+    text = default_config_path("ZF").read_text().replace("ZF.hook_1.yaml", "linked/ZF.hook_1.yaml")
+    config.write_text(text)
+    code = main(
+        ["trajopt", "ZF", "--support", "hook_2", "--config", str(config), "--out", str(out)]
+    )
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "initial_guess_plan_by_support.hook_2 = 'linked/ZF.hook_1.yaml'" in err
+    assert "a link out of" in err and sorted(out.iterdir()) == [out / "linked"]
+
+
 @pytest.mark.parametrize(
     ("text", "expected"),
     [

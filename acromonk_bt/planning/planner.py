@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from acromonk_bt.errors import UsageError
 from acromonk_bt.model import RobotModel, Support
 from acromonk_bt.planning.collocation import (
     CollocationSolution,
@@ -158,6 +160,26 @@ def _clear_the_bars(
     return final
 
 
+def _guess_sidecar(name: str, support: Support, plans_dir: str | Path | None) -> Path:
+    """The guess plan ``name`` in ``plans_dir`` when it is there, else under trajectories/;
+    refused when a symlink leads it out of the folder it was found in (the config already
+    refuses absolute paths and '..')."""
+    folders = [resource_path("trajectories")]
+    if plans_dir is not None:
+        folders.insert(0, Path(plans_dir))
+    for folder in folders:
+        path = folder / name
+        if path.is_file():
+            if not Path(os.path.realpath(path)).is_relative_to(os.path.realpath(folder)):
+                raise UsageError(
+                    f"initial_guess_plan_by_support.{support.value} = {name!r}",
+                    f"a link out of {folder}",
+                    "name a plan inside the plans folder or trajectories/",
+                )
+            return path
+    return folders[-1] / name  # read_sidecar: no such plan sidecar
+
+
 def plan_swing(
     config: TrajoptConfig,
     support: Support,
@@ -173,9 +195,7 @@ def plan_swing(
     name = (config.initial_guess_plan_by_support or {}).get(problem.support.value)
     start_plan = None
     if name is not None:
-        shipped = resource_path("trajectories", name)
-        path = Path(plans_dir) / name if plans_dir is not None else shipped
-        start_plan = (name, read_sidecar(path if path.is_file() else shipped))
+        start_plan = (name, read_sidecar(_guess_sidecar(name, support, plans_dir)))
     solution, guess = optimize(problem, start_plan)
     shell = problem.outline_rest_yz if config.hook_clearance_m is not None else None
     check = check_plan(
