@@ -136,23 +136,12 @@ def _shipped_plans() -> list[Path]:
     return sorted(p.relative_to(root) for p in root.rglob("*.csv"))
 
 
-# Shipped plans older than the planner's 1 kHz shell refinement (their sidecars have no
-# checks.min_shell_gap_m): trajopt all re-makes them as today's planner solves them, not as
-# shipped. ZB.hook_1: T the same (3.900 s, at its 0.1 s interval bound), the states up to
-# 2.5 / 7.2 mrad and 15 / 45 mrad/s off (cost 451.080 vs 451.075); FB.hook_2 (`acromonk
-# trajopt FB --support hook_2`): T 4.096 s the same to 2 us, 0.6 / 3.2 mrad and 7 / 22 mrad/s
-# off (cost 420.644 vs 420.637), its shell 5.0 mm off the bars. Re-shipping them changes
-# the backward missions' plans (backward_3x, there_and_back, the ZB recovery), to be flown
-# again first.
-_OLDER_THAN_THE_PLANNER = {Path("ZB.hook_1.csv"), Path("FB.hook_2.csv")}
-
-
 @pytest.mark.slow
 def test_trajopt_all_remakes_every_shipped_plan(tmp_path: Path, capsys):
     """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
     (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8; paper_ladder: 3 pairs,
     12), into the folders the missions read; each as the shipped one (duration, states and
-    torque on its samples) but those older than the planner, which differ."""
+    torque on its samples)."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
     assert "[40/" in capsys.readouterr().out
     shipped = _shipped_plans()
@@ -169,7 +158,7 @@ def test_trajopt_all_remakes_every_shipped_plan(tmp_path: Path, capsys):
             or np.max(np.abs(u - ours.u_nm)) > _SAME_TORQUE_NM
         ):
             differ.add(name)
-    assert differ == _OLDER_THAN_THE_PLANNER
+    assert not differ, f"re-made differently from the shipped plan: {sorted(map(str, differ))}"
 
 
 def test_ladder_usage_errors(tmp_path: Path, capsys):
