@@ -140,6 +140,25 @@ def test_trajopt_all_knows_every_shipped_ladder_mission():
     }
 
 
+def test_trajopt_all_re_makes_a_mission_s_own_config_into_its_folder(tmp_path: Path):
+    """forward_5x_flow keeps its BF plans with their config (trajectories/forward_5x_flow/
+    BF.yaml): ``all`` plans them from that config, one per arm, into OUT/forward_5x_flow/;
+    nothing else is: sidecars and per-gap plans have other names, and authors/ keeps the
+    authors' settings without plans."""
+    import argparse
+
+    from acromonk_bt.commands.trajopt_cmd import _shipped_config_jobs
+
+    configs = [load_config(default_config_path(b)) for b in ("ZB", "ZF", "BF", "FB")]
+    jobs = _shipped_config_jobs(argparse.Namespace(out=tmp_path), configs, list(Support))
+    flow = load_config(resource_path("trajectories", "forward_5x_flow", "BF.yaml"))
+    assert [(name, support, out) for _, support, name, _, out in jobs] == [
+        ("BF", Support.HOOK_1, tmp_path / "forward_5x_flow"),
+        ("BF", Support.HOOK_2, tmp_path / "forward_5x_flow"),
+    ]
+    assert [job[0] for job in jobs] == [flow.for_support(s) for s in Support]
+
+
 # How close a re-made plan must come to the shipped one: IPOPT is deterministic and the
 # release states are seeded, so the same machine re-makes the same files; another BLAS or
 # CPU may move the last digits. 1 ms in T and 1 mrad / 10 mrad/s / 0.01 N m on the 1 kHz
@@ -159,15 +178,16 @@ def _shipped_plans() -> list[Path]:
 
 @pytest.mark.slow
 def test_trajopt_all_remakes_every_shipped_plan(tmp_path: Path, capsys):
-    """8 atomic plans, then BF and ZF per gap pair and arm of each ladder mission
+    """8 atomic plans, forward_5x_flow's 2 BF plans (its own config), then BF and ZF per gap
+    pair and arm of each ladder mission
     (irregular_ladder: 3 pairs, 12 plans; range_ladder: 2 pairs, 8; paper_ladder: 3 pairs,
     12), into the folders the missions read; each as the shipped one (duration, states and
     torque on its samples)."""
     assert main(["trajopt", "all", "--out", str(tmp_path)]) == 0
-    assert "[40/" in capsys.readouterr().out
+    assert "[42/" in capsys.readouterr().out
     shipped = _shipped_plans()
     assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*.csv")) == shipped
-    assert len(shipped) == 40
+    assert len(shipped) == 42
     root = resource_path("trajectories")
     differ = set()
     for name in shipped:

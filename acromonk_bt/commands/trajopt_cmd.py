@@ -3,8 +3,9 @@
 ``--ladder`` plans the forward swings for every support bar of an irregular ladder, one plan
 per (gap behind, gap ahead) pair, BF from the release state the contact scene measures there.
 ``all`` (without ``--ladder``, ``--ladder-spacing``) re-makes every shipped plan: the atomic
-swings, then the per-gap plans of every shipped mission whose swings fly ``gap_plans``
-(into ``OUT/<gap_plans>/``).
+swings, the plans a mission keeps with its own config in its folder (forward_5x_flow's BF,
+into ``OUT/<folder>/``), then the per-gap plans of every shipped mission whose swings fly
+``gap_plans`` (into ``OUT/<gap_plans>/``).
 """
 
 from __future__ import annotations
@@ -197,6 +198,29 @@ def _shipped_gap_jobs(
     return jobs
 
 
+def _shipped_config_jobs(
+    args: argparse.Namespace,
+    configs: list[TrajoptConfig],
+    supports: list[Support],
+) -> list[Job]:
+    """``all``: the plans a mission keeps in its own folder beside their config
+    (``trajectories/<folder>/<behaviour>.yaml`` and ``<behaviour>.<support>.csv``, e.g.
+    forward_5x_flow's BF), into ``--out``/<folder>. A config without its plans beside it
+    (``authors/``: settings only) makes none."""
+    jobs = []
+    planned = {c.behavior for c in configs}
+    for path in sorted(resource_path("trajectories").glob("*/*.yaml")):
+        if path.stem not in planned:  # sidecars and per-gap plans are named otherwise
+            continue
+        shipped = [s for s in supports if path.with_name(f"{path.stem}.{s.value}.csv").is_file()]
+        if not shipped:
+            continue
+        config = load_config(path)
+        out = args.out / path.parent.name
+        jobs += [(config.for_support(s), s, config.behavior, {}, out) for s in shipped]
+    return jobs
+
+
 def _spacing_jobs(
     args: argparse.Namespace,
     configs: list[TrajoptConfig],
@@ -296,6 +320,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         jobs = _spacing_jobs(args, configs, supports, robots)
         if args.behavior == "all" and args.ladder_spacing is None:
+            jobs += _shipped_config_jobs(args, configs, supports)
             jobs += _shipped_gap_jobs(args, configs, supports, robots)
     failures = []
     for i, (config, support, name, note, out) in enumerate(jobs, start=1):
