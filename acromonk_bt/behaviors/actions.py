@@ -76,7 +76,7 @@ RELEASE_PROFILES = {
         timeout_s=0.3,
         kick_torque_nm=-3.5,
         kick_s=0.12,
-        kick_travel_rad=0.07,
+        kick_travel_rad=0.08,
         elbow_travel_rad=0.1,
     ),
 }
@@ -134,6 +134,17 @@ class Release(AcromonkBehaviour):
         self._t0_s = 0.0
         self._q2_start_rad = 0.0
         self._kicking = False
+        self._delay_s = 0.0
+        self._period_s = 1.0 / DEFAULT_CONTROL_RATE_HZ
+
+    def setup(self, **kwargs: object) -> None:
+        """The backend's actuation delay (the runner's; default none): the kick's end is
+        decided on the elbow angle when the next torque takes effect."""
+        delay_s = kwargs.get("actuation_delay_s", 0.0)
+        period_s = kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
+        assert isinstance(delay_s, float) and isinstance(period_s, float)
+        self._delay_s = delay_s
+        self._period_s = period_s
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
@@ -157,19 +168,34 @@ class Release(AcromonkBehaviour):
             self.feedback_message = f"hook still on the bar after {p.timeout_s} s"
             return Status.FAILURE
         x = self._x()
-        if self._kicking and (
-            elapsed_s >= p.kick_s
-            or (
-                p.kick_travel_rad is not None
-                and self._travel_rad(x, p.kick_torque_nm) >= p.kick_travel_rad
-            )
-        ):
-            self._kicking = False
+        torque_nm = self._kick_torque_nm(x, elapsed_s) if self._kicking else p.torque_nm
         if not self._kicking and elapsed_s >= p.min_duration_s and self._released(x):
             self.feedback_message = f"released at q2 = {x[1]:.2f} rad, dq2 = {x[3]:.2f} rad/s"
             return Status.SUCCESS
-        self._command(p.kick_torque_nm if self._kicking else p.torque_nm)
+        self._command(torque_nm)
         return Status.RUNNING
+
+    def _kick_torque_nm(self, x: np.ndarray, elapsed_s: float) -> float:
+        """This tick's torque while kicking. It acts from _delay_s after the reading for one
+        period; the kick ends where the elbow, turning on at its measured rate, reaches
+        kick_travel_rad (or at kick_s): within the period, the tick's torque is the kick's
+        and the sustained torque's mean over it, so the kick's impulse ends on the angle,
+        not on the tick after it."""
+        p = self.profile
+        start_s = elapsed_s + self._delay_s
+        fraction = (p.kick_s - start_s) / self._period_s
+        if p.kick_travel_rad is not None:
+            rate = math.copysign(1.0, p.kick_torque_nm) * x[3]
+            travel = self._travel_rad(x, p.kick_torque_nm) + rate * self._delay_s
+            if rate > 0.0:
+                fraction = min(fraction, (p.kick_travel_rad - travel) / (rate * self._period_s))
+            elif travel >= p.kick_travel_rad:
+                fraction = 0.0
+        if fraction >= 1.0:
+            return p.kick_torque_nm
+        self._kicking = False
+        fraction = max(fraction, 0.0)
+        return fraction * p.kick_torque_nm + (1.0 - fraction) * p.torque_nm
 
 
 class Swing(AcromonkBehaviour):
