@@ -51,6 +51,13 @@ class ReleaseProfile:
     kick_s: float = 0.0
     kick_travel_rad: float | None = None
     elbow_travel_rad: float | None = None
+    hook_2_kick_travel_rad: float | None = None  # hanging from hook_2, if it differs
+
+    def kick_travel_for(self, support: Support) -> float | None:
+        """The kick's travel hanging from ``support``."""
+        if support is Support.HOOK_2 and self.hook_2_kick_travel_rad is not None:
+            return self.hook_2_kick_travel_rad
+        return self.kick_travel_rad
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
@@ -76,8 +83,9 @@ RELEASE_PROFILES = {
         timeout_s=0.3,
         kick_torque_nm=-3.5,
         kick_s=0.12,
-        kick_travel_rad=0.08,
+        kick_travel_rad=0.07,
         elbow_travel_rad=0.1,
+        hook_2_kick_travel_rad=0.08,
     ),
 }
 
@@ -113,7 +121,9 @@ class Release(AcromonkBehaviour):
         _release_param("kick_torque_nm", "initial torque, N m", torque=True),
         _release_param("kick_s", "initial torque's longest duration, s", **PAUSE),
         _release_param(
-            "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad", **ANGLE
+            "kick_travel_rad",
+            "elbow turn in the kick's direction that ends it, rad; FR from hook_2: 0.08",
+            **ANGLE,
         ),
         _release_param(
             "elbow_travel_rad", "elbow turn past its start angle that means released, rad", **ANGLE
@@ -129,6 +139,8 @@ class Release(AcromonkBehaviour):
         super().__init__(name)
         base = RELEASE_PROFILES[kind]
         values = {k: v for k, v in overrides.items() if v is not None}
+        if "kick_travel_rad" in values:  # a travel asked for holds on either support
+            values["hook_2_kick_travel_rad"] = values["kick_travel_rad"]
         self.kind = kind
         self.profile = ReleaseProfile(**{**base.__dict__, **values})
         self._t0_s = 0.0
@@ -136,6 +148,7 @@ class Release(AcromonkBehaviour):
         self._kicking = False
         self._delay_s = 0.0
         self._period_s = 1.0 / DEFAULT_CONTROL_RATE_HZ
+        self._kick_travel_rad: float | None = None
 
     def setup(self, **kwargs: object) -> None:
         """The backend's actuation delay (the runner's; default none): the kick's end is
@@ -150,6 +163,7 @@ class Release(AcromonkBehaviour):
         self._t0_s = self._time_s()
         self._q2_start_rad = float(self._x()[1])
         self._kicking = self.profile.kick_s > 0.0
+        self._kick_travel_rad = self.profile.kick_travel_for(self._support())
 
     def _travel_rad(self, x: np.ndarray, torque_nm: float) -> float:
         """How far the elbow has turned from its start angle in the direction of a torque."""
@@ -184,12 +198,13 @@ class Release(AcromonkBehaviour):
         p = self.profile
         start_s = elapsed_s + self._delay_s
         fraction = (p.kick_s - start_s) / self._period_s
-        if p.kick_travel_rad is not None:
+        end_rad = self._kick_travel_rad
+        if end_rad is not None:
             rate = math.copysign(1.0, p.kick_torque_nm) * x[3]
             travel = self._travel_rad(x, p.kick_torque_nm) + rate * self._delay_s
             if rate > 0.0:
-                fraction = min(fraction, (p.kick_travel_rad - travel) / (rate * self._period_s))
-            elif travel >= p.kick_travel_rad:
+                fraction = min(fraction, (end_rad - travel) / (rate * self._period_s))
+            elif travel >= end_rad:
                 fraction = 0.0
         if fraction >= 1.0:
             return p.kick_torque_nm
