@@ -35,10 +35,6 @@ NOT_YET = {
     "its groove on bar 4 and end_seated's harder push lifts hook_1 off bar 3: the robot "
     "swings on hook_2 (hook_1 0.86 m from bar 3), not at rest, so the mission fails (seed 0, "
     "2 of 2 runs, load 0.2 and 12; it completed at load 3 before the end check)",
-    "backward_3x": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
-    "there_and_back": "under the one-period actuation delay the first FR's kick ends a period "
-    "late (dq2 8.9 rad/s) and throws both hooks off; the FB that follows flies in free fall "
-    "(seed 0, here and in the delayed simulation; 0/3 before the 1.9 s BF plans)",
 }
 
 

@@ -67,11 +67,16 @@ class ReleaseProfile:
 # support hook back off its bar (the robot's log shows the same hop), the robot hangs for a
 # moment from the front hook, and the sustained torque swings the support hook back into
 # its groove while it throws the front hook up and off. The kick ends once the elbow has
-# opened 0.07 rad, the release once the elbow has closed 0.1 rad past its start (the
-# authors' x_FR0 has sigma 0.002 rad in q2: their release ended on the elbow angle). Both at
-# the motor's 3.5 N m: from 0-1 s at rest in F this frees hook_1's front hook in 20 of 20
-# starts and hook_2's in 15 of 20 (docs/trees.md, "FR"); a jammed release times out after
-# 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
+# opened 0.07 rad (0.08 hanging from hook_2, the heavy motor arm in front), the release once
+# the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
+# their release ended on the elbow angle). Both at the motor's 3.5 N m. The kick ends on the
+# angle the elbow will have when the torque takes effect (the backend's actuation delay at
+# the measured rate), its last tick the kick's and the sustain's mean over the period: once
+# the support hook breaks free the elbow turns 0.02 rad a tick, and a kick one tick long
+# threw both hooks off under the virtual robot's one-period delay. From 0-1 s at rest in F
+# (seeds 0-19) this frees hook_1's front hook in 20 of 20 starts and hook_2's in 19 of 20,
+# with or without one period of delay (docs/trees.md, "FR"); a jammed release times out
+# after 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
