@@ -9,8 +9,10 @@ version: 1
 name: there_and_back
 description: Three forward, three backward, two forward brachiations, with recovery.
 include: [lib/brachiation.yaml]
-# controller: tvlqr, for both directions (backward_3x: tvlqr 10/10 seeds, pd 9/10;
-# forward_5x: both 10/10). pause_s: 1 s at rest before each release, as forward_5x and
+# controller: tvlqr, for both directions (backward_3x: tvlqr 10/10 seeds, pd 5/10;
+# forward_5x: both 10/10). This mission: tvlqr 10/10 in the scene (35.2-36.1 s; seeds 8,
+# 9 after one recovery, 58-59 s), 10/10 on the virtual robot (seeds 0-9, 35.2 s; three
+# with recoveries, up to 76.6 s). pause_s: 1 s at rest before each release, as forward_5x and
 # backward_3x (the plans start at the release from rest). reseat_s: as forward_5x.
 params: {controller: tvlqr, recovery_controller: tvlqr, pause_s: 1.0, reseat_s: 0.5}
 ladder: {n_bars: 5, spacing_m: 0.34}
