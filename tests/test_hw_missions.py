@@ -30,12 +30,7 @@ MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 
 # Measured not to complete on the virtual robot (seeds 0-2, configs/README.md): strict, so
 # that the day they do, this list is shortened.
-NOT_YET = {
-    "backward_3x": "the FB from hook_2 misses under the one-period actuation delay (0/3)",
-    "there_and_back": "under the one-period actuation delay the first FR's kick ends a period "
-    "late (dq2 8.9 rad/s) and throws both hooks off; the FB that follows flies in free fall "
-    "(seed 0, here and in the delayed simulation; 0/3 before the 1.9 s BF plans)",
-}
+NOT_YET: dict[str, str] = {}
 
 
 def _mission_param(name: str):
