@@ -69,6 +69,13 @@ class ReleaseProfile:
     kick_s: float = 0.0
     kick_travel_rad: float | None = None
     elbow_travel_rad: float | None = None
+    hook_2_kick_travel_rad: float | None = None  # hanging from hook_2, if it differs
+
+    def kick_travel_for(self, support: Support) -> float | None:
+        """The kick's travel hanging from ``support``."""
+        if support is Support.HOOK_2 and self.hook_2_kick_travel_rad is not None:
+            return self.hook_2_kick_travel_rad
+        return self.kick_travel_rad
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
@@ -78,15 +85,16 @@ class ReleaseProfile:
 # support hook back off its bar (the robot's log shows the same hop), the robot hangs for a
 # moment from the front hook, and the sustained torque swings the support hook back into
 # its groove while it throws the front hook up and off. The kick ends once the elbow has
-# opened 0.07 rad, the release once the elbow has closed 0.1 rad past its start (the
-# authors' x_FR0 has sigma 0.002 rad in q2: their release ended on the elbow angle). Both at
-# the motor's 3.5 N m. Both kick ends are judged for when the torque takes effect (the
-# backend's actuation delay; the angle at the measured rate): once the support hook breaks
-# free the elbow turns 0.02 rad a tick, and a kick one tick long threw both hooks off under
-# the virtual robot's one-period delay. With no delay this is the plain angle and time.
-# From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in FRH1 of 20 starts
-# and hook_2's in FRH2 of 20 (one period of delay: FRD1, FRD2; docs/trees.md, "FR"); a jammed
-# release times out after 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
+# opened 0.07 rad (0.08 hanging from hook_2, the heavy motor arm in front), the release once
+# the elbow has closed 0.1 rad past its start (the authors' x_FR0 has sigma 0.002 rad in q2:
+# their release ended on the elbow angle). Both at the motor's 3.5 N m. The kick ends on the
+# angle the elbow will have when the torque takes effect (the backend's actuation delay at
+# the measured rate), its last tick the kick's and the sustain's mean over the period: once
+# the support hook breaks free the elbow turns 0.02 rad a tick, and a kick one tick long
+# threw both hooks off under the virtual robot's one-period delay. From 0-1 s at rest in F
+# (seeds 0-19) this frees hook_1's front hook in 20 of 20 starts and hook_2's in 19 of 20,
+# with or without one period of delay (docs/trees.md, "FR"); a jammed release times out
+# after 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
@@ -100,6 +108,7 @@ RELEASE_PROFILES = {
         kick_s=0.12,
         kick_travel_rad=0.07,
         elbow_travel_rad=0.1,
+        hook_2_kick_travel_rad=0.08,
     ),
 }
 
@@ -135,7 +144,9 @@ class Release(AcromonkBehaviour):
         _release_param("kick_torque_nm", "initial torque, N m", torque=True),
         _release_param("kick_s", "initial torque's longest duration, s", **PAUSE),
         _release_param(
-            "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad", **ANGLE
+            "kick_travel_rad",
+            "elbow turn in the kick's direction that ends it, rad; FR from hook_2: 0.08",
+            **ANGLE,
         ),
         _release_param(
             "elbow_travel_rad", "elbow turn past its start angle that means released, rad", **ANGLE
@@ -151,24 +162,31 @@ class Release(AcromonkBehaviour):
         super().__init__(name)
         base = RELEASE_PROFILES[kind]
         values = {k: v for k, v in overrides.items() if v is not None}
+        if "kick_travel_rad" in values:  # a travel asked for holds on either support
+            values["hook_2_kick_travel_rad"] = values["kick_travel_rad"]
         self.kind = kind
         self.profile = ReleaseProfile(**{**base.__dict__, **values})
         self._t0_s = 0.0
         self._q2_start_rad = 0.0
         self._kicking = False
         self._delay_s = 0.0
+        self._period_s = 1.0 / DEFAULT_CONTROL_RATE_HZ
+        self._kick_travel_rad: float | None = None
 
     def setup(self, **kwargs: object) -> None:
         """The backend's actuation delay (the runner's; default none): the kick's end is
-        judged for when the next torque takes effect."""
+        decided on the elbow angle when the next torque takes effect."""
         delay_s = kwargs.get("actuation_delay_s", 0.0)
-        assert isinstance(delay_s, float)
+        period_s = kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
+        assert isinstance(delay_s, float) and isinstance(period_s, float)
         self._delay_s = delay_s
+        self._period_s = period_s
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
         self._q2_start_rad = float(self._x()[1])
         self._kicking = self.profile.kick_s > 0.0
+        self._kick_travel_rad = self.profile.kick_travel_for(self._support())
 
     def _travel_rad(self, x: np.ndarray, torque_nm: float) -> float:
         """How far the elbow has turned from its start angle in the direction of a torque."""
@@ -187,26 +205,35 @@ class Release(AcromonkBehaviour):
             self.feedback_message = f"hook still on the bar after {p.timeout_s} s"
             return Status.FAILURE
         x = self._x()
-        if self._kicking and self._kick_over(x, elapsed_s):
-            self._kicking = False
+        torque_nm = self._kick_torque_nm(x, elapsed_s) if self._kicking else p.torque_nm
         if not self._kicking and elapsed_s >= p.min_duration_s and self._released(x):
             self.feedback_message = f"released at q2 = {x[1]:.2f} rad, dq2 = {x[3]:.2f} rad/s"
             return Status.SUCCESS
-        self._command(p.kick_torque_nm if self._kicking else p.torque_nm)
+        self._command(torque_nm)
         return Status.RUNNING
 
-    def _kick_over(self, x: np.ndarray, elapsed_s: float) -> bool:
-        """Whether the kick is over by the time this tick's torque takes effect (_delay_s
-        after the reading): kick_s has passed, or the elbow, turning on at its measured
-        rate, has opened kick_travel_rad."""
+    def _kick_torque_nm(self, x: np.ndarray, elapsed_s: float) -> float:
+        """This tick's torque while kicking. It acts from _delay_s after the reading for one
+        period; the kick ends where the elbow, turning on at its measured rate, reaches
+        kick_travel_rad (or at kick_s): within the period, the tick's torque is the kick's
+        and the sustained torque's mean over it, so the kick's impulse ends on the angle,
+        not on the tick after it."""
         p = self.profile
-        if elapsed_s + self._delay_s >= p.kick_s:
-            return True
-        if p.kick_travel_rad is None:
-            return False
-        rate = math.copysign(1.0, p.kick_torque_nm) * x[3]
-        travel = self._travel_rad(x, p.kick_torque_nm) + rate * self._delay_s
-        return travel >= p.kick_travel_rad
+        start_s = elapsed_s + self._delay_s
+        fraction = (p.kick_s - start_s) / self._period_s
+        end_rad = self._kick_travel_rad
+        if end_rad is not None:
+            rate = math.copysign(1.0, p.kick_torque_nm) * x[3]
+            travel = self._travel_rad(x, p.kick_torque_nm) + rate * self._delay_s
+            if rate > 0.0:
+                fraction = min(fraction, (end_rad - travel) / (rate * self._period_s))
+            elif travel >= end_rad:
+                fraction = 0.0
+        if fraction >= 1.0:
+            return p.kick_torque_nm
+        self._kicking = False
+        fraction = max(fraction, 0.0)
+        return fraction * p.kick_torque_nm + (1.0 - fraction) * p.torque_nm
 
 
 class Swing(AcromonkBehaviour):
