@@ -102,16 +102,29 @@ def test_release_fr_kicks_negative_then_sustains_positive(world):
     node = Release("FR", "FR", velocity_threshold_rad_s=100.0, timeout_s=0.3)
     _status, torques, times = run_until_done(node, world)
     profile = node.profile
+    kick = [u for u, t in zip(torques, times, strict=True) if t < profile.kick_s]
+    sustain = [u for u, t in zip(torques[:-1], times[:-1], strict=True) if t >= profile.kick_s]
     assert profile.kick_torque_nm < 0.0 < profile.torque_nm <= abs(profile.kick_torque_nm)
     # the motor's limit (configs/*.yaml): the robot's own FR kicked at it (FB_pd_1x_)
     assert max(abs(profile.kick_torque_nm), profile.torque_nm) <= 3.5
-    # the kick, at most one tick between (the kick ends within its period), the sustain
+    assert kick and all(u == profile.kick_torque_nm for u in kick)
+    assert sustain and all(u == profile.torque_nm for u in sustain)
+
+
+def test_release_fr_under_a_delay_kicks_until_kick_s_in_effect_one_tick_between(world):
+    """Under an actuation delay the kick's torque still acts until kick_s; the tick within
+    whose period it ends commands the kick's and the sustain's mean over the period."""
+    node = Release("FR", "FR", velocity_threshold_rad_s=100.0, timeout_s=0.3)
+    node.setup(actuation_delay_s=PERIOD_S, control_period_s=PERIOD_S)
+    _status, torques, times = run_until_done(node, world)  # the elbow never moves
+    profile = node.profile
     kicks = sum(u == profile.kick_torque_nm for u in torques)
     assert kicks > 0 and all(u == profile.kick_torque_nm for u in torques[:kicks])
     rest = torques[kicks:-1]
     assert profile.kick_torque_nm < rest[0] <= profile.torque_nm
     assert rest[1:] and all(u == profile.torque_nm for u in rest[1:])
-    assert times[kicks] == pytest.approx(profile.kick_s, abs=PERIOD_S)
+    # acting one period after the reading, the kick's last full tick acts until kick_s
+    assert times[kicks] + PERIOD_S == pytest.approx(profile.kick_s, abs=PERIOD_S)
 
 
 def _fly_release_script(node, world, script) -> None:
@@ -123,10 +136,10 @@ def _fly_release_script(node, world, script) -> None:
 
 
 def test_release_fr_kick_ends_on_elbow_travel_and_the_release_on_the_turn_back(world):
-    """FR: -3.5 N m until the elbow has opened 0.07 rad (hook_1 supporting; 0.08 from hook_2),
-    then +3.5 N m; the tick within whose period the elbow reaches it (at its measured rate)
-    commands the two torques' mean over the period. SUCCESS only once the elbow has closed
-    0.1 rad past its start angle, moving (dq2 > 1 rad/s)."""
+    """FR: -3.5 N m until the elbow has opened 0.07 rad, then +3.5 N m (no actuation delay:
+    the kick ends on the reading past the angle, as the undelayed missions were measured);
+    SUCCESS only once the elbow has closed 0.1 rad past its start angle, moving (dq2 > 1
+    rad/s)."""
     q2_start = 2.0
     world.set(keys.X, np.array([0.63, q2_start, 0.0, 0.0]))
     node = Release("FR", "FR")
@@ -136,9 +149,9 @@ def test_release_fr_kick_ends_on_elbow_travel_and_the_release_on_the_turn_back(w
         world,
         [
             (q2_start, 0.0, -3.5),
-            (q2_start - 0.05, -2.0, -3.5),  # 0.057 rad at the period's end: still kicking
-            # 0.065 rad, 3 rad/s: 0.07 rad half way through the period, kick for half of it
-            (q2_start - 0.065, -3.0, 0.0),
+            (q2_start - 0.06, -2.0, -3.5),
+            (q2_start - 0.068, -3.0, -3.5),  # 0.068 rad: not yet, whatever the rate
+            (q2_start - 0.07, -3.0, 3.5),  # opened 0.07 rad: the kick ends
             (q2_start - 0.02, 5.0, 3.5),  # moving fast, but not yet past the start
             (q2_start + 0.09, 6.0, 3.5),  # 0.09 rad past the start: not yet
         ],
@@ -163,21 +176,30 @@ def test_release_fr_kick_ends_a_period_early_under_one_period_of_actuation_delay
         world,
         [
             (q2_start, 0.0, -3.5),
-            # 0.06 rad now, 0.07 when this tick's torque takes effect: no more kick
-            (q2_start - 0.06, -3.0, 3.5),
+            (q2_start - 0.05, -2.0, -3.5),  # 0.057 rad then, 0.063 a period later: kick
+            # 0.055 now, 0.065 then, 3 rad/s: 0.07 rad half way through the period
+            (q2_start - 0.055, -3.0, 0.0),
         ],
     )
+    node = Release("FR", "FR")
+    node.setup(actuation_delay_s=PERIOD_S, control_period_s=PERIOD_S)
+    # 0.06 rad now, 0.07 when this tick's torque takes effect: no more kick
+    _fly_release_script(node, world, [(q2_start, 0.0, -3.5), (q2_start - 0.06, -3.0, 3.5)])
 
 
-def test_release_fr_kicks_farther_hanging_from_hook_2(world):
-    """With hook_2 supporting the heavy motor arm is the front arm: its kick ends at 0.08 rad
-    (0.07 freed hook_2's front hook in 4 of 20 starts; docs/trees.md, "FR"); a travel the
-    tree asks for holds on either support."""
+def test_release_fr_kicks_farther_hanging_from_hook_2_under_a_delay(world):
+    """Under the delay's mean last tick, with hook_2 supporting (the heavy motor arm in
+    front), the kick ends at 0.08 rad (0.07 freed hook_2's front hook in 4 of 20 starts;
+    docs/trees.md, "FR"); with no delay at 0.07 as on main; a travel the tree asks for holds
+    on either support."""
     profile = Release("FR", "FR").profile
-    assert profile.kick_travel_for(Support.HOOK_1) == 0.07
-    assert profile.kick_travel_for(Support.HOOK_2) == 0.08
+    for delayed in (False, True):
+        assert profile.kick_travel_for(Support.HOOK_1, delayed) == 0.07
+    assert profile.kick_travel_for(Support.HOOK_2, False) == 0.07
+    assert profile.kick_travel_for(Support.HOOK_2, True) == 0.08
     asked = Release("FR", "FR", kick_travel_rad=0.05).profile
-    assert asked.kick_travel_for(Support.HOOK_1) == asked.kick_travel_for(Support.HOOK_2) == 0.05
+    for support in Support:
+        assert asked.kick_travel_for(support, True) == 0.05
 
 
 def test_release_fr_kick_lasts_at_most_kick_s(world):
