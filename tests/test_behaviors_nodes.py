@@ -187,25 +187,19 @@ def test_release_fr_kick_ends_a_period_early_under_one_period_of_actuation_delay
     _fly_release_script(node, world, [(q2_start, 0.0, -3.5), (q2_start - 0.06, -3.0, 3.5)])
 
 
-def test_release_fr_from_hook_2_under_a_delay_ends_on_the_predicted_angle_whole_ticks(world):
-    """Hanging from hook_2 (the heavy motor arm in front) the delayed kick ends on the tick
-    that would act past the predicted angle, with no mean tick (with it, backward_3x's
-    second FR dropped its support hook in 3 of 10 seeds on the virtual robot)."""
-    q2_start = 2.0
-    world.set(keys.SUPPORT, Support.HOOK_2)
-    world.set(keys.X, np.array([0.63, q2_start, 0.0, 0.0]))
-    node = Release("FR", "FR")
-    node.setup(actuation_delay_s=PERIOD_S, control_period_s=PERIOD_S)
-    _fly_release_script(
-        node,
-        world,
-        [
-            (q2_start, 0.0, -3.5),
-            # 0.055 now, 0.065 when it takes effect: 0.07 within its period, still the kick
-            (q2_start - 0.055, -3.0, -3.5),
-            (q2_start - 0.062, -3.0, 3.5),  # 0.072 when it takes effect: no more kick
-        ],
-    )
+def test_release_fr_kicks_farther_hanging_from_hook_2_under_a_delay(world):
+    """Under the delay's mean last tick, with hook_2 supporting (the heavy motor arm in
+    front), the kick ends at 0.08 rad (0.07 freed hook_2's front hook in 4 of 20 starts;
+    docs/trees.md, "FR"); with no delay at 0.07 as on main; a travel the tree asks for holds
+    on either support."""
+    profile = Release("FR", "FR").profile
+    for delayed in (False, True):
+        assert profile.kick_travel_for(Support.HOOK_1, delayed) == 0.07
+    assert profile.kick_travel_for(Support.HOOK_2, False) == 0.07
+    assert profile.kick_travel_for(Support.HOOK_2, True) == 0.08
+    asked = Release("FR", "FR", kick_travel_rad=0.05).profile
+    for support in Support:
+        assert asked.kick_travel_for(support, True) == 0.05
 
 
 def test_release_fr_kick_lasts_at_most_kick_s(world):

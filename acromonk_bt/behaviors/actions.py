@@ -69,6 +69,14 @@ class ReleaseProfile:
     kick_s: float = 0.0
     kick_travel_rad: float | None = None
     elbow_travel_rad: float | None = None
+    # hanging from hook_2 under an actuation delay, if it differs
+    delayed_hook_2_kick_travel_rad: float | None = None
+
+    def kick_travel_for(self, support: Support, delayed: bool) -> float | None:
+        """The kick's travel hanging from ``support``, with or without an actuation delay."""
+        if delayed and support is Support.HOOK_2 and self.delayed_hook_2_kick_travel_rad:
+            return self.delayed_hook_2_kick_travel_rad
+        return self.kick_travel_rad
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
@@ -80,17 +88,15 @@ class ReleaseProfile:
 # its groove while it throws the front hook up and off. The kick ends once the elbow has
 # opened 0.07 rad, the release once the elbow has closed 0.1 rad past its start (the
 # authors' x_FR0 has sigma 0.002 rad in q2: their release ended on the elbow angle). Both at
-# the motor's 3.5 N m. Under an actuation delay (the virtual robot's one period) both kick
-# ends are judged for when the torque takes effect, the angle at the measured rate: once
-# the support hook breaks free the elbow turns 0.02 rad a tick, and a kick one tick long
-# threw both hooks off. Hanging from hook_1 the tick within whose period the angle is
-# reached commands the kick's and the sustain's mean over it (without the mean, the third
-# FR of backward_3x threw both hooks off in 5 of 10 seeds on the virtual robot; with it
-# from hook_2 too, the second dropped its support in 3 of 10). With no delay the kick ends
-# on the first reading past the angle (the mean there cost backward_3x's pd 4 of 10
-# missions). From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in 20 of
-# 20 starts and hook_2's in 19 of 20, with or without one period of delay (docs/trees.md,
-# "FR"); a jammed release times out after 0.3 s and the tree retries it
+# the motor's 3.5 N m. Under an actuation delay (the virtual robot's one period) the kick
+# ends on the angle the elbow will have when the torque takes effect, at the measured rate,
+# its last tick the kick's and the sustain's mean over the period, and hanging from hook_2
+# (the heavy motor arm in front) at 0.08 rad: once the support hook breaks free the elbow
+# turns 0.02 rad a tick, and a kick one tick long threw both hooks off. With no delay the
+# kick ends on the first reading past the angle: the mean tick there cost backward_3x's pd
+# 4 of 10 missions. From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in
+# 20 of 20 starts and hook_2's in 19 of 20, with or without one period of delay
+# (docs/trees.md, "FR"); a jammed release times out after 0.3 s and the tree retries it
 # (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
@@ -105,6 +111,7 @@ RELEASE_PROFILES = {
         kick_s=0.12,
         kick_travel_rad=0.07,
         elbow_travel_rad=0.1,
+        delayed_hook_2_kick_travel_rad=0.08,
     ),
 }
 
@@ -140,7 +147,9 @@ class Release(AcromonkBehaviour):
         _release_param("kick_torque_nm", "initial torque, N m", torque=True),
         _release_param("kick_s", "initial torque's longest duration, s", **PAUSE),
         _release_param(
-            "kick_travel_rad", "elbow turn in the kick's direction that ends it, rad", **ANGLE
+            "kick_travel_rad",
+            "elbow turn in the kick's direction that ends it, rad; FR from hook_2 delayed: 0.08",
+            **ANGLE,
         ),
         _release_param(
             "elbow_travel_rad", "elbow turn past its start angle that means released, rad", **ANGLE
@@ -156,6 +165,8 @@ class Release(AcromonkBehaviour):
         super().__init__(name)
         base = RELEASE_PROFILES[kind]
         values = {k: v for k, v in overrides.items() if v is not None}
+        if "kick_travel_rad" in values:  # a travel asked for holds on either support
+            values["delayed_hook_2_kick_travel_rad"] = values["kick_travel_rad"]
         self.kind = kind
         self.profile = ReleaseProfile(**{**base.__dict__, **values})
         self._t0_s = 0.0
@@ -163,7 +174,7 @@ class Release(AcromonkBehaviour):
         self._kicking = False
         self._delay_s = 0.0
         self._period_s = 1.0 / DEFAULT_CONTROL_RATE_HZ
-        self._mean_tick = False
+        self._kick_travel_rad: float | None = None
 
     def setup(self, **kwargs: object) -> None:
         """The backend's actuation delay (the runner's; default none): the kick's end is
@@ -178,7 +189,8 @@ class Release(AcromonkBehaviour):
         self._t0_s = self._time_s()
         self._q2_start_rad = float(self._x()[1])
         self._kicking = self.profile.kick_s > 0.0
-        self._mean_tick = self._delay_s > 0.0 and self._support() is Support.HOOK_1
+        delayed = self._delay_s > 0.0
+        self._kick_travel_rad = self.profile.kick_travel_for(self._support(), delayed)
 
     def _travel_rad(self, x: np.ndarray, torque_nm: float) -> float:
         """How far the elbow has turned from its start angle in the direction of a torque."""
@@ -207,14 +219,14 @@ class Release(AcromonkBehaviour):
     def _kick_torque_nm(self, x: np.ndarray, elapsed_s: float) -> float:
         """This tick's torque while kicking. It acts from _delay_s after the reading for one
         period; the kick ends where the elbow, turning on at its measured rate, reaches
-        kick_travel_rad (or at kick_s). With _mean_tick (delayed, hook_1 supporting) the
-        tick's torque within that period is the kick's and the sustained torque's mean
-        over it, so the kick's impulse ends on the predicted angle, not on the tick after
-        it; otherwise the kick ends on the first tick that would act past the angle."""
+        kick_travel_rad (or at kick_s). Under a delay, within the period the tick's torque
+        is the kick's and the sustained torque's mean over it, so the kick's impulse ends
+        on the predicted angle, not on the tick after it; with none, the kick lasts until
+        the reading that has passed the angle."""
         p = self.profile
         start_s = elapsed_s + self._delay_s
         fraction = (p.kick_s - start_s) / self._period_s
-        end_rad = p.kick_travel_rad
+        end_rad = self._kick_travel_rad
         if end_rad is not None:
             rate = math.copysign(1.0, p.kick_torque_nm) * x[3]
             travel = self._travel_rad(x, p.kick_torque_nm) + rate * self._delay_s
@@ -222,7 +234,7 @@ class Release(AcromonkBehaviour):
                 fraction = min(fraction, (end_rad - travel) / (rate * self._period_s))
             elif travel >= end_rad:
                 fraction = 0.0
-        if fraction >= 1.0 or (fraction > 0.0 and not self._mean_tick):
+        if fraction >= 1.0 or (fraction > 0.0 and self._delay_s == 0.0):
             return p.kick_torque_nm
         self._kicking = False
         fraction = max(fraction, 0.0)
