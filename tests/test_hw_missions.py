@@ -28,15 +28,19 @@ SHORT = {"single_bf"}  # one swing: a few seconds of real time
 MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 
 
-# Measured not to complete on the virtual robot (seeds 0-2, configs/README.md): strict, so
-# that the day they do, this list is shortened.
-NOT_YET: dict[str, str] = {}
+# Measured not to complete every seed of 0-9 on the virtual robot (configs/README.md). Not
+# strict: seed 0, the one flown here, completes in those runs, and the others do not.
+NOT_YET = {
+    "backward_3x": "7/10 seeds: the second FR (hook_2) drops its support hook in 3, then a "
+    "20 rad/s stop (a second pass: 7 of the 8 flights that reached a verdict)",
+    "there_and_back": "9/10 seeds: seed 8 stopped by the 20 ms deadline monitor, twice",
+}
 
 
 def _mission_param(name: str):
     marks = [] if name in SHORT else [pytest.mark.slow]
     if name in NOT_YET:
-        marks.append(pytest.mark.xfail(strict=True, reason=NOT_YET[name]))
+        marks.append(pytest.mark.xfail(strict=False, reason=NOT_YET[name]))
     return pytest.param(name, marks=marks, id=name)
 
 

@@ -1,14 +1,14 @@
 # Three backward brachiations (FR -> FB -> BC), each recovering via Z -> ZB -> BC on a miss.
 # The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
 # MuJoCo scene, every command within the motor's 3.5 N m (FR -3.5/+3.5 N m, the FB swings
-# <= 2.0 N m; benchmarks/mission_matrix.py, seeds 0-9, mujoco 4.1.0): tvlqr completes
-# 10/10 missions (4 after one ZB recovery, 40.2-41.5 s; the others 16.7-17.5 s); pd 5/10
-# (PD's FB from hook_1 ends ahead of its plan, aimed for tvlqr, and bounces off the bar
-# behind; main, before FR's kick end changed: 8/10, tvlqr 10/10 with no recovery). On
-# the virtual robot (--backend hw --hw-config configs/virtual.yaml, its one period of
-# actuation delay) tvlqr 9/10 seeds, 16.7 s (seed 1:
-# the third FB missed; its ZB recovery landed and the end's push met the 20 rad/s stop);
-# 0/3 before FR's kick ended on the angle predicted for the delayed torque.
+# <= 2.0 N m; README's mission table, seeds 0-9, mujoco 4.1.0): tvlqr completes 10/10
+# missions with no recovery, pd 9/10 (seed 0: PD's FB from hook_1 ends ahead of its plan,
+# aimed for tvlqr, and bounces off the bar behind). Undelayed, FR flies as on main. On the
+# virtual robot (--backend hw --hw-config configs/virtual.yaml, its one period of
+# actuation delay) tvlqr 7/10 seeds, 16.7 s (a second pass 7 of 8 to a verdict); with one period of delay in the scene
+# (benchmarks/bench_latency.py) tvlqr 10/10 (seed 9 after two ZB recoveries), pd 10/10
+# (seeds 0, 1 after one, two); 0/3 on the virtual robot before FR's kick end was judged
+# for the delayed torque (configs/README.md, "FR under the delay").
 # The robot starts in F: the motor arm (hook_1) supporting on bar 4, hook_2 on bar 5 ahead.
 # Each FB moves the support one bar back: 4 -> 3 -> 2 -> 1.
 version: 1

@@ -93,8 +93,8 @@ class ReleaseProfile:
 # its last tick the kick's and the sustain's mean over the period, and hanging from hook_2
 # (the heavy motor arm in front) at 0.08 rad: once the support hook breaks free the elbow
 # turns 0.02 rad a tick, and a kick one tick long threw both hooks off. With no delay the
-# kick ends on the first reading past the angle: the mean tick there cost backward_3x's pd
-# 4 of 10 missions. From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in
+# kick ends on the first reading past the angle: the mean tick there took backward_3x's pd
+# from 8 to 5 of 10 missions. From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in
 # 20 of 20 starts and hook_2's in 19 of 20, with or without one period of delay
 # (docs/trees.md, "FR"); a jammed release times out after 0.3 s and the tree retries it
 # (trees/lib/brachiation.yaml).
