@@ -32,7 +32,7 @@ MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 # strict: seed 0, the one flown here, completes in those runs, and the others do not.
 NOT_YET = {
     "backward_3x": "7/10 seeds: the second FR (hook_2) drops its support hook in 3, then a "
-    "20 rad/s stop (a second pass: 7 of the 8 flights that reached a verdict)",
+    "20 rad/s stop; seed 0 here once the third FR (hook_1) threw both hooks off",
     "there_and_back": "9/10 seeds: seed 8 stopped by the 20 ms deadline monitor, twice",
 }
 
