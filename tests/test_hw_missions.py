@@ -29,11 +29,11 @@ MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 
 
 # Measured not to complete every seed of 0-9 on the virtual robot (configs/README.md). Not
-# strict: seed 0, the one flown here, completes in those runs, and the others do not.
+# strict: seed 0, the one flown here, completes in most of those flights, not in all.
 NOT_YET = {
-    "backward_3x": "7/10 seeds: the second FR (hook_2) drops its support hook in 3, then a "
-    "20 rad/s stop; seed 0 here once the third FR (hook_1) threw both hooks off",
-    "there_and_back": "9/10 seeds: seed 8 stopped by the 20 ms deadline monitor, twice",
+    "backward_3x": "9/10 seeds on the final main (seed 4 stopped by the 20 ms deadline "
+    "monitor twice); on the branch beside other flights 7/10, the second FR (hook_2) dropping "
+    "its support hook in 3 and seed 0 here once the third FR (hook_1) throwing both hooks off",
 }
 
 

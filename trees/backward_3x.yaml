@@ -2,10 +2,11 @@
 # The paper could not make backward brachiation reliable on the robot (Sec. VI). In the
 # MuJoCo scene, every command within the motor's 3.5 N m (FR -3.5/+3.5 N m, the FB swings
 # <= 2.0 N m; README's mission table, seeds 0-9, mujoco 4.1.0): tvlqr completes 10/10
-# missions with no recovery, pd 9/10 (seed 0: PD's FB from hook_1 ends ahead of its plan,
-# aimed for tvlqr, and bounces off the bar behind). Undelayed, FR flies as on main. On the
-# virtual robot (--backend hw --hw-config configs/virtual.yaml, its one period of
-# actuation delay) tvlqr 7/10 seeds, 16.7 s (a second pass 7 of 8 to a verdict); with one period of delay in the scene
+# missions with no recovery, pd 10/10, six through recoveries (PD's FB from hook_1 ends
+# ahead of its plan, aimed for tvlqr, and bounces off the bar behind). On the virtual robot
+# (--backend hw --hw-config configs/virtual.yaml, its one period of actuation delay) tvlqr
+# 9/10 seeds, 16.7 s (seed 4 a deadline stop twice; 7/10 beside other flights); with one
+# period of delay in the scene
 # (benchmarks/bench_latency.py) tvlqr 10/10 (seed 9 after two ZB recoveries), pd 10/10
 # (seeds 0, 1 after one, two); 0/3 on the virtual robot before FR's kick end was judged
 # for the delayed torque (configs/README.md, "FR under the delay").

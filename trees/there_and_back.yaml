@@ -13,7 +13,7 @@ version: 1
 name: there_and_back
 description: Three forward, three backward, two forward brachiations, with recovery.
 include: [lib/brachiation.yaml]
-# controller: tvlqr, for both directions (backward_3x: tvlqr 10/10 seeds, pd 9/10;
+# controller: tvlqr, for both directions (backward_3x: tvlqr 10/10 seeds, pd 10/10;
 # forward_5x: both 10/10). pause_s: 1 s at rest before each release, as forward_5x and
 # backward_3x (the plans start at the release from rest). No re-seat step: the catch
 # seats its hook (its seat phase, docs/trees.md).
