@@ -10,6 +10,7 @@ import csv
 import logging
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -200,6 +201,38 @@ def test_late_replies_past_the_deadline_stop_the_motor(hil):
     monitor.close()
     assert stop is not None and stop.exit_code != 0
     assert stop.reason.startswith("deadline:")
+    t_fault = _nth_command(monitor, FAULT_AT).time_s
+    assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
+    _assert_complete_log(log_path, stop.reason)
+
+
+class _HoldingHost:
+    """A host that holds CPU 0 of the machine for 30 ms between any two steal readings."""
+
+    def __init__(self) -> None:
+        self._reads = 0
+
+    def read(self) -> tuple[float, float]:
+        self._reads += 1
+        return (0.03 * self._reads, 0.0)
+
+    def close(self) -> None:
+        pass
+
+
+def test_a_deadline_stop_says_how_long_the_host_held_the_machine(hil, monkeypatch):
+    """A virtual machine its host stopped (steal time): the stop is the same, and its reason
+    says so, telling a frozen machine from a late loop. No steal: the reason as before."""
+    monkeypatch.setattr("acromonk_bt.hw.backend.StealClock", _HoldingHost)
+    make, monitor, log_path = hil
+    stop = _run(make(FaultPlan(delay_replies_from=FAULT_AT, reply_delay_s=2 * MARGIN_S)))
+    monitor.close()
+    assert stop is not None and stop.exit_code != 0
+    assert re.fullmatch(
+        r"deadline: no reply from motor 1 within 30\.00 ms \(tick \d+\); the host held a CPU "
+        r"of this machine for 30 ms of the last \d+\.\d\d s \(steal time, /proc/stat\)",
+        stop.reason,
+    ), stop.reason
     t_fault = _nth_command(monitor, FAULT_AT).time_s
     assert monitor.first_stop_after(t_fault).time_s - t_fault <= 2 * PERIOD_S
     _assert_complete_log(log_path, stop.reason)

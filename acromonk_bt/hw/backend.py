@@ -31,6 +31,7 @@ from moteus.protocol import Mode, Register
 from acromonk_bt.backend import InitialCondition, SensorFrame
 from acromonk_bt.errors import UsageError
 from acromonk_bt.hw.config import HwConfig, default_ladder
+from acromonk_bt.hw.host_steal import StealClock, held_s
 from acromonk_bt.hw.imu import (
     ImuReading,
     NoImu,
@@ -63,6 +64,8 @@ _PRESTART_TIMEOUT_S = 0.1  # the first query may take a while (routing, bus warm
 _QUERY_ATTEMPTS = 3
 _STOP_TIMEOUT_S = 0.05
 _GIL_SWITCH_INTERVAL_S = 0.0005
+# how often the host's steal time is sampled (one read ~30 us), for a deadline stop's reason
+_STEAL_SAMPLE_S = 0.1
 
 
 class ImuSource(Protocol):
@@ -184,6 +187,10 @@ class HwBackend:
         self._missing_imu = 0
         self._torque_request_nm = 0.0
         self._torque_sent_nm = 0.0
+        self._steal = StealClock()
+        self._steal_every = max(1, round(_STEAL_SAMPLE_S / self.control_period_s))
+        self._steal_mark: tuple[float, ...] | None = None
+        self._steal_mark_s = 0.0
 
     # Backend --------------------------------------------------------------------------------
     def reset(self, initial: InitialCondition, seed: int | None = None) -> SensorFrame:
@@ -212,6 +219,7 @@ class HwBackend:
         self._guard(lambda: self._check_pose(initial, frame))
         self._frame = frame
         self._log_tick(frame, values, 0.0, 0.0, event="reset")
+        self._mark_steal()
         self._next_tick_s = time.monotonic() + self.control_period_s
         return frame
 
@@ -313,7 +321,8 @@ class HwBackend:
         if late_s > margin_s:
             self._fail(
                 f"deadline: tick {self._tick + 1} started {late_s * 1e3:.2f} ms late "
-                f"(margin {margin_s * 1e3:.2f} ms)"
+                f"(margin {margin_s * 1e3:.2f} ms)",
+                host_hold=True,
             )
         self._check_signal()
         self._tick += 1
@@ -331,7 +340,8 @@ class HwBackend:
         except TimeoutError:
             self._fail(
                 f"deadline: no reply from motor {motor.id} within {margin_s * 1e3:.2f} ms "
-                f"(tick {self._tick})"
+                f"(tick {self._tick})",
+                host_hold=True,
             )
         cycle_s = time.monotonic() - sent_s
         values = self._reply_values(results)
@@ -355,6 +365,8 @@ class HwBackend:
                 motor.velocity_limit_rad_s,
             )
         )
+        if self._tick % self._steal_every == 0:
+            self._mark_steal()
         self._next_tick_s += self.control_period_s
 
     def close(self) -> None:
@@ -375,6 +387,7 @@ class HwBackend:
             if self._switch_interval_s is not None:
                 sys.setswitchinterval(self._switch_interval_s)
             gc.unfreeze()
+            self._steal.close()
             close_transport = getattr(self._transport, "close", None)
             if close_transport is not None:  # older Pi3HatRouter versions have none
                 close_transport()
@@ -481,13 +494,31 @@ class HwBackend:
         except SafetyStop as stop:
             self._fail(stop.reason, stop.exit_code)
 
-    def _fail(self, reason: str, exit_code: int = 1) -> NoReturn:
-        """Stop the motor, log the reason, remember it and raise it."""
+    def _fail(self, reason: str, exit_code: int = 1, host_hold: bool = False) -> NoReturn:
+        """Stop the motor, log the reason, remember it and raise it; with ``host_hold`` (a
+        deadline) the reason adds how long the host held the machine's CPUs meanwhile."""
         self._send_stop()
+        if host_hold:
+            reason += self._host_hold()
         self._failure = SafetyStop(reason, exit_code)
         log.info("safety stop: %s", reason)
         self._log.row(tick=self._tick, time_s=self._now_s(), event=reason)
         raise self._failure
+
+    def _mark_steal(self) -> None:
+        self._steal_mark, self._steal_mark_s = self._steal.read(), time.monotonic()
+
+    def _host_hold(self) -> str:
+        """The host's steal since the last sample, as a stop reason's tail ("" for none):
+        a virtual machine its host stopped, every thread in it with the loop."""
+        held = held_s(self._steal_mark, self._steal.read())
+        if held <= 0.0:
+            return ""
+        since_s = time.monotonic() - self._steal_mark_s
+        return (
+            f"; the host held a CPU of this machine for {held * 1e3:.0f} ms of the last "
+            f"{since_s:.2f} s (steal time, /proc/stat)"
+        )
 
     def _send_stop(self, query: bool = False) -> None:
         try:
