@@ -8,8 +8,12 @@ largest commanded torque, the ticks that started later than the robot's 2 ms dea
 margin (configs/robot.yaml; the virtual config stops at its own margin), the latest tick
 start and CAN cycle, from the backend's tick log, and the machine's 1-minute load average
 when the flight ended (on a shared machine "idle" is only as idle as the others let it be).
-Beside the flights a thread that only sleeps to 300 Hz ticks under SCHED_FIFO measures the
-machine's own stalls (a virtual machine's host can stop it too): the loop cannot beat those.
+Beside the flights one process per CPU, pinned to it, only sleeps to 300 Hz ticks under
+SCHED_FIFO one priority above the loop's: what they see is the machine's, not the loop's. A
+stall they all see at once is the whole machine stopped (a virtual machine's host holding
+every vCPU: on this one 10-30 ms, ending on the host's 100 ms throttling period, while a
+neighbour writes to disk); each flight's largest such stall is its "machine stopped" column,
+so a deadline stop of the machine's is told from one of the loop's.
 
 Run: ``.venv/bin/python benchmarks/bench_virtual_load.py`` (forward_5x, pd and tvlqr, seeds
 0-9, idle and loaded: about 30 min); ``--trees single_bf,backward_3x --controllers pd
@@ -28,21 +32,24 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from acromonk_bt.commands.common import print_table
+from acromonk_bt.hw.config import load_hw_config
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT_MARGIN_S = 0.002  # configs/robot.yaml's deadline margin
 BURNER = "while True:\n    pass\n"
-# The machine's own stalls: a thread that only sleeps to 300 Hz ticks under SCHED_FIFO (where
-# permitted) and prints its latest wake-up when stopped. What it sees, the loop cannot beat.
+# The machine's own stalls: a process pinned to CPU argv[1] that only sleeps to 300 Hz ticks
+# under SCHED_FIFO at argv[2] (where permitted, else normal scheduling) and prints each
+# wake-up more than 2 ms late, as (CLOCK_MONOTONIC end, how late), when stopped.
 SLEEPER = """
 import json, os, signal, sys, time
 try:
-    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
-except (AttributeError, PermissionError):
+    os.sched_setaffinity(0, {int(sys.argv[1])})
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(int(sys.argv[2])))
+except (AttributeError, PermissionError, OSError):
     pass
 late = []
 signal.signal(signal.SIGTERM, lambda *_: (print(json.dumps(late)), sys.exit(0)))
@@ -50,9 +57,11 @@ period, tick = 1.0 / 300.0, time.monotonic()
 while True:
     tick += period
     time.sleep(max(0.0, tick - time.monotonic()))
-    behind = time.monotonic() - tick
-    if behind > 0.002:
-        late.append(behind)
+    now = time.monotonic()
+    if now - tick > 0.002:
+        late.append((now, now - tick))
+    if now - tick > period:
+        tick = now  # one stall, one record (not the catch-up ticks after it)
 """
 
 
@@ -71,6 +80,8 @@ class Flight:
     max_cycle_s: float
     load_1min: float
     stop: str
+    window_s: tuple[float, float] = (math.nan, math.nan)  # CLOCK_MONOTONIC start, end
+    machine_stopped_s: float = 0.0
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -122,7 +133,9 @@ def fly(
         command.append("--no-record")
     if controller != "mission":
         command += ["--controller", controller]
+    started_s = time.monotonic()
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    window_s = (started_s, time.monotonic())
     load_1min = os.getloadavg()[0]
     report = json.loads(json_path.read_text()) if json_path.exists() else {}
     rows: list[dict[str, str]] = []
@@ -148,28 +161,68 @@ def fly(
         max_cycle_s=max(_column(rows, "cycle_s"), default=math.nan),
         load_1min=load_1min,
         stop=stop,
+        window_s=window_s,
     )
 
 
 @dataclass(frozen=True)
 class Stalls:
-    """What the sleeper saw during one condition: wake-ups later than 2 ms, the latest."""
+    """What the sleepers saw during one condition: stalls later than 2 ms on any CPU, the
+    latest, and the stalls of every CPU at once (start, end), CLOCK_MONOTONIC."""
 
     condition: str
     late_wakeups: int
     max_late_s: float
     duration_s: float
+    machine: tuple[tuple[float, float], ...]
 
 
-def start_sleeper() -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-c", SLEEPER], stdout=subprocess.PIPE, text=True)
+def start_sleepers(priority: int) -> list[subprocess.Popen]:
+    """One sleeper per CPU, pinned to it."""
+    return [
+        subprocess.Popen(
+            [sys.executable, "-c", SLEEPER, str(cpu), str(priority)],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        for cpu in sorted(os.sched_getaffinity(0))
+    ]
 
 
-def stop_sleeper(sleeper: subprocess.Popen, condition: str, started_s: float) -> Stalls:
-    sleeper.terminate()
-    out, _ = sleeper.communicate(timeout=10)
-    late = json.loads(out or "[]")
-    return Stalls(condition, len(late), max(late, default=0.0), time.monotonic() - started_s)
+def common_stalls(per_cpu: list[list[tuple[float, float]]]) -> list[tuple[float, float]]:
+    """The spans (start, end) inside a stall of every CPU: the whole machine stopped."""
+    common = per_cpu[0] if per_cpu else []
+    for spans in per_cpu[1:]:
+        common = [
+            (max(a0, b0), min(a1, b1))
+            for a0, a1 in common
+            for b0, b1 in spans
+            if max(a0, b0) < min(a1, b1)
+        ]
+    return common
+
+
+def stop_sleepers(sleepers: list[subprocess.Popen], condition: str, started_s: float) -> Stalls:
+    per_cpu = []
+    for sleeper in sleepers:
+        sleeper.terminate()
+        out, _ = sleeper.communicate(timeout=10)
+        per_cpu.append([(end - late, end) for end, late in json.loads(out or "[]")])
+    late = [b - a for spans in per_cpu for a, b in spans]
+    return Stalls(
+        condition,
+        len(late),
+        max(late, default=0.0),
+        time.monotonic() - started_s,
+        tuple(common_stalls(per_cpu)),
+    )
+
+
+def machine_stopped_s(flight: Flight, stalls: Stalls) -> float:
+    """The longest time the whole machine stood still during the flight."""
+    start_s, end_s = flight.window_s
+    inside = [min(b, end_s) - max(a, start_s) for a, b in stalls.machine]
+    return max((d for d in inside if d > 0.0), default=0.0)
 
 
 def burning(count: int) -> list[subprocess.Popen]:
@@ -201,6 +254,7 @@ def print_flights(flights: list[Flight]) -> None:
             "max late ms",
             "max cycle ms",
             "load 1 min",
+            "machine stopped ms",
             "stop",
         ],
         [
@@ -216,6 +270,7 @@ def print_flights(flights: list[Flight]) -> None:
                 _ms(f.max_late_s),
                 _ms(f.max_cycle_s),
                 f"{f.load_1min:.2f}",
+                _ms(f.machine_stopped_s),
                 f.stop,
             ]
             for f in flights
@@ -244,6 +299,7 @@ def print_summary(flights: list[Flight]) -> None:
                 f"{_finite_max(f.max_torque_nm for f in group):.2f}",
                 _ms(_finite_max(f.max_late_s for f in group)),
                 _ms(_finite_max(f.max_cycle_s for f in group)),
+                _ms(max(f.machine_stopped_s for f in group)),
                 f"{min(loads):.2f}-{max(loads):.2f}",
             ]
         )
@@ -256,6 +312,7 @@ def print_summary(flights: list[Flight]) -> None:
             "max |tau| N m",
             "max late ms",
             "max cycle ms",
+            "machine stopped ms",
             "load 1 min",
         ],
         rows,
@@ -283,12 +340,15 @@ def main() -> None:
     conditions = [c.strip() for c in args.conditions.split(",")]
     flights: list[Flight] = []
     stalls: list[Stalls] = []
+    # above the loop's priority: the loop cannot delay the sleepers
+    priority = load_hw_config(args.config).control.realtime_priority + 1
     with tempfile.TemporaryDirectory() as tmp:
         folder = args.keep if args.keep is not None else Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
         for condition in conditions:
             burners = burning(args.burners) if condition == "loaded" else []
-            sleeper, started_s = start_sleeper(), time.monotonic()
+            sleepers, started_s = start_sleepers(priority), time.monotonic()
+            condition_flights: list[Flight] = []
             try:
                 for tree in trees:
                     for controller in controllers:
@@ -302,7 +362,7 @@ def main() -> None:
                                 folder,
                                 not args.no_record,
                             )
-                            flights.append(flight)
+                            condition_flights.append(flight)
                             print(
                                 f"{tree} {controller} {condition} seed {seed}: exit "
                                 f"{flight.exit_code}, {flight.bars_advanced} bars, load "
@@ -310,8 +370,12 @@ def main() -> None:
                                 flush=True,
                             )
             finally:
-                stalls.append(stop_sleeper(sleeper, condition, started_s))
+                stalls.append(stop_sleepers(sleepers, condition, started_s))
                 stop_burners(burners)
+            flights += [
+                replace(f, machine_stopped_s=machine_stopped_s(f, stalls[-1]))
+                for f in condition_flights
+            ]
     print()
     print(
         f"Shipped missions over the virtual moteus ({args.config.name}), recording "
@@ -322,12 +386,20 @@ def main() -> None:
     print()
     print_summary(flights)
     print()
-    print("The machine's own stalls: a SCHED_FIFO thread that only sleeps to 300 Hz ticks,")
-    print("beside the flights (what it sees is the host's, not the loop's)")
+    print("The machine's own stalls: a SCHED_FIFO process per CPU that only sleeps to 300 Hz")
+    print("ticks, beside the flights (what they see is the machine's, not the loop's); every")
+    print("CPU at once: the whole machine stopped")
     print_table(
-        ["condition", "minutes", "wake-ups > 2 ms late", "latest ms"],
+        ["condition", "minutes", "stalls > 2 ms", "latest ms", "all CPUs at once", "longest ms"],
         [
-            [s.condition, f"{s.duration_s / 60:.1f}", str(s.late_wakeups), _ms(s.max_late_s)]
+            [
+                s.condition,
+                f"{s.duration_s / 60:.1f}",
+                str(s.late_wakeups),
+                _ms(s.max_late_s),
+                str(len(s.machine)),
+                _ms(max((b - a for a, b in s.machine), default=0.0)),
+            ]
             for s in stalls
         ],
     )
