@@ -28,19 +28,8 @@ SHORT = {"single_bf"}  # one swing: a few seconds of real time
 MISSIONS = sorted(path.stem for path in (ROOT / "trees").glob("*.yaml"))
 
 
-# Measured not to complete every seed of 0-9 on the virtual robot (configs/README.md). Not
-# strict: seed 0, the one flown here, completes in most of those flights, not in all.
-NOT_YET = {
-    "backward_3x": "9/10 seeds on the final main (seed 4 stopped by the 20 ms deadline "
-    "monitor twice); on the branch beside other flights 7/10, the second FR (hook_2) dropping "
-    "its support hook in 3 and seed 0 here once the third FR (hook_1) throwing both hooks off",
-}
-
-
 def _mission_param(name: str):
     marks = [] if name in SHORT else [pytest.mark.slow]
-    if name in NOT_YET:
-        marks.append(pytest.mark.xfail(strict=False, reason=NOT_YET[name]))
     return pytest.param(name, marks=marks, id=name)
 
 
