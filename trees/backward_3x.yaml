@@ -5,7 +5,8 @@
 # missions with no recovery, pd 10/10, six through recoveries (PD's FB from hook_1 ends
 # ahead of its plan, aimed for tvlqr, and bounces off the bar behind). On the virtual robot
 # (--backend hw --hw-config configs/virtual.yaml, its one period of actuation delay) tvlqr
-# 9/10 seeds, 16.7 s (seed 4 a deadline stop twice; 7/10 beside other flights); with one
+# 10/10 seeds, 16.7 s, and pd 10/10 (seeds 3, 8 through one recovery, 40.3 s; configs/README.md:
+# the deadline stops of seed 4 on main were the host stopping the machine); with one
 # period of delay in the scene
 # (benchmarks/bench_latency.py) tvlqr 10/10 (seed 9 after two ZB recoveries), pd 10/10
 # (seeds 0, 1 after one, two); 0/3 on the virtual robot before FR's kick end was judged

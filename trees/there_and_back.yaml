@@ -6,7 +6,8 @@
 # motion); after the backward ones it is in F on bar 0, which forward_brachiation takes as
 # B on bar 1. The support bar goes 1 -> 4 -> 0 -> 3.
 # On the virtual robot (--backend hw --hw-config configs/virtual.yaml, one period of
-# actuation delay) tvlqr completes 9/10 seeds (seed 8: the deadline monitor); with one period of delay in the scene
+# actuation delay) tvlqr completes 9/10 seeds (seed 1: the second backward FR, from hook_2,
+# threw its FB off; completed when re-run); with one period of delay in the scene
 # (benchmarks/bench_latency.py) 10/10; 0/3 before FR's kick end was judged for the
 # delayed torque (configs/README.md, "FR under the delay").
 version: 1
