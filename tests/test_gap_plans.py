@@ -75,15 +75,6 @@ def test_the_shipped_gap_plans_solved_and_keep_the_hook_shell_out_of_the_bars(na
 # beside the configs, trajectories/README.md "Per-gap plans that miss their target"):
 PACE_S = {"BF": 2.0, "ZF": 3.01}
 NOT_AT_PACE = {
-    # from the release at 0.45 m behind hook_1 no warm start converges to a fast plan
-    # (IPOPT's 300 iterations, torque at its 3.0 N m bound); a continuation from the
-    # 0.35 -> 0.45 m plan converges to 99 % of the way to that release (T 1.98 s) and not
-    # at it: the straight-line plan (authors' pace) is the one that solves
-    ("irregular_ladder", "BF.450-450mm.hook_1.yaml"),
-    ("range_ladder", "BF.450-450mm.hook_1.yaml"),
-    # off the mission's nominal path; converged only from the hook_2 plan of the 1.93 s
-    # plans (5.59 s, pumping); same continuation result as above
-    ("paper_ladder", "BF.450-300mm.hook_1.yaml"),
     # onto 0.58 m: hook_1 3.033 s from ZF.hook_1.yaml; hook_2 from no plan (300 iterations
     # or infeasible, the torque at 3.0 N m), straight line 4.16 s
     ("paper_ladder", "ZF.300-580mm.hook_1.yaml"),
@@ -132,12 +123,9 @@ def test_the_paper_ladder_has_the_issues_gaps():
     steps = list(itertools.pairwise(gaps))
     assert 0.22 in gaps and 0.58 in gaps and (0.45, 0.30) in steps
     assert mission.params["gap_plan_pace"] == "fast"
-    # one pump (1.8-2.0 s), not the 4.4 s straight-line plans; BF 0.45 -> 0.30 m hook_1, off
-    # the mission's nominal path, converged only from the hook_2 plan, to 5.59 s
-    slow = {"BF.450-300mm.hook_1.yaml"}
+    # one pump (1.8-2.0 s), not the 4.4 s straight-line plans
     for plan in resource_path("trajectories", "paper_ladder").glob("BF.*.yaml"):
-        duration_s = read_sidecar(plan)["duration_s"]
-        assert duration_s < (6.0 if plan.name in slow else 2.5), plan.name
+        assert read_sidecar(plan)["duration_s"] <= 2.0, plan.name
 
 
 @pytest.mark.parametrize("name", LADDER_MISSIONS)

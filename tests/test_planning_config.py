@@ -73,6 +73,7 @@ def test_duration_bounds_scale_the_time_step_with_the_knots(tmp_path: Path):
         (GOOD + "torque_limit_nm: 0\n", "key 'torque_limit_nm' = 0.0 must be positive"),
         (GOOD + "n_knots: 2\n", "key 'n_knots'"),
         (GOOD + "energy_weight: -1\n", "'energy_weight' must be >= 0"),
+        (GOOD + "release_shell_margin_m: -0.001\n", "key 'release_shell_margin_m' = -0.001"),
         (GOOD + "damping: 1\n", "key 'damping' = 1 is not true/false"),
         (GOOD + "warm_start_from_plan: yes please\n", "key 'warm_start_from_plan'"),
         (GOOD.replace("behavior: BF", "behavior: XY"), "key 'behavior' = 'XY'"),

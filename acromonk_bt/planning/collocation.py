@@ -290,10 +290,12 @@ class SwingProblem:
         """Per bar, the least distance from a shell point (a capsule centre) to its centre.
 
         ``hook_clearance_m`` from the bar's surface, but never more than x0 and xf have:
-        a swing starts at the bar it was released from and ends at the mouth of the next.
+        a swing starts at the bar it was released from (less ``release_shell_margin_m``)
+        and ends at the mouth of the next.
         """
         c = self.config
-        ends = np.minimum(self.shell_clearance_m(c.x0), self.shell_clearance_m(c.xf))
+        start = self.shell_clearance_m(c.x0) - c.release_shell_margin_m
+        ends = np.minimum(start, self.shell_clearance_m(c.xf))
         gaps = np.minimum(c.hook_clearance_m or 0.0, np.maximum(ends, 0.0))
         return [self.bar_radius_m + SHELL_RADIUS_M + g for g in gaps]
 

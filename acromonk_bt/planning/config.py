@@ -68,6 +68,11 @@ class TrajoptConfig:
     # When set, every point of the swing hook's shell (hooks.HookGeometry's capsules,
     # not only its groove) stays this far from the surface of both bars.
     hook_clearance_m: float | None = None
+    # How much closer than x0 has it the shell may come to the bar x0 is at: the cap is x0's
+    # own gap (a swing starts where it was released), so a release whose hook leaves the bar
+    # almost tangentially must curve away from t = 0, u(0) = 0 fixing that curve (per-gap BF:
+    # planning.retarget.for_gaps; 0: the shell never closer than at x0).
+    release_shell_margin_m: float = 0.0
     # Per support arm, a plan in the plans folder (its sidecar's file name, e.g.
     # ``ZB.hook_1.yaml``, or a path under trajectories/ such as a ladder mission's
     # ``paper_ladder/BF.450-300mm.hook_1.yaml``) whose knots, their ends moved linearly onto
@@ -268,6 +273,10 @@ def _check_ranges(c: TrajoptConfig, where: str) -> None:
         )
     if c.spacing_behind_m is not None and c.spacing_behind_m <= 0.0:
         raise UsageError(where, f"key 'spacing_behind_m' = {c.spacing_behind_m} must be positive")
+    if c.release_shell_margin_m < 0.0:
+        raise UsageError(
+            where, f"key 'release_shell_margin_m' = {c.release_shell_margin_m} is negative"
+        )
     if c.hook_clearance_m is not None and c.hook_clearance_m < 0.0:
         raise UsageError(where, f"key 'hook_clearance_m' = {c.hook_clearance_m} is negative")
     per_support = [

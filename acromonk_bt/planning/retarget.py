@@ -19,6 +19,10 @@ from acromonk_bt.planning.config import TrajoptConfig
 
 _BEHIND, _AHEAD = -1.0, 1.0
 _RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside x0's
+# The hook shell's from that bar, inside x0's (config.release_shell_margin_m): hook_1's
+# release at 0.45 m behind leaves the shell 0.46 mm off the bar, moving away at 2.3 mm/s
+# (others 13-16 mm/s), and held to that gap no one-pump plan converged (issue 16).
+_RELEASE_SHELL_MARGIN_M = 3e-4
 # The per-gap BF plans' landing approach (arc_approach_state's elbow offset rad, shoulder
 # offset rad, shoulder rate rad/s): the 0.34 m BF's before issue 16's energy work, which
 # lowered that plan's arrival (trajectories/BF.yaml) and weighed its elbow work, measured
@@ -109,7 +113,8 @@ def for_gaps(
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
     slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
-    while the hook shell's clearance, capped at x0's too, keeps the hook off that bar.
+    while the hook shell's clearance, capped 0.3 mm inside x0's, keeps the hook off that bar
+    (a release that leaves the shell almost tangent to the bar: hook_1 at 0.45 m behind).
     Without ``guess_plan`` the per-gap plans keep ``AUTHORS_PACE`` (irregular_ladder,
     range_ladder: the 4.4 s plans their campaigns flew). With it (a plan under
     trajectories/, e.g. the shipped 0.34 m ``BF.hook_1.yaml``) the full problem is solved
@@ -123,8 +128,9 @@ def for_gaps(
         raise UsageError(where, f"{config.behavior} ends behind", "plan BF or ZF per gap")
     xf = np.asarray(config.xf, dtype=float)
     x0 = np.asarray(config.x0 if x0 is None else x0, dtype=float)
-    clearance_m = config.bar_clearance_m
+    clearance_m, shell_margin_m = config.bar_clearance_m, config.release_shell_margin_m
     if config.behavior[0] == "B":
+        shell_margin_m = _RELEASE_SHELL_MARGIN_M
         xf = arc_approach_state(pinned, np.array([config.ladder_spacing_m, 0.0]), *GAP_ARRIVAL)
         groove = pinned.frame_position(pinned.swing_hook, x0[:2])
         released_m = float(np.linalg.norm(groove - np.array([-behind_m, 0.0])))
@@ -149,6 +155,7 @@ def for_gaps(
             energy_weight=0.0,
             x0=[float(v) for v in x0],
             bar_clearance_m=clearance_m,
+            release_shell_margin_m=shell_margin_m,
             x0_by_support=None,
             xf=[*(float(v) for v in moved), *(float(v) for v in xf[2:])],
             ladder_spacing_m=ahead_m,
