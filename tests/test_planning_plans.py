@@ -161,6 +161,29 @@ def test_check_plan_reports_a_hook_shell_inside_a_bar():
     assert unchecked.min_shell_gap_m is None
 
 
+def test_the_refinement_chases_every_sample_inside_a_bar(monkeypatch):
+    """A new shell check goes where the 1 kHz samples dip 0.5 mm under the required gap, and
+    also where one is inside a bar by less: with the release's own gap the requirement (0.2
+    mm here) a 0.3 mm shortfall would otherwise leave the shell 0.1 mm in the bar behind."""
+    problem = SwingProblem(load_config(default_config_path("BF")), Support.HOOK_1)
+    n = problem.config.n_knots
+    h = 0.05
+    time_s = np.arange(0.0, h * (n - 1), 1e-3)
+    gaps = np.full((time_s.size, 2), 0.01)
+    gaps[12, 0] = -1e-4  # segment 0, 0.1 mm inside the bar behind (0.3 mm short)
+    gaps[130, 0] = 1e-4  # segment 2: 0.1 mm short, outside the bar
+    gaps[520, 1] = 4e-3  # segment 10: 1 mm short of the bar ahead's 5 mm
+    monkeypatch.setattr(problem, "shell_gaps_m", lambda solution, rate_hz: (time_s, gaps))
+    monkeypatch.setattr(problem, "required_shell_gap_m", lambda: np.array([2e-4, 5e-3]))
+
+    class Knots:
+        time_s = h * np.arange(n)
+
+    dips = problem.shell_dips(Knots(), 1000.0, 5e-4)
+    assert [k for k, _ in dips] == [0, 10]
+    assert dips[0][1] == pytest.approx(12e-3 / h)
+
+
 @pytest.mark.parametrize("support", list(Support))
 def test_bf_elbow_work_is_the_energy_change_plus_the_damping_loss(support: Support, robots):
     """What the BF plan's energy weight trades (trajectories/BF.yaml): the elbow's signed work

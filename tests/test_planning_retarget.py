@@ -110,7 +110,7 @@ def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_rele
 
 
 def test_a_per_gap_release_lets_the_shell_come_a_little_closer_than_it_started(robot):
-    """BF per gap: the hook shell's gap to the bar behind is capped 0.3 mm inside the
+    """BF per gap: the hook shell's gap to the bar behind is capped 0.1 mm inside the
     release's own (hook_1's release at 0.45 m behind leaves the shell 0.46 mm off that bar,
     nearly tangent: held to 0.46 mm no one-pump plan converged), still clear of the bar; the
     bar ahead keeps the config's 5 mm. ZF starts hanging free, the shipped plans as before."""
@@ -120,14 +120,14 @@ def test_a_per_gap_release_lets_the_shell_come_a_little_closer_than_it_started(r
     assert config.release_shell_margin_m == 0.0
     release = np.array([-0.7465, -1.5148, -0.4229, 1.5253])  # the scene's, 0.45 m behind
     gapped = for_gaps(config, 0.45, 0.45, pinned, release)
-    assert gapped.release_shell_margin_m == pytest.approx(3e-4)
+    assert gapped.release_shell_margin_m == pytest.approx(1e-4)
     damped = RobotModel(damping=True)
     held = SwingProblem(gapped.replace(release_shell_margin_m=0.0), support, damped)
     problem = SwingProblem(gapped, support, damped)
     at_release = held.shell_clearance_m(np.asarray(gapped.x0[:2]))
     assert 0.0 < at_release[0] < 1e-3  # the shell leaves the bar behind within a mm
     np.testing.assert_allclose(held.required_shell_gap_m(), [at_release[0], 0.005])
-    np.testing.assert_allclose(problem.required_shell_gap_m(), [at_release[0] - 3e-4, 0.005])
+    np.testing.assert_allclose(problem.required_shell_gap_m(), [at_release[0] - 1e-4, 0.005])
     zf = load_config(default_config_path("ZF")).for_support(support)
     assert for_gaps(zf, 0.45, 0.45, pinned).release_shell_margin_m == 0.0
 

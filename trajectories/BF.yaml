@@ -77,17 +77,15 @@ damping: true
 # the bar behind) and xf (at the mouth of the bar ahead) allow: with the groove alone the
 # plans drove the hook 16-17 mm through the bar ahead.
 hook_clearance_m: 0.005
-# Per-gap plans (retarget.for_gaps; trajopt --ladder --fast, trajopt all) that miss issue 16's
-# BF <= 2.0 s, measured: BF 0.45 -> 0.45 m hook_1 (irregular_ladder/, range_ladder/; 4.46 s,
-# the straight line at the authors' pace) and BF 0.45 -> 0.30 m hook_1 (paper_ladder/, off
-# the mission's nominal path; 5.59 s, from the hook_2 plan of the 1.93 s plans). From hook_1's
-# release at 0.45 m behind (dq2 1.53 rad/s; hook_2's 1.71) every warm start stops at IPOPT's
-# 300 iterations or is infeasible, the torque at or near its 3.0 N m bound (BF.hook_1.yaml:
-# T 2.07 s to 0.45 m, 2.14 s to 0.30 m; BF.350-450mm.hook_1: 2.70 s; BF.220-450mm.hook_1 to
-# 0.30 m: infeasible). A continuation (the gaps and x0 moved linearly from a plan's onto the
-# 0.45 m release, each step solved warm from the one before) converges at every step short
-# of that release and not at it: from the 0.35 -> 0.45 m plan up to 99.4 % of the way (T
-# 1.955-1.983 s, peak 1.52-1.62 N m), then 300 iterations (T 2.02 s, peak 2.97 N m; also with
-# the shell's 5 mm or the groove's cap lowered to 3 mm); from BF.hook_1.yaml to 0.45 -> 0.30 m
-# up to 75 % (T 1.81-1.84 s), then 300 iterations (T 1.92 s). The one-pump solution ends just
-# short of hook_1's release at 0.45 m (experiments in /tmp, not shipped; docs/trees.md).
+# Per-gap plans (retarget.for_gaps; trajopt --ladder --fast, trajopt all): the hook shell may
+# come 0.3 mm closer to the bar behind than the release state has it (release_shell_margin_m,
+# set by for_gaps; 0 here). hook_1's release at 0.45 m behind leaves the shell 0.46 mm off that
+# bar moving away at only 2.3 mm/s (the other releases 13-16 mm/s), and with u(0) = 0 no
+# one-pump plan kept it at 0.46 mm: every warm start stopped at IPOPT's 300 iterations or was
+# infeasible, the torque at its 3.0 N m bound, and a continuation onto that release converged
+# up to 99.4 % of the way and not at it (the plans were the straight line at the authors' pace,
+# 4.458 s to 0.45 m, and 5.588 s to 0.30 m). With the 0.3 mm both converge from BF.hook_1.yaml
+# in 10 / 13 iterations: BF 0.45 -> 0.45 m hook_1 1.973 s, BF 0.45 -> 0.30 m hook_1 1.807 s, the
+# shell 0.425 mm off the bar on the 1 kHz samples. (u(0) free instead converged too, 1.974 s,
+# u(0) 0.39 N m; not shipped: it would free the start torque of every per-gap plan.) Re-solved
+# with the margin from themselves, the other 14 per-gap BF plans move by under 2e-6 rad.

@@ -47,4 +47,13 @@ hook_clearance_m: 0.005  # the whole hook shell 5 mm off the bars (as BF)
 # (217 iterations; the bar ahead 0.24 m further than the authors' 0.34 m), hook_2 4.161 s: from
 # ZF.hook_2.yaml 300 iterations (the shell 1.9 mm inside a bar), from the hook_1 plan for the gap
 # infeasible, from ZF.hook_1.yaml 300 iterations, each with the torque at its 3.0 N m bound; the
-# straight line at the authors' pace converges.
+# straight line at the authors' pace converges. Tried since (issue 16's session, /tmp scripts on
+# the per-gap config as `trajopt all` builds it): hook_1 with max_duration_s 3.0 (3.01) from its
+# plan converges, T 3.010 s at 3.01, cost 504.14 against 503.96 (76 iterations), but a bound in
+# this file binds hook_2 too, whose `trajopt all` chain would then fail four solves (each 300
+# iterations, ~5 min) before the straight line, so it is not shipped; hook_2 from ZF.hook_2.yaml
+# with 1000 iterations: infeasible (509 iterations, T 2.95 s, the shell 2.3 mm inside a bar);
+# from hook_1's per-gap plan with T <= 3.0 s: 300 iterations (cost 913, the torque 2.98 N m);
+# with the torque bound raised to 3.3 N m (T free): infeasible, T 2.99 s, the torque only 2.81
+# N m, the shell 0.24 mm inside a bar: with more torque allowed the shell's clearance, not
+# the torque, stops it.

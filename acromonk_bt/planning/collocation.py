@@ -318,7 +318,8 @@ class SwingProblem:
         self, solution: CollocationSolution, rate_hz: float, tolerance_m: float
     ) -> tuple[tuple[int, float], ...]:
         """Per segment where the sampled shell comes more than ``tolerance_m`` closer to a
-        bar than the checks allow, the (segment, fraction) of its deepest sample."""
+        bar than the checks allow, or into a bar (a required gap under ``tolerance_m``: the
+        release's own), the (segment, fraction) of its deepest sample."""
         if self.config.hook_clearance_m is None:
             return ()
         time_s, gaps = self.shell_gaps_m(solution, rate_hz)
@@ -326,7 +327,7 @@ class SwingProblem:
         h = float(solution.time_s[1] - solution.time_s[0])
         segment = np.minimum((time_s / h).astype(int), self.config.n_knots - 2)
         dips = []
-        for k in np.unique(segment[shortfall > tolerance_m]):
+        for k in np.unique(segment[(shortfall > tolerance_m) | (np.min(gaps, axis=1) < 0.0)]):
             inside = np.flatnonzero(segment == k)
             worst = inside[np.argmax(shortfall[inside])]
             dips.append((int(k), float(np.clip(time_s[worst] / h - k, 0.0, 1.0))))

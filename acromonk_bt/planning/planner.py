@@ -29,7 +29,8 @@ log = logging.getLogger(__name__)
 # The hook can cut a bar's circle between two clearance checks, and its shell can dip
 # between the shell's checks: per round, raise the groove's clearance at the checks by the
 # shortfall seen on the 1 kHz samples (plus a step), add a shell check at the deepest
-# sample of each segment that dips more than _SHELL_TOLERANCE_M under hook_clearance_m,
+# sample of each segment that dips more than _SHELL_TOLERANCE_M under hook_clearance_m
+# (or into a bar, where the release's own gap is the requirement),
 # and re-solve from the last solution, until the samples keep both.
 _CLEARANCE_ROUNDS = 8
 _CLEARANCE_STEP_M = 2e-4

@@ -22,7 +22,7 @@ _RELEASE_MARGIN_M = 3e-3  # the groove's clearance from the release bar, inside 
 # The hook shell's from that bar, inside x0's (config.release_shell_margin_m): hook_1's
 # release at 0.45 m behind leaves the shell 0.46 mm off the bar, moving away at 2.3 mm/s
 # (others 13-16 mm/s), and held to that gap no one-pump plan converged (issue 16).
-_RELEASE_SHELL_MARGIN_M = 3e-4
+_RELEASE_SHELL_MARGIN_M = 1e-4
 # The per-gap BF plans' landing approach (arc_approach_state's elbow offset rad, shoulder
 # offset rad, shoulder rate rad/s): the 0.34 m BF's before issue 16's energy work, which
 # lowered that plan's arrival (trajectories/BF.yaml) and weighed its elbow work, measured
