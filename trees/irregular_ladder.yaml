@@ -5,8 +5,8 @@
 # ): BF from the release state the contact scene measures at the gap behind, to the arc
 # approach above the bar ahead; ZF (the recovery) from rest to the same end. gap_plan_pace
 # fast: each plan solved from the shipped 0.34 m plan of its behaviour and arm, BF
-# 1.89-1.97 s, except BF 0.45 -> 0.45 m hook_1 (the third BF), which converged only from the
-# straight line, 4.46 s (trajectories/BF.yaml says why); ZF 2.93-2.97 s.
+# 1.89-1.97 s (BF 0.45 -> 0.45 m hook_1, the third BF, 1.973 s since the per-gap release
+# margin of the hook shell, trajectories/BF.yaml; 4.46 s before); ZF 2.93-2.97 s.
 # The gaps never shrink: towards a bar nearer than the one behind the planner's plans drive
 # the hook shell into the bar ahead and are refused; after 0.45 m a 0.50 m gap lands with
 # tvlqr but not with pd. docs/trees.md, "Irregular ladders", has these measurements and the

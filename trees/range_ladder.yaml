@@ -11,7 +11,7 @@
 # approach above the bar ahead; ZF (the recovery) from rest to the same end. gap_plan_pace
 # fast: each plan solved from the shipped 0.34 m plan of its behaviour and arm: the two BFs
 # fly 1.94 s (0.22 -> 0.45 m, hook_1) and 1.97 s (0.45 -> 0.45 m, hook_2); ZF 2.93-2.97 s
-# (BF 0.45 -> 0.45 m hook_1, not flown, 4.46 s: trajectories/BF.yaml). The robot
+# (BF 0.45 -> 0.45 m hook_1, not flown, 1.973 s: trajectories/BF.yaml). The robot
 # starts in B: hook_2 on bar 0, hook_1 supporting on bar 1; two BFs carry the support to
 # bar 3. pause_s: 1 s at rest in B before each BR, as irregular_ladder (the plans start at
 # the release from rest).
