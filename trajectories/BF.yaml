@@ -78,14 +78,18 @@ damping: true
 # plans drove the hook 16-17 mm through the bar ahead.
 hook_clearance_m: 0.005
 # Per-gap plans (retarget.for_gaps; trajopt --ladder --fast, trajopt all): the hook shell may
-# come 0.3 mm closer to the bar behind than the release state has it (release_shell_margin_m,
+# come 0.1 mm closer to the bar behind than the release state has it (release_shell_margin_m,
 # set by for_gaps; 0 here). hook_1's release at 0.45 m behind leaves the shell 0.46 mm off that
 # bar moving away at only 2.3 mm/s (the other releases 13-16 mm/s), and with u(0) = 0 no
 # one-pump plan kept it at 0.46 mm: every warm start stopped at IPOPT's 300 iterations or was
 # infeasible, the torque at its 3.0 N m bound, and a continuation onto that release converged
 # up to 99.4 % of the way and not at it (the plans were the straight line at the authors' pace,
-# 4.458 s to 0.45 m, and 5.588 s to 0.30 m). With the 0.3 mm both converge from BF.hook_1.yaml
-# in 10 / 13 iterations: BF 0.45 -> 0.45 m hook_1 1.973 s, BF 0.45 -> 0.30 m hook_1 1.807 s, the
-# shell 0.425 mm off the bar on the 1 kHz samples. (u(0) free instead converged too, 1.974 s,
-# u(0) 0.39 N m; not shipped: it would free the start torque of every per-gap plan.) Re-solved
-# with the margin from themselves, the other 14 per-gap BF plans move by under 2e-6 rad.
+# 4.458 s to 0.45 m, and 5.588 s to 0.30 m). With the margin (0.1 mm, 0.3 mm or half the gap:
+# the same plans) both converge from BF.hook_1.yaml in 10 / 13 iterations: BF 0.45 -> 0.45 m
+# hook_1 1.973 s, BF 0.45 -> 0.30 m hook_1 1.807 s, the shell 0.425 mm off the bar at every
+# 1 kHz sample (0.04 mm under the release's, at t = 10 ms). (u(0) free instead converged too,
+# 1.974 s, u(0) 0.39 N m; not shipped: it would free the start torque of every per-gap plan.)
+# Re-solved with the margin from themselves, the other per-gap BF plans move by under 2e-6
+# rad but BF 0.30 -> 0.58 m hook_2 (release gap 0.238 mm, 2.4 mm/s): 1.1 mrad, shell 0.026 mm
+# (with 0.3 mm its shell went 0.1 mm into the bar between the checks, which the planner's
+# refinement now chases too: planning/planner.py).
