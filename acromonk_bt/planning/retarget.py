@@ -113,7 +113,7 @@ def for_gaps(
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
     groove's clearance is capped 3 mm inside x0's: after the release the groove may first
     slide closer to the bar's centre (hook_1 at 0.45 m behind, 0.37 m ahead: over 1 mm),
-    while the hook shell's clearance, capped 0.3 mm inside x0's, keeps the hook off that bar
+    while the hook shell's clearance, capped 0.1 mm inside x0's, keeps the hook off that bar
     (a release that leaves the shell almost tangent to the bar: hook_1 at 0.45 m behind).
     Without ``guess_plan`` the per-gap plans keep ``AUTHORS_PACE`` (irregular_ladder,
     range_ladder: the 4.4 s plans their campaigns flew). With it (a plan under
