@@ -290,10 +290,12 @@ class SwingProblem:
         """Per bar, the least distance from a shell point (a capsule centre) to its centre.
 
         ``hook_clearance_m`` from the bar's surface, but never more than x0 and xf have:
-        a swing starts at the bar it was released from and ends at the mouth of the next.
+        a swing starts at the bar it was released from (less ``release_shell_margin_m``)
+        and ends at the mouth of the next.
         """
         c = self.config
-        ends = np.minimum(self.shell_clearance_m(c.x0), self.shell_clearance_m(c.xf))
+        start = self.shell_clearance_m(c.x0) - c.release_shell_margin_m
+        ends = np.minimum(start, self.shell_clearance_m(c.xf))
         gaps = np.minimum(c.hook_clearance_m or 0.0, np.maximum(ends, 0.0))
         return [self.bar_radius_m + SHELL_RADIUS_M + g for g in gaps]
 
@@ -316,7 +318,8 @@ class SwingProblem:
         self, solution: CollocationSolution, rate_hz: float, tolerance_m: float
     ) -> tuple[tuple[int, float], ...]:
         """Per segment where the sampled shell comes more than ``tolerance_m`` closer to a
-        bar than the checks allow, the (segment, fraction) of its deepest sample."""
+        bar than the checks allow, or into a bar (a required gap under ``tolerance_m``: the
+        release's own), the (segment, fraction) of its deepest sample."""
         if self.config.hook_clearance_m is None:
             return ()
         time_s, gaps = self.shell_gaps_m(solution, rate_hz)
@@ -324,7 +327,7 @@ class SwingProblem:
         h = float(solution.time_s[1] - solution.time_s[0])
         segment = np.minimum((time_s / h).astype(int), self.config.n_knots - 2)
         dips = []
-        for k in np.unique(segment[shortfall > tolerance_m]):
+        for k in np.unique(segment[(shortfall > tolerance_m) | (np.min(gaps, axis=1) < 0.0)]):
             inside = np.flatnonzero(segment == k)
             worst = inside[np.argmax(shortfall[inside])]
             dips.append((int(k), float(np.clip(time_s[worst] / h - k, 0.0, 1.0))))
