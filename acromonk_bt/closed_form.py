@@ -2,10 +2,11 @@
 
 Any planar chain of two revolute joints with parallel axes has
 
-    M(q2) = [[a + 2 b cos q2 + 2 c sin q2, d + b cos q2 + c sin q2], [sym, d]]
+    M(q2) = [[a + 2 b cos q2 + 2 c sin q2, d + b cos q2 + c sin q2], [sym, d + k]]
     g(q)  = [e1 sin q1 + e2 cos q1 + g2, g2],  g2 = e3 sin(q1 + q2) + e4 cos(q1 + q2)
 
-and the Coriolis terms follow from M (Christoffel symbols). The nine numbers are read off
+(k: the elbow's armature, a rotor's inertia on its diagonal alone, read off the model) and
+the Coriolis terms follow from M (Christoffel symbols). The other nine numbers are read off
 the support's Pinocchio model once (least squares over sampled configurations, checked to
 round-off), so ``f`` and its analytic Jacobian ``linearize`` are a few float operations
 and agree with ``PinnedModel`` (ABA and its derivatives) to ~1e-12.
@@ -37,15 +38,16 @@ class ClosedFormPinned:
 
     def __init__(self, pinned: PinnedModel) -> None:
         self.support = pinned.support
+        self._k = float(pinned.model.armature[1])  # the elbow's; 0 in the URDF's robot
         rng = np.random.default_rng(0)
         samples = rng.uniform(-math.pi, math.pi, size=(12, 2))
         m_rows, m_values, g_rows, g_values = [], [], [], []
         for q1, q2 in samples:
             m = pinned.mass_matrix(np.array([q1, q2]))
             c2, s2 = math.cos(q2), math.sin(q2)
-            # unknowns (a, b, c, d): M11, M12, M22
+            # unknowns (a, b, c, d): M11, M12, M22 less the armature
             m_rows += [[1.0, 2.0 * c2, 2.0 * s2, 0.0], [0.0, c2, s2, 1.0], [0.0, 0.0, 0.0, 1.0]]
-            m_values += [m[0, 0], 0.5 * (m[0, 1] + m[1, 0]), m[1, 1]]
+            m_values += [m[0, 0], 0.5 * (m[0, 1] + m[1, 0]), m[1, 1] - self._k]
             g = pinned.gravity(np.array([q1, q2]))
             s1, c1, s12, c12 = math.sin(q1), math.cos(q1), math.sin(q1 + q2), math.cos(q1 + q2)
             g_rows += [[s1, c1, s12, c12], [0.0, 0.0, s12, c12]]
@@ -60,8 +62,9 @@ class ClosedFormPinned:
         a, b, c, d = self._a, self._b, self._c, self._d
         m11 = a + 2.0 * (b * c2 + c * s2)
         m12 = d + b * c2 + c * s2
-        det = m11 * d - m12 * m12
-        i11, i12, i22 = d / det, -m12 / det, m11 / det
+        m22 = d + self._k
+        det = m11 * m22 - m12 * m12
+        i11, i12, i22 = m22 / det, -m12 / det, m11 / det
         s = c * c2 - b * s2
         s12, c12 = math.sin(q1 + q2), math.cos(q1 + q2)
         g2 = self._e3 * s12 + self._e4 * c12

@@ -218,6 +218,22 @@ def load_identified(path: str | Path | None = None) -> Identified:
     )
 
 
+def base_parameters_option(
+    path: str | Path | None = None,
+) -> tuple[ArmInertials, JointParameters]:
+    """The file's ``inertial`` option (the shipped file's by default): the arms the
+    regression identified and the joints the replays refitted on them, which the scene, the
+    planner, the controllers and the EKF read together (``--base-parameters``)."""
+    identified = load_identified(path)
+    if identified.inertial is None or identified.inertial_joints is None:
+        raise UsageError(
+            str(identified.path),
+            "no 'inertial' option (arms and joints)",
+            "write one with 'acromonk sysid --base-parameters LOGS --write PATH'",
+        )
+    return identified.inertial, identified.inertial_joints
+
+
 def _section(path: Path, document: dict, key: str, kind: type, hint: str):
     """An optional ``{name: {value, source}}`` section as ``kind`` and its sources."""
     entries = document.get(key, {})

@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from acromonk_bt.errors import UsageError
-from acromonk_bt.identified import ArmInertials
+from acromonk_bt.identified import ArmInertials, JointParameters
 from acromonk_bt.resources import default_urdf
 
 SHOULDER_JOINT = "shoulder"
@@ -357,6 +357,11 @@ class RobotModel:
         inertial: the arms' identified planar inertials instead of the URDF's (an option,
             ``identified.ArmInertials``; the scene reads the same through
             ``SceneConfig.inertial``).
+        joints: identified joint parameters (``identified.JointParameters``; the scene
+            reads the same through ``SceneConfig.joints``): the elbow's armature, and with
+            ``damping`` their two viscous losses instead of the URDF's. Their Coulomb
+            friction and torque scale are the plant's, not the model's: the controllers
+            command the torque the motor reports.
     """
 
     def __init__(
@@ -364,6 +369,7 @@ class RobotModel:
         urdf_path: str | Path | None = None,
         damping: bool = False,
         inertial: ArmInertials | None = None,
+        joints: JointParameters | None = None,
     ) -> None:
         self.urdf_path = Path(urdf_path) if urdf_path is not None else default_urdf()
         _check_urdf(self.urdf_path)
@@ -380,16 +386,24 @@ class RobotModel:
         self.inertial = inertial
         if inertial is not None:
             model_1.inertias[1], model_1.inertias[2] = arm_inertias(model_1, inertial)
+        self.joints = joints
+        self.urdf_damping_nms_rad = model_1.damping.copy()
+        if joints is not None:
+            model_1.damping[:] = (joints.hook_bar_viscous_nms_rad, joints.elbow_viscous_nms_rad)
         self.damping_nms_rad = model_1.damping.copy() if damping else np.zeros(2)
+        model_2 = _reroot_at_hook_2(model_1)
+        if joints is not None:  # the rotor turns with the elbow from either support
+            model_1.armature[1] = model_2.armature[1] = joints.elbow_armature_kg_m2
         self._pinned = {
             Support.HOOK_1: PinnedModel(model_1, Support.HOOK_1, self.damping_nms_rad),
-            Support.HOOK_2: PinnedModel(
-                _reroot_at_hook_2(model_1), Support.HOOK_2, self.damping_nms_rad
-            ),
+            Support.HOOK_2: PinnedModel(model_2, Support.HOOK_2, self.damping_nms_rad),
         }
         self.elbow_effort_limit_nm = float(model_1.effortLimit[1])
         self.elbow_velocity_limit_rad_s = float(model_1.velocityLimit[1])
-        self.urdf_damping_nms_rad = model_1.damping.copy()
+
+    def damped(self) -> RobotModel:
+        """The same robot with its joints' viscous losses (the EKF's prediction model)."""
+        return RobotModel(self.urdf_path, damping=True, inertial=self.inertial, joints=self.joints)
 
     def pinned(self, support: Support = Support.HOOK_1) -> PinnedModel:
         """The dynamics hanging from ``support``."""

@@ -100,7 +100,7 @@ def main() -> int:
             return 2
         joints = identified.inertial_joints if not args.urdf_joints else None
         scene = replace(scene, inertial=identified.inertial, joints=joints)
-        robot = RobotModel(inertial=identified.inertial)
+        robot = RobotModel(inertial=identified.inertial, joints=joints)
     start = {
         "release": None,
         "plan": Trajectory.from_upstream_csv(args.upstream / PLAN).x[0],

@@ -8,11 +8,13 @@ Run (each environment needs the project's dependencies; the package is this chec
     python benchmarks/mission_matrix.py table matrix.csv
 
 Every run is ``python -m acromonk_bt.cli run --tree trees/X.yaml --controller C --seed S
---no-record --json out.json`` with this checkout first on PYTHONPATH, so the package under
-test is this one whatever the environment has installed. Rows are appended as runs finish,
-and a row already in the CSV (same mujoco version, mission, controller, seed) is not run
-again, so an interrupted campaign resumes where it stopped. Not a ``bench_*.py``: at about
-25 s of CPU per run, the default 160 runs per environment take over an hour.
+--no-record --json out.json`` (``--base-parameters``: with that flag, the identified robot of
+docs/fidelity.md, flying the plans of this checkout's trajectories/) with this checkout first
+on PYTHONPATH, so the package under test is this one whatever the environment has
+installed. Rows are appended as runs finish, and a row already in the CSV (same mujoco
+version, mission, controller, seed) is not run again, so an interrupted campaign resumes
+where it stopped. Not a ``bench_*.py``: at about 25 s of CPU per run, the default 160 runs
+per environment take over an hour.
 """
 
 from __future__ import annotations
@@ -65,8 +67,11 @@ def _done(out: Path) -> set[tuple[str, str, str, str]]:
         return {(r["mujoco"], r["mission"], r["controller"], r["seed"]) for r in csv.DictReader(f)}
 
 
-def _one_run(python: str, mission: str, controller: str, seed: int, tmp: Path) -> dict:
-    """One ``acromonk run`` in a child process; its JSON report reduced to one row."""
+def _one_run(
+    python: str, mission: str, controller: str, seed: int, tmp: Path, extra: list[str]
+) -> dict:
+    """One ``acromonk run`` (with ``extra`` arguments) in a child process; its JSON report
+    reduced to one row."""
     report = tmp / "report.json"
     report.unlink(missing_ok=True)
     cmd = [
@@ -78,7 +83,7 @@ def _one_run(python: str, mission: str, controller: str, seed: int, tmp: Path) -
         str(ROOT / "trees" / f"{mission}.yaml"),
     ]
     cmd += ["--controller", controller, "--seed", str(seed), "--no-record"]
-    cmd += ["--json", str(report), "--runs-dir", str(tmp / "runs")]
+    cmd += ["--json", str(report), "--runs-dir", str(tmp / "runs"), *extra]
     env = dict(
         os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
     )
@@ -133,7 +138,8 @@ def run(args: argparse.Namespace) -> int:
         if new_file:
             writer.writeheader()
         for k, (python, mission, controller, seed) in enumerate(todo, 1):
-            row = _one_run(python, mission, controller, seed, Path(tmp))
+            extra = ["--base-parameters"] if args.base_parameters else []
+            row = _one_run(python, mission, controller, seed, Path(tmp), extra)
             row |= {"mujoco": versions[python], "mission": mission, "controller": controller}
             row["seed"] = seed
             writer.writerow(row)
@@ -206,6 +212,12 @@ def main() -> int:
     p_run.add_argument("--missions", default=",".join(MISSIONS))
     p_run.add_argument("--controllers", default=",".join(CONTROLLERS))
     p_run.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
+    p_run.add_argument(
+        "--base-parameters",
+        action="store_true",
+        help="fly the robot of models/identified.yaml's 'inertial' option (acromonk run "
+        "--base-parameters); a CSV of its own: rows are keyed by version, not by this",
+    )
     p_run.set_defaults(func=run)
     p_table = sub.add_parser("table", help="print the per-version table of one or more CSVs")
     p_table.add_argument("csv", type=Path, nargs="+")

@@ -117,3 +117,42 @@ def test_a_bad_seed_is_one_line_and_exit_2(command, value, expected):
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0], result.stderr
+
+
+@pytest.mark.parametrize("flag", [[], ["--base-parameters"]])
+def test_base_parameters_is_one_robot_for_the_scene_controllers_and_ekf(flag):
+    """``acromonk run --base-parameters``: the controllers' model, the EKF's and the
+    simulated scene all carry models/identified.yaml's 'inertial' option (arms, armature,
+    losses); without the flag the URDF's robot and the default scene, as before."""
+    from acromonk_bt.commands import run_cmd
+    from acromonk_bt.commands.common import load_checked_mission
+    from acromonk_bt.identified import base_parameters_option
+
+    args = build_parser("run").parse_args(["run", *flag])
+    mission, model = load_checked_mission(args.tree, args)
+    backend = run_cmd._make_backend(args, mission.ladder, model)
+    ekf = run_cmd._make_estimator("ekf", model)
+    scene = backend.scene.config
+    if not flag:
+        assert model.inertial is model.joints is scene.inertial is scene.joints is None
+        assert ekf.robot.damping_nms_rad.tolist() == model.urdf_damping_nms_rad.tolist()
+        return
+    arms, joints = base_parameters_option()
+    assert model.inertial == scene.inertial == ekf.robot.inertial == arms
+    assert model.joints == scene.joints == ekf.robot.joints == joints
+    assert model.damping_nms_rad.tolist() == [0.0, 0.0]  # the controllers' model: undamped
+    assert ekf.robot.damping_nms_rad.tolist() == [
+        joints.hook_bar_viscous_nms_rad,
+        joints.elbow_viscous_nms_rad,
+    ]
+    assert model.pinned().model.armature[1] == joints.elbow_armature_kg_m2
+
+
+def test_an_identified_file_without_the_option_is_one_line(tmp_path):
+    from acromonk_bt.errors import UsageError
+    from acromonk_bt.identified import base_parameters_option
+
+    path = tmp_path / "identified.yaml"
+    path.write_text("joints: {}\n")
+    with pytest.raises(UsageError, match="no 'inertial' option"):
+        base_parameters_option(path)

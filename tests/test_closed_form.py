@@ -30,6 +30,27 @@ def test_closed_form_matches_pinocchio(urdf, damping, support):
         np.testing.assert_allclose(b, b_ref, rtol=0, atol=1e-9)
 
 
+@pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
+def test_closed_form_carries_the_identified_arms_and_armature(support):
+    """The base-parameters option (the regression's arms, the elbow's armature and the
+    refitted viscous losses): the closed form is still Pinocchio's to round-off."""
+    from acromonk_bt.identified import base_parameters_option
+
+    arms, joints = base_parameters_option()
+    pinned = RobotModel(damping=True, inertial=arms, joints=joints).pinned(support)
+    assert pinned.model.armature[1] == joints.elbow_armature_kg_m2 > 0.0
+    closed = ClosedFormPinned(pinned)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        x = rng.uniform([-np.pi, -np.pi, -10.0, -10.0], [np.pi, np.pi, 10.0, 10.0])
+        u = float(rng.uniform(-5.0, 5.0))
+        np.testing.assert_allclose(closed.f(x, u), pinned.f(x, u), rtol=0, atol=1e-9)
+        a, b = closed.linearize(x, u)
+        a_ref, b_ref = pinned.linearize(x, u)
+        np.testing.assert_allclose(a, a_ref, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(b, b_ref, rtol=0, atol=1e-9)
+
+
 def test_jacobian_matches_finite_differences():
     """The analytic A against central differences of f (independent of Pinocchio's)."""
     closed = ClosedFormPinned(RobotModel(damping=True).pinned(Support.HOOK_2))

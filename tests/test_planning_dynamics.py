@@ -31,11 +31,18 @@ def test_adam_dynamics_equal_pinocchio(support: Support, damping: bool):
         np.testing.assert_allclose(got, expected, rtol=0.0, atol=1e-9)
 
 
+@pytest.mark.parametrize("joints", [False, True])
 @pytest.mark.parametrize("support", list(Support))
-def test_adam_dynamics_follow_the_identified_inertials(support: Support):
-    """With the identified inertials (the option the scene and the controllers read) the
-    planner plans for the same robot: adam = Pinocchio, and not the URDF's robot."""
-    robot = RobotModel(damping=True, inertial=load_identified().inertial)
+def test_adam_dynamics_follow_the_identified_inertials(support: Support, joints: bool):
+    """With the identified inertials (the option the scene and the controllers read; with
+    its joints, the elbow's armature and the two viscous losses too) the planner plans for
+    the same robot: adam = Pinocchio, and not the URDF's robot."""
+    identified = load_identified()
+    robot = RobotModel(
+        damping=True,
+        inertial=identified.inertial,
+        joints=identified.inertial_joints if joints else None,
+    )
     pinned = robot.pinned(support)
     sym = symbolic_dynamics(robot, support)
     x, u = _random_states(10, seed=5)

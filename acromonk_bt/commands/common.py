@@ -28,6 +28,36 @@ def add_model_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_base_parameters_argument(parser: argparse.ArgumentParser) -> None:
+    """``--base-parameters``: the robot of models/identified.yaml's ``inertial`` option."""
+    parser.add_argument(
+        "--base-parameters",
+        action="store_true",
+        help="the robot of models/identified.yaml's 'inertial' option instead of the URDF's "
+        "inertials and dampings: the arms 'acromonk sysid --base-parameters' identified and "
+        "the joints refitted on them, in the planner, the controllers, the EKF and (with "
+        "--backend sim) the simulated scene (docs/fidelity.md; not the default)",
+    )
+
+
+def robot_model(args: argparse.Namespace, damping: bool = False) -> RobotModel:
+    """The robot of ``--model`` (and ``--base-parameters``, when the command takes it)."""
+    from acromonk_bt.model import RobotModel
+
+    if not getattr(args, "base_parameters", False):
+        return RobotModel(args.model, damping=damping)
+    from acromonk_bt.identified import base_parameters_option
+
+    arms, joints = base_parameters_option()
+    return RobotModel(args.model, damping=damping, inertial=arms, joints=joints)
+
+
+def scene_parameters(robot: RobotModel) -> dict[str, Any]:
+    """``SceneConfig`` fields that simulate ``robot``'s identified arms and joints (none for
+    the URDF's robot: the default scene)."""
+    return {"inertial": robot.inertial, "joints": robot.joints} if robot.joints else {}
+
+
 def seed(text: str) -> int:
     """argparse type of a random seed: numpy's generators take only non-negative integers."""
     try:
@@ -117,19 +147,19 @@ def add_mission_arguments(parser: argparse.ArgumentParser) -> None:
         "trees/ and trajectories/ (repeatable)",
     )
     add_model_argument(parser)
+    add_base_parameters_argument(parser)
 
 
 def load_checked_mission(tree: Path, args: argparse.Namespace) -> tuple[Mission, RobotModel]:
     """The mission ``tree`` with the options of ``add_mission_arguments``, checked for the
     robot of ``--model``: the one validation ``run`` and ``tree validate`` share."""
     from acromonk_bt.behaviors.loader import load_mission
-    from acromonk_bt.model import RobotModel
 
     ladder = parse_ladder(args.ladder) if args.ladder else None
     params = dict(parse_param(text) for text in args.param)
     overrides = {"controller": args.controller, "recovery_controller": args.recovery_controller}
     params.update({k: v for k, v in overrides.items() if v is not None})
     mission = load_mission(tree, params=params, ladder=ladder, allow_dirs=args.allow_dir)
-    model = RobotModel(args.model)
+    model = robot_model(args)
     mission.ladder.check_span(model.reach_m)
     return mission, model

@@ -16,6 +16,7 @@ from acromonk_bt.commands.common import (
     add_mission_arguments,
     load_checked_mission,
     print_table,
+    scene_parameters,
     seed,
 )
 from acromonk_bt.errors import UsageError
@@ -100,17 +101,17 @@ def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):
     from acromonk_bt.sim.backend import SimBackend, SimConfig
     from acromonk_bt.sim.scene import SceneConfig
 
-    scene = SceneConfig(ladder=ladder, urdf_path=args.model)
+    scene = SceneConfig(ladder=ladder, urdf_path=args.model, **scene_parameters(model))
     return SimBackend(SimConfig(scene=scene, seed=args.seed))
 
 
-def _make_estimator(name: str, model_path: Path) -> Estimator:
+def _make_estimator(name: str, model: RobotModel) -> Estimator:
     """The EKF predicts with the damped model (the robot has the losses); or the pass-through."""
     if name == "ekf":
         from acromonk_bt.estimation.ekf import ImuEncoderEkf
 
-        return ImuEncoderEkf(RobotModel(model_path, damping=True))
-    return ImuPassThrough(RobotModel(model_path))
+        return ImuEncoderEkf(model.damped())
+    return ImuPassThrough(model)
 
 
 def _check_backend_arguments(args: argparse.Namespace) -> None:
@@ -142,7 +143,7 @@ def run(args: argparse.Namespace) -> int:
         runner = Runner(
             mission,
             backend,
-            _make_estimator(args.estimator, args.model),
+            _make_estimator(args.estimator, model),
             model,
             max_time_s=args.max_time,
             recorder=outputs.recorder(backend),

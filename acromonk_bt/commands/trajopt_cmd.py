@@ -19,7 +19,13 @@ from typing import Any
 import numpy as np
 
 from acromonk_bt.behaviors.loader import load_mission, mission_ladder
-from acromonk_bt.commands.common import add_model_argument, parse_ladder
+from acromonk_bt.commands.common import (
+    add_base_parameters_argument,
+    add_model_argument,
+    parse_ladder,
+    robot_model,
+    scene_parameters,
+)
 from acromonk_bt.control.plans import gap_plan_stem, gaps_by_bar
 from acromonk_bt.errors import UsageError
 from acromonk_bt.ladder import Ladder
@@ -84,6 +90,7 @@ def register(sub: argparse._SubParsersAction, help_text: str) -> None:
         help="output folder (default: the shipped trajectories/)",
     )
     add_model_argument(parser)
+    add_base_parameters_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -104,7 +111,6 @@ def _gap_jobs(
     configs: list[TrajoptConfig],
     supports: list[Support],
     robots: dict[bool, RobotModel],
-    model: Path | None,
     where: str,
     fast: bool = False,
     shipped_folder: str | None = None,
@@ -125,7 +131,7 @@ def _gap_jobs(
             for support in supports:
                 x0, note = None, {}
                 if config.behavior == "BF":
-                    x0, note = _release(model, pause_s, behind_m, ahead_m, support)
+                    x0, note = _release(robots[False], pause_s, behind_m, ahead_m, support)
                 name = gap_plan_stem(config.behavior, behind_m, ahead_m)
                 guess = (
                     _first_guess(config.behavior, support, name, shipped_folder) if fast else None
@@ -190,7 +196,6 @@ def _shipped_gap_jobs(
             forward,
             supports,
             robots,
-            args.model,
             str(tree),
             fast,
             shipped_folder=folder,
@@ -240,12 +245,15 @@ def _spacing_jobs(
 
 
 def _release(
-    model: Path | None, pause_s: float, behind_m: float, ahead_m: float, support: Support
+    robot: RobotModel, pause_s: float, behind_m: float, ahead_m: float, support: Support
 ) -> tuple[np.ndarray, dict[str, Any]]:
-    """BF's x0 at this gap behind: the release state the contact scene measures, and how."""
+    """BF's x0 at this gap behind: the release state the contact scene (simulating
+    ``robot``) measures, and how."""
     from acromonk_bt.eval.release import release_state  # imports MuJoCo: only when needed
+    from acromonk_bt.sim.scene import SceneConfig
 
-    x0 = release_state(RobotModel(model), behind_m, ahead_m, support, pause_s, _RELEASE_SEEDS)
+    scene = SceneConfig(**scene_parameters(robot)) if robot.joints is not None else None
+    x0 = release_state(robot, behind_m, ahead_m, support, pause_s, _RELEASE_SEEDS, scene=scene)
     print(f"release state {support.value}, {behind_m:.3f} m behind: {np.round(x0, 4).tolist()}")
     note = {
         "x0_measured": f"acromonk_bt.eval.release.release_state: BR from rest in B after "
@@ -307,16 +315,15 @@ def run(args: argparse.Namespace) -> int:
             )
         configs.append(config)
     robots = {
-        damping: RobotModel(args.model, damping=damping) for damping in {c.damping for c in configs}
+        damping: robot_model(args, damping=damping)
+        for damping in {c.damping for c in configs} | {False}
     }
     if args.ladder is not None:
         if args.ladder_spacing is not None:
             raise UsageError("--ladder-spacing", "cannot be combined with --ladder", "give one")
         where = f"--ladder {args.ladder}"
         ladder = _ladder(args.ladder)
-        jobs = _gap_jobs(
-            ladder, args.pause, args.out, configs, supports, robots, args.model, where, args.fast
-        )
+        jobs = _gap_jobs(ladder, args.pause, args.out, configs, supports, robots, where, args.fast)
     else:
         jobs = _spacing_jobs(args, configs, supports, robots)
         if args.behavior == "all" and args.ladder_spacing is None:
@@ -345,6 +352,8 @@ def run(args: argparse.Namespace) -> int:
                 )
             continue
         meta = {**sidecar(sol, result.check, robot.urdf_path, result.guess), **note}
+        if args.base_parameters:
+            meta["model"] = "models/identified.yaml 'inertial' option (--base-parameters)"
         try:
             out.mkdir(parents=True, exist_ok=True)
             csv_path, _ = write_plan(sol, meta, out, name)

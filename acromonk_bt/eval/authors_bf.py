@@ -208,9 +208,7 @@ def fly_authors_bf(
             for controller in controllers:
                 backend = _Watched(config)
                 mission = _mission(template, controller, x0)
-                estimator = ImuEncoderEkf(
-                    RobotModel(robot.urdf_path, damping=True, inertial=robot.inertial)
-                )
+                estimator = ImuEncoderEkf(robot.damped())
                 runner = Runner(mission, backend, estimator, robot)
                 result = runner.run(seed=seed)
                 truth = backend.ground_truth()

@@ -99,7 +99,7 @@ def release_state(
     for seed in seeds:
         sim = SimConfig(scene=config, seed=seed)
         backend = SimBackend(sim if actuator is None else replace(sim, actuator=actuator))
-        estimator = ImuEncoderEkf(RobotModel(model.urdf_path, damping=True))
+        estimator = ImuEncoderEkf(model.damped())
         result = Runner(mission, backend, estimator, model).run(seed=seed)
         truth = backend.ground_truth()
         on_bar = truth.holds(hook, 1)

@@ -104,7 +104,8 @@ def symbolic_dynamics(robot: RobotModel, support: Support) -> SymbolicDynamics:
     u = cs.SX.sym("u")
     q, dq = x[:2], x[2:]
     base = cs.SX.eye(4)
-    mass = kindyn.mass_matrix(base, q)[6:, 6:]
+    # the elbow's armature (RobotModel(joints=...)): a rotor's inertia on the elbow's diagonal
+    mass = kindyn.mass_matrix(base, q)[6:, 6:] + cs.diag(cs.DM(pinned.model.armature))
     bias = kindyn.bias_force(base, q, cs.SX.zeros(6), dq)[6:]
     damping = cs.DM(pinned.damping_nms_rad)
     tau = cs.vertcat(0.0, u) - damping * dq - bias
