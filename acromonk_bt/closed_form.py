@@ -55,6 +55,7 @@ class ClosedFormPinned:
         self._a, self._b, self._c, self._d = _fit(m_rows, m_values, "M(q)").tolist()
         self._e1, self._e2, self._e3, self._e4 = _fit(g_rows, g_values, "g(q)").tolist()
         self._d1, self._d2 = (float(v) for v in pinned.damping_nms_rad)
+        self._scale = pinned.torque_scale  # the elbow's joint torque per N m of the motor's
 
     def _terms(self, q1: float, q2: float, dq1: float, dq2: float, u: float) -> tuple:
         """Shared pieces: M^-1 entries, s = dM12/dq2, the accelerations, the trig values."""
@@ -70,7 +71,7 @@ class ClosedFormPinned:
         g2 = self._e3 * s12 + self._e4 * c12
         g1 = self._e1 * math.sin(q1) + self._e2 * math.cos(q1) + g2
         r1 = -self._d1 * dq1 - s * (2.0 * dq1 * dq2 + dq2 * dq2) - g1
-        r2 = u - self._d2 * dq2 + s * dq1 * dq1 - g2
+        r2 = self._scale * u - self._d2 * dq2 + s * dq1 * dq1 - g2
         return i11, i12, i22, s, i11 * r1 + i12 * r2, i12 * r1 + i22 * r2, c2, s2, s12, c12
 
     def accelerations(
@@ -115,7 +116,7 @@ class ClosedFormPinned:
             i12 * v1_v1 + i22 * v2_v1,
             i12 * v1_v2 + i22 * v2_v2,
         )
-        return row_1, row_2, i12, i22, ddq1, ddq2
+        return row_1, row_2, i12 * self._scale, i22 * self._scale, ddq1, ddq2
 
     def linearize(self, x: np.ndarray, u: float) -> tuple[np.ndarray, np.ndarray]:
         """A = df/dx (4x4) and B = df/du (4x1), analytic."""

@@ -93,15 +93,24 @@ class PinnedModel:
     """Dynamics and kinematics of the robot hanging from one hook, with ``x = [q1, q2, dq1, dq2]``.
 
     ``model`` is the Pinocchio model (fixed), ``data`` its workspace (mutable, owned here).
-    Damping (hook on bar, elbow) enters as ``-D dq`` when ``damping_nms_rad`` is non-zero.
+    Damping (hook on bar, elbow) enters as ``-D dq`` when ``damping_nms_rad`` is non-zero; the
+    elbow's joint torque is ``torque_scale`` times the motor's ``u`` (what it is commanded and
+    reports; 1 for the URDF's robot).
     """
 
-    def __init__(self, model: pin.Model, support: Support, damping_nms_rad: np.ndarray) -> None:
+    def __init__(
+        self,
+        model: pin.Model,
+        support: Support,
+        damping_nms_rad: np.ndarray,
+        torque_scale: float = 1.0,
+    ) -> None:
         self.model = model
         self.data = model.createData()
         self.support = support
         self.swing_hook = support.other.value
         self.damping_nms_rad = np.asarray(damping_nms_rad, dtype=float).copy()
+        self.torque_scale = float(torque_scale)
         self._frame_id = {name: model.getFrameId(name) for name in ("hook_1", "hook_2", IMU_FRAME)}
         q0 = np.zeros(2)
         self._elbow_yz = self.joint_position(2, q0)
@@ -126,7 +135,7 @@ class PinnedModel:
         ).copy()
 
     def _joint_torque(self, dq: np.ndarray, u: float) -> np.ndarray:
-        return np.array([0.0, float(u)]) - self.damping_nms_rad * dq
+        return np.array([0.0, self.torque_scale * float(u)]) - self.damping_nms_rad * dq
 
     def forward_dynamics(self, x: np.ndarray, u: float) -> np.ndarray:
         """f(x, u) = dx/dt, shape (4,)."""
@@ -138,7 +147,8 @@ class PinnedModel:
     f = forward_dynamics
 
     def inverse_dynamics(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray:
-        """Joint torques [shoulder, elbow] that produce ``ddq``; a plan needs the first ~0."""
+        """Joint torques [shoulder, elbow] that produce ``ddq``; a plan needs the first ~0
+        (the elbow's is the joint's: ``torque_scale`` times the motor's)."""
         dq = np.asarray(dq, dtype=float)
         tau = pin.rnea(
             self.model, self.data, np.asarray(q, dtype=float), dq, np.asarray(ddq, dtype=float)
@@ -157,7 +167,7 @@ class PinnedModel:
         A[2:, :2] = self.data.ddq_dq
         A[2:, 2:] = self.data.ddq_dv - minv @ np.diag(self.damping_nms_rad)
         B = np.zeros((4, 1))
-        B[2:, 0] = minv[:, 1]
+        B[2:, 0] = minv[:, 1] * self.torque_scale
         return A, B
 
     # kinematics ---------------------------------------------------------------------------
@@ -358,10 +368,11 @@ class RobotModel:
             ``identified.ArmInertials``; the scene reads the same through
             ``SceneConfig.inertial``).
         joints: identified joint parameters (``identified.JointParameters``; the scene
-            reads the same through ``SceneConfig.joints``): the elbow's armature, and with
-            ``damping`` their two viscous losses instead of the URDF's. Their Coulomb
-            friction and torque scale are the plant's, not the model's: the controllers
-            command the torque the motor reports.
+            reads the same through ``SceneConfig.joints``): the elbow's armature and torque
+            scale (the plans and controllers command the torque the motor reports, of which
+            the joint gets that fraction), and with ``damping`` their two viscous losses
+            instead of the URDF's. Their Coulomb friction (0.01 N m in the option) is the
+            plant's alone.
     """
 
     def __init__(
@@ -394,9 +405,10 @@ class RobotModel:
         model_2 = _reroot_at_hook_2(model_1)
         if joints is not None:  # the rotor turns with the elbow from either support
             model_1.armature[1] = model_2.armature[1] = joints.elbow_armature_kg_m2
+        scale = joints.elbow_torque_scale if joints is not None else 1.0
         self._pinned = {
-            Support.HOOK_1: PinnedModel(model_1, Support.HOOK_1, self.damping_nms_rad),
-            Support.HOOK_2: PinnedModel(model_2, Support.HOOK_2, self.damping_nms_rad),
+            Support.HOOK_1: PinnedModel(model_1, Support.HOOK_1, self.damping_nms_rad, scale),
+            Support.HOOK_2: PinnedModel(model_2, Support.HOOK_2, self.damping_nms_rad, scale),
         }
         self.elbow_effort_limit_nm = float(model_1.effortLimit[1])
         self.elbow_velocity_limit_rad_s = float(model_1.velocityLimit[1])

@@ -146,6 +146,7 @@ def test_base_parameters_is_one_robot_for_the_scene_controllers_and_ekf(flag):
         joints.elbow_viscous_nms_rad,
     ]
     assert model.pinned().model.armature[1] == joints.elbow_armature_kg_m2
+    assert model.pinned().torque_scale == joints.elbow_torque_scale
 
 
 def test_an_identified_file_without_the_option_is_one_line(tmp_path):

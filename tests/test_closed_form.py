@@ -32,13 +32,14 @@ def test_closed_form_matches_pinocchio(urdf, damping, support):
 
 @pytest.mark.parametrize("support", [Support.HOOK_1, Support.HOOK_2])
 def test_closed_form_carries_the_identified_arms_and_armature(support):
-    """The base-parameters option (the regression's arms, the elbow's armature and the
-    refitted viscous losses): the closed form is still Pinocchio's to round-off."""
+    """The base-parameters option (the regression's arms, the elbow's armature, torque
+    scale and refitted viscous losses): the closed form is still Pinocchio's to round-off."""
     from acromonk_bt.identified import base_parameters_option
 
     arms, joints = base_parameters_option()
     pinned = RobotModel(damping=True, inertial=arms, joints=joints).pinned(support)
     assert pinned.model.armature[1] == joints.elbow_armature_kg_m2 > 0.0
+    assert pinned.torque_scale == joints.elbow_torque_scale != 1.0
     closed = ClosedFormPinned(pinned)
     rng = np.random.default_rng(3)
     for _ in range(50):

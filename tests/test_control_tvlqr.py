@@ -219,3 +219,26 @@ def test_bad_weights_are_refused():
         TVLQRWeights(r=0.0)
     with pytest.raises(ValueError, match="closest_point_window_s"):
         TVLQRController(RobotModel().pinned(), closest_point_window_s=-0.1)
+
+
+def test_the_gain_cache_tells_the_identified_joints_from_the_urdf_s():
+    """A schedule cached for the URDF's robot is never read for the base-parameters option,
+    nor for the option's arms without its joints: the elbow's armature and torque scale are
+    in the model's digest (the URDF robot's digest is unchanged by them: it has neither)."""
+    from dataclasses import replace
+
+    from acromonk_bt.control.gain_store import model_digest
+    from acromonk_bt.identified import base_parameters_option
+
+    arms, joints = base_parameters_option()
+    digests = {
+        model_digest(robot.pinned(Support.HOOK_1))
+        for robot in (
+            RobotModel(),
+            RobotModel(inertial=arms),
+            RobotModel(inertial=arms, joints=joints),
+            RobotModel(inertial=arms, joints=replace(joints, elbow_torque_scale=1.0)),
+            RobotModel(inertial=arms, joints=replace(joints, elbow_armature_kg_m2=0.0)),
+        )
+    }
+    assert len(digests) == 5

@@ -28,7 +28,8 @@ def cache_dir() -> Path:
 
 
 def model_digest(model: PinnedModel) -> str:
-    """Hash of the pinned dynamics: joint types and placements, inertias, damping."""
+    """Hash of the pinned dynamics: joint types and placements, inertias, damping, the
+    elbow's armature and torque scale."""
     h = hashlib.sha256(model.support.value.encode())
     pin_model = model.model
     for i in range(1, pin_model.njoints):
@@ -42,6 +43,11 @@ def model_digest(model: PinnedModel) -> str:
         ):
             h.update(np.ascontiguousarray(values, dtype=float).tobytes())
     h.update(np.ascontiguousarray(model.damping_nms_rad, dtype=float).tobytes())
+    # the identified joints' armature and torque scale (none in the URDF's robot, whose
+    # keys stay as they were)
+    if np.any(pin_model.armature != 0.0) or model.torque_scale != 1.0:
+        h.update(np.ascontiguousarray(pin_model.armature, dtype=float).tobytes())
+        h.update(np.array([model.torque_scale]).tobytes())
     return h.hexdigest()
 
 

@@ -108,7 +108,7 @@ def symbolic_dynamics(robot: RobotModel, support: Support) -> SymbolicDynamics:
     mass = kindyn.mass_matrix(base, q)[6:, 6:] + cs.diag(cs.DM(pinned.model.armature))
     bias = kindyn.bias_force(base, q, cs.SX.zeros(6), dq)[6:]
     damping = cs.DM(pinned.damping_nms_rad)
-    tau = cs.vertcat(0.0, u) - damping * dq - bias
+    tau = cs.vertcat(0.0, pinned.torque_scale * u) - damping * dq - bias
     det = mass[0, 0] * mass[1, 1] - mass[0, 1] * mass[1, 0]
     ddq = (
         cs.vertcat(
