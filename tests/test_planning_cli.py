@@ -282,3 +282,27 @@ def test_all_starts_each_shipped_gap_plan_from_itself():
     for bad in ("../BF.hook_1.yaml", "/tmp/BF.hook_1.yaml", "paper_ladder/BF.csv"):
         with pytest.raises(UsageError, match="is not a sidecar file name"):
             config.replace(initial_guess_plan_by_support={"hook_1": bad})
+
+
+def test_base_parameters_plans_from_the_release_of_the_identified_robot(monkeypatch):
+    """trajopt --base-parameters: the planner's robot carries the option, and a per-gap BF
+    starts where BR leaves that robot in its own scene (one seed here), not the default's."""
+    from acromonk_bt.cli import build_parser
+    from acromonk_bt.commands import trajopt_cmd
+    from acromonk_bt.commands.common import robot_model
+    from acromonk_bt.eval.release import release_state
+    from acromonk_bt.identified import base_parameters_option
+    from acromonk_bt.model import RobotModel
+    from acromonk_bt.sim.scene import SceneConfig
+
+    args = build_parser("trajopt").parse_args(["trajopt", "BF", "--base-parameters"])
+    robot = robot_model(args)
+    arms, joints = base_parameters_option()
+    assert (robot.inertial, robot.joints) == (arms, joints)
+    monkeypatch.setattr(trajopt_cmd, "_RELEASE_SEEDS", range(1))
+    x0, _ = trajopt_cmd._release(robot, 1.0, 0.34, 0.34, Support.HOOK_1)
+    scene = SceneConfig(inertial=arms, joints=joints)
+    expected = release_state(robot, 0.34, 0.34, Support.HOOK_1, 1.0, range(1), scene=scene)
+    assert x0.tolist() == expected.tolist()
+    default = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, 1.0, range(1))
+    assert not np.allclose(x0, default, atol=0.05)  # seed 0: dq1 -0.25, the default's -0.78
