@@ -53,9 +53,9 @@ def robot_model(args: argparse.Namespace, damping: bool = False) -> RobotModel:
 
 
 def scene_parameters(robot: RobotModel) -> dict[str, Any]:
-    """``SceneConfig`` fields that simulate ``robot``'s identified arms and joints (none for
-    the URDF's robot: the default scene)."""
-    return {"inertial": robot.inertial, "joints": robot.joints} if robot.joints else {}
+    """``SceneConfig`` fields that simulate ``robot``'s identified arms and joints (both None
+    for the URDF's robot: the default scene's)."""
+    return {"inertial": robot.inertial, "joints": robot.joints}
 
 
 def seed(text: str) -> int:

@@ -252,7 +252,7 @@ def _release(
     from acromonk_bt.eval.release import release_state  # imports MuJoCo: only when needed
     from acromonk_bt.sim.scene import SceneConfig
 
-    scene = SceneConfig(**scene_parameters(robot)) if robot.joints is not None else None
+    scene = SceneConfig(**scene_parameters(robot))
     x0 = release_state(robot, behind_m, ahead_m, support, pause_s, _RELEASE_SEEDS, scene=scene)
     print(f"release state {support.value}, {behind_m:.3f} m behind: {np.round(x0, 4).tolist()}")
     note = {
