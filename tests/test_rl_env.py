@@ -201,3 +201,69 @@ def test_bad_env_settings_are_usage_errors(bad: dict) -> None:
 
     with pytest.raises(UsageError):
         BFEnvConfig(**bad)
+
+
+def _collided_contact_by_contact(swing) -> bool:
+    """``BFSwing.collided`` as first written: one MuJoCo contact object at a time."""
+    from acromonk_bt.rl.episode import GRAZE_DEPTH_M, LANDED_BELOW_M
+
+    data = swing.backend.data
+    groove_z = swing.backend.scene.groove_yz(data, swing.swing)[1]
+    landing_allowed = groove_z > swing._target_bar_yz[1] - LANDED_BELOW_M
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        if contact.dist > 0.0:
+            continue
+        g1, g2 = int(contact.geom1), int(contact.geom2)
+        mine, other = (g1, g2) if g1 in swing._robot else (g2, g1)
+        if mine in swing._support_hook and other == swing._support_bar_geom:
+            continue
+        if landing_allowed and mine in swing._swing_hook and other == swing._target_bar_geom:
+            continue
+        grazing = contact.dist > -GRAZE_DEPTH_M
+        if grazing and mine in swing._swing_hook and other == swing._back_bar_geom:
+            continue
+        return True
+    return False
+
+
+def test_each_ticks_reward_is_table3_recomputed_from_the_state_to_the_last_bit() -> None:
+    """The env keeps the last tick's state and computes the per-state rewards once per tick
+    (issue 18's speed-up); recomputing every term from the simulator's state after each tick,
+    as the env did before, must give the same floats exactly, and the collision test the
+    same answer as a contact-by-contact reading of MuJoCo's contacts."""
+    from acromonk_bt.rl.reward import elbow_work_penalty, potential_differences
+
+    config = BFEnvConfig(
+        shaping="potential", energy_weight_per_j=30.0, distance_potential_per_m=30.0
+    )
+    env = AcroMonkBFEnv(config)
+    rng = np.random.default_rng(5)
+    collisions = 0
+    for episode in range(3):
+        _, info = env.reset(seed=10 + episode)
+        x_before, u_prev = info["x"], 0.0
+        previous = env.potential_terms(info["x"])
+        for _ in range(500):
+            action = float(np.clip(rng.normal(0.3, 0.5), -1.2, 1.2))  # some beyond the limit
+            _, reward, terminated, truncated, info = env.step(np.array([action], np.float32))
+            x = env.swing.state()
+            np.testing.assert_array_equal(info["x"], x)
+            u_requested = float(np.float32(action)) * 3.0
+            u = min(max(u_requested, -3.0), 3.0)
+            collided = _collided_contact_by_contact(env.swing) or env.swing.support_lost()
+            assert info["collision"] == collided
+            p = env.swing.swing_groove(x[:2])
+            geometry = env.swing.geometry
+            terms = reward_terms(p, x[:2], x[3], u_requested, u_prev, collided, geometry)
+            now = env.potential_terms(x)
+            terms = {**terms, **potential_differences(now, previous)}
+            terms["r_energy"] = elbow_work_penalty(u, x[1] - x_before[1], 30.0)
+            assert info["terms"] == terms  # the same keys, the same floats
+            assert info["elbow_work_j"] == u * (x[1] - x_before[1])
+            assert reward == float(sum(terms.values()))
+            x_before, u_prev, previous = x, u_requested, now
+            collisions += collided
+            if terminated or truncated:
+                break
+    assert collisions > 0  # the random torques also hit a bar: the contact test was exercised

@@ -134,20 +134,21 @@ class AcroMonkBFEnv(gym.Env):
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         self._steps_per_episode = round(self.config.episode_s * self.config.swing.control_rate_hz)
+        self._obs_low, self._obs_high = self.observation_space.low, self.observation_space.high
         self._steps = 0
         self._u_prev_nm = 0.0
+        self._x = np.zeros(4)  # the pinned state after the last tick (or the start)
         self._state_rewards: dict[str, float] = {}
 
     def _observe(self, x: np.ndarray) -> np.ndarray:
         noisy = x + self.np_random.normal(0.0, self.config.obs_noise_std, size=4)
-        high = self.observation_space.high
-        return np.clip(noisy, -high, high).astype(np.float32)
+        return np.clip(noisy, self._obs_low, self._obs_high).astype(np.float32)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
-        x = self.swing.start(self.np_random)
+        x = self._x = self.swing.start(self.np_random)
         self._steps = 0
         self._u_prev_nm = 0.0
         self._state_rewards = self.potential_terms(x)
@@ -158,11 +159,19 @@ class AcroMonkBFEnv(gym.Env):
         bar instead of after the release (``SwingConfig.arrival_start_probability``)."""
         self.swing.config = replace(self.swing.config, arrival_start_probability=probability)
 
-    def potential_terms(self, x: np.ndarray) -> dict[str, float]:
+    def potential_terms(
+        self,
+        x: np.ndarray,
+        p: np.ndarray | None = None,
+        terms: dict[str, float] | None = None,
+    ) -> dict[str, float]:
         """Table III's per-state rewards in ``x``, times ``potential_scale``: what potential
-        shaping pays the change of."""
-        p = self.swing.swing_groove(x[:2])
-        terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
+        shaping pays the change of. ``p`` (the swing groove in ``x``) and ``terms`` (its
+        ``state_rewards``) if the caller has them already."""
+        if p is None:
+            p = self.swing.swing_groove(x[:2])
+        if terms is None:
+            terms = state_rewards(p, x[:2], self.swing.geometry, self.config.reward)
         scaled = {key: self.config.potential_scale * value for key, value in terms.items()}
         if self.config.distance_potential_per_m > 0.0:
             scaled[DISTANCE_TERM] = (
@@ -178,17 +187,26 @@ class AcroMonkBFEnv(gym.Env):
         """One control tick at the held torque: its reward terms and whether it collided."""
         cfg = self.config
         u = min(max(u_requested_nm, -self.torque_limit_nm), self.torque_limit_nm)
-        elbow_before_rad = self.swing.state()[1]
+        elbow_before_rad = self._x[1]
         self.swing.step(u)
         self._steps += 1
-        x = self.swing.state()
+        x = self._x = self.swing.state()
         collided = self.swing.collided() or self.swing.support_lost()
         p = self.swing.swing_groove(x[:2])
+        state = state_rewards(p, x[:2], self.swing.geometry, cfg.reward)
         terms = reward_terms(
-            p, x[:2], x[3], u_requested_nm, u_prev_nm, collided, self.swing.geometry, cfg.reward
+            p,
+            x[:2],
+            x[3],
+            u_requested_nm,
+            u_prev_nm,
+            collided,
+            self.swing.geometry,
+            cfg.reward,
+            state=state,
         )
         if cfg.shaping == "potential":
-            now = self.potential_terms(x)
+            now = self.potential_terms(x, p, state)
             terms = {**terms, **potential_differences(now, self._state_rewards)}
             self._state_rewards = now
         elbow_step_rad = x[1] - elbow_before_rad
@@ -211,7 +229,7 @@ class AcroMonkBFEnv(gym.Env):
             if collided or reached or self._steps >= self._steps_per_episode:
                 break
         self._u_prev_nm = u_requested
-        x = self.swing.state()
+        x = self._x
         if collided and cfg.collision_per_tick_left > 0.0:
             ticks_left = max(self._steps_per_episode - self._steps, 0)
             totals["r_c_time_left"] = -cfg.collision_per_tick_left * ticks_left

@@ -255,19 +255,22 @@ class BFSwing:
         swing hook grazing the back bar (the release: its tip drags off the bar after the
         switch, as the robot's does)."""
         data = self.backend.data
+        if data.ncon == 0:
+            return False
         groove_z = self.backend.scene.groove_yz(data, self.swing)[1]
         landing_allowed = groove_z > self._target_bar_yz[1] - LANDED_BELOW_M
-        for i in range(data.ncon):
-            contact = data.contact[i]
-            if contact.dist > 0.0:
+        contacts = data.contact  # its fields as arrays: no object per contact
+        for dist, g1, g2 in zip(
+            contacts.dist.tolist(), contacts.geom1.tolist(), contacts.geom2.tolist(), strict=True
+        ):
+            if dist > 0.0:
                 continue
-            g1, g2 = int(contact.geom1), int(contact.geom2)
             mine, other = (g1, g2) if g1 in self._robot else (g2, g1)
             if mine in self._support_hook and other == self._support_bar_geom:
                 continue
             if landing_allowed and mine in self._swing_hook and other == self._target_bar_geom:
                 continue
-            grazing = contact.dist > -GRAZE_DEPTH_M
+            grazing = dist > -GRAZE_DEPTH_M
             if grazing and mine in self._swing_hook and other == self._back_bar_geom:
                 continue
             return True

@@ -102,6 +102,7 @@ def reward_terms(
     collided: bool,
     geometry: BFGeometry,
     config: RewardConfig | None = None,
+    state: dict[str, float] | None = None,
 ) -> dict[str, float]:
     """Every Table III term at one step; the reward is their sum.
 
@@ -110,6 +111,7 @@ def reward_terms(
         q: [q1, q2], rad; ``dq2_rad_s`` the elbow rate.
         u_requested_nm: the torque the policy asked for (before saturation), for r_u.
         u_prev_nm: the previous step's requested torque, for r_udot.
+        state: ``state_rewards(p, q, geometry, config)`` if the caller has it already.
     """
     c = config if config is not None else RewardConfig()
     r = c.r_bar_m
@@ -122,7 +124,7 @@ def reward_terms(
         "r_sb": -g(p, geometry.p_back_m, 10 * r),
         "r_cb": -g(p, np.zeros(2), 17 * r),
         "r_tb_below": -5.0 * h(p, front, 15 * r, BELOW_NORMAL),
-        **state_rewards(p, q, geometry, c),
+        **(state if state is not None else state_rewards(p, q, geometry, c)),
         "r_u": -heaviside(over_u) * over_u**2,
         "r_vel": -_capped(heaviside(over_v) * float(over_v) ** 2, c.elbow_vel_penalty_cap),
         "r_udot": -c.smooth_weight * abs(u_requested_nm - u_prev_nm),
