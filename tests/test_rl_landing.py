@@ -160,21 +160,13 @@ def test_the_catch_s_seat_phase_reseats_the_old_support_hook_after_a_landing(
 
 @pytest.mark.slow
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
-    """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), flown with the 1 s
-    pause before each BR: the policies' landings need the rest (as shipped, without it: 7 of
-    10 with the catch's seat phase, docs/rl.md). The re-seat step that forward_5x also flew
-    before issue 16 is the catch's seat phase now. Measured with the shipped pair (hook_1's
-    fine-tune of the 1.9 s clone, hook_2's of the 4.4 s one), seeds 0-9: 10 of 10, no
-    recovery (with the old 0.5 s re-seat step instead of the seat phase: 10 of 10)."""
-    text = resource_path("trees", "forward_5x.yaml").read_text(encoding="utf-8")
-    tree = tmp_path / "forward_5x_rested.yaml"
-    rested = text.replace("pause_s: 0.0}", "pause_s: 1.0}")
-    assert rested != text
-    tree.write_text(rested, encoding="utf-8")  # its include resolves under trees/
+    """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), forward_5x as shipped
+    (no rest before BR). Measured with the shipped pair (the 66 min fine-tunes), seeds 0-9:
+    9 of 10, seed 0 failing after two recoveries (docs/rl.md); the pair before them flew 7."""
     wins = 0
     for seed in range(10):
         report = tmp_path / f"rl_{seed}.json"
-        args = ["run", "--tree", str(tree), "--controller", "rl", "--seed", str(seed)]
+        args = ["run", "--controller", "rl", "--seed", str(seed)]
         args += ["--no-record", "--json", str(report)]
         code = main(args)
         data = json.loads(report.read_text(encoding="utf-8"))
@@ -187,16 +179,16 @@ def test_the_shipped_policy_is_ppo_trained_not_a_clone(support: Support) -> None
     """Issue 18: the RL controller is a policy PPO trained, not TVLQR cloned into the net.
     It is a clone fine-tuned by PPO (docs/rl.md): its steps go past the value warm-up
     (the actor frozen), its weights are not the shipped clone's, and its reward charges the
-    work. hook_1's flies the 1.9 s plan's clone (3 s episodes); hook_2's is last session's,
-    from the 4.4 s plan's (5 s episodes): this session's hook_2 fine-tune did not improve
-    on its clone."""
+    work. Both start from the shipped clones of the energy-weighted plans (3 s episodes)
+    and were paid the landing only with the support still seated."""
     policy = NumpyPolicy.load(shipped_policy(support))
     clone = NumpyPolicy.load(_clone(support))
     assert policy.meta["num_timesteps"] > 32_768 and "PPO fine-tune" in policy.meta["note"]
     assert any(not np.allclose(a, b) for a, b in zip(policy.weights, clone.weights, strict=True))
     assert policy.meta["reward"]["shaping"] == "potential"  # --recipe fine-tune
     assert policy.meta["reward"]["energy_weight_per_j"] == 30.0
-    assert policy.meta["episode_s"] == {Support.HOOK_1: 3.0, Support.HOOK_2: 5.0}[support]
+    assert policy.meta["episode_s"] == 3.0
+    assert policy.meta["reward"]["landing_needs_seated_support"] is True
 
 
 def _issue_trials(support: Support):
@@ -225,61 +217,47 @@ def _landed_energy_j(results) -> float:
 
 @pytest.mark.slow
 def test_the_shipped_policy_lands_as_measured(shipped_hook_1_trials) -> None:
-    """docs/rl.md: 94 of 100 (its clone 89) at 2.285 J of elbow work per landing, a 2.00 s
-    swing. Bounds a few trials under it: the 20-trial curve of the run moved by 1 trial per
-    checkpoint. The swing is the 1.93 s one-pump plan's it was cloned from (1.02 x TVLQR's
-    2.240 J on it); TVLQR on the energy-weighted 1.874 s plan that replaced it lands all 100
-    at 1.522 J, so the policy now costs 1.50 x TVLQR's work."""
-    policy, tvlqr = shipped_hook_1_trials
-    assert sum(r.landed for r in policy) >= 91
-    assert _landed_energy_j(policy) < 2.33  # measured 2.285 J; 2 % over it
-    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the energy-weighted plan
-    assert all(1.7 < r.swing_s < 2.3 for r in policy if r.landed)  # one pump, not 4.4 s
+    """docs/rl.md: 92 of 100 (its clone 92) at 1.581 J of elbow work per landing, a 1.92 s
+    swing; TVLQR on the same energy-weighted 1.874 s plan lands all 100 at 1.522 J. Bounds
+    a few trials under it: the 50-trial curve of the run moved by up to 17 of 50 between
+    checkpoints."""
+    policy = shipped_hook_1_trials[0]
+    assert sum(r.landed for r in policy) >= 89
+    assert _landed_energy_j(policy) < 1.62  # measured 1.581 J; ~2 % over it
+    assert all(1.7 < r.swing_s <= 2.0 for r in policy if r.landed)  # one pump, the robot's
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 94 of 100 (docs/rl.md)")
+@pytest.mark.xfail(strict=True, reason="measured 92 of 100 (docs/rl.md)")
 def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_trials) -> None:
     """Issue 18: >= 97 of 100 on seeds 0-99, sigma_BR0 start noise, observation noise 0.025."""
     assert sum(r.landed for r in shipped_hook_1_trials[0]) >= 97
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured 1.50 x TVLQR's work on the 1.874 s plan (1.02 x on the 1.93 s one it was "
-    "cloned from), swings 1.78-2.02 s (docs/rl.md)",
-)
-def test_the_shipped_policy_reaches_the_issues_energy_and_time_targets(
-    shipped_hook_1_trials,
-) -> None:
-    """Issue 18: <= 0.8 x TVLQR's elbow work per landed swing, a swing of <= 2.0 s."""
+@pytest.mark.xfail(strict=True, reason="measured 1.04 x TVLQR's work (docs/rl.md)")
+def test_the_shipped_policy_reaches_the_issues_energy_target(shipped_hook_1_trials) -> None:
+    """Issue 18: <= 0.8 x TVLQR's elbow work per landed swing."""
     policy, tvlqr = shipped_hook_1_trials
     assert _landed_energy_j(policy) <= 0.8 * _landed_energy_j(tvlqr)
-    assert max(r.swing_s for r in policy if r.landed) <= 2.0
 
 
 @pytest.mark.slow
 def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> None:
-    """docs/rl.md: 97 of 100 (the issue's target; the clone 97) at 3.03 J of elbow work per
-    landing, a 3.1-4.4 s swing (the clone flips up one swing early). Against TVLQR on the
-    4.4 s plan it was cloned from: 0.91 x its work; on the 1.88 s energy-weighted plan that
-    replaced it (96 of 100, 1.615 J): 1.88 x."""
-    policy, tvlqr = shipped_hook_2_trials
-    assert sum(r.landed for r in policy) >= 97
-    assert _landed_energy_j(policy) < 3.10  # measured 3.032 J; 2 % over it
-    assert _landed_energy_j(policy) > _landed_energy_j(tvlqr)  # the one-pump plan is cheaper
-    assert all(2.0 < r.swing_s < 4.8 for r in policy if r.landed)
+    """docs/rl.md: 95 of 100 (its clone 90) at 1.631 J of elbow work per landing, a 1.90 s
+    swing; TVLQR on the same energy-weighted 1.880 s plan lands 96 at 1.615 J."""
+    policy = shipped_hook_2_trials[0]
+    assert sum(r.landed for r in policy) >= 92
+    assert _landed_energy_j(policy) < 1.67  # measured 1.631 J; ~2 % over it
+    assert all(1.7 < r.swing_s <= 2.0 for r in policy if r.landed)  # one pump, the robot's
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True, reason="measured 1.88 x TVLQR's work on the 1.88 s plan, 3.1-4.4 s (docs/rl.md)"
-)
-def test_the_shipped_hook_2_policy_reaches_the_energy_and_time_targets(
+@pytest.mark.xfail(strict=True, reason="measured 95 of 100, 1.01 x TVLQR's work (docs/rl.md)")
+def test_the_shipped_hook_2_policy_reaches_the_landing_and_energy_targets(
     shipped_hook_2_trials,
 ) -> None:
-    """Issue 18: <= 0.8 x TVLQR's elbow work per landed swing, a swing of <= 2.0 s."""
+    """Issue 18: >= 97 of 100 and <= 0.8 x TVLQR's elbow work per landed swing."""
     policy, tvlqr = shipped_hook_2_trials
+    assert sum(r.landed for r in policy) >= 97
     assert _landed_energy_j(policy) <= 0.8 * _landed_energy_j(tvlqr)
-    assert max(r.swing_s for r in policy if r.landed) <= 2.0

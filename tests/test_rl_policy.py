@@ -118,18 +118,18 @@ def test_rejects_bad_rate_and_scale() -> None:
 
 
 def test_the_shipped_policy_says_what_it_was_trained_for() -> None:
-    """One PPO fine-tune of its clone per arm (docs/rl.md): hook_1's 3 s episodes (its
-    clone's plan takes 1.9 s), hook_2's 5 s (last session's, from the 4.4 s plan's clone),
-    decisions at 83 Hz; each arm flies its own file at its own torque, a file flown on the
-    other arm at HOOK_2_TORQUE_SCALE."""
-    episode_s = {Support.HOOK_1: 3.0, Support.HOOK_2: 5.0}
+    """One PPO fine-tune of its clone per arm (docs/rl.md): 3 s episodes (the clones' plans
+    take 1.9 s), decisions at 83 Hz, the landing paid only with the support still seated;
+    each arm flies its own file at its own torque, a file flown on the other arm at
+    HOOK_2_TORQUE_SCALE."""
     for support in (Support.HOOK_1, Support.HOOK_2):
         policy = NumpyPolicy.load(shipped_policy(support))
         assert policy.layer_sizes == (4, 64, 64, 1)
         assert policy.meta["support"] == support.value and policy.meta["seed"] == 0
         assert policy.meta["trained_control_rate_hz"] == 250.0
         assert policy.meta["trained_decision_rate_hz"] == pytest.approx(250.0 / 3)
-        assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == episode_s[support]
+        assert RLPolicy(policy).horizon_s == policy.meta["episode_s"] == 3.0
+        assert policy.meta["reward"]["landing_needs_seated_support"] is True
         assert make_rl_policy(support).torque_scale == 1.0
     assert shipped_policy(Support.HOOK_2) != shipped_policy(Support.HOOK_1)
     other_arm = make_rl_policy(Support.HOOK_2, path=shipped_policy(Support.HOOK_1))

@@ -22,9 +22,9 @@ include: [lib/brachiation.yaml]
 # 6 stop at the 20 rad/s elbow-rate limit); the virtual robot, seeds 0-1: 4/4, 11.2-11.4 s.
 # On the 1.87 s energy-weighted plans: simulation 10/10 each, 11.06 / 11.06 s, 8.03 / 8.03
 # J; one period of latency pd 10/10, tvlqr 10/10, 11.07-11.12 s, the elbow within 6.3 rad/s.
-# The RL policy (--controller rl) flies its swings on its own clock and its landings still
-# need the rest before BR (--param pause_s=1.0), not a re-seat step: with the catch's seat
-# phase 7 of 10 seeds without the rest, 10 of 10 with it (docs/rl.md). The catches re-seat
+# The RL policy (--controller rl) flies its swings on its own clock: the 66 min fine-tunes
+# complete 9 of 10 seeds without a rest (seed 0 fails after two recoveries); the policies
+# before them 7 of 10, 10 of 10 with --param pause_s=1.0 (docs/rl.md). The catches re-seat
 # a hook their landing left out of its groove (docs/trees.md, "The catch's seat phase").
 params: {controller: pd, recovery_controller: tvlqr, pause_s: 0.0}
 ladder: {n_bars: 7, spacing_m: 0.34}
