@@ -189,14 +189,14 @@ def test_release_fr_kick_ends_a_period_early_under_one_period_of_actuation_delay
 
 def test_release_fr_kicks_farther_hanging_from_hook_2_under_a_delay(world):
     """Under the delay's mean last tick, with hook_2 supporting (the heavy motor arm in
-    front), the kick ends at 0.075 rad (0.07 freed hook_2's front hook in 17 of 20 starts,
-    0.08 kept its support hook less often under torque noise; docs/trees.md, "FR"); with no
-    delay at 0.07 as on main; a travel the tree asks for holds on either support."""
+    front), the kick ends at 0.08 rad (0.07 freed hook_2's front hook in 4 of 20 starts;
+    docs/trees.md, "FR"); with no delay at 0.07 as on main; a travel the tree asks for holds
+    on either support."""
     profile = Release("FR", "FR").profile
     for delayed in (False, True):
         assert profile.kick_travel_for(Support.HOOK_1, delayed) == 0.07
     assert profile.kick_travel_for(Support.HOOK_2, False) == 0.07
-    assert profile.kick_travel_for(Support.HOOK_2, True) == 0.075
+    assert profile.kick_travel_for(Support.HOOK_2, True) == 0.08
     asked = Release("FR", "FR", kick_travel_rad=0.05).profile
     for support in Support:
         assert asked.kick_travel_for(support, True) == 0.05

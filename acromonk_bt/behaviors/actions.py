@@ -91,15 +91,15 @@ class ReleaseProfile:
 # the motor's 3.5 N m. Under an actuation delay (the virtual robot's one period) the kick
 # ends on the angle the elbow will have when the torque takes effect, at the measured rate,
 # its last tick the kick's and the sustain's mean over the period, and hanging from hook_2
-# (the heavy motor arm in front) at 0.075 rad: once the support hook breaks free the elbow
-# turns 0.02 rad a tick, and a kick one tick long threw both hooks off; with 0.01-0.02 N m
-# of torque noise per tick (hook_2's FR after a BC landing, seeds 0-119 / 0-59) 0.075 kept
-# the support hook in 71 % / 68 % of FR -> FB -> BC, 0.08 in 65 % / 51 %, 0.085 in 32 %
-# (docs/trees.md, "FR"). With no delay the kick ends on the first reading past the angle:
-# the mean tick there took backward_3x's pd from 8 to 5 of 10 missions. From 0-1 s at rest
-# in F (seeds 0-19) this frees hook_1's front hook in 20 of 20 starts, with or without one
-# period of delay, and hook_2's in 19 of 20 without it, 20 of 20 with it; a jammed release
-# times out after 0.3 s and the tree retries it (trees/lib/brachiation.yaml).
+# (the heavy motor arm in front) at 0.08 rad: once the support hook breaks free the elbow
+# turns 0.02 rad a tick, and a kick one tick long threw both hooks off (0.075 kept hook_2's
+# support hook more often under torque noise but flew no better on the virtual robot:
+# docs/trees.md, "hook_2's kick under the delay"). With no delay the
+# kick ends on the first reading past the angle: the mean tick there took backward_3x's pd
+# from 8 to 5 of 10 missions. From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in
+# 20 of 20 starts and hook_2's in 19 of 20, with or without one period of delay
+# (docs/trees.md, "FR"); a jammed release times out after 0.3 s and the tree retries it
+# (trees/lib/brachiation.yaml).
 RELEASE_PROFILES = {
     "BR": ReleaseProfile(
         torque_nm=2.5, min_duration_s=0.05, velocity_threshold_rad_s=1.45, timeout_s=1.0
@@ -113,7 +113,7 @@ RELEASE_PROFILES = {
         kick_s=0.12,
         kick_travel_rad=0.07,
         elbow_travel_rad=0.1,
-        delayed_hook_2_kick_travel_rad=0.075,
+        delayed_hook_2_kick_travel_rad=0.08,
     ),
 }
 
@@ -150,7 +150,7 @@ class Release(AcromonkBehaviour):
         _release_param("kick_s", "initial torque's longest duration, s", **PAUSE),
         _release_param(
             "kick_travel_rad",
-            "elbow turn in the kick's direction that ends it, rad; FR from hook_2 delayed: 0.075",
+            "elbow turn in the kick's direction that ends it, rad; FR from hook_2 delayed: 0.08",
             **ANGLE,
         ),
         _release_param(
