@@ -7,7 +7,8 @@
 # B on bar 1. The support bar goes 1 -> 4 -> 0 -> 3.
 # On the virtual robot (--backend hw --hw-config configs/virtual.yaml, one period of
 # actuation delay) tvlqr completes 9/10 seeds (seed 1: the second backward FR, from hook_2,
-# threw its FB off; completed when re-run); with one period of delay in the scene
+# threw its FB off; completed when re-run; 10/10 at 14:00 on branch frh2, seeds 4 and 9
+# through one recovery); with one period of delay in the scene
 # (benchmarks/bench_latency.py) 10/10; 0/3 before FR's kick end was judged for the
 # delayed torque (configs/README.md, "FR under the delay").
 version: 1
