@@ -92,7 +92,9 @@ class ReleaseProfile:
 # ends on the angle the elbow will have when the torque takes effect, at the measured rate,
 # its last tick the kick's and the sustain's mean over the period, and hanging from hook_2
 # (the heavy motor arm in front) at 0.08 rad: once the support hook breaks free the elbow
-# turns 0.02 rad a tick, and a kick one tick long threw both hooks off. With no delay the
+# turns 0.02 rad a tick, and a kick one tick long threw both hooks off (0.075 kept hook_2's
+# support hook more often under torque noise but flew no better on the virtual robot:
+# docs/trees.md, "hook_2's kick under the delay"). With no delay the
 # kick ends on the first reading past the angle: the mean tick there took backward_3x's pd
 # from 8 to 5 of 10 missions. From 0-1 s at rest in F (seeds 0-19) this frees hook_1's front hook in
 # 20 of 20 starts and hook_2's in 19 of 20, with or without one period of delay
