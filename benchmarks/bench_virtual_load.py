@@ -176,6 +176,11 @@ class Stalls:
     duration_s: float
     machine: tuple[tuple[float, float], ...]
 
+    def machine_stopped_s(self, start_s: float, end_s: float) -> float:
+        """The longest time the whole machine stood still between two CLOCK_MONOTONIC times."""
+        inside = [min(b, end_s) - max(a, start_s) for a, b in self.machine]
+        return max((d for d in inside if d > 0.0), default=0.0)
+
 
 def start_sleepers(priority: int) -> list[subprocess.Popen]:
     """One sleeper per CPU, pinned to it."""
@@ -216,13 +221,6 @@ def stop_sleepers(sleepers: list[subprocess.Popen], condition: str, started_s: f
         time.monotonic() - started_s,
         tuple(common_stalls(per_cpu)),
     )
-
-
-def machine_stopped_s(flight: Flight, stalls: Stalls) -> float:
-    """The longest time the whole machine stood still during the flight."""
-    start_s, end_s = flight.window_s
-    inside = [min(b, end_s) - max(a, start_s) for a, b in stalls.machine]
-    return max((d for d in inside if d > 0.0), default=0.0)
 
 
 def burning(count: int) -> list[subprocess.Popen]:
@@ -373,7 +371,7 @@ def main() -> None:
                 stalls.append(stop_sleepers(sleepers, condition, started_s))
                 stop_burners(burners)
             flights += [
-                replace(f, machine_stopped_s=machine_stopped_s(f, stalls[-1]))
+                replace(f, machine_stopped_s=stalls[-1].machine_stopped_s(*f.window_s))
                 for f in condition_flights
             ]
     print()

@@ -161,7 +161,7 @@ def main() -> None:
         cycle = cycle_ms[i] if i < cycle_ms.size else float("nan")
         if max(work_ms, cycle) > args.over_ms:
             start, end = times[i, 0], times[i, 4]  # the tick's work, its wait and its cycle
-            held = max((min(b, end) - max(a, start) for a, b in stalls.machine), default=0.0)
+            held = stalls.machine_stopped_s(start, end)
             slow.append([str(i), tips[i], f"{work_ms:.2f}", f"{cycle:.2f}", f"{held * 1e3:.1f}"])
     print(f"\nticks over {args.over_ms:g} ms (work or CAN cycle) and the machine stopped meanwhile")
     print_table(["tick", "node", "work ms", "cycle ms", "every CPU stalled ms"], slow)
