@@ -181,6 +181,19 @@ def _range(values: list[float], digits: int) -> str:
     return f"{min(values):.{digits}f}..{max(values):.{digits}f}" if values else "-"
 
 
+def measures(releases: list[Hook2Release]) -> list[str]:
+    """The releases' kick ticks, dq2 at the kick's end, support groove drop, hand-over dq2."""
+    profile = RELEASE_PROFILES["FR"]
+    kicks = [r.kick_ticks(profile.kick_torque_nm, profile.torque_nm) for r in releases]
+    hand = [r.hand_over[3] for r in releases if r.hand_over is not None]
+    return [
+        _range([t for t, _ in kicks], 2),
+        _range([float(x[3]) for _, x in kicks], 2),
+        _range([r.groove_drop_mm() for r in releases], 1),
+        _range(hand, 2),
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", default="0-59")
@@ -189,7 +202,6 @@ def main() -> None:
     parser.add_argument("--periods", type=float, default=1.0, help="actuation delay, periods")
     parser.add_argument("--hw-config", type=Path, default=ROOT / "configs" / "virtual.yaml")
     args = parser.parse_args()
-    profile = RELEASE_PROFILES["FR"]
     seeds = parse_seeds(args.seeds)
     rows = []
     with tempfile.TemporaryDirectory() as folder:
@@ -205,17 +217,6 @@ def main() -> None:
             why = ", ".join(
                 f"{o} {outcomes.count(o)}" for o in sorted(set(outcomes) - {"completed"})
             )
-
-            def measures(releases: list[Hook2Release]) -> list[str]:
-                kicks = [r.kick_ticks(profile.kick_torque_nm, profile.torque_nm) for r in releases]
-                hand = [r.hand_over[3] for r in releases if r.hand_over is not None]
-                return [
-                    _range([t for t, _ in kicks], 2),
-                    _range([float(x[3]) for _, x in kicks], 2),
-                    _range([r.groove_drop_mm() for r in releases], 1),
-                    _range(hand, 2),
-                ]
-
             rows.append([kick, f"{len(done)}/{len(sampled)}", why, *measures(done)])
             rows.append(["", "failed", "", *measures(failed)])
     print(
