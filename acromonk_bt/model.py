@@ -332,6 +332,7 @@ def _reroot_at_hook_2(model_1: pin.Model) -> pin.Model:
     rerooted.lowerPositionLimit = model_1.lowerPositionLimit.copy()
     rerooted.upperPositionLimit = model_1.upperPositionLimit.copy()
     rerooted.damping = model_1.damping.copy()
+    rerooted.armature = model_1.armature.copy()  # the elbow's rotor turns with it either way
     return rerooted
 
 
@@ -399,13 +400,13 @@ class RobotModel:
             model_1.inertias[1], model_1.inertias[2] = arm_inertias(model_1, inertial)
         self.joints = joints
         self.urdf_damping_nms_rad = model_1.damping.copy()
+        scale = 1.0
         if joints is not None:
             model_1.damping[:] = (joints.hook_bar_viscous_nms_rad, joints.elbow_viscous_nms_rad)
+            model_1.armature[1] = joints.elbow_armature_kg_m2
+            scale = joints.elbow_torque_scale
         self.damping_nms_rad = model_1.damping.copy() if damping else np.zeros(2)
         model_2 = _reroot_at_hook_2(model_1)
-        if joints is not None:  # the rotor turns with the elbow from either support
-            model_1.armature[1] = model_2.armature[1] = joints.elbow_armature_kg_m2
-        scale = joints.elbow_torque_scale if joints is not None else 1.0
         self._pinned = {
             Support.HOOK_1: PinnedModel(model_1, Support.HOOK_1, self.damping_nms_rad, scale),
             Support.HOOK_2: PinnedModel(model_2, Support.HOOK_2, self.damping_nms_rad, scale),
