@@ -129,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"mujoco {', '.join(versions.values())}: {len(todo)} runs to go -> {args.out}", flush=True
     )
+    extra = ["--base-parameters"] if args.base_parameters else []
     new_file = not args.out.exists()
     with (
         tempfile.TemporaryDirectory() as tmp,
@@ -138,7 +139,6 @@ def run(args: argparse.Namespace) -> int:
         if new_file:
             writer.writeheader()
         for k, (python, mission, controller, seed) in enumerate(todo, 1):
-            extra = ["--base-parameters"] if args.base_parameters else []
             row = _one_run(python, mission, controller, seed, Path(tmp), extra)
             row |= {"mujoco": versions[python], "mission": mission, "controller": controller}
             row["seed"] = seed
