@@ -74,9 +74,22 @@ class ReleaseProfile:
 
     def kick_travel_for(self, support: Support, delayed: bool) -> float | None:
         """The kick's travel hanging from ``support``, with or without an actuation delay."""
-        if delayed and support is Support.HOOK_2 and self.delayed_hook_2_kick_travel_rad:
+        if (
+            delayed
+            and support is Support.HOOK_2
+            and self.delayed_hook_2_kick_travel_rad is not None
+        ):
             return self.delayed_hook_2_kick_travel_rad
         return self.kick_travel_rad
+
+
+def _backend_timing(setup_kwargs: dict[str, object]) -> tuple[float, float]:
+    """(control period s, actuation delay s) the runner hands every node's ``setup``
+    (default 300 Hz, no delay)."""
+    period_s = setup_kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
+    delay_s = setup_kwargs.get("actuation_delay_s", 0.0)
+    assert isinstance(period_s, float) and isinstance(delay_s, float)
+    return period_s, delay_s
 
 
 # BR: the paper's values (Sec. III-B). FR: the paper gives only the shape (a high negative
@@ -181,11 +194,7 @@ class Release(AcromonkBehaviour):
     def setup(self, **kwargs: object) -> None:
         """The backend's actuation delay (the runner's; default none): the kick's end is
         decided on the elbow angle when the next torque takes effect."""
-        delay_s = kwargs.get("actuation_delay_s", 0.0)
-        period_s = kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
-        assert isinstance(delay_s, float) and isinstance(period_s, float)
-        self._delay_s = delay_s
-        self._period_s = period_s
+        self._period_s, self._delay_s = _backend_timing(kwargs)
 
     def initialise(self) -> None:
         self._t0_s = self._time_s()
@@ -406,9 +415,7 @@ class Swing(AcromonkBehaviour):
         backend's control period and actuation delay (the runner's; default 300 Hz, none)."""
         model, ladder = kwargs["model"], kwargs["ladder"]
         assert isinstance(model, RobotModel) and isinstance(ladder, Ladder)
-        period_s = kwargs.get("control_period_s", 1.0 / DEFAULT_CONTROL_RATE_HZ)
-        delay_s = kwargs.get("actuation_delay_s", 0.0)
-        assert isinstance(period_s, float) and isinstance(delay_s, float)
+        period_s, delay_s = _backend_timing(kwargs)
         timing = {"control_period_s": period_s, "actuation_delay_s": delay_s}
         self._bars_y_m = np.asarray(ladder.bar_positions_m, dtype=float)
         self._bar_radius_m = ladder.radius_m
