@@ -306,3 +306,26 @@ def test_base_parameters_plans_from_the_release_of_the_identified_robot(monkeypa
     assert x0.tolist() == expected.tolist()
     default = release_state(RobotModel(), 0.34, 0.34, Support.HOOK_1, 1.0, range(1))
     assert not np.allclose(x0, default, atol=0.05)  # seed 0: dq1 -0.25, the default's -0.78
+
+
+def test_the_release_a_plan_starts_from_is_measured_on_the_model_s_own_urdf(
+    monkeypatch, tmp_path: Path
+):
+    """trajopt --model X: the scene that measures BF's release state builds robot X (before,
+    it silently simulated the measured robot while the planner used X)."""
+    from acromonk_bt.commands import trajopt_cmd
+    from acromonk_bt.eval import release
+    from acromonk_bt.model import RobotModel, default_urdf
+
+    text = default_urdf().read_text(encoding="utf-8")
+    urdf = tmp_path / "renamed.urdf"
+    urdf.write_text(text)
+    seen = []
+
+    def fake_release_state(robot, behind_m, ahead_m, support, pause_s, seeds, scene):
+        seen.append(scene.urdf_path)
+        return np.zeros(4)
+
+    monkeypatch.setattr(release, "release_state", fake_release_state)
+    trajopt_cmd._release(RobotModel(urdf), 1.0, 0.34, 0.34, Support.HOOK_1)
+    assert seen == [urdf]

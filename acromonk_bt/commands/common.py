@@ -53,9 +53,9 @@ def robot_model(args: argparse.Namespace, damping: bool = False) -> RobotModel:
 
 
 def scene_parameters(robot: RobotModel) -> dict[str, Any]:
-    """``SceneConfig`` fields that simulate ``robot``'s identified arms and joints (both None
-    for the URDF's robot: the default scene's)."""
-    return {"inertial": robot.inertial, "joints": robot.joints}
+    """``SceneConfig`` fields that simulate ``robot``: its URDF (``--model``) and its identified
+    arms and joints (both None for the URDF's robot: the default scene's)."""
+    return {"urdf_path": robot.urdf_path, "inertial": robot.inertial, "joints": robot.joints}
 
 
 def seed(text: str) -> int:

@@ -101,7 +101,7 @@ def _make_backend(args: argparse.Namespace, ladder: Ladder, model: RobotModel):
     from acromonk_bt.sim.backend import SimBackend, SimConfig
     from acromonk_bt.sim.scene import SceneConfig
 
-    scene = SceneConfig(ladder=ladder, urdf_path=args.model, **scene_parameters(model))
+    scene = SceneConfig(ladder=ladder, **scene_parameters(model))
     return SimBackend(SimConfig(scene=scene, seed=args.seed))
 
 
