@@ -23,7 +23,7 @@ import argparse
 import os
 import sys
 import tempfile
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("MUJOCO_GL", "disable")
 
 import numpy as np  # noqa: E402
-from bench_latency import ElbowRateStop  # noqa: E402  (this folder)
+from bench_latency import delayed_backend  # noqa: E402  (this folder)
 from bench_virtual_load import parse_seeds  # noqa: E402
 
 from acromonk_bt.backend import BackendStop  # noqa: E402
@@ -42,9 +42,7 @@ from acromonk_bt.estimation.ekf import ImuEncoderEkf  # noqa: E402
 from acromonk_bt.hw import load_hw_config  # noqa: E402
 from acromonk_bt.model import RobotModel, Support  # noqa: E402
 from acromonk_bt.runner import Runner, RunResult, TickLog  # noqa: E402
-from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig  # noqa: E402
-from acromonk_bt.sim.scene import SceneConfig  # noqa: E402
-from acromonk_bt.sim.sensors import ChannelNoise, realistic_sensors  # noqa: E402
+from acromonk_bt.sim.backend import SimBackend  # noqa: E402
 
 RELEASE_NODE = "FR"
 
@@ -136,26 +134,9 @@ def fly(
 ) -> tuple[str, Hook2Release]:
     """One flight: its outcome (completed, hook_1 failed, jam, support fell, both off, FB/BC
     missed) and hook_2's release."""
-    config = load_hw_config(hw_config)
     mission = load_mission(tree)
-    sensors = replace(
-        realistic_sensors(),
-        elbow_vel_rad_s=ChannelNoise(std=config.motor.velocity_noise_rad_s),
-        imu_gyro_rad_s=ChannelNoise(std=config.imu.gyro_noise_rad_s),
-    )
-    rate_hz = config.control.rate_hz
-    actuator = ActuatorConfig(latency_s=periods / rate_hz, torque_noise_std_nm=torque_noise_nm)
-    sim = SimBackend(
-        SimConfig(
-            scene=SceneConfig(ladder=mission.ladder),
-            control_rate_hz=rate_hz,
-            actuator=actuator,
-            sensors=sensors,
-            seed=seed,
-        )
-    )
+    sim, backend = delayed_backend(hw_config, mission.ladder, periods, seed, torque_noise_nm)
     recorder = Hook2Recorder(sim)
-    backend = ElbowRateStop(sim, config.motor.velocity_limit_rad_s)
     runner = Runner(
         mission, backend, ImuEncoderEkf(RobotModel(damping=True)), RobotModel(), recorder=recorder
     )
@@ -169,7 +150,7 @@ def fly(
     if not release.ticks:
         return "hook_1 failed", release
     if release.hand_over is None or len(release.ticks) >= round(
-        RELEASE_PROFILES["FR"].timeout_s * rate_hz
+        RELEASE_PROFILES["FR"].timeout_s * load_hw_config(hw_config).control.rate_hz
     ):
         return "jam", release
     if not release.seated:

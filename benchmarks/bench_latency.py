@@ -34,6 +34,7 @@ from acromonk_bt.behaviors.loader import load_mission  # noqa: E402
 from acromonk_bt.commands.common import print_table  # noqa: E402
 from acromonk_bt.estimation.ekf import ImuEncoderEkf  # noqa: E402
 from acromonk_bt.hw import load_hw_config  # noqa: E402
+from acromonk_bt.ladder import Ladder  # noqa: E402
 from acromonk_bt.model import RobotModel  # noqa: E402
 from acromonk_bt.runner import Runner  # noqa: E402
 from acromonk_bt.sim.backend import ActuatorConfig, SimBackend, SimConfig  # noqa: E402
@@ -58,25 +59,35 @@ class ElbowRateStop(BackendWrapper):
             )
 
 
-def fly(tree: Path, controller: str, seed: int, periods: float, hw_config: Path) -> list[str]:
+def delayed_backend(
+    hw_config: Path, ladder: Ladder, periods: float, seed: int, torque_noise_std_nm: float = 0.0
+) -> tuple[SimBackend, ElbowRateStop]:
+    """The scene as the virtual robot flies it: ``periods`` of actuation delay at the hardware
+    config's rate, its encoder-rate and gyro noise, its elbow-rate stop; the bare scene
+    (for ground truth) and the stopping backend a runner flies."""
     config = load_hw_config(hw_config)
-    mission = load_mission(tree, params={"controller": controller})
     sensors = replace(
         realistic_sensors(),
         elbow_vel_rad_s=ChannelNoise(std=config.motor.velocity_noise_rad_s),
         imu_gyro_rad_s=ChannelNoise(std=config.imu.gyro_noise_rad_s),
     )
     rate_hz = config.control.rate_hz
+    actuator = ActuatorConfig(latency_s=periods / rate_hz, torque_noise_std_nm=torque_noise_std_nm)
     sim = SimBackend(
         SimConfig(
-            scene=SceneConfig(ladder=mission.ladder),
+            scene=SceneConfig(ladder=ladder),
             control_rate_hz=rate_hz,
-            actuator=ActuatorConfig(latency_s=periods / rate_hz),
+            actuator=actuator,
             sensors=sensors,
             seed=seed,
         )
     )
-    backend = ElbowRateStop(sim, config.motor.velocity_limit_rad_s)
+    return sim, ElbowRateStop(sim, config.motor.velocity_limit_rad_s)
+
+
+def fly(tree: Path, controller: str, seed: int, periods: float, hw_config: Path) -> list[str]:
+    mission = load_mission(tree, params={"controller": controller})
+    _, backend = delayed_backend(hw_config, mission.ladder, periods, seed)
     estimator = ImuEncoderEkf(RobotModel(damping=True))
     result = Runner(mission, backend, estimator, RobotModel()).run(seed=seed)
     n = result.log.n
