@@ -236,7 +236,9 @@ def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
     process = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
     )
-    deadline = time.monotonic() + 60.0
+    # the first trial: ~2 s on a quiet machine, over a minute at load 10 on two cores (the
+    # start-up's imports included); the bound is for a hang, not a speed target
+    deadline = time.monotonic() + 240.0
     results = None
     while time.monotonic() < deadline:
         found = list(tmp_path.glob("*/results.csv"))
@@ -244,7 +246,7 @@ def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
             results = found[0]
             break
         time.sleep(0.05)
-    assert results is not None, "no trial finished within 60 s"
+    assert results is not None, "no trial finished within 240 s"
     process.send_signal(signal.SIGINT)
     # the trials in flight (one per worker) finish first: seconds on a quiet machine, near a
     # minute at load 10 on two cores; the bound is for a hang, not a speed target
