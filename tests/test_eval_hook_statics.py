@@ -20,10 +20,10 @@ from acromonk_bt.sim.sensors import SensorConfig
 MOTOR_LIMIT_NM = 3.5
 
 
-def _at_rest(fixed_point: FixedPoint) -> SimBackend:
+def _at_rest(fixed_point: FixedPoint, support: Support = Support.HOOK_1) -> SimBackend:
     scene = SceneConfig.mesh_scene(ladder=Ladder((0.0, 0.34, 0.68)))
     backend = SimBackend(SimConfig(scene=scene, sensors=SensorConfig()))
-    backend.reset(InitialCondition(fixed_point, support_bar=1, support=Support.HOOK_1))
+    backend.reset(InitialCondition(fixed_point, support_bar=1, support=support))
     return backend
 
 
@@ -81,3 +81,29 @@ def test_br_pushes_the_back_hook_over_its_tip_and_keeps_the_support_within_its_g
     wrap = _groove_wrap_deg()
     assert loads[Support.HOOK_2].angle_deg > wrap  # the back hook, towards its tip
     assert abs(loads[Support.HOOK_1].angle_deg) < wrap
+
+
+def test_fr_asks_the_back_hook_to_hold_the_load_br_makes_it_let_go_of():
+    """F from hook_1 is B from hook_2 (hook_1 on the bar behind, hook_2 ahead, the same
+    shape), and FR's kick from hook_1 and BR from hook_2 turn the motor the same way (both
+    negative in its convention). So the bar behind presses on the same hook, hook_1, in the
+    same direction in both, FR's the further past its tip's lip: at the paper's 2.5 N m BR
+    (which the robot's back hook lets go of) 4.6 degrees past the lip, at FR's 3.5 N m 19.0
+    degrees. A Coulomb friction that held the support through the kick (more than tan 19
+    deg = 0.34) would hold the back hook through BR (it needs less than tan 4.6 deg =
+    0.08), so with rigid hooks the robot's own support must slide during its FR kick
+    (docs/fidelity.md, Test 4, "The robot's BR says its support slides in FR")."""
+    scale = shipped_joints().elbow_torque_scale
+    in_f = _at_rest(FixedPoint.F, Support.HOOK_1)
+    in_b = _at_rest(FixedPoint.B, Support.HOOK_2)
+    assert in_f.pinned_state(Support.HOOK_1) == pytest.approx(
+        in_b.pinned_state(Support.HOOK_1), abs=0.002
+    )  # the same pose to 2 mrad
+    wrap = _groove_wrap_deg()
+    past = {}
+    for name, backend, motor_nm in (("BR", in_b, -2.5), ("FR", in_f, -MOTOR_LIMIT_NM)):
+        loads = closed_chain_loads(backend.scene, backend.data, motor_nm * scale)
+        past[name] = loads[Support.HOOK_1].angle_deg - wrap  # towards hook_1's tip
+    assert 3.0 <= past["BR"] <= 7.0
+    assert 15.0 <= past["FR"] <= 22.0
+    assert math.tan(math.radians(past["FR"])) > 2.5 * math.tan(math.radians(past["BR"]))
