@@ -91,8 +91,9 @@ def test_fr_asks_the_back_hook_to_hold_the_load_br_makes_it_let_go_of():
     (which the robot's back hook lets go of) 4.6 degrees past the lip, at FR's 3.5 N m 19.0
     degrees. A Coulomb friction that held the support through the kick (more than tan 19
     deg = 0.34) would hold the back hook through BR (it needs less than tan 4.6 deg =
-    0.08), so with rigid hooks the robot's own support must slide during its FR kick
-    (docs/fidelity.md, Test 4, "The robot's BR says its support slides in FR")."""
+    0.08). So with rigid hooks no friction holds the robot's own support in equilibrium
+    through its FR kick and still lets BR go (docs/fidelity.md, Test 4, "The robot's own
+    BR says its support slides in FR")."""
     scale = shipped_joints().elbow_torque_scale
     in_f = _at_rest(FixedPoint.F, Support.HOOK_1)
     in_b = _at_rest(FixedPoint.B, Support.HOOK_2)
