@@ -11,8 +11,6 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import NamedTuple, Protocol
 
-import numpy as np
-
 from acromonk_bt.model import Support
 
 
@@ -43,27 +41,22 @@ class InitialCondition:
             raise ValueError("give exactly one of fixed_point and x")
 
 
-def _constant(*values: float) -> np.ndarray:
-    """A read-only array: a default that every frame can share, since none can change it."""
-    array = np.array(values)
-    array.flags.writeable = False
-    return array
-
-
 class SensorFrame(NamedTuple):
     """One reading of every sensor the hardware has, and no more.
 
     Immutable and cheap to make (a tuple: ~0.5 us against a frozen dataclass's ~2-4 us,
-    paid every control tick); change a field with ``frame._replace(name=value)``.
+    paid every control tick); change a field with ``frame._replace(name=value)``. The IMU's
+    vectors are tuples of floats too: immutable like the frame, and each a few additions
+    where a small numpy array costs ~0.7 us to make (the simulation makes three a tick).
 
     Attributes:
         time_s: backend clock at the reading (simulation time, or monotonic wall time).
         elbow_pos_rad, elbow_vel_rad_s: qdd100 encoder, arm 2 relative to arm 1.
         elbow_torque_nm: the motor's measured torque, motor convention.
-        imu_gyro_rad_s: IMU angular rate in the IMU frame, shape (3,).
-        imu_accel_m_s2: IMU specific force in the IMU frame, shape (3,).
+        imu_gyro_rad_s: IMU angular rate in the IMU frame (x, y, z).
+        imu_accel_m_s2: IMU specific force in the IMU frame (x, y, z).
         imu_attitude_wxyz: attitude estimate (IMU frame in a gravity-aligned frame of
-            arbitrary yaw, as the pi3hat reports it), unit quaternion, shape (4,).
+            arbitrary yaw, as the pi3hat reports it), unit quaternion (w, x, y, z).
         motor_fault: the motor's fault code, 0 when healthy.
         valid: False when a reading is missing (dropped reply, IMU dropout).
     """
@@ -72,9 +65,9 @@ class SensorFrame(NamedTuple):
     elbow_pos_rad: float
     elbow_vel_rad_s: float
     elbow_torque_nm: float
-    imu_gyro_rad_s: np.ndarray = _constant(0.0, 0.0, 0.0)
-    imu_accel_m_s2: np.ndarray = _constant(0.0, 0.0, 0.0)
-    imu_attitude_wxyz: np.ndarray = _constant(1.0, 0.0, 0.0, 0.0)
+    imu_gyro_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    imu_accel_m_s2: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    imu_attitude_wxyz: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
     motor_fault: int = 0
     valid: bool = True
 

@@ -31,8 +31,8 @@ def sensor_frame(
         elbow_pos_rad=sign * float(x[1]),
         elbow_vel_rad_s=sign * float(x[3]),
         elbow_torque_nm=0.0,
-        imu_gyro_rad_s=gyro,
-        imu_attitude_wxyz=np.array([attitude.w, attitude.x, attitude.y, attitude.z]),
+        imu_gyro_rad_s=tuple(gyro.tolist()),
+        imu_attitude_wxyz=(attitude.w, attitude.x, attitude.y, attitude.z),
     )
 
 

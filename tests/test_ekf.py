@@ -117,10 +117,11 @@ def _log_frames(log: np.ndarray, robot: RobotModel) -> list[SensorFrame]:
     for row in log:
         roll, rate = row["raw_imu_pos"], row["raw_imu_vel"]
         if math.isnan(roll):  # the scripts did not store the IMU during catch and release
-            attitude, gyro = np.full(4, np.nan), np.full(3, np.nan)
+            attitude, gyro = (math.nan,) * 4, (math.nan,) * 3
         else:
             quat = pin.Quaternion(pin.utils.rotate("x", roll) @ r0)
-            attitude, gyro = np.array([quat.w, quat.x, quat.y, quat.z]), rate * axis_in_imu
+            attitude = (quat.w, quat.x, quat.y, quat.z)
+            gyro = tuple((rate * axis_in_imu).tolist())
         frames.append(
             SensorFrame(
                 float(row["meas_time"]),

@@ -77,6 +77,6 @@ def test_tilt_check_measures_the_in_plane_angle_and_ignores_yaw(yaw_rad):
     attitude = np.array([quat.w, quat.x, quat.y, quat.z])
     assert gravity_angle_rad(r_expected, attitude) == pytest.approx(0.3, abs=1e-9)
     theta, _ = ImuPassThrough(robot).link_2_angle(
-        SensorFrame(0, 0, 0, 0, imu_attitude_wxyz=attitude)
+        SensorFrame(0, 0, 0, 0, imu_attitude_wxyz=tuple(attitude.tolist()))
     )
     assert theta == pytest.approx(q[0] + q[1] + 0.3, abs=1e-9)

@@ -92,7 +92,7 @@ def run_check(args: argparse.Namespace) -> int:
     if imu is None:
         print(f"IMU ({backend.config.imu.source}): no reading")
     else:
-        frame = SensorFrame(0.0, 0.0, 0.0, 0.0, imu.gyro_rad_s, imu.accel_m_s2, imu.attitude_wxyz)
+        frame = SensorFrame(0.0, 0.0, 0.0, 0.0, *imu.frame_vectors())
         theta, omega = ImuPassThrough(robot).link_2_angle(frame)
         print(f"IMU ({backend.config.imu.source})")
         print_table(

@@ -278,8 +278,7 @@ class ImuEncoderEkf:
         isfinite = math.isfinite
         elbow_pos, elbow_vel = sign * frame.elbow_pos_rad, sign * frame.elbow_vel_rad_s
         encoder = isfinite(elbow_pos) and isfinite(elbow_vel)
-        attitude = np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist()
-        gyro = np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist()
+        attitude, gyro = frame.imu_attitude_wxyz, frame.imu_gyro_rad_s
         imu = all(map(isfinite, attitude)) and all(map(isfinite, gyro))
         if not (encoder or imu):
             return

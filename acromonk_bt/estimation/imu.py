@@ -11,6 +11,7 @@ support arm), ``q1 = wrap(theta + pi)``, ``dq1 = omega`` -- consistent with
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -43,15 +44,12 @@ class ImuPassThrough:
         from the quaternion unnormalized (a positive scale, which atan2 ignores); then
         ``r0 @ gravity_in_imu = -(0, sin theta, cos theta)``.
         """
-        return self.angle_and_rate(
-            np.asarray(frame.imu_attitude_wxyz, dtype=float).tolist(),
-            np.asarray(frame.imu_gyro_rad_s, dtype=float).tolist(),
-        )
+        return self.angle_and_rate(frame.imu_attitude_wxyz, frame.imu_gyro_rad_s)
 
     def angle_and_rate(
-        self, attitude_wxyz: list[float], gyro_rad_s: list[float]
+        self, attitude_wxyz: Sequence[float], gyro_rad_s: Sequence[float]
     ) -> tuple[float, float]:
-        """``link_2_angle`` of a frame's quaternion and gyro, given as lists of floats."""
+        """``link_2_angle`` of a frame's quaternion and gyro (floats)."""
         w, x, y, z = attitude_wxyz
         row = (2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z)
         (a0, a1, a2), (b0, b1, b2) = self._r0_rows

@@ -456,15 +456,10 @@ class HwBackend:
         vel = conv.elbow_rad_s(float(values.get(Register.VELOCITY, math.nan)))
         torque = conv.elbow_nm(float(values.get(Register.TORQUE, math.nan)))
         fault = int(values.get(Register.FAULT, 0))
-        extra: dict[str, Any] = {}
-        if imu is not None:
-            extra = {
-                "imu_gyro_rad_s": imu.gyro_rad_s,
-                "imu_accel_m_s2": imu.accel_m_s2,
-                "imu_attitude_wxyz": imu.attitude_wxyz,
-            }
-        valid = imu is not None and all(math.isfinite(v) for v in (pos, vel, torque))
-        return SensorFrame(self._now_s(), pos, vel, torque, motor_fault=fault, valid=valid, **extra)
+        if imu is None:  # the frame's IMU defaults, marked invalid
+            return SensorFrame(self._now_s(), pos, vel, torque, motor_fault=fault, valid=False)
+        valid = all(math.isfinite(v) for v in (pos, vel, torque))
+        return SensorFrame(self._now_s(), pos, vel, torque, *imu.frame_vectors(), fault, valid)
 
     # safety ---------------------------------------------------------------------------------
     def _check_pose(self, initial: InitialCondition, frame: SensorFrame) -> None:
@@ -620,7 +615,7 @@ class HwBackend:
             elbow_torque_nm=frame.elbow_torque_nm,
             mode=int(values.get(Register.MODE, -1)),
             fault=frame.motor_fault,
-            imu_gyro_z_rad_s=float(np.asarray(frame.imu_gyro_rad_s)[2]),
+            imu_gyro_z_rad_s=frame.imu_gyro_rad_s[2],
             valid=int(frame.valid),
             late_s=late_s,
             cycle_s=cycle_s,

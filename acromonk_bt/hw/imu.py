@@ -15,11 +15,20 @@ import pinocchio as pin
 
 @dataclass(frozen=True)
 class ImuReading:
-    """One IMU sample in the URDF ``imu`` frame (attitude: that frame in the world frame)."""
+    """One IMU sample in the URDF ``imu`` frame (attitude: that frame in the world frame):
+    arrays from the board, a ``SensorFrame``'s tuples from the virtual robot."""
 
-    gyro_rad_s: np.ndarray
-    accel_m_s2: np.ndarray
-    attitude_wxyz: np.ndarray
+    gyro_rad_s: np.ndarray | tuple[float, ...]
+    accel_m_s2: np.ndarray | tuple[float, ...]
+    attitude_wxyz: np.ndarray | tuple[float, ...]
+
+    def frame_vectors(self) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+        """(gyro, accel, attitude) as a ``SensorFrame`` holds them: tuples of floats."""
+        return (
+            tuple(np.asarray(self.gyro_rad_s, dtype=float).tolist()),
+            tuple(np.asarray(self.accel_m_s2, dtype=float).tolist()),
+            tuple(np.asarray(self.attitude_wxyz, dtype=float).tolist()),
+        )
 
 
 def mounting_rotation(mounting_rpy_deg: tuple[float, float, float]) -> np.ndarray:

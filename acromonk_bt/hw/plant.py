@@ -138,7 +138,7 @@ class PinnedPlant:
     def read(self) -> SensorFrame:
         sign = motor_sign(self.support)
         ddq = self._f(self.x)[2:]
-        gyro, accel, attitude = imu_reading(self._pinned, self.x, ddq)
+        gyro, accel, attitude = (tuple(v.tolist()) for v in imu_reading(self._pinned, self.x, ddq))
         return SensorFrame(
             time_s=self.time_s,
             elbow_pos_rad=sign * float(self.x[1]),

@@ -206,17 +206,17 @@ class PlantProcess:
         """The latest published reading; while the plant writes one, the one before."""
         if self._lock.acquire(block=False):
             try:
-                v = self._values[_FRAME].copy()
+                v = self._values[_FRAME].tolist()
             finally:
                 self._lock.release()
             self._frame = SensorFrame(
-                time_s=float(v[0]),
-                elbow_pos_rad=float(v[1]),
-                elbow_vel_rad_s=float(v[2]),
-                elbow_torque_nm=float(v[3]),
-                imu_gyro_rad_s=v[4:7],
-                imu_accel_m_s2=v[7:10],
-                imu_attitude_wxyz=v[10:14],
+                time_s=v[0],
+                elbow_pos_rad=v[1],
+                elbow_vel_rad_s=v[2],
+                elbow_torque_nm=v[3],
+                imu_gyro_rad_s=tuple(v[4:7]),
+                imu_accel_m_s2=tuple(v[7:10]),
+                imu_attitude_wxyz=tuple(v[10:14]),
             )
         assert self._frame is not None, "reset() first"
         return self._frame

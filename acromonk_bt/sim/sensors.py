@@ -4,6 +4,7 @@ and the pi3hat IMU on link_2, each with its own noise, bias and sample rate."""
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import mujoco
@@ -66,14 +67,17 @@ def realistic_sensors() -> SensorConfig:
     )
 
 
-def _rotate_about_x(quat_wxyz: list[float], angle_rad: float) -> list[float]:
+def _rotate_about_x(
+    quat_wxyz: Sequence[float], angle_rad: float
+) -> tuple[float, float, float, float]:
     """World-frame rotation by ``angle_rad`` about x applied to ``quat_wxyz``: the product
     (cos a/2, sin a/2, 0, 0) * q written out (``mju_mulQuat``'s terms without its zeros)."""
     if angle_rad == 0.0:
-        return quat_wxyz
+        w, x, y, z = quat_wxyz
+        return (w, x, y, z)
     c, s = math.cos(0.5 * angle_rad), math.sin(0.5 * angle_rad)
     w, x, y, z = quat_wxyz
-    return [c * w - s * x, c * x + s * w, c * y - s * z, c * z + s * y]
+    return (c * w - s * x, c * x + s * w, c * y - s * z, c * z + s * y)
 
 
 class _Channel:
@@ -110,8 +114,6 @@ class _Channel:
 
 # ticks of noise drawn with one ``standard_normal`` call when the suite owns the stream
 _BLOCK_TICKS = 300
-# the error vector [pos, vel, torque, gyro (3), accel (3), attitude turn]: its scalars
-_SCALAR_COLUMNS = [0, 1, 2, 9]
 
 
 class SensorSuite:
@@ -158,22 +160,24 @@ class SensorSuite:
         self._drawn = np.flatnonzero(std > 0.0)
         self._drawn_bias, self._drawn_std = self._bias[self._drawn], std[self._drawn]
         self._turns = not self._channels["attitude"].ideal
-        gyro, accel = self._adr["imu_gyro"], self._adr["imu_accel"]
-        if accel != gyro + 3:  # the Scene adds them one after the other
-            raise ValueError(f"the IMU's accelerometer at {accel} must follow its gyro at {gyro}")
-        quat = self._adr["imu_quat"]
-        self._imu, self._quat = slice(gyro, gyro + 6), slice(quat, quat + 4)  # gyro, accel
+        gyro, accel, quat = (self._adr[name] for name in ("imu_gyro", "imu_accel", "imu_quat"))
+        if (accel, quat) != (gyro + 3, gyro + 6):  # the Scene adds them one after the other
+            raise ValueError(
+                f"the IMU's sensors must follow each other: gyro {gyro}, accel {accel}, "
+                f"quaternion {quat}"
+            )
+        self._imu = slice(gyro, gyro + 10)  # gyro, accel, quaternion
         self._data: mujoco.MjData | None = None
         self._block_ticks = _BLOCK_TICKS if owns_rng else 1
-        self._imu_errors = np.empty((0, 6))
-        self._scalar_errors: list[list[float]] = []  # per tick: pos, vel, torque, turn
+        # per tick: pos, vel, torque, gyro (3), accel (3), attitude turn
+        self._errors: list[list[float]] = []
         self._next = 0
 
     def reset(self) -> None:
         """Forget every held sample and any noise drawn ahead (the stream is reseeded)."""
         for channel in self._channels.values():
             channel.reset()
-        self._scalar_errors, self._next = [], 0
+        self._errors, self._next = [], 0
 
     def read(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
         """Sample every channel that is due at ``data.time``.
@@ -185,27 +189,28 @@ class SensorSuite:
         if not self._every_tick:
             return self._read_held(data, rng)
         # every channel samples every tick: truth + (bias + std * z) per value, the errors
-        # of _block_ticks ticks drawn ahead (the same values as one vector per tick)
+        # of _block_ticks ticks drawn ahead (the same values as one vector per tick); all
+        # on floats (the same IEEE additions numpy's arrays made, without the arrays)
         k = self._next
-        if k == len(self._scalar_errors):
+        if k == len(self._errors):
             self._draw(rng)
             k = 0
         self._next = k + 1
-        pos_error, vel_error, torque_error, turn_rad = self._scalar_errors[k]
+        pos_e, vel_e, torque_e, gx_e, gy_e, gz_e, ax_e, ay_e, az_e, turn_rad = self._errors[k]
         if data is not self._data:  # MjData's arrays stay where they are: look them up once
             self._bind(data)
-        imu = self._imu_truth + self._imu_errors[k]  # gyro and accel: one add
-        quat = self._quat_truth.tolist()
+        gx, gy, gz, ax, ay, az, w, x, y, z = self._imu_truth.tolist()
+        attitude = (w, x, y, z)
         if self._turns:
-            quat = _rotate_about_x(quat, turn_rad)
+            attitude = _rotate_about_x(attitude, turn_rad)
         return SensorFrame(  # positional: a tuple's fields in order, the cheapest call
             data.time,
-            self._qpos.item(self._elbow_qpos) + pos_error,
-            self._qvel.item(self._elbow_dof) + vel_error,
-            self._actuator_force.item(self._actuator) + torque_error,
-            imu[:3],
-            imu[3:],
-            np.array(quat),
+            self._qpos[self._elbow_qpos] + pos_e,
+            self._qvel[self._elbow_dof] + vel_e,
+            self._actuator_force[self._actuator] + torque_e,
+            (gx + gx_e, gy + gy_e, gz + gz_e),
+            (ax + ax_e, ay + ay_e, az + az_e),
+            attitude,
         )
 
     def _read_held(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
@@ -231,7 +236,7 @@ class SensorSuite:
                 errors = ch.errors(z[used : used + ch.draws])
                 used += ch.draws
                 if true is None:  # the attitude: its error is a turn about x
-                    ch.value = _rotate_about_x(sd[quat : quat + 4].tolist(), errors[0])
+                    ch.value = list(_rotate_about_x(sd[quat : quat + 4].tolist(), errors[0]))
                 else:
                     ch.value = [v + e for v, e in zip(true, errors, strict=True)]
             if ch.ideal:
@@ -244,9 +249,9 @@ class SensorSuite:
             elbow_pos_rad=pos[0],
             elbow_vel_rad_s=vel[0],
             elbow_torque_nm=torque[0],
-            imu_gyro_rad_s=np.array(gyro_v),
-            imu_accel_m_s2=np.array(accel_v),
-            imu_attitude_wxyz=np.array(attitude),
+            imu_gyro_rad_s=tuple(gyro_v),
+            imu_accel_m_s2=tuple(accel_v),
+            imu_attitude_wxyz=tuple(attitude),
         )
 
     def _draw(self, rng: np.random.Generator) -> None:
@@ -255,15 +260,14 @@ class SensorSuite:
         if self._drawn.size:
             z = rng.standard_normal((self._block_ticks, self._drawn.size))
             errors[:, self._drawn] = self._drawn_bias + self._drawn_std * z
-        # as floats only what a tick adds as floats: ~40 % of converting every column
-        self._scalar_errors, self._next = errors[:, _SCALAR_COLUMNS].tolist(), 0
-        self._imu_errors = np.ascontiguousarray(errors[:, 3:9])  # gyro and accel, per tick
+        self._errors, self._next = errors.tolist(), 0
 
     def _bind(self, data: mujoco.MjData) -> None:
-        """Keep the arrays of ``data`` a reading takes its values from, and the views of the
-        IMU's values in sensordata (making a view costs a third of the add it feeds)."""
+        """Keep the arrays of ``data`` a reading takes its values from: the encoder's and the
+        torque's as memoryviews (one double read through one costs a third of numpy's
+        ``item``), and a view of the IMU's ten values in sensordata (made once: a view costs
+        as much as the list it then gives)."""
         self._data = data
-        self._qpos, self._qvel = data.qpos, data.qvel
-        self._actuator_force = data.actuator_force
-        self._imu_truth = data.sensordata[self._imu]  # gyro and accel
-        self._quat_truth = data.sensordata[self._quat]
+        self._qpos, self._qvel = memoryview(data.qpos), memoryview(data.qvel)
+        self._actuator_force = memoryview(data.actuator_force)
+        self._imu_truth = data.sensordata[self._imu]
