@@ -14,7 +14,14 @@ from acromonk_bt.hooks import HookGeometry, load_mesh_hooks
 from acromonk_bt.identified import load_identified
 from acromonk_bt.ladder import Ladder
 from acromonk_bt.model import Support
-from acromonk_bt.sim.scene import SOLVER_TOLERANCE, AddedMass, Obstacle, Scene, SceneConfig
+from acromonk_bt.sim.scene import (
+    SOLVER_TOLERANCE,
+    AddedMass,
+    ContactParameters,
+    Obstacle,
+    Scene,
+    SceneConfig,
+)
 
 
 @pytest.fixture(scope="module")
@@ -223,9 +230,16 @@ def test_the_contact_solver_converges_so_releases_agree() -> None:
     np.testing.assert_allclose(ends[0], ends[1], atol=1e-9)
 
 
-def test_seated_bars_is_the_nearest_bar_within_the_tolerance(scene: Scene) -> None:
+@pytest.mark.parametrize("wide_tolerance", [False, True])
+def test_seated_bars_is_the_nearest_bar_within_the_tolerance(
+    scene: Scene, wide_tolerance: bool
+) -> None:
     """The backend's one-pass seat check against a search over every bar: grooves on, near
-    and just outside each bar's tolerance circle, midway between bars and past the ends."""
+    and just outside each bar's tolerance circle, midway between bars and past the ends;
+    also with a tolerance wider than half the bars' spacing (0.2 m at 0.34 m), where a
+    groove can be within it of two bars and the nearer one counts."""
+    if wide_tolerance:
+        scene = Scene(SceneConfig(contact=ContactParameters(seat_tolerance_m=0.2)))
     rng = np.random.default_rng(3)
     d = scene.new_data()
     ladder, tolerance = scene.ladder, scene.config.contact.seat_tolerance_m

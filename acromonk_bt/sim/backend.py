@@ -130,9 +130,10 @@ class SimBackend:
         self._rng = np.random.default_rng(cfg.seed)
         self._torque_nm = 0.0
         self._support = Support.HOOK_1
-        # what a control period touches, looked up once (MjData's arrays stay where they are)
-        self._ctrl, self._qvel = self.data.ctrl, self.data.qvel
-        self._qfrc_applied = self.data.qfrc_applied
+        # what a control period touches, looked up once (MjData's arrays stay where they are),
+        # as memoryviews: one double read or written through one costs a third of numpy's
+        self._ctrl, self._qvel = memoryview(self.data.ctrl), memoryview(self.data.qvel)
+        self._qfrc_applied = memoryview(self.data.qfrc_applied)
         self._actuator = self.scene.actuator
         self._hook_bar_damping = self.scene.hook_bar_damping_nms_rad
         self._pitch_dof, self._elbow_dof = (
@@ -293,11 +294,11 @@ class SimBackend:
         pitch, elbow = self._pitch_dof, self._elbow_dof
         pitch_nm = elbow_nm = 0.0
         if seated_1 or seated_2:
-            c, pitch_rate = self._hook_bar_damping, self._qvel.item(pitch)
+            c, pitch_rate = self._hook_bar_damping, self._qvel[pitch]
             if seated_1:
                 pitch_nm -= c * pitch_rate
             if seated_2:
-                torque = -c * (pitch_rate + self._qvel.item(elbow))
+                torque = -c * (pitch_rate + self._qvel[elbow])
                 pitch_nm += torque
                 elbow_nm += torque
         self._qfrc_applied[pitch], self._qfrc_applied[elbow] = pitch_nm, elbow_nm

@@ -311,6 +311,8 @@ class Scene:
         self.dof_adr = {name: int(m.jnt_dofadr[m.joint(name).id]) for name in names}
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self._groove_sites = tuple(self.groove_site[hook] for hook in HOOKS)
+        self._grooves_data: mujoco.MjData | None = None  # whose site_xpos _grooves_yz views
+        self._grooves_yz = np.empty((2, 2))
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
         self._bar_y = list(self.ladder.bar_positions_m)
@@ -648,33 +650,36 @@ class Scene:
 
     def seated_bars(self, data: mujoco.MjData) -> tuple[int | None, int | None]:
         """``seated_bar`` of hook_1 and hook_2 in one pass (the backend asks every period)."""
-        xpos = data.site_xpos.tolist()
-        site_1, site_2 = self._groove_sites
-        _, y_1, z_1 = xpos[site_1]
-        _, y_2, z_2 = xpos[site_2]
+        if data is not self._grooves_data:  # MjData's arrays stay where they are
+            site_1, site_2 = self._groove_sites  # a view of both grooves' (y, z), made once
+            self._grooves_yz = data.site_xpos[site_1 :: site_2 - site_1][:2, 1:]
+            self._grooves_data = data
+        (y_1, z_1), (y_2, z_2) = self._grooves_yz.tolist()
         return self._bar_in_groove(y_1, z_1), self._bar_in_groove(y_2, z_2)
 
     def _bar_in_groove(self, groove_y: float, groove_z: float) -> int | None:
         """The nearest bar to the groove at (y, z) if within the seat tolerance.
 
         Plain floats, and only the two bars either side of the groove's y: the bars are
-        sorted along y at one height (Ladder), so no other can be nearer; and none is within
-        the tolerance when the groove's height alone is not (a hypotenuse is never shorter
-        than a side).
+        sorted along y at one height (Ladder), so no other can be nearer. A bar whose height
+        or y alone is off the groove's by the tolerance is not within it (a hypotenuse is
+        never shorter than a side), so a period computes one distance per seated groove.
         """
         tolerance, dz = self._seat_tolerance_m, self._bar_z_m - groove_z
         if abs(dz) >= tolerance:
             return None
         bars = self._bar_y
-        k = bisect.bisect_left(bars, groove_y)
-        if k == 0 or k == len(bars):
-            nearest = 0 if k == 0 else k - 1
+        k = bisect.bisect_left(bars, groove_y)  # bars[k - 1] < groove_y <= bars[k]
+        behind = k > 0 and groove_y - bars[k - 1] < tolerance
+        ahead = k < len(bars) and bars[k] - groove_y < tolerance
+        if behind and ahead:  # bars nearer each other than twice the tolerance
+            to_behind = math.hypot(bars[k - 1] - groove_y, dz)
+            to_ahead = math.hypot(bars[k] - groove_y, dz)
+            # a tie goes to the bar behind
+            nearest, distance = (k - 1, to_behind) if to_behind <= to_ahead else (k, to_ahead)
+        elif behind or ahead:
+            nearest = k - 1 if behind else k
             distance = math.hypot(bars[nearest] - groove_y, dz)
         else:
-            behind, ahead = (
-                math.hypot(bars[k - 1] - groove_y, dz),
-                math.hypot(bars[k] - groove_y, dz),
-            )
-            # a tie goes to the bar behind
-            nearest, distance = (k - 1, behind) if behind <= ahead else (k, ahead)
+            return None
         return nearest if distance < tolerance else None
