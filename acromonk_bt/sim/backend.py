@@ -302,8 +302,6 @@ class SimBackend:
                 pitch_nm += torque
                 elbow_nm += torque
         self._qfrc_applied[pitch], self._qfrc_applied[elbow] = pitch_nm, elbow_nm
-        if self._support is Support.HOOK_1:
-            if seated_2 and not seated_1:
-                self._support = Support.HOOK_2
-        elif seated_1 and not seated_2:
-            self._support = Support.HOOK_1
+        if seated_1 != seated_2:  # one hook alone holds a bar: it is the support
+            # HOOKS' members: an Enum member looked up on its class costs ~1k instructions
+            self._support = HOOKS[0] if seated_1 else HOOKS[1]

@@ -311,8 +311,11 @@ class Scene:
         self.dof_adr = {name: int(m.jnt_dofadr[m.joint(name).id]) for name in names}
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self._groove_sites = tuple(self.groove_site[hook] for hook in HOOKS)
-        self._grooves_data: mujoco.MjData | None = None  # whose site_xpos _grooves_yz views
-        self._grooves_yz = np.empty((2, 2))
+        # both grooves' (y, z) in site_xpos flattened, and the MjData whose site_xpos
+        # _site_xpos holds (a memoryview: one double through it is a few bytecodes)
+        self._grooves_yz_index = tuple(3 * site + k for site in self._groove_sites for k in (1, 2))
+        self._site_xpos_data: mujoco.MjData | None = None
+        self._site_xpos = memoryview(b"")
         self.imu_site = m.site(IMU_FRAME).id
         self.hook_body = {hook: m.body(hook.value).id for hook in HOOKS}
         self._bar_y = list(self.ladder.bar_positions_m)
@@ -650,11 +653,12 @@ class Scene:
 
     def seated_bars(self, data: mujoco.MjData) -> tuple[int | None, int | None]:
         """``seated_bar`` of hook_1 and hook_2 in one pass (the backend asks every period)."""
-        if data is not self._grooves_data:  # MjData's arrays stay where they are
-            site_1, site_2 = self._groove_sites  # a view of both grooves' (y, z), made once
-            self._grooves_yz = data.site_xpos[site_1 :: site_2 - site_1][:2, 1:]
-            self._grooves_data = data
-        (y_1, z_1), (y_2, z_2) = self._grooves_yz.tolist()
+        if data is not self._site_xpos_data:  # MjData's arrays stay where they are
+            self._site_xpos = memoryview(data.site_xpos.reshape(-1))
+            self._site_xpos_data = data
+        xpos = self._site_xpos
+        i_1, j_1, i_2, j_2 = self._grooves_yz_index
+        y_1, z_1, y_2, z_2 = xpos[i_1], xpos[j_1], xpos[i_2], xpos[j_2]
         return self._bar_in_groove(y_1, z_1), self._bar_in_groove(y_2, z_2)
 
     def _bar_in_groove(self, groove_y: float, groove_z: float) -> int | None:

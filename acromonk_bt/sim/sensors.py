@@ -116,6 +116,11 @@ class _Channel:
 _BLOCK_TICKS = 300
 
 
+# ``SensorFrame(...)`` runs the class's ``__new__``, a Python function (for the defaults);
+# ``tuple.__new__(SensorFrame, every field)`` is what its ``_make`` does: half the cost
+_tuple_new = tuple.__new__
+
+
 class SensorSuite:
     """Turns the MuJoCo state into a ``SensorFrame``; holds the per-channel sample state.
 
@@ -203,14 +208,19 @@ class SensorSuite:
         attitude = (w, x, y, z)
         if self._turns:
             attitude = _rotate_about_x(attitude, turn_rad)
-        return SensorFrame(  # positional: a tuple's fields in order, the cheapest call
-            data.time,
-            self._qpos[self._elbow_qpos] + pos_e,
-            self._qvel[self._elbow_dof] + vel_e,
-            self._actuator_force[self._actuator] + torque_e,
-            (gx + gx_e, gy + gy_e, gz + gz_e),
-            (ax + ax_e, ay + ay_e, az + az_e),
-            attitude,
+        return _tuple_new(
+            SensorFrame,
+            (
+                data.time,
+                self._qpos[self._elbow_qpos] + pos_e,
+                self._qvel[self._elbow_dof] + vel_e,
+                self._actuator_force[self._actuator] + torque_e,
+                (gx + gx_e, gy + gy_e, gz + gz_e),
+                (ax + ax_e, ay + ay_e, az + az_e),
+                attitude,
+                0,  # motor_fault
+                True,  # valid
+            ),
         )
 
     def _read_held(self, data: mujoco.MjData, rng: np.random.Generator) -> SensorFrame:
@@ -264,10 +274,9 @@ class SensorSuite:
 
     def _bind(self, data: mujoco.MjData) -> None:
         """Keep the arrays of ``data`` a reading takes its values from: the encoder's and the
-        torque's as memoryviews (one double read through one costs a third of numpy's
-        ``item``), and a view of the IMU's ten values in sensordata (made once: a view costs
-        as much as the list it then gives)."""
+        torque's and the IMU's ten values in sensordata, as memoryviews made once (one double
+        through one costs a third of numpy's ``item``, ten a third of numpy's ``tolist``)."""
         self._data = data
         self._qpos, self._qvel = memoryview(data.qpos), memoryview(data.qvel)
         self._actuator_force = memoryview(data.actuator_force)
-        self._imu_truth = data.sensordata[self._imu]
+        self._imu_truth = memoryview(data.sensordata)[self._imu]
