@@ -38,6 +38,29 @@ def test_is_a_backend_with_the_paper_rates() -> None:
     backend.step()
 
 
+@pytest.mark.parametrize(
+    "sensors",
+    [SensorConfig(), None, SensorConfig(imu_gyro_rad_s=ChannelNoise(std=0.03, rate_hz=100.0))],
+    ids=["ideal", "realistic", "gyro held at 100 Hz"],
+)
+def test_frames_are_whole_sensor_frames_of_floats(sensors: SensorConfig | None) -> None:
+    """Every field there (the sensors make frames without the class's defaults), the IMU's
+    vectors tuples of floats as the robot's backend makes them, the motor healthy."""
+    backend = SimBackend(SimConfig() if sensors is None else SimConfig(sensors=sensors))
+    frames = [backend.reset(HANG)]
+    for _ in range(3):
+        backend.step()
+        frames.append(backend.read())
+    for frame in frames:
+        assert type(frame) is SensorFrame and len(frame) == len(SensorFrame._fields)
+        assert frame == SensorFrame(*frame[:7])  # the defaults: motor_fault 0, valid
+        for vector, size in ((frame.imu_gyro_rad_s, 3), (frame.imu_accel_m_s2, 3)):
+            assert type(vector) is tuple and len(vector) == size
+        assert type(frame.imu_attitude_wxyz) is tuple and len(frame.imu_attitude_wxyz) == 4
+        values = [*frame[:4], *frame.imu_gyro_rad_s, *frame.imu_accel_m_s2]
+        assert all(type(v) is float for v in [*values, *frame.imu_attitude_wxyz])
+
+
 def test_sensors_read_the_motor_convention_and_the_imu() -> None:
     backend = SimBackend(SimConfig(sensors=SensorConfig()))  # ideal sensors
     _hang_from_elbow_bent(backend)
