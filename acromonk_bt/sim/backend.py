@@ -131,7 +131,7 @@ class SimBackend:
         self._torque_nm = 0.0
         self._support = Support.HOOK_1
         # what a control period touches, looked up once (MjData's arrays stay where they are),
-        # as memoryviews: one double read or written through one costs a third of numpy's
+        # as memoryviews: one double read or written through one costs half of numpy's indexing
         self._ctrl, self._qvel = memoryview(self.data.ctrl), memoryview(self.data.qvel)
         self._qfrc_applied = memoryview(self.data.qfrc_applied)
         self._actuator = self.scene.actuator

@@ -311,8 +311,8 @@ class Scene:
         self.dof_adr = {name: int(m.jnt_dofadr[m.joint(name).id]) for name in names}
         self.groove_site = {hook: m.site(f"{hook.value}_groove").id for hook in HOOKS}
         self._groove_sites = tuple(self.groove_site[hook] for hook in HOOKS)
-        # both grooves' (y, z) in site_xpos flattened, and the MjData whose site_xpos
-        # _site_xpos holds (a memoryview: one double through it is a few bytecodes)
+        # where both grooves' (y, z) sit in site_xpos flattened; seated_bars reads them
+        # through a memoryview of the last MjData it was given (half of numpy's indexing)
         self._grooves_yz_index = tuple(3 * site + k for site in self._groove_sites for k in (1, 2))
         self._site_xpos_data: mujoco.MjData | None = None
         self._site_xpos = memoryview(b"")
@@ -654,7 +654,7 @@ class Scene:
     def seated_bars(self, data: mujoco.MjData) -> tuple[int | None, int | None]:
         """``seated_bar`` of hook_1 and hook_2 in one pass (the backend asks every period)."""
         if data is not self._site_xpos_data:  # MjData's arrays stay where they are
-            self._site_xpos = memoryview(data.site_xpos.reshape(-1))
+            self._site_xpos = memoryview(data.site_xpos).cast("B").cast("d")  # flat, no copy
             self._site_xpos_data = data
         xpos = self._site_xpos
         i_1, j_1, i_2, j_2 = self._grooves_yz_index

@@ -275,7 +275,7 @@ class SensorSuite:
     def _bind(self, data: mujoco.MjData) -> None:
         """Keep the arrays of ``data`` a reading takes its values from: the encoder's and the
         torque's and the IMU's ten values in sensordata, as memoryviews made once (one double
-        through one costs a third of numpy's ``item``, ten a third of numpy's ``tolist``)."""
+        read through one costs half of numpy's ``item``)."""
         self._data = data
         self._qpos, self._qvel = memoryview(data.qpos), memoryview(data.qvel)
         self._actuator_force = memoryview(data.actuator_force)
