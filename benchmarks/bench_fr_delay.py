@@ -39,7 +39,6 @@ from acromonk_bt.behaviors.actions import RELEASE_PROFILES  # noqa: E402
 from acromonk_bt.behaviors.loader import load_mission  # noqa: E402
 from acromonk_bt.commands.common import print_table  # noqa: E402
 from acromonk_bt.estimation.ekf import ImuEncoderEkf  # noqa: E402
-from acromonk_bt.hw import load_hw_config  # noqa: E402
 from acromonk_bt.model import RobotModel, Support  # noqa: E402
 from acromonk_bt.runner import Runner, RunResult, TickLog  # noqa: E402
 from acromonk_bt.sim.backend import SimBackend  # noqa: E402
@@ -150,7 +149,7 @@ def fly(
     if not release.ticks:
         return "hook_1 failed", release
     if release.hand_over is None or len(release.ticks) >= round(
-        RELEASE_PROFILES["FR"].timeout_s * load_hw_config(hw_config).control.rate_hz
+        RELEASE_PROFILES["FR"].timeout_s * sim.config.control_rate_hz
     ):
         return "jam", release
     if not release.seated:
