@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import signal
+from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -128,7 +129,7 @@ def check_at_rest(
     )
 
 
-def gravity_angle_rad(r_expected: np.ndarray, attitude_wxyz: np.ndarray) -> float:
+def gravity_angle_rad(r_expected: np.ndarray, attitude_wxyz: Sequence[float]) -> float:
     """Angle between the expected and the measured down direction in the IMU frame.
 
     Yaw-free, so it works with the pi3hat's gravity-aligned reference of arbitrary yaw.
