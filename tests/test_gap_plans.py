@@ -177,7 +177,9 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar(name):
                 node.terminate(py_trees.common.Status.INVALID)
 
 
-def _one_forward_mission(tmp_path: Path, ladder: Ladder, gap_plans: str, start: str) -> Path:
+def _one_forward_mission(
+    tmp_path: Path, ladder: Ladder, gap_plans: str, start: str, controller: str = "tvlqr"
+) -> Path:
     """A forward brachiation from ``start`` on ``ladder`` with per-gap plans."""
     tree = tmp_path / "mission.yaml"
     bars = ", ".join(f"{y:g}" for y in ladder.bar_positions_m)
@@ -186,7 +188,7 @@ def _one_forward_mission(tmp_path: Path, ladder: Ladder, gap_plans: str, start: 
         f"ladder: {{bars_m: [{bars}]}}\n"
         f"start: {start}\n"
         "root:\n  forward_brachiation:\n"
-        f"    {{controller: tvlqr, pause_s: 1.0, gap_plans: '{gap_plans}'}}\n",
+        f"    {{controller: {controller}, pause_s: 1.0, gap_plans: '{gap_plans}'}}\n",
         encoding="utf-8",
     )
     return tree
@@ -225,6 +227,29 @@ def test_a_swing_across_wide_gaps_lands_with_its_own_plan(tmp_path):
     assert result.outcome is Outcome.SUCCESS, result.message
     assert result.final_bar == 4
     assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [("BF", False, True)]
+    assert backend.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 4}
+
+
+@pytest.mark.parametrize("controller", ["pd", "tvlqr"])
+def test_the_swing_onto_the_far_bar_drops_its_hook_into_the_groove(tmp_path, controller):
+    """paper_ladder's last BF (hook_1 on bar 3, 0.30 m behind, 0.58 m ahead), as `acromonk
+    run` flies it: the hook drops into its groove during the paper's catch, with no seat
+    push, and the support stays in its own. The plan's elbow aims inside the angles that
+    seat it at 0.58 m (retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD); aimed as at the nearer bars
+    (+0.015 rad) the hook stopped on top of the bar, its groove 15.5-16.5 mm above the
+    bar's centre, and took two seat pushes in every flight (seeds 0-9, both controllers)."""
+    ladder = load_mission(PAPER_TREE).ladder
+    start = "{fixed_point: B, support_bar: 3, support: hook_1}"
+    mission = load_mission(
+        _one_forward_mission(tmp_path, ladder, "paper_ladder", start, controller)
+    )
+    backend = SimBackend(SimConfig(scene=SceneConfig(ladder=ladder), seed=0))
+    estimator = ImuEncoderEkf(RobotModel(damping=True))
+    result = Runner(mission, backend, estimator, RobotModel(), max_time_s=20.0).run(seed=0)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [("BF", False, True)]
+    (catch,) = result.catches
+    assert catch.seated and catch.pushes == []
     assert backend.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 4}
 
 

@@ -26,8 +26,23 @@ _RELEASE_SHELL_MARGIN_M = 1e-4
 # The per-gap BF plans' landing approach (arc_approach_state's elbow offset rad, shoulder
 # offset rad, shoulder rate rad/s): the 0.34 m BF's before issue 16's energy work, which
 # lowered that plan's arrival (trajectories/BF.yaml) and weighed its elbow work, measured
-# on that ladder only. The per-gap plans keep this approach and the authors' cost.
+# on that ladder only. The per-gap plans keep this approach and the authors' cost, but for
+# the elbow offset on a far bar (GAP_ARRIVAL_ELBOW_BY_AHEAD).
 GAP_ARRIVAL = (0.015, 0.08, -1.0)
+# The elbow offset by the gap ahead (m, rad; linear between, constant beyond): the held
+# elbow angle at which the hook drops into its groove shifts as the arm straightens. Measured
+# in the scene (hook_1 on its bar, the groove on the arc above the bar ahead at 0.08 rad,
+# q2 held by PD until the paper's catch; seated: the groove within 1.5 mm of the bar, the
+# support kept): seated for elbow offsets -0.02..+0.03 rad at 0.30 and 0.34 m ahead,
+# -0.03..+0.03 at 0.45, -0.03..+0.02 at 0.48 and 0.52, -0.03..+0.01 at 0.55, -0.04..0.00
+# at 0.58 (hook_2: -0.05..0.00); closer to the bar the landing lifts the support hook out
+# of its groove, farther the hook stops on top of the bar (12-19 mm above it) or falls
+# behind it. +0.015 sat inside every window up to 0.45 m and on top at 0.58 m, where
+# paper_ladder's last BF landed on top in 40 of 40 delayed-scene flights and fell off in one
+# (docs/trees.md, "The catch's seat phase"); the line through 0.015 at 0.45 m and -0.02 at
+# 0.58 m (the window's centre) stays inside every window measured, and leaves every plan for
+# a gap ahead up to 0.45 m as it was.
+GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.02))
 # A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
 AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
     {
@@ -96,6 +111,12 @@ def arc_approach_state(
     return np.concatenate([q + offsets, [shoulder_rate_rad_s, 0.0]])
 
 
+def gap_arrival_elbow_offset_rad(ahead_m: float) -> float:
+    """A per-gap BF's elbow offset from the IK pose on the bar ``ahead_m`` ahead, rad."""
+    gaps, offsets = zip(*GAP_ARRIVAL_ELBOW_BY_AHEAD, strict=True)
+    return float(np.interp(ahead_m, gaps, offsets))
+
+
 def for_gaps(
     config: TrajoptConfig,
     behind_m: float,
@@ -107,7 +128,8 @@ def for_gaps(
     """One support's forward swing (BF, ZF) for a support bar with these gaps to its bars.
 
     xf keeps its joint offsets from the IK pose on the bar ahead and its rates (ZF: the arc
-    approach of its config; BF: ``GAP_ARRIVAL``'s, moved to the new bar); x0 is ``x0`` (for
+    approach of its config; BF: ``GAP_ARRIVAL``'s with the elbow offset for the gap ahead,
+    ``gap_arrival_elbow_offset_rad``, moved to the new bar); x0 is ``x0`` (for
     BF the release state measured at this gap behind) or the config's own (ZF: rest in Z).
     A release leaves the groove closer to the bar behind's centre than ``bar_clearance_m``
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
@@ -131,7 +153,14 @@ def for_gaps(
     clearance_m, shell_margin_m = config.bar_clearance_m, config.release_shell_margin_m
     if config.behavior[0] == "B":
         shell_margin_m = _RELEASE_SHELL_MARGIN_M
-        xf = arc_approach_state(pinned, np.array([config.ladder_spacing_m, 0.0]), *GAP_ARRIVAL)
+        _, shoulder_rad, rate_rad_s = GAP_ARRIVAL
+        xf = arc_approach_state(
+            pinned,
+            np.array([config.ladder_spacing_m, 0.0]),
+            gap_arrival_elbow_offset_rad(ahead_m),
+            shoulder_rad,
+            rate_rad_s,
+        )
         groove = pinned.frame_position(pinned.swing_hook, x0[:2])
         released_m = float(np.linalg.norm(groove - np.array([-behind_m, 0.0])))
         clearance_m = min(clearance_m, released_m - _RELEASE_MARGIN_M)
