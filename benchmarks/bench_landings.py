@@ -10,7 +10,8 @@ and the seat pushes it took. Seated is within 1.5 mm; a hook lying on top of its
 
 Run: ``.venv/bin/python benchmarks/bench_landings.py --tree trees/paper_ladder.yaml``
 (pd and tvlqr, seeds 0-9, the plain scene as ``acromonk run`` flies it); ``--periods 1``
-for the scene with the virtual robot's actuation delay (``bench_latency.py``'s).
+for the scene with the virtual robot's actuation delay (``bench_latency.py``'s), and
+``--torque-noise 0.02`` for its motor's torque noise too (``bench_fr_delay.py``'s).
 """
 
 from __future__ import annotations
@@ -61,19 +62,27 @@ class GrooveLog(BackendWrapper):
         return self.groove_yz[hook][k]
 
 
-def _backend(mission, periods: float, seed: int, hw_config: Path):
-    """The scene ``acromonk run`` flies, or with ``periods`` of delay ``bench_latency``'s."""
+def _backend(mission, periods: float, seed: int, hw_config: Path, torque_noise_nm: float):
+    """The scene ``acromonk run`` flies, or with ``periods`` of delay ``bench_latency``'s
+    (with ``torque_noise_nm`` of the motor's white torque noise)."""
     if periods > 0:
-        return delayed_backend(hw_config, mission.ladder, periods, seed)[1]
+        return delayed_backend(hw_config, mission.ladder, periods, seed, torque_noise_nm)[1]
     model = RobotModel()
     config = SceneConfig(ladder=mission.ladder, **scene_parameters(model))
     return SimBackend(SimConfig(scene=config, seed=seed))
 
 
-def fly(tree: Path, controller: str, seed: int, periods: float, hw_config: Path) -> list[list]:
+def fly(
+    tree: Path,
+    controller: str,
+    seed: int,
+    periods: float,
+    hw_config: Path,
+    torque_noise_nm: float = 0.0,
+) -> list[list]:
     """One flight's catches: a row each (controller, seed, catch, hook, bar, offsets, ...)."""
     mission = load_mission(tree, params={"controller": controller})
-    log = GrooveLog(_backend(mission, periods, seed, hw_config))
+    log = GrooveLog(_backend(mission, periods, seed, hw_config, torque_noise_nm))
     estimator = ImuEncoderEkf(RobotModel(damping=True))
     result = Runner(mission, log, estimator, RobotModel()).run(seed=seed)
     ticks = result.log
@@ -120,13 +129,22 @@ def main() -> None:
         "--periods", type=float, default=0.0, help="actuation delay, periods (0: plain scene)"
     )
     parser.add_argument("--hw-config", type=Path, default=ROOT / "configs" / "virtual.yaml")
+    parser.add_argument(
+        "--torque-noise", type=float, default=0.0, help="with --periods: motor torque noise, N m"
+    )
     args = parser.parse_args()
+    if args.torque_noise and not args.periods:
+        parser.error("--torque-noise needs --periods (the delayed scene's motor)")
     rows = []
     for controller in args.controllers.split(","):
         for seed in parse_seeds(args.seeds):
-            rows += fly(args.tree, controller, seed, args.periods, args.hw_config)
+            rows += fly(
+                args.tree, controller, seed, args.periods, args.hw_config, args.torque_noise
+            )
             print(" ".join(rows[-1]), file=sys.stderr, flush=True)
     scene = f"{args.periods:g} period(s) of actuation delay" if args.periods else "plain scene"
+    if args.torque_noise:
+        scene += f", torque noise {args.torque_noise:g} N m"
     print(f"{args.tree.name}, {scene}; groove minus bar centre, mm (y + ahead, z + up)")
     header = ["controller", "seed", "catch", "kind", "hook", "bar", "landed dy", "landed dz"]
     header += ["end dy", "end dz", "support off", "pushes", "seated", "mission"]

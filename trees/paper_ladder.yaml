@@ -11,10 +11,12 @@
 # contact scene measures at the gap behind, to the arc approach above the bar ahead; ZF (the
 # recovery) from rest to the same end. The robot starts in B: hook_2 on bar 0, hook_1
 # supporting on bar 1. pause_s: 1 s at rest in B before each BR (the plans start at the
-# release from rest). The last BF (0.30 -> 0.58 m) lands its hook on top of bar 4, its
-# groove 17 mm above the bar's centre; the catch's seat phase pushes it in (1.5 N m, 0.1 s,
-# once or twice), where end_seated's 0.3 s push had lifted hook_1 off bar 3 on the virtual
-# robot (docs/trees.md, "The catch's seat phase").
+# release from rest). The last BF (0.30 -> 0.58 m) ends with the elbow 0.035 rad straighter
+# than the others' arrival (planning.retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD): at +0.015 rad, as
+# on the nearer bars, its hook stopped on top of bar 4, the groove 16-19 mm above the bar's
+# centre, and needed the catch's seat pushes (one delayed-scene flight in 40 was thrown off);
+# now it drops into its groove during the paper's catch (docs/trees.md, "The landing onto
+# 0.58 m").
 version: 1
 name: paper_ladder
 description: Three forward brachiations on gaps of 0.22, 0.45, 0.30, 0.58 m, per-gap plans, recovery.
