@@ -39,10 +39,13 @@ GAP_ARRIVAL = (0.015, 0.08, -1.0)
 # of its groove, farther the hook stops on top of the bar (12-19 mm above it) or falls
 # behind it. +0.015 sat inside every window up to 0.45 m and on top at 0.58 m, where
 # paper_ladder's last BF landed on top in 40 of 40 delayed-scene flights and fell off in one
-# (docs/trees.md, "The catch's seat phase"); the line through 0.015 at 0.45 m and -0.02 at
-# 0.58 m (the window's centre) stays inside every window measured, and leaves every plan for
-# a gap ahead up to 0.45 m as it was.
-GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.02))
+# (docs/trees.md, "The landing onto 0.58 m"). Flown there (its hook_1 plan re-aimed, the
+# delayed scene, pd and tvlqr, seeds 0-9) the hook dropped into its groove with no seat push
+# in 20/20 for offsets -0.05, -0.035, -0.02 and -0.0125 rad, and at -0.005 it stopped on top
+# again and 4 of 20 missions failed: -0.03 is the middle of what landed. The line through
+# 0.015 at 0.45 m and -0.03 at 0.58 m stays inside every window measured, and leaves every
+# plan for a gap ahead up to 0.45 m as it was.
+GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.03))
 # A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
 AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
     {
