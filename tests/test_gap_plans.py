@@ -167,8 +167,8 @@ def test_each_swing_flies_the_plan_made_for_the_gaps_at_its_support_bar(name):
                 end = pinned.frame_position(pinned.swing_hook, plan.xf[:2])
                 ahead = np.array([bars_m[bar + 1] - bars_m[bar], 0.0])
                 # 55 mm: at 0.58 m the arc approach's 0.08 rad shoulder offset puts the
-                # groove 50.7 mm off (the bar further out on the arm's arc; ZF, and BF 38.0
-                # mm with its elbow 0.045 rad straighter, retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD)
+                # groove 50.7 mm off (the bar further out on the arm's arc; ZF, and BF 40.7
+                # mm with its elbow 0.035 rad straighter, retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD)
                 assert np.linalg.norm(end - ahead) <= 0.055
                 assert end[1] > 0.015  # above the bar, coming down onto it
                 if behavior == "BF":

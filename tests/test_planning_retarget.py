@@ -114,17 +114,16 @@ def test_for_gaps_moves_the_arc_approach_to_the_bar_ahead_and_starts_at_the_rele
 
 def test_the_elbow_offset_of_a_per_gap_arrival_falls_towards_the_arms_reach(robot):
     """Up to 0.45 m ahead the per-gap BFs keep GAP_ARRIVAL's +0.015 rad elbow (their plans
-    as they were); beyond, the offset falls to -0.03 rad at 0.58 m, inside the elbow angles
-    at which the scene seats the hook there (-0.04..0.00 rad held still, -0.05..-0.0125
-    flown; +0.015 left it on top of the bar, retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD), and stays
-    there up to the arm's reach."""
+    as they were); beyond, the offset falls to -0.02 rad at 0.58 m, inside the elbow angles
+    at which the scene seats the hook there (-0.04..0.00 rad; +0.015 left it on top of the
+    bar, retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD), and stays there up to the arm's reach."""
     elbow = GAP_ARRIVAL[0]
     for ahead_m in (0.22, 0.30, 0.34, 0.45):
         assert gap_arrival_elbow_offset_rad(ahead_m) == elbow
     offsets = [gap_arrival_elbow_offset_rad(a) for a in np.linspace(0.45, 0.62, 18)]
     assert all(b <= a for a, b in itertools.pairwise(offsets))
-    assert gap_arrival_elbow_offset_rad(0.58) == pytest.approx(-0.03)
-    assert gap_arrival_elbow_offset_rad(robot.reach_m) == pytest.approx(-0.03)
+    assert gap_arrival_elbow_offset_rad(0.58) == pytest.approx(-0.02)
+    assert gap_arrival_elbow_offset_rad(robot.reach_m) == pytest.approx(-0.02)
     support = Support.HOOK_1
     pinned = robot.pinned(support)
     config = load_config(default_config_path("BF")).for_support(support)
@@ -132,7 +131,7 @@ def test_the_elbow_offset_of_a_per_gap_arrival_falls_towards_the_arms_reach(robo
     gapped = for_gaps(config, 0.30, 0.58, pinned, release)
     on_bar = pinned.inverse_kinematics(np.array([0.58, 0.0]))
     np.testing.assert_allclose(
-        np.asarray(gapped.xf[:2]) - on_bar, [GAP_ARRIVAL[1], -0.03], atol=1e-6
+        np.asarray(gapped.xf[:2]) - on_bar, [GAP_ARRIVAL[1], -0.02], atol=1e-6
     )
 
 

@@ -30,7 +30,7 @@ x0_by_support:
 # trees/forward_5x_flow.yaml, seeds 0-9) it flew pd 8/10, tvlqr 6/10 from -0.7 rad/s against
 # pd 10/10, tvlqr 10/10 from -1.0. The per-gap plans keep the 0.08 rad, -1.0 rad/s approach
 # (planning.retarget.GAP_ARRIVAL), the elbow +0.015 rad up to 0.45 m ahead and falling to
-# -0.03 rad at 0.58 m, where the scene seats the hook for -0.04..0.00 rad and +0.015 left it
+# -0.02 rad at 0.58 m, where the scene seats the hook for -0.04..0.00 rad and +0.015 left it
 # on top of the bar (GAP_ARRIVAL_ELBOW_BY_AHEAD).
 xf: [0.6943871273149909, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly

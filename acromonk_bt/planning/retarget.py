@@ -42,10 +42,14 @@ GAP_ARRIVAL = (0.015, 0.08, -1.0)
 # (docs/trees.md, "The landing onto 0.58 m"). Flown there (its hook_1 plan re-aimed, the
 # delayed scene, pd and tvlqr, seeds 0-9) the hook dropped into its groove with no seat push
 # in 20/20 for offsets -0.05, -0.035, -0.02 and -0.0125 rad, and at -0.005 it stopped on top
-# again and 4 of 20 missions failed: -0.03 is the middle of what landed. The line through
-# 0.015 at 0.45 m and -0.03 at 0.58 m stays inside every window measured, and leaves every
-# plan for a gap ahead up to 0.45 m as it was.
-GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.03))
+# again and 4 of 20 missions failed. The seated elbow is the IK angle, and the swing's hold
+# ends at the touch only with the elbow within hold_tolerance_rad (0.02) of the plan's end:
+# at -0.03 one flight in 40 held on, pushing the seated hook at the 3 N m clamp for the
+# whole 0.4 s hold_s; at -0.02, the tolerance's edge, none of 40 did (the swing ended 25-55
+# ms after the plan, at most 2.0 N m). Hence -0.02. The line through 0.015 at
+# 0.45 m and -0.02 at 0.58 m stays inside every window measured, and leaves every plan for a
+# gap ahead up to 0.45 m as it was.
+GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.02))
 # A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
 AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
     {
