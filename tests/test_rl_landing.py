@@ -217,21 +217,15 @@ def _landed_energy_j(results) -> float:
 
 @pytest.mark.slow
 def test_the_shipped_policy_lands_as_measured(shipped_hook_1_trials) -> None:
-    """docs/rl.md: 92 of 100 (its clone 92) at 1.581 J of elbow work per landing, a 1.92 s
-    swing; TVLQR on the same energy-weighted 1.874 s plan lands all 100 at 1.522 J. Bounds
-    a few trials under it: the 50-trial curve of the run moved by up to 17 of 50 between
-    checkpoints."""
+    """docs/rl.md: 100 of 100 (the policy it was fine-tuned from 92, its clone 92) at 1.587 J
+    of elbow work per landing, a 1.91 s swing; TVLQR on the same energy-weighted 1.874 s plan
+    lands all 100 at 1.522 J. The issue's target, >= 97 (seeds 0-99, sigma_BR0 start noise,
+    observation noise 0.025), is met and is the bound: 3 under the measured count, as the
+    run's 100-trial validation curve moved between its best checkpoints (95-97)."""
     policy = shipped_hook_1_trials[0]
-    assert sum(r.landed for r in policy) >= 89
-    assert _landed_energy_j(policy) < 1.62  # measured 1.581 J; ~2 % over it
+    assert sum(r.landed for r in policy) >= 97
+    assert _landed_energy_j(policy) < 1.62  # measured 1.587 J; ~2 % over it
     assert all(1.7 < r.swing_s <= 2.0 for r in policy if r.landed)  # one pump, the robot's
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 92 of 100 (docs/rl.md)")
-def test_the_shipped_policy_reaches_the_issues_landing_target(shipped_hook_1_trials) -> None:
-    """Issue 18: >= 97 of 100 on seeds 0-99, sigma_BR0 start noise, observation noise 0.025."""
-    assert sum(r.landed for r in shipped_hook_1_trials[0]) >= 97
 
 
 @pytest.mark.slow
