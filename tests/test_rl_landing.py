@@ -161,8 +161,8 @@ def test_the_catch_s_seat_phase_reseats_the_old_support_hook_after_a_landing(
 @pytest.mark.slow
 def test_forward_5x_with_the_policy_completes_in_nine_of_ten_seeds(tmp_path) -> None:
     """The issue's target: 9 of 10 seeds (the robot managed 1 of 10), forward_5x as shipped
-    (no rest before BR). Measured with the shipped pair (the 66 min fine-tunes), seeds 0-9:
-    9 of 10, seed 0 failing after two recoveries (docs/rl.md); the pair before them flew 7."""
+    (no rest before BR). Measured with the shipped pair (the fifth session's fine-tunes),
+    seeds 0-9: 10 of 10 without a recovery (docs/rl.md); the pair before them flew 9."""
     wins = 0
     for seed in range(10):
         report = tmp_path / f"rl_{seed}.json"
@@ -179,8 +179,8 @@ def test_the_shipped_policy_is_ppo_trained_not_a_clone(support: Support) -> None
     """Issue 18: the RL controller is a policy PPO trained, not TVLQR cloned into the net.
     It is a clone fine-tuned by PPO (docs/rl.md): its steps go past the value warm-up
     (the actor frozen), its weights are not the shipped clone's, and its reward charges the
-    work. Both start from the shipped clones of the energy-weighted plans (3 s episodes)
-    and were paid the landing only with the support still seated."""
+    work. Both descend from the shipped clones of the energy-weighted plans (3 s episodes,
+    two fine-tunes in a row) and were paid the landing only with the support still seated."""
     policy = NumpyPolicy.load(shipped_policy(support))
     clone = NumpyPolicy.load(_clone(support))
     assert policy.meta["num_timesteps"] > 32_768 and "PPO fine-tune" in policy.meta["note"]
@@ -238,16 +238,18 @@ def test_the_shipped_policy_reaches_the_issues_energy_target(shipped_hook_1_tria
 
 @pytest.mark.slow
 def test_the_shipped_hook_2_policy_lands_as_measured(shipped_hook_2_trials) -> None:
-    """docs/rl.md: 95 of 100 (its clone 90) at 1.631 J of elbow work per landing, a 1.90 s
-    swing; TVLQR on the same energy-weighted 1.880 s plan lands 96 at 1.615 J."""
+    """docs/rl.md: 96 of 100 (the policy it was fine-tuned from 95, its clone 90) at 1.597 J
+    of elbow work per landing, a 1.89 s swing; TVLQR on the same energy-weighted 1.880 s
+    plan lands 96 at 1.615 J. Bounds a few trials under it: the run's 100-trial validation
+    curve moved between 88 and 95."""
     policy = shipped_hook_2_trials[0]
-    assert sum(r.landed for r in policy) >= 92
-    assert _landed_energy_j(policy) < 1.67  # measured 1.631 J; ~2 % over it
+    assert sum(r.landed for r in policy) >= 93
+    assert _landed_energy_j(policy) < 1.63  # measured 1.597 J; ~2 % over it
     assert all(1.7 < r.swing_s <= 2.0 for r in policy if r.landed)  # one pump, the robot's
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 95 of 100, 1.01 x TVLQR's work (docs/rl.md)")
+@pytest.mark.xfail(strict=True, reason="measured 96 of 100, 0.99 x TVLQR's work (docs/rl.md)")
 def test_the_shipped_hook_2_policy_reaches_the_landing_and_energy_targets(
     shipped_hook_2_trials,
 ) -> None:
