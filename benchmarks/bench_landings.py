@@ -29,6 +29,8 @@ import numpy as np  # noqa: E402
 from bench_latency import delayed_backend  # noqa: E402  (this folder: the delayed scene)
 from bench_virtual_load import parse_seeds  # noqa: E402
 
+from acromonk_bt.behaviors.actions import CATCH_BARS  # noqa: E402
+from acromonk_bt.behaviors.conditions import NEIGHBOUR_BARS  # noqa: E402
 from acromonk_bt.behaviors.loader import load_mission  # noqa: E402
 from acromonk_bt.commands.common import print_table, scene_parameters  # noqa: E402
 from acromonk_bt.estimation.ekf import ImuEncoderEkf  # noqa: E402
@@ -37,8 +39,6 @@ from acromonk_bt.runner import Runner  # noqa: E402
 from acromonk_bt.sim.backend import SimBackend, SimConfig  # noqa: E402
 from acromonk_bt.sim.scene import HOOKS, SceneConfig  # noqa: E402
 from acromonk_bt.sim.wrappers import BackendWrapper  # noqa: E402
-
-_BAR_STEP = {"FC": 1, "BC": -1}  # the catch's own bar from the support's
 
 
 class GrooveLog(BackendWrapper):
@@ -92,8 +92,8 @@ def fly(
         # in its last tick
         k = max(int(np.searchsorted(ticks.time_s[: ticks.n], catch.seat_start_s)) - 1, 0)
         support = Support.HOOK_1 if ticks.support[k] == 1 else Support.HOOK_2
-        hook = Support.HOOK_2 if support is Support.HOOK_1 else Support.HOOK_1
-        bar = int(ticks.bar[k]) + _BAR_STEP[catch.kind]
+        hook = support.other
+        bar = int(ticks.bar[k]) + NEIGHBOUR_BARS[CATCH_BARS[catch.kind]]  # the catch's own
         bar_yz = mission.ladder.bar_yz(bar)
         landed = (log.at(hook, catch.seat_start_s) - bar_yz) * 1e3
         ended = (log.at(hook, catch.end_time_s) - bar_yz) * 1e3
