@@ -30,25 +30,14 @@ _RELEASE_SHELL_MARGIN_M = 1e-4
 # the elbow offset on a far bar (GAP_ARRIVAL_ELBOW_BY_AHEAD).
 GAP_ARRIVAL = (0.015, 0.08, -1.0)
 # The elbow offset by the gap ahead (m, rad; linear between, constant beyond): the held
-# elbow angle at which the hook drops into its groove shifts as the arm straightens. Measured
-# in the scene (hook_1 on its bar, the groove on the arc above the bar ahead at 0.08 rad,
-# q2 held by PD until the paper's catch; seated: the groove within 1.5 mm of the bar, the
-# support kept): seated for elbow offsets -0.02..+0.03 rad at 0.30 and 0.34 m ahead,
-# -0.03..+0.03 at 0.45, -0.03..+0.02 at 0.48 and 0.52, -0.03..+0.01 at 0.55, -0.04..0.00
-# at 0.58 (hook_2: -0.05..0.00); closer to the bar the landing lifts the support hook out
-# of its groove, farther the hook stops on top of the bar (12-19 mm above it) or falls
-# behind it. +0.015 sat inside every window up to 0.45 m and on top at 0.58 m, where
-# paper_ladder's last BF landed on top in 40 of 40 delayed-scene flights and fell off in one
-# (docs/trees.md, "The landing onto 0.58 m"). Flown there (its hook_1 plan re-aimed, the
-# delayed scene, pd and tvlqr, seeds 0-9) the hook dropped into its groove with no seat push
-# in 20/20 for offsets -0.05, -0.035, -0.02 and -0.0125 rad, and at -0.005 it stopped on top
-# again and 4 of 20 missions failed. The seated elbow is the IK angle, and the swing's hold
-# ends at the touch only with the elbow within hold_tolerance_rad (0.02) of the plan's end:
-# at -0.03 one flight in 40 held on, pushing the seated hook at the 3 N m clamp for the
-# whole 0.4 s hold_s; at -0.02, the tolerance's edge, none of 40 did (the swing ended 25-55
-# ms after the plan, at most 2.0 N m). Hence -0.02. The line through 0.015 at
-# 0.45 m and -0.02 at 0.58 m stays inside every window measured, and leaves every plan for a
-# gap ahead up to 0.45 m as it was.
+# elbow angle at which the hook drops into its groove falls as the arm straightens (the
+# scene seats it for -0.02..+0.03 rad at 0.30 m ahead, -0.03..+0.03 at 0.45, -0.04..0.00 at
+# 0.58), and +0.015 left the hook on top of the bar at 0.58 m. -0.02 there: flown, it
+# seated from -0.0125 to -0.05 rad (on top at -0.005), and the seated (IK) elbow is then
+# within the swing hold's hold_tolerance_rad (0.02) of the plan's end, so the hold ends at
+# the touch (at -0.03 one flight in 40 held the seated hook at the 3 N m clamp for 0.4 s).
+# Every plan for a gap ahead up to 0.45 m stays as it was. The map and the flights:
+# docs/trees.md, "The landing onto 0.58 m".
 GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.02))
 # A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
 AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
