@@ -13,7 +13,7 @@
 # supporting on bar 1. pause_s: 1 s at rest in B before each BR (the plans start at the
 # release from rest). The last BF (0.30 -> 0.58 m) ends with the elbow 0.035 rad straighter
 # than the others' arrival (planning.retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD): at +0.015 rad, as
-# on the nearer bars, its hook stopped on top of bar 4, the groove 16-19 mm above the bar's
+# on the nearer bars, its hook stopped on top of bar 4, the groove 15.5-19.1 mm above the bar's
 # centre, and needed the catch's seat pushes (one delayed-scene flight in 40 was thrown off);
 # now it drops into its groove during the paper's catch (docs/trees.md, "The landing onto
 # 0.58 m").
