@@ -118,10 +118,10 @@ def test_rejects_bad_rate_and_scale() -> None:
 
 
 def test_the_shipped_policy_says_what_it_was_trained_for() -> None:
-    """One PPO fine-tune of its clone per arm (docs/rl.md): 3 s episodes (the clones' plans
-    take 1.9 s), decisions at 83 Hz, the landing paid only with the support still seated;
-    each arm flies its own file at its own torque, a file flown on the other arm at
-    HOOK_2_TORQUE_SCALE."""
+    """Per arm, its clone PPO fine-tuned in two runs in a row (docs/rl.md): 3 s episodes
+    (the clones' plans take 1.9 s), decisions at 83 Hz, the landing paid only with the
+    support still seated; each arm flies its own file at its own torque, a file flown on
+    the other arm at HOOK_2_TORQUE_SCALE."""
     for support in (Support.HOOK_1, Support.HOOK_2):
         policy = NumpyPolicy.load(shipped_policy(support))
         assert policy.layer_sizes == (4, 64, 64, 1)
