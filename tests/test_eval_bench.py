@@ -15,6 +15,7 @@ import pytest
 
 from acromonk_bt.backend import FixedPoint, InitialCondition
 from acromonk_bt.cli import main
+from acromonk_bt.eval import campaign
 from acromonk_bt.eval.campaign import read_results, run_campaign
 from acromonk_bt.eval.report import markdown, plot_success, summarize
 from acromonk_bt.eval.scenarios import Scenario, default_scenarios
@@ -259,6 +260,31 @@ def test_ctrl_c_keeps_the_finished_trials_and_says_how_many_ran(tmp_path):
     assert f"{len(kept)} of {total} trials ran (interrupted)" in (
         results.parent / "report.md"
     ).read_text(encoding="utf-8")
+
+
+def test_ctrl_c_in_a_serial_campaign_lets_the_running_trial_finish_then_stops(tmp_path):
+    """A real SIGINT to this process during the first trial: that trial's row is kept, no
+    other trial starts, and the handler is put back (the next Ctrl-C is Python's again)."""
+    trials = [Trial(short("sensor_noise"), "pd", k) for k in range(3)]
+    started = []
+
+    def progress(done: int, total: int, elapsed_s: float) -> None:
+        started.append(done)
+
+    real_run_trial = campaign.run_trial
+
+    def interrupted_trial(trial):
+        if not started:  # during the first trial, as a user's Ctrl-C would land
+            os.kill(os.getpid(), signal.SIGINT)
+        return real_run_trial(trial)
+
+    before = signal.getsignal(signal.SIGINT)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(campaign, "run_trial", interrupted_trial)
+        outcome = run_campaign(trials, tmp_path / "results.csv", "serial", progress=progress)
+    assert outcome.interrupted and len(outcome.rows) == 1 and outcome.total == 3
+    assert len(read_results(tmp_path / "results.csv")) == 1
+    assert signal.getsignal(signal.SIGINT) is before
 
 
 @pytest.mark.skipif(HAS_RAY, reason="Ray is installed")

@@ -7,14 +7,15 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import csv
-import inspect
 import logging
 import math
 import os
 import signal
 import sys
+import threading
 import time
-from collections.abc import Callable, Generator
+from collections.abc import Callable, Generator, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -36,29 +37,68 @@ def _quiet_worker() -> None:
     logging.getLogger("acromonk_bt").setLevel(logging.ERROR)
 
 
-def _process_results(trials: list[Trial], jobs: int) -> Generator[dict, None, None]:
-    """Rows as the trials finish. On Ctrl-C the queued trials are dropped, the running ones
-    (at most one per worker) finish and are yielded, then the interrupt goes on."""
-    executor = cf.ProcessPoolExecutor(max_workers=jobs, initializer=_quiet_worker)
-    futures = [executor.submit(run_trial, t) for t in trials]
-    seen: set[cf.Future] = set()
+_POLL_S = 0.2  # how soon a running campaign notices Ctrl-C between finished trials
+
+
+@contextmanager
+def _ctrl_c_stops(stop: threading.Event) -> Iterator[None]:
+    """Ctrl-C sets ``stop`` instead of raising, so the campaign's loop (which polls it) stops
+    scheduling and keeps what ran; a second Ctrl-C interrupts at once. Before, Ctrl-C raised
+    KeyboardInterrupt wherever the main thread was, and under load (the fast suite at load
+    4.7) one campaign ignored it and ran all its 200 trials: an interrupt raised inside a
+    finalizer is printed and dropped by Python, one way that can happen. Left alone when
+    this is not the main thread (no signals there) or Ctrl-C is ignored (a background job)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        yield
+        return
+
+    def first_ctrl_c(signum: int, frame: object) -> None:
+        stop.set()
+        signal.signal(signal.SIGINT, previous)
+
+    previous = signal.signal(signal.SIGINT, first_ctrl_c)
     try:
-        for future in cf.as_completed(futures):
-            seen.add(future)
-            yield future.result()
-    except KeyboardInterrupt:
-        for future in futures:
-            future.cancel()
-        for future in futures:
-            if future not in seen and not future.cancelled():
-                seen.add(future)
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _serial_results(trials: list[Trial], stop: threading.Event) -> Generator[dict, None, None]:
+    """Trials one after another in this process, until ``stop`` (the running one finishes)."""
+    for trial in trials:
+        if stop.is_set():
+            return
+        yield run_trial(trial)
+
+
+def _process_results(
+    trials: list[Trial], jobs: int, stop: threading.Event
+) -> Generator[dict, None, None]:
+    """Rows as the trials finish. Once ``stop`` is set the queued trials are dropped and the
+    running ones (at most one per worker) finish and are yielded."""
+    executor = cf.ProcessPoolExecutor(max_workers=jobs, initializer=_quiet_worker)
+    try:
+        pending = {executor.submit(run_trial, t) for t in trials}
+        while pending:
+            done, pending = cf.wait(pending, timeout=_POLL_S, return_when=cf.FIRST_COMPLETED)
+            for future in done:
                 yield future.result()
-        raise
+            if stop.is_set():
+                running = [f for f in pending if not f.cancel()]
+                for future in cf.as_completed(running):
+                    yield future.result()
+                return
     finally:
         executor.shutdown(wait=True, cancel_futures=True)
 
 
-def _ray_results(trials: list[Trial], address: str | None) -> Generator[dict, None, None]:
+def _ray_results(
+    trials: list[Trial], address: str | None, stop: threading.Event
+) -> Generator[dict, None, None]:
+    """Rows as the cluster's trials finish; once ``stop`` is set the rest are cancelled."""
     try:
         import ray
     except ImportError:
@@ -71,9 +111,10 @@ def _ray_results(trials: list[Trial], address: str | None) -> Generator[dict, No
     remote = ray.remote(run_trial)
     pending = [remote.remote(t) for t in trials]
     try:
-        while pending:
-            done, pending = ray.wait(pending, num_returns=1)
-            yield ray.get(done[0])
+        while pending and not stop.is_set():
+            done, pending = ray.wait(pending, num_returns=1, timeout=_POLL_S)
+            if done:
+                yield ray.get(done[0])
     finally:
         for ref in pending:
             ray.cancel(ref)
@@ -110,17 +151,17 @@ def run_campaign(
     Ctrl-C stops scheduling; the rows of finished trials stay in the file.
     """
     jobs = jobs if jobs is not None else os.cpu_count() or 1
+    stop = threading.Event()
     if executor == "process":
-        results: Generator[dict, None, None] = _process_results(trials, jobs)
+        results: Generator[dict, None, None] = _process_results(trials, jobs, stop)
     elif executor == "serial":
-        results = (run_trial(t) for t in trials)
+        results = _serial_results(trials, stop)
     elif executor == "ray":
-        results = _ray_results(trials, address)
+        results = _ray_results(trials, address, stop)
     else:
         raise UsageError(f"--executor {executor}", "unknown executor", "process, serial or ray")
     rows: list[dict] = []
     began = time.perf_counter()
-    interrupted = False
     with results_csv.open("a", encoding="utf-8", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=RESULT_COLUMNS)
         if handle.tell() == 0:
@@ -133,20 +174,10 @@ def run_campaign(
             if progress is not None:
                 progress(len(rows), len(trials), time.perf_counter() - began)
 
-        try:
+        with _ctrl_c_stops(stop):
             for row in results:
                 keep(row)
-        except KeyboardInterrupt:
-            interrupted = True
-            # Ctrl-C while a row was being written: let the executor drain its running trials
-            if inspect.getgeneratorstate(results) == inspect.GEN_SUSPENDED:
-                try:
-                    keep(results.throw(KeyboardInterrupt()))
-                    for row in results:
-                        keep(row)
-                except (KeyboardInterrupt, StopIteration):
-                    pass
-    return CampaignOutcome(rows, len(trials), interrupted)
+    return CampaignOutcome(rows, len(trials), interrupted=len(rows) < len(trials))
 
 
 def progress_bar(done: int, total: int, elapsed_s: float) -> None:
