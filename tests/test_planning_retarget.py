@@ -135,6 +135,28 @@ def test_the_elbow_offset_of_a_per_gap_arrival_falls_towards_the_arms_reach(robo
     )
 
 
+@pytest.mark.parametrize("support", list(Support))
+def test_a_per_gap_zf_aims_its_elbow_as_the_bf_onto_the_same_bar(support: Support, robot):
+    """ZF keeps its config's arc approach (shoulder +0.08 rad, rates) moved to the bar ahead,
+    its elbow offset shifted as GAP_ARRIVAL_ELBOW_BY_AHEAD shifts BF's: unchanged up to 0.45
+    m ahead, and at 0.58 m the same -0.02 rad as the BF there (ZF.yaml's +0.015, as the
+    nearer bars', left the recovery's hook on top of bar 4, 18 mm above it)."""
+    pinned = robot.pinned(support)
+    config = load_config(default_config_path("ZF")).for_support(support)
+    own = np.asarray(config.xf[:2]) - pinned.inverse_kinematics(np.array([0.34, 0.0]))
+    assert own[1] == pytest.approx(GAP_ARRIVAL[0], abs=1e-9)  # ZF.yaml's comment
+    bf = load_config(default_config_path("BF")).for_support(support)
+    release = np.array([-0.4533, -2.1035, -0.2045, 1.9667])  # the scene's, 0.30 m behind
+    for ahead_m, elbow_rad in ((0.30, GAP_ARRIVAL[0]), (0.45, GAP_ARRIVAL[0]), (0.58, -0.02)):
+        gapped = for_gaps(config, 0.30, ahead_m, pinned)
+        on_bar = pinned.inverse_kinematics(np.array([ahead_m, 0.0]))
+        offsets = np.asarray(gapped.xf[:2]) - on_bar
+        np.testing.assert_allclose(offsets, [own[0], elbow_rad], atol=1e-9)
+        np.testing.assert_allclose(gapped.xf[2:], config.xf[2:])
+        bf_xf = for_gaps(bf, 0.30, ahead_m, pinned, release).xf
+        assert offsets[1] == pytest.approx(bf_xf[1] - on_bar[1], abs=1e-9)
+
+
 def test_a_per_gap_release_lets_the_shell_come_a_little_closer_than_it_started(robot):
     """BF per gap: the hook shell's gap to the bar behind is capped 0.1 mm inside the
     release's own (hook_1's release at 0.45 m behind leaves the shell 0.46 mm off that bar,

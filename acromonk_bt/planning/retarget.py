@@ -36,8 +36,9 @@ GAP_ARRIVAL = (0.015, 0.08, -1.0)
 # seated from -0.0125 to -0.05 rad (on top at -0.005), and the seated (IK) elbow is then
 # within the swing hold's hold_tolerance_rad (0.02) of the plan's end, so the hold ends at
 # the touch (at -0.03 one flight in 40 held the seated hook at the 3 N m clamp for 0.4 s).
-# Every plan for a gap ahead up to 0.45 m stays as it was. The map and the flights:
-# docs/trees.md, "The landing onto 0.58 m".
+# Every plan for a gap ahead up to 0.45 m stays as it was. The per-gap ZFs (the recovery)
+# shift their config's elbow offset by the same rule: at +0.015 their hook, too, stopped on
+# top of bar 4. The map and the flights: docs/trees.md, "The landing onto 0.58 m".
 GAP_ARRIVAL_ELBOW_BY_AHEAD = ((0.45, GAP_ARRIVAL[0]), (0.58, -0.02))
 # A per-gap plan at the authors' pace: their interval bounds and the straight-line start.
 AUTHORS_PACE: Mapping[str, object] = MappingProxyType(
@@ -124,8 +125,9 @@ def for_gaps(
     """One support's forward swing (BF, ZF) for a support bar with these gaps to its bars.
 
     xf keeps its joint offsets from the IK pose on the bar ahead and its rates (ZF: the arc
-    approach of its config; BF: ``GAP_ARRIVAL``'s with the elbow offset for the gap ahead,
-    ``gap_arrival_elbow_offset_rad``, moved to the new bar); x0 is ``x0`` (for
+    approach of its config, the elbow offset shifted by ``gap_arrival_elbow_offset_rad``'s
+    change from the config's spacing to the gap ahead; BF: ``GAP_ARRIVAL``'s with the elbow
+    offset for the gap ahead), moved to the new bar; x0 is ``x0`` (for
     BF the release state measured at this gap behind) or the config's own (ZF: rest in Z).
     A release leaves the groove closer to the bar behind's centre than ``bar_clearance_m``
     (the scene: 7.4 mm at 0.45 m; the bar sat in the groove until BR lifted it), so the
@@ -169,6 +171,10 @@ def for_gaps(
     try:
         planned = pinned.inverse_kinematics(np.array([config.ladder_spacing_m, 0.0]))
         moved = pinned.inverse_kinematics(np.array([ahead_m, 0.0])) + xf[:2] - planned
+        if config.behavior[0] == "Z":  # BF's xf has the elbow offset for the gap ahead
+            moved[1] += gap_arrival_elbow_offset_rad(ahead_m) - gap_arrival_elbow_offset_rad(
+                config.ladder_spacing_m
+            )
         pace = AUTHORS_PACE
         if guess_plan is not None:
             pace = {
