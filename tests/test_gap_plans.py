@@ -28,6 +28,7 @@ from acromonk_bt.resources import resource_path
 from acromonk_bt.runner import Outcome, Runner
 from acromonk_bt.sim.backend import SimBackend, SimConfig
 from acromonk_bt.sim.scene import SceneConfig
+from acromonk_bt.trajectory import Trajectory
 
 TREE = resource_path("trees", "irregular_ladder.yaml")
 PLANS = resource_path("trajectories", "irregular_ladder")
@@ -40,6 +41,7 @@ LADDER_MISSIONS = ("irregular_ladder", "range_ladder", "paper_ladder")
 START_OFF_BAR_M = {"irregular_ladder": 0.015, "range_ladder": 0.03, "paper_ladder": 0.03}
 RANGE_TREE = resource_path("trees", "range_ladder.yaml")
 PAPER_TREE = resource_path("trees", "paper_ladder.yaml")
+PAPER_PLANS = resource_path("trajectories", "paper_ladder")
 
 
 def test_gaps_by_bar_and_plan_names():
@@ -229,6 +231,24 @@ def test_a_swing_across_wide_gaps_lands_with_its_own_plan(tmp_path):
     assert result.final_bar == 4
     assert [(s.behavior, s.recovery, s.caught) for s in result.swings] == [("BF", False, True)]
     assert backend.ground_truth().seated_bar == {Support.HOOK_1: 3, Support.HOOK_2: 4}
+
+
+@pytest.mark.parametrize("support", list(Support))
+def test_the_recovery_onto_the_far_bar_aims_its_elbow_as_the_bf_there(support: Support):
+    """paper_ladder's ZF and BF onto bar 4 (0.30 m behind, 0.58 m ahead) end with the elbow
+    0.02 rad straighter than the IK pose on the bar, inside the angles that seat the hook
+    there (-0.04..0.00 rad, hook_2 -0.05..0.00): at ZF.yaml's +0.015 the recovery's hook
+    stopped on top of bar 4 (18 mm above it) and took seat pushes, as the BF's had. Both the
+    plan file's last sample and its sidecar's xf, within the plans' RK4 end error (0.01 rad
+    hook_1, 0.1 rad in hook_2's rates: its joint angles within 0.01 rad of xf)."""
+    pinned = RobotModel().pinned(support)
+    on_bar = pinned.inverse_kinematics(np.array([0.58, 0.0]))
+    for behavior in ("ZF", "BF"):
+        stem = f"{gap_plan_stem(behavior, 0.30, 0.58)}.{support.value}"
+        xf = np.asarray(read_sidecar(PAPER_PLANS / f"{stem}.yaml")["config"]["xf"])
+        assert xf[1] - on_bar[1] == pytest.approx(-0.02, abs=1e-6), behavior
+        end = Trajectory.from_csv(PAPER_PLANS / f"{stem}.csv").x[-1]
+        assert abs(end[1] - xf[1]) <= 0.01, behavior
 
 
 @pytest.mark.parametrize("controller", ["pd", "tvlqr"])

@@ -10,6 +10,8 @@ x0: [0.0, 0.0, 0.0, 0.0]  # hanging at rest: the scene starts Z there, for eithe
 # 110 deg, -3, -2.5 rad/s) sends the hook into the bar. A shoulder offset of 0.14 rad (more
 # margin for a short swing) landed the ZF itself, but the drop onto the bar then unseated the
 # old support hook and the next BR failed in 2 of 6 seeds.
+# (The per-gap plans shift its elbow offset by retarget.GAP_ARRIVAL_ELBOW_BY_AHEAD's rule:
+# -0.02 rad at 0.58 m, where +0.015 left the hook on top of the bar; docs/trees.md.)
 xf: [0.7143871273149908, 2.0150310416252073, -1.0, 0.0]
 time_weight: 50.0  # W: reach the bar ahead quickly
 # the authors' 0.5 s guess, and 2 s: the straight lines, used only without
