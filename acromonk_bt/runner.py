@@ -122,6 +122,10 @@ class TickLog:
         self._codes[k * width : (k + 1) * width] = self._last_codes
         self.n = k + 1
 
+    def support_at(self, k: int) -> Support:
+        """The support hook of tick ``k`` (``support`` holds it as 1 / 2)."""
+        return Support.HOOK_1 if self.support[k] == 1 else Support.HOOK_2
+
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:
         """Table IV metrics over the ticks in ``mask`` (all ticks by default)."""
         n = self.n

@@ -105,7 +105,7 @@ class Hook2Recorder:
 
     def on_tick(self, log: TickLog) -> None:
         k = log.n - 1
-        if log.support[k] != 2:
+        if log.support_at(k) is not Support.HOOK_2:
             return
         running = [
             i

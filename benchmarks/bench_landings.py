@@ -91,7 +91,7 @@ def fly(
         # the tick before the seat phase's start: a catch seated there switches the support
         # in its last tick
         k = max(int(np.searchsorted(ticks.time_s[: ticks.n], catch.seat_start_s)) - 1, 0)
-        support = Support.HOOK_1 if ticks.support[k] == 1 else Support.HOOK_2
+        support = ticks.support_at(k)
         hook = support.other
         bar = int(ticks.bar[k]) + NEIGHBOUR_BARS[CATCH_BARS[catch.kind]]  # the catch's own
         bar_yz = mission.ladder.bar_yz(bar)
@@ -138,10 +138,12 @@ def main() -> None:
     rows = []
     for controller in args.controllers.split(","):
         for seed in parse_seeds(args.seeds):
-            rows += fly(
+            flight = fly(
                 args.tree, controller, seed, args.periods, args.hw_config, args.torque_noise
             )
-            print(" ".join(rows[-1]), file=sys.stderr, flush=True)
+            for row in flight:  # as each flight ends (a flight may have no catch)
+                print(" ".join(row), file=sys.stderr, flush=True)
+            rows += flight
     scene = f"{args.periods:g} period(s) of actuation delay" if args.periods else "plain scene"
     if args.torque_noise:
         scene += f", torque noise {args.torque_noise:g} N m"

@@ -295,7 +295,7 @@ class SwingStartNoise:
         self._last_swing = swing
         if swing < 0 or self._runner.bb.get(keys.SWINGS)[swing].behavior != "BF":
             return
-        support = Support.HOOK_1 if log.support[k] == 1 else Support.HOOK_2
+        support = log.support_at(k)
         scene, data = self.sim.scene, self.sim.data
         x = scene.pinned_state(data, support) + self.rng.normal(0.0, self.sigma)
         scene.set_pinned_state(data, x, support, scene.groove_yz(data, support))
